@@ -44,6 +44,7 @@ add_executable(uav_tests
   support/ray_cast_depth.cpp
   test_sift_quality.cpp
   test_obstacle_distance.cpp
+  test_obstacle_distance_scenes.cpp
   test_mavlink.cpp
   test_mavlink_options.cpp
   ${PROJECT_SOURCE_DIR}/apps/uavision/mavlink_options.cpp

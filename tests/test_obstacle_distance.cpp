@@ -251,6 +251,24 @@ void expect_invalid(const std::function<void()>& f, const std::string& names) {
   }
 }
 
+TEST(ObstacleDistance, ViewColumnsNarrowTheFanToWhatIsMeasured) {
+  const Pinhole cam;  // 640x480, fx 400, cx 319.5
+  cv::Mat depth = SyntheticScene().plane({0, 0, 1}, -3).render(cam);
+  depth.colRange(0, 160).setTo(1.0f);  // not measured: must not show up
+  ObstacleDistanceParams p;
+  p.view_columns = cv::Range(160, 640);
+  const ObstacleDistance od =
+      obstacle_distance_from_depth(depth, cam.fx, cam.fy, cam.cx, cam.cy, p);
+  const double left = std::atan((160 - 0.5 - cam.cx) / cam.fx) / kDeg;
+  const double right = std::atan((640 - 0.5 - cam.cx) / cam.fx) / kDeg;
+  EXPECT_NEAR(od.increment_deg, 1.0, 1e-6);  // (right - left) / 72 < 1 degree
+  EXPECT_NEAR(od.angle_offset_deg, left + od.increment_deg / 2, 1e-4);
+  EXPECT_EQ(od.elements_in_view, int(std::ceil(right - left)));
+  for (int i = 0; i < od.elements_in_view; ++i) expect_wall(od, i, 3.0);
+  for (int i = od.elements_in_view; i < 72; ++i)
+    EXPECT_EQ(od.distances_cm[i], ObstacleDistance::kUnknown) << "element " << i;
+}
+
 TEST(ObstacleDistance, BadInputThrowsNamingTheArgument) {
   const Pinhole cam;
   const cv::Mat depth(cam.height, cam.width, CV_32FC1, cv::Scalar(1));
@@ -279,6 +297,11 @@ TEST(ObstacleDistance, BadInputThrowsNamingTheArgument) {
   with([](ObstacleDistanceParams& p) { p.camera_to_level = cv::Matx33d::eye() * 2; },
        "camera_to_level");
   with([](ObstacleDistanceParams& p) { p.ground = GroundPlane{{0, 0, 0}, 1, 0}; }, "ground");
+  for (const cv::Range bad : {cv::Range(-1, 10), cv::Range(10, 10), cv::Range(600, 641)}) {
+    ObstacleDistanceParams p;
+    p.view_columns = bad;
+    expect_invalid([&] { run(depth, cam.fx, p); }, "view_columns");
+  }
   expect_invalid([] { obstacle_distance_from_points({}, 0, {}); }, "horizontal_fov_deg");
   expect_invalid([] { obstacle_distance_from_points({}, 400, {}); }, "horizontal_fov_deg");
 }

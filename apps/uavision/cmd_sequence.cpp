@@ -234,7 +234,7 @@ int run(const SequenceArgs& a) {
     j["plan"] = plan;
     j["map"] = {{"occupied_cells", map->occupied_cells()}, {"known_cells", map->known_cells()}};
     lines << j.dump() << "\n";
-    publish_stereo_fan(mav.get(), a.mavlink, rig, r);
+    publish_stereo_fan(mav.get(), a.mavlink, det, r);
     add_stereo_timing(stats, r.timing);
     stats.add("frame", ms_since(tf));
     ++processed;

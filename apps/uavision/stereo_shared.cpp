@@ -28,11 +28,9 @@ std::vector<fs::path> image_files(const std::string& dir, const char* flag) {
 }
 
 void publish_stereo_fan(MavlinkOutput* out, const MavlinkOptions& options,
-                        const RectifiedStereo& rig, const StereoResult& r) {
+                        const StereoObstacleDetector& det, const StereoResult& r) {
   if (!out) return;
-  ObstacleDistanceParams op = options.params();
-  op.ground = r.ground;
-  ObstacleDistance od = obstacle_distance_from_depth(r.depth, rig.fx, rig.fy, rig.cx, rig.cy, op);
+  ObstacleDistance od = obstacle_distance_from_stereo(r, det.rig(), det.params(), options.params());
   const double now =
       std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   od.time_usec = std::uint64_t(now * 1e6);

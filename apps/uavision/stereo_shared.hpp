@@ -15,13 +15,13 @@ namespace uav::cli {
 /// Error{Io} naming `flag` and `dir` when it is not a directory or holds no image.
 std::vector<std::filesystem::path> image_files(const std::string& dir, const char* flag);
 
-/// Publishes the frame's obstacle fan (MAVLink OBSTACLE_DISTANCE, from the result's depth in the
-/// rectified left camera `rig`, with the fitted ground plane) through `out`, stamped with the
-/// wall clock; does nothing when `out` is null.
 /// Adds one frame's per-stage stereo times to `stats` (the summary.json latency stages).
 void add_stereo_timing(FrameStats& stats, const StereoTiming& t);
 
+/// Publishes the frame's obstacle fan (MAVLink OBSTACLE_DISTANCE: obstacle_distance_from_stereo
+/// of the result with the detector's rig and parameters) through `out`, stamped with the wall
+/// clock; does nothing when `out` is null.
 void publish_stereo_fan(MavlinkOutput* out, const MavlinkOptions& options,
-                        const RectifiedStereo& rig, const StereoResult& r);
+                        const StereoObstacleDetector& det, const StereoResult& r);
 
 }  // namespace uav::cli

@@ -1,7 +1,9 @@
 // obstacle_distance_from_depth / _from_points: back-project, then accumulate into sectors.
 #include "uav/obstacle_distance.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <opencv2/calib3d.hpp>
 #include <sstream>
 
 #include "mavlink/obstacle_sectors.hpp"
@@ -37,8 +39,16 @@ ObstacleDistance obstacle_distance_from_depth(const cv::Mat& depth, double fx, d
   require_positive(op, "fy", fy);
   require_finite(op, "cx", cx);
   require_finite(op, "cy", cy);
-  const double left = std::atan((-0.5 - cx) / fx) * kRadToDeg;
-  const double right = std::atan((depth.cols - 0.5 - cx) / fx) * kRadToDeg;
+  const cv::Range cols =
+      p.view_columns == cv::Range::all() ? cv::Range(0, depth.cols) : p.view_columns;
+  if (cols.start < 0 || cols.end > depth.cols || cols.start >= cols.end) {
+    std::ostringstream s;
+    s << op << ": view_columns [" << cols.start << ", " << cols.end
+      << ") must be a non-empty range inside the depth map's " << depth.cols << " columns";
+    throw Error(ErrorCode::InvalidArgument, s.str());
+  }
+  const double left = std::atan((cols.start - 0.5 - cx) / fx) * kRadToDeg;
+  const double right = std::atan((cols.end - 0.5 - cx) / fx) * kRadToDeg;
   detail::SectorAccumulator acc(detail::fan_layout(op, left, right, p), p);
 
   std::vector<double> ray_x(depth.cols);
@@ -46,7 +56,7 @@ ObstacleDistance obstacle_distance_from_depth(const cv::Mat& depth, double fx, d
   for (int v = 0; v < depth.rows; ++v) {
     const float* row = depth.ptr<float>(v);
     const double ray_y = (v - cy) / fy;
-    for (int u = 0; u < depth.cols; ++u) {
+    for (int u = cols.start; u < cols.end; ++u) {
       const double z = row[u];
       if (!(z > 0) || !std::isfinite(z)) continue;
       acc.add_camera_point(ray_x[u] * z, ray_y * z, z);
@@ -70,6 +80,42 @@ ObstacleDistance obstacle_distance_from_points(const std::vector<cv::Point3f>& p
     if (std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z))
       acc.add_camera_point(q.x, q.y, q.z);
   return acc.finish();
+}
+
+cv::Mat stereo_fan_depth(const StereoResult& r, const RectifiedStereo& rig) {
+  if (r.depth.empty()) return r.depth;
+  // Speckles: regions of connected pixels whose disparities differ by at most 1 px from a
+  // neighbour's, with fewer than max(20, W H / 2000) pixels, as cv::filterSpeckles finds them
+  // on the disparity (x16) that the depth implies.
+  const double fb16 = 16.0 * rig.fx * rig.baseline;
+  cv::Mat d16(r.depth.size(), CV_16SC1);
+  for (int v = 0; v < r.depth.rows; ++v) {
+    const float* z = r.depth.ptr<float>(v);
+    short* d = d16.ptr<short>(v);
+    for (int u = 0; u < r.depth.cols; ++u)
+      d[u] = z[u] > 0 && std::isfinite(z[u]) ? cv::saturate_cast<short>(fb16 / z[u]) : short(-16);
+  }
+  const int max_speckle = std::max(20, int(r.depth.total() / 2000));
+  cv::filterSpeckles(d16, -16, max_speckle, 16);
+  cv::Mat depth = r.depth.clone();
+  depth.setTo(0.0f, d16 < 0);
+  if (!r.ground_mask.empty() && r.ground_mask.size() == depth.size())
+    depth.setTo(0.0f, r.ground_mask);
+  return depth;
+}
+
+ObstacleDistance obstacle_distance_from_stereo(const StereoResult& r, const RectifiedStereo& rig,
+                                               const StereoParams& stereo,
+                                               ObstacleDistanceParams p) {
+  if (r.ground) p.ground = r.ground;
+  if (!r.rectified_right.empty()) {
+    p.view_columns = sad_valid_columns(r.depth.cols, stereo.sad);
+    if (p.view_columns.empty())
+      throw Error(ErrorCode::InvalidArgument,
+                  "obstacle_distance_from_stereo: SAD measures no column of a " +
+                      std::to_string(r.depth.cols) + "-pixel-wide image");
+  }
+  return obstacle_distance_from_depth(stereo_fan_depth(r, rig), rig.fx, rig.fy, rig.cx, rig.cy, p);
 }
 
 }  // namespace uav

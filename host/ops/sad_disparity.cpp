@@ -38,4 +38,10 @@ void sad_disparity(Runtime& rt, const cv::Mat& left, const cv::Mat& right, cv::M
       [&] { fallback::sad_disparity(left, right, disparity, p); });
 }
 
+cv::Range sad_valid_columns(int width, const SadParams& p) {
+  const fallback::SadGeometry g = fallback::sad_geometry(width, 1, p);
+  if (g.xlo > g.xhi) return cv::Range(0, 0);
+  return cv::Range(g.xlo, g.xhi + 1);
+}
+
 }  // namespace uav

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "uav/ground_plane.hpp"
+#include "uav/stereo_detector.hpp"
 
 namespace uav {
 
@@ -33,6 +34,12 @@ struct ObstacleDistanceParams {
   /// min_points-th nearest point (1 = the plain minimum). A sector with fewer points in the
   /// band and range reads "clear". Default 5.
   int min_points = 5;
+  /// The pixel columns [start, end) of the depth map that the sensor can measure
+  /// (obstacle_distance_from_depth only): the fan spans just their horizontal view and the
+  /// other columns are ignored, so that a stereo rig's blind strip (left of SAD's valid
+  /// region the right camera cannot show the searched disparities) reads "unknown" instead
+  /// of "clear". cv::Range::all() = every column.
+  cv::Range view_columns = cv::Range::all();
 };
 
 /// A horizontal fan of distances, laid out as MAVLink OBSTACLE_DISTANCE (common.xml, id 330).
@@ -78,9 +85,10 @@ struct ObstacleDistance {
 /// when |y_l| <= height_band_m and its horizontal range r = sqrt(x_l^2 + z_l^2) is at most
 /// max_distance_m; its azimuth is atan2(x_l, z_l).
 ///
-/// The fan spans the horizontal view of the image, from the left edge of pixel column 0,
-/// atan((-0.5 - cx) / fx), to the right edge of column W-1, atan((W - 0.5 - cx) / fx): the
-/// field of view fov is their difference and angle_offset = left edge + increment / 2
+/// The fan spans the horizontal view of the measured columns [c0, c1) (p.view_columns; all
+/// columns by default: c0 = 0, c1 = W), from the left edge of pixel column c0,
+/// atan((c0 - 0.5 - cx) / fx), to the right edge of column c1-1, atan((c1 - 0.5 - cx) / fx):
+/// the field of view fov is their difference and angle_offset = left edge + increment / 2
 /// (= -fov/2 + increment/2 when cx is centred). Elements that overlap the view are "in view"
 /// (never UINT16_MAX; max + 1 where nothing is seen, even where depth is invalid); the others
 /// are UINT16_MAX. Points outside the in-view elements are ignored.
@@ -89,7 +97,8 @@ struct ObstacleDistance {
 /// rejection: up to min_points - 1 isolated pixels are ignored), clamped below to
 /// min_distance_m, rounded to cm; max + 1 when it has fewer kept points.
 /// Throws Error{InvalidArgument} naming the argument: depth empty or not CV_32FC1, fx or fy
-/// not > 0, and the parameter checks of obstacle_distance_from_points.
+/// not > 0, view_columns empty or outside the image, and the parameter checks of
+/// obstacle_distance_from_points.
 ObstacleDistance obstacle_distance_from_depth(const cv::Mat& depth, double fx, double fy, double cx,
                                               double cy, const ObstacleDistanceParams& p);
 
@@ -105,5 +114,22 @@ ObstacleDistance obstacle_distance_from_depth(const cv::Mat& depth, double fx, d
 ObstacleDistance obstacle_distance_from_points(const std::vector<cv::Point3f>& points_camera,
                                                double horizontal_fov_deg,
                                                const ObstacleDistanceParams& p);
+
+/// The depth map of a stereo result as the obstacle fan reads it: r.depth without the pixels
+/// the detector classified as ground (r.ground_mask) and without speckles - connected regions
+/// (4-neighbours whose disparities, f B / z, differ by at most 1 px) smaller than
+/// max(20, W H / 2000) pixels, the isolated mismatches block matching leaves that a sector's
+/// min_points rule alone cannot reject when a sector spans the whole image height.
+cv::Mat stereo_fan_depth(const StereoResult& r, const RectifiedStereo& rig);
+
+/// Obstacle fan of one stereo result: obstacle_distance_from_depth on stereo_fan_depth(r, rig)
+/// with the rectified left camera of `rig`, the result's ground plane (when fitted) as
+/// `p.ground`, and for a result matched from a pair (r.rectified_right set) `p.view_columns` =
+/// the columns SAD can measure (sad_valid_columns of `stereo.sad`), whichever matcher was
+/// used; a given disparity or depth image counts as measured everywhere. Other fields of `p`
+/// are used as given. Throws as obstacle_distance_from_depth.
+ObstacleDistance obstacle_distance_from_stereo(const StereoResult& r, const RectifiedStereo& rig,
+                                               const StereoParams& stereo,
+                                               ObstacleDistanceParams p);
 
 }  // namespace uav

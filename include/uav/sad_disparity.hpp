@@ -54,4 +54,9 @@ struct SadParams {
 void sad_disparity(Runtime& rt, const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity,
                    const SadParams& p);
 
+/// The columns [xlo, xhi + 1) of a `width`-wide left image that sad_disparity can give a
+/// disparity (step 2 above); an empty range when there are none. Left of xlo the right camera
+/// cannot show every searched disparity, so those columns are never measured.
+cv::Range sad_valid_columns(int width, const SadParams& p);
+
 }  // namespace uav

@@ -1,0 +1,87 @@
+// The obstacle fan through the whole stereo pipeline on rendered scenes, against the fan of
+// the true geometry (issue: >= 90 % of the sectors in view agree within 10 %, none unknown).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "support/test_support.hpp"
+#include "uav/obstacle_distance.hpp"
+#include "uav/sad_disparity.hpp"
+#include "uav/stereo_detector.hpp"
+#include "uav/synth.hpp"
+
+namespace uav {
+namespace {
+
+/// The true fan: the rendered depth of obstacle (and wall) pixels only - the ground is not an
+/// obstacle - over the columns the rig measures, nearest point per sector (min_points 1).
+ObstacleDistance true_fan(const synth::SynthView& view, const ObstacleDistanceParams& measured) {
+  cv::Mat depth = view.depth.clone();
+  depth.setTo(0.0f, view.labels == synth::kLabelGround);
+  depth.setTo(0.0f, view.labels == synth::kLabelSky);
+  ObstacleDistanceParams p = measured;
+  p.ground.reset();
+  p.min_points = 1;
+  const synth::SynthCamera& c = view.camera;
+  return obstacle_distance_from_depth(depth, c.fx, c.fy, c.cx, c.cy, p);
+}
+
+/// A sector agrees when both read clear (max + 1), or both see an obstacle within 10 % of the
+/// true range. Near the fan's far limit a sector may legitimately flip between the two: a true
+/// range within 10 % of max_distance counts as either.
+bool agrees(std::uint16_t got, std::uint16_t truth, std::uint16_t max_cm) {
+  const std::uint16_t clear = max_cm + 1;
+  if (truth == clear) return got == clear || got >= 0.9 * max_cm;
+  if (got == clear) return truth >= 0.9 * max_cm;
+  return std::abs(double(got) - truth) <= 0.1 * truth;
+}
+
+TEST(ObstacleDistanceScenes, PipelineFanAgreesWithTheTrueNearestObstacle) {
+  Runtime& rt = testing::fallback_runtime();
+  const synth::SynthCamera cam = synth::SynthCamera::make({640, 480}, 450, 0.12);
+  StereoParams sp;
+  StereoObstacleDetector det(rt, synth::rectified_calibration(cam), sp);
+  synth::RenderOptions ro;
+  ro.noise_sigma = 1.5;
+  int in_view = 0, agree = 0, obstacle_sectors = 0;
+  std::ostringstream misses;
+  for (unsigned seed = 300; seed < 306; ++seed) {
+    synth::SceneOptions so;
+    so.low_texture_fraction = 0;
+    const auto st = synth::render_stereo(synth::random_scene(seed, so), cam, ro);
+    const StereoResult r = det.detect(st.left.image, st.right.image);
+    const ObstacleDistanceParams defaults;
+    const ObstacleDistance got =
+        obstacle_distance_from_stereo(r, det.rig(), det.params(), defaults);
+    ObstacleDistanceParams measured = defaults;
+    measured.view_columns = sad_valid_columns(cam.size.width, sp.sad);
+    const ObstacleDistance truth = true_fan(st.left, measured);
+    ASSERT_EQ(got.elements_in_view, truth.elements_in_view);
+    ASSERT_FLOAT_EQ(got.angle_offset_deg, truth.angle_offset_deg);
+    ASSERT_FLOAT_EQ(got.increment_deg, truth.increment_deg);
+    for (int i = 0; i < ObstacleDistance::kElements; ++i) {
+      if (i >= got.elements_in_view) {
+        EXPECT_EQ(got.distances_cm[i], ObstacleDistance::kUnknown) << "seed " << seed << " #" << i;
+        continue;
+      }
+      EXPECT_NE(got.distances_cm[i], ObstacleDistance::kUnknown) << "seed " << seed << " #" << i;
+      ++in_view;
+      if (truth.distances_cm[i] != truth.max_distance_cm + 1) ++obstacle_sectors;
+      if (agrees(got.distances_cm[i], truth.distances_cm[i], got.max_distance_cm))
+        ++agree;
+      else
+        misses << " s" << seed << "#" << i << ":" << got.distances_cm[i] << "/"
+               << truth.distances_cm[i];
+    }
+  }
+  const double rate = double(agree) / in_view;
+  std::cout << "fan sectors in view: " << in_view << " (" << obstacle_sectors
+            << " with a true obstacle), agreeing within 10 %: " << agree << " = " << rate
+            << "\nmisses (got/true cm):" << misses.str() << "\n";
+  EXPECT_GT(obstacle_sectors, in_view / 4);  // the scenes must exercise obstacle sectors
+  EXPECT_GE(rate, 0.9) << misses.str();
+}
+
+}  // namespace
+}  // namespace uav

@@ -61,6 +61,7 @@ add_executable(uav_tests
   test_next_waypoint.cpp
   test_mono_pipeline.cpp
   test_cli_sequence.cpp
+  test_cli_sequence_sources.cpp
 )
 target_include_directories(uav_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/uavision)
 target_link_libraries(uav_tests PRIVATE CLI11::CLI11)
@@ -75,6 +76,7 @@ target_compile_definitions(uav_tests PRIVATE
   UAV_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch")
 add_dependencies(uav_tests uavision_cli)
 target_link_libraries(uav_tests PRIVATE opencv_features2d)  # cv::SIFT reference
+target_link_libraries(uav_tests PRIVATE opencv_videoio)  # cv::VideoWriter for sequence --video
 
 gtest_discover_tests(uav_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 gtest_discover_tests(uav_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "support/cli_runner.hpp"
+#include "support/test_support.hpp"
 #include "uav/calibration.hpp"
 #include "uav/formats.hpp"
 #include "uav/image_io.hpp"
@@ -109,14 +110,32 @@ TEST(CliSynth, SequenceFramesAreNamedByTimestamp) {
   EXPECT_TRUE(read_json(out + "/course.json")["obstacles"].is_array());
 }
 
+// --mono --sequence: the left camera alone, the same images as the stereo flight's left/.
+TEST(CliSynth, MonoSequenceRendersTheLeftFramesWithIntrinsics) {
+  const std::string stereo = testing::scratch_dir("cli_synth_seq_stereo");
+  const std::string mono = testing::scratch_dir("cli_synth_seq_mono");
+  const std::string common = " --sequence 2 --size 160x120 --focal 112 --out ";
+  ASSERT_EQ(run_cli("synth" + common + stereo).exit_code, 0);
+  auto r = run_cli("synth --mono" + common + mono);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(mono + "/left"));
+  EXPECT_EQ(read_camera_intrinsics(mono + "/intrinsics.yaml").image_size, cv::Size(160, 120));
+  ASSERT_EQ(read_tum_trajectory(mono + "/poses.txt").size(), 2u);
+  for (const auto& e : fs::directory_iterator(stereo + "/left")) {
+    const std::string name = e.path().filename().string();
+    ASSERT_TRUE(fs::exists(mono + "/frames/" + name)) << name;
+    EXPECT_EQ(testing::exact_mismatch(read_image_gray(mono + "/frames/" + name),
+                                      read_image_gray(e.path().string())),
+              "")
+        << name;
+  }
+}
+
 TEST(CliSynth, BadArgumentsAreUsageErrors) {
   const std::string out = testing::scratch_dir("cli_synth_bad");
   auto size = run_cli("synth --size 10x10 --out " + out);
   EXPECT_EQ(size.exit_code, 2) << size.output;
   EXPECT_NE(size.output.find("--size"), std::string::npos) << size.output;
-  auto both = run_cli("synth --mono --sequence 2 --out " + out);
-  EXPECT_EQ(both.exit_code, 2) << both.output;
-  EXPECT_NE(both.output.find("--mono"), std::string::npos) << both.output;
   EXPECT_EQ(run_cli("synth --baseline 0 --out " + out).exit_code, 2);
   EXPECT_EQ(run_cli("synth").exit_code, 2);  // --out is required
   EXPECT_FALSE(fs::exists(out + "/left.png"));

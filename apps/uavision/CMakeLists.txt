@@ -11,6 +11,12 @@ add_executable(uavision_cli
   cmd_eval_stereo.cpp
   cmd_sequence.cpp
   stereo_shared.cpp
+  frame_source.cpp
+  realtime_feed.cpp
+  sequence_inputs.cpp
+  sequence_stereo.cpp
+  sequence_mono.cpp
 )
 set_target_properties(uavision_cli PROPERTIES OUTPUT_NAME uavision)
 target_link_libraries(uavision_cli PRIVATE uavision CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(uavision_cli PRIVATE opencv_videoio)  # --video, --camera-index

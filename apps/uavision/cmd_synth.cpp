@@ -1,5 +1,6 @@
 // uavision synth: renders a synthetic scene with exact ground truth — a stereo pair (default),
-// a moving-camera pair (--mono) or a flight sequence (--sequence N) — into --out DIR.
+// a moving-camera pair (--mono) or a flight sequence (--sequence N, stereo or --mono) — into
+// --out DIR.
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -142,19 +143,28 @@ int run_sequence(const SynthArgs& a, const SynthCamera& cam, const RenderOptions
   co.speed = a.speed;
   if (a.low_texture) co.low_texture_fraction = 1.0;
   const FlightSequence seq(a.seed, cam, co, ro);
-  for (const char* d : {"/left", "/right"}) ensure_output_dir(a.out + d);
+  const std::vector<std::string> dirs =
+      a.mono ? std::vector<std::string>{"/frames"} : std::vector<std::string>{"/left", "/right"};
+  for (const std::string& d : dirs) ensure_output_dir(a.out + d);
   const auto t0 = std::chrono::steady_clock::now();
   std::string frames_csv = "#timestamp [ns],filename\n";
   for (int i = 0; i < seq.size(); ++i) {
-    const SynthFrame f = seq.frame(i);
-    const std::string name = std::to_string(f.timestamp_ns) + ".png";
-    write_image(a.out + "/left/" + name, f.stereo.left.image);
-    write_image(a.out + "/right/" + name, f.stereo.right.image);
-    frames_csv += std::to_string(f.timestamp_ns) + "," + name + "\n";
+    const std::string stamp = std::to_string(seq.timestamp_ns(i)), name = stamp + ".png";
+    if (a.mono) {
+      write_image(a.out + "/frames/" + name, seq.view(i).image);
+    } else {
+      const SynthFrame f = seq.frame(i);
+      write_image(a.out + "/left/" + name, f.stereo.left.image);
+      write_image(a.out + "/right/" + name, f.stereo.right.image);
+    }
+    frames_csv += stamp + "," + name + "\n";
   }
   write_file(a.out + "/frames.csv", frames_csv);
   write_tum_trajectory(a.out + "/poses.txt", seq.poses());
-  write_stereo_calibration(a.out + "/calib.yaml", rectified_calibration(cam));
+  if (a.mono)
+    write_camera_intrinsics(a.out + "/intrinsics.yaml", camera_intrinsics(cam));
+  else
+    write_stereo_calibration(a.out + "/calib.yaml", rectified_calibration(cam));
   json course = header(a, cam, "world: the start camera frame, x right, y down, z forward");
   json obstacles = json::array();
   for (const Obstacle& o : seq.scene().obstacles) obstacles.push_back(world_shape(o));
@@ -168,15 +178,15 @@ int run_sequence(const SynthArgs& a, const SynthCamera& cam, const RenderOptions
                     {"fps", co.fps}};
   write_file(a.out + "/course.json", course.dump(2) + "\n");
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::cout << "wrote " << seq.size() << " stereo frames to " << a.out
-            << "/{left,right}/ with poses.txt, frames.csv, calib.yaml, course.json in " << s
-            << " s\n";
+  std::cout << "wrote " << seq.size() << (a.mono ? " mono frames to " : " stereo frames to ")
+            << a.out
+            << (a.mono ? "/frames/ with poses.txt, frames.csv, intrinsics.yaml"
+                       : "/{left,right}/ with poses.txt, frames.csv, calib.yaml")
+            << ", course.json in " << s << " s\n";
   return 0;
 }
 
 int run(const SynthArgs& a) {
-  if (a.mono && a.sequence > 0)
-    throw Error(ErrorCode::InvalidArgument, "--mono and --sequence cannot be combined");
   const SynthCamera cam = SynthCamera::make(parse_size(a.size), a.focal, a.baseline);
   ensure_output_dir(a.out);
   RenderOptions ro;
@@ -206,8 +216,10 @@ void add_synth(CLI::App& app, Action& action) {
                   "Gaussian image noise, grey levels (default 1; 0 = exact images)")
       ->check(CLI::Range(0.0, 50.0));
   cmd->add_flag("--low-texture", a->low_texture, "make every obstacle low-texture");
-  cmd->add_flag("--mono", a->mono, "a moving-camera pair instead of a stereo pair");
-  cmd->add_option("--sequence", a->sequence, "render a flight of N stereo frames")
+  cmd->add_flag("--mono", a->mono,
+                "a moving-camera pair instead of a stereo pair (with --sequence: the left "
+                "camera's frames only)");
+  cmd->add_option("--sequence", a->sequence, "render a flight of N frames (stereo unless --mono)")
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--fps", a->fps, "sequence frame rate")->check(CLI::Range(1.0, 1000.0));
   cmd->add_option("--speed", a->speed, "sequence speed, m/s")->check(CLI::Range(0.05, 30.0));

@@ -135,4 +135,10 @@ SynthFrame FlightSequence::frame(int index) const {
   return f;
 }
 
+SynthView FlightSequence::view(int index) const {
+  RenderOptions o = options_;
+  o.noise_seed = options_.noise_seed + unsigned(index) * 2u;
+  return render_view(scene_, camera_, to_isometry(pose(index)), o);
+}
+
 }  // namespace uav::synth

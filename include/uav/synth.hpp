@@ -201,6 +201,9 @@ class FlightSequence {
   std::vector<Pose> poses() const;
   /// Renders frame `index`. Throws Error{InvalidArgument} outside 0..size()-1.
   SynthFrame frame(int index) const;
+  /// Renders only the left view of frame `index` (the same image as frame(index).stereo.left,
+  /// for monocular flights). Throws Error{InvalidArgument} outside 0..size()-1.
+  SynthView view(int index) const;
 
  private:
   SynthScene scene_;

@@ -1,0 +1,77 @@
+// The stereo pipeline of `uavision sequence`: StereoObstacleDetector per pair, its points in the
+// rectified left camera, the nearest band's feasible regions as the free image regions.
+#include <nlohmann/json.hpp>
+
+#include "sequence_pipeline.hpp"
+#include "stereo_shared.hpp"
+#include "uav/calibration.hpp"
+#include "uav/error.hpp"
+#include "uav/stereo_detector.hpp"
+#include "uav/stereo_output.hpp"
+
+namespace uav::cli {
+
+namespace {
+
+/// The nearest band's feasible regions, free up to the band's distance.
+std::vector<FreeImageRegion> free_regions(const StereoResult& r) {
+  std::vector<FreeImageRegion> out;
+  if (r.bands.empty()) return out;
+  const BandResult& b = r.bands.front();
+  for (const FeasibleRegion& f : b.feasible)
+    out.push_back({cv::Rect2d(f.bbox_px), f.center_px, b.max_distance_m});
+  return out;
+}
+
+class StereoPipeline : public SequencePipeline {
+ public:
+  StereoPipeline(Runtime& rt, const StereoCalibration& calib, MavlinkOutput* mav,
+                 const MavlinkOptions& mavlink)
+      : det_(rt, calib, params_), mav_(mav), mavlink_(mavlink) {
+    const RectifiedStereo& rig = det_.rig();
+    Eigen::Matrix3d R1;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) R1(i, j) = rig.R1(i, j);
+    rect_to_cam_.linear() = R1.transpose();
+    K_ = cv::Matx33d(rig.fx, 0, rig.cx, 0, rig.fy, rig.cy, 0, 0, 1);
+  }
+
+  FrameResult process(const SourceFrame& f, const Eigen::Isometry3d& sensor_to_world,
+                      FrameStats& stats) override {
+    if (f.right.empty())
+      throw Error(ErrorCode::InvalidArgument,
+                  "sequence: stereo frame " + f.name + " has no right image");
+    const StereoResult r = det_.detect(f.left, f.right);
+    FrameResult out;
+    out.camera_to_world = sensor_to_world * rect_to_cam_;
+    out.points.assign(r.points.begin(), r.points.end());
+    out.ground_below_m = r.ground ? r.ground->d : 0.0;
+    out.free = free_regions(r);
+    out.record = nlohmann::json::parse(stereo_result_json(r, params_, -1));
+    publish_stereo_fan(mav_, mavlink_, det_.rig(), r);
+    add_stereo_timing(stats, r.timing);
+    return out;
+  }
+
+  cv::Matx33d camera_matrix() const override { return K_; }
+
+ private:
+  const StereoParams params_;
+  StereoObstacleDetector det_;
+  MavlinkOutput* mav_;
+  MavlinkOptions mavlink_;
+  Eigen::Isometry3d rect_to_cam_ = Eigen::Isometry3d::Identity();
+  cv::Matx33d K_;
+};
+
+}  // namespace
+
+std::unique_ptr<SequencePipeline> make_stereo_pipeline(Runtime& rt, const std::string& calib,
+                                                       const std::string& calib_right,
+                                                       MavlinkOutput* mav,
+                                                       const MavlinkOptions& mavlink) {
+  return std::make_unique<StereoPipeline>(rt, read_stereo_calibration(calib, calib_right), mav,
+                                          mavlink);
+}
+
+}  // namespace uav::cli

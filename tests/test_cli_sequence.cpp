@@ -155,7 +155,8 @@ TEST_F(CliSequence, BadInputIsAClearErrorWithoutOutputs) {
 }
 
 // EuRoC V1_01 clip: the vehicle stands still, so after the first frames the map must not grow
-// or drift: occupied cells change by < 5 % over the last two thirds of the 30 frames.
+// or drift: occupied cells change by < 5 % over the last two thirds of the 30 frames, and no
+// frame in between strays more than 10 % from the start of that stretch.
 TEST(CliSequenceEuroc, StandingVehicleMapStaysPut) {
   const std::string d = testing::data_dir() + "/euroc_v1_01_easy";
   const std::string mav = d + "/clip/mav0";
@@ -178,6 +179,12 @@ TEST(CliSequenceEuroc, StandingVehicleMapStaysPut) {
   ASSERT_GT(first, 0) << "no occupied cell at all";
   EXPECT_LT(std::abs(last - first), 0.05 * first)
       << "occupied cells: frame 10 " << first << ", frame 29 " << last;
+  // No transient growth either: every frame of the last two thirds stays within 10 % of frame
+  // 10 (fallback, measured 2026-12-13: 86 at frame 10, 84..91 after, 87 at the end).
+  for (std::size_t i = 10; i < lines.size(); ++i) {
+    const int n = lines[i]["map"]["occupied_cells"].get<int>();
+    EXPECT_LE(std::abs(n - first), 0.10 * first) << "frame " << i << ": " << n << " occupied cells";
+  }
 }
 
 }  // namespace

@@ -198,7 +198,6 @@ int run(const SequenceArgs& a) {
   const std::size_t arrived = feed.arrived(), dropped = feed.dropped();
   if (processed == 0 || !map) {
     fs::remove(tmp);
-    fs::remove(a.out);  // created above, empty unless the MAVLink file lives there
     throw Error(ErrorCode::Io,
                 processed == 0
                     ? "--poses " + a.poses + ": no frame of " + in.source_name +

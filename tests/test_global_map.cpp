@@ -247,6 +247,42 @@ TEST(GlobalMapFusion, StaticCameraDoesNotGrowTheMap) {
   EXPECT_LE(hi - lo, 0.05 * hi) << lo << " .. " << hi;
 }
 
+// Mismatched points on the vehicle itself are wiped by its footprint; obstacles beyond the
+// radius stay.
+TEST(GlobalMapFusion, FootprintClearingFreesOnlyTheVehicleDisc) {
+  Course course;
+  course.cylinders.push_back({{0.1, 0.1}, 0.15, 2.0});  // "on" the vehicle at (0, 0)
+  course.cylinders.push_back({{3, 1.5}, 0.3, 2.0});
+  GlobalMap map;
+  const Eigen::Isometry3d pose = look_pose({-2, 0, 1.5}, 0.0, 0.2);
+  for (int i = 0; i < 3; ++i) map.integrate(render_points(course, pose), pose, i);
+  const cv::Point own = map.cell_of({0.05, 0.05});
+  ASSERT_TRUE(map.occupied(own));
+  const int occupied = map.occupied_cells();
+  map.clear_footprint({0.05, 0.05, 1.5}, 0.3, 5.0);
+  EXPECT_FALSE(map.occupied(own));
+  EXPECT_TRUE(map.known(own));
+  EXPECT_DOUBLE_EQ(map.log_odds(own), map.params().clamp_min);
+  EXPECT_DOUBLE_EQ(map.last_update(own), 5.0);
+  EXPECT_LT(map.occupied_cells(), occupied);
+  // The other pillar keeps its cells, and cells whose centre is beyond the radius keep their
+  // evidence.
+  const testing::OccupancyAudit a = testing::audit(map, course, 0.3);
+  EXPECT_GT(a.near, 2);
+  EXPECT_EQ(a.far, 0);
+  for (int dj = -3; dj <= 3; ++dj)
+    for (int di = -3; di <= 3; ++di) {
+      const cv::Point c(own.x + di, own.y + dj);
+      const cv::Vec2d m = map.cell_center(c);
+      if (std::hypot(m[0] - 0.05, m[1] - 0.05) > 0.3 && (di || dj)) {
+        EXPECT_NE(map.last_update(c), 5.0) << di << "," << dj;
+      }
+    }
+  EXPECT_THROW(map.clear_footprint({0, 0, 0}, -1, 0), Error);
+  EXPECT_THROW(map.clear_footprint({NAN, 0, 0}, 0.3, 0), Error);
+  EXPECT_THROW(map.clear_footprint({0, 0, 0}, 0.3, INFINITY), Error);
+}
+
 TEST(GlobalMapFusion, PointsBeyondMaxRangeOnlyClear) {
   Course course;
   course.boxes.push_back({{12, -4}, {12.3, 4}, 0, 3.0});

@@ -141,7 +141,10 @@ int run(const SequenceArgs& a) {
       gp.ground_height_m = start.dot(in.up) - *fr.ground_below_m;
       map = std::make_unique<GlobalMap>(gp);
     }
-    if (map) map->integrate(fr.points, fr.camera_to_world, stamp);
+    if (map) {
+      map->integrate(fr.points, fr.camera_to_world, stamp);
+      map->clear_footprint(start, pp.uav_radius_m, stamp);  // the vehicle's own space is free
+    }
     stats.add("map", ms_since(tm));
 
     tm = Clock::now();

@@ -125,6 +125,30 @@ void GlobalMap::clear() {
   std::fill(stamp_.begin(), stamp_.end(), kNaN);
 }
 
+void GlobalMap::clear_footprint(const cv::Vec3d& vehicle_world, double radius_m, double stamp_s) {
+  const cv::Vec2d p = to_plane(vehicle_world);
+  if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(stamp_s))
+    throw Error(ErrorCode::InvalidArgument,
+                "GlobalMap::clear_footprint: vehicle point and stamp must be finite");
+  if (!(radius_m >= 0) || !std::isfinite(radius_m))
+    throw Error(ErrorCode::InvalidArgument, "GlobalMap::clear_footprint: radius_m must be >= 0");
+  const cv::Point own = cell_of(p);
+  const int reach = static_cast<int>(std::ceil(radius_m / params_.cell_m)) + 1;
+  for (int dj = -reach; dj <= reach; ++dj)
+    for (int di = -reach; di <= reach; ++di) {
+      const cv::Point c(own.x + di, own.y + dj);
+      if (!in_window(c)) continue;
+      const cv::Vec2d m = cell_center(c);
+      if ((di != 0 || dj != 0) && std::hypot(m[0] - p[0], m[1] - p[1]) > radius_m) continue;
+      const std::size_t s = slot(c);
+      log_odds_[s] = static_cast<float>(params_.clamp_min);
+      std::uint16_t* h = &hist_[s * params_.hist_bins];
+      for (int b = 0; b < params_.hist_bins; ++b)
+        if (band_bins_ >> b & 1u) h[b] = 0;
+      stamp_[s] = stamp_s;
+    }
+}
+
 void GlobalMap::recenter(const cv::Vec3d& world) {
   const cv::Vec2d p = to_plane(world);
   if (!std::isfinite(p[0]) || !std::isfinite(p[1]))

@@ -83,6 +83,14 @@ class GlobalMap {
   void integrate(const std::vector<cv::Vec3f>& points_camera,
                  const Eigen::Isometry3d& camera_to_world, double stamp_s);
 
+  /// Footprint clearing: the space the vehicle occupies is free. The cell under `vehicle_world`
+  /// and every window cell whose centre lies within `radius_m` of it (horizontally) become
+  /// known free: L = clamp_min, their flight-band histogram bins emptied, stamp `stamp_s`.
+  /// Clears what stereo mismatches put on the vehicle (points nearer than any real obstacle
+  /// can be: it would already have hit it). Throws Error{InvalidArgument} for a non-finite
+  /// point or stamp or a negative radius.
+  void clear_footprint(const cv::Vec3d& vehicle_world, double radius_m, double stamp_s);
+
   /// Moves the window so that its centre cell holds `world` (cells leaving it are dropped).
   void recenter(const cv::Vec3d& world);
   /// Forgets every cell (window position kept).

@@ -1,6 +1,7 @@
 // uavision sequence through the CLI: a rendered flight (outputs, contracts, plan), poses by
 // index, bad input without outputs, and the EuRoC clip's map staying put.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -33,11 +34,14 @@ json read_json(const std::string& path) {
 
 class CliSequence : public ::testing::Test {
  protected:
+  // One scene per process: ctest -j runs the tests of this suite as concurrent processes, and
+  // a shared directory would be wiped by one while another renders into it.
   static void SetUpTestSuite() {
-    scene_ = testing::scratch_dir("cli_sequence_scene");
+    scene_ = testing::scratch_dir("cli_sequence_scene_" + std::to_string(::getpid()));
     auto r = run_cli("synth --sequence 12 --size 320x240 --focal 225 --out " + scene_);
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
+  static void TearDownTestSuite() { fs::remove_all(scene_); }
   // The rendered flight: camera trajectory in the start camera's frame (y down, z forward).
   static std::string base(const std::string& poses) {
     return "sequence --calib " + scene_ + "/calib.yaml --left-dir " + scene_ +

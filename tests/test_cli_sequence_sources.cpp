@@ -2,6 +2,7 @@
 // video files (side-by-side stereo, mono) and cameras through OpenCV videoio, and the
 // --realtime feed (drops counted when processing falls behind, none at a slow rate).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -75,14 +76,21 @@ std::vector<cv::Vec3f> read_map_ply(const std::string& path) {
 /// A rendered stereo flight and its left camera alone, shared by the tests of this file.
 class CliSequenceSources : public ::testing::Test {
  protected:
+  // One pair of flights per process: ctest -j runs the tests of this suite as concurrent
+  // processes, and shared directories would be wiped by one while another renders into them.
   static void SetUpTestSuite() {
-    stereo_ = testing::scratch_dir("cli_seq_src_stereo");
-    mono_ = testing::scratch_dir("cli_seq_src_mono");
+    const std::string pid = std::to_string(::getpid());
+    stereo_ = testing::scratch_dir("cli_seq_src_stereo_" + pid);
+    mono_ = testing::scratch_dir("cli_seq_src_mono_" + pid);
     const std::string common = " --sequence 12 --size 320x240 --focal 225 --out ";
     auto r = run_cli("synth" + common + stereo_);
     ASSERT_EQ(r.exit_code, 0) << r.output;
     r = run_cli("synth --mono" + common + mono_);
     ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(stereo_);
+    fs::remove_all(mono_);
   }
   /// The rendered flight's camera trajectory (start camera frame, y down).
   static std::string posed(const std::string& dir) {

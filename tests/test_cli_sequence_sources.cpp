@@ -126,6 +126,10 @@ TEST_F(CliSequenceSources, MonoFlightMapsObstaclesAndPlans) {
 
   const auto lines = read_lines(out + "/frames.jsonl");
   ASSERT_EQ(lines.size(), 12u);
+  const std::string second = out + "/second_frame.json";  // the first pair's result
+  std::ofstream(second) << lines[1].dump(2) << "\n";
+  report.clear();
+  EXPECT_TRUE(testing::contract_valid(second, "mono-result.schema.json", report)) << report;
   int with_points = 0;
   for (std::size_t i = 1; i < lines.size(); ++i) {
     ASSERT_TRUE(lines[i].contains("sift")) << lines[i].dump();

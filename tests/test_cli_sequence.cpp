@@ -1,6 +1,7 @@
 // uavision sequence through the CLI: a rendered flight (outputs, contracts, plan), poses by
 // index, bad input without outputs, and the EuRoC clip's map staying put.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -33,11 +34,14 @@ json read_json(const std::string& path) {
 
 class CliSequence : public ::testing::Test {
  protected:
+  // One scene per process: ctest -j runs the tests of this suite as concurrent processes, and
+  // a shared directory would be wiped by one while another renders into it.
   static void SetUpTestSuite() {
-    scene_ = testing::scratch_dir("cli_sequence_scene");
+    scene_ = testing::scratch_dir("cli_sequence_scene_" + std::to_string(::getpid()));
     auto r = run_cli("synth --sequence 12 --size 320x240 --focal 225 --out " + scene_);
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
+  static void TearDownTestSuite() { fs::remove_all(scene_); }
   // The rendered flight: camera trajectory in the start camera's frame (y down, z forward).
   static std::string base(const std::string& poses) {
     return "sequence --calib " + scene_ + "/calib.yaml --left-dir " + scene_ +
@@ -155,7 +159,8 @@ TEST_F(CliSequence, BadInputIsAClearErrorWithoutOutputs) {
 }
 
 // EuRoC V1_01 clip: the vehicle stands still, so after the first frames the map must not grow
-// or drift: occupied cells change by < 5 % over the last two thirds of the 30 frames.
+// or drift: occupied cells change by < 5 % over the last two thirds of the 30 frames, and no
+// frame in between strays more than 10 % from the start of that stretch.
 TEST(CliSequenceEuroc, StandingVehicleMapStaysPut) {
   const std::string d = testing::data_dir() + "/euroc_v1_01_easy";
   const std::string mav = d + "/clip/mav0";
@@ -178,6 +183,12 @@ TEST(CliSequenceEuroc, StandingVehicleMapStaysPut) {
   ASSERT_GT(first, 0) << "no occupied cell at all";
   EXPECT_LT(std::abs(last - first), 0.05 * first)
       << "occupied cells: frame 10 " << first << ", frame 29 " << last;
+  // No transient growth either: every frame of the last two thirds stays within 10 % of frame
+  // 10 (fallback, measured 2026-12-13: 86 at frame 10, 84..91 after, 87 at the end).
+  for (std::size_t i = 10; i < lines.size(); ++i) {
+    const int n = lines[i]["map"]["occupied_cells"].get<int>();
+    EXPECT_LE(std::abs(n - first), 0.10 * first) << "frame " << i << ": " << n << " occupied cells";
+  }
 }
 
 }  // namespace

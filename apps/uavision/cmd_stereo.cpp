@@ -27,6 +27,7 @@ namespace {
 struct StereoArgs {
   std::string calib, calib_right, left, right, left_dir, right_dir, disparity_in, depth_in, out;
   std::string bands = "2.0,4.5", prefilter_cap = "31", lr_check = "1", matcher = "sad";
+  std::string speckle = "auto";
   double uav_diameter = 0.6, margin = 0.2, min_area = 0.08;
   int num_disparities = 64, block_size = 9, texture_threshold = 10, uniqueness = 15;
   bool keep_ground = false, save_images = false;
@@ -51,6 +52,8 @@ StereoParams make_params(const StereoArgs& a) {
   p.sad.texture_threshold = a.texture_threshold;
   p.sad.uniqueness_ratio = a.uniqueness;
   p.sad.lr_max_diff = parse_int_or_off("--lr-check", a.lr_check, -1);
+  p.speckle_max_px = a.speckle == "auto" ? -1 : parse_int_or_off("--speckle-px", a.speckle, 0);
+  if (p.speckle_max_px < -1) usage("--speckle-px: expected N >= 0, auto or off");
   if (a.matcher == "sad")
     p.matcher = StereoMatcher::Sad;
   else if (a.matcher == "sift")
@@ -189,6 +192,8 @@ void add_stereo(CLI::App& app, Action& action) {
   cmd->add_option("--uniqueness", a->uniqueness, "uniqueness ratio, percent (default 15)");
   cmd->add_option("--lr-check", a->lr_check,
                   "left-right check max difference PX or off (default 1)");
+  cmd->add_option("--speckle-px", a->speckle,
+                  "drop disparity patches smaller than N px: N, auto (W*H/2000) or off");
   cmd->add_flag("--keep-ground", a->keep_ground, "do not remove the ground plane");
   cmd->add_flag("--save-images", a->save_images, "sequence: write every frame's pictures too");
   a->flags.add_to(cmd);

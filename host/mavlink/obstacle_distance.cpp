@@ -3,11 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <opencv2/calib3d.hpp>
 #include <sstream>
 
 #include "mavlink/obstacle_sectors.hpp"
 #include "ops/validate.hpp"
+#include "stereo/speckles.hpp"
 #include "uav/error.hpp"
 
 namespace uav {
@@ -84,9 +84,7 @@ ObstacleDistance obstacle_distance_from_points(const std::vector<cv::Point3f>& p
 
 cv::Mat stereo_fan_depth(const StereoResult& r, const RectifiedStereo& rig) {
   if (r.depth.empty()) return r.depth;
-  // Speckles: regions of connected pixels whose disparities differ by at most 1 px from a
-  // neighbour's, with fewer than max(20, W H / 2000) pixels, as cv::filterSpeckles finds them
-  // on the disparity (x16) that the depth implies.
+  // Speckles of the disparity (x16) that the depth implies.
   const double fb16 = 16.0 * rig.fx * rig.baseline;
   cv::Mat d16(r.depth.size(), CV_16SC1);
   for (int v = 0; v < r.depth.rows; ++v) {
@@ -95,8 +93,7 @@ cv::Mat stereo_fan_depth(const StereoResult& r, const RectifiedStereo& rig) {
     for (int u = 0; u < r.depth.cols; ++u)
       d[u] = z[u] > 0 && std::isfinite(z[u]) ? cv::saturate_cast<short>(fb16 / z[u]) : short(-16);
   }
-  const int max_speckle = std::max(20, int(r.depth.total() / 2000));
-  cv::filterSpeckles(d16, -16, max_speckle, 16);
+  stereo::remove_speckles(d16, stereo::auto_speckle_px(r.depth.size()), -16);
   cv::Mat depth = r.depth.clone();
   depth.setTo(0.0f, d16 < 0);
   if (!r.ground_mask.empty() && r.ground_mask.size() == depth.size())

@@ -10,6 +10,7 @@
 #include "stereo/ground_plane.hpp"
 #include "stereo/height_grid.hpp"
 #include "stereo/sift_stereo.hpp"
+#include "stereo/speckles.hpp"
 #include "uav/band_mask.hpp"
 #include "uav/depth.hpp"
 #include "uav/error.hpp"
@@ -97,8 +98,13 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
   r.timing.rectify = ms_since(t);
   t = Clock::now();
   const SadParams& sp = params_.sad;
-  if (params_.matcher != StereoMatcher::Sift)
+  if (params_.matcher != StereoMatcher::Sift) {
     sad_disparity(rt_, r.rectified_left, r.rectified_right, r.disparity16, sp);
+    stereo::remove_speckles(
+        r.disparity16,
+        params_.speckle_max_px < 0 ? stereo::auto_speckle_px(rig_.size) : params_.speckle_max_px,
+        short((sp.min_disparity - 1) * 16));
+  }
   r.timing.disparity = ms_since(t);
   if (params_.matcher != StereoMatcher::Sad) {
     const auto ts = Clock::now();

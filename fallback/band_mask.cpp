@@ -8,6 +8,7 @@
 #include <cstring>
 #include <vector>
 
+#include "parallel.hpp"
 #include "row_ops.hpp"
 
 namespace uav::fallback {
@@ -142,10 +143,14 @@ BandMaskShape band_mask_shape(const BandMaskParams& p) {
 void band_masks(const cv::Mat& depth, const std::vector<float>& max_distances_m,
                 std::vector<cv::Mat>& masks, const BandMaskParams& p) {
   const BandMaskShape s = band_mask_shape(p);
-  for (std::size_t b = 0; b < max_distances_m.size(); ++b) {
-    band_mask_erode(depth, max_distances_m[b], s, masks[b]);
-    band_mask_dilate(masks[b], s);
-  }
+  // Bands are independent: one task each.
+  const int n = int(max_distances_m.size());
+  parallel_bands(n, n, [&](int b0, int b1) {
+    for (int b = b0; b < b1; ++b) {
+      band_mask_erode(depth, max_distances_m[std::size_t(b)], s, masks[std::size_t(b)]);
+      band_mask_dilate(masks[std::size_t(b)], s);
+    }
+  });
 }
 
 }  // namespace uav::fallback

@@ -10,8 +10,9 @@ namespace uav::stereo {
 namespace {
 
 struct Part {
-  cv::Mat mask;  // full-size CV_8UC1
-  cv::Rect box;
+  cv::Mat mask;  // CV_8UC1 over roi
+  cv::Rect roi;  // where mask lies in the image
+  cv::Rect box;  // bounding box of the part's pixels (inside roi)
   double median_z = 0;
   int area = 0;
 };
@@ -23,16 +24,26 @@ double percentile(std::vector<float>& v, double q) {
   return v[k];
 }
 
-std::vector<float> depths_in(const cv::Mat& mask, const cv::Mat& depth, const cv::Rect& box,
-                             float z_max) {
+// Depths of the part's pixels inside its box, in raster order.
+std::vector<float> depths_in(const Part& part, const cv::Mat& depth, float z_max) {
   std::vector<float> out;
+  const cv::Rect& box = part.box;
   for (int y = box.y; y < box.y + box.height; ++y) {
-    const uchar* m = mask.ptr<uchar>(y);
+    const uchar* m = part.mask.ptr<uchar>(y - part.roi.y) - part.roi.x;
     const float* z = depth.ptr<float>(y);
     for (int x = box.x; x < box.x + box.width; ++x)
       if (m[x] && z[x] > 0 && z[x] < z_max) out.push_back(z[x]);
   }
   return out;
+}
+
+// The union of two parts' masks over the union of their rois.
+cv::Mat merged_mask(const Part& a, const Part& b, const cv::Rect& roi) {
+  cv::Mat m = cv::Mat::zeros(roi.size(), CV_8UC1);
+  a.mask.copyTo(m(a.roi - roi.tl()));
+  cv::Mat mb = m(b.roi - roi.tl());
+  mb |= b.mask;
+  return m;
 }
 
 // True when the space between two boxes (side by side or one above the other) is mostly
@@ -124,26 +135,30 @@ std::vector<std::pair<double, double>> depth_layers(std::vector<float> depths, d
   return layers;
 }
 
+namespace {
+
 // Labels the pixels of `region` (inside `box`) with valid depth into depth-continuous
 // segments: 4-neighbours join when their depths differ by at most `step` (relative). A
 // surface that recedes smoothly stays one segment; a jump (an obstacle in front of another)
-// separates them. Returns the number of segments; labels are 1.. in `labels` (CV_32SC1).
-int depth_segments(const cv::Mat& region, const cv::Mat& depth, const cv::Rect& box, double step,
-                   float z_max, cv::Mat& labels) {
-  labels = cv::Mat::zeros(region.size(), CV_32SC1);
-  std::vector<int> parent;
-  parent.push_back(0);
+// separates them. `region` and `labels` (CV_32SC1, zero outside `box`) cover `ext` of the
+// image, `depth` is the whole image. Returns the number of segments; labels are 1...
+int depth_segments(const cv::Mat& region, const cv::Mat& depth, const cv::Rect& box,
+                   const cv::Rect& ext, double step, float z_max, cv::Mat& labels,
+                   std::vector<int>& parent) {
+  labels.create(ext.size(), CV_32SC1);
+  labels.setTo(0);
+  parent.assign(1, 0);
   auto find = [&](int i) {
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
   };
   auto near = [&](float a, float b) { return std::abs(a - b) <= step * std::min(a, b); };
   for (int y = box.y; y < box.y + box.height; ++y) {
-    const uchar* r = region.ptr<uchar>(y);
+    const uchar* r = region.ptr<uchar>(y - ext.y) - ext.x;
     const float* z = depth.ptr<float>(y);
     const float* zu = y > box.y ? depth.ptr<float>(y - 1) : nullptr;
-    int* l = labels.ptr<int>(y);
-    const int* lu = y > box.y ? labels.ptr<int>(y - 1) : nullptr;
+    int* l = labels.ptr<int>(y - ext.y) - ext.x;
+    const int* lu = y > box.y ? labels.ptr<int>(y - 1 - ext.y) - ext.x : nullptr;
     for (int x = box.x; x < box.x + box.width; ++x) {
       if (!r[x] || !(z[x] > 0) || z[x] >= z_max) continue;
       int a = (x > box.x && l[x - 1] && near(z[x], z[x - 1])) ? find(l[x - 1]) : 0;
@@ -159,25 +174,31 @@ int depth_segments(const cv::Mat& region, const cv::Mat& depth, const cv::Rect& 
       }
     }
   }
-  std::vector<int> remap(parent.size(), 0);
+  thread_local std::vector<int> remap;
+  remap.assign(parent.size(), 0);
   int n = 0;
   for (std::size_t i = 1; i < parent.size(); ++i)
     if (find(int(i)) == int(i)) remap[i] = ++n;
   for (int y = box.y; y < box.y + box.height; ++y) {
-    int* l = labels.ptr<int>(y);
+    int* l = labels.ptr<int>(y - ext.y) - ext.x;
     for (int x = box.x; x < box.x + box.width; ++x)
       if (l[x]) l[x] = remap[find(l[x])];
   }
   return n;
 }
 
+}  // namespace
+
 std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& depth,
                                            const cv::Mat& full_depth, const Pinhole& cam,
                                            const BandObstacleParams& p, cv::Mat& kept) {
   kept = cv::Mat::zeros(mask.size(), CV_8UC1);
-  cv::Mat labels, stats, centroids;
+  // Scratch reused between frames (large buffers would otherwise cost page faults each call).
+  thread_local cv::Mat labels, stats, centroids, region, seg;
+  thread_local std::vector<int> parent;
   const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
   const float z_max = float(p.band_m);
+  const cv::Rect image(0, 0, mask.cols, mask.rows);
   // Layers may be smaller than the whole region, but not smaller than half the minimum.
   const int min_part = std::max(1, int(p.min_area_px * 0.5));
   std::vector<Part> parts;
@@ -185,16 +206,22 @@ std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& d
     if (stats.at<int>(i, cv::CC_STAT_AREA) < p.min_area_px) continue;
     const cv::Rect box(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
                        stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
-    cv::Mat region = cv::Mat::zeros(mask.size(), CV_8UC1);
-    region(box).setTo(255, labels(box) == i);
+    // The component's pixels over its box grown by the closing's reach (zero outside box).
+    const cv::Rect ext = (box + cv::Size(6, 6) - cv::Point(3, 3)) & image;
+    region.create(ext.size(), CV_8UC1);
+    region.setTo(0);
+    for (int y = box.y; y < box.y + box.height; ++y) {
+      const int* l = labels.ptr<int>(y);
+      uchar* r = region.ptr<uchar>(y - ext.y) - ext.x;
+      for (int x = box.x; x < box.x + box.width; ++x) r[x] = l[x] == i ? 255 : 0;
+    }
     // Depth-continuous segments, then closed so that holes without depth join them. Areas
     // and boxes first, so that only segments big enough cost a mask.
-    cv::Mat seg;
-    const int nseg = depth_segments(region, depth, box, 0.04, z_max, seg);
+    const int nseg = depth_segments(region, depth, box, ext, 0.04, z_max, seg, parent);
     std::vector<int> seg_area(nseg + 1, 0);
     std::vector<cv::Rect> seg_box(nseg + 1);
     for (int y = box.y; y < box.y + box.height; ++y) {
-      const int* l = seg.ptr<int>(y);
+      const int* l = seg.ptr<int>(y - ext.y) - ext.x;
       for (int x = box.x; x < box.x + box.width; ++x)
         if (l[x]) {
           seg_box[l[x]] =
@@ -204,17 +231,17 @@ std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& d
     for (int j = 1; j <= nseg; ++j) {
       if (seg_area[j] < std::max(8, min_part / 4)) continue;
       // Work inside the segment's box grown by the closing's reach.
-      const cv::Rect roi =
-          (seg_box[j] + cv::Size(6, 6) - cv::Point(3, 3)) & cv::Rect(0, 0, mask.cols, mask.rows);
-      cv::Mat local = (seg(roi) == j);
+      const cv::Rect roi = (seg_box[j] + cv::Size(6, 6) - cv::Point(3, 3)) & image;
+      const cv::Rect at = roi - ext.tl();
+      cv::Mat local = (seg(at) == j);
       cv::morphologyEx(local, local, cv::MORPH_CLOSE,
                        cv::getStructuringElement(cv::MORPH_RECT, {7, 7}));
-      local &= region(roi);
+      local &= region(at);
       Part part;
-      part.mask = cv::Mat::zeros(mask.size(), CV_8UC1);
-      local.copyTo(part.mask(roi));
+      part.mask = local;
+      part.roi = roi;
       part.box = cv::boundingRect(local) + roi.tl();
-      auto zs = depths_in(part.mask, depth, part.box, z_max);
+      auto zs = depths_in(part, depth, z_max);
       if (zs.empty()) continue;
       part.median_z = percentile(zs, 0.5);
       part.area = cv::countNonZero(local);
@@ -232,10 +259,12 @@ std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& d
         if (box_gap(parts[a].box, parts[b].box) > gap_px &&
             !occluded_between(parts[a].box, parts[b].box, full_depth, std::min(za, zb)))
           continue;
-        parts[a].mask |= parts[b].mask;
+        const cv::Rect roi = parts[a].roi | parts[b].roi;
+        parts[a].mask = merged_mask(parts[a], parts[b], roi);
+        parts[a].roi = roi;
         parts[a].box |= parts[b].box;
         parts[a].area += parts[b].area;
-        auto zs = depths_in(parts[a].mask, depth, parts[a].box, z_max);
+        auto zs = depths_in(parts[a], depth, z_max);
         parts[a].median_z = percentile(zs, 0.5);
         parts.erase(parts.begin() + b);
         merged = true;
@@ -247,13 +276,13 @@ std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& d
     StereoObstacle o;
     o.bbox_px = part.box;
     o.area_px = part.area;
-    auto zs = depths_in(part.mask, depth, part.box, z_max);
+    auto zs = depths_in(part, depth, z_max);
     o.median_distance_m = percentile(zs, 0.5);
     o.min_distance_m = percentile(zs, 0.02);
     cv::Vec3d sum(0, 0, 0);
     int count = 0;
     for (int y = part.box.y; y < part.box.y + part.box.height; ++y) {
-      const uchar* m = part.mask.ptr<uchar>(y);
+      const uchar* m = part.mask.ptr<uchar>(y - part.roi.y) - part.roi.x;
       const float* z = depth.ptr<float>(y);
       for (int x = part.box.x; x < part.box.x + part.box.width; ++x)
         if (m[x] && z[x] > 0 && z[x] < z_max) {
@@ -265,12 +294,13 @@ std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& d
     o.size_m = {part.box.width * o.median_distance_m / cam.fx,
                 part.box.height * o.median_distance_m / cam.fy};
     std::vector<std::vector<cv::Point>> contours;
-    cv::findContours(part.mask(part.box).clone(), contours, cv::RETR_EXTERNAL,
+    cv::findContours(part.mask(part.box - part.roi.tl()).clone(), contours, cv::RETR_EXTERNAL,
                      cv::CHAIN_APPROX_SIMPLE, part.box.tl());
     if (!contours.empty())
       o.contour = *std::max_element(contours.begin(), contours.end(),
                                     [](auto& a, auto& b) { return a.size() < b.size(); });
-    kept |= part.mask;
+    cv::Mat kept_roi = kept(part.roi);
+    kept_roi |= part.mask;
     out.push_back(std::move(o));
   }
   // Deterministic order: nearest first, then left to right.

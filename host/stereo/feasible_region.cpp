@@ -1,8 +1,10 @@
 // Feasible regions: Euclidean clearance by distance transform (half resolution, conservative).
 #include "stereo/feasible_region.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 namespace uav::stereo {
 
@@ -11,31 +13,63 @@ cv::Vec2d direction_deg(const Pinhole& cam, double u, double v) {
   return {std::atan2(u - cam.cx, cam.fx) * kDeg, std::atan2(cam.cy - v, cam.fy) * kDeg};
 }
 
+namespace {
+
+// Source index of each destination index of cv::resize INTER_NEAREST from n to m (taken from
+// cv::resize itself, so the half-resolution grid is exactly the one it would use).
+const std::vector<int>& nearest_map(int n, int m, std::vector<int>& out) {
+  cv::Mat idx(1, n, CV_32SC1), res;
+  for (int i = 0; i < n; ++i) idx.at<int>(0, i) = i;
+  cv::resize(idx, res, cv::Size(m, 1), 0, 0, cv::INTER_NEAREST);
+  out.assign(res.ptr<int>(0), res.ptr<int>(0) + m);
+  return out;
+}
+
+}  // namespace
+
 std::vector<FeasibleRegion> feasible_regions(const cv::Mat& obstacles, const Pinhole& cam,
                                              double clearance, double band_m,
                                              std::optional<cv::Vec2d>& steer) {
   // Distance to the nearest obstacle pixel or to just outside the image, on a half-resolution
-  // grid where a cell is blocked when any of its 2x2 pixels is (conservative: distances are
-  // at most one pixel short), then brought back to full resolution.
-  cv::Mat half;
-  cv::Mat blocked;
-  cv::dilate(obstacles, blocked, cv::getStructuringElement(cv::MORPH_RECT, {2, 2}), {0, 0});
-  cv::resize(blocked, half, cv::Size((obstacles.cols + 1) / 2, (obstacles.rows + 1) / 2), 0, 0,
-             cv::INTER_NEAREST);
-  cv::Mat open(half.rows + 2, half.cols + 2, CV_8UC1, cv::Scalar(0));
-  open(cv::Rect(1, 1, half.cols, half.rows)).setTo(255, half == 0);
-  cv::Mat dist_half;
+  // grid where a cell is blocked when any of the 2x2 pixels at its nearest-neighbour source
+  // pixel is (conservative: distances are at most one pixel short); a full-resolution pixel
+  // takes the value of its nearest-neighbour cell. Scratch is reused between calls.
+  const int w = obstacles.cols, h = obstacles.rows, hw = (w + 1) / 2, hh = (h + 1) / 2;
+  thread_local std::vector<int> fx, fy, bx, by;
+  thread_local cv::Mat open, dist_half, free, labels, stats, centroids;
+  nearest_map(w, hw, fx);
+  nearest_map(h, hh, fy);
+  nearest_map(hw, w, bx);
+  nearest_map(hh, h, by);
+  open.create(hh + 2, hw + 2, CV_8UC1);
+  open.setTo(0);
+  for (int v = 0; v < hh; ++v) {
+    const int y = fy[std::size_t(v)];
+    const uchar* r0 = obstacles.ptr<uchar>(y);
+    const uchar* r1 = obstacles.ptr<uchar>(std::min(y + 1, h - 1));
+    const bool two_rows = y + 1 < h;
+    uchar* o = open.ptr<uchar>(v + 1) + 1;
+    for (int u = 0; u < hw; ++u) {
+      const int x = fx[std::size_t(u)], x1 = std::min(x + 1, w - 1);
+      const bool two_cols = x + 1 < w;
+      const bool any =
+          r0[x] || (two_cols && r0[x1]) || (two_rows && (r1[x] || (two_cols && r1[x1])));
+      o[u] = any ? 0 : 255;
+    }
+  }
   cv::distanceTransform(open, dist_half, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-  cv::Mat dist;
-  cv::resize(dist_half(cv::Rect(1, 1, half.cols, half.rows)), dist, obstacles.size(), 0, 0,
-             cv::INTER_NEAREST);
-  dist = dist * 2.0 - 1.0;
-  cv::Mat free = dist > clearance;
+  const cv::Mat dist = dist_half(cv::Rect(1, 1, hw, hh)) * 2.0 - 1.0;
+  const cv::Mat free_half = dist > clearance;
   std::vector<FeasibleRegion> out;
   steer.reset();
-  if (cv::countNonZero(free) == 0) return out;
+  if (cv::countNonZero(free_half) == 0) return out;
+  free.create(obstacles.size(), CV_8UC1);
+  for (int y = 0; y < h; ++y) {
+    const uchar* fh = free_half.ptr<uchar>(by[std::size_t(y)]);
+    uchar* f = free.ptr<uchar>(y);
+    for (int x = 0; x < w; ++x) f[x] = fh[bx[std::size_t(x)]];
+  }
 
-  cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(free, labels, stats, centroids, 8, CV_32S);
   std::vector<double> best(n, -1.0);
   std::vector<cv::Point> best_at(n);
@@ -43,11 +77,12 @@ std::vector<FeasibleRegion> feasible_regions(const cv::Mat& obstacles, const Pin
   cv::Point nearest_at;
   for (int y = 0; y < labels.rows; ++y) {
     const int* l = labels.ptr<int>(y);
-    const float* d = dist.ptr<float>(y);
+    const float* d = dist.ptr<float>(by[std::size_t(y)]);
     for (int x = 0; x < labels.cols; ++x) {
       if (!l[x]) continue;
-      if (d[x] > best[l[x]]) {
-        best[l[x]] = d[x];
+      const float dx = d[bx[std::size_t(x)]];
+      if (dx > best[l[x]]) {
+        best[l[x]] = dx;
         best_at[l[x]] = {x, y};
       }
       const double r2 = (x - cam.cx) * (x - cam.cx) + (y - cam.cy) * (y - cam.cy);

@@ -2,8 +2,9 @@
 #include "stereo/height_grid.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <map>
+#include <cstdint>
 
 namespace uav::stereo {
 
@@ -32,7 +33,11 @@ GridSummary height_grid(const std::vector<cv::Point3f>& points, const std::optio
   cv::Vec3d fwd = cv::Vec3d(0, 0, 1) - up * up[2];
   fwd = fwd / std::max(1e-9, cv::norm(fwd));
   const cv::Vec3d right = up.cross(fwd) * -1.0;  // x right when up = -y, fwd = +z
-  std::vector<std::array<double, 3>> cells;      // x, z, height
+  // Ground-frame coordinates of the points in range (reused between calls: no page faults).
+  thread_local std::vector<std::array<double, 3>> cells;  // x, z, height
+  thread_local std::vector<int> cell_of, first;
+  thread_local std::vector<std::uint8_t> bins;
+  cells.clear();
   double xmin = 1e300, xmax = -1e300, zmin = 1e300, zmax = -1e300;
   for (auto& p : points) {
     const cv::Vec3d q(p.x, p.y, p.z);
@@ -54,22 +59,35 @@ GridSummary height_grid(const std::vector<cv::Point3f>& points, const std::optio
   const int nx = int((xmax - s.origin_m[0]) / cell_m) + 1;
   const int nz = int((zmax - s.origin_m[1]) / cell_m) + 1;
   s.size = {nx, nz};
-  std::vector<std::array<int, kBins>> hist(std::size_t(nx) * nz);
-  for (auto& h : hist) h.fill(0);
-  for (auto& c : cells) {
+  // Counting sort of the points' height bins by cell: first[c] .. first[c + 1] are cell c's.
+  const std::size_t ncells = std::size_t(nx) * nz;
+  cell_of.resize(cells.size());
+  first.assign(ncells + 1, 0);
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const auto& c = cells[i];
     const int ix = std::min(nx - 1, int((c[0] - s.origin_m[0]) / cell_m));
     const int iz = std::min(nz - 1, int((c[1] - s.origin_m[1]) / cell_m));
-    const int b = std::clamp(int(c[2] / kBin), 0, kBins - 1);
-    hist[std::size_t(iz) * nx + ix][b]++;
+    cell_of[i] = iz * nx + ix;
+    ++first[std::size_t(cell_of[i]) + 1];
+  }
+  for (std::size_t c = 0; c < ncells; ++c) first[c + 1] += first[c];
+  bins.resize(cells.size());
+  {
+    thread_local std::vector<int> fill;
+    fill.assign(first.begin(), first.end() - 1);
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      bins[std::size_t(fill[std::size_t(cell_of[i])]++)] =
+          std::uint8_t(std::clamp(int(cells[i][2] / kBin), 0, kBins - 1));
   }
   s.height_m = cv::Mat(nz, nx, CV_32FC1, cv::Scalar(std::nanf("")));
   s.risk = cv::Mat(nz, nx, CV_32FC1, cv::Scalar(0));
   for (int iz = 0; iz < nz; ++iz)
     for (int ix = 0; ix < nx; ++ix) {
-      const auto& h = hist[std::size_t(iz) * nx + ix];
-      int total = 0;
-      for (int v : h) total += v;
+      const std::size_t c = std::size_t(iz) * nx + ix;
+      const int total = first[c + 1] - first[c];
       if (total == 0) continue;
+      std::array<int, kBins> h{};
+      for (int i = first[c]; i < first[c + 1]; ++i) h[bins[std::size_t(i)]]++;
       const int need = std::max(3, int(std::ceil(0.1 * total)));
       int top = -1;
       for (int b = kBins - 1; b >= 0 && top < 0; --b)

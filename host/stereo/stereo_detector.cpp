@@ -5,6 +5,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "fallback/parallel.hpp"
 #include "stereo/band_obstacles.hpp"
 #include "stereo/feasible_region.hpp"
 #include "stereo/ground_plane.hpp"
@@ -211,32 +212,42 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms) {
   bp.dilate_ksize = params_.dilate_ksize;
   band_masks(rt_, obstacle_depth, bands, masks, bp);
   r.bands.resize(bands.size());
-  for (std::size_t b = 0; b < bands.size(); ++b) {
-    BandResult& band = r.bands[b];
-    band.max_distance_m = bands[b];
-    band.min_area_px = stereo::min_area_px_at(params_.min_obstacle_area_m2, cam, bands[b]);
-    stereo::BandObstacleParams op;
-    op.band_m = bands[b];
-    op.min_area_px = band.min_area_px;
-    op.split_ratio = params_.depth_split_ratio;
-    band.obstacles = stereo::band_obstacles(masks[b], obstacle_depth, r.depth, cam, op, band.mask);
-  }
+  // Bands are independent: one task each (the pool's threads and this one).
+  const int nb = int(bands.size());
+  fallback::parallel_bands(nb, nb, [&](int b0, int b1) {
+    for (int b = b0; b < b1; ++b) {
+      BandResult& band = r.bands[b];
+      band.max_distance_m = bands[b];
+      band.min_area_px = stereo::min_area_px_at(params_.min_obstacle_area_m2, cam, bands[b]);
+      stereo::BandObstacleParams op;
+      op.band_m = bands[b];
+      op.min_area_px = band.min_area_px;
+      op.split_ratio = params_.depth_split_ratio;
+      band.obstacles =
+          stereo::band_obstacles(masks[b], obstacle_depth, r.depth, cam, op, band.mask);
+    }
+  });
   r.timing.obstacles = ms_since(t);
 
   t = Clock::now();
-  for (auto& band : r.bands) {
-    const double need =
-        stereo::clearance_px(cam, params_.uav_diameter_m, params_.margin_m, band.max_distance_m);
-    band.feasible =
-        stereo::feasible_regions(band.mask, cam, need, band.max_distance_m, band.steer_deg);
-    band.blocked = !band.steer_deg.has_value();
-  }
+  fallback::parallel_bands(nb, nb, [&](int b0, int b1) {
+    for (int b = b0; b < b1; ++b) {
+      BandResult& band = r.bands[b];
+      const double need =
+          stereo::clearance_px(cam, params_.uav_diameter_m, params_.margin_m, band.max_distance_m);
+      band.feasible =
+          stereo::feasible_regions(band.mask, cam, need, band.max_distance_m, band.steer_deg);
+      band.blocked = !band.steer_deg.has_value();
+    }
+  });
   r.timing.feasible = ms_since(t);
 
   // 3-D: points (every 2nd pixel) and the height grid.
   t = Clock::now();
   r.points.clear();
   r.point_colors.clear();
+  r.points.reserve(std::size_t((r.depth.rows + 1) / 2) * ((r.depth.cols + 1) / 2));
+  r.point_colors.reserve(r.points.capacity());
   for (int v = 0; v < r.depth.rows; v += 2) {
     const float* z = r.depth.ptr<float>(v);
     const uchar* g = r.rectified_left.empty() ? nullptr : r.rectified_left.ptr<uchar>(v);

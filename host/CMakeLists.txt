@@ -150,3 +150,4 @@ target_link_libraries(uavision PUBLIC uavision_core opencv_imgcodecs opencv_cali
   PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(uavision PRIVATE octomap)
 add_library(uavision::uavision ALIAS uavision)
+target_sources(uavision PRIVATE stereo/components.cpp)

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "stereo/components.hpp"
+
 namespace uav::stereo {
 
 namespace {
@@ -194,18 +196,18 @@ std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& d
                                            const BandObstacleParams& p, cv::Mat& kept) {
   kept = cv::Mat::zeros(mask.size(), CV_8UC1);
   // Scratch reused between frames (large buffers would otherwise cost page faults each call).
-  thread_local cv::Mat labels, stats, centroids, region, seg;
+  thread_local cv::Mat labels, region, seg;
   thread_local std::vector<int> parent;
-  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  thread_local std::vector<Component> comps;
+  const int n = connected_components(mask, labels, comps);
   const float z_max = float(p.band_m);
   const cv::Rect image(0, 0, mask.cols, mask.rows);
   // Layers may be smaller than the whole region, but not smaller than half the minimum.
   const int min_part = std::max(1, int(p.min_area_px * 0.5));
   std::vector<Part> parts;
   for (int i = 1; i < n; ++i) {
-    if (stats.at<int>(i, cv::CC_STAT_AREA) < p.min_area_px) continue;
-    const cv::Rect box(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
-                       stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
+    if (comps[std::size_t(i)].area < p.min_area_px) continue;
+    const cv::Rect box = comps[std::size_t(i)].box;
     // The component's pixels over its box grown by the closing's reach (zero outside box).
     const cv::Rect ext = (box + cv::Size(6, 6) - cv::Point(3, 3)) & image;
     region.create(ext.size(), CV_8UC1);

@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+
 #include <vector>
+#include "stereo/components.hpp"
 
 namespace uav::stereo {
 
@@ -36,7 +38,8 @@ std::vector<FeasibleRegion> feasible_regions(const cv::Mat& obstacles, const Pin
   // takes the value of its nearest-neighbour cell. Scratch is reused between calls.
   const int w = obstacles.cols, h = obstacles.rows, hw = (w + 1) / 2, hh = (h + 1) / 2;
   thread_local std::vector<int> fx, fy, bx, by;
-  thread_local cv::Mat open, dist_half, free, labels, stats, centroids;
+  thread_local cv::Mat open, dist_half, free, labels;
+  thread_local std::vector<Component> comps;
   nearest_map(w, hw, fx);
   nearest_map(h, hh, fy);
   nearest_map(hw, w, bx);
@@ -70,7 +73,7 @@ std::vector<FeasibleRegion> feasible_regions(const cv::Mat& obstacles, const Pin
     for (int x = 0; x < w; ++x) f[x] = fh[bx[std::size_t(x)]];
   }
 
-  const int n = cv::connectedComponentsWithStats(free, labels, stats, centroids, 8, CV_32S);
+  const int n = connected_components(free, labels, comps);
   std::vector<double> best(n, -1.0);
   std::vector<cv::Point> best_at(n);
   double nearest = 1e300;
@@ -94,8 +97,7 @@ std::vector<FeasibleRegion> feasible_regions(const cv::Mat& obstacles, const Pin
   }
   for (int i = 1; i < n; ++i) {
     FeasibleRegion f;
-    f.bbox_px = cv::Rect(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
-                         stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
+    f.bbox_px = comps[std::size_t(i)].box;
     f.center_px = cv::Point2d(best_at[i]);
     f.clearance_px = best[i];
     f.direction_deg = direction_deg(cam, f.center_px.x, f.center_px.y);

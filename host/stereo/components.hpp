@@ -1,0 +1,23 @@
+// 8-connected components of a binary mask by runs and union-find, numbered as OpenCV does.
+#pragma once
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace uav::stereo {
+
+/// Size of one connected component.
+struct Component {
+  cv::Rect box;  ///< bounding box, pixels
+  int area = 0;  ///< pixel count
+};
+
+/// 8-connected components of `mask` (CV_8UC1, nonzero = foreground). `labels` receives
+/// CV_32SC1 labels (0 = background, components 1..n) and `comps` n + 1 entries (entry 0 is the
+/// background and left empty). Components are numbered in the order of the first 2x2 pixel
+/// block (blocks in raster order) holding one of their pixels, which is the numbering
+/// cv::connectedComponentsWithStats gives, so either can stand for the other. Returns n + 1.
+/// Work is proportional to the number of foreground runs plus the image size; buffers passed
+/// in are reused.
+int connected_components(const cv::Mat& mask, cv::Mat& labels, std::vector<Component>& comps);
+
+}  // namespace uav::stereo

@@ -47,9 +47,8 @@ int find_root(std::vector<int>& parent, int i) {
   return i;
 }
 
-}  // namespace
-
-int connected_components(const cv::Mat& mask, cv::Mat& labels, std::vector<Component>& comps) {
+int components(const cv::Mat& mask, const std::vector<int>* xs, const std::vector<int>* ys,
+               cv::Mat& labels, std::vector<Component>& comps) {
   CV_Assert(mask.type() == CV_8UC1);
   const int w = mask.cols, h = mask.rows;
   thread_local std::vector<Run> runs;
@@ -77,14 +76,17 @@ int connected_components(const cv::Mat& mask, cv::Mat& labels, std::vector<Compo
       }
     }
   }
+  // Pixel edges in the image numbered (identity unless scaled).
+  auto ex = [&](int x) { return xs ? (*xs)[std::size_t(x)] : x; };
+  auto ey = [&](int y) { return ys ? (*ys)[std::size_t(y)] : y; };
   // Roots, their first block ((y / 2) * blocks per row + x / 2, smallest over their runs).
-  const long bw = (w + 1) / 2;
+  const long bw = (ex(w) + 1) / 2;
   key.assign(std::size_t(nr), -1);
   order.clear();
   for (int i = 0; i < nr; ++i) {
     const int root = find_root(parent, i);
     const Run& r = runs[std::size_t(i)];
-    const int k = int((r.y / 2) * bw + r.x0 / 2);
+    const int k = int((ey(r.y) / 2) * bw + ex(r.x0) / 2);
     if (key[std::size_t(root)] < 0) {
       order.push_back(root);
       key[std::size_t(root)] = k;
@@ -109,13 +111,26 @@ int connected_components(const cv::Mat& mask, cv::Mat& labels, std::vector<Compo
       std::fill(l + r.x0, l + r.x1, c);
       x = r.x1;
       Component& s = comps[std::size_t(c)];
-      const cv::Rect run(r.x0, y, r.x1 - r.x0, 1);
+      const cv::Rect run(ex(r.x0), ey(y), ex(r.x1) - ex(r.x0), ey(y + 1) - ey(y));
       s.box = s.area ? (s.box | run) : run;
-      s.area += r.x1 - r.x0;
+      s.area += run.area();
     }
     std::fill(l + x, l + w, 0);
   }
   return n + 1;
+}
+
+}  // namespace
+
+int connected_components(const cv::Mat& mask, cv::Mat& labels, std::vector<Component>& comps) {
+  return components(mask, nullptr, nullptr, labels, comps);
+}
+
+int connected_components_scaled(const cv::Mat& mask, const std::vector<int>& xs,
+                                const std::vector<int>& ys, cv::Mat& labels,
+                                std::vector<Component>& comps) {
+  CV_Assert(int(xs.size()) == mask.cols + 1 && int(ys.size()) == mask.rows + 1);
+  return components(mask, &xs, &ys, labels, comps);
 }
 
 }  // namespace uav::stereo

@@ -20,4 +20,13 @@ struct Component {
 /// in are reused.
 int connected_components(const cv::Mat& mask, cv::Mat& labels, std::vector<Component>& comps);
 
+/// The same for the larger image in which pixel (x, y) of `mask` stands for the block
+/// [xs[x], xs[x + 1]) x [ys[y], ys[y + 1]) (xs: mask.cols + 1 ascending edges from 0, ys:
+/// mask.rows + 1): `labels` stays at the size of `mask`, while boxes, areas and the numbering
+/// are those the larger image's components would have (blocks tile it, so 8-connectivity is
+/// the same). Used for masks upsampled by nearest neighbour without upsampling them.
+int connected_components_scaled(const cv::Mat& mask, const std::vector<int>& xs,
+                                const std::vector<int>& ys, cv::Mat& labels,
+                                std::vector<Component>& comps);
+
 }  // namespace uav::stereo

@@ -27,6 +27,14 @@ const std::vector<int>& nearest_map(int n, int m, std::vector<int>& out) {
   return out;
 }
 
+// Edges of the full-resolution pixels of each of n cells, from the cell of each pixel (`map`
+// ascending and onto 0..n-1): cell u covers [edges[u], edges[u + 1]).
+void edges_of(const std::vector<int>& map, int n, std::vector<int>& edges) {
+  edges.assign(std::size_t(n) + 1, int(map.size()));
+  for (int x = int(map.size()) - 1; x >= 0; --x) edges[std::size_t(map[std::size_t(x)])] = x;
+  for (int u = 0; u < n; ++u) CV_Assert(edges[std::size_t(u)] < edges[std::size_t(u) + 1]);
+}
+
 }  // namespace
 
 std::vector<FeasibleRegion> feasible_regions(const cv::Mat& obstacles, const Pinhole& cam,
@@ -38,7 +46,8 @@ std::vector<FeasibleRegion> feasible_regions(const cv::Mat& obstacles, const Pin
   // takes the value of its nearest-neighbour cell. Scratch is reused between calls.
   const int w = obstacles.cols, h = obstacles.rows, hw = (w + 1) / 2, hh = (h + 1) / 2;
   thread_local std::vector<int> fx, fy, bx, by;
-  thread_local cv::Mat open, dist_half, free, labels;
+  thread_local std::vector<int> xs, ys;
+  thread_local cv::Mat open, dist_half, labels;
   thread_local std::vector<Component> comps;
   nearest_map(w, hw, fx);
   nearest_map(h, hh, fy);
@@ -66,33 +75,49 @@ std::vector<FeasibleRegion> feasible_regions(const cv::Mat& obstacles, const Pin
   std::vector<FeasibleRegion> out;
   steer.reset();
   if (cv::countNonZero(free_half) == 0) return out;
-  free.create(obstacles.size(), CV_8UC1);
-  for (int y = 0; y < h; ++y) {
-    const uchar* fh = free_half.ptr<uchar>(by[std::size_t(y)]);
-    uchar* f = free.ptr<uchar>(y);
-    for (int x = 0; x < w; ++x) f[x] = fh[bx[std::size_t(x)]];
-  }
-
-  const int n = connected_components(free, labels, comps);
+  // Full-resolution pixels of each cell: [xs[u], xs[u + 1]) x [ys[v], ys[v + 1]).
+  edges_of(bx, hw, xs);
+  edges_of(by, hh, ys);
+  const int n = connected_components_scaled(free_half, xs, ys, labels, comps);
+  // Per region the largest clearance (first in raster order at full resolution = first cell
+  // in raster order, at its top-left pixel); overall the free pixel nearest the principal
+  // point (smallest (r^2, y, x), as a raster scan with a strict < finds it), skipping cells
+  // whose lower bound on r^2 is already larger.
   std::vector<double> best(n, -1.0);
   std::vector<cv::Point> best_at(n);
+  auto sq_x = [&](int x) { return (x - cam.cx) * (x - cam.cx); };
+  auto sq_y = [&](int y) { return (y - cam.cy) * (y - cam.cy); };
+  thread_local std::vector<double> lo_x;
+  lo_x.resize(std::size_t(hw));
+  for (int u = 0; u < hw; ++u) {
+    lo_x[std::size_t(u)] = sq_x(xs[std::size_t(u)]);
+    for (int x = xs[std::size_t(u)] + 1; x < xs[std::size_t(u) + 1]; ++x)
+      lo_x[std::size_t(u)] = std::min(lo_x[std::size_t(u)], sq_x(x));
+  }
   double nearest = 1e300;
   cv::Point nearest_at;
-  for (int y = 0; y < labels.rows; ++y) {
-    const int* l = labels.ptr<int>(y);
-    const float* d = dist.ptr<float>(by[std::size_t(y)]);
-    for (int x = 0; x < labels.cols; ++x) {
-      if (!l[x]) continue;
-      const float dx = d[bx[std::size_t(x)]];
-      if (dx > best[l[x]]) {
-        best[l[x]] = dx;
-        best_at[l[x]] = {x, y};
+  for (int v = 0; v < hh; ++v) {
+    const int* l = labels.ptr<int>(v);
+    const float* d = dist.ptr<float>(v);
+    const int y0 = ys[std::size_t(v)], y1 = ys[std::size_t(v) + 1];
+    double lo_y = sq_y(y0);
+    for (int y = y0 + 1; y < y1; ++y) lo_y = std::min(lo_y, sq_y(y));
+    for (int u = 0; u < hw; ++u) {
+      if (!l[u]) continue;
+      if (d[u] > best[l[u]]) {
+        best[l[u]] = d[u];
+        best_at[l[u]] = {xs[std::size_t(u)], y0};
       }
-      const double r2 = (x - cam.cx) * (x - cam.cx) + (y - cam.cy) * (y - cam.cy);
-      if (r2 < nearest) {
-        nearest = r2;
-        nearest_at = {x, y};
-      }
+      if (lo_x[std::size_t(u)] + lo_y > nearest) continue;
+      for (int y = y0; y < y1; ++y)
+        for (int x = xs[std::size_t(u)]; x < xs[std::size_t(u) + 1]; ++x) {
+          const double r2 = (x - cam.cx) * (x - cam.cx) + (y - cam.cy) * (y - cam.cy);
+          if (r2 < nearest ||
+              (r2 == nearest && (y < nearest_at.y || (y == nearest_at.y && x < nearest_at.x)))) {
+            nearest = r2;
+            nearest_at = {x, y};
+          }
+        }
     }
   }
   for (int i = 1; i < n; ++i) {

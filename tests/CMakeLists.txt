@@ -100,3 +100,4 @@ set_tests_properties(MavlinkInterop.NodeMavlinkDecodesFrames PROPERTIES SKIP_RET
   TIMEOUT 600)
 # StereoBM and initUndistortRectifyMap, the references of sad_disparity and remap.
 target_link_libraries(uav_core_tests PRIVATE opencv_calib3d)
+target_sources(uav_tests PRIVATE test_components.cpp)

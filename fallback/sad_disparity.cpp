@@ -256,7 +256,14 @@ void sad_disparity_match(const cv::Mat& fl, const cv::Mat& fr, const cv::Mat& gl
 
 void sad_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity,
                    const SadParams& p) {
-  cv::Mat fl(left.size(), CV_8UC1), fr(left.size(), CV_8UC1), gl(left.size(), CV_8UC1);
+  // Prefiltered images, kept between calls on this thread (fresh pages cost more than the
+  // prefilter itself on small frames). Named by reference so that the bands on other threads
+  // see this thread's images.
+  thread_local cv::Mat kept_fl, kept_fr, kept_gl;
+  cv::Mat &fl = kept_fl, &fr = kept_fr, &gl = kept_gl;
+  fl.create(left.size(), CV_8UC1);
+  fr.create(left.size(), CV_8UC1);
+  gl.create(left.size(), CV_8UC1);
   const int threads = parallel_threads(), rows = left.rows;
   parallel_bands(rows, std::min(threads, rows / 64), [&](int y0, int y1) {
     prefilter_rows(left, p.prefilter_cap, fl, &gl, y0, y1);

@@ -1,6 +1,7 @@
 // StereoObstacleDetector: the per-frame stereo pipeline on the kernels.
 #include "uav/stereo_detector.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
@@ -212,8 +213,10 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms) {
   bp.dilate_ksize = params_.dilate_ksize;
   band_masks(rt_, obstacle_depth, bands, masks, bp);
   r.bands.resize(bands.size());
-  // Bands are independent: one task each (the pool's threads and this one).
+  // Bands are independent: one task each (the pool's threads and this one), obstacles then
+  // feasible regions. Stage times split the wall time where the last band's obstacles ended.
   const int nb = int(bands.size());
+  std::vector<Clock::time_point> obstacles_done(bands.size(), t);
   fallback::parallel_bands(nb, nb, [&](int b0, int b1) {
     for (int b = b0; b < b1; ++b) {
       BandResult& band = r.bands[b];
@@ -225,14 +228,7 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms) {
       op.split_ratio = params_.depth_split_ratio;
       band.obstacles =
           stereo::band_obstacles(masks[b], obstacle_depth, r.depth, cam, op, band.mask);
-    }
-  });
-  r.timing.obstacles = ms_since(t);
-
-  t = Clock::now();
-  fallback::parallel_bands(nb, nb, [&](int b0, int b1) {
-    for (int b = b0; b < b1; ++b) {
-      BandResult& band = r.bands[b];
+      obstacles_done[std::size_t(b)] = Clock::now();
       const double need =
           stereo::clearance_px(cam, params_.uav_diameter_m, params_.margin_m, band.max_distance_m);
       band.feasible =
@@ -240,7 +236,9 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms) {
       band.blocked = !band.steer_deg.has_value();
     }
   });
-  r.timing.feasible = ms_since(t);
+  const auto split = *std::max_element(obstacles_done.begin(), obstacles_done.end());
+  r.timing.obstacles = std::chrono::duration<double, std::milli>(split - t).count();
+  r.timing.feasible = ms_since(split);
 
   // 3-D: points (every 2nd pixel) and the height grid.
   t = Clock::now();

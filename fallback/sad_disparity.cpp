@@ -265,7 +265,9 @@ void sad_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity
   fr.create(left.size(), CV_8UC1);
   gl.create(left.size(), CV_8UC1);
   const int threads = parallel_threads(), rows = left.rows;
-  parallel_bands(rows, std::min(threads, rows / 64), [&](int y0, int y1) {
+  // The prefilter is cheap: below ~200k pixels a fork/join costs more than it saves.
+  const int prefilter_bands = left.total() < 200000 ? 1 : std::min(threads, rows / 64);
+  parallel_bands(rows, prefilter_bands, [&](int y0, int y1) {
     prefilter_rows(left, p.prefilter_cap, fl, &gl, y0, y1);
     prefilter_rows(right, p.prefilter_cap, fr, nullptr, y0, y1);
   });

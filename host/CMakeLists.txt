@@ -115,6 +115,7 @@ add_library(uavision
   stereo/sift_stereo.cpp
   scheduler.cpp
   mono/triangulation.cpp
+  mono/epipolar_refine.cpp
   mono/merge.cpp
   mono/ground_points.cpp
   mono/mono_detector.cpp

@@ -60,6 +60,7 @@ add_executable(uav_tests
   test_planner_course.cpp
   test_next_waypoint.cpp
   test_mono_pipeline.cpp
+  test_epipolar_refine.cpp
   test_cli_sequence.cpp
 )
 target_include_directories(uav_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/uavision)

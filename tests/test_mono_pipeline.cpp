@@ -92,13 +92,15 @@ TEST(MonoPipeline, DepthMatchesGroundTruthOnRenderedPairs) {
     std::cout << "seed " << seed << ": points " << r.points.size() << " (mops " << r.mops.points
               << ", sift " << r.sift.points << "), opencv " << reference << ", median rel err "
               << median << ", within 10% " << within << "\n";
-    // Issue 5 asks for within >= 0.90 and points >= reference; measured (seeds 3, 11, 29):
-    // within 0.91 / 0.85 / 0.84, points 1.6x / 0.70x / 1.4x OpenCV's. These bounds guard the
-    // current level; most points off by > 10 % are MOPS mismatches along the epipolar line
-    // (wall texture triangulated too near), not depth-edge pixels.
+    // Issue 5's levels. Measured (seeds 3, 11, 29): within 10 % 0.970 / 0.965 / 0.958, median
+    // 0.31 / 0.55 / 0.70 %, points 1155 / 173 / 259 against OpenCV's 566 / 155 / 147. Before the
+    // epipolar refinement (ZNCC check) 0.84-0.91 were within: the coarse-level MOPS positions
+    // were a pixel or more off, which far points (the wall at 15 m, 0.2-0.4 m baseline) turn
+    // into > 10 % depth errors, and corners formed by an occluding edge over the background
+    // (T-junctions) moved with neither surface.
     EXPECT_LE(median, 0.03);
-    EXPECT_GE(within, 0.75);
-    EXPECT_GE(double(r.points.size()), 0.6 * reference);
+    EXPECT_GE(within, 0.90);
+    EXPECT_GE(double(r.points.size()), double(reference));
   }
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "mono/epipolar_refine.hpp"
 #include "scheduler.hpp"
 #include "uav/error.hpp"
 #include "uav/match.hpp"
@@ -47,6 +48,7 @@ cv::Vec3d translation(const Eigen::Isometry3d& T) {
 struct Branch {
   Features prev, cur;
   std::vector<Match> matches;
+  std::vector<std::pair<cv::Point2f, cv::Point2f>> pairs;  ///< refined positions, prev, cur
   std::vector<MonoPoint> points;
   BranchStats stats;
 };
@@ -78,6 +80,15 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
   const cv::Matx33f F =
       fundamental_from_poses(camera_.K, rotation(pose_prev), translation(pose_prev),
                              rotation(pose_cur), translation(pose_cur));
+  cv::Mat prev_f, cur_f;
+  if (params_.refine) {
+    prev.convertTo(prev_f, CV_32F);
+    cur.convertTo(cur_f, CV_32F);
+  }
+  mono::EpipolarRefineParams rp;
+  rp.radius = params_.refine_radius;
+  rp.search_px = params_.refine_search_px;
+  rp.min_zncc = params_.refine_min_zncc;
   auto run = [&](Branch& b, bool mops, float ratio) {
     const auto tb = Clock::now();
     if (mops) {
@@ -115,12 +126,27 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
       match_descriptors(rt_, b.cur.descriptors, b.prev.descriptors, bwd, bp);
       b.matches = mutual_check(b.matches, bwd);
     }
-    b.stats.matches = int(b.matches.size());
     std::vector<cv::Point2f> pa, pb;
     for (auto& m : b.matches) {
       pa.push_back(epi.query_points[m.query]);
       pb.push_back(epi.train_points[m.train]);
     }
+    if (params_.refine) {
+      const std::vector<bool> keep = mono::refine_along_epipolar(prev_f, cur_f, F, pa, pb, rp);
+      std::size_t n = 0;
+      for (std::size_t i = 0; i < keep.size(); ++i)
+        if (keep[i]) {
+          b.matches[n] = b.matches[i];
+          pa[n] = pa[i];
+          pb[n] = pb[i];
+          ++n;
+        }
+      b.matches.resize(n);
+      pa.resize(n);
+      pb.resize(n);
+    }
+    b.stats.matches = int(b.matches.size());
+    for (std::size_t i = 0; i < pa.size(); ++i) b.pairs.emplace_back(pa[i], pb[i]);
     auto tri = triangulate_points(camera_, pose_prev, pose_cur, pa, pb, params_.triangulation);
     for (std::size_t i = 0; i < tri.size(); ++i)
       if (tri[i].status == TriangulationStatus::Ok) b.points.push_back({pb[i], tri[i].point, mops});
@@ -132,14 +158,8 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
                [&] { run(sift, false, params_.sift_ratio); }, params_.concurrent);
   r.mops = mops.stats;
   r.sift = sift.stats;
-  for (auto& m : mops.matches)
-    r.mops_matches.push_back(
-        {cv::Point2f(mops.prev.keypoints[m.query].x, mops.prev.keypoints[m.query].y),
-         cv::Point2f(mops.cur.keypoints[m.train].x, mops.cur.keypoints[m.train].y)});
-  for (auto& m : sift.matches)
-    r.sift_matches.push_back(
-        {cv::Point2f(sift.prev.keypoints[m.query].x, sift.prev.keypoints[m.query].y),
-         cv::Point2f(sift.cur.keypoints[m.train].x, sift.cur.keypoints[m.train].y)});
+  r.mops_matches = mops.pairs;
+  r.sift_matches = sift.pairs;
 
   const auto tm = Clock::now();
   r.points = mops.points;

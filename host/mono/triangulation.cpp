@@ -21,6 +21,8 @@ const char* to_string(TriangulationStatus s) noexcept {
       return "reprojection error";
     case TriangulationStatus::TooFar:
       return "too far";
+    case TriangulationStatus::Uncertain:
+      return "depth uncertain";
     case TriangulationStatus::Degenerate:
       return "degenerate";
   }
@@ -125,12 +127,20 @@ std::vector<TriangulatedPoint> triangulate_points(const PinholeCamera& cam,
     const double eb =
         std::hypot((X.x() / X.z() - nb[i].x()) * fx, (X.y() / X.z() - nb[i].y()) * fy);
     t.reprojection_px = std::max(ea, eb);
+    // Moving X along B's ray by dz / z = ds moves its image in A by J (R_ab X) ds pixels.
+    const Eigen::Vector3d v = b_to_a.linear() * X;
+    const double du = fx * (v.x() - xa.x() / xa.z() * v.z()) / xa.z();
+    const double dv = fy * (v.y() - xa.y() / xa.z() * v.z()) / xa.z();
+    const double px_per_unit = std::hypot(du, dv);
+    t.depth_uncertainty = px_per_unit > 0 ? 1.0 / px_per_unit : 1e300;
     if (t.parallax_deg < p.min_parallax_deg)
       t.status = TriangulationStatus::LowParallax;
     else if (t.reprojection_px > p.max_reprojection_px)
       t.status = TriangulationStatus::Reprojection;
     else if (X.z() > p.max_depth_m)
       t.status = TriangulationStatus::TooFar;
+    else if (t.depth_uncertainty > p.max_depth_uncertainty)
+      t.status = TriangulationStatus::Uncertain;
     else
       t.status = TriangulationStatus::Ok;
   }

@@ -20,11 +20,23 @@ struct TriangulationParams {
   double min_parallax_deg = 0.5;     ///< angle between the two rays at the point
   double min_depth_m = 0.1;          ///< in both cameras (cheirality)
   double max_depth_m = 60.0;
+  /// Largest depth uncertainty, relative: |dz| / z caused by moving the point's image in view A
+  /// by 1 px along its epipolar line (the depth error a 1 px matching error gives). Points
+  /// near the epipole or far away for the baseline exceed it.
+  double max_depth_uncertainty = 0.25;
   int refine_iterations = 5;
 };
 
 /// Why a point was rejected (or Ok).
-enum class TriangulationStatus { Ok, BehindCamera, LowParallax, Reprojection, TooFar, Degenerate };
+enum class TriangulationStatus {
+  Ok,
+  BehindCamera,
+  LowParallax,
+  Reprojection,
+  TooFar,
+  Uncertain,
+  Degenerate
+};
 const char* to_string(TriangulationStatus s) noexcept;
 
 /// One triangulated correspondence.
@@ -32,6 +44,7 @@ struct TriangulatedPoint {
   cv::Point3d point;           ///< in the frame asked for (see triangulate_points)
   double reprojection_px = 0;  ///< the larger of the two views' errors
   double parallax_deg = 0;
+  double depth_uncertainty = 0;  ///< |dz| / z per 1 px in view A (see max_depth_uncertainty)
   TriangulationStatus status = TriangulationStatus::Degenerate;
 };
 

@@ -1,0 +1,111 @@
+// refine_along_epipolar: ZNCC scan then Gauss-Newton along the epipolar line.
+#include "mono/epipolar_refine.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace uav::mono {
+
+namespace {
+
+// Bilinear sample with replicated borders.
+float sample(const cv::Mat& m, float x, float y) {
+  x = std::clamp(x, 0.0f, float(m.cols - 1));
+  y = std::clamp(y, 0.0f, float(m.rows - 1));
+  const int x0 = std::min(int(x), m.cols - 2 < 0 ? 0 : m.cols - 2);
+  const int y0 = std::min(int(y), m.rows - 2 < 0 ? 0 : m.rows - 2);
+  const int x1 = std::min(x0 + 1, m.cols - 1), y1 = std::min(y0 + 1, m.rows - 1);
+  const float fx = x - float(x0), fy = y - float(y0);
+  const float* r0 = m.ptr<float>(y0);
+  const float* r1 = m.ptr<float>(y1);
+  const float top = r0[x0] + fx * (r0[x1] - r0[x0]);
+  const float bottom = r1[x0] + fx * (r1[x1] - r1[x0]);
+  return top + fy * (bottom - top);
+}
+
+// Zero-mean window of `m` centred at c; returns its sd (0 when flat).
+float window(const cv::Mat& m, cv::Point2f c, int r, std::vector<float>& w) {
+  w.clear();
+  double sum = 0, sum2 = 0;
+  for (int dy = -r; dy <= r; ++dy)
+    for (int dx = -r; dx <= r; ++dx) {
+      const float v = sample(m, c.x + float(dx), c.y + float(dy));
+      w.push_back(v);
+      sum += v;
+      sum2 += double(v) * v;
+    }
+  const double n = double(w.size()), mean = sum / n;
+  for (float& v : w) v -= float(mean);
+  return float(std::sqrt(std::max(0.0, sum2 / n - mean * mean)));
+}
+
+float zncc(const std::vector<float>& t, float sd_t, const std::vector<float>& w, float sd_w) {
+  if (sd_t <= 0 || sd_w <= 0) return -1;
+  double s = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) s += double(t[i]) * w[i];
+  return float(s / (double(t.size()) * sd_t * sd_w));
+}
+
+}  // namespace
+
+std::vector<bool> refine_along_epipolar(const cv::Mat& prev, const cv::Mat& cur,
+                                        const cv::Matx33f& F, const std::vector<cv::Point2f>& a,
+                                        std::vector<cv::Point2f>& b,
+                                        const EpipolarRefineParams& p) {
+  std::vector<bool> keep(a.size(), false);
+  std::vector<float> t, w, lo, hi;
+  const int r = p.radius;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const cv::Vec3f l = F * cv::Vec3f(a[i].x, a[i].y, 1.0f);
+    const float norm = std::hypot(l[0], l[1]);
+    if (!(norm > 0)) continue;
+    const cv::Point2f dir(l[1] / norm, -l[0] / norm);
+    const float off = (l[0] * b[i].x + l[1] * b[i].y + l[2]) / norm;
+    const cv::Point2f start = b[i] - cv::Point2f(l[0] / norm, l[1] / norm) * off;
+    const float sd_t = window(prev, a[i], r, t);
+    if (sd_t < float(p.min_sd)) {
+      b[i] = start;
+      keep[i] = true;
+      continue;
+    }
+    // Scan.
+    float best = -2, best_s = 0;
+    const int steps = int(std::floor(p.search_px * 2));
+    for (int k = -steps; k <= steps; ++k) {
+      const float s = 0.5f * float(k);
+      const float sd_w = window(cur, start + dir * s, r, w);
+      const float c = zncc(t, sd_t, w, sd_w);
+      if (c > best) best = c, best_s = s;
+    }
+    // Gauss-Newton on the gain-compensated residual along the line.
+    float s = best_s;
+    for (int it = 0; it < p.iterations; ++it) {
+      const cv::Point2f q = start + dir * s;
+      const float sd_w = window(cur, q, r, w);
+      if (sd_w <= 0) break;
+      window(cur, q + dir * 0.5f, r, hi);
+      window(cur, q - dir * 0.5f, r, lo);
+      const float gain = sd_w / sd_t;
+      double num = 0, den = 0;
+      for (std::size_t j = 0; j < t.size(); ++j) {
+        const double g = double(hi[j]) - lo[j];
+        const double e = double(w[j]) - gain * t[j];
+        num += g * e;
+        den += g * g;
+      }
+      if (!(den > 0)) break;
+      const float step = float(std::clamp(-num / den, -1.0, 1.0));
+      s += step;
+      if (std::abs(step) < 0.01f) break;
+    }
+    if (std::abs(s) > float(p.search_px) + 0.5f) continue;
+    const cv::Point2f q = start + dir * s;
+    const float sd_w = window(cur, q, r, w);
+    if (zncc(t, sd_t, w, sd_w) < float(p.min_zncc)) continue;
+    b[i] = q;
+    keep[i] = true;
+  }
+  return keep;
+}
+
+}  // namespace uav::mono

@@ -17,6 +17,7 @@ add_executable(uav_bench
   bench_mops.cpp
   bench_map.cpp
   bench_stereo_pipeline.cpp
+  bench_mono_pipeline.cpp
 )
 target_link_libraries(uav_bench PRIVATE uav_test_support benchmark::benchmark_main opencv_imgproc)
 target_link_libraries(uav_bench PRIVATE opencv_features2d)  # cv::BFMatcher reference

@@ -10,14 +10,16 @@
 namespace uav {
 
 void run_branches(const std::function<void()>& a, const std::function<void()>& b, bool concurrent) {
+  // Each branch gets its share of the cores, so the two do not oversubscribe the machine with
+  // their inner threads (on 2 cores: one thread each). Sequential runs keep the same share, so
+  // the two modes do the same work with the same per-branch threads and differ only in overlap.
+  const int share = std::max(1, fallback::thread_budget() / 2);
   if (!concurrent) {
+    fallback::ScopedThreadBudget budget(share);
     a();
     b();
     return;
   }
-  // Each branch gets its share of the cores, so the two do not oversubscribe the machine with
-  // their inner threads (on 2 cores: one thread each).
-  const int share = std::max(1, fallback::thread_budget() / 2);
   std::exception_ptr ea, eb;
   std::thread t([&] {
     try {

@@ -8,7 +8,9 @@ namespace uav {
 /// OpenCL each op call takes its own command queue, so the branches also overlap on the
 /// device), each under a fallback::ScopedThreadBudget of half the cores (so their CPU ops run
 /// single-threaded on a 2-core machine instead of fighting over it), waits for both, and rethrows
-/// the first exception (a's first). With `concurrent` false runs a then b.
+/// the first exception (a's first). With `concurrent` false runs a then b on the calling
+/// thread under the same per-branch budget (the same work with the same threads per branch,
+/// so concurrent / sequential measures the overlap alone).
 void run_branches(const std::function<void()>& a, const std::function<void()>& b, bool concurrent);
 
 }  // namespace uav

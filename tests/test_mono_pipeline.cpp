@@ -175,9 +175,9 @@ TEST(MonoPipeline, SolidBoxIsClosedOrConvex) {
   EXPECT_NEAR(s.obstacle()->outline_distance_m, 4.0, 0.4);
 }
 
-// The concurrency contract, checked without timing (robust on a loaded machine): each
-// concurrent branch runs under half the thread budget (one thread on 2 cores), sequential
-// branches keep the whole budget, and the budget is restored afterwards.
+// The concurrency contract, checked without timing (robust on a loaded machine): each branch
+// runs under half the thread budget (one thread on 2 cores), concurrent or sequential (the
+// same per-branch threads in both modes), and the budget is restored afterwards.
 TEST(MonoScheduler, ConcurrentBranchesSplitTheThreadBudget) {
   const int full = fallback::thread_budget();
   const int half = std::max(1, full / 2);
@@ -189,8 +189,9 @@ TEST(MonoScheduler, ConcurrentBranchesSplitTheThreadBudget) {
   EXPECT_EQ(fallback::thread_budget(), full);
   run_branches([&] { in_a = fallback::thread_budget(); }, [&] { in_b = fallback::thread_budget(); },
                false);
-  EXPECT_EQ(in_a, full);
-  EXPECT_EQ(in_b, full);
+  EXPECT_EQ(in_a, half);
+  EXPECT_EQ(in_b, half);
+  EXPECT_EQ(fallback::thread_budget(), full);
 }
 
 TEST(MonoScheduler, ThreadBudgetNestsAndRestores) {

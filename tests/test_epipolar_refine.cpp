@@ -31,7 +31,7 @@ TEST(EpipolarRefine, RecoversSubPixelShiftOnTheLine) {
   std::vector<cv::Point2f> pa{{100, 80}, {200, 150}, {60, 190}};
   std::vector<cv::Point2f> pb;
   for (auto& p : pa) pb.push_back(p + cv::Point2f(3.1f, 0.7f));  // off the line and 0.8 px off
-  const auto keep = mono::refine_along_epipolar(a, b, kRowsF, pa, pb, {});
+  const auto keep = mono::refine_along_epipolar(a, b, kRowsF, pa, pb, {}, {});
   for (std::size_t i = 0; i < pa.size(); ++i) {
     SCOPED_TRACE(i);
     EXPECT_TRUE(keep[i]);
@@ -40,17 +40,37 @@ TEST(EpipolarRefine, RecoversSubPixelShiftOnTheLine) {
   }
 }
 
+// CUR is PREV magnified 1.4x about (160, 120) (a forward step towards a near surface): with the
+// scale given, the windows match and the position is found on the row through the centre.
+TEST(EpipolarRefine, FollowsTheLocalScale) {
+  cv::Mat a;
+  testing::scene_image({320, 240}, 4).convertTo(a, CV_32F);
+  cv::GaussianBlur(a, a, {0, 0}, 1.0);
+  cv::Mat b;
+  const float k = 1.4f;
+  const cv::Matx23f m(k, 0, 160 * (1 - k), 0, k, 120 * (1 - k));
+  cv::warpAffine(a, b, m, a.size(), cv::INTER_CUBIC, cv::BORDER_REPLICATE);
+  std::vector<cv::Point2f> pa{{140, 120}, {185, 120}}, pb;
+  for (auto& p : pa) pb.push_back({160 + k * (p.x - 160) + 1.5f, 120.6f});
+  const auto keep = mono::refine_along_epipolar(a, b, kRowsF, pa, pb, {k, k}, {});
+  for (std::size_t i = 0; i < pa.size(); ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_TRUE(keep[i]);
+    EXPECT_NEAR(pb[i].x, 160 + k * (pa[i].x - 160), 0.1);
+  }
+}
+
 TEST(EpipolarRefine, RejectsAWrongMatch) {
   const auto [a, b] = shifted_pair(2.0f);
   std::vector<cv::Point2f> pa{{100, 80}}, pb{{220, 80}};  // same row, another place
-  const auto keep = mono::refine_along_epipolar(a, b, kRowsF, pa, pb, {});
+  const auto keep = mono::refine_along_epipolar(a, b, kRowsF, pa, pb, {}, {});
   EXPECT_FALSE(keep[0]);
 }
 
 TEST(EpipolarRefine, KeepsFlatWindowsUnrefined) {
   const cv::Mat flat(60, 60, CV_32F, cv::Scalar(100));
   std::vector<cv::Point2f> pa{{30, 30}}, pb{{33, 31}};
-  const auto keep = mono::refine_along_epipolar(flat, flat, kRowsF, pa, pb, {});
+  const auto keep = mono::refine_along_epipolar(flat, flat, kRowsF, pa, pb, {}, {});
   EXPECT_TRUE(keep[0]);
   EXPECT_FLOAT_EQ(pb[0].x, 33);
   EXPECT_FLOAT_EQ(pb[0].y, 30);

@@ -92,8 +92,8 @@ TEST(MonoPipeline, DepthMatchesGroundTruthOnRenderedPairs) {
     std::cout << "seed " << seed << ": points " << r.points.size() << " (mops " << r.mops.points
               << ", sift " << r.sift.points << "), opencv " << reference << ", median rel err "
               << median << ", within 10% " << within << "\n";
-    // Issue 5's levels. Measured (seeds 3, 11, 29): within 10 % 0.970 / 0.965 / 0.958, median
-    // 0.31 / 0.55 / 0.70 %, points 1155 / 173 / 259 against OpenCV's 566 / 155 / 147. Before the
+    // Issue 5's levels. Measured (seeds 3, 11, 29): within 10 % 0.968 / 0.966 / 0.963, median
+    // 0.23 / 0.25 / 0.37 %, points 1156 / 175 / 267 against OpenCV's 566 / 155 / 147. Before the
     // epipolar refinement (ZNCC check) 0.84-0.91 were within: the coarse-level MOPS positions
     // were a pixel or more off, which far points (the wall at 15 m, 0.2-0.4 m baseline) turn
     // into > 10 % depth errors, and corners formed by an occluding edge over the background
@@ -140,9 +140,12 @@ SceneResult run_one_obstacle(const synth::Obstacle& o) {
   return s;
 }
 
-// Known gap: only ~7 MOPS outline points land on the frame (the wall behind gets ~480), so no
-// outline spans the hole and the frame is not yet classified open. Run with
-// --gtest_also_run_disabled_tests.
+// Known gap, measured: the frame's texture has low contrast, so only 45 of CUR's ~1000 MOPS
+// corners lie on it (the strength threshold 10 binds, not the ANMS budget: 2000 per level
+// gives the same 45), and 40 x 40 px MOPS windows on its 22 px bars straddle the wall, which
+// moves ~33 px relative to the bars between the views, so only 11 of them match. Threshold 2,
+// 2000 per level and MOPS ratio 0.8 classify it `open` (DM 3.80 m, DS 14.87 m, 44 outline
+// points) but make the MOPS branch ~4.5x slower. Run with --gtest_also_run_disabled_tests.
 TEST(MonoPipeline, DISABLED_OpenFrameIsOpen) {
   synth::Obstacle f;
   f.kind = synth::ObstacleKind::Frame;

@@ -23,13 +23,13 @@ float sample(const cv::Mat& m, float x, float y) {
   return top + fy * (bottom - top);
 }
 
-// Zero-mean window of `m` centred at c; returns its sd (0 when flat).
-float window(const cv::Mat& m, cv::Point2f c, int r, std::vector<float>& w) {
+// Zero-mean window of `m` centred at c, samples spaced `step`; returns its sd (0 when flat).
+float window(const cv::Mat& m, cv::Point2f c, int r, float step, std::vector<float>& w) {
   w.clear();
   double sum = 0, sum2 = 0;
   for (int dy = -r; dy <= r; ++dy)
     for (int dx = -r; dx <= r; ++dx) {
-      const float v = sample(m, c.x + float(dx), c.y + float(dy));
+      const float v = sample(m, c.x + step * float(dx), c.y + step * float(dy));
       w.push_back(v);
       sum += v;
       sum2 += double(v) * v;
@@ -51,6 +51,7 @@ float zncc(const std::vector<float>& t, float sd_t, const std::vector<float>& w,
 std::vector<bool> refine_along_epipolar(const cv::Mat& prev, const cv::Mat& cur,
                                         const cv::Matx33f& F, const std::vector<cv::Point2f>& a,
                                         std::vector<cv::Point2f>& b,
+                                        const std::vector<float>& scale,
                                         const EpipolarRefineParams& p) {
   std::vector<bool> keep(a.size(), false);
   std::vector<float> t, w, lo, hi;
@@ -62,7 +63,8 @@ std::vector<bool> refine_along_epipolar(const cv::Mat& prev, const cv::Mat& cur,
     const cv::Point2f dir(l[1] / norm, -l[0] / norm);
     const float off = (l[0] * b[i].x + l[1] * b[i].y + l[2]) / norm;
     const cv::Point2f start = b[i] - cv::Point2f(l[0] / norm, l[1] / norm) * off;
-    const float sd_t = window(prev, a[i], r, t);
+    const float k = scale.empty() ? 1.0f : scale[i];
+    const float sd_t = window(prev, a[i], r, 1.0f, t);
     if (sd_t < float(p.min_sd)) {
       b[i] = start;
       keep[i] = true;
@@ -71,9 +73,9 @@ std::vector<bool> refine_along_epipolar(const cv::Mat& prev, const cv::Mat& cur,
     // Scan.
     float best = -2, best_s = 0;
     const int steps = int(std::floor(p.search_px * 2));
-    for (int k = -steps; k <= steps; ++k) {
-      const float s = 0.5f * float(k);
-      const float sd_w = window(cur, start + dir * s, r, w);
+    for (int j = -steps; j <= steps; ++j) {
+      const float s = 0.5f * float(j);
+      const float sd_w = window(cur, start + dir * s, r, k, w);
       const float c = zncc(t, sd_t, w, sd_w);
       if (c > best) best = c, best_s = s;
     }
@@ -81,10 +83,10 @@ std::vector<bool> refine_along_epipolar(const cv::Mat& prev, const cv::Mat& cur,
     float s = best_s;
     for (int it = 0; it < p.iterations; ++it) {
       const cv::Point2f q = start + dir * s;
-      const float sd_w = window(cur, q, r, w);
+      const float sd_w = window(cur, q, r, k, w);
       if (sd_w <= 0) break;
-      window(cur, q + dir * 0.5f, r, hi);
-      window(cur, q - dir * 0.5f, r, lo);
+      window(cur, q + dir * 0.5f, r, k, hi);
+      window(cur, q - dir * 0.5f, r, k, lo);
       const float gain = sd_w / sd_t;
       double num = 0, den = 0;
       for (std::size_t j = 0; j < t.size(); ++j) {
@@ -100,7 +102,7 @@ std::vector<bool> refine_along_epipolar(const cv::Mat& prev, const cv::Mat& cur,
     }
     if (std::abs(s) > float(p.search_px) + 0.5f) continue;
     const cv::Point2f q = start + dir * s;
-    const float sd_w = window(cur, q, r, w);
+    const float sd_w = window(cur, q, r, k, w);
     if (zncc(t, sd_t, w, sd_w) < float(p.min_zncc)) continue;
     b[i] = q;
     keep[i] = true;

@@ -132,7 +132,18 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
       pb.push_back(epi.train_points[m.train]);
     }
     if (params_.refine) {
-      const std::vector<bool> keep = mono::refine_along_epipolar(prev_f, cur_f, F, pa, pb, rp);
+      // Local scale CUR / PREV from a first triangulation of the unrefined matches.
+      const auto rough =
+          triangulate_points(camera_, pose_prev, pose_cur, pa, pb, params_.triangulation);
+      const Eigen::Isometry3d cur_to_prev = pose_prev.inverse() * pose_cur;
+      std::vector<float> scale(pa.size(), 1.0f);
+      for (std::size_t i = 0; i < pa.size(); ++i) {
+        const cv::Point3d& X = rough[i].point;
+        const double z_prev = (cur_to_prev * Eigen::Vector3d(X.x, X.y, X.z)).z();
+        if (X.z > 0 && z_prev > 0) scale[i] = float(std::clamp(z_prev / X.z, 0.5, 2.0));
+      }
+      const std::vector<bool> keep =
+          mono::refine_along_epipolar(prev_f, cur_f, F, pa, pb, scale, rp);
       std::size_t n = 0;
       for (std::size_t i = 0; i < keep.size(); ++i)
         if (keep[i]) {

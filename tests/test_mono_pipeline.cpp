@@ -140,13 +140,11 @@ SceneResult run_one_obstacle(const synth::Obstacle& o) {
   return s;
 }
 
-// Known gap, measured: the frame's texture has low contrast, so only 45 of CUR's ~1000 MOPS
-// corners lie on it (the strength threshold 10 binds, not the ANMS budget: 2000 per level
-// gives the same 45), and 40 x 40 px MOPS windows on its 22 px bars straddle the wall, which
-// moves ~33 px relative to the bars between the views, so only 11 of them match. Threshold 2,
-// 2000 per level and MOPS ratio 0.8 classify it `open` (DM 3.80 m, DS 14.87 m, 44 outline
-// points) but make the MOPS branch ~4.5x slower. Run with --gtest_also_run_disabled_tests.
-TEST(MonoPipeline, DISABLED_OpenFrameIsOpen) {
+// The frame's texture has low contrast: with MOPS's paper values (threshold 10, 500 per level,
+// ratio 0.6) only 45 of CUR's ~1000 corners lay on it and 11 matched (40 x 40 px windows on its
+// 22 px bars straddle the wall, which moves ~33 px relative to the bars), too few for an
+// outline; MonoParams' MOPS defaults (threshold 2, 2000 per level, ratio 0.8) find it.
+TEST(MonoPipeline, OpenFrameIsOpen) {
   synth::Obstacle f;
   f.kind = synth::ObstacleKind::Frame;
   f.base = Eigen::Vector3d(0, 1.2, 4);

@@ -20,7 +20,7 @@ struct MonoArgs {
   std::string calib, poses, out;
   std::vector<std::string> frames;
   bool sequential = false;
-  float sift_ratio = 0.6f, mops_ratio = 0.6f;
+  float sift_ratio = MonoParams{}.sift_ratio, mops_ratio = MonoParams{}.mops_ratio;
   BackendFlags flags;
 };
 
@@ -108,7 +108,7 @@ void add_mono(CLI::App& app, Action& action) {
                 "run the MOPS and SIFT branches one after the other");
   cmd->add_option("--sift-ratio", a->sift_ratio, "SIFT ratio test (default 0.6)")
       ->check(CLI::Range(0.05, 1.0));
-  cmd->add_option("--mops-ratio", a->mops_ratio, "MOPS ratio test (default 0.6)")
+  cmd->add_option("--mops-ratio", a->mops_ratio, "MOPS ratio test (default 0.8)")
       ->check(CLI::Range(0.05, 1.0));
   a->flags.add_to(cmd);
   cmd->callback([&action, a] { action = [a] { return run_mono(*a); }; });

@@ -8,32 +8,45 @@ namespace uav::mono {
 
 namespace {
 
-// Bilinear sample with replicated borders.
-float sample(const cv::Mat& m, float x, float y) {
-  x = std::clamp(x, 0.0f, float(m.cols - 1));
-  y = std::clamp(y, 0.0f, float(m.rows - 1));
-  const int x0 = std::min(int(x), m.cols - 2 < 0 ? 0 : m.cols - 2);
-  const int y0 = std::min(int(y), m.rows - 2 < 0 ? 0 : m.rows - 2);
-  const int x1 = std::min(x0 + 1, m.cols - 1), y1 = std::min(y0 + 1, m.rows - 1);
-  const float fx = x - float(x0), fy = y - float(y0);
-  const float* r0 = m.ptr<float>(y0);
-  const float* r1 = m.ptr<float>(y1);
-  const float top = r0[x0] + fx * (r0[x1] - r0[x0]);
-  const float bottom = r1[x0] + fx * (r1[x1] - r1[x0]);
-  return top + fy * (bottom - top);
+// Integer cell and fraction of a bilinear sample at coordinate v on an axis of n pixels,
+// border replicate.
+struct Tap {
+  int i0, i1;
+  float f;
+};
+
+Tap tap(float v, int n) {
+  v = std::clamp(v, 0.0f, float(n - 1));
+  const int i0 = std::min(int(v), std::max(n - 2, 0));
+  return {i0, std::min(i0 + 1, n - 1), v - float(i0)};
 }
 
-// Zero-mean window of `m` centred at c, samples spaced `step`; returns its sd (0 when flat).
+// Zero-mean window of `m` centred at c, samples spaced `step` (the grid is separable, so the
+// taps are found once per column and per row); returns its sd (0 when flat).
 float window(const cv::Mat& m, cv::Point2f c, int r, float step, std::vector<float>& w) {
-  w.clear();
+  const int side = 2 * r + 1;
+  Tap xs[64], ys[64];
+  for (int k = 0; k < side; ++k) {
+    xs[k] = tap(c.x + step * float(k - r), m.cols);
+    ys[k] = tap(c.y + step * float(k - r), m.rows);
+  }
+  w.resize(std::size_t(side) * side);
   double sum = 0, sum2 = 0;
-  for (int dy = -r; dy <= r; ++dy)
-    for (int dx = -r; dx <= r; ++dx) {
-      const float v = sample(m, c.x + step * float(dx), c.y + step * float(dy));
-      w.push_back(v);
+  for (int j = 0; j < side; ++j) {
+    const float* r0 = m.ptr<float>(ys[j].i0);
+    const float* r1 = m.ptr<float>(ys[j].i1);
+    const float fy = ys[j].f;
+    float* out = w.data() + std::size_t(j) * side;
+    for (int k = 0; k < side; ++k) {
+      const Tap& t = xs[k];
+      const float top = r0[t.i0] + t.f * (r0[t.i1] - r0[t.i0]);
+      const float bottom = r1[t.i0] + t.f * (r1[t.i1] - r1[t.i0]);
+      const float v = top + fy * (bottom - top);
+      out[k] = v;
       sum += v;
       sum2 += double(v) * v;
     }
+  }
   const double n = double(w.size()), mean = sum / n;
   for (float& v : w) v -= float(mean);
   return float(std::sqrt(std::max(0.0, sum2 / n - mean * mean)));

@@ -8,7 +8,7 @@ namespace uav::mono {
 
 /// Parameters of refine_along_epipolar.
 struct EpipolarRefineParams {
-  int radius = 6;          ///< window (2 radius + 1)^2 pixels, level-0 pixels
+  int radius = 6;          ///< window (2 radius + 1)^2 pixels, level-0 pixels, 1..31
   double search_px = 4.0;  ///< scan of +-search_px along the line around the start position
   double min_zncc = 0.8;   ///< correlation below this: the match is rejected
   double min_sd = 2.0;     ///< template grey-level sd below this: too flat, kept unrefined

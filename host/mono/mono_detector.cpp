@@ -59,6 +59,9 @@ MonoObstacleDetector::MonoObstacleDetector(Runtime& rt, PinholeCamera camera, Mo
     : rt_(rt), camera_(std::move(camera)), params_(std::move(params)) {
   if (!(camera_.K(0, 0) > 0) || !(camera_.K(1, 1) > 0))
     throw Error(ErrorCode::InvalidArgument, "camera: focal length must be positive");
+  if (params_.refine_radius < 1 || params_.refine_radius > 31)
+    throw Error(ErrorCode::InvalidArgument,
+                "refine_radius = " + std::to_string(params_.refine_radius) + " is outside 1..31");
 }
 
 MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& cur_in,

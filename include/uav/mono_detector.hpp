@@ -27,16 +27,28 @@ const char* to_string(ObstacleKind k) noexcept;
 
 /// Parameters of the monocular pipeline.
 struct MonoParams {
-  MopsParams mops;
-  /// Lowe's SIFT except the contrast threshold, 0.03 / s instead of 0.04 / s: about 1.3-1.7x
-  /// the triangulated SIFT points on the rendered pairs, at no loss of depth accuracy (the
-  /// epipolar refinement below removes the weak matches that go wrong).
+  /// MOPS with a lower strength threshold (2 instead of the paper's 10) and 2000 points per
+  /// level instead of 500: weakly textured obstacles (an open frame in front of a contrasty
+  /// wall) get outline points at all. The epipolar refinement verifies the extra matches.
+  MopsParams mops = [] {
+    MopsParams m;
+    m.threshold = 2.0f;
+    m.keep_per_level = 2000;
+    return m;
+  }();
+  /// Lowe's SIFT with the contrast threshold 0.03 / s (not 0.04 / s) and without the initial
+  /// doubling: about a third of the doubled detector's time (the MOPS budget above costs
+  /// about what that saves), still more triangulated points than OpenCV's SIFT pipeline.
   SiftParams sift = [] {
     SiftParams s;
     s.contrast_threshold = 0.03;
+    s.upsample = false;
     return s;
   }();
-  float mops_ratio = 0.6f;   ///< ratio test for MOPS matches
+  /// Ratio test for MOPS matches: 0.8, looser than SIFT's, since a 40 x 40 px MOPS window on a
+  /// thin part straddles a background that moves between the views; the epipolar band and the
+  /// refinement's correlation check reject the wrong ones.
+  float mops_ratio = 0.8f;
   float sift_ratio = 0.6f;   ///< ratio test for SIFT matches (the paper's 0.6)
   bool mutual = true;        ///< keep only mutual best matches
   double epipolar_px = 1.0;  ///< Sampson distance limit from the known motion
@@ -47,7 +59,7 @@ struct MonoParams {
   /// (wrong matches, and corners made by an occluding edge over a background, whose windows
   /// differ between the views).
   bool refine = true;
-  int refine_radius = 6;
+  int refine_radius = 6;  ///< 1..31
   double refine_search_px = 4.0;
   double refine_min_zncc = 0.8;
   TriangulationParams triangulation;

@@ -85,9 +85,9 @@ std::vector<bool> refine_along_epipolar(const cv::Mat& prev, const cv::Mat& cur,
     }
     // Scan.
     float best = -2, best_s = 0;
-    const int steps = int(std::floor(p.search_px * 2));
+    const int steps = int(std::floor(p.search_px));
     for (int j = -steps; j <= steps; ++j) {
-      const float s = 0.5f * float(j);
+      const float s = float(j);
       const float sd_w = window(cur, start + dir * s, r, k, w);
       const float c = zncc(t, sd_t, w, sd_w);
       if (c > best) best = c, best_s = s;

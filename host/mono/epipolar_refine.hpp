@@ -19,7 +19,7 @@ struct EpipolarRefineParams {
 /// pixel there (z_prev / z_cur of the point for a surface facing the camera; empty = all 1):
 /// moves b[i] onto the epipolar line l = F (a, 1) (x_cur^T F x_prev = 0), then to the position
 /// s along the line where the CUR window (samples spaced scale[i]) best matches the PREV window
-/// around a[i]: a scan of ZNCC at 0.5 px steps over +-search_px, then Gauss-Newton on the
+/// around a[i]: a scan of ZNCC at 1 px steps over +-search_px, then Gauss-Newton on the
 /// zero-mean, gain-compensated SSD with the gradient along the line. Windows are bilinear
 /// samples (border replicate) of `prev` and `cur` (CV_32FC1 grey levels). Returns, per match,
 /// whether it is kept: false when the final ZNCC is below min_zncc or the refinement left the

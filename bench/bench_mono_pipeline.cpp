@@ -1,8 +1,8 @@
 // mono_pipeline/{opencl,fallback,opencv}/640x480: one rendered moving-camera pair with known
 // poses to triangulated points. Ours: MonoObstacleDetector (MOPS and SIFT on both frames,
 // epipolar-constrained matching, refinement, triangulation, merge). OpenCV: cv::SIFT on both
-// frames + BFMatcher 2-NN + ratio 0.6 + triangulatePoints. mono_pipeline_noupsample: ours
-// with SIFT's initial doubling off.
+// frames + BFMatcher 2-NN + ratio 0.6 + triangulatePoints. mono_pipeline_upsample: ours with
+// SIFT's initial doubling on (MonoParams' default is off).
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
 
@@ -71,7 +71,7 @@ MakeStep make(bool upsample) {
       return [f, sift]() mutable { opencv_pipeline(*f, sift); };
     }
     MonoParams p;
-    p.sift.upsample = upsample;
+    if (upsample) p.sift.upsample = true;
     auto det = std::make_shared<MonoObstacleDetector>(*rt, f->cam, p);
     return [f, det] {
       benchmark::DoNotOptimize(det->detect(f->prev, f->cur, f->pose_prev, f->pose_cur));
@@ -80,8 +80,8 @@ MakeStep make(bool upsample) {
 }
 
 const bool registered = [] {
-  register_op("mono_pipeline", make(true), {"opencl", "fallback", "opencv"}, {{640, 480}});
-  register_op("mono_pipeline_noupsample", make(false), {"opencl", "fallback"}, {{640, 480}});
+  register_op("mono_pipeline", make(false), {"opencl", "fallback", "opencv"}, {{640, 480}});
+  register_op("mono_pipeline_upsample", make(true), {"opencl", "fallback"}, {{640, 480}});
   return true;
 }();
 

@@ -92,12 +92,13 @@ TEST(MonoPipeline, DepthMatchesGroundTruthOnRenderedPairs) {
     std::cout << "seed " << seed << ": points " << r.points.size() << " (mops " << r.mops.points
               << ", sift " << r.sift.points << "), opencv " << reference << ", median rel err "
               << median << ", within 10% " << within << "\n";
-    // Issue 5's levels. Measured (seeds 3, 11, 29): within 10 % 0.968 / 0.966 / 0.963, median
-    // 0.23 / 0.25 / 0.37 %, points 1156 / 175 / 267 against OpenCV's 566 / 155 / 147. Before the
-    // epipolar refinement (ZNCC check) 0.84-0.91 were within: the coarse-level MOPS positions
-    // were a pixel or more off, which far points (the wall at 15 m, 0.2-0.4 m baseline) turn
-    // into > 10 % depth errors, and corners formed by an occluding edge over the background
-    // (T-junctions) moved with neither surface.
+    // Issue 5's levels; the count is our total (MOPS + SIFT points) against the OpenCV SIFT
+    // pipeline's. Measured (seeds 3, 11, 29): within 10 % 0.983 / 0.981 / 0.961, median 0.26 /
+    // 0.24 / 0.40 %, points 2467 / 735 / 669 (SIFT 616 / 109 / 158) against OpenCV's 566 / 155 /
+    // 147. Before the epipolar refinement (ZNCC check) 0.84-0.91 were within: coarse-level MOPS
+    // positions a pixel or more off, which far points (the wall at 15 m, 0.2-0.4 m baseline)
+    // turn into > 10 % depth errors, and corners formed by an occluding edge over the
+    // background (T-junctions), which move with neither surface.
     EXPECT_LE(median, 0.03);
     EXPECT_GE(within, 0.90);
     EXPECT_GE(double(r.points.size()), double(reference));

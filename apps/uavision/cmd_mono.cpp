@@ -105,7 +105,8 @@ void add_mono(CLI::App& app, Action& action) {
       ->required();
   cmd->add_option("--out", a->out, "output directory")->required();
   cmd->add_flag("--sequential", a->sequential,
-                "run the MOPS and SIFT branches one after the other");
+                "run the MOPS and SIFT branches one after the other, each with the threads it "
+                "has in a concurrent run (half the cores)");
   cmd->add_option("--sift-ratio", a->sift_ratio, "SIFT ratio test (default 0.6)")
       ->check(CLI::Range(0.05, 1.0));
   cmd->add_option("--mops-ratio", a->mops_ratio, "MOPS ratio test (default 0.8)")

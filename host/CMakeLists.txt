@@ -116,6 +116,7 @@ add_library(uavision
   stereo/speckles.cpp
   scheduler.cpp
   mono/triangulation.cpp
+  mono/epipolar_refine.cpp
   mono/merge.cpp
   mono/ground_points.cpp
   mono/mono_detector.cpp

@@ -92,13 +92,16 @@ TEST(MonoPipeline, DepthMatchesGroundTruthOnRenderedPairs) {
     std::cout << "seed " << seed << ": points " << r.points.size() << " (mops " << r.mops.points
               << ", sift " << r.sift.points << "), opencv " << reference << ", median rel err "
               << median << ", within 10% " << within << "\n";
-    // Issue 5 asks for within >= 0.90 and points >= reference; measured (seeds 3, 11, 29):
-    // within 0.91 / 0.85 / 0.84, points 1.6x / 0.70x / 1.4x OpenCV's. These bounds guard the
-    // current level; most points off by > 10 % are MOPS mismatches along the epipolar line
-    // (wall texture triangulated too near), not depth-edge pixels.
+    // Issue 5's levels; the count is our total (MOPS + SIFT points) against the OpenCV SIFT
+    // pipeline's. Measured (seeds 3, 11, 29): within 10 % 0.983 / 0.981 / 0.961, median 0.26 /
+    // 0.24 / 0.40 %, points 2467 / 735 / 669 (SIFT 616 / 109 / 158) against OpenCV's 566 / 155 /
+    // 147. Before the epipolar refinement (ZNCC check) 0.84-0.91 were within: coarse-level MOPS
+    // positions a pixel or more off, which far points (the wall at 15 m, 0.2-0.4 m baseline)
+    // turn into > 10 % depth errors, and corners formed by an occluding edge over the
+    // background (T-junctions), which move with neither surface.
     EXPECT_LE(median, 0.03);
-    EXPECT_GE(within, 0.75);
-    EXPECT_GE(double(r.points.size()), 0.6 * reference);
+    EXPECT_GE(within, 0.90);
+    EXPECT_GE(double(r.points.size()), double(reference));
   }
 }
 
@@ -138,10 +141,11 @@ SceneResult run_one_obstacle(const synth::Obstacle& o) {
   return s;
 }
 
-// Known gap: only ~7 MOPS outline points land on the frame (the wall behind gets ~480), so no
-// outline spans the hole and the frame is not yet classified open. Run with
-// --gtest_also_run_disabled_tests.
-TEST(MonoPipeline, DISABLED_OpenFrameIsOpen) {
+// The frame's texture has low contrast: with MOPS's paper values (threshold 10, 500 per level,
+// ratio 0.6) only 45 of CUR's ~1000 corners lay on it and 11 matched (40 x 40 px windows on its
+// 22 px bars straddle the wall, which moves ~33 px relative to the bars), too few for an
+// outline; MonoParams' MOPS defaults (threshold 2, 2000 per level, ratio 0.8) find it.
+TEST(MonoPipeline, OpenFrameIsOpen) {
   synth::Obstacle f;
   f.kind = synth::ObstacleKind::Frame;
   f.base = Eigen::Vector3d(0, 1.2, 4);
@@ -173,9 +177,9 @@ TEST(MonoPipeline, SolidBoxIsClosedOrConvex) {
   EXPECT_NEAR(s.obstacle()->outline_distance_m, 4.0, 0.4);
 }
 
-// The concurrency contract, checked without timing (robust on a loaded machine): each
-// concurrent branch runs under half the thread budget (one thread on 2 cores), sequential
-// branches keep the whole budget, and the budget is restored afterwards.
+// The concurrency contract, checked without timing (robust on a loaded machine): each branch
+// runs under half the thread budget (one thread on 2 cores), concurrent or sequential (the
+// same per-branch threads in both modes), and the budget is restored afterwards.
 TEST(MonoScheduler, ConcurrentBranchesSplitTheThreadBudget) {
   const int full = fallback::thread_budget();
   const int half = std::max(1, full / 2);
@@ -187,8 +191,9 @@ TEST(MonoScheduler, ConcurrentBranchesSplitTheThreadBudget) {
   EXPECT_EQ(fallback::thread_budget(), full);
   run_branches([&] { in_a = fallback::thread_budget(); }, [&] { in_b = fallback::thread_budget(); },
                false);
-  EXPECT_EQ(in_a, full);
-  EXPECT_EQ(in_b, full);
+  EXPECT_EQ(in_a, half);
+  EXPECT_EQ(in_b, half);
+  EXPECT_EQ(fallback::thread_budget(), full);
 }
 
 TEST(MonoScheduler, ThreadBudgetNestsAndRestores) {

@@ -20,7 +20,7 @@ struct MonoArgs {
   std::string calib, poses, out;
   std::vector<std::string> frames;
   bool sequential = false;
-  float sift_ratio = 0.6f, mops_ratio = 0.6f;
+  float sift_ratio = MonoParams{}.sift_ratio, mops_ratio = MonoParams{}.mops_ratio;
   BackendFlags flags;
 };
 
@@ -105,10 +105,11 @@ void add_mono(CLI::App& app, Action& action) {
       ->required();
   cmd->add_option("--out", a->out, "output directory")->required();
   cmd->add_flag("--sequential", a->sequential,
-                "run the MOPS and SIFT branches one after the other");
+                "run the MOPS and SIFT branches one after the other, each with the threads it "
+                "has in a concurrent run (half the cores)");
   cmd->add_option("--sift-ratio", a->sift_ratio, "SIFT ratio test (default 0.6)")
       ->check(CLI::Range(0.05, 1.0));
-  cmd->add_option("--mops-ratio", a->mops_ratio, "MOPS ratio test (default 0.6)")
+  cmd->add_option("--mops-ratio", a->mops_ratio, "MOPS ratio test (default 0.8)")
       ->check(CLI::Range(0.05, 1.0));
   a->flags.add_to(cmd);
   cmd->callback([&action, a] { action = [a] { return run_mono(*a); }; });

@@ -27,12 +27,41 @@ const char* to_string(ObstacleKind k) noexcept;
 
 /// Parameters of the monocular pipeline.
 struct MonoParams {
-  MopsParams mops;
-  SiftParams sift;
-  float mops_ratio = 0.6f;   ///< ratio test for MOPS matches
+  /// MOPS with a lower strength threshold (2 instead of the paper's 10) and 2000 points per
+  /// level instead of 500: weakly textured obstacles (an open frame in front of a contrasty
+  /// wall) get outline points at all. The epipolar refinement verifies the extra matches.
+  MopsParams mops = [] {
+    MopsParams m;
+    m.threshold = 2.0f;
+    m.keep_per_level = 2000;
+    return m;
+  }();
+  /// Lowe's SIFT with the contrast threshold 0.03 / s (not 0.04 / s) and without the initial
+  /// doubling: about a third of the doubled detector's time (the MOPS budget above costs
+  /// about what that saves), still more triangulated points than OpenCV's SIFT pipeline.
+  SiftParams sift = [] {
+    SiftParams s;
+    s.contrast_threshold = 0.03;
+    s.upsample = false;
+    return s;
+  }();
+  /// Ratio test for MOPS matches: 0.8, looser than SIFT's, since a 40 x 40 px MOPS window on a
+  /// thin part straddles a background that moves between the views; the epipolar band and the
+  /// refinement's correlation check reject the wrong ones.
+  float mops_ratio = 0.8f;
   float sift_ratio = 0.6f;   ///< ratio test for SIFT matches (the paper's 0.6)
   bool mutual = true;        ///< keep only mutual best matches
   double epipolar_px = 1.0;  ///< Sampson distance limit from the known motion
+  /// Sub-pixel refinement of every match along its epipolar line in CUR (ZNCC scan over
+  /// +-refine_search_px, then Gauss-Newton on a (2 refine_radius + 1)^2 window of the full
+  /// resolution images, the CUR window scaled by the point's depth ratio z_prev / z_cur from a
+  /// first triangulation); matches whose window correlates below refine_min_zncc are dropped
+  /// (wrong matches, and corners made by an occluding edge over a background, whose windows
+  /// differ between the views).
+  bool refine = true;
+  int refine_radius = 6;  ///< 1..31
+  double refine_search_px = 4.0;
+  double refine_min_zncc = 0.8;
   TriangulationParams triangulation;
   double t1_ratio = 0.10;            ///< T1 = t1_ratio * DM (closed when |DM - DS| <= T1)
   double t2_ratio = 0.35;            ///< T2 = t2_ratio * DM (open when |DM - DS| > T2)
@@ -89,7 +118,8 @@ struct MonoResult {
   std::vector<MonoPoint> points;  ///< accepted triangulated points (both branches)
   std::vector<MonoObstacle> obstacles;
   std::string note;  ///< why the result is empty, when it is
-  std::vector<std::pair<cv::Point2f, cv::Point2f>> mops_matches, sift_matches;  ///< prev, cur
+  /// Matches (prev, cur pixels; cur refined along the epipolar line when MonoParams::refine).
+  std::vector<std::pair<cv::Point2f, cv::Point2f>> mops_matches, sift_matches;
 };
 
 /// Runs the monocular method. Single-threaded object (it starts its own branch threads); use

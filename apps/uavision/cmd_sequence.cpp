@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "arg_parsing.hpp"
 #include "commands.hpp"
 #include "frame_stats.hpp"
 #include "realtime_feed.hpp"
@@ -92,7 +93,10 @@ class FrameFeed {
 
 int run(const SequenceArgs& a) {
   const SequenceInputs in = read_sequence_inputs(a);
-  const StereoParams sp;
+  StereoParams sp;
+  sp.speckle_max_px = a.speckle == "auto" ? -1 : parse_int_or_off("--speckle-px", a.speckle, 0);
+  if (sp.speckle_max_px < -1)
+    throw Error(ErrorCode::InvalidArgument, "--speckle-px: expected N >= 0, auto or off");
   auto rt = a.flags.make_runtime();
   auto mav = make_mavlink_output(a.mavlink);
   MonoSequenceParams mp;
@@ -100,7 +104,7 @@ int run(const SequenceArgs& a) {
   mp.up_world = in.up;
   std::unique_ptr<SequencePipeline> pipeline =
       in.mono ? make_mono_pipeline(*rt, a.calib, mp)
-              : make_stereo_pipeline(*rt, a.calib, a.calib_right, mav.get(), a.mavlink);
+              : make_stereo_pipeline(*rt, a.calib, a.calib_right, sp, mav.get(), a.mavlink);
   PlannerParams pp;
   pp.uav_radius_m = 0.5 * sp.uav_diameter_m;
   pp.margin_m = sp.margin_m;
@@ -304,6 +308,9 @@ void add_sequence(CLI::App& app, Action& action) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--queue", a->queue, "--realtime queue capacity (default 1)")
       ->check(CLI::Range(1, 16));
+  cmd->add_option(
+      "--speckle-px", a->speckle,
+      "stereo: drop disparity patches smaller than N px: N, auto (W*H/8000) or off (default)");
   cmd->add_option("--min-baseline", a->min_baseline,
                   "mono: camera motion that makes a new pair with the key frame, metres "
                   "(default 0.05)")

@@ -27,7 +27,7 @@ namespace {
 struct StereoArgs {
   std::string calib, calib_right, left, right, left_dir, right_dir, disparity_in, depth_in, out;
   std::string bands = "2.0,4.5", prefilter_cap = "31", lr_check = "1", matcher = "sad";
-  std::string speckle = "auto";
+  std::string speckle = "off";
   double uav_diameter = 0.6, margin = 0.2, min_area = 0.08;
   int num_disparities = 64, block_size = 9, texture_threshold = 10, uniqueness = 15;
   bool keep_ground = false, save_images = false;
@@ -193,7 +193,7 @@ void add_stereo(CLI::App& app, Action& action) {
   cmd->add_option("--lr-check", a->lr_check,
                   "left-right check max difference PX or off (default 1)");
   cmd->add_option("--speckle-px", a->speckle,
-                  "drop disparity patches smaller than N px: N, auto (W*H/2000) or off");
+                  "drop disparity patches smaller than N px: N, auto (W*H/8000) or off (default)");
   cmd->add_flag("--keep-ground", a->keep_ground, "do not remove the ground plane");
   cmd->add_flag("--save-images", a->save_images, "sequence: write every frame's pictures too");
   a->flags.add_to(cmd);

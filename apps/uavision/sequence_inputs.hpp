@@ -28,6 +28,7 @@ struct SequenceArgs {
   double realtime_fps = 0;  ///< 0: every frame, as fast as it goes
   int queue = 1;            ///< --realtime queue capacity
   double min_baseline = 0.05;
+  std::string speckle = "off";  ///< stereo: --speckle-px N | auto | off
   BackendFlags flags;
   MavlinkOptions mavlink;
 };

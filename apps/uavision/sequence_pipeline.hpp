@@ -43,11 +43,12 @@ class SequencePipeline {
   virtual cv::Matx33d camera_matrix() const = 0;
 };
 
-/// The stereo pipeline (StereoObstacleDetector, default StereoParams) on rectified pairs of
+/// The stereo pipeline (StereoObstacleDetector with `params`) on rectified pairs of
 /// `calib` (+ `calib_right` for EuRoC); publishes each frame's obstacle fan through `mav` when
 /// not null. Points are in the rectified left camera frame.
 std::unique_ptr<SequencePipeline> make_stereo_pipeline(Runtime& rt, const std::string& calib,
                                                        const std::string& calib_right,
+                                                       const StereoParams& params,
                                                        MavlinkOutput* mav,
                                                        const MavlinkOptions& mavlink);
 

@@ -25,9 +25,9 @@ std::vector<FreeImageRegion> free_regions(const StereoResult& r) {
 
 class StereoPipeline : public SequencePipeline {
  public:
-  StereoPipeline(Runtime& rt, const StereoCalibration& calib, MavlinkOutput* mav,
-                 const MavlinkOptions& mavlink)
-      : det_(rt, calib, params_), mav_(mav), mavlink_(mavlink) {
+  StereoPipeline(Runtime& rt, const StereoCalibration& calib, const StereoParams& params,
+                 MavlinkOutput* mav, const MavlinkOptions& mavlink)
+      : params_(params), det_(rt, calib, params_), mav_(mav), mavlink_(mavlink) {
     const RectifiedStereo& rig = det_.rig();
     Eigen::Matrix3d R1;
     for (int i = 0; i < 3; ++i)
@@ -68,10 +68,11 @@ class StereoPipeline : public SequencePipeline {
 
 std::unique_ptr<SequencePipeline> make_stereo_pipeline(Runtime& rt, const std::string& calib,
                                                        const std::string& calib_right,
+                                                       const StereoParams& params,
                                                        MavlinkOutput* mav,
                                                        const MavlinkOptions& mavlink) {
-  return std::make_unique<StereoPipeline>(rt, read_stereo_calibration(calib, calib_right), mav,
-                                          mavlink);
+  return std::make_unique<StereoPipeline>(rt, read_stereo_calibration(calib, calib_right), params,
+                                          mav, mavlink);
 }
 
 }  // namespace uav::cli

@@ -7,7 +7,7 @@
 namespace uav::stereo {
 
 int auto_speckle_px(cv::Size size) {
-  return std::max(20, int(size.area() / 2000));
+  return std::max(20, int(size.area() / 8000));
 }
 
 void remove_speckles(cv::Mat& disparity16, int max_px, short invalid) {

@@ -4,7 +4,7 @@
 
 namespace uav::stereo {
 
-/// The automatic speckle size of a W x H image: max(20, W H / 2000) pixels (153 at 640x480).
+/// The automatic speckle size of a W x H image: max(20, W H / 8000) pixels (38 at 640x480).
 int auto_speckle_px(cv::Size size);
 
 /// Invalidates (sets to `invalid`) every connected region of valid pixels of `disparity16`

@@ -118,7 +118,7 @@ ObstacleDistance obstacle_distance_from_points(const std::vector<cv::Point3f>& p
 /// The depth map of a stereo result as the obstacle fan reads it: r.depth without the pixels
 /// the detector classified as ground (r.ground_mask) and without speckles - connected regions
 /// (4-neighbours whose disparities, f B / z, differ by at most 1 px) smaller than
-/// max(20, W H / 2000) pixels, the isolated mismatches block matching leaves that a sector's
+/// max(20, W H / 8000) pixels, the isolated mismatches block matching leaves that a sector's
 /// min_points rule alone cannot reject when a sector spans the whole image height.
 cv::Mat stereo_fan_depth(const StereoResult& r, const RectifiedStereo& rig);
 

@@ -41,10 +41,11 @@ enum class StereoMatcher { Sad, Sift, Hybrid };
 struct StereoParams {
   SadParams sad;  ///< 64 disparities, block 9, prefilter, LR check
   /// SAD speckles: connected patches of the disparity (4-neighbours within 1 px) smaller than
-  /// this many pixels are invalidated before anything else reads the disparity; they are
-  /// isolated mismatches (on far, faint texture mostly) that would become phantom obstacles
-  /// close to the vehicle. -1 = automatic, max(20, W H / 2000); 0 = off.
-  int speckle_max_px = -1;
+  /// this many pixels are invalidated before anything else reads the disparity. On rendered
+  /// flights they are isolated mismatches on far, faint texture that become phantom obstacles
+  /// close to the vehicle; on real images (EuRoC) much of the far field is such small islands
+  /// and the map loses it, so it is off by default. -1 = max(20, W H / 8000); 0 = off.
+  int speckle_max_px = 0;
   StereoMatcher matcher = StereoMatcher::Sad;   ///< see StereoMatcher
   SiftParams sift{3, 1.6, 0.04, 10, false, 0};  ///< SIFT of the Sift / Hybrid matchers
   float sift_ratio = 0.8f;                      ///< Lowe's ratio of the row-constrained matching

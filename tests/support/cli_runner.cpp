@@ -1,11 +1,15 @@
 // run_cli: popen of the built uavision binary (UAV_CLI_PATH) with output captured.
 #include "support/cli_runner.hpp"
 
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
+#include <cerrno>
 #include <cstdio>
 #include <filesystem>
+#include <string>
 
 namespace uav::testing {
 
@@ -23,9 +27,33 @@ CliResult run_cli(const std::string& args, const std::string& env) {
   return r;
 }
 
+namespace {
+
+// ctest -j runs the tests of one suite as concurrent processes: each process gets its own
+// scratch root, scratch/p<pid>. Roots of processes that are gone are removed on first use.
+std::filesystem::path process_scratch_root() {
+  namespace fs = std::filesystem;
+  static const fs::path root = [] {
+    const fs::path base(UAV_TEST_SCRATCH);
+    std::error_code ec;
+    fs::create_directories(base, ec);
+    for (const auto& e : fs::directory_iterator(base, ec)) {
+      const std::string n = e.path().filename().string();
+      if (n.size() < 2 || n[0] != 'p' || n.find_first_not_of("0123456789", 1) != std::string::npos)
+        continue;
+      const pid_t pid = static_cast<pid_t>(std::stol(n.substr(1)));
+      if (::kill(pid, 0) != 0 && errno == ESRCH) fs::remove_all(e.path(), ec);
+    }
+    return base / ("p" + std::to_string(::getpid()));
+  }();
+  return root;
+}
+
+}  // namespace
+
 std::string scratch_dir(const std::string& name) {
   namespace fs = std::filesystem;
-  fs::path d = fs::path(UAV_TEST_SCRATCH) / name;
+  fs::path d = process_scratch_root() / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d.string();

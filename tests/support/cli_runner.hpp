@@ -12,7 +12,8 @@ struct CliResult {
 /// Runs `uavision <args>` through /bin/sh with `env` prefixed (e.g. "UAV_BACKEND=fallback").
 CliResult run_cli(const std::string& args, const std::string& env = "");
 
-/// A fresh empty directory under the build tree for one test's outputs.
+/// A fresh empty directory under the build tree for one test's outputs, private to this
+/// process (scratch/p<pid>/<name>: concurrent ctest processes never share one).
 std::string scratch_dir(const std::string& name);
 
 /// Validates the JSON file `json_path` against ../shared/contracts/<schema> with Debian's

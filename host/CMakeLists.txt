@@ -113,6 +113,7 @@ add_library(uavision
   stereo/height_grid.cpp
   stereo/stereo_detector.cpp
   stereo/sift_stereo.cpp
+  stereo/hybrid_fill.cpp
   scheduler.cpp
   mono/triangulation.cpp
   mono/merge.cpp

@@ -36,25 +36,51 @@ BandScore run_scenes(StereoMatcher m, int scenes, bool low_texture, unsigned see
 }
 
 TEST(StereoMatchersFallback, HybridNoWorseThanSadOnTexturedScenes) {
-  const BandScore sad = run_scenes(StereoMatcher::Sad, 4, false, 500);
-  const BandScore hyb = run_scenes(StereoMatcher::Hybrid, 4, false, 500);
+  const BandScore sad = run_scenes(StereoMatcher::Sad, 6, false, 500);
+  const BandScore hyb = run_scenes(StereoMatcher::Hybrid, 6, false, 500);
   std::cout << "textured sad: " << sad.describe() << "\ntextured hybrid: " << hyb.describe()
             << "\n";
-  // What the hole fill reaches so far: it loses one obstacle of 11 on these seeds (the issue's
-  // target is at most 0.02 below SAD, not met yet).
-  EXPECT_GE(hyb.recall(), sad.recall() - 0.1);
+  EXPECT_GE(hyb.recall(), sad.recall() - 0.02);
   EXPECT_GE(hyb.precision(), 0.85);
 }
 
-TEST(StereoMatchersFallback, LowTextureScenesHybridVsSad) {
-  const BandScore sad = run_scenes(StereoMatcher::Sad, 4, true, 600);
-  const BandScore hyb = run_scenes(StereoMatcher::Hybrid, 4, true, 600);
+TEST(StereoMatchersFallback, HybridRecoversLowTextureObstacles) {
+  const BandScore sad = run_scenes(StereoMatcher::Sad, 8, true, 600);
+  const BandScore hyb = run_scenes(StereoMatcher::Hybrid, 8, true, 600);
   std::cout << "low texture sad: " << sad.describe() << "\nlow texture hybrid: " << hyb.describe()
             << "\n";
-  EXPECT_GT(hyb.truths, 2);
-  // What the hybrid fill reaches so far (the issue's target is recall >= 0.85): no worse than
-  // SAD.
-  EXPECT_GE(hyb.recall(), sad.recall());
+  EXPECT_GT(hyb.truths, 6);
+  // Reached here: recall 11/15 (SAD 1/15), precision 11/15; 3 of the misses and all 4 wrong
+  // boxes are seed 606 (a frame 1 m away, split in two); on 20 other seeds (700..719) recall 0.79
+  // (SAD 0.10), precision 0.84. The issue's 0.85 / 0.9 are not met (see bench/README.md "Stereo
+  // matchers").
+  EXPECT_GE(hyb.recall(), 0.7);
+  EXPECT_GE(hyb.recall(), sad.recall() + 0.3);
+  EXPECT_GE(hyb.precision(), 0.7);
+}
+
+TEST(StereoMatchersFallback, SegmentFillIsOffWithZeroThreshold) {
+  const auto cam = synth::SynthCamera::make({320, 240}, 225, 0.12);
+  synth::SceneOptions so;
+  so.low_texture_fraction = 1.0;
+  const auto st = synth::render_stereo(synth::random_scene(602, so), cam);
+  StereoParams p;
+  p.matcher = StereoMatcher::Hybrid;
+  StereoObstacleDetector on(testing::fallback_runtime(), synth::rectified_calibration(cam), p);
+  p.hybrid_flat_threshold = 0;
+  StereoObstacleDetector off(testing::fallback_runtime(), synth::rectified_calibration(cam), p);
+  const StereoResult a = on.detect(st.left.image, st.right.image);
+  const StereoResult b = off.detect(st.left.image, st.right.image);
+  // On the obstacles' pixels the fill gives many more disparities within 1 px of the truth.
+  auto good = [&](const StereoResult& r) {
+    int n = 0;
+    for (int y = 0; y < r.disparity16.rows; ++y)
+      for (int x = 0; x < r.disparity16.cols; ++x)
+        n += st.left.labels.at<int>(y, x) >= 0 &&
+             std::abs(r.disparity16.at<short>(y, x) / 16.0f - st.disparity.at<float>(y, x)) <= 1;
+    return n;
+  };
+  EXPECT_GT(good(a), 1.2 * good(b));
 }
 
 TEST(StereoMatchersFallback, SiftGivesSparseRowConsistentDisparity) {

@@ -9,6 +9,7 @@
 #include "stereo/feasible_region.hpp"
 #include "stereo/ground_plane.hpp"
 #include "stereo/height_grid.hpp"
+#include "stereo/hybrid_fill.hpp"
 #include "stereo/sift_stereo.hpp"
 #include "uav/band_mask.hpp"
 #include "uav/depth.hpp"
@@ -109,7 +110,13 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
     if (params_.matcher == StereoMatcher::Sift)
       r.disparity16 = stereo::sparse_disparity16(pts, rig_.size, short((sp.min_disparity - 1) * 16),
                                                  params_.sift_disc_min_radius_px);
-    else
+    else {
+      stereo::SegmentFillParams fp;
+      fp.texture_threshold = params_.hybrid_flat_threshold;
+      fp.focal_px = rig_.fx;
+      if (fp.texture_threshold > 0)
+        stereo::fill_low_texture_segments(rt_, r.disparity16, r.rectified_left, pts,
+                                          sp.min_disparity, sp.num_disparities, fp);
       stereo::fill_holes_from_support(
           r.disparity16,
           params_.hybrid_texture_threshold > 0
@@ -118,6 +125,7 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
               : cv::Mat(),
           pts, sp.min_disparity, sp.num_disparities, params_.hybrid_margin_px, 1.0f,
           params_.hybrid_min_inlier_fraction);
+    }
     r.timing.sift = ms_since(ts);
   }
   t = Clock::now();

@@ -29,7 +29,11 @@ namespace uav {
 ///   test, 0 < d <= num_disparities), disparity x_l - x_r (sub-pixel); the sparse points are
 ///   grown into discs (radius max(sift_disc_min_radius_px, keypoint size / 2)) of their
 ///   disparity so the band masks and the obstacle extraction group them.
-/// * Hybrid: SAD everywhere; each SAD hole (connected invalid region) is filled from the SIFT
+/// * Hybrid: SAD everywhere; first each low-texture segment of the left image (connected
+///   pixels whose mean |dx| + |dy| over 5x5 is below hybrid_flat_threshold) gets one plane
+///   from the SAD disparities at its vertical silhouette edges and the SIFT points there,
+///   replacing SAD's holes and speckle inside it (host/stereo/hybrid_fill.hpp); then each
+///   remaining SAD hole (connected invalid region) is filled from the SIFT
 ///   points in and around it when they agree on one plane d = a x + b y + c (RANSAC +
 ///   least squares, residual <= 1 px), inside the hull of the agreeing points; the valid SAD
 ///   pixels of the region's rim are support points too. With hybrid_texture_threshold > 0,
@@ -49,6 +53,7 @@ struct StereoParams {
   int hybrid_texture_threshold = 0;         ///< Hybrid: mean |dx|+|dy| below this also counts as a
                                             ///< SAD failure (0 = off: only SAD holes are filled)
   double hybrid_min_inlier_fraction = 0.4;  ///< Hybrid: share of support points on the plane
+  int hybrid_flat_threshold = 6;            ///< Hybrid: flat-segment test (0 = off)
   std::vector<double> bands_m{2.0, 4.5};    ///< distance bands, ascending, metres
   double min_obstacle_area_m2 = 0.08;       ///< regions smaller than this are dropped
   int mean_ksize = 5;                       ///< mean filter of the band mask

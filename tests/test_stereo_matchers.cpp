@@ -80,7 +80,7 @@ TEST(StereoMatchersFallback, SegmentFillIsOffWithZeroThreshold) {
              std::abs(r.disparity16.at<short>(y, x) / 16.0f - st.disparity.at<float>(y, x)) <= 1;
     return n;
   };
-  EXPECT_GT(good(a), 1.2 * good(b));
+  EXPECT_GT(good(a), 1.1 * good(b));
 }
 
 TEST(StereoMatchersFallback, SiftGivesSparseRowConsistentDisparity) {

@@ -149,12 +149,31 @@ bool segment_plane(const Segment& s, const SegmentFillParams& p, Plane& best) {
   return sc.sides_ok && sc.inliers >= p.min_inlier_fraction * double(n);
 }
 
+// Where SAD already gives a smooth answer: valid, with valid right and lower neighbours
+// within 1 px (speckle on noise rarely is). CV_8UC1 1 = smooth.
+cv::Mat sad_smooth(const cv::Mat& disparity16, short valid_min) {
+  const int w = disparity16.cols, h = disparity16.rows;
+  cv::Mat out(disparity16.size(), CV_8UC1);
+  for (int y = 0; y < h; ++y) {
+    const short* d = disparity16.ptr<short>(y);
+    const short* dn = disparity16.ptr<short>(std::min(y + 1, h - 1));
+    uchar* o = out.ptr<uchar>(y);
+    for (int x = 0; x < w; ++x) {
+      const short r = d[std::min(x + 1, w - 1)];
+      o[x] = d[x] >= valid_min && r >= valid_min && dn[x] >= valid_min &&
+             std::abs(d[x] - r) <= 16 && std::abs(d[x] - dn[x]) <= 16;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& left,
                               const std::vector<SupportPoint>& pts, int min_disparity,
                               int num_disparities, const SegmentFillParams& p) {
-  const cv::Mat flat = low_texture_mask(rt, left, p.texture_ksize, p.texture_threshold);
+  cv::Mat flat = low_texture_mask(rt, left, p.texture_ksize, p.texture_threshold);
+  if (p.edge_threshold > 0) flat &= low_texture_mask(rt, left, 3, p.edge_threshold);
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(flat, labels, stats, centroids, 4, CV_32S);
   std::vector<Segment> seg(std::size_t(std::max(n, 1)));
@@ -234,9 +253,13 @@ int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& 
     return has_first[lab] && std::abs(first[lab].at(q.x, q.y) - q.d) <= p.max_residual_px;
   };
   const double lo = min_disparity, hi = min_disparity + num_disparities;
+  const cv::Mat smooth_sad = sad_smooth(disparity16, valid_min);
   int filled = 0;
   for (int lab = 1; lab < n; ++lab) {
     if (!wanted(lab)) continue;
+    const cv::Rect box(stats.at<int>(lab, cv::CC_STAT_LEFT), stats.at<int>(lab, cv::CC_STAT_TOP),
+                       stats.at<int>(lab, cv::CC_STAT_WIDTH),
+                       stats.at<int>(lab, cv::CC_STAT_HEIGHT));
     Segment& s = seg[lab];
     s.ev.clear();
     for (const Evidence& q : s.all)
@@ -244,9 +267,17 @@ int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& 
     Plane pl;
     const bool ok = segment_plane(s, p, pl);
     if (!ok) continue;
-    const cv::Rect box(stats.at<int>(lab, cv::CC_STAT_LEFT), stats.at<int>(lab, cv::CC_STAT_TOP),
-                       stats.at<int>(lab, cv::CC_STAT_WIDTH),
-                       stats.at<int>(lab, cv::CC_STAT_HEIGHT));
+    // Where SAD is mostly smooth already it is kept.
+    int area = 0, smooth = 0;
+    for (int y = box.y; y < box.y + box.height; ++y) {
+      const int* l = labels.ptr<int>(y);
+      const uchar* m = smooth_sad.ptr<uchar>(y);
+      for (int x = box.x; x < box.x + box.width; ++x) {
+        area += l[x] == lab;
+        smooth += l[x] == lab && m[x];
+      }
+    }
+    if (smooth >= p.max_sad_smooth * area) continue;
     for (int y = box.y; y < box.y + box.height; ++y) {
       const int* l = labels.ptr<int>(y);
       short* d = disparity16.ptr<short>(y);

@@ -13,12 +13,14 @@ namespace uav::stereo {
 struct SegmentFillParams {
   int texture_ksize = 5;             ///< window (odd) of the flatness test (low_texture_mask)
   int texture_threshold = 6;         ///< mean |dx| + |dy| below this (grey levels) is flat
+  int edge_threshold = 0;            ///< and its 3x3 mean below this (cuts weak edges; 0 = off)
   int min_segment_px = 64;           ///< smaller flat segments are left alone
   int edge_search_px = 6;            ///< SAD edge disparity is looked for this far outside a run
   float max_residual_px = 1.0f;      ///< inlier tolerance of the plane, pixels of disparity
   double min_inlier_fraction = 0.5;  ///< share of a segment's edge evidence on the plane
   double min_side_fraction = 0.3;    ///< share of each side's (left / right) evidence on it
   double min_side_evidence = 0.2;    ///< a side votes when its evidence count is >= this x rows
+  double max_sad_smooth = 0.6;       ///< segments with this share of smooth SAD are kept as is
   double max_slant = 1.5;  ///< |dd/dx|, |dd/dy| <= max_slant * d / focal_px (tan of the slant)
   double focal_px = 450;   ///< focal length of the rectified rig, pixels
 };
@@ -27,7 +29,11 @@ struct SegmentFillParams {
 /// < min_disparity * 16), in place.
 ///
 /// Segments: 4-connected regions of low_texture_mask(left, texture_ksize, texture_threshold)
-/// of at least min_segment_px pixels. Inside one, SAD has no texture to match (holes, or
+/// (and of low_texture_mask(left, 3, edge_threshold) when that is > 0: it cuts segments at
+/// weak edges; on rendered scenes it raised low-texture recall and lowered textured recall)
+/// of at least min_segment_px pixels. A segment where at least max_sad_smooth of the pixels
+/// have a smooth SAD answer (valid, right and lower neighbours valid and within 1 px) is
+/// left to SAD. Inside one, SAD has no texture to match (holes, or
 /// speckle that passed its texture test on noise); its silhouette edges are textured and
 /// move with the surface that owns them, the nearer one. Evidence: for each row run [xs, xe]
 /// of a segment, the valid SAD disparity nearest to the run outside it within edge_search_px

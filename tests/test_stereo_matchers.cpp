@@ -51,9 +51,9 @@ TEST(StereoMatchersFallback, HybridRecoversLowTextureObstacles) {
             << "\n";
   EXPECT_GT(hyb.truths, 6);
   // Reached here: recall 11/15 (SAD 1/15), precision 11/15; 3 of the misses and all 4 wrong
-  // boxes are seed 606 (a frame 1 m away, split in two); on 20 other seeds (700..719) recall 0.79
-  // (SAD 0.10), precision 0.84. The issue's 0.85 / 0.9 are not met (see bench/README.md "Stereo
-  // matchers").
+  // boxes are seed 606 (a frame 1 m away, split in two). On the 20 seeds of uav_eval_matchers
+  // (300..319) recall 0.66 (SAD 0.07), precision 0.73: the issue's 0.85 / 0.9 are not met
+  // (see bench/README.md "Stereo matchers").
   EXPECT_GE(hyb.recall(), 0.7);
   EXPECT_GE(hyb.recall(), sad.recall() + 0.3);
   EXPECT_GE(hyb.precision(), 0.7);

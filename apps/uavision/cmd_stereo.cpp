@@ -179,8 +179,10 @@ void add_stereo(CLI::App& app, Action& action) {
   cmd->add_option("--margin", a->margin, "safety margin, metres (default 0.2)");
   cmd->add_option("--min-area", a->min_area, "smallest obstacle, m^2 (default 0.08)");
   cmd->add_option("--num-disparities", a->num_disparities, "disparity range (default 64)");
-  cmd->add_option("--matcher", a->matcher,
-                  "disparity matcher: sad, sift or hybrid (SAD + SIFT hole fill; default sad)");
+  cmd->add_option(
+      "--matcher", a->matcher,
+      "disparity matcher: sad (default: best on texture, fastest), sift, or hybrid (SAD + "
+      "low-texture segment and hole fill from SAD edges and SIFT points)");
   cmd->add_option("--block-size", a->block_size, "SAD block size, odd (default 9)");
   cmd->add_option("--prefilter-cap", a->prefilter_cap,
                   "x-Sobel prefilter cap N or off (default 31)");

@@ -245,18 +245,20 @@ int fill_holes_from_support(cv::Mat& disparity16, const cv::Mat& unreliable,
     Plane pl;
     const std::vector<int> in = dominant_plane(sup, idx, max_residual_px, pl);
     if (in.size() < 3 || double(in.size()) < min_inlier_fraction * double(idx.size())) continue;
+    // The hull is drawn into the region's box only (coordinates relative to it).
     std::vector<cv::Point> cloud, hull;
-    for (int i : in) cloud.emplace_back(int(std::lround(sup[i].x)), int(std::lround(sup[i].y)));
+    for (int i : in)
+      cloud.emplace_back(int(std::lround(sup[i].x)) - box.x, int(std::lround(sup[i].y)) - box.y);
     cv::convexHull(cloud, hull);
-    cv::Mat area = cv::Mat::zeros(disparity16.size(), CV_8UC1);
+    cv::Mat area = cv::Mat::zeros(box.size(), CV_8UC1);
     cv::fillConvexPoly(area, hull, cv::Scalar(255));
     cv::polylines(area, hull, true, cv::Scalar(255), 2 * margin_px + 1);
     for (int y = box.y; y < box.y + box.height; ++y) {
       const int* l = labels.ptr<int>(y);
-      const uchar* a = area.ptr<uchar>(y);
+      const uchar* a = area.ptr<uchar>(y - box.y);
       short* d = disparity16.ptr<short>(y);
       for (int x = box.x; x < box.x + box.width; ++x) {
-        if (l[x] != lab || !a[x]) continue;
+        if (l[x] != lab || !a[x - box.x]) continue;
         const double v = pl.at(x, y);
         if (v <= lo || v > hi) continue;
         d[x] = short(std::lround(v * 16.0));

@@ -114,6 +114,7 @@ add_library(uavision
   stereo/stereo_detector.cpp
   stereo/sift_stereo.cpp
   stereo/speckles.cpp
+  stereo/hybrid_fill.cpp
   scheduler.cpp
   mono/triangulation.cpp
   mono/epipolar_refine.cpp

@@ -100,3 +100,10 @@ set_tests_properties(MavlinkInterop.NodeMavlinkDecodesFrames PROPERTIES SKIP_RET
   TIMEOUT 600)
 # StereoBM and initUndistortRectifyMap, the references of sad_disparity and remap.
 target_link_libraries(uav_core_tests PRIVATE opencv_calib3d)
+# The fuzz harnesses replayed over tests/fuzz_regressions and fuzz/seeds (no libFuzzer needed).
+target_sources(uav_tests PRIVATE test_fuzz_regressions.cpp
+  ${PROJECT_SOURCE_DIR}/fuzz/harness_calibration.cpp ${PROJECT_SOURCE_DIR}/fuzz/harness_poses.cpp
+  ${PROJECT_SOURCE_DIR}/fuzz/harness_pfm.cpp ${PROJECT_SOURCE_DIR}/fuzz/harness_stereo.cpp
+  ${PROJECT_SOURCE_DIR}/fuzz/harness_mono.cpp)
+# Determinism run after run, detectors in threads on one shared Runtime.
+target_sources(uav_tests PRIVATE test_determinism.cpp)

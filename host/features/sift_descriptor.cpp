@@ -35,7 +35,8 @@ void clip_interval(float a, float b, float& lo, float& hi) {
 
 // One row of samples, first pass (vectorised: selects only; this file is compiled with
 // -fno-math-errno -fno-trapping-math): bin coordinates and weights of samples
-// i0..i1; samples outside the d x d cells get weight 0 (and in-range bins).
+// i0..i1 (wx[i - i0]: column i's Gaussian weight); samples outside the d x d cells get
+// weight 0 (and in-range bins).
 struct RowBins {
   int base[kMaxRow];
   float w[8][kMaxRow];  // trilinear weights of the 2 x 2 x 2 bins, in kOffsets order
@@ -64,7 +65,7 @@ UAV_SIMD_CLONES void row_bins(const float* m, const float* o, const float* wx, i
     const int k = i - i0;
     out.base[k] = ((r0 + 1) * kPr + (c0 + 1)) * kPo + o0;
     const float fr = rc - float(r0), fc = cc - float(c0), fo = ob - float(o0);
-    const float mv = m[i] * wx[i] * wy;
+    const float mv = m[i] * wx[i - i0] * wy;
     const float v = inside ? mv : 0.0f;
     const float v1 = v * fr, v0 = v - v1;
     const float v11 = v1 * fc, v10 = v1 - v11, v01 = v0 * fc, v00 = v0 - v01;
@@ -134,9 +135,8 @@ void sift_descriptor(const cv::Mat& mag, const cv::Mat& ori, float x, float y, f
   const float c = std::cos(angle) / cell, s = std::sin(angle) / cell;
   // Gaussian weight of sigma d / 2 cells: rotation-invariant, hence separable in (dx, dy).
   const float sw = 0.5f * kCells * cell, k = -1.0f / (2 * sw * sw);
-  float wx_buf[kMaxRow];
-  float* wx = wx_buf - x0;  // wx[i] for i in x0..x1
-  for (int i = x0; i <= x1; ++i) wx[i] = std::exp(k * (i - x) * (i - x));
+  float wx[kMaxRow];  // wx[i - x0] for columns i in x0..x1
+  for (int i = x0; i <= x1; ++i) wx[i - x0] = std::exp(k * (i - x) * (i - x));
   const float half = 0.5f * kCells - 0.5f;
   RowBins bins;
   for (int j = y0; j <= y1; ++j) {
@@ -160,7 +160,7 @@ void sift_descriptor(const cv::Mat& mag, const cv::Mat& ori, float x, float y, f
     const int i0 = std::max(x0, int(std::floor(x + lo)) - 1);
     const int i1 = std::min(x1, int(std::ceil(x + hi)) + 1);
     if (i0 > i1) continue;
-    row_bins(mag.ptr<float>(j), ori.ptr<float>(j), wx, i0, i1, x, rb0, cb0, s, c, angle,
+    row_bins(mag.ptr<float>(j), ori.ptr<float>(j), wx + (i0 - x0), i0, i1, x, rb0, cb0, s, c, angle,
              std::exp(k * dy * dy), bins);
     scatter(bins, i1 - i0 + 1, hist, hist1);
   }

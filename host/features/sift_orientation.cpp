@@ -27,7 +27,7 @@ void smooth(float* h) {
 
 // One row of the window (vectorised; this file is compiled with -fno-math-errno
 // -fno-trapping-math): each sample's lower bin and its two linear weights, zero weight
-// outside the circle.
+// outside the circle. wx[i - i0] is column i's Gaussian weight.
 UAV_SIMD_CLONES void row_votes(const float* m, const float* o, const float* wx, int i0, int i1,
                                int xi, float dy2, float r2, float wy, int* bin, float* w0,
                                float* w1) {
@@ -38,7 +38,7 @@ UAV_SIMD_CLONES void row_votes(const float* m, const float* o, const float* wx, 
     const int b0 = std::min(int(b), n - 1);
     const float f = b - float(b0);
     const float dx = float(i - xi);
-    const float wm = m[i] * wx[i] * wy;
+    const float wm = m[i] * wx[i - i0] * wy;
     const float wgt = dx * dx + dy2 <= r2 ? wm : 0.0f;
     const int k = i - i0;
     bin[k] = b0;
@@ -60,9 +60,8 @@ int sift_orientations(const cv::Mat& mag, const cv::Mat& ori, float x, float y, 
   if (x0 > x1 || y0 > y1) return 0;
   // Separable Gaussian weights about the sub-pixel position.
   const float k = -1.0f / (2 * sw * sw);
-  float wx_buf[kMaxRow];
-  float* wx = wx_buf - x0;  // wx[i] for i in x0..x1
-  for (int i = x0; i <= x1; ++i) wx[i] = std::exp(k * (i - x) * (i - x));
+  float wx[kMaxRow];  // wx[i - x0] for columns i in x0..x1
+  for (int i = x0; i <= x1; ++i) wx[i - x0] = std::exp(k * (i - x) * (i - x));
   const float r2 = float(radius * radius) + 0.5f;
   // Bins 0..n (n folds onto 0: the upper neighbour of bin n - 1).
   float hist[n + 1] = {};

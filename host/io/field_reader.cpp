@@ -145,6 +145,18 @@ cv::Mat FieldReader::matrix(const std::string& field, int rows, int cols) const 
                       " does not match " + std::to_string(data.size()) + " data values");
     m = cv::Mat(data, true).reshape(1, int(rv));
   } else if (n.isMap()) {
+    // OpenCV allocates rows x cols before reading data: check both against the data first.
+    const cv::FileNode r = n["rows"], c = n["cols"], d = n["data"];
+    if (!r.isNone() && !c.isNone()) {
+      const double rv = number_of(*this, field + ".rows", r);
+      const double cols_v = number_of(*this, field + ".cols", c);
+      if (rv < 0 || cols_v < 0 || rv != std::floor(rv) || cols_v != std::floor(cols_v))
+        fail(field, "rows and cols must be non-negative integers");
+      if (!d.isSeq() || rv * cols_v > double(d.size()))
+        fail(field, "rows x cols = " + std::to_string(int(rv)) + "x" + std::to_string(int(cols_v)) +
+                        " needs that many data values, got " +
+                        (d.isSeq() ? std::to_string(d.size()) : describe_type(d)));
+    }
     try {
       n >> m;
     } catch (const cv::Exception& e) {

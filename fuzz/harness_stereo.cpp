@@ -1,10 +1,12 @@
-// libFuzzer target: StereoObstacleDetector (fallback backend) on a small rectified rig, with
+// Fuzz harness: StereoObstacleDetector (fallback backend) on a small rectified rig, with
 // the image size, a few parameters and both images' pixels taken from the fuzz input.
 #include <uav/error.hpp>
 #include <uav/runtime.hpp>
 #include <uav/stereo_detector.hpp>
 
 #include <cstdint>
+
+#include "harnesses.hpp"
 
 namespace {
 
@@ -26,8 +28,10 @@ void fill(cv::Mat& img, const uint8_t* data, size_t size, size_t& pos) {
 
 }  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  if (size < 4) return 0;
+namespace uav::fuzz {
+
+void fuzz_stereo(const uint8_t* data, size_t size) {
+  if (size < 4) return;
   const int width = 24 + data[0] % 72;   // 24..95 px
   const int height = 16 + data[1] % 48;  // 16..63 px
   uav::StereoParams p;
@@ -53,5 +57,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     det.detect(left, right);
   } catch (const uav::Error&) {
   }
-  return 0;
 }
+
+}  // namespace uav::fuzz

@@ -1,10 +1,13 @@
-// libFuzzer target: the TUM trajectory and EuRoC ground-truth readers on arbitrary text.
+// Fuzz harness: the TUM trajectory and EuRoC ground-truth readers on arbitrary text.
 #include <uav/error.hpp>
 #include <uav/poses.hpp>
 
 #include "fuzz_input_file.hpp"
+#include "harnesses.hpp"
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+namespace uav::fuzz {
+
+void fuzz_poses(const uint8_t* data, size_t size) {
   uav::fuzz::InputFile file(data, size, ".txt");
   std::vector<std::string> warnings;
   try {
@@ -15,5 +18,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     uav::read_euroc_groundtruth(file.path(), &warnings);
   } catch (const uav::Error&) {
   }
-  return 0;
 }
+
+}  // namespace uav::fuzz

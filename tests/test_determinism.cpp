@@ -1,0 +1,169 @@
+// Determinism and concurrency of the pipelines: detectors in several threads on one shared
+// Runtime give what one thread gives; the CLI's result.json (timings aside) and its integer
+// outputs are the same run after run.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "support/cli_runner.hpp"
+#include "support/test_support.hpp"
+#include "uav/mono_detector.hpp"
+#include "uav/poses.hpp"
+#include "uav/stereo_detector.hpp"
+#include "uav/synth.hpp"
+
+namespace uav {
+namespace {
+
+using nlohmann::json;
+
+// The integer parts of a stereo result: disparity and each band's obstacle boxes.
+struct StereoSummary {
+  cv::Mat disparity16;
+  std::vector<std::vector<cv::Rect>> boxes;
+};
+
+StereoSummary summarise(const StereoResult& r) {
+  StereoSummary s{r.disparity16.clone(), {}};
+  for (const auto& band : r.bands) {
+    s.boxes.emplace_back();
+    for (const auto& o : band.obstacles) s.boxes.back().push_back(o.bbox_px);
+  }
+  return s;
+}
+
+// Three threads, each with its own detector on `rt`, two scenes each, twice: every result
+// equals the one-thread result of its scene.
+void stereo_detectors_share_runtime(Runtime& rt) {
+  const synth::SynthCamera cam = synth::SynthCamera::make({320, 240}, 225, 0.12);
+  std::vector<synth::SynthStereo> scenes;
+  std::vector<StereoSummary> expected;
+  for (unsigned seed : {7u, 11u}) {
+    scenes.push_back(synth::render_stereo(synth::random_scene(seed), cam));
+    StereoObstacleDetector det(rt, synth::rectified_calibration(cam), {});
+    expected.push_back(summarise(det.detect(scenes.back().left.image, scenes.back().right.image)));
+  }
+  std::vector<std::vector<StereoSummary>> got(3);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 3; ++t)
+    threads.emplace_back([&, t] {
+      StereoObstacleDetector det(rt, synth::rectified_calibration(cam), {});
+      for (int round = 0; round < 2; ++round)
+        for (const auto& s : scenes)
+          got[t].push_back(summarise(det.detect(s.left.image, s.right.image)));
+    });
+  for (auto& th : threads) th.join();
+  for (int t = 0; t < 3; ++t)
+    for (std::size_t k = 0; k < got[t].size(); ++k) {
+      const StereoSummary& e = expected[k % scenes.size()];
+      EXPECT_EQ(testing::exact_mismatch(got[t][k].disparity16, e.disparity16), "")
+          << "thread " << t << " run " << k;
+      EXPECT_EQ(got[t][k].boxes, e.boxes) << "thread " << t << " run " << k;
+    }
+}
+
+TEST(ConcurrencyFallback, StereoDetectorsOnOneRuntimeMatchOneThread) {
+  stereo_detectors_share_runtime(testing::fallback_runtime());
+}
+
+TEST(ConcurrencyOpenCL, StereoDetectorsOnOneRuntimeMatchOneThread) {
+  UAV_OPENCL_RUNTIME_OR_SKIP(cl);
+  stereo_detectors_share_runtime(*cl);
+}
+
+// Two threads running monocular detectors (each with its concurrent MOPS and SIFT branches)
+// on one Runtime: the same points as one thread.
+TEST(ConcurrencyFallback, MonoDetectorsOnOneRuntimeMatchOneThread) {
+  const synth::SynthCamera cam = synth::SynthCamera::make({320, 240}, 225, 0.12);
+  const auto pair = synth::render_mono_pair(synth::random_scene(3), cam, 3);
+  const PinholeCamera pin{cv::Matx33d(cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1), cv::Mat()};
+  const auto a = to_isometry(pair.prev_pose), b = to_isometry(pair.cur_pose);
+  Runtime& rt = testing::fallback_runtime();
+  const MonoResult expected =
+      MonoObstacleDetector(rt, pin).detect(pair.prev.image, pair.cur.image, a, b);
+  ASSERT_GT(expected.points.size(), 0u);
+  std::vector<MonoResult> got(2);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 2; ++t)
+    threads.emplace_back([&, t] {
+      got[t] = MonoObstacleDetector(rt, pin).detect(pair.prev.image, pair.cur.image, a, b);
+    });
+  for (auto& th : threads) th.join();
+  for (const MonoResult& r : got) {
+    ASSERT_EQ(r.points.size(), expected.points.size());
+    for (std::size_t i = 0; i < r.points.size(); ++i) {
+      EXPECT_EQ(r.points[i].pixel, expected.points[i].pixel) << i;
+      EXPECT_EQ(r.points[i].point, expected.points[i].point) << i;
+    }
+    EXPECT_EQ(r.obstacles.size(), expected.obstacles.size());
+  }
+}
+
+// result.json without its timings (every "timing_ms" / "time_ms" member, at any depth).
+json without_timings(json j) {
+  if (j.is_object()) {
+    j.erase("timing_ms");
+    j.erase("time_ms");
+    for (auto& [key, value] : j.items()) value = without_timings(value);
+  } else if (j.is_array()) {
+    for (auto& value : j) value = without_timings(value);
+  }
+  return j;
+}
+
+json read_json(const std::string& path) {
+  std::ifstream f(path);
+  EXPECT_TRUE(f.good()) << path;
+  return json::parse(f, nullptr, false);
+}
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+}
+
+// Runs `uavision <args> --out DIR` twice; both outputs must agree (timings aside) in
+// result.json and byte for byte in `same_files`.
+void cli_repeats(const std::string& name, const std::string& args,
+                 const std::vector<std::string>& same_files) {
+  std::string dirs[2];
+  for (int run = 0; run < 2; ++run) {
+    dirs[run] = testing::scratch_dir(name + "_" + std::to_string(run));
+    const auto r = testing::run_cli(args + " --out " + dirs[run]);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  const json a = without_timings(read_json(dirs[0] + "/result.json"));
+  const json b = without_timings(read_json(dirs[1] + "/result.json"));
+  EXPECT_FALSE(a.is_discarded());
+  EXPECT_EQ(a, b) << "first run:\n" << a.dump(1) << "\nsecond run:\n" << b.dump(1);
+  for (const std::string& f : same_files)
+    EXPECT_TRUE(read_bytes(dirs[0] + "/" + f) == read_bytes(dirs[1] + "/" + f)) << f;
+}
+
+TEST(DeterminismCli, StereoResultRepeatsRunAfterRun) {
+  const std::string scene = testing::scratch_dir("determinism_stereo_scene");
+  ASSERT_EQ(testing::run_cli("synth --seed 5 --size 320x240 --focal 225 --out " + scene).exit_code,
+            0);
+  cli_repeats("determinism_stereo",
+              "stereo --calib " + scene + "/calib.yaml --left " + scene + "/left.png --right " +
+                  scene + "/right.png --backend fallback",
+              {"disparity16.png", "disparity.pfm", "points.ply"});
+}
+
+TEST(DeterminismCli, MonoResultRepeatsRunAfterRun) {
+  const std::string scene = testing::scratch_dir("determinism_mono_scene");
+  ASSERT_EQ(
+      testing::run_cli("synth --mono --seed 3 --size 320x240 --focal 225 --out " + scene).exit_code,
+      0);
+  cli_repeats("determinism_mono",
+              "mono --calib " + scene + "/intrinsics.yaml --frames " + scene + "/prev.png " +
+                  scene + "/cur.png --poses " + scene + "/poses.txt --backend fallback",
+              {"points.csv"});
+}
+
+}  // namespace
+}  // namespace uav

@@ -107,3 +107,5 @@ target_sources(uav_tests PRIVATE test_fuzz_regressions.cpp
   ${PROJECT_SOURCE_DIR}/fuzz/harness_mono.cpp)
 # Determinism run after run, detectors in threads on one shared Runtime.
 target_sources(uav_tests PRIVATE test_determinism.cpp)
+# Bad input, table-driven, through the CLI and the API.
+target_sources(uav_tests PRIVATE test_bad_input.cpp)

@@ -57,6 +57,11 @@ void validate(const StereoParams& p, const RectifiedStereo& rig) {
   if (!(p.margin_m >= 0) || !std::isfinite(p.margin_m)) bad("margin: must be >= 0 metres");
   if (!(p.min_obstacle_area_m2 >= 0)) bad("min-area: must be >= 0 m^2");
   if (!(p.grid_cell_m > 0)) bad("grid-cell: must be > 0 m");
+  // A search wider than the image leaves no column with a full disparity range.
+  if (p.sad.num_disparities > 0 && p.sad.min_disparity + p.sad.num_disparities > rig.size.width)
+    bad("num_disparities: " + std::to_string(p.sad.num_disparities) + " disparities from " +
+        std::to_string(p.sad.min_disparity) + " reach past the " + std::to_string(rig.size.width) +
+        " px wide image");
   // The UAV must fit in the view at the nearest band, or nothing can ever be free.
   const double need =
       2.0 * stereo::clearance_px(pinhole(rig), p.uav_diameter_m, p.margin_m, p.bands_m.front());

@@ -1,6 +1,6 @@
 // Determinism and concurrency of the pipelines: detectors in several threads on one shared
-// Runtime give what one thread gives; the CLI's result.json (timings aside) and its integer
-// outputs are the same run after run.
+// Runtime give what one thread gives; OpenCL and the fallback give the same integer stereo
+// results; the CLI's result.json (timings aside) and its outputs are the same run after run.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -73,6 +73,34 @@ TEST(ConcurrencyFallback, StereoDetectorsOnOneRuntimeMatchOneThread) {
 TEST(ConcurrencyOpenCL, StereoDetectorsOnOneRuntimeMatchOneThread) {
   UAV_OPENCL_RUNTIME_OR_SKIP(cl);
   stereo_detectors_share_runtime(*cl);
+}
+
+// OpenCL against the fallback on the whole stereo pipeline: every integer output is equal
+// (rectified images, disparity, cleaned band masks, obstacle and feasible-region boxes).
+TEST(DeterminismOpenCL, StereoIntegerResultsMatchFallback) {
+  UAV_OPENCL_RUNTIME_OR_SKIP(cl);
+  const synth::SynthCamera cam = synth::SynthCamera::make({320, 240}, 225, 0.12);
+  for (unsigned seed : {7u, 11u, 23u}) {
+    SCOPED_TRACE("scene " + std::to_string(seed));
+    const auto st = synth::render_stereo(synth::random_scene(seed), cam);
+    const StereoResult a = StereoObstacleDetector(*cl, synth::rectified_calibration(cam), {})
+                               .detect(st.left.image, st.right.image);
+    const StereoResult b =
+        StereoObstacleDetector(testing::fallback_runtime(), synth::rectified_calibration(cam), {})
+            .detect(st.left.image, st.right.image);
+    EXPECT_EQ(testing::exact_mismatch(a.rectified_left, b.rectified_left), "");
+    EXPECT_EQ(testing::exact_mismatch(a.disparity16, b.disparity16), "");
+    ASSERT_EQ(a.bands.size(), b.bands.size());
+    for (std::size_t i = 0; i < a.bands.size(); ++i) {
+      EXPECT_EQ(testing::exact_mismatch(a.bands[i].mask, b.bands[i].mask), "") << "band " << i;
+      ASSERT_EQ(a.bands[i].obstacles.size(), b.bands[i].obstacles.size()) << "band " << i;
+      for (std::size_t k = 0; k < a.bands[i].obstacles.size(); ++k)
+        EXPECT_EQ(a.bands[i].obstacles[k].bbox_px, b.bands[i].obstacles[k].bbox_px);
+      ASSERT_EQ(a.bands[i].feasible.size(), b.bands[i].feasible.size()) << "band " << i;
+      for (std::size_t k = 0; k < a.bands[i].feasible.size(); ++k)
+        EXPECT_EQ(a.bands[i].feasible[k].bbox_px, b.bands[i].feasible[k].bbox_px);
+    }
+  }
 }
 
 // Two threads running monocular detectors (each with its concurrent MOPS and SIFT branches)

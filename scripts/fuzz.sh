@@ -10,6 +10,7 @@ shift || true
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=(fuzz_calibration fuzz_poses fuzz_pfm fuzz_stereo fuzz_mono)
 jobs=$(nproc 2>/dev/null || echo 2)
+command -v clang++ >/dev/null || { echo "fuzz.sh: needs clang++ with libFuzzer (apt-get install clang)" >&2; exit 2; }
 # -O1 -g1: libFuzzer's recommended optimisation, line tables for the reports; ccache when present.
 launcher=$(command -v ccache || true)
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \

@@ -74,6 +74,10 @@ FieldReader::FieldReader(const std::string& path) : path_(path) {
   } catch (const cv::Exception& e) {
     throw Error(ErrorCode::Io,
                 path + ": not a valid YAML/XML/JSON file: " + parse_error_text(e, line_offset));
+  } catch (const std::exception& e) {
+    // OpenCV's parsers let standard exceptions through on some malformed input
+    // (std::length_error from a garbled multi-line value).
+    throw Error(ErrorCode::Io, path + ": not a valid YAML/XML/JSON file (" + e.what() + ")");
   }
   if (!fs_.isOpened()) throw Error(ErrorCode::Io, path + ": not a valid YAML/XML/JSON file");
   if (!fs_.root().isMap()) throw Error(ErrorCode::Io, path + ": top level is not a map of fields");
@@ -161,6 +165,8 @@ cv::Mat FieldReader::matrix(const std::string& field, int rows, int cols) const 
       n >> m;
     } catch (const cv::Exception& e) {
       fail(field, std::string("not a matrix (") + e.err + ")");
+    } catch (const std::exception& e) {
+      fail(field, std::string("not a matrix (") + e.what() + ")");
     }
     if (m.empty() && n["rows"].isNone())
       fail(field, "not a matrix (needs rows, cols, dt and data)");

@@ -109,3 +109,18 @@ target_sources(uav_tests PRIVATE test_fuzz_regressions.cpp
 target_sources(uav_tests PRIVATE test_determinism.cpp)
 # Bad input, table-driven, through the CLI and the API.
 target_sources(uav_tests PRIVATE test_bad_input.cpp)
+# ThreadSanitizer builds need only the threaded tests of uav_tests: a small executable of
+# them (scheduler, detectors on a shared Runtime, determinism) instead of all of uav_tests.
+if(UAV_SANITIZE MATCHES "thread")
+  add_executable(uav_thread_tests support/cli_runner.cpp test_determinism.cpp
+    test_mono_pipeline.cpp)
+  target_include_directories(uav_thread_tests PRIVATE ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR})
+  target_link_libraries(uav_thread_tests PRIVATE uav_test_support uavision GTest::gtest_main
+    nlohmann_json::nlohmann_json opencv_features2d opencv_calib3d)
+  target_compile_definitions(uav_thread_tests PRIVATE
+    UAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    UAV_CLI_PATH="$<TARGET_FILE:uavision_cli>"
+    UAV_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch_thread")
+  add_dependencies(uav_thread_tests uavision_cli)
+  gtest_discover_tests(uav_thread_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()

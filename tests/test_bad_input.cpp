@@ -70,7 +70,8 @@ std::string euroc_sensor(const std::string& model) {
 class BadInput : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = testing::scratch_dir("bad_input");
+    dir_ =
+        testing::scratch_dir("bad_input_" + std::to_string(getpid()));  // ctest -j: one per process
     ASSERT_EQ(run_cli("synth --seed 5 --size 160x120 --focal 112 --out " + dir_ + "/st").exit_code,
               0);
     ASSERT_EQ(

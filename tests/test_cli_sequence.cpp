@@ -1,6 +1,7 @@
 // uavision sequence through the CLI: a rendered flight (outputs, contracts, plan), poses by
 // index, bad input without outputs, and the EuRoC clip's map staying put.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -34,7 +35,7 @@ json read_json(const std::string& path) {
 class CliSequence : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    scene_ = testing::scratch_dir("cli_sequence_scene");
+    scene_ = testing::scratch_dir("cli_sequence_scene_" + std::to_string(getpid()));  // ctest -j
     auto r = run_cli("synth --sequence 12 --size 320x240 --focal 225 --out " + scene_);
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }

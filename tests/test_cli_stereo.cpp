@@ -1,6 +1,7 @@
 // uavision stereo / mono through the CLI: outputs, the JSON contracts, exit codes, no partial
 // outputs on errors.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 
@@ -15,7 +16,7 @@ using testing::run_cli;
 class CliStereo : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    scene_ = testing::scratch_dir("cli_stereo_scene");
+    scene_ = testing::scratch_dir("cli_stereo_scene_" + std::to_string(getpid()));  // ctest -j
     auto r = run_cli("synth --seed 105 --size 320x240 --focal 225 --out " + scene_);
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }

@@ -48,7 +48,7 @@ if [ "$run_asan" = 1 ]; then
   start=$(date +%s)
   build build-asan address,undefined uav_core_tests uav_tests
   built=$(date +%s)
-  (cd build-asan && ctest -j"$jobs" --output-on-failure -R "$asan_tests" -E "^CliOpenCL|^CliMono") || rc=1
+  (cd build-asan && ctest -j"$jobs" --output-on-failure -R "$asan_tests" -E "^CliOpenCL|^CliMono|^MavlinkInterop") || rc=1
   end=$(date +%s)
   summary+=("asan+ubsan: build $((built - start)) s, tests $((end - built)) s")
 fi

@@ -74,6 +74,10 @@ FieldReader::FieldReader(const std::string& path) : path_(path) {
   } catch (const cv::Exception& e) {
     throw Error(ErrorCode::Io,
                 path + ": not a valid YAML/XML/JSON file: " + parse_error_text(e, line_offset));
+  } catch (const std::exception& e) {
+    // OpenCV's parsers let standard exceptions through on some malformed input
+    // (std::length_error from a garbled multi-line value).
+    throw Error(ErrorCode::Io, path + ": not a valid YAML/XML/JSON file (" + e.what() + ")");
   }
   if (!fs_.isOpened()) throw Error(ErrorCode::Io, path + ": not a valid YAML/XML/JSON file");
   if (!fs_.root().isMap()) throw Error(ErrorCode::Io, path + ": top level is not a map of fields");
@@ -145,10 +149,24 @@ cv::Mat FieldReader::matrix(const std::string& field, int rows, int cols) const 
                       " does not match " + std::to_string(data.size()) + " data values");
     m = cv::Mat(data, true).reshape(1, int(rv));
   } else if (n.isMap()) {
+    // OpenCV allocates rows x cols before reading data: check both against the data first.
+    const cv::FileNode r = n["rows"], c = n["cols"], d = n["data"];
+    if (!r.isNone() && !c.isNone()) {
+      const double rv = number_of(*this, field + ".rows", r);
+      const double cols_v = number_of(*this, field + ".cols", c);
+      if (rv < 0 || cols_v < 0 || rv != std::floor(rv) || cols_v != std::floor(cols_v))
+        fail(field, "rows and cols must be non-negative integers");
+      if (!d.isSeq() || rv * cols_v > double(d.size()))
+        fail(field, "rows x cols = " + std::to_string(int(rv)) + "x" + std::to_string(int(cols_v)) +
+                        " needs that many data values, got " +
+                        (d.isSeq() ? std::to_string(d.size()) : describe_type(d)));
+    }
     try {
       n >> m;
     } catch (const cv::Exception& e) {
       fail(field, std::string("not a matrix (") + e.err + ")");
+    } catch (const std::exception& e) {
+      fail(field, std::string("not a matrix (") + e.what() + ")");
     }
     if (m.empty() && n["rows"].isNone())
       fail(field, "not a matrix (needs rows, cols, dt and data)");

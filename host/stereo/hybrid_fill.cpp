@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <opencv2/imgproc.hpp>
 
+#include "stereo/disparity_plane.hpp"
+
 namespace uav::stereo {
 
 namespace {
@@ -18,10 +20,7 @@ struct Evidence {
   int other;  // the flat segment just beyond this edge (0 = none: textured surroundings)
 };
 
-struct Plane {
-  double a = 0, b = 0, c = 0;
-  double at(double x, double y) const { return a * x + b * y + c; }
-};
+using Plane = DisparityPlane;
 
 struct Segment {
   std::vector<Evidence> all;  // every edge evidence of the segment
@@ -30,50 +29,18 @@ struct Segment {
   int rows = 0;               // height of its bounding box
 };
 
-// Least squares d = a x + b y + c over ev[idx] (centred); constant when degenerate.
+PlaneSample sample_of(const Evidence& e) {
+  return {e.x, e.y, e.d};
+}
+
+// Least squares d = a x + b y + c over ev[idx]; on one row (column) a slope along x (y) only.
 Plane least_squares(const std::vector<Evidence>& ev, const std::vector<int>& idx) {
-  double mx = 0, my = 0, md = 0;
-  for (int i : idx) {
-    mx += ev[i].x;
-    my += ev[i].y;
-    md += ev[i].d;
-  }
-  const double n = double(idx.size());
-  mx /= n;
-  my /= n;
-  md /= n;
-  double sxx = 0, sxy = 0, syy = 0, sxd = 0, syd = 0;
-  for (int i : idx) {
-    const double x = ev[i].x - mx, y = ev[i].y - my, d = ev[i].d - md;
-    sxx += x * x;
-    sxy += x * y;
-    syy += y * y;
-    sxd += x * d;
-    syd += y * d;
-  }
-  Plane p;
-  const double det = sxx * syy - sxy * sxy;
-  if (det > 1e-6 * (sxx + syy) * (sxx + syy) && det > 1.0) {
-    p.a = (sxd * syy - syd * sxy) / det;
-    p.b = (syd * sxx - sxd * sxy) / det;
-  } else if (sxx > 1.0 && syy <= 1e-6 * sxx) {
-    p.a = sxd / sxx;  // one row: slope along x only
-  } else if (syy > 1.0 && sxx <= 1e-6 * syy) {
-    p.b = syd / syy;  // one column
-  }
-  p.c = md - p.a * mx - p.b * my;
-  return p;
+  return least_squares_plane(
+      idx, [&](int i) { return sample_of(ev[i]); }, true);
 }
 
 bool through_three(const Evidence& p0, const Evidence& p1, const Evidence& p2, Plane& out) {
-  const double x1 = p1.x - p0.x, y1 = p1.y - p0.y, d1 = p1.d - p0.d;
-  const double x2 = p2.x - p0.x, y2 = p2.y - p0.y, d2 = p2.d - p0.d;
-  const double det = x1 * y2 - x2 * y1;
-  if (std::abs(det) < 16.0) return false;
-  out.a = (d1 * y2 - d2 * y1) / det;
-  out.b = (x1 * d2 - x2 * d1) / det;
-  out.c = p0.d - out.a * p0.x - out.b * p0.y;
-  return true;
+  return plane_through_three(sample_of(p0), sample_of(p1), sample_of(p2), 16.0, out);
 }
 
 // Scores a plane: inliers, and whether every side with evidence keeps enough of it.

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <opencv2/imgproc.hpp>
 
+#include "stereo/disparity_plane.hpp"
 #include "uav/box_filter.hpp"
 #include "uav/match.hpp"
 #include "uav/match_select.hpp"
@@ -21,54 +22,22 @@ std::vector<cv::Point2f> positions(const Features& f) {
   return p;
 }
 
-struct Plane {
-  double a = 0, b = 0, c = 0;
-  double at(double x, double y) const { return a * x + b * y + c; }
-};
+using Plane = DisparityPlane;
 
-// Least-squares plane d = a x + b y + c through the points (coordinates centred for
-// conditioning); a constant plane when the points are (nearly) collinear.
+PlaneSample sample_of(const SupportPoint& q) {
+  return {q.x, q.y, q.disparity};
+}
+
+// Least-squares plane through the points; a constant plane when they are (nearly) collinear.
 Plane fit_plane(const std::vector<SupportPoint>& pts, const std::vector<int>& idx) {
-  double mx = 0, my = 0, md = 0;
-  for (int i : idx) {
-    mx += pts[i].x;
-    my += pts[i].y;
-    md += pts[i].disparity;
-  }
-  const double n = double(idx.size());
-  mx /= n;
-  my /= n;
-  md /= n;
-  double sxx = 0, sxy = 0, syy = 0, sxd = 0, syd = 0;
-  for (int i : idx) {
-    const double x = pts[i].x - mx, y = pts[i].y - my, d = pts[i].disparity - md;
-    sxx += x * x;
-    sxy += x * y;
-    syy += y * y;
-    sxd += x * d;
-    syd += y * d;
-  }
-  Plane p;
-  const double det = sxx * syy - sxy * sxy;
-  if (det > 1e-6 * (sxx + syy) * (sxx + syy) && det > 1.0) {
-    p.a = (sxd * syy - syd * sxy) / det;
-    p.b = (syd * sxx - sxd * sxy) / det;
-  }
-  p.c = md - p.a * mx - p.b * my;
-  return p;
+  return least_squares_plane(
+      idx, [&](int i) { return sample_of(pts[i]); }, false);
 }
 
 // Plane through three points; false when they are collinear.
 bool plane_from_three(const SupportPoint& p0, const SupportPoint& p1, const SupportPoint& p2,
                       Plane& out) {
-  const double x1 = p1.x - p0.x, y1 = p1.y - p0.y, d1 = p1.disparity - p0.disparity;
-  const double x2 = p2.x - p0.x, y2 = p2.y - p0.y, d2 = p2.disparity - p0.disparity;
-  const double det = x1 * y2 - x2 * y1;
-  if (std::abs(det) < 4.0) return false;
-  out.a = (d1 * y2 - d2 * y1) / det;
-  out.b = (x1 * d2 - x2 * d1) / det;
-  out.c = p0.disparity - out.a * p0.x - out.b * p0.y;
-  return true;
+  return plane_through_three(sample_of(p0), sample_of(p1), sample_of(p2), 4.0, out);
 }
 
 std::vector<int> inliers_of(const Plane& pl, const std::vector<SupportPoint>& pts,

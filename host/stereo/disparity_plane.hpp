@@ -1,0 +1,75 @@
+// A disparity plane d = a x + b y + c over image coordinates: least squares and three-point fits
+// shared by the SIFT hole fill and the hybrid matcher's low-texture segment fill.
+#pragma once
+#include <cmath>
+#include <vector>
+
+namespace uav::stereo {
+
+/// d(x, y) = a x + b y + c, pixels.
+struct DisparityPlane {
+  double a = 0, b = 0, c = 0;
+  double at(double x, double y) const { return a * x + b * y + c; }
+};
+
+/// A sample of a plane fit: pixel (x, y) with disparity d.
+struct PlaneSample {
+  double x, y, d;
+};
+
+/// Least-squares plane through the samples samples[idx] (coordinates centred for
+/// conditioning). When they are (nearly) collinear the plane is constant (their mean), except
+/// with `axis_slopes`: samples on one row then give a slope along x only, on one column a
+/// slope along y only. `sample(i)` returns the PlaneSample of index i.
+template <class SampleOf>
+DisparityPlane least_squares_plane(const std::vector<int>& idx, SampleOf sample, bool axis_slopes) {
+  double mx = 0, my = 0, md = 0;
+  for (int i : idx) {
+    const PlaneSample s = sample(i);
+    mx += s.x;
+    my += s.y;
+    md += s.d;
+  }
+  const double n = double(idx.size());
+  mx /= n;
+  my /= n;
+  md /= n;
+  double sxx = 0, sxy = 0, syy = 0, sxd = 0, syd = 0;
+  for (int i : idx) {
+    const PlaneSample s = sample(i);
+    const double x = s.x - mx, y = s.y - my, d = s.d - md;
+    sxx += x * x;
+    sxy += x * y;
+    syy += y * y;
+    sxd += x * d;
+    syd += y * d;
+  }
+  DisparityPlane p;
+  const double det = sxx * syy - sxy * sxy;
+  if (det > 1e-6 * (sxx + syy) * (sxx + syy) && det > 1.0) {
+    p.a = (sxd * syy - syd * sxy) / det;
+    p.b = (syd * sxx - sxd * sxy) / det;
+  } else if (axis_slopes && sxx > 1.0 && syy <= 1e-6 * sxx) {
+    p.a = sxd / sxx;
+  } else if (axis_slopes && syy > 1.0 && sxx <= 1e-6 * syy) {
+    p.b = syd / syy;
+  }
+  p.c = md - p.a * mx - p.b * my;
+  return p;
+}
+
+/// The plane through three samples; false when the triangle they span is smaller than
+/// min_det / 2 square pixels (nearly collinear).
+inline bool plane_through_three(const PlaneSample& p0, const PlaneSample& p1, const PlaneSample& p2,
+                                double min_det, DisparityPlane& out) {
+  const double x1 = p1.x - p0.x, y1 = p1.y - p0.y, d1 = p1.d - p0.d;
+  const double x2 = p2.x - p0.x, y2 = p2.y - p0.y, d2 = p2.d - p0.d;
+  const double det = x1 * y2 - x2 * y1;
+  if (std::abs(det) < min_det) return false;
+  out.a = (d1 * y2 - d2 * y1) / det;
+  out.b = (x1 * d2 - x2 * d1) / det;
+  out.c = p0.d - out.a * p0.x - out.b * p0.y;
+  return true;
+}
+
+}  // namespace uav::stereo

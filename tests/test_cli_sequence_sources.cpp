@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "support/cli_runner.hpp"
+#include "support/json_files.hpp"
 #include "support/test_support.hpp"
 #include "uav/image_io.hpp"
 
@@ -25,17 +26,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using testing::run_cli;
 
-std::vector<json> read_lines(const std::string& path) {
-  std::vector<json> out;
-  std::ifstream f(path);
-  for (std::string line; std::getline(f, line);) out.push_back(json::parse(line));
-  return out;
-}
-
-json read_json(const std::string& path) {
-  std::ifstream f(path);
-  return json::parse(f);
-}
+using testing::read_json;
+using testing::read_lines;
 
 std::vector<fs::path> sorted_files(const std::string& dir) {
   std::vector<fs::path> out;

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "support/cli_runner.hpp"
+#include "support/json_files.hpp"
 #include "support/test_support.hpp"
 #include "uav/calibration.hpp"
 #include "uav/formats.hpp"
@@ -20,10 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing::run_cli;
 
-nlohmann::json read_json(const std::string& path) {
-  std::ifstream f(path);
-  return nlohmann::json::parse(f);
-}
+using testing::read_json;
 
 TEST(CliSynth, StereoOutputsAreReadableAndConsistent) {
   const std::string out = testing::scratch_dir("cli_synth_stereo");

@@ -10,16 +10,6 @@
 
 namespace {
 
-uav::Runtime& fallback_runtime() {
-  static uav::Runtime rt([] {
-    uav::RuntimeOptions o;
-    o.backend = uav::Backend::Fallback;
-    o.strict = true;
-    return o;
-  }());
-  return rt;
-}
-
 // Byte `i` of the input, cycling (0 when there is none).
 uint8_t byte(const uint8_t* data, size_t size, size_t i) {
   return size == 0 ? 0 : data[i % size];

@@ -10,16 +10,6 @@
 
 namespace {
 
-uav::Runtime& fallback_runtime() {
-  static uav::Runtime rt([] {
-    uav::RuntimeOptions o;
-    o.backend = uav::Backend::Fallback;
-    o.strict = true;
-    return o;
-  }());
-  return rt;
-}
-
 // Fills an image with the bytes from `pos` on, cycling (zeros when there are none).
 void fill(cv::Mat& img, const uint8_t* data, size_t size, size_t& pos) {
   for (int y = 0; y < img.rows; ++y)

@@ -62,17 +62,12 @@ struct SceneStats {
 };
 
 SceneStats run_scenes(StereoMatcher m, int scenes, bool low_texture) {
-  const auto cam = synth::SynthCamera::make({640, 480}, 450, 0.12);
   StereoParams p;
   p.matcher = m;
-  StereoObstacleDetector det(testing::fallback_runtime(), synth::rectified_calibration(cam), p);
-  synth::RenderOptions ro;
-  ro.noise_sigma = 1.5;
+  StereoObstacleDetector det(testing::fallback_runtime(),
+                             synth::rectified_calibration(testing::scene_camera()), p);
   SceneStats out;
-  for (int i = 0; i < scenes; ++i) {
-    synth::SceneOptions so;
-    so.low_texture_fraction = low_texture ? 1.0 : 0.0;
-    const auto st = synth::render_stereo(synth::random_scene(300 + i, so), cam, ro);
+  testing::for_each_scene(scenes, low_texture, 300, [&](unsigned, const synth::SynthStereo& st) {
     const StereoResult r = det.detect(st.left.image, st.right.image);
     const DisparityScore s = score_disparity(px_of(r.disparity16), st.disparity, 64);
     out.density += s.density;
@@ -83,7 +78,7 @@ SceneStats run_scenes(StereoMatcher m, int scenes, bool low_texture) {
           testing::band_truth(st.left, r.bands[b].max_distance_m, r.bands[b].min_area_px);
       (b == 0 ? out.near : out.far).add(testing::score_band(r.bands[b], truth));
     }
-  }
+  });
   return out;
 }
 

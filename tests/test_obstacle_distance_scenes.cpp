@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "support/stereo_scoring.hpp"
 #include "support/test_support.hpp"
 #include "uav/obstacle_distance.hpp"
 #include "uav/sad_disparity.hpp"
@@ -39,17 +40,12 @@ bool agrees(std::uint16_t got, std::uint16_t truth, std::uint16_t max_cm) {
 
 TEST(ObstacleDistanceScenes, PipelineFanAgreesWithTheTrueNearestObstacle) {
   Runtime& rt = testing::fallback_runtime();
-  const synth::SynthCamera cam = synth::SynthCamera::make({640, 480}, 450, 0.12);
+  const synth::SynthCamera cam = testing::scene_camera();
   StereoParams sp;
   StereoObstacleDetector det(rt, synth::rectified_calibration(cam), sp);
-  synth::RenderOptions ro;
-  ro.noise_sigma = 1.5;
   int in_view = 0, agree = 0, obstacle_sectors = 0;
   std::ostringstream misses;
-  for (unsigned seed = 300; seed < 306; ++seed) {
-    synth::SceneOptions so;
-    so.low_texture_fraction = 0;
-    const auto st = synth::render_stereo(synth::random_scene(seed, so), cam, ro);
+  testing::for_each_scene(6, false, 300, [&](unsigned seed, const synth::SynthStereo& st) {
     const StereoResult r = det.detect(st.left.image, st.right.image);
     const ObstacleDistanceParams defaults;
     const ObstacleDistance got =
@@ -74,7 +70,7 @@ TEST(ObstacleDistanceScenes, PipelineFanAgreesWithTheTrueNearestObstacle) {
         misses << " s" << seed << "#" << i << ":" << got.distances_cm[i] << "/"
                << truth.distances_cm[i];
     }
-  }
+  });
   const double rate = double(agree) / in_view;
   std::cout << "fan sectors in view: " << in_view << " (" << obstacle_sectors
             << " with a true obstacle), agreeing within 10 %: " << agree << " = " << rate

@@ -16,22 +16,17 @@ using testing::BandScore;
 
 // Scores `scenes` random scenes (both bands together) for one matcher.
 BandScore run_scenes(StereoMatcher m, int scenes, bool low_texture, unsigned seed0) {
-  const auto cam = synth::SynthCamera::make({640, 480}, 450, 0.12);
   StereoParams p;
   p.matcher = m;
-  StereoObstacleDetector det(testing::fallback_runtime(), synth::rectified_calibration(cam), p);
-  synth::RenderOptions ro;
-  ro.noise_sigma = 1.5;
+  StereoObstacleDetector det(testing::fallback_runtime(),
+                             synth::rectified_calibration(testing::scene_camera()), p);
   BandScore all;
-  for (int i = 0; i < scenes; ++i) {
-    synth::SceneOptions so;
-    so.low_texture_fraction = low_texture ? 1.0 : 0.0;
-    const auto st = synth::render_stereo(synth::random_scene(seed0 + i, so), cam, ro);
+  testing::for_each_scene(scenes, low_texture, seed0, [&](unsigned, const synth::SynthStereo& st) {
     const StereoResult r = det.detect(st.left.image, st.right.image);
     for (const auto& band : r.bands)
       all.add(testing::score_band(
           band, testing::band_truth(st.left, band.max_distance_m, band.min_area_px)));
-  }
+  });
   return all;
 }
 

@@ -22,24 +22,17 @@ struct SceneRun {
 
 // Renders `scenes` random scenes and scores the detector per band.
 SceneRun run_scenes(Runtime& rt, int scenes, bool low_texture, unsigned seed0) {
-  synth::SynthCamera cam = synth::SynthCamera::make({640, 480}, 450, 0.12);
   StereoParams p;
-  StereoObstacleDetector det(rt, synth::rectified_calibration(cam), p);
+  StereoObstacleDetector det(rt, synth::rectified_calibration(testing::scene_camera()), p);
   SceneRun run;
-  synth::RenderOptions ro;
-  ro.noise_sigma = 1.5;
-  for (int i = 0; i < scenes; ++i) {
-    synth::SceneOptions so;
-    so.low_texture_fraction = low_texture ? 1.0 : 0.0;
-    auto scene = synth::random_scene(seed0 + i, so);
-    auto st = synth::render_stereo(scene, cam, ro);
+  testing::for_each_scene(scenes, low_texture, seed0, [&](unsigned, const synth::SynthStereo& st) {
     StereoResult r = det.detect(st.left.image, st.right.image);
     for (std::size_t b = 0; b < r.bands.size(); ++b) {
       auto truth = testing::band_truth(st.left, r.bands[b].max_distance_m, r.bands[b].min_area_px);
       BandScore s = testing::score_band(r.bands[b], truth);
       (b == 0 ? run.near : run.far).add(s);
     }
-  }
+  });
   return run;
 }
 

@@ -90,4 +90,21 @@ std::string BandScore::describe() const {
   return s.str();
 }
 
+synth::SynthCamera scene_camera() {
+  return synth::SynthCamera::make({640, 480}, 450, 0.12);
+}
+
+void for_each_scene(int scenes, bool low_texture, unsigned seed0,
+                    const std::function<void(unsigned, const synth::SynthStereo&)>& visit) {
+  const synth::SynthCamera cam = scene_camera();
+  synth::RenderOptions ro;
+  ro.noise_sigma = 1.5;
+  for (int i = 0; i < scenes; ++i) {
+    synth::SceneOptions so;
+    so.low_texture_fraction = low_texture ? 1.0 : 0.0;
+    const unsigned seed = seed0 + unsigned(i);
+    visit(seed, synth::render_stereo(synth::random_scene(seed, so), cam, ro));
+  }
+}
+
 }  // namespace uav::testing

@@ -1,6 +1,7 @@
 // Scoring a stereo obstacle result against a rendered scene's ground truth, per band:
 // recall and precision of one box per obstacle (IoU >= 0.3), median-distance error.
 #pragma once
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -41,5 +42,14 @@ BandScore score_band(const BandResult& band, const std::vector<BandTruth>& truth
 
 /// IoU of two boxes.
 double iou(const cv::Rect& a, const cv::Rect& b);
+
+/// The camera of the scene evaluations: 640x480, focal 450 px, baseline 0.12 m.
+synth::SynthCamera scene_camera();
+
+/// Renders `scenes` random scenes (seeds seed0, seed0 + 1, ...; every obstacle textured, or
+/// every obstacle low-texture) with scene_camera() and image noise sigma 1.5, and calls
+/// `visit(seed, pair)` for each.
+void for_each_scene(int scenes, bool low_texture, unsigned seed0,
+                    const std::function<void(unsigned, const synth::SynthStereo&)>& visit);
 
 }  // namespace uav::testing

@@ -17,12 +17,12 @@ namespace {
 
 /// The true fan: the rendered depth of obstacle (and wall) pixels only - the ground is not an
 /// obstacle - over the columns the rig measures, nearest point per sector (min_points 1).
-ObstacleDistance true_fan(const synth::SynthView& view, const ObstacleDistanceParams& measured) {
+ObstacleDistance true_fan(const synth::SynthView& view, cv::Range measured_columns) {
   cv::Mat depth = view.depth.clone();
   depth.setTo(0.0f, view.labels == synth::kLabelGround);
   depth.setTo(0.0f, view.labels == synth::kLabelSky);
-  ObstacleDistanceParams p = measured;
-  p.ground.reset();
+  ObstacleDistanceParams p;  // defaults otherwise
+  p.view_columns = measured_columns;
   p.min_points = 1;
   const synth::SynthCamera& c = view.camera;
   return obstacle_distance_from_depth(depth, c.fx, c.fy, c.cx, c.cy, p);
@@ -47,12 +47,11 @@ TEST(ObstacleDistanceScenes, PipelineFanAgreesWithTheTrueNearestObstacle) {
   std::ostringstream misses;
   testing::for_each_scene(6, false, 300, [&](unsigned seed, const synth::SynthStereo& st) {
     const StereoResult r = det.detect(st.left.image, st.right.image);
-    const ObstacleDistanceParams defaults;
+    // Default parameters, built in place (copying one trips GCC 12's -Wmaybe-uninitialized
+    // on std::optional<GroundPlane> in the -O1 sanitizer build).
     const ObstacleDistance got =
-        obstacle_distance_from_stereo(r, det.rig(), det.params(), defaults);
-    ObstacleDistanceParams measured = defaults;
-    measured.view_columns = sad_valid_columns(cam.size.width, sp.sad);
-    const ObstacleDistance truth = true_fan(st.left, measured);
+        obstacle_distance_from_stereo(r, det.rig(), det.params(), ObstacleDistanceParams{});
+    const ObstacleDistance truth = true_fan(st.left, sad_valid_columns(cam.size.width, sp.sad));
     ASSERT_EQ(got.elements_in_view, truth.elements_in_view);
     ASSERT_FLOAT_EQ(got.angle_offset_deg, truth.angle_offset_deg);
     ASSERT_FLOAT_EQ(got.increment_deg, truth.increment_deg);

@@ -7,6 +7,7 @@
 #include <opencv2/features2d.hpp>
 
 #include "bench_support.hpp"
+#include "support/opencv_mono_reference.hpp"
 #include "uav/mono_detector.hpp"
 #include "uav/poses.hpp"
 #include "uav/synth.hpp"
@@ -46,20 +47,7 @@ std::shared_ptr<Pair> render(cv::Size size) {
 }
 
 void opencv_pipeline(const Pair& f, cv::Ptr<cv::SIFT>& sift) {
-  std::vector<cv::KeyPoint> ka, kb;
-  cv::Mat da, db;
-  sift->detectAndCompute(f.prev, cv::noArray(), ka, da);
-  sift->detectAndCompute(f.cur, cv::noArray(), kb, db);
-  std::vector<std::vector<cv::DMatch>> knn;
-  cv::BFMatcher(cv::NORM_L2).knnMatch(da, db, knn, 2);
-  std::vector<cv::Point2f> pa, pb;
-  for (auto& m : knn)
-    if (m.size() == 2 && m[0].distance < 0.6f * m[1].distance) {
-      pa.push_back(ka[m[0].queryIdx].pt);
-      pb.push_back(kb[m[0].trainIdx].pt);
-    }
-  cv::Mat X;
-  if (!pa.empty()) cv::triangulatePoints(f.P_prev, f.P_cur, pa, pb, X);
+  const cv::Mat X = testing::opencv_sift_triangulate(*sift, f.prev, f.cur, f.P_prev, f.P_cur);
   benchmark::DoNotOptimize(X.data);
 }
 

@@ -5,8 +5,9 @@ include(GoogleTest)
 add_library(uav_test_support STATIC support/test_support.cpp)
 target_sources(uav_test_support PRIVATE support/synthetic_depth.cpp)
 target_sources(uav_test_support PRIVATE support/synthetic_course.cpp)
+target_sources(uav_test_support PRIVATE support/opencv_mono_reference.cpp)
 target_include_directories(uav_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(uav_test_support PUBLIC uavision_core)
+target_link_libraries(uav_test_support PUBLIC uavision_core opencv_features2d opencv_calib3d)
 target_compile_definitions(uav_test_support PRIVATE UAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Core tests: runtime, kernels, ops (no file I/O, so they can be carried to a GPU machine).

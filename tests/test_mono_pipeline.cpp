@@ -9,6 +9,7 @@
 
 #include "fallback/parallel.hpp"
 #include "scheduler.hpp"
+#include "support/opencv_mono_reference.hpp"
 #include "support/test_support.hpp"
 #include "uav/mono_detector.hpp"
 #include "uav/poses.hpp"
@@ -34,22 +35,10 @@ cv::Mat projection(const PinholeCamera& cam, const Eigen::Isometry3d& cam_to_wor
 // cv::triangulatePoints with the known poses; points in front of both cameras (> 0.1 m).
 int opencv_points(const synth::SynthMonoPair& pair, const PinholeCamera& cam) {
   auto sift = cv::SIFT::create();
-  std::vector<cv::KeyPoint> ka, kb;
-  cv::Mat da, db;
-  sift->detectAndCompute(pair.prev.image, cv::noArray(), ka, da);
-  sift->detectAndCompute(pair.cur.image, cv::noArray(), kb, db);
-  std::vector<std::vector<cv::DMatch>> knn;
-  cv::BFMatcher(cv::NORM_L2).knnMatch(da, db, knn, 2);
-  std::vector<cv::Point2f> pa, pb;
-  for (auto& m : knn)
-    if (m.size() == 2 && m[0].distance < 0.6f * m[1].distance) {
-      pa.push_back(ka[m[0].queryIdx].pt);
-      pb.push_back(kb[m[0].trainIdx].pt);
-    }
-  if (pa.empty()) return 0;
   const Eigen::Isometry3d wa = to_isometry(pair.prev_pose), wb = to_isometry(pair.cur_pose);
-  cv::Mat X;
-  cv::triangulatePoints(projection(cam, wa), projection(cam, wb), pa, pb, X);
+  cv::Mat X = testing::opencv_sift_triangulate(*sift, pair.prev.image, pair.cur.image,
+                                               projection(cam, wa), projection(cam, wb));
+  if (X.empty()) return 0;
   X.convertTo(X, CV_64F);
   int n = 0;
   for (int i = 0; i < X.cols; ++i) {

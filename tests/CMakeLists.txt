@@ -107,6 +107,7 @@ set_tests_properties(MavlinkInterop.NodeMavlinkDecodesFrames PROPERTIES SKIP_RET
 target_link_libraries(uav_core_tests PRIVATE opencv_calib3d)
 target_sources(uav_tests PRIVATE test_components.cpp)
 target_sources(uav_tests PRIVATE test_speckles.cpp)
+target_sources(uav_tests PRIVATE test_hybrid_fill.cpp)
 # The fuzz harnesses replayed over tests/fuzz_regressions and fuzz/seeds (no libFuzzer needed).
 target_sources(uav_tests PRIVATE test_fuzz_regressions.cpp
   ${PROJECT_SOURCE_DIR}/fuzz/harness_calibration.cpp ${PROJECT_SOURCE_DIR}/fuzz/harness_poses.cpp

@@ -35,8 +35,9 @@ TEST(StereoMatchersFallback, HybridNoWorseThanSadOnTexturedScenes) {
   const BandScore hyb = run_scenes(StereoMatcher::Hybrid, 6, false, 500);
   std::cout << "textured sad: " << sad.describe() << "\ntextured hybrid: " << hyb.describe()
             << "\n";
+  // Reached here: hybrid 15/15 at precision 15/16, SAD 13/15 at 13/15.
   EXPECT_GE(hyb.recall(), sad.recall() - 0.02);
-  EXPECT_GE(hyb.precision(), 0.85);
+  EXPECT_GE(hyb.precision(), 0.9);
 }
 
 TEST(StereoMatchersFallback, HybridRecoversLowTextureObstacles) {
@@ -45,13 +46,12 @@ TEST(StereoMatchersFallback, HybridRecoversLowTextureObstacles) {
   std::cout << "low texture sad: " << sad.describe() << "\nlow texture hybrid: " << hyb.describe()
             << "\n";
   EXPECT_GT(hyb.truths, 6);
-  // Reached here: recall 11/15 (SAD 1/15), precision 11/15; 3 of the misses and all 4 wrong
-  // boxes are seed 606 (a frame 1 m away, split in two). On the 20 seeds of uav_eval_matchers
-  // (300..319) recall 0.66 (SAD 0.07), precision 0.73: the 0.85 / 0.9 are not met
-  // (see bench/README.md "Stereo matchers").
-  EXPECT_GE(hyb.recall(), 0.7);
-  EXPECT_GE(hyb.recall(), sad.recall() + 0.3);
-  EXPECT_GE(hyb.precision(), 0.7);
+  // Reached here: recall 12/15 (SAD 1/15), precision 12/14. On the 20 seeds of
+  // uav_eval_matchers (300..319) and 40 more (700..739) recall 0.72 / 0.79, precision 0.83 /
+  // 0.85: the 0.85 / 0.9 are not met (see bench/README.md "Stereo matchers").
+  EXPECT_GE(hyb.recall(), 0.75);
+  EXPECT_GE(hyb.recall(), sad.recall() + 0.5);
+  EXPECT_GE(hyb.precision(), 0.8);
 }
 
 TEST(StereoMatchersFallback, SegmentFillIsOffWithZeroThreshold) {

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "stereo/disparity_plane.hpp"
+#include "uav/box_filter.hpp"
 
 namespace uav::stereo {
 
@@ -134,6 +135,31 @@ cv::Mat sad_smooth(const cv::Mat& disparity16, short valid_min) {
   return out;
 }
 
+// Clears `flat` where the 3x3 mean intensity of `left` differs from a 4-neighbour's by more
+// than `threshold` grey levels: a step between two flat surfaces of different shade.
+void cut_at_steps(Runtime& rt, const cv::Mat& left, int threshold, cv::Mat& flat) {
+  cv::Mat grey, mean;
+  left.convertTo(grey, CV_32F);
+  BoxFilterParams bp;
+  bp.ksize = 3;
+  box_filter(rt, grey, mean, bp);
+  const int w = left.cols, h = left.rows;
+  const float t = float(threshold);
+  for (int y = 0; y < h; ++y) {
+    const float* m = mean.ptr<float>(y);
+    const float* up = mean.ptr<float>(std::max(y - 1, 0));
+    const float* down = mean.ptr<float>(std::min(y + 1, h - 1));
+    uchar* f = flat.ptr<uchar>(y);
+    for (int x = 0; x < w; ++x) {
+      const float v = m[x];
+      const float step = std::max(
+          std::max(std::abs(m[std::max(x - 1, 0)] - v), std::abs(m[std::min(x + 1, w - 1)] - v)),
+          std::max(std::abs(up[x] - v), std::abs(down[x] - v)));
+      if (step > t) f[x] = 0;
+    }
+  }
+}
+
 }  // namespace
 
 int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& left,
@@ -141,12 +167,13 @@ int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& 
                               int num_disparities, const SegmentFillParams& p) {
   cv::Mat flat = low_texture_mask(rt, left, p.texture_ksize, p.texture_threshold);
   if (p.edge_threshold > 0) flat &= low_texture_mask(rt, left, 3, p.edge_threshold);
+  if (p.step_threshold > 0) cut_at_steps(rt, left, p.step_threshold, flat);
+  const int min_px =
+      p.min_segment_px > 0 ? p.min_segment_px : std::max(64, left.cols * left.rows / 1536);
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(flat, labels, stats, centroids, 4, CV_32S);
   std::vector<Segment> seg(std::size_t(std::max(n, 1)));
-  auto wanted = [&](int lab) {
-    return lab > 0 && stats.at<int>(lab, cv::CC_STAT_AREA) >= p.min_segment_px;
-  };
+  auto wanted = [&](int lab) { return lab > 0 && stats.at<int>(lab, cv::CC_STAT_AREA) >= min_px; };
   for (int lab = 1; lab < n; ++lab) {
     seg[lab].cx = centroids.at<double>(lab, 0);
     seg[lab].cy = centroids.at<double>(lab, 1);

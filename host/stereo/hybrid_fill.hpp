@@ -14,7 +14,8 @@ struct SegmentFillParams {
   int texture_ksize = 5;             ///< window (odd) of the flatness test (low_texture_mask)
   int texture_threshold = 6;         ///< mean |dx| + |dy| below this (grey levels) is flat
   int edge_threshold = 0;            ///< and its 3x3 mean below this (cuts weak edges; 0 = off)
-  int min_segment_px = 64;           ///< smaller flat segments are left alone
+  int step_threshold = 2;            ///< cut where the 3x3 mean intensity steps more (0 = off)
+  int min_segment_px = 0;            ///< smaller flat segments are left alone (0 = auto)
   int edge_search_px = 6;            ///< SAD edge disparity is looked for this far outside a run
   float max_residual_px = 1.0f;      ///< inlier tolerance of the plane, pixels of disparity
   double min_inlier_fraction = 0.5;  ///< share of a segment's edge evidence on the plane
@@ -30,11 +31,15 @@ struct SegmentFillParams {
 ///
 /// Segments: 4-connected regions of low_texture_mask(left, texture_ksize, texture_threshold)
 /// (and of low_texture_mask(left, 3, edge_threshold) when that is > 0: it cuts segments at
-/// weak edges; on rendered scenes it raised low-texture recall and lowered textured recall)
-/// of at least min_segment_px pixels. A segment where at least max_sad_smooth of the pixels
-/// have a smooth SAD answer (valid, right and lower neighbours valid and within 1 px) is
-/// left to SAD. Inside one, SAD has no texture to match (holes, or
-/// speckle that passed its texture test on noise); its silhouette edges are textured and
+/// weak edges; on rendered scenes it raised low-texture recall and lowered textured recall),
+/// cut apart where the 3x3 mean intensity differs from a 4-neighbour's by more than
+/// step_threshold grey levels (two flat surfaces of slightly different shade touching in the
+/// image, such as a box behind a pole, are two segments with their own planes), of at least
+/// min_segment_px pixels (0: max(64, W * H / 1536), 200 at 640x480; smaller flat patches are
+/// the smooth spots of textured surfaces, where SAD's answer is better than a plane's). A segment
+/// where at least max_sad_smooth of the pixels have a smooth SAD answer (valid, right and lower
+/// neighbours valid and within 1 px) is left to SAD. Inside one, SAD has no texture to match
+/// (holes, or speckle that passed its texture test on noise); its silhouette edges are textured and
 /// move with the surface that owns them, the nearer one. Evidence: for each row run [xs, xe]
 /// of a segment, the valid SAD disparity nearest to the run outside it within edge_search_px
 /// on the left (x < xs) and on the right (x > xe), and the SIFT support points within

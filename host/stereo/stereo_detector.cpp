@@ -130,14 +130,15 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
       if (fp.texture_threshold > 0)
         stereo::fill_low_texture_segments(rt_, r.disparity16, r.rectified_left, pts,
                                           sp.min_disparity, sp.num_disparities, fp);
-      stereo::fill_holes_from_support(
-          r.disparity16,
-          params_.hybrid_texture_threshold > 0
-              ? stereo::low_texture_mask(rt_, r.rectified_left, params_.hybrid_texture_ksize,
-                                         params_.hybrid_texture_threshold)
-              : cv::Mat(),
-          pts, sp.min_disparity, sp.num_disparities, params_.hybrid_margin_px, 1.0f,
-          params_.hybrid_min_inlier_fraction);
+      if (params_.hybrid_hole_fill)
+        stereo::fill_holes_from_support(
+            r.disparity16,
+            params_.hybrid_texture_threshold > 0
+                ? stereo::low_texture_mask(rt_, r.rectified_left, params_.hybrid_texture_ksize,
+                                           params_.hybrid_texture_threshold)
+                : cv::Mat(),
+            pts, sp.min_disparity, sp.num_disparities, params_.hybrid_margin_px, 1.0f,
+            params_.hybrid_min_inlier_fraction);
     }
     r.timing.sift = ms_since(ts);
   }

@@ -115,6 +115,7 @@ add_library(uavision
   stereo/sift_stereo.cpp
   stereo/speckles.cpp
   stereo/hybrid_fill.cpp
+  stereo/flat_runs.cpp
   scheduler.cpp
   mono/triangulation.cpp
   mono/epipolar_refine.cpp

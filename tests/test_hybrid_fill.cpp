@@ -64,7 +64,7 @@ cv::Mat filled(const Pair& p, int step_threshold) {
   SegmentFillParams fp;
   fp.focal_px = 300;
   fp.step_threshold = step_threshold;
-  fill_low_texture_segments(rt, d, p.left, {}, sp.min_disparity, sp.num_disparities, fp);
+  fill_low_texture_segments(rt, d, p.left, p.right, {}, sp.min_disparity, sp.num_disparities, fp);
   return d;
 }
 

@@ -1,4 +1,5 @@
-// Low-texture segment fill of the hybrid matcher: edge evidence, slant-bounded RANSAC plane.
+// Low-texture segment fill of the hybrid matcher: run-matched edge evidence, slant-bounded
+// RANSAC plane per flat segment.
 #include "stereo/hybrid_fill.hpp"
 
 #include <algorithm>
@@ -7,7 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "stereo/disparity_plane.hpp"
-#include "uav/box_filter.hpp"
+#include "stereo/flat_runs.hpp"
 
 namespace uav::stereo {
 
@@ -135,39 +136,17 @@ cv::Mat sad_smooth(const cv::Mat& disparity16, short valid_min) {
   return out;
 }
 
-// Clears `flat` where the 3x3 mean intensity of `left` differs from a 4-neighbour's by more
-// than `threshold` grey levels: a step between two flat surfaces of different shade.
-void cut_at_steps(Runtime& rt, const cv::Mat& left, int threshold, cv::Mat& flat) {
-  cv::Mat grey, mean;
-  left.convertTo(grey, CV_32F);
-  BoxFilterParams bp;
-  bp.ksize = 3;
-  box_filter(rt, grey, mean, bp);
-  const int w = left.cols, h = left.rows;
-  const float t = float(threshold);
-  for (int y = 0; y < h; ++y) {
-    const float* m = mean.ptr<float>(y);
-    const float* up = mean.ptr<float>(std::max(y - 1, 0));
-    const float* down = mean.ptr<float>(std::min(y + 1, h - 1));
-    uchar* f = flat.ptr<uchar>(y);
-    for (int x = 0; x < w; ++x) {
-      const float v = m[x];
-      const float step = std::max(
-          std::max(std::abs(m[std::max(x - 1, 0)] - v), std::abs(m[std::min(x + 1, w - 1)] - v)),
-          std::max(std::abs(up[x] - v), std::abs(down[x] - v)));
-      if (step > t) f[x] = 0;
-    }
-  }
-}
-
 }  // namespace
 
 int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& left,
-                              const std::vector<SupportPoint>& pts, int min_disparity,
-                              int num_disparities, const SegmentFillParams& p) {
-  cv::Mat flat = low_texture_mask(rt, left, p.texture_ksize, p.texture_threshold);
-  if (p.edge_threshold > 0) flat &= low_texture_mask(rt, left, 3, p.edge_threshold);
-  if (p.step_threshold > 0) cut_at_steps(rt, left, p.step_threshold, flat);
+                              const cv::Mat& right, const std::vector<SupportPoint>& pts,
+                              int min_disparity, int num_disparities, const SegmentFillParams& p) {
+  FlatMaskParams fm;
+  fm.ksize = p.texture_ksize;
+  fm.threshold = p.texture_threshold;
+  fm.edge_threshold = p.edge_threshold;
+  fm.step_threshold = p.step_threshold;
+  const cv::Mat flat = flat_mask(rt, left, fm), right_flat = flat_mask(rt, right, fm);
   const int min_px =
       p.min_segment_px > 0 ? p.min_segment_px : std::max(64, left.cols * left.rows / 1536);
   cv::Mat labels, stats, centroids;
@@ -181,34 +160,36 @@ int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& 
   }
   const int w = disparity16.cols, h = disparity16.rows, e = p.edge_search_px;
   const short valid_min = short(min_disparity * 16);
-  // Edge evidence at both ends of every row run: the nearest valid SAD pixel outside the run
-  // (within e), and the flat segment beyond the edge if one lies within 2 e (a shared edge).
+  // The flat segment just beyond column x in direction step (within 2 e), 0 if none.
+  auto beyond = [&](const int* l, int lab, int x, int step) {
+    for (int k = 1; k <= 2 * e; ++k) {
+      const int j = x + step * k;
+      if (j < 0 || j >= w) break;
+      if (l[j] != lab && wanted(l[j])) return l[j];
+    }
+    return 0;
+  };
+  // Edge evidence: the end disparities of each row run of a segment, from the run of the
+  // right view it matches.
+  RunMatchParams rm;
+  rm.min_disparity = min_disparity;
+  rm.max_disparity = min_disparity + num_disparities - 1;
+  rm.intensity_tol = p.run_intensity_tol;
+  rm.max_slant = p.max_slant;
+  rm.focal_px = p.focal_px;
+  std::vector<FlatRun> left_runs, right_runs;
   for (int y = 0; y < h; ++y) {
     const int* l = labels.ptr<int>(y);
-    const short* d = disparity16.ptr<short>(y);
-    for (int x = 0; x < w;) {
-      const int lab = l[x];
-      int xe = x;
-      while (xe + 1 < w && l[xe + 1] == lab) ++xe;
-      if (wanted(lab)) {
-        for (int k = x - 1; k >= std::max(0, x - e) && !wanted(l[k]); --k)
-          if (d[k] >= valid_min) {
-            int other = 0;
-            for (int j = k - 1; j >= std::max(0, x - 2 * e) && !other; --j)
-              if (wanted(l[j])) other = l[j];
-            seg[lab].all.push_back({float(k), float(y), d[k] / 16.0f, kLeft, other});
-            break;
-          }
-        for (int k = xe + 1; k <= std::min(w - 1, xe + e) && !wanted(l[k]); ++k)
-          if (d[k] >= valid_min) {
-            int other = 0;
-            for (int j = k + 1; j <= std::min(w - 1, xe + 2 * e) && !other; ++j)
-              if (wanted(l[j])) other = l[j];
-            seg[lab].all.push_back({float(k), float(y), d[k] / 16.0f, kRight, other});
-            break;
-          }
-      }
-      x = xe + 1;
+    flat_runs(flat, left, y, left_runs);
+    flat_runs(right_flat, right, y, right_runs);
+    for (const FlatRun& a : left_runs) {
+      const int lab = l[a.x0];
+      RunMatch m;
+      if (!wanted(lab) || !match_flat_run(a, right_runs, w, rm, m)) continue;
+      if (m.has_left)
+        seg[lab].all.push_back({float(a.x0), float(y), m.d_left, kLeft, beyond(l, lab, a.x0, -1)});
+      if (m.has_right)
+        seg[lab].all.push_back({float(a.x1), float(y), m.d_right, kRight, beyond(l, lab, a.x1, 1)});
     }
   }
   // SIFT points on or beside a segment along their row.
@@ -260,7 +241,6 @@ int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& 
       if (!q.other || explains(lab, q) || !explains(q.other, q)) s.ev.push_back(q);
     Plane pl;
     const bool ok = segment_plane(s, p, pl);
-    if (!ok) continue;
     // Where SAD is mostly smooth already it is kept.
     int area = 0, smooth = 0;
     for (int y = box.y; y < box.y + box.height; ++y) {
@@ -277,6 +257,10 @@ int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& 
       short* d = disparity16.ptr<short>(y);
       for (int x = box.x; x < box.x + box.width; ++x) {
         if (l[x] != lab) continue;
+        if (!ok) {
+          d[x] = short(valid_min - 16);
+          continue;
+        }
         const double v = pl.at(x, y);
         if (v <= lo || v > hi) continue;
         d[x] = short(std::lround(v * 16.0));

@@ -1,5 +1,5 @@
 // Hybrid matcher's segment fill: low-texture segments of the left image get one disparity
-// plane from the SAD disparities at their vertical silhouette edges and the SIFT points there.
+// plane from their row runs matched to the right image and the SIFT points on their edges.
 #pragma once
 #include <opencv2/core.hpp>
 #include <vector>
@@ -16,7 +16,8 @@ struct SegmentFillParams {
   int edge_threshold = 0;            ///< and its 3x3 mean below this (cuts weak edges; 0 = off)
   int step_threshold = 2;            ///< cut where the 3x3 mean intensity steps more (0 = off)
   int min_segment_px = 0;            ///< smaller flat segments are left alone (0 = auto)
-  int edge_search_px = 6;            ///< SAD edge disparity is looked for this far outside a run
+  int edge_search_px = 6;            ///< SIFT points this far beside a segment count for it
+  float run_intensity_tol = 4.0f;    ///< matched runs' mean grey levels differ by at most this
   float max_residual_px = 1.0f;      ///< inlier tolerance of the plane, pixels of disparity
   double min_inlier_fraction = 0.5;  ///< share of a segment's edge evidence on the plane
   double min_side_fraction = 0.3;    ///< share of each side's (left / right) evidence on it
@@ -27,39 +28,42 @@ struct SegmentFillParams {
 };
 
 /// Fills the low-texture segments of a rectified pair's SAD disparity (CV_16SC1 x16, invalid
-/// < min_disparity * 16), in place.
+/// < min_disparity * 16), in place. `left` and `right` are the rectified CV_8UC1 views.
 ///
-/// Segments: 4-connected regions of low_texture_mask(left, texture_ksize, texture_threshold)
-/// (and of low_texture_mask(left, 3, edge_threshold) when that is > 0: it cuts segments at
-/// weak edges; on rendered scenes it raised low-texture recall and lowered textured recall),
-/// cut apart where the 3x3 mean intensity differs from a 4-neighbour's by more than
-/// step_threshold grey levels (two flat surfaces of slightly different shade touching in the
-/// image, such as a box behind a pole, are two segments with their own planes), of at least
-/// min_segment_px pixels (0: max(64, W * H / 1536), 200 at 640x480; smaller flat patches are
-/// the smooth spots of textured surfaces, where SAD's answer is better than a plane's). A segment
-/// where at least max_sad_smooth of the pixels have a smooth SAD answer (valid, right and lower
-/// neighbours valid and within 1 px) is left to SAD. Inside one, SAD has no texture to match
-/// (holes, or speckle that passed its texture test on noise); its silhouette edges are textured and
-/// move with the surface that owns them, the nearer one. Evidence: for each row run [xs, xe]
-/// of a segment, the valid SAD disparity nearest to the run outside it within edge_search_px
-/// on the left (x < xs) and on the right (x > xe), and the SIFT support points within
-/// edge_search_px of the segment along their row. Horizontal edges give none (a horizontal
-/// shift does not move them). One plane d = a x + b y + c is fitted to the evidence (RANSAC
-/// over constants and triples, |residual| <= max_residual_px, least-squares refit), its
-/// slopes bounded by max_slant * d / focal_px. It is accepted when it holds at least
-/// min_inlier_fraction of the evidence and, on each side whose evidence count reaches
-/// min_side_evidence x the segment's height (segments at the image border or in SAD's
-/// invalid left strip may have one side only), at least min_side_fraction of that side's.
-/// An edge shared by two segments (another segment within 2 edge_search_px beyond the
-/// evidence pixel) belongs to one of them: pass 1 fits every segment on its unshared edges
-/// only; pass 2 refits it adding the shared evidence its own pass-1 plane explains, or that
-/// the neighbour's pass-1 plane does not explain (a low-texture box in front of another one
-/// keeps the edge between them, the one behind does not). Every pixel of an accepted segment
-/// gets the plane's disparity (x16) where it lies inside (min_disparity, min_disparity +
-/// num_disparities]. Other segments and all non-segment pixels keep their SAD value.
-/// Deterministic. Returns the number of pixels filled.
+/// Segments: 4-connected regions of flat_mask(left) (host/stereo/flat_runs.hpp: the
+/// flatness test with texture_ksize / texture_threshold / edge_threshold, cut at intensity
+/// steps above step_threshold) of at least min_segment_px pixels (0: max(64, W * H / 1536),
+/// 200 at 640x480; smaller flat patches are the smooth spots of textured surfaces, where SAD
+/// is better than a plane). Inside a segment SAD has no texture to match: holes, or speckle
+/// that passed its texture test on noise. A segment where at least max_sad_smooth of the
+/// pixels have a smooth SAD answer (valid, right and lower neighbours valid and within 1 px)
+/// is left to SAD.
+///
+/// Evidence: every row run of a segment is matched to the right view's flat runs of the same
+/// row (match_flat_run: same mean grey level within run_intensity_tol, same length within the
+/// slant bound, exactly one candidate); the offsets of the two runs' ends are the disparities
+/// of the run's left and right edge (one end only for a run cut by the image border). The
+/// flatness test erodes both views alike, so this needs no SAD at the silhouette, where SAD's
+/// window mixes the flat face with the occluded or occluding background beside it. SIFT
+/// support points on a segment or within edge_search_px beside it along their row count too.
+/// Horizontal edges give none (a horizontal shift does not move them).
+///
+/// One plane d = a x + b y + c is fitted to the evidence (RANSAC over constants and triples,
+/// |residual| <= max_residual_px, least-squares refit), its slopes bounded by
+/// max_slant * d / focal_px. It is accepted when it holds at least min_inlier_fraction of the
+/// evidence and, on each side whose evidence count reaches min_side_evidence x the segment's
+/// height (segments at the image border may have one side only), at least min_side_fraction
+/// of that side's. An edge shared by two segments (another segment within 2 edge_search_px
+/// beyond the run's end) belongs to one of them: pass 1 fits every segment on its unshared
+/// edges only; pass 2 refits it adding the shared evidence its own pass-1 plane explains, or
+/// that the neighbour's pass-1 plane does not explain (a low-texture box in front of another
+/// one keeps the edge between them, the one behind does not). Every pixel of an accepted
+/// segment gets the plane's disparity (x16) where it lies inside (min_disparity,
+/// min_disparity + num_disparities]; a segment without a plane (and not left to SAD) is set
+/// invalid (min_disparity * 16 - 16): SAD's values there are noise. Non-segment pixels keep
+/// their SAD value. Deterministic. Returns the number of pixels filled.
 int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& left,
-                              const std::vector<SupportPoint>& pts, int min_disparity,
-                              int num_disparities, const SegmentFillParams& p);
+                              const cv::Mat& right, const std::vector<SupportPoint>& pts,
+                              int min_disparity, int num_disparities, const SegmentFillParams& p);
 
 }  // namespace uav::stereo

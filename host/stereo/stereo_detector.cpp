@@ -128,7 +128,7 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
       fp.texture_threshold = params_.hybrid_flat_threshold;
       fp.focal_px = rig_.fx;
       if (fp.texture_threshold > 0)
-        stereo::fill_low_texture_segments(rt_, r.disparity16, r.rectified_left, pts,
+        stereo::fill_low_texture_segments(rt_, r.disparity16, r.rectified_left, r.rectified_right, pts,
                                           sp.min_disparity, sp.num_disparities, fp);
       if (params_.hybrid_hole_fill)
         stereo::fill_holes_from_support(

@@ -1,0 +1,98 @@
+// Flat masks, flat row runs and left-right run matching for the hybrid matcher.
+#include "stereo/flat_runs.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "stereo/sift_stereo.hpp"
+#include "uav/box_filter.hpp"
+
+namespace uav::stereo {
+
+namespace {
+
+// Clears `flat` where the 3x3 mean of `grey` differs from a 4-neighbour's by more than t.
+void cut_at_steps(Runtime& rt, const cv::Mat& grey, int threshold, cv::Mat& flat) {
+  cv::Mat g, mean;
+  grey.convertTo(g, CV_32F);
+  BoxFilterParams bp;
+  bp.ksize = 3;
+  box_filter(rt, g, mean, bp);
+  const int w = grey.cols, h = grey.rows;
+  const float t = float(threshold);
+  for (int y = 0; y < h; ++y) {
+    const float* m = mean.ptr<float>(y);
+    const float* up = mean.ptr<float>(std::max(y - 1, 0));
+    const float* down = mean.ptr<float>(std::min(y + 1, h - 1));
+    uchar* f = flat.ptr<uchar>(y);
+    for (int x = 0; x < w; ++x) {
+      const float v = m[x];
+      const float across =
+          std::max(std::abs(m[std::max(x - 1, 0)] - v), std::abs(m[std::min(x + 1, w - 1)] - v));
+      const float along = std::max(std::abs(up[x] - v), std::abs(down[x] - v));
+      if (std::max(across, along) > t) f[x] = 0;
+    }
+  }
+}
+
+}  // namespace
+
+cv::Mat flat_mask(Runtime& rt, const cv::Mat& grey, const FlatMaskParams& p) {
+  cv::Mat flat = low_texture_mask(rt, grey, p.ksize, p.threshold);
+  if (p.edge_threshold > 0) flat &= low_texture_mask(rt, grey, 3, p.edge_threshold);
+  if (p.step_threshold > 0) cut_at_steps(rt, grey, p.step_threshold, flat);
+  return flat;
+}
+
+void flat_runs(const cv::Mat& flat, const cv::Mat& grey, int y, std::vector<FlatRun>& out) {
+  out.clear();
+  const uchar* f = flat.ptr<uchar>(y);
+  const uchar* g = grey.ptr<uchar>(y);
+  const int w = flat.cols;
+  for (int x = 0; x < w;) {
+    if (!f[x]) {
+      ++x;
+      continue;
+    }
+    int xe = x, sum = 0;
+    while (xe + 1 < w && f[xe + 1]) ++xe;
+    for (int k = x; k <= xe; ++k) sum += g[k];
+    out.push_back({x, xe, float(sum) / float(xe - x + 1)});
+    x = xe + 1;
+  }
+}
+
+bool match_flat_run(const FlatRun& a, const std::vector<FlatRun>& right_runs, int width,
+                    const RunMatchParams& p, RunMatch& out) {
+  const bool at_left = a.x0 == 0, at_right = a.x1 == width - 1;
+  if (at_left && at_right) return false;
+  auto in_range = [&](int d) { return d >= p.min_disparity && d <= p.max_disparity; };
+  int found = 0;
+  RunMatch m;
+  for (const FlatRun& b : right_runs) {
+    if (std::abs(a.mean - b.mean) > p.intensity_tol) continue;
+    const int dl = a.x0 - b.x0, dr = a.x1 - b.x1;
+    RunMatch c;
+    if (at_left) {
+      if (b.x0 != 0 || !in_range(dr)) continue;
+      c.has_right = true;
+    } else if (at_right) {
+      if (b.x0 == 0 || !in_range(dl) || b.x1 < a.x1 - dl - 1) continue;
+      c.has_left = true;
+    } else {
+      if (b.x0 == 0 || b.x1 == width - 1 || !in_range(dl) || !in_range(dr)) continue;
+      const double slant = p.max_slant * std::max(dl, dr) / p.focal_px * (a.x1 - a.x0);
+      if (std::abs(dl - dr) > 1 + slant) continue;
+      c.has_left = c.has_right = true;
+    }
+    c.d_left = float(dl);
+    c.d_right = float(dr);
+    m = c;
+    if (++found > 1) return false;
+  }
+  if (found != 1) return false;
+  out = m;
+  return true;
+}
+
+}  // namespace uav::stereo

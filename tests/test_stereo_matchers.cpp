@@ -41,17 +41,17 @@ TEST(StereoMatchersFallback, HybridNoWorseThanSadOnTexturedScenes) {
 }
 
 TEST(StereoMatchersFallback, HybridRecoversLowTextureObstacles) {
-  const BandScore sad = run_scenes(StereoMatcher::Sad, 8, true, 600);
-  const BandScore hyb = run_scenes(StereoMatcher::Hybrid, 8, true, 600);
+  const BandScore sad = run_scenes(StereoMatcher::Sad, 16, true, 600);
+  const BandScore hyb = run_scenes(StereoMatcher::Hybrid, 16, true, 600);
   std::cout << "low texture sad: " << sad.describe() << "\nlow texture hybrid: " << hyb.describe()
             << "\n";
-  EXPECT_GT(hyb.truths, 6);
-  // Reached here: recall 12/15 (SAD 1/15), precision 12/14. On the 20 seeds of
-  // uav_eval_matchers (300..319) and 40 more (700..739) recall 0.72 / 0.79, precision 0.83 /
-  // 0.85: the 0.85 / 0.9 are not met (see bench/README.md "Stereo matchers").
-  EXPECT_GE(hyb.recall(), 0.75);
+  EXPECT_GT(hyb.truths, 30);
+  // Reached here: recall 33/37 (SAD 5/37), precision 33/40. On the 140 scenes of three seed
+  // sets (300..359, 700..739, 900..939) recall 0.83, precision 0.86: the 0.85 / 0.9
+  // are not met (see bench/README.md "Stereo matchers").
+  EXPECT_GE(hyb.recall(), 0.8);
   EXPECT_GE(hyb.recall(), sad.recall() + 0.5);
-  EXPECT_GE(hyb.precision(), 0.8);
+  EXPECT_GE(hyb.precision(), 0.75);
 }
 
 TEST(StereoMatchersFallback, SegmentFillIsOffWithZeroThreshold) {

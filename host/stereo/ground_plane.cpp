@@ -45,14 +45,19 @@ std::optional<GroundPlane> fit_ground_plane(const cv::Mat& depth, const Pinhole&
   cv::RNG rng(0x5eed);
   const int iterations = 200;
   std::optional<Plane> best;
-  int best_count = 0;
-  auto inliers_of = [&](const Plane& p, std::vector<int>* idx) {
+  int best_count = 0, best_score = 0;
+  // Inliers, and points clearly below the plane (farther than 3 tolerances): the ground has
+  // next to nothing under it, a level face above it (a box's top) has the ground itself.
+  auto inliers_of = [&](const Plane& p, std::vector<int>* idx, int* below = nullptr) {
     int count = 0;
     for (int i = 0; i < int(pts.size()); ++i) {
       const double h = p.n.dot(pts[i]) + p.d;
-      if (std::abs(h) <= ground_tolerance_at(tolerance_m, pts[i][2])) {
+      const double tol = ground_tolerance_at(tolerance_m, pts[i][2]);
+      if (std::abs(h) <= tol) {
         ++count;
         if (idx) idx->push_back(i);
+      } else if (below && h < -3 * tol) {
+        ++*below;
       }
     }
     return count;
@@ -61,8 +66,10 @@ std::optional<GroundPlane> fit_ground_plane(const cv::Mat& depth, const Pinhole&
     const int n = int(pts.size());
     auto p = plane_through(pts[rng.uniform(0, n)], pts[rng.uniform(0, n)], pts[rng.uniform(0, n)]);
     if (!p || !plausible_ground(*p)) continue;
-    const int c = inliers_of(*p, nullptr);
-    if (c > best_count) {
+    int below = 0;
+    const int c = inliers_of(*p, nullptr, &below);
+    if (c - 2 * below > best_score) {
+      best_score = c - 2 * below;
       best_count = c;
       best = p;
     }
@@ -107,6 +114,26 @@ cv::Mat ground_mask(const cv::Mat& depth, const Pinhole& cam, const GroundPlane&
     }
   }
   return mask;
+}
+
+void reclaim_vertical_faces(const cv::Mat& depth, cv::Mat& mask, double rel_tol) {
+  // Per column: depth of the nearest non-ground pixel above (0 = none or chain broken).
+  std::vector<float> face(std::size_t(depth.cols), 0.0f);
+  for (int v = 0; v < depth.rows; ++v) {
+    const float* z = depth.ptr<float>(v);
+    uchar* m = mask.ptr<uchar>(v);
+    for (int u = 0; u < depth.cols; ++u) {
+      if (!(z[u] > 0)) continue;
+      float& f = face[std::size_t(u)];
+      if (!m[u]) {
+        f = z[u];
+      } else if (f > 0 && std::abs(z[u] - f) <= rel_tol * f) {
+        m[u] = 0;
+      } else {
+        f = 0;
+      }
+    }
+  }
 }
 
 }  // namespace uav::stereo

@@ -14,10 +14,12 @@ struct Pinhole {
 };
 
 /// Fits n.X + d = 0 to the depth map's points nearer than 8 m (every `step`-th pixel) with
-/// RANSAC, accepting
-/// only planes below the camera whose normal is within 35 degrees of "up" (-y), then refits
-/// to the inliers by least squares. nullopt when fewer than 5 % of the sampled valid points
-/// (or fewer than 50) support any such plane. Deterministic (fixed seed).
+/// RANSAC, accepting only planes below the camera whose normal is within 35 degrees of "up"
+/// (-y), scored by their inliers less twice the points clearly below them (more than three
+/// tolerances: the ground has next to nothing under it, while a level face above it, such as
+/// a box's top, has the ground itself), then refits to the inliers by least squares. nullopt when
+/// fewer than 5 % of the sampled valid points (or fewer than 50) support any such plane.
+/// Deterministic (fixed seed).
 std::optional<GroundPlane> fit_ground_plane(const cv::Mat& depth, const Pinhole& cam,
                                             double tolerance_m, int step = 4);
 
@@ -29,5 +31,15 @@ inline double ground_tolerance_at(double tolerance_m, double z) {
 /// 255 where the pixel's point lies within the tolerance of the plane (or below it).
 cv::Mat ground_mask(const cv::Mat& depth, const Pinhole& cam, const GroundPlane& g,
                     double tolerance_m);
+
+/// Gives the feet of vertical surfaces back from the ground mask. Points near the plane are
+/// ground by height, so the lowest ground_tolerance_at(...) of every obstacle standing on it
+/// would be cut off (a low box loses most of its face). Down each column, a ground pixel
+/// whose depth lies within rel_tol of the depth of the nearest non-ground pixel above it
+/// (invalid pixels between are skipped) belongs to that surface: a vertical face keeps its
+/// depth down the column, while the ground's depth falls row by row (by z^2 / (f h) per row,
+/// so only a few rows of ground next to the contact line follow the face). The chain stops
+/// at the first ground pixel that does not match. `mask` is CV_8UC1 (255 = ground), in place.
+void reclaim_vertical_faces(const cv::Mat& depth, cv::Mat& mask, double rel_tol = 0.03);
 
 }  // namespace uav::stereo

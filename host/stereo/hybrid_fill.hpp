@@ -18,7 +18,7 @@ struct SegmentFillParams {
   int min_segment_px = 0;            ///< smaller flat segments are left alone (0 = auto)
   int edge_search_px = 6;            ///< SIFT points this far beside a segment count for it
   float run_intensity_tol = 4.0f;    ///< matched runs' mean grey levels differ by at most this
-  float max_residual_px = 1.0f;      ///< inlier tolerance of the plane, pixels of disparity
+  float max_residual_px = 2.0f;      ///< inlier tolerance of the plane, pixels of disparity
   double min_inlier_fraction = 0.5;  ///< share of a segment's edge evidence on the plane
   double min_side_fraction = 0.3;    ///< share of each side's (left / right) evidence on it
   double min_side_evidence = 0.2;    ///< a side votes when its evidence count is >= this x rows

@@ -128,8 +128,8 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
       fp.texture_threshold = params_.hybrid_flat_threshold;
       fp.focal_px = rig_.fx;
       if (fp.texture_threshold > 0)
-        stereo::fill_low_texture_segments(rt_, r.disparity16, r.rectified_left, r.rectified_right, pts,
-                                          sp.min_disparity, sp.num_disparities, fp);
+        stereo::fill_low_texture_segments(rt_, r.disparity16, r.rectified_left, r.rectified_right,
+                                          pts, sp.min_disparity, sp.num_disparities, fp);
       if (params_.hybrid_hole_fill)
         stereo::fill_holes_from_support(
             r.disparity16,
@@ -217,6 +217,7 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms) {
     r.ground = stereo::fit_ground_plane(r.depth, cam, params_.ground_tolerance_m);
     if (r.ground) {
       r.ground_mask = stereo::ground_mask(r.depth, cam, *r.ground, params_.ground_tolerance_m);
+      stereo::reclaim_vertical_faces(r.depth, r.ground_mask);
       obstacle_depth = r.depth.clone();
       obstacle_depth.setTo(0, r.ground_mask);
     }

@@ -45,31 +45,37 @@ std::optional<GroundPlane> fit_ground_plane(const cv::Mat& depth, const Pinhole&
   cv::RNG rng(0x5eed);
   const int iterations = 200;
   std::optional<Plane> best;
-  int best_count = 0, best_score = 0;
+  int best_count = 0;
+  double best_score = 0;
   // Inliers, and points clearly below the plane (farther than 3 tolerances): the ground has
-  // next to nothing under it, a level face above it (a box's top) has the ground itself.
-  auto inliers_of = [&](const Plane& p, std::vector<int>* idx, int* below = nullptr) {
+  // next to nothing under it, a level face above it (a box's top) has the ground itself. The
+  // score weighs each point by the ground area its pixel covers (z^2), so that a band across
+  // a near vertical face, many pixels of little area, does not outweigh the ground.
+  auto inliers_of = [&](const Plane& p, std::vector<int>* idx, double* score = nullptr) {
     int count = 0;
+    double sc = 0;
     for (int i = 0; i < int(pts.size()); ++i) {
       const double h = p.n.dot(pts[i]) + p.d;
-      const double tol = ground_tolerance_at(tolerance_m, pts[i][2]);
+      const double z = pts[i][2], tol = ground_tolerance_at(tolerance_m, z);
       if (std::abs(h) <= tol) {
         ++count;
+        sc += z * z;
         if (idx) idx->push_back(i);
-      } else if (below && h < -3 * tol) {
-        ++*below;
+      } else if (h < -3 * tol) {
+        sc -= 2 * z * z;
       }
     }
+    if (score) *score = sc;
     return count;
   };
   for (int it = 0; it < iterations; ++it) {
     const int n = int(pts.size());
     auto p = plane_through(pts[rng.uniform(0, n)], pts[rng.uniform(0, n)], pts[rng.uniform(0, n)]);
     if (!p || !plausible_ground(*p)) continue;
-    int below = 0;
-    const int c = inliers_of(*p, nullptr, &below);
-    if (c - 2 * below > best_score) {
-      best_score = c - 2 * below;
+    double score = 0;
+    const int c = inliers_of(*p, nullptr, &score);
+    if (score > best_score) {
+      best_score = score;
       best_count = c;
       best = p;
     }

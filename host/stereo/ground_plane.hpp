@@ -17,7 +17,9 @@ struct Pinhole {
 /// RANSAC, accepting only planes below the camera whose normal is within 35 degrees of "up"
 /// (-y), scored by their inliers less twice the points clearly below them (more than three
 /// tolerances: the ground has next to nothing under it, while a level face above it, such as
-/// a box's top, has the ground itself), then refits to the inliers by least squares. nullopt when
+/// a box's top, has the ground itself), each point weighted by z^2 (the ground area its pixel
+/// covers: a band across a large near face is many pixels but little area), then refits to
+/// the inliers by least squares. nullopt when
 /// fewer than 5 % of the sampled valid points (or fewer than 50) support any such plane.
 /// Deterministic (fixed seed).
 std::optional<GroundPlane> fit_ground_plane(const cv::Mat& depth, const Pinhole& cam,

@@ -116,9 +116,12 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
   r.timing.disparity = ms_since(t);
   if (params_.matcher != StereoMatcher::Sad) {
     const auto ts = Clock::now();
-    const auto pts =
-        stereo::sift_support_points(rt_, r.rectified_left, r.rectified_right, sp.min_disparity,
-                                    sp.num_disparities, params_.sift, params_.sift_ratio);
+    const bool need_sift = params_.matcher == StereoMatcher::Sift || params_.hybrid_sift_points ||
+                           params_.hybrid_hole_fill;
+    const auto pts = need_sift ? stereo::sift_support_points(
+                                     rt_, r.rectified_left, r.rectified_right, sp.min_disparity,
+                                     sp.num_disparities, params_.sift, params_.sift_ratio)
+                               : std::vector<stereo::SupportPoint>{};
     r.sift_points = int(pts.size());
     if (params_.matcher == StereoMatcher::Sift)
       r.disparity16 = stereo::sparse_disparity16(pts, rig_.size, short((sp.min_disparity - 1) * 16),

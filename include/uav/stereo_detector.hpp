@@ -31,9 +31,11 @@ namespace uav {
 ///   disparity so the band masks and the obstacle extraction group them.
 /// * Hybrid: SAD everywhere; each low-texture segment of the left image (connected pixels
 ///   whose mean |dx| + |dy| over 5x5 is below hybrid_flat_threshold, cut apart at intensity
-///   steps between flat surfaces of different shade) gets one plane from the SAD disparities
-///   at its vertical silhouette edges and the SIFT points there, replacing SAD's holes and
-///   speckle inside it (host/stereo/hybrid_fill.hpp). With hybrid_hole_fill, each remaining
+///   steps between flat surfaces of different shade) gets one plane from its row runs
+///   matched to the right image's flat runs (their ends' offsets are the disparities of its
+///   vertical edges) and, with hybrid_sift_points, the SIFT points on and beside it,
+///   replacing SAD's holes and speckle inside it; a segment without a plane has its SAD
+///   speckle cleared (host/stereo/hybrid_fill.hpp). With hybrid_hole_fill, each remaining
 ///   SAD hole (connected invalid region) is then filled from the SIFT points in and around it
 ///   when they agree on one plane d = a x + b y + c (RANSAC + least squares, residual <= 1
 ///   px), inside the hull of the agreeing points; the valid SAD pixels of the region's rim
@@ -41,7 +43,9 @@ namespace uav {
 ///   SAD failures as well. That fill is off by default: most remaining holes are occlusion
 ///   strips beside nearer objects, which it filled with the nearer object's plane (on 20
 ///   rendered low-texture scenes it made 2.7 % of the background read nearer than it is,
-///   against 0.8 % without, and lowered obstacle recall).
+///   against 0.8 % without, and lowered obstacle recall). On rendered scenes the SIFT points
+///   change nothing measurable (bench/README.md "Stereo matchers") and cost most of the
+///   hybrid's time: hybrid_sift_points = false skips SIFT.
 enum class StereoMatcher { Sad, Sift, Hybrid };
 
 /// Everything the detector can be told. Defaults follow the Guidance paper where it gives
@@ -58,11 +62,12 @@ struct StereoParams {
   SiftParams sift{3, 1.6, 0.04, 10, false, 0};  ///< SIFT of the Sift / Hybrid matchers
   float sift_ratio = 0.8f;                      ///< Lowe's ratio of the row-constrained matching
   float sift_disc_min_radius_px = 3.0f;         ///< Sift matcher: smallest disc of a sparse point
-  bool hybrid_hole_fill = false;                ///< Hybrid: SIFT-plane fill of the other holes
-  int hybrid_margin_px = 6;                     ///< Hybrid: support points this far around a hole
-  int hybrid_texture_ksize = 9;                 ///< Hybrid: window of the low-texture test (odd)
-  int hybrid_texture_threshold = 0;         ///< Hybrid: mean |dx|+|dy| below this also counts as a
-                                            ///< SAD failure (0 = off: only SAD holes are filled)
+  bool hybrid_sift_points = true;    ///< Hybrid: SIFT support points join the segment evidence
+  bool hybrid_hole_fill = false;     ///< Hybrid: SIFT-plane fill of the other holes
+  int hybrid_margin_px = 6;          ///< Hybrid: support points this far around a hole
+  int hybrid_texture_ksize = 9;      ///< Hybrid: window of the low-texture test (odd)
+  int hybrid_texture_threshold = 0;  ///< Hybrid: mean |dx|+|dy| below this also counts as a
+                                     ///< SAD failure (0 = off: only SAD holes are filled)
   double hybrid_min_inlier_fraction = 0.4;  ///< Hybrid: share of support points on the plane
   int hybrid_flat_threshold = 6;            ///< Hybrid: flat-segment test (0 = off)
   std::vector<double> bands_m{2.0, 4.5};    ///< distance bands, ascending, metres

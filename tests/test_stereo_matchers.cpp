@@ -46,19 +46,27 @@ TEST(StereoMatchersFallback, HybridRecoversLowTextureObstacles) {
   std::cout << "low texture sad: " << sad.describe() << "\nlow texture hybrid: " << hyb.describe()
             << "\n";
   EXPECT_GT(hyb.truths, 30);
-  // Reached here: recall 33/37 (SAD 5/37), precision 33/40. On the 140 scenes of three seed
-  // sets (300..359, 700..739, 900..939) recall 0.83, precision 0.86: the 0.85 / 0.9
-  // are not met (see bench/README.md "Stereo matchers").
-  EXPECT_GE(hyb.recall(), 0.8);
+  // Reached here: recall 35/37 (SAD 5/37), precision 35/38. Other seed sets: bench/README.md
+  // "Stereo matchers" (300..399: recall 0.88, precision 0.90).
+  EXPECT_GE(hyb.recall(), 0.85);
   EXPECT_GE(hyb.recall(), sad.recall() + 0.5);
-  EXPECT_GE(hyb.precision(), 0.75);
+  EXPECT_GE(hyb.precision(), 0.85);
+}
+
+synth::SynthCamera small_camera() {
+  return synth::SynthCamera::make({320, 240}, 225, 0.12);
+}
+
+// Low-texture scene 602 rendered with `cam`.
+synth::SynthStereo low_texture_pair(const synth::SynthCamera& cam) {
+  synth::SceneOptions so;
+  so.low_texture_fraction = 1.0;
+  return synth::render_stereo(synth::random_scene(602, so), cam);
 }
 
 TEST(StereoMatchersFallback, SegmentFillIsOffWithZeroThreshold) {
-  const auto cam = synth::SynthCamera::make({320, 240}, 225, 0.12);
-  synth::SceneOptions so;
-  so.low_texture_fraction = 1.0;
-  const auto st = synth::render_stereo(synth::random_scene(602, so), cam);
+  const auto cam = small_camera();
+  const auto st = low_texture_pair(cam);
   StereoParams p;
   p.matcher = StereoMatcher::Hybrid;
   StereoObstacleDetector on(testing::fallback_runtime(), synth::rectified_calibration(cam), p);
@@ -109,6 +117,20 @@ TEST(StereoMatchersFallback, SadMatcherIsTheDefaultAndUnchanged) {
   const StereoResult r = det.detect(st.left.image, st.right.image);
   EXPECT_EQ(r.sift_points, 0);
   EXPECT_EQ(r.timing.sift, 0.0);
+}
+
+TEST(StereoMatchersFallback, HybridWithoutSiftStillFillsLowTextureSegments) {
+  const auto cam = small_camera();
+  const auto st = low_texture_pair(cam);
+  StereoParams p;
+  StereoObstacleDetector sad(testing::fallback_runtime(), synth::rectified_calibration(cam), p);
+  p.matcher = StereoMatcher::Hybrid;
+  p.hybrid_sift_points = false;
+  StereoObstacleDetector hyb(testing::fallback_runtime(), synth::rectified_calibration(cam), p);
+  const StereoResult a = sad.detect(st.left.image, st.right.image);
+  const StereoResult b = hyb.detect(st.left.image, st.right.image);
+  EXPECT_EQ(b.sift_points, 0);
+  EXPECT_GT(cv::countNonZero(a.disparity16 != b.disparity16), 1000);
 }
 
 }  // namespace

@@ -30,7 +30,7 @@ struct StereoArgs {
   std::string speckle = "off";
   double uav_diameter = 0.6, margin = 0.2, min_area = 0.08;
   int num_disparities = 64, block_size = 9, texture_threshold = 10, uniqueness = 15;
-  bool keep_ground = false, save_images = false;
+  bool keep_ground = false, save_images = false, hybrid_no_sift = false;
   BackendFlags flags;
   MavlinkOptions mavlink;
 };
@@ -62,6 +62,7 @@ StereoParams make_params(const StereoArgs& a) {
     p.matcher = StereoMatcher::Hybrid;
   else
     usage("--matcher: expected sad, sift or hybrid, got '" + a.matcher + "'");
+  p.hybrid_sift_points = !a.hybrid_no_sift;
   return p;
 }
 
@@ -184,8 +185,11 @@ void add_stereo(CLI::App& app, Action& action) {
   cmd->add_option("--num-disparities", a->num_disparities, "disparity range (default 64)");
   cmd->add_option(
       "--matcher", a->matcher,
-      "disparity matcher: sad (default: best on texture, fastest), sift, or hybrid (SAD + "
-      "low-texture segment and hole fill from SAD edges and SIFT points)");
+      "disparity matcher: sad (default: fastest, as good on texture), sift, or hybrid (SAD + "
+      "a plane per low-texture segment from its row runs matched between the views and SIFT "
+      "points)");
+  cmd->add_flag("--hybrid-no-sift", a->hybrid_no_sift,
+                "hybrid: skip SIFT (no measurable gain on rendered scenes, most of its time)");
   cmd->add_option("--block-size", a->block_size, "SAD block size, odd (default 9)");
   cmd->add_option("--prefilter-cap", a->prefilter_cap,
                   "x-Sobel prefilter cap N or off (default 31)");

@@ -72,4 +72,14 @@ inline bool plane_through_three(const PlaneSample& p0, const PlaneSample& p1, co
   return true;
 }
 
+/// Writes the plane's disparity at (x, y) into a x16 disparity pixel when it lies inside
+/// (lo, hi] pixels; returns whether it did.
+inline bool set_plane_disparity(short& d16, const DisparityPlane& plane, int x, int y, double lo,
+                                double hi) {
+  const double v = plane.at(x, y);
+  if (v <= lo || v > hi) return false;
+  d16 = short(std::lround(v * 16.0));
+  return true;
+}
+
 }  // namespace uav::stereo

@@ -261,10 +261,7 @@ int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& 
           d[x] = short(valid_min - 16);
           continue;
         }
-        const double v = pl.at(x, y);
-        if (v <= lo || v > hi) continue;
-        d[x] = short(std::lround(v * 16.0));
-        ++filled;
+        filled += set_plane_disparity(d[x], pl, x, y, lo, hi);
       }
     }
   }

@@ -228,10 +228,7 @@ int fill_holes_from_support(cv::Mat& disparity16, const cv::Mat& unreliable,
       short* d = disparity16.ptr<short>(y);
       for (int x = box.x; x < box.x + box.width; ++x) {
         if (l[x] != lab || !a[x - box.x]) continue;
-        const double v = pl.at(x, y);
-        if (v <= lo || v > hi) continue;
-        d[x] = short(std::lround(v * 16.0));
-        ++filled;
+        filled += set_plane_disparity(d[x], pl, x, y, lo, hi);
       }
     }
   }

@@ -133,5 +133,20 @@ TEST(StereoMatchersFallback, HybridWithoutSiftStillFillsLowTextureSegments) {
   EXPECT_GT(cv::countNonZero(a.disparity16 != b.disparity16), 1000);
 }
 
+TEST(StereoMatchersFallback, SiftHoleFillIsOptInAndFillsHoles) {
+  const auto cam = small_camera();
+  const auto st = low_texture_pair(cam);
+  StereoParams p;
+  p.matcher = StereoMatcher::Hybrid;
+  StereoObstacleDetector plain(testing::fallback_runtime(), synth::rectified_calibration(cam), p);
+  p.hybrid_hole_fill = true;
+  StereoObstacleDetector holes(testing::fallback_runtime(), synth::rectified_calibration(cam), p);
+  EXPECT_FALSE(StereoParams{}.hybrid_hole_fill);
+  const StereoResult a = plain.detect(st.left.image, st.right.image);
+  const StereoResult b = holes.detect(st.left.image, st.right.image);
+  ASSERT_GT(b.sift_points, 0);
+  EXPECT_GT(cv::countNonZero(b.disparity16 >= 0), cv::countNonZero(a.disparity16 >= 0) + 200);
+}
+
 }  // namespace
 }  // namespace uav

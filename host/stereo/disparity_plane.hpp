@@ -1,7 +1,10 @@
 // A disparity plane d = a x + b y + c over image coordinates: least squares and three-point fits
 // shared by the SIFT hole fill and the hybrid matcher's low-texture segment fill.
 #pragma once
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace uav::stereo {
@@ -70,6 +73,30 @@ inline bool plane_through_three(const PlaneSample& p0, const PlaneSample& p1, co
   out.b = (x1 * d2 - x2 * d1) / det;
   out.c = p0.d - out.a * p0.x - out.b * p0.y;
   return true;
+}
+
+/// RANSAC hypotheses over n samples (sample(i) returns the PlaneSample of index i): the
+/// constant plane of every max(1, n / 48)-th sample, then, when n >= 3, `triples` planes
+/// through three samples drawn by a fixed linear congruential generator started at `seed`
+/// (near-collinear triples, plane_through_three's min_det, are skipped). The draws are
+/// sequenced, so every compiler gives the same hypotheses. Calls consider(plane) for each.
+template <class SampleOf, class Consider>
+void plane_hypotheses(std::size_t n, int triples, std::uint32_t seed, double min_det,
+                      SampleOf sample, Consider consider) {
+  for (std::size_t k = 0; k < n; k += std::max<std::size_t>(1, n / 48))
+    consider(DisparityPlane{0, 0, sample(k).d});
+  if (n < 3) return;
+  std::uint32_t state = seed;
+  auto next = [&] {
+    state = state * 1664525u + 1013904223u;
+    return std::size_t(state >> 8) % n;
+  };
+  for (int it = 0; it < triples; ++it) {
+    // Third, second, first: the order GCC gave the earlier nested draws.
+    const std::size_t k2 = next(), k1 = next(), k0 = next();
+    DisparityPlane pl;
+    if (plane_through_three(sample(k0), sample(k1), sample(k2), min_det, pl)) consider(pl);
+  }
 }
 
 /// Writes the plane's disparity at (x, y) into a x16 disparity pixel when it lies inside

@@ -41,10 +41,6 @@ Plane least_squares(const std::vector<Evidence>& ev, const std::vector<int>& idx
       idx, [&](int i) { return sample_of(ev[i]); }, true);
 }
 
-bool through_three(const Evidence& p0, const Evidence& p1, const Evidence& p2, Plane& out) {
-  return plane_through_three(sample_of(p0), sample_of(p1), sample_of(p2), 16.0, out);
-}
-
 // Scores a plane: inliers, and whether every side with evidence keeps enough of it.
 struct Score {
   int inliers = 0;
@@ -92,17 +88,8 @@ bool segment_plane(const Segment& s, const SegmentFillParams& p, Plane& best) {
       best = pl;
     }
   };
-  for (std::size_t k = 0; k < n; k += std::max<std::size_t>(1, n / 48))
-    consider(Plane{0, 0, s.ev[k].d});
-  std::uint32_t state = 0x2545F491u;
-  auto next = [&] {
-    state = state * 1664525u + 1013904223u;
-    return std::size_t(state >> 8) % n;
-  };
-  for (int it = 0; it < 128; ++it) {
-    Plane pl;
-    if (through_three(s.ev[next()], s.ev[next()], s.ev[next()], pl)) consider(pl);
-  }
+  plane_hypotheses(
+      n, 128, 0x2545F491u, 16.0, [&](std::size_t k) { return sample_of(s.ev[k]); }, consider);
   if (best_in == 0) return false;
   for (int round = 0; round < 2; ++round) {
     std::vector<int> in;

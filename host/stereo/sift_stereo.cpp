@@ -34,12 +34,6 @@ Plane fit_plane(const std::vector<SupportPoint>& pts, const std::vector<int>& id
       idx, [&](int i) { return sample_of(pts[i]); }, false);
 }
 
-// Plane through three points; false when they are collinear.
-bool plane_from_three(const SupportPoint& p0, const SupportPoint& p1, const SupportPoint& p2,
-                      Plane& out) {
-  return plane_through_three(sample_of(p0), sample_of(p1), sample_of(p2), 4.0, out);
-}
-
 std::vector<int> inliers_of(const Plane& pl, const std::vector<SupportPoint>& pts,
                             const std::vector<int>& idx, float tol) {
   std::vector<int> in;
@@ -60,20 +54,9 @@ std::vector<int> dominant_plane(const std::vector<SupportPoint>& pts, const std:
       best = pl;
     }
   };
-  const std::size_t n = idx.size();
-  for (std::size_t k = 0; k < n; k += std::max<std::size_t>(1, n / 48))
-    consider(Plane{0, 0, pts[idx[k]].disparity});
-  if (n >= 3) {
-    std::uint32_t s = 0x9e3779b9u;
-    auto next = [&] {
-      s = s * 1664525u + 1013904223u;
-      return std::size_t(s >> 8) % n;
-    };
-    for (int it = 0; it < 96; ++it) {
-      Plane pl;
-      if (plane_from_three(pts[idx[next()]], pts[idx[next()]], pts[idx[next()]], pl)) consider(pl);
-    }
-  }
+  plane_hypotheses(
+      idx.size(), 96, 0x9e3779b9u, 4.0, [&](std::size_t k) { return sample_of(pts[idx[k]]); },
+      consider);
   for (int round = 0; round < 2 && best_in.size() >= 3; ++round) {
     best = fit_plane(pts, best_in);
     best_in = inliers_of(best, pts, idx, tol);

@@ -76,7 +76,7 @@ bool segment_plane(const Segment& s, const SegmentFillParams& p, Plane& best) {
   int side_count[2] = {0, 0};
   for (const Evidence& e : s.ev)
     if (e.side != kInside) ++side_count[e.side];
-  // A side with little evidence (image border, SAD's invalid left strip) does not vote.
+  // A side with little evidence (a segment cut by the image border) does not vote.
   for (int& c : side_count)
     if (c < p.min_side_evidence * s.rows) c = 0;
   int best_in = 0;

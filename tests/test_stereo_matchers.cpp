@@ -53,27 +53,32 @@ TEST(StereoMatchersFallback, HybridRecoversLowTextureObstacles) {
   EXPECT_GE(hyb.precision(), 0.85);
 }
 
-synth::SynthCamera small_camera() {
-  return synth::SynthCamera::make({320, 240}, 225, 0.12);
-}
+// Low-texture scene 602 at 320x240, and its results under two parameter sets.
+struct TwoRuns {
+  synth::SynthStereo st;
+  StereoResult a, b;
+};
 
-// Low-texture scene 602 rendered with `cam`.
-synth::SynthStereo low_texture_pair(const synth::SynthCamera& cam) {
+TwoRuns low_texture_runs(const StereoParams& pa, const StereoParams& pb) {
+  const auto cam = synth::SynthCamera::make({320, 240}, 225, 0.12);
   synth::SceneOptions so;
   so.low_texture_fraction = 1.0;
-  return synth::render_stereo(synth::random_scene(602, so), cam);
+  TwoRuns r{synth::render_stereo(synth::random_scene(602, so), cam), {}, {}};
+  StereoObstacleDetector da(testing::fallback_runtime(), synth::rectified_calibration(cam), pa);
+  StereoObstacleDetector db(testing::fallback_runtime(), synth::rectified_calibration(cam), pb);
+  r.a = da.detect(r.st.left.image, r.st.right.image);
+  r.b = db.detect(r.st.left.image, r.st.right.image);
+  return r;
 }
 
 TEST(StereoMatchersFallback, SegmentFillIsOffWithZeroThreshold) {
-  const auto cam = small_camera();
-  const auto st = low_texture_pair(cam);
-  StereoParams p;
-  p.matcher = StereoMatcher::Hybrid;
-  StereoObstacleDetector on(testing::fallback_runtime(), synth::rectified_calibration(cam), p);
-  p.hybrid_flat_threshold = 0;
-  StereoObstacleDetector off(testing::fallback_runtime(), synth::rectified_calibration(cam), p);
-  const StereoResult a = on.detect(st.left.image, st.right.image);
-  const StereoResult b = off.detect(st.left.image, st.right.image);
+  StereoParams on;
+  on.matcher = StereoMatcher::Hybrid;
+  StereoParams off = on;
+  off.hybrid_flat_threshold = 0;
+  const TwoRuns runs = low_texture_runs(on, off);
+  const synth::SynthStereo& st = runs.st;
+  const StereoResult &a = runs.a, &b = runs.b;
   // On the obstacles' pixels the fill gives many more disparities within 1 px of the truth.
   auto good = [&](const StereoResult& r) {
     int n = 0;
@@ -120,30 +125,23 @@ TEST(StereoMatchersFallback, SadMatcherIsTheDefaultAndUnchanged) {
 }
 
 TEST(StereoMatchersFallback, HybridWithoutSiftStillFillsLowTextureSegments) {
-  const auto cam = small_camera();
-  const auto st = low_texture_pair(cam);
-  StereoParams p;
-  StereoObstacleDetector sad(testing::fallback_runtime(), synth::rectified_calibration(cam), p);
-  p.matcher = StereoMatcher::Hybrid;
-  p.hybrid_sift_points = false;
-  StereoObstacleDetector hyb(testing::fallback_runtime(), synth::rectified_calibration(cam), p);
-  const StereoResult a = sad.detect(st.left.image, st.right.image);
-  const StereoResult b = hyb.detect(st.left.image, st.right.image);
+  StereoParams hyb;
+  hyb.matcher = StereoMatcher::Hybrid;
+  hyb.hybrid_sift_points = false;
+  const TwoRuns runs = low_texture_runs(StereoParams{}, hyb);
+  const StereoResult &a = runs.a, &b = runs.b;
   EXPECT_EQ(b.sift_points, 0);
   EXPECT_GT(cv::countNonZero(a.disparity16 != b.disparity16), 1000);
 }
 
 TEST(StereoMatchersFallback, SiftHoleFillIsOptInAndFillsHoles) {
-  const auto cam = small_camera();
-  const auto st = low_texture_pair(cam);
-  StereoParams p;
-  p.matcher = StereoMatcher::Hybrid;
-  StereoObstacleDetector plain(testing::fallback_runtime(), synth::rectified_calibration(cam), p);
-  p.hybrid_hole_fill = true;
-  StereoObstacleDetector holes(testing::fallback_runtime(), synth::rectified_calibration(cam), p);
+  StereoParams plain;
+  plain.matcher = StereoMatcher::Hybrid;
+  StereoParams holes = plain;
+  holes.hybrid_hole_fill = true;
   EXPECT_FALSE(StereoParams{}.hybrid_hole_fill);
-  const StereoResult a = plain.detect(st.left.image, st.right.image);
-  const StereoResult b = holes.detect(st.left.image, st.right.image);
+  const TwoRuns runs = low_texture_runs(plain, holes);
+  const StereoResult &a = runs.a, &b = runs.b;
   ASSERT_GT(b.sift_points, 0);
   EXPECT_GT(cv::countNonZero(b.disparity16 >= 0), cv::countNonZero(a.disparity16 >= 0) + 200);
 }

@@ -57,6 +57,7 @@ set(UAV_KERNEL_FILES
   kernels/band_mask.cl
   kernels/vector_access.cl
   kernels/sad_disparity.cl
+  kernels/sgm_disparity.cl
   kernels/remap.cl
 )
 

@@ -14,6 +14,7 @@ set(UAV_FALLBACK_SOURCES
   ${PROJECT_SOURCE_DIR}/fallback/disparity_to_depth.cpp
   ${PROJECT_SOURCE_DIR}/fallback/band_mask.cpp
   ${PROJECT_SOURCE_DIR}/fallback/sad_disparity.cpp
+  ${PROJECT_SOURCE_DIR}/fallback/sgm_disparity.cpp
   ${PROJECT_SOURCE_DIR}/fallback/remap.cpp
   ${PROJECT_SOURCE_DIR}/fallback/parallel.cpp
 )
@@ -32,6 +33,7 @@ set(UAV_OPS_SOURCES
   ops/disparity_to_depth.cpp
   ops/band_mask.cpp
   ops/sad_disparity.cpp
+  ops/sgm_disparity.cpp
   ops/remap.cpp
   stereo/stereo_eval.cpp
 )
@@ -65,6 +67,7 @@ set(UAV_CL_SOURCES
   cl/band_mask_cl.cpp
   cl/padded_image.cpp
   cl/sad_disparity_cl.cpp
+  cl/sgm_disparity_cl.cpp
   cl/remap_cl.cpp
 )
 

@@ -25,11 +25,12 @@ add_executable(uav_core_tests
   test_disparity_to_depth.cpp
   test_band_mask.cpp
   test_sad_disparity.cpp
+  test_sgm_disparity.cpp
   test_remap.cpp
   test_sift.cpp
   test_mops.cpp
 )
-target_include_directories(uav_core_tests PRIVATE ${PROJECT_BINARY_DIR}/generated)
+target_include_directories(uav_core_tests PRIVATE ${PROJECT_BINARY_DIR}/generated ${PROJECT_SOURCE_DIR})
 target_link_libraries(uav_core_tests PRIVATE uav_test_support GTest::gtest_main)
 target_link_libraries(uav_core_tests PRIVATE opencv_features2d)  # cv::BFMatcher reference
 target_compile_definitions(uav_core_tests PRIVATE UAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

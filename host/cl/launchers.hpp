@@ -14,6 +14,7 @@
 #include "uav/remap.hpp"
 #include "uav/runtime.hpp"
 #include "uav/sad_disparity.hpp"
+#include "uav/sgm_disparity.hpp"
 #include "uav/threshold.hpp"
 
 namespace uav::cl_launch {
@@ -37,6 +38,8 @@ bool band_masks(Runtime& rt, const cv::Mat& depth, const std::vector<float>& max
                 std::vector<cv::Mat>& masks, const BandMaskParams& p);
 bool sad_disparity(Runtime& rt, const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity,
                    const SadParams& p);
+bool sgm_disparity(Runtime& rt, const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity,
+                   const SgmParams& p);
 bool remap_bilinear(Runtime& rt, const cv::Mat& src, const cv::Mat& map_x, const cv::Mat& map_y,
                     cv::Mat& dst);
 

@@ -1,0 +1,431 @@
+// sgm_disparity CPU fallback. Census codes of both images; then two aggregation passes, one
+// over the paths that come from the left and the top (rows top-down, columns left to right),
+// one over the paths from the right and the bottom (rows bottom-up), each summing its paths'
+// L_r into its own 16-bit volume (they run concurrently on two threads); then the select
+// stage row by row on the sum of both volumes, the left-right check, and the 3x3 median.
+// Vectors run over 16 disparity lanes; lanes past D are held at kBig so that they never
+// become a minimum.
+#include "fallback/sgm_disparity.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+#include "fallback/parallel.hpp"
+#include "fallback/simd_clones.hpp"
+
+// The vector helpers below are internal (inlined, anonymous namespace): no ABI crosses them.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+namespace uav::fallback {
+
+namespace {
+
+using u16 = std::uint16_t;
+using u32 = std::uint32_t;
+constexpr int kLanes = 16;
+/// Lanes left out of a path step: above every real L (<= 64 + 4000) and S (<= 32512), and
+/// +P1 does not wrap.
+constexpr u16 kBig = 0x7fff;
+typedef u16 v16 __attribute__((vector_size(32)));
+typedef short s16 __attribute__((vector_size(32)));
+typedef u32 v32 __attribute__((vector_size(64)));
+
+inline v16 load(const u16* p) {
+  v16 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store(u16* p, v16 v) {
+  std::memcpy(p, &v, sizeof v);
+}
+inline v16 vmin(v16 a, v16 b) {
+  return a < b ? a : b;
+}
+inline u16 hmin(v16 v) {
+  u16 m = v[0];
+  for (int i = 1; i < kLanes; ++i) m = std::min<u16>(m, v[i]);
+  return m;
+}
+
+int padded_lanes(int d) {
+  return (d + kLanes - 1) / kLanes * kLanes;
+}
+
+/// Stage cost of one row: C(x, k) for all x, Dp lanes per pixel (lanes past D: 0).
+UAV_SIMD_CLONES void cost_row(const std::uint64_t* cl, const std::uint64_t* cr, int width,
+                              const SgmParams& p, int dp, u16* out) {
+  const int d = p.num_disparities, m = p.min_disparity;
+  for (int x = 0; x < width; ++x) {
+    u16* o = out + std::size_t(x) * dp;
+    const SgmLanes lanes = sgm_valid_lanes(x, width, p);
+    const std::uint64_t c = cl[x];
+    const std::uint64_t* r = cr + (x - m);  // r[-k] = codeR(x - m - k)
+    if (lanes.lo == 0 && lanes.hi == d - 1) {
+      for (int k = 0; k < d; ++k) o[k] = u16(__builtin_popcountll(c ^ r[-k]));
+    } else {
+      for (int k = 0; k < d; ++k)
+        o[k] = k >= lanes.lo && k <= lanes.hi ? u16(__builtin_popcountll(c ^ r[-k]))
+                                              : u16(kSgmInvalidCost);
+    }
+    for (int k = d; k < dp; ++k) o[k] = 0;  // L of a pad lane is forced to kBig
+  }
+}
+
+/// One pixel of NP paths: out[i] = L_i(p, .) from prev[i] = L_i(p - r_i, .) (lane 0; lanes -1
+/// and Dp readable, kBig) with minimum mprev[i]; sum = sum_i out[i]; mout[i] = min out[i].
+template <int NP>
+inline void pixel_paths(const u16* const* prev, const u16* mprev, const u16* cost, u16 p1,
+                        const u16* p2e, u16* const* out, u16* mout, u16* sum, int nv,
+                        const u16* pad) {
+  v16 mins[NP];
+  for (int i = 0; i < NP; ++i) mins[i] = v16{} + kBig;
+  for (int j = 0; j < nv; ++j) {
+    const int o = j * kLanes;
+    const v16 c = load(cost + o), padv = load(pad + o);
+    v16 s = v16{};
+    for (int i = 0; i < NP; ++i) {
+      const u16* pv = prev[i] + o;
+      const v16 a = load(pv), b = load(pv - 1) + p1, e = load(pv + 1) + p1;
+      const v16 t = vmin(vmin(a, b), vmin(e, v16{} + u16(mprev[i] + p2e[i])));
+      const v16 l = ((c + t) - mprev[i]) | padv;
+      store(out[i] + o, l);
+      mins[i] = vmin(mins[i], l);
+      s += l;
+    }
+    store(sum + o, s);
+  }
+  for (int i = 0; i < NP; ++i) mout[i] = hmin(mins[i]);
+}
+
+/// Row buffers of one path: a slot of Ds lanes per column x = -1 .. W (the end slots stay
+/// zero: L of an outside pixel is 0, which makes the first step L = C), lane 0 at offset
+/// kLanes, kBig sentinels around.
+struct PathRows {
+  int width = 0, ds = 0;
+  std::vector<u16> buf[2];
+  std::vector<u16> mins[2];
+  void init(int w, int dp, int d) {
+    width = w;
+    ds = dp + 2 * kLanes;
+    for (int b = 0; b < 2; ++b) {
+      buf[b].assign(std::size_t(w + 2) * ds, kBig);
+      for (int x = -1; x <= w; ++x) std::fill_n(lane0(b, x), d, u16(0));
+      mins[b].assign(std::size_t(w + 2), 0);
+    }
+  }
+  u16* lane0(int b, int x) { return buf[b].data() + std::size_t(x + 1) * ds + kLanes; }
+  u16& min_of(int b, int x) { return mins[b][std::size_t(x + 1)]; }
+};
+
+/// The horizontal path of one row: two slots used in turn.
+struct LineRow {
+  std::vector<u16> buf;
+  int ds = 0;
+  void init(int dp) {
+    ds = dp + 2 * kLanes;
+    buf.assign(std::size_t(2) * ds, kBig);
+  }
+  u16* lane0(int b) { return buf.data() + std::size_t(b) * ds + kLanes; }
+};
+
+/// Stage aggregate, one half of the paths. forward: rows top-down, pixels left to right,
+/// paths (1,0), (0,1) [, (1,1), (-1,1)]; backward: rows bottom-up, right to left, paths
+/// (-1,0), (0,-1) [, (-1,-1), (1,-1)]. Writes the sum of its paths' L into `sums`
+/// (H x W x Dp).
+void sgm_disparity_aggregate(const cv::Mat& left, const std::uint64_t* cl, const std::uint64_t* cr,
+                             const SgmParams& p, bool forward, u16* sums) {
+  const int w = left.cols, h = left.rows, dp = padded_lanes(p.num_disparities);
+  const int nv = dp / kLanes, sx = forward ? 1 : -1;
+  const bool diagonals = p.paths == 8;
+  std::vector<u16> cost(std::size_t(w) * dp), pad(dp, 0);
+  std::fill(pad.begin() + p.num_disparities, pad.end(), kBig);
+  PathRows vert, diag_a, diag_b;  // (0, sy), (sx, sy), (-sx, sy)
+  const int d = p.num_disparities;
+  vert.init(w, dp, d);
+  if (diagonals) {
+    diag_a.init(w, dp, d);
+    diag_b.init(w, dp, d);
+  }
+  LineRow line;
+  line.init(dp);
+  const u16 p1 = u16(p.p1);
+  int cur = 0;
+  for (int yi = 0; yi < h; ++yi) {
+    const int y = forward ? yi : h - 1 - yi;
+    const int yp = std::clamp(y - (forward ? 1 : -1), 0, h - 1);  // the previous row
+    const std::uint8_t* img = left.ptr<std::uint8_t>(y);
+    const std::uint8_t* imgp = left.ptr<std::uint8_t>(yp);
+    cost_row(cl + std::size_t(y) * w, cr + std::size_t(y) * w, w, p, dp, cost.data());
+    const int prev = cur ^ 1;
+    int lcur = 0;
+    std::fill_n(line.lane0(1), d, u16(0));  // L of the pixel before the row: 0, so L = C
+    u16 line_min = 0;
+    for (int xi = 0; xi < w; ++xi) {
+      const int x = forward ? xi : w - 1 - xi;
+      const int xb = std::clamp(x - sx, 0, w - 1), xf = std::clamp(x + sx, 0, w - 1);
+      const u16* c = cost.data() + std::size_t(x) * dp;
+      u16* s = sums + (std::size_t(y) * w + x) * dp;
+      const int g = img[x];
+      // The previous row of the first row, and the end slots, hold L = 0 (outside pixels).
+      const u16* pv_vert = vert.lane0(prev, x);
+      const u16 m_vert = vert.min_of(prev, x);
+      if (!diagonals) {
+        const u16* pv[2] = {line.lane0(lcur ^ 1), pv_vert};
+        const u16 mp[2] = {line_min, m_vert};
+        const u16 p2e[2] = {u16(sgm_p2_effective(p, g, img[xb])),
+                            u16(sgm_p2_effective(p, g, imgp[x]))};
+        u16* out[2] = {line.lane0(lcur), vert.lane0(cur, x)};
+        u16 mo[2];
+        pixel_paths<2>(pv, mp, c, p1, p2e, out, mo, s, nv, pad.data());
+        line_min = mo[0];
+        vert.min_of(cur, x) = mo[1];
+      } else {
+        const int xa = x - sx, xc = x + sx;  // the diagonals' previous columns
+        const u16* pa = diag_a.lane0(prev, xa);
+        const u16* pb = diag_b.lane0(prev, xc);
+        const u16 ma = diag_a.min_of(prev, xa), mb = diag_b.min_of(prev, xc);
+        const u16* pv[4] = {line.lane0(lcur ^ 1), pv_vert, pa, pb};
+        const u16 mp[4] = {line_min, m_vert, ma, mb};
+        const u16 p2e[4] = {
+            u16(sgm_p2_effective(p, g, img[xb])), u16(sgm_p2_effective(p, g, imgp[x])),
+            u16(sgm_p2_effective(p, g, imgp[xb])), u16(sgm_p2_effective(p, g, imgp[xf]))};
+        u16* out[4] = {line.lane0(lcur), vert.lane0(cur, x), diag_a.lane0(cur, x),
+                       diag_b.lane0(cur, x)};
+        u16 mo[4];
+        pixel_paths<4>(pv, mp, c, p1, p2e, out, mo, s, nv, pad.data());
+        line_min = mo[0];
+        vert.min_of(cur, x) = mo[1];
+        diag_a.min_of(cur, x) = mo[2];
+        diag_b.min_of(cur, x) = mo[3];
+      }
+      lcur ^= 1;
+    }
+    cur ^= 1;
+  }
+}
+
+/// Sub-pixel offset x16 of the parabola through (cm, c0, cp), rounded half away from zero.
+int subpixel_offset(int cm, int c0, int cp) {
+  const int n = 16 * (cm - cp), q = 2 * (cm + cp - 2 * c0);
+  if (q <= 0) return 0;
+  const int a = (2 * std::abs(n) + q) / (2 * q);
+  return n < 0 ? -a : a;
+}
+
+/// Stage lr of one row: the right view's best lane per right pixel, then the check.
+void lr_row(const u16* sums, int width, int dp, const SgmParams& p, const int* best, short* out) {
+  std::vector<u16> right_min(std::size_t(width), 0xffff);
+  std::vector<int> right_lane(std::size_t(width), -1);
+  for (int x = 0; x < width; ++x) {
+    const SgmLanes lanes = sgm_valid_lanes(x, width, p);
+    const u16* s = sums + std::size_t(x) * dp;
+    for (int k = lanes.lo; k <= lanes.hi; ++k) {
+      const int xr = x - p.min_disparity - k;
+      if (s[k] < right_min[xr]) {
+        right_min[xr] = s[k];
+        right_lane[xr] = k;
+      }
+    }
+  }
+  const short invalid = sgm_invalid(p);
+  for (int x = 0; x < width; ++x) {
+    if (best[x] < 0) continue;
+    const int xr = x - p.min_disparity - best[x];
+    if (std::abs(best[x] - right_lane[xr]) > p.lr_max_diff) out[x] = invalid;
+  }
+}
+
+inline void sort2(s16& a, s16& b) {
+  const s16 lo = a < b ? a : b, hi = a < b ? b : a;
+  a = lo;
+  b = hi;
+}
+inline void sort2(short& a, short& b) {
+  const short lo = std::min(a, b), hi = std::max(a, b);
+  a = lo;
+  b = hi;
+}
+
+/// Median of nine by the classic 19-exchange network.
+template <class T>
+T median9(T v[9]) {
+  sort2(v[1], v[2]);
+  sort2(v[4], v[5]);
+  sort2(v[7], v[8]);
+  sort2(v[0], v[1]);
+  sort2(v[3], v[4]);
+  sort2(v[6], v[7]);
+  sort2(v[1], v[2]);
+  sort2(v[4], v[5]);
+  sort2(v[7], v[8]);
+  sort2(v[0], v[3]);
+  sort2(v[5], v[8]);
+  sort2(v[4], v[7]);
+  sort2(v[3], v[6]);
+  sort2(v[1], v[4]);
+  sort2(v[2], v[5]);
+  sort2(v[4], v[7]);
+  sort2(v[4], v[2]);
+  sort2(v[6], v[4]);
+  sort2(v[4], v[2]);
+  return v[4];
+}
+
+}  // namespace
+
+UAV_SIMD_CLONES void sgm_disparity_census(const cv::Mat& img, const SgmParams& p,
+                                          std::uint64_t* codes, int y0, int y1) {
+  const int w = img.cols, h = img.rows, rw = (p.census_width - 1) / 2,
+            rh = (p.census_height - 1) / 2, pw = w + 2 * rw;
+  std::vector<std::uint8_t> padded(std::size_t(2 * rh + 1) * pw);
+  for (int y = y0; y < y1; ++y) {
+    for (int j = 0; j <= 2 * rh; ++j) {  // window rows, replicated at the borders
+      const std::uint8_t* r = img.ptr<std::uint8_t>(std::clamp(y + j - rh, 0, h - 1));
+      std::uint8_t* q = padded.data() + std::size_t(j) * pw;
+      std::fill_n(q, rw, r[0]);
+      std::copy(r, r + w, q + rw);
+      std::fill_n(q + rw + w, rw, r[w - 1]);
+    }
+    const std::uint8_t* centre = img.ptr<std::uint8_t>(y);
+    std::uint64_t* out = codes + std::size_t(y) * w;
+    std::fill_n(out, w, std::uint64_t(0));
+    for (int j = 0; j <= 2 * rh; ++j)
+      for (int i = 0; i <= 2 * rw; ++i) {
+        if (j == rh && i == rw) continue;
+        const std::uint8_t* q = padded.data() + std::size_t(j) * pw + i;
+        for (int x = 0; x < w; ++x) out[x] = (out[x] << 1) | std::uint64_t(q[x] < centre[x]);
+      }
+  }
+}
+
+short sgm_disparity_select_pixel(const std::uint16_t* sums, SgmLanes lanes, const SgmParams& p,
+                                 int& best) {
+  const short invalid = sgm_invalid(p);
+  best = -1;
+  if (lanes.lo > lanes.hi) return invalid;
+  // Keys S << 8 | k: their minimum is the smallest sum with the smallest lane among ties.
+  const int dp = padded_lanes(p.num_disparities);
+  const v32 none = v32{} + 0xffffffffu;
+  v32 kmin = none;
+  for (int o = 0; o < dp; o += kLanes) {
+    v32 idx;
+    for (int i = 0; i < kLanes; ++i) idx[i] = u32(o + i);
+    const v32 s = __builtin_convertvector(load(sums + o), v32);
+    const v32 keep = v32(idx >= u32(lanes.lo)) & v32(idx <= u32(lanes.hi));
+    const v32 key = (((s << 8) | idx) & keep) | (none & ~keep);
+    kmin = kmin < key ? kmin : key;
+  }
+  u32 key = kmin[0];
+  for (int i = 1; i < kLanes; ++i) key = std::min(key, kmin[i]);
+  const int kb = int(key & 255u), sb = int(key >> 8);
+  best = kb;
+  if (p.uniqueness_ratio > 0) {
+    v32 smin = none;
+    for (int o = 0; o < dp; o += kLanes) {
+      v32 idx;
+      for (int i = 0; i < kLanes; ++i) idx[i] = u32(o + i);
+      const v32 s = __builtin_convertvector(load(sums + o), v32);
+      const v32 keep =
+          v32(idx >= u32(lanes.lo)) & v32(idx <= u32(lanes.hi)) & v32((idx - u32(kb) + 1u) > 2u);
+      const v32 sk = (s & keep) | (none & ~keep);
+      smin = smin < sk ? smin : sk;
+    }
+    u32 s2 = smin[0];
+    for (int i = 1; i < kLanes; ++i) s2 = std::min(s2, smin[i]);
+    if (s2 != 0xffffffffu &&
+        100 * std::int64_t(s2) <= (100 + std::int64_t(p.uniqueness_ratio)) * sb) {
+      best = -1;
+      return invalid;
+    }
+  }
+  const int disp16 = (p.min_disparity + kb) * 16;
+  if (!p.subpixel || kb == lanes.lo || kb == lanes.hi) return short(disp16);
+  return short(disp16 + subpixel_offset(sums[kb - 1], sb, sums[kb + 1]));
+}
+
+void sgm_disparity_median(const cv::Mat& src, cv::Mat& dst, int y0, int y1) {
+  const int w = src.cols, h = src.rows;
+  for (int y = y0; y < y1; ++y) {
+    const short* s = src.ptr<short>(y);
+    short* d = dst.ptr<short>(y);
+    if (y == 0 || y == h - 1 || w < 3) {
+      std::copy(s, s + w, d);
+      continue;
+    }
+    const short* a = src.ptr<short>(y - 1);
+    const short* b = src.ptr<short>(y + 1);
+    d[0] = s[0];
+    d[w - 1] = s[w - 1];
+    int x = 1;
+    for (; x + kLanes <= w - 1; x += kLanes) {
+      s16 v[9];
+      const short* r[3] = {a, s, b};
+      for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i) std::memcpy(&v[j * 3 + i], r[j] + x - 1 + i, sizeof(s16));
+      const s16 m = median9(v);
+      std::memcpy(d + x, &m, sizeof m);
+    }
+    for (; x < w - 1; ++x) {
+      short v[9] = {a[x - 1], a[x], a[x + 1], s[x - 1], s[x], s[x + 1], b[x - 1], b[x], b[x + 1]};
+      d[x] = median9(v);
+    }
+  }
+}
+
+void sgm_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity,
+                   const SgmParams& p) {
+  const int w = left.cols, h = left.rows, dp = padded_lanes(p.num_disparities);
+  const std::size_t n = std::size_t(w) * h;
+  // Kept between calls on this thread: fresh pages of the sum volumes cost more than a
+  // small frame's whole aggregation.
+  thread_local std::vector<std::uint64_t> kept_cl, kept_cr;
+  thread_local std::vector<u16> kept_fw, kept_bw;
+  thread_local cv::Mat kept_raw;
+  std::vector<std::uint64_t>&cl = kept_cl, &cr = kept_cr;
+  std::vector<u16>&fw = kept_fw, &bw = kept_bw;
+  cl.resize(n);
+  cr.resize(n);
+  fw.resize(n * dp);
+  bw.resize(n * dp);
+  const int threads = thread_budget();
+  const int census_bands = n < 100000 ? 1 : std::min(threads, h);
+  parallel_bands(h, census_bands, [&](int y0, int y1) {
+    sgm_disparity_census(left, p, cl.data(), y0, y1);
+    sgm_disparity_census(right, p, cr.data(), y0, y1);
+  });
+  parallel_bands(2, std::min(threads, 2), [&](int i0, int i1) {
+    for (int i = i0; i < i1; ++i)
+      sgm_disparity_aggregate(left, cl.data(), cr.data(), p, i == 0,
+                              i == 0 ? fw.data() : bw.data());
+  });
+  cv::Mat& raw = kept_raw;
+  if (p.median)
+    raw.create(h, w, CV_16SC1);
+  else
+    raw = disparity;
+  parallel_bands(h, std::min(threads, h), [&](int y0, int y1) {
+    std::vector<u16> sums(std::size_t(w) * dp);
+    std::vector<int> best(static_cast<std::size_t>(w));
+    for (int y = y0; y < y1; ++y) {
+      const u16* a = fw.data() + std::size_t(y) * w * dp;
+      const u16* b = bw.data() + std::size_t(y) * w * dp;
+      for (std::size_t i = 0; i < sums.size(); i += kLanes)
+        store(&sums[i], load(a + i) + load(b + i));
+      short* out = raw.ptr<short>(y);
+      for (int x = 0; x < w; ++x)
+        out[x] = sgm_disparity_select_pixel(sums.data() + std::size_t(x) * dp,
+                                            sgm_valid_lanes(x, w, p), p, best[std::size_t(x)]);
+      if (p.lr_max_diff >= 0) lr_row(sums.data(), w, dp, p, best.data(), out);
+    }
+  });
+  if (p.median)
+    parallel_bands(h, std::min(threads, h),
+                   [&](int y0, int y1) { sgm_disparity_median(raw, disparity, y0, y1); });
+  // Volumes of large frames are not kept (a 1280x720 frame with 256 disparities: 0.9 GB).
+  if (fw.size() * sizeof(u16) > (std::size_t(128) << 20)) {
+    std::vector<u16>().swap(fw);
+    std::vector<u16>().swap(bw);
+  }
+}
+
+}  // namespace uav::fallback

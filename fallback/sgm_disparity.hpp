@@ -1,0 +1,57 @@
+// CPU twin of kernels/sgm_disparity.cl (stages census, cost, aggregate, select, lr, median),
+// and the sizes both backends share.
+#pragma once
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "uav/sgm_disparity.hpp"
+
+namespace uav::fallback {
+
+/// Cost of an invalid lane (a disparity the right image cannot show), one above any census
+/// distance.
+constexpr int kSgmInvalidCost = 64;
+
+/// Invalid disparity value, (m - 1) * 16.
+inline short sgm_invalid(const SgmParams& p) {
+  return static_cast<short>((p.min_disparity - 1) * 16);
+}
+
+/// Lanes [lo, hi] of column x that are valid (0 <= x - m - k <= W - 1); lo > hi when none.
+struct SgmLanes {
+  int lo, hi;
+};
+inline SgmLanes sgm_valid_lanes(int x, int width, const SgmParams& p) {
+  const int lo = std::max(0, x - p.min_disparity - width + 1);
+  const int hi = std::min(p.num_disparities - 1, x - p.min_disparity);
+  return {lo, hi};
+}
+
+/// Stage census: 64-bit codes of `img` (CV_8UC1), row-major, for rows [y0, y1).
+void sgm_disparity_census(const cv::Mat& img, const SgmParams& p, std::uint64_t* codes, int y0,
+                          int y1);
+
+/// P2' of a step whose two pixels have grey levels a and b (step 3 of the public header).
+inline int sgm_p2_effective(const SgmParams& p, int a, int b) {
+  if (p.p2_edge <= 0) return p.p2;
+  const int diff = a > b ? a - b : b - a;
+  return std::max(p.p1, p.p2 * p.p2_edge / (p.p2_edge + diff));
+}
+
+/// Stage select of one pixel from its sums S(k) (lanes [lanes.lo, lanes.hi] valid): the
+/// x16 output without the left-right check (steps 4-6), and k* through `best` (-1 when the
+/// pixel is invalid).
+short sgm_disparity_select_pixel(const std::uint16_t* sums, SgmLanes lanes, const SgmParams& p,
+                                 int& best);
+
+/// Stage median: 3x3 median of `src` into `dst` (both CV_16SC1, same size; border copied).
+void sgm_disparity_median(const cv::Mat& src, cv::Mat& dst, int y0, int y1);
+
+/// Whole op (same contract as uav::sgm_disparity). The two halves of the paths (from the
+/// top and left, from the bottom and right) run concurrently when two threads are free;
+/// results do not depend on it. `disparity` is allocated by the caller.
+void sgm_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity,
+                   const SgmParams& p);
+
+}  // namespace uav::fallback

@@ -12,6 +12,7 @@ add_executable(uav_bench
   bench_disparity_to_depth.cpp
   bench_band_mask.cpp
   bench_sad_disparity.cpp
+  bench_sgm_disparity.cpp
   bench_remap.cpp
   bench_sift.cpp
   bench_mops.cpp

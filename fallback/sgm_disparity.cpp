@@ -16,6 +16,14 @@
 // The vector helpers below are internal (inlined, anonymous namespace): no ABI crosses them.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
+// The hot stages as x86-64-v4 (AVX-512 with 16-bit lanes), x86-64-v3 (AVX2, POPCNT) and
+// baseline clones; integer only, so every clone gives the same result.
+#if defined(__x86_64__) && defined(UAV_SIMD_CLONES_ON)
+#define UAV_SGM_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define UAV_SGM_CLONES
+#endif
+
 namespace uav::fallback {
 
 namespace {
@@ -51,24 +59,46 @@ int padded_lanes(int d) {
   return (d + kLanes - 1) / kLanes * kLanes;
 }
 
-/// Stage cost of one row: C(x, k) for all x, Dp lanes per pixel (lanes past D: 0).
-UAV_SIMD_CLONES void cost_row(const std::uint64_t* cl, const std::uint64_t* cr, int width,
-                              const SgmParams& p, int dp, u16* out) {
-  const int d = p.num_disparities, m = p.min_disparity;
+/// Stage cost of one row: C(x, k) for all x, Dp lanes per pixel (lanes past D: 0). `rev`
+/// holds the right row's codes reversed, rev[j] = codeR(W - 1 - m - j) (0 outside the image),
+/// so that lane k of pixel x reads rev[W - 1 - x + k], ascending.
+__attribute__((always_inline)) inline void cost_row_body(const std::uint64_t* cl,
+                                                         const std::uint64_t* rev, int width,
+                                                         const SgmParams& p, int dp, u16* out) {
+  const int d = p.num_disparities;
   for (int x = 0; x < width; ++x) {
     u16* o = out + std::size_t(x) * dp;
-    const SgmLanes lanes = sgm_valid_lanes(x, width, p);
     const std::uint64_t c = cl[x];
-    const std::uint64_t* r = cr + (x - m);  // r[-k] = codeR(x - m - k)
-    if (lanes.lo == 0 && lanes.hi == d - 1) {
-      for (int k = 0; k < d; ++k) o[k] = u16(__builtin_popcountll(c ^ r[-k]));
-    } else {
-      for (int k = 0; k < d; ++k)
-        o[k] = k >= lanes.lo && k <= lanes.hi ? u16(__builtin_popcountll(c ^ r[-k]))
-                                              : u16(kSgmInvalidCost);
-    }
+    const std::uint64_t* r = rev + (width - 1 - x);
+    for (int k = 0; k < d; ++k) o[k] = u16(__builtin_popcountll(c ^ r[k]));
+    const SgmLanes lanes = sgm_valid_lanes(x, width, p);
+    for (int k = 0; k < lanes.lo; ++k) o[k] = u16(kSgmInvalidCost);
+    for (int k = std::max(0, lanes.hi + 1); k < d; ++k) o[k] = u16(kSgmInvalidCost);
     for (int k = d; k < dp; ++k) o[k] = 0;  // L of a pad lane is forced to kBig
   }
+}
+
+#if defined(__x86_64__) && defined(UAV_SIMD_CLONES_ON)
+__attribute__((target("arch=x86-64-v4,avx512vpopcntdq"))) void cost_row_vpopcnt(
+    const std::uint64_t* cl, const std::uint64_t* rev, int width, const SgmParams& p, int dp,
+    u16* out) {
+  cost_row_body(cl, rev, width, p, dp, out);
+}
+#endif
+
+UAV_SGM_CLONES void cost_row_plain(const std::uint64_t* cl, const std::uint64_t* rev, int width,
+                                   const SgmParams& p, int dp, u16* out) {
+  cost_row_body(cl, rev, width, p, dp, out);
+}
+
+/// The census distances vectorise only with AVX-512 VPOPCNTDQ; elsewhere POPCNT per lane.
+void cost_row(const std::uint64_t* cl, const std::uint64_t* rev, int width, const SgmParams& p,
+              int dp, u16* out) {
+#if defined(__x86_64__) && defined(UAV_SIMD_CLONES_ON)
+  static const bool vpopcnt = __builtin_cpu_supports("avx512vpopcntdq");
+  if (vpopcnt) return cost_row_vpopcnt(cl, rev, width, p, dp, out);
+#endif
+  cost_row_plain(cl, rev, width, p, dp, out);
 }
 
 /// One pixel of NP paths: out[i] = L_i(p, .) from prev[i] = L_i(p - r_i, .) (lane 0; lanes -1
@@ -132,12 +162,14 @@ struct LineRow {
 /// paths (1,0), (0,1) [, (1,1), (-1,1)]; backward: rows bottom-up, right to left, paths
 /// (-1,0), (0,-1) [, (-1,-1), (1,-1)]. Writes the sum of its paths' L into `sums`
 /// (H x W x Dp).
-void sgm_disparity_aggregate(const cv::Mat& left, const std::uint64_t* cl, const std::uint64_t* cr,
-                             const SgmParams& p, bool forward, u16* sums) {
+UAV_SGM_CLONES void sgm_disparity_aggregate(const cv::Mat& left, const std::uint64_t* cl,
+                                            const std::uint64_t* cr, const SgmParams& p,
+                                            bool forward, u16* sums) {
   const int w = left.cols, h = left.rows, dp = padded_lanes(p.num_disparities);
   const int nv = dp / kLanes, sx = forward ? 1 : -1;
   const bool diagonals = p.paths == 8;
   std::vector<u16> cost(std::size_t(w) * dp), pad(dp, 0);
+  std::vector<std::uint64_t> rev(std::size_t(w + dp));
   std::fill(pad.begin() + p.num_disparities, pad.end(), kBig);
   PathRows vert, diag_a, diag_b;  // (0, sy), (sx, sy), (-sx, sy)
   const int d = p.num_disparities;
@@ -155,7 +187,12 @@ void sgm_disparity_aggregate(const cv::Mat& left, const std::uint64_t* cl, const
     const int yp = std::clamp(y - (forward ? 1 : -1), 0, h - 1);  // the previous row
     const std::uint8_t* img = left.ptr<std::uint8_t>(y);
     const std::uint8_t* imgp = left.ptr<std::uint8_t>(yp);
-    cost_row(cl + std::size_t(y) * w, cr + std::size_t(y) * w, w, p, dp, cost.data());
+    const std::uint64_t* right_row = cr + std::size_t(y) * w;
+    for (int j = 0; j < w + dp; ++j) {
+      const int xr = w - 1 - p.min_disparity - j;
+      rev[std::size_t(j)] = xr >= 0 && xr < w ? right_row[xr] : 0;
+    }
+    cost_row(cl + std::size_t(y) * w, rev.data(), w, p, dp, cost.data());
     const int prev = cur ^ 1;
     int lcur = 0;
     std::fill_n(line.lane0(1), d, u16(0));  // L of the pixel before the row: 0, so L = C
@@ -212,29 +249,6 @@ int subpixel_offset(int cm, int c0, int cp) {
   return n < 0 ? -a : a;
 }
 
-/// Stage lr of one row: the right view's best lane per right pixel, then the check.
-void lr_row(const u16* sums, int width, int dp, const SgmParams& p, const int* best, short* out) {
-  std::vector<u16> right_min(std::size_t(width), 0xffff);
-  std::vector<int> right_lane(std::size_t(width), -1);
-  for (int x = 0; x < width; ++x) {
-    const SgmLanes lanes = sgm_valid_lanes(x, width, p);
-    const u16* s = sums + std::size_t(x) * dp;
-    for (int k = lanes.lo; k <= lanes.hi; ++k) {
-      const int xr = x - p.min_disparity - k;
-      if (s[k] < right_min[xr]) {
-        right_min[xr] = s[k];
-        right_lane[xr] = k;
-      }
-    }
-  }
-  const short invalid = sgm_invalid(p);
-  for (int x = 0; x < width; ++x) {
-    if (best[x] < 0) continue;
-    const int xr = x - p.min_disparity - best[x];
-    if (std::abs(best[x] - right_lane[xr]) > p.lr_max_diff) out[x] = invalid;
-  }
-}
-
 inline void sort2(s16& a, s16& b) {
   const s16 lo = a < b ? a : b, hi = a < b ? b : a;
   a = lo;
@@ -273,8 +287,8 @@ T median9(T v[9]) {
 
 }  // namespace
 
-UAV_SIMD_CLONES void sgm_disparity_census(const cv::Mat& img, const SgmParams& p,
-                                          std::uint64_t* codes, int y0, int y1) {
+UAV_SGM_CLONES void sgm_disparity_census(const cv::Mat& img, const SgmParams& p,
+                                         std::uint64_t* codes, int y0, int y1) {
   const int w = img.cols, h = img.rows, rw = (p.census_width - 1) / 2,
             rh = (p.census_height - 1) / 2, pw = w + 2 * rw;
   std::vector<std::uint8_t> padded(std::size_t(2 * rh + 1) * pw);
@@ -298,49 +312,82 @@ UAV_SIMD_CLONES void sgm_disparity_census(const cv::Mat& img, const SgmParams& p
   }
 }
 
-short sgm_disparity_select_pixel(const std::uint16_t* sums, SgmLanes lanes, const SgmParams& p,
-                                 int& best) {
+UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uint16_t* bw,
+                                         int width, const SgmParams& p, std::uint16_t* sums,
+                                         short* out) {
+  const int d = p.num_disparities, dp = padded_lanes(d), nv = dp / kLanes;
   const short invalid = sgm_invalid(p);
-  best = -1;
-  if (lanes.lo > lanes.hi) return invalid;
-  // Keys S << 8 | k: their minimum is the smallest sum with the smallest lane among ties.
-  const int dp = padded_lanes(p.num_disparities);
-  const v32 none = v32{} + 0xffffffffu;
-  v32 kmin = none;
-  for (int o = 0; o < dp; o += kLanes) {
-    v32 idx;
-    for (int i = 0; i < kLanes; ++i) idx[i] = u32(o + i);
-    const v32 s = __builtin_convertvector(load(sums + o), v32);
-    const v32 keep = v32(idx >= u32(lanes.lo)) & v32(idx <= u32(lanes.hi));
-    const v32 key = (((s << 8) | idx) & keep) | (none & ~keep);
-    kmin = kmin < key ? kmin : key;
-  }
-  u32 key = kmin[0];
-  for (int i = 1; i < kLanes; ++i) key = std::min(key, kmin[i]);
-  const int kb = int(key & 255u), sb = int(key >> 8);
-  best = kb;
-  if (p.uniqueness_ratio > 0) {
-    v32 smin = none;
-    for (int o = 0; o < dp; o += kLanes) {
-      v32 idx;
-      for (int i = 0; i < kLanes; ++i) idx[i] = u32(o + i);
-      const v32 s = __builtin_convertvector(load(sums + o), v32);
-      const v32 keep =
-          v32(idx >= u32(lanes.lo)) & v32(idx <= u32(lanes.hi)) & v32((idx - u32(kb) + 1u) > 2u);
-      const v32 sk = (s & keep) | (none & ~keep);
-      smin = smin < sk ? smin : sk;
+  v16 lane_idx;
+  for (int i = 0; i < kLanes; ++i) lane_idx[i] = u16(i);
+  const v16 none = v16{} + u16(0xffff);
+  // Right view: rmin/rlane of right pixel xr at q0 - xr, q0 = W - 1 - m, so that the lanes
+  // k..k+15 of one left pixel (right pixels xr descending) are ascending in memory; lanes
+  // that reach outside the image are invalid (0xffff) and never update.
+  thread_local std::vector<u16> rmin, rlane;
+  thread_local std::vector<int> best;
+  const int q0 = width - 1 - p.min_disparity;
+  rmin.assign(std::size_t(width + dp), 0xffff);
+  rlane.assign(rmin.size(), 0xffff);
+  best.assign(std::size_t(width), -1);
+  for (int x = 0; x < width; ++x) {
+    u16* s = sums + std::size_t(x) * dp;
+    const std::size_t at = std::size_t(x) * dp;
+    for (int j = 0; j < nv; ++j)
+      store(s + j * kLanes, load(fw + at + j * kLanes) + load(bw + at + j * kLanes));
+    const SgmLanes lanes = sgm_valid_lanes(x, width, p);
+    out[x] = invalid;
+    if (lanes.lo > lanes.hi) continue;
+    // Valid lanes keep their sums, the others read 0xffff (above any sum).
+    const v16 lo = v16{} + u16(lanes.lo), hi = v16{} + u16(lanes.hi);
+    v16 vm = none;
+    for (int j = 0; j < nv; ++j) {
+      const v16 idx = lane_idx + u16(j * kLanes);
+      const v16 keep = v16((idx >= lo) & (idx <= hi));
+      const v16 v = (load(s + j * kLanes) & keep) | (none & ~keep);
+      store(s + j * kLanes, v);
+      vm = vmin(vm, v);
     }
-    u32 s2 = smin[0];
-    for (int i = 1; i < kLanes; ++i) s2 = std::min(s2, smin[i]);
-    if (s2 != 0xffffffffu &&
-        100 * std::int64_t(s2) <= (100 + std::int64_t(p.uniqueness_ratio)) * sb) {
-      best = -1;
-      return invalid;
+    const u16 sb = hmin(vm);
+    v16 vk = none;
+    for (int j = 0; j < nv; ++j) {
+      const v16 idx = lane_idx + u16(j * kLanes);
+      const v16 hit = v16(load(s + j * kLanes) == sb);
+      vk = vmin(vk, (idx & hit) | (none & ~hit));
     }
+    const int kb = hmin(vk);
+    // Right view: lanes k..k+15 are right pixels xr = x - m - k - i, at q0 - xr ascending.
+    for (int j = 0; j < nv; ++j) {
+      const std::size_t q = std::size_t(width - 1 - x + j * kLanes);  // q0 - (x - m - 16 j)
+      const v16 v = load(s + j * kLanes), cur = load(&rmin[q]);
+      const v16 better = v16(v < cur);
+      store(&rmin[q], (v & better) | (cur & ~better));
+      const v16 idx = lane_idx + u16(j * kLanes);
+      store(&rlane[q], (idx & better) | (load(&rlane[q]) & ~better));
+    }
+    if (p.uniqueness_ratio > 0) {
+      v16 v2 = none;
+      const v16 kbv = v16{} + u16(kb - 1);
+      for (int j = 0; j < nv; ++j) {
+        const v16 idx = lane_idx + u16(j * kLanes);
+        const v16 far = v16((idx - kbv) > u16(2));  // not kb-1, kb, kb+1 (unsigned wrap)
+        v2 = vmin(v2, (load(s + j * kLanes) & far) | (none & ~far));
+      }
+      const int s2 = hmin(v2);
+      if (s2 != 0xffff && 100 * s2 <= (100 + p.uniqueness_ratio) * sb) continue;
+    }
+    best[std::size_t(x)] = kb;
+    const int disp16 = (p.min_disparity + kb) * 16;
+    out[x] = short(!p.subpixel || kb == lanes.lo || kb == lanes.hi
+                       ? disp16
+                       : disp16 + subpixel_offset(s[kb - 1], sb, s[kb + 1]));
   }
-  const int disp16 = (p.min_disparity + kb) * 16;
-  if (!p.subpixel || kb == lanes.lo || kb == lanes.hi) return short(disp16);
-  return short(disp16 + subpixel_offset(sums[kb - 1], sb, sums[kb + 1]));
+  if (p.lr_max_diff < 0) return;
+  for (int x = 0; x < width; ++x) {
+    const int kb = best[std::size_t(x)];
+    if (kb < 0) continue;
+    const int xr = x - p.min_disparity - kb;
+    if (std::abs(kb - int(rlane[std::size_t(q0 - xr)])) > p.lr_max_diff) out[x] = invalid;
+  }
 }
 
 void sgm_disparity_median(const cv::Mat& src, cv::Mat& dst, int y0, int y1) {
@@ -405,17 +452,9 @@ void sgm_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity
     raw = disparity;
   parallel_bands(h, std::min(threads, h), [&](int y0, int y1) {
     std::vector<u16> sums(std::size_t(w) * dp);
-    std::vector<int> best(static_cast<std::size_t>(w));
     for (int y = y0; y < y1; ++y) {
-      const u16* a = fw.data() + std::size_t(y) * w * dp;
-      const u16* b = bw.data() + std::size_t(y) * w * dp;
-      for (std::size_t i = 0; i < sums.size(); i += kLanes)
-        store(&sums[i], load(a + i) + load(b + i));
-      short* out = raw.ptr<short>(y);
-      for (int x = 0; x < w; ++x)
-        out[x] = sgm_disparity_select_pixel(sums.data() + std::size_t(x) * dp,
-                                            sgm_valid_lanes(x, w, p), p, best[std::size_t(x)]);
-      if (p.lr_max_diff >= 0) lr_row(sums.data(), w, dp, p, best.data(), out);
+      const std::size_t at = std::size_t(y) * w * dp;
+      sgm_disparity_select(fw.data() + at, bw.data() + at, w, p, sums.data(), raw.ptr<short>(y));
     }
   });
   if (p.median)

@@ -39,11 +39,11 @@ inline int sgm_p2_effective(const SgmParams& p, int a, int b) {
   return std::max(p.p1, p.p2 * p.p2_edge / (p.p2_edge + diff));
 }
 
-/// Stage select of one pixel from its sums S(k) (lanes [lanes.lo, lanes.hi] valid): the
-/// x16 output without the left-right check (steps 4-6), and k* through `best` (-1 when the
-/// pixel is invalid).
-short sgm_disparity_select_pixel(const std::uint16_t* sums, SgmLanes lanes, const SgmParams& p,
-                                 int& best);
+/// Stages select and lr of one row from the two halves' sums fw and bw (W x Dp lanes, Dp =
+/// D rounded up to 16): steps 4-7 of the public header into `out` (W values x16); `sums`
+/// (W x Dp) is scratch.
+void sgm_disparity_select(const std::uint16_t* fw, const std::uint16_t* bw, int width,
+                          const SgmParams& p, std::uint16_t* sums, short* out);
 
 /// Stage median: 3x3 median of `src` into `dst` (both CV_16SC1, same size; border copied).
 void sgm_disparity_median(const cv::Mat& src, cv::Mat& dst, int y0, int y1);

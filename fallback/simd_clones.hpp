@@ -14,6 +14,7 @@
     !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__) &&  \
     !defined(UAV_SANITIZER_BUILD)
 #define UAV_SIMD_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#define UAV_SIMD_CLONES_ON 1
 #else
 #define UAV_SIMD_CLONES
 #endif

@@ -1,13 +1,16 @@
-// stereo_pipeline/{opencl,fallback,opencv}/{320x240,752x480}: one frame of a rendered scene
-// from the images in memory to the obstacles. Ours: StereoObstacleDetector (SAD with
-// left-right check, ground plane, bands, obstacles, feasible regions, 3-D grid). OpenCV: the
-// same steps it has functions for - StereoBM (same prefilter, block, range, uniqueness,
-// texture), depth, per band threshold + boxFilter + threshold + erode + dilate, connected
-// components and contours - without left-right check, ground or feasible regions.
+// stereo_pipeline/{opencl,fallback,fallback_sad,opencv,opencv_sgbm}/{320x240,752x480}: one
+// frame of a rendered scene from the images in memory to the obstacles. Ours:
+// StereoObstacleDetector with its defaults (SGM, the rig's disparity range, left-right check,
+// ground plane, bands, obstacles, feasible regions, 3-D grid); fallback_sad: the same with
+// --matcher sad. OpenCV: the same steps it has functions for - StereoBM (same prefilter,
+// block, range, uniqueness, texture) or, opencv_sgbm, StereoSGBM (block 5, P1 8*25, P2 32*25,
+// uniqueness 10, MODE_SGBM, same range), depth, per band threshold + boxFilter + threshold +
+// erode + dilate, connected components and contours - without ground or feasible regions.
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "bench_support.hpp"
+#include "support/test_support.hpp"
 #include "uav/stereo_detector.hpp"
 #include "uav/synth.hpp"
 
@@ -30,7 +33,7 @@ std::shared_ptr<Frame> render(cv::Size size) {
   return f;
 }
 
-void opencv_pipeline(const Frame& f, const StereoParams& p, cv::Ptr<cv::StereoBM>& bm) {
+void opencv_pipeline(const Frame& f, const StereoParams& p, cv::Ptr<cv::StereoMatcher>& bm) {
   cv::Mat disp, depth, mask, mean, clean, labels, stats, centroids;
   bm->compute(f.left, f.right, disp);
   disp.convertTo(depth, CV_32F, 1.0 / 16.0);
@@ -60,20 +63,33 @@ const bool registered = [] {
               [](cv::Size size, Runtime* rt) -> Step {
                 auto f = render(size);
                 StereoParams p;
+                const StereoCalibration calib = synth::rectified_calibration(f->cam);
+                const std::string backend = current_backend();
                 if (!rt) {
-                  auto bm = cv::StereoBM::create(p.sad.num_disparities, p.sad.block_size);
-                  bm->setPreFilterType(cv::StereoBM::PREFILTER_XSOBEL);
-                  bm->setPreFilterCap(p.sad.prefilter_cap);
-                  bm->setTextureThreshold(p.sad.texture_threshold);
-                  bm->setUniquenessRatio(p.sad.uniqueness_ratio);
-                  bm->setSpeckleWindowSize(0);
-                  return [f, p, bm]() mutable { opencv_pipeline(*f, p, bm); };
+                  const int ndisp = StereoObstacleDetector(testing::fallback_runtime(), calib, p)
+                                        .disparity_range()
+                                        .num_disparities;
+                  cv::Ptr<cv::StereoMatcher> m;
+                  if (backend == "opencv_sgbm") {
+                    m = cv::StereoSGBM::create(0, ndisp, 5, 8 * 25, 32 * 25, 1, 0, 10, 0, 0,
+                                               cv::StereoSGBM::MODE_SGBM);
+                  } else {
+                    auto bm = cv::StereoBM::create(ndisp, p.sad.block_size);
+                    bm->setPreFilterType(cv::StereoBM::PREFILTER_XSOBEL);
+                    bm->setPreFilterCap(p.sad.prefilter_cap);
+                    bm->setTextureThreshold(p.sad.texture_threshold);
+                    bm->setUniquenessRatio(p.sad.uniqueness_ratio);
+                    bm->setSpeckleWindowSize(0);
+                    m = bm;
+                  }
+                  return [f, p, m]() mutable { opencv_pipeline(*f, p, m); };
                 }
-                auto det = std::make_shared<StereoObstacleDetector>(
-                    *rt, synth::rectified_calibration(f->cam), p);
+                if (backend == "fallback_sad") p.matcher = StereoMatcher::Sad;
+                auto det = std::make_shared<StereoObstacleDetector>(*rt, calib, p);
                 return [f, det] { benchmark::DoNotOptimize(det->detect(f->left, f->right)); };
               },
-              {"opencl", "fallback", "opencv"}, {{320, 240}, {752, 480}});
+              {"opencl", "fallback", "fallback_sad", "opencv", "opencv_sgbm"},
+              {{320, 240}, {752, 480}});
   return true;
 }();
 

@@ -7,13 +7,22 @@
 
 namespace uav::bench {
 
+std::string& current_backend_name() {
+  static std::string name;
+  return name;
+}
+
+const std::string& current_backend() {
+  return current_backend_name();
+}
+
 const std::vector<cv::Size>& standard_sizes() {
   static const std::vector<cv::Size> s{{320, 240}, {640, 480}, {752, 480}};
   return s;
 }
 
 Runtime* runtime_for(benchmark::State& state, const std::string& backend) {
-  if (backend == "fallback") {
+  if (backend.rfind("fallback", 0) == 0) {
     state.SetLabel("CPU fallback");
     return &testing::fallback_runtime();
   }
@@ -36,7 +45,8 @@ void register_op(const std::string& op, MakeStep make, const std::vector<std::st
       benchmark::RegisterBenchmark(name.c_str(),
                                    [b, s, make](benchmark::State& state) {
                                      Runtime* rt = nullptr;
-                                     if (b != "opencv") {
+                                     current_backend_name() = b;
+                                     if (b.rfind("opencv", 0) != 0) {
                                        rt = runtime_for(state, b);
                                        if (!rt) return;
                                      } else {

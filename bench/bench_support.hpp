@@ -18,6 +18,11 @@ const std::vector<cv::Size>& standard_sizes();
 /// the reason) when there is no OpenCL device. Sets the label to the device name.
 Runtime* runtime_for(benchmark::State& state, const std::string& backend);
 
+/// The backend whose step `make` is building now ("opencl", "fallback", "opencv", or another
+/// "opencv_..." reference: those get no runtime).
+const std::string& current_backend();
+std::string& current_backend_name();
+
 /// Registers <op>/{opencl,fallback,opencv}/<WxH> for every standard size. `make` builds the
 /// per-size body: given the size and a runtime (nullptr for opencv), returns the step to time.
 using Step = std::function<void()>;

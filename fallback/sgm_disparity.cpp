@@ -109,13 +109,26 @@ inline void pixel_paths(const u16* const* prev, const u16* mprev, const u16* cos
                         const u16* pad) {
   v16 mins[NP];
   for (int i = 0; i < NP; ++i) mins[i] = v16{} + kBig;
+  // Lanes k-1 and k+1 come from whole-vector loads and two-vector shuffles: an unaligned
+  // reload of the slot the previous pixel has just stored (the horizontal path) would miss
+  // store forwarding.
+  const v16 down = {15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30};
+  const v16 up = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16};
+  v16 before[NP], here[NP];
+  for (int i = 0; i < NP; ++i) {
+    before[i] = load(prev[i] - kLanes);  // sentinels
+    here[i] = load(prev[i]);
+  }
   for (int j = 0; j < nv; ++j) {
     const int o = j * kLanes;
     const v16 c = load(cost + o), padv = load(pad + o);
     v16 s = v16{};
     for (int i = 0; i < NP; ++i) {
-      const u16* pv = prev[i] + o;
-      const v16 a = load(pv), b = load(pv - 1) + p1, e = load(pv + 1) + p1;
+      const v16 next = load(prev[i] + o + kLanes);
+      const v16 a = here[i], b = __builtin_shuffle(before[i], a, down) + p1,
+                e = __builtin_shuffle(a, next, up) + p1;
+      before[i] = a;
+      here[i] = next;
       const v16 t = vmin(vmin(a, b), vmin(e, v16{} + u16(mprev[i] + p2e[i])));
       const v16 l = ((c + t) - mprev[i]) | padv;
       store(out[i] + o, l);
@@ -336,7 +349,10 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
       store(s + j * kLanes, load(fw + at + j * kLanes) + load(bw + at + j * kLanes));
     const SgmLanes lanes = sgm_valid_lanes(x, width, p);
     out[x] = invalid;
-    if (lanes.lo > lanes.hi) continue;
+    if (lanes.lo > lanes.hi) {
+      std::fill_n(s, dp, u16(0xffff));  // no valid lane: no right pixel takes part
+      continue;
+    }
     // Valid lanes keep their sums, the others read 0xffff (above any sum).
     const v16 lo = v16{} + u16(lanes.lo), hi = v16{} + u16(lanes.hi);
     v16 vm = none;
@@ -355,15 +371,6 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
       vk = vmin(vk, (idx & hit) | (none & ~hit));
     }
     const int kb = hmin(vk);
-    // Right view: lanes k..k+15 are right pixels xr = x - m - k - i, at q0 - xr ascending.
-    for (int j = 0; j < nv; ++j) {
-      const std::size_t q = std::size_t(width - 1 - x + j * kLanes);  // q0 - (x - m - 16 j)
-      const v16 v = load(s + j * kLanes), cur = load(&rmin[q]);
-      const v16 better = v16(v < cur);
-      store(&rmin[q], (v & better) | (cur & ~better));
-      const v16 idx = lane_idx + u16(j * kLanes);
-      store(&rlane[q], (idx & better) | (load(&rlane[q]) & ~better));
-    }
     if (p.uniqueness_ratio > 0) {
       v16 v2 = none;
       const v16 kbv = v16{} + u16(kb - 1);
@@ -382,6 +389,22 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
                        : disp16 + subpixel_offset(s[kb - 1], sb, s[kb + 1]));
   }
   if (p.lr_max_diff < 0) return;
+  // Right view: lanes k..k+15 of pixel x are right pixels xr = x - m - k - i, at q0 - xr =
+  // W - 1 - x + k + i ascending. Pixels are visited 16 apart (x, x + 16, ...: the window of
+  // block j of x + 16 is the one of block j - 1 of x, so every reload is of a whole earlier
+  // store); the (sum, lane) order keeps the smallest lane among equal sums whatever the order.
+  for (int x0 = 0; x0 < kLanes; ++x0)
+    for (int x = x0; x < width; x += kLanes) {
+      const u16* s = sums + std::size_t(x) * dp;
+      for (int j = 0; j < nv; ++j) {
+        const std::size_t q = std::size_t(width - 1 - x + j * kLanes);
+        const v16 v = load(s + j * kLanes), cur = load(&rmin[q]), curk = load(&rlane[q]);
+        const v16 idx = lane_idx + u16(j * kLanes);
+        const v16 better = v16(v < cur) | (v16(v == cur) & v16(idx < curk));
+        store(&rmin[q], (v & better) | (cur & ~better));
+        store(&rlane[q], (idx & better) | (curk & ~better));
+      }
+    }
   for (int x = 0; x < width; ++x) {
     const int kb = best[std::size_t(x)];
     if (kb < 0) continue;

@@ -187,7 +187,7 @@ TEST_F(BadInput, CliCases) {
        "camera_model: 'omni' is not supported"},
       {"EuRoC without the right camera", with_calib("euroc_pinhole.yaml"), 2, "right camera"},
       // Parameters.
-      {"num_disparities 0", st_ok + " --num-disparities 0", 2, "num_disparities"},
+      {"num_disparities 300", st_ok + " --num-disparities 300", 2, "num_disparities"},
       {"num_disparities wider than the image", st_ok + " --num-disparities 200", 2,
        "num_disparities"},
       {"even block size", st_ok + " --block-size 8", 2, "block"},
@@ -375,10 +375,10 @@ TEST_F(BadInput, ApiCases) {
        },
        ErrorCode::InvalidArgument, "focal length"},
       // Parameters.
-      {"num_disparities 0", detector(params([](auto& p) { p.sad.num_disparities = 0; })),
+      {"num_disparities 300", detector(params([](auto& p) { p.num_disparities = 300; })),
        ErrorCode::InvalidArgument, "num_disparities"},
       {"num_disparities wider than the image",
-       detector(params([](auto& p) { p.sad.num_disparities = 200; })), ErrorCode::InvalidArgument,
+       detector(params([](auto& p) { p.num_disparities = 200; })), ErrorCode::InvalidArgument,
        "num_disparities"},
       {"even block size", detector(params([](auto& p) { p.sad.block_size = 8; })),
        ErrorCode::InvalidArgument, "block_size"},

@@ -66,7 +66,7 @@ TEST_F(CliStereo, BadInputIsAClearErrorWithoutPartialOutput) {
       {c + pair + " --bands two", 2, "--bands"},
       {c + pair + " --uav-diameter 9", 2, "uav-diameter"},
       {c + pair + " --block-size 8", 2, "block"},
-      {c + pair + " --num-disparities 0", 2, "num_disparities"},
+      {c + pair + " --num-disparities 300", 2, "num_disparities"},
       {c + pair + " --lr-check maybe", 2, "--lr-check"},
       {c + " --left " + scene_ + "/left.png --right " + scene_ + "/gt_disparity_color.png", 0, ""},
       {c, 2, "exactly one input"},

@@ -114,8 +114,8 @@ TEST(StereoMatchersFallback, SiftGivesSparseRowConsistentDisparity) {
   EXPECT_GT(double(good) / valid, 0.75);
 }
 
-TEST(StereoMatchersFallback, SadMatcherIsTheDefaultAndUnchanged) {
-  EXPECT_EQ(StereoParams{}.matcher, StereoMatcher::Sad);
+TEST(StereoMatchersFallback, SgmMatcherIsTheDefaultAndRunsNoSift) {
+  EXPECT_EQ(StereoParams{}.matcher, StereoMatcher::Sgm);
   const auto cam = synth::SynthCamera::make({320, 240}, 225, 0.12);
   const auto st = synth::render_stereo(synth::random_scene(3), cam);
   StereoObstacleDetector det(testing::fallback_runtime(), synth::rectified_calibration(cam), {});
@@ -128,7 +128,9 @@ TEST(StereoMatchersFallback, HybridWithoutSiftStillFillsLowTextureSegments) {
   StereoParams hyb;
   hyb.matcher = StereoMatcher::Hybrid;
   hyb.hybrid_sift_points = false;
-  const TwoRuns runs = low_texture_runs(StereoParams{}, hyb);
+  StereoParams sad;
+  sad.matcher = StereoMatcher::Sad;
+  const TwoRuns runs = low_texture_runs(sad, hyb);
   const StereoResult &a = runs.a, &b = runs.b;
   EXPECT_EQ(b.sift_points, 0);
   EXPECT_GT(cv::countNonZero(a.disparity16 != b.disparity16), 1000);

@@ -93,10 +93,7 @@ class FrameFeed {
 
 int run(const SequenceArgs& a) {
   const SequenceInputs in = read_sequence_inputs(a);
-  StereoParams sp;
-  sp.speckle_max_px = a.speckle == "auto" ? -1 : parse_int_or_off("--speckle-px", a.speckle, 0);
-  if (sp.speckle_max_px < -1)
-    throw Error(ErrorCode::InvalidArgument, "--speckle-px: expected N >= 0, auto or off");
+  const StereoParams sp = a.tuning.params();
   auto rt = a.flags.make_runtime();
   auto mav = make_mavlink_output(a.mavlink);
   MonoSequenceParams mp;
@@ -308,9 +305,7 @@ void add_sequence(CLI::App& app, Action& action) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--queue", a->queue, "--realtime queue capacity (default 1)")
       ->check(CLI::Range(1, 16));
-  cmd->add_option(
-      "--speckle-px", a->speckle,
-      "stereo: drop disparity patches smaller than N px: N, auto (W*H/8000) or off (default)");
+  a->tuning.add_to(cmd);
   cmd->add_option("--min-baseline", a->min_baseline,
                   "mono: camera motion that makes a new pair with the key frame, metres "
                   "(default 0.05)")

@@ -26,44 +26,14 @@ namespace {
 
 struct StereoArgs {
   std::string calib, calib_right, left, right, left_dir, right_dir, disparity_in, depth_in, out;
-  std::string bands = "2.0,4.5", prefilter_cap = "31", lr_check = "1", matcher = "sad";
-  std::string speckle = "off";
-  double uav_diameter = 0.6, margin = 0.2, min_area = 0.08;
-  int num_disparities = 64, block_size = 9, texture_threshold = 10, uniqueness = 15;
-  bool keep_ground = false, save_images = false, hybrid_no_sift = false;
+  StereoFlags tuning;
+  bool save_images = false;
   BackendFlags flags;
   MavlinkOptions mavlink;
 };
 
 [[noreturn]] void usage(const std::string& what) {
   throw Error(ErrorCode::InvalidArgument, what);
-}
-
-StereoParams make_params(const StereoArgs& a) {
-  StereoParams p;
-  p.bands_m = parse_double_list("--bands", a.bands);
-  p.uav_diameter_m = a.uav_diameter;
-  p.margin_m = a.margin;
-  p.min_obstacle_area_m2 = a.min_area;
-  p.remove_ground = !a.keep_ground;
-  p.sad.num_disparities = a.num_disparities;
-  p.sad.block_size = a.block_size;
-  p.sad.prefilter_cap = parse_int_or_off("--prefilter-cap", a.prefilter_cap, 0);
-  p.sad.texture_threshold = a.texture_threshold;
-  p.sad.uniqueness_ratio = a.uniqueness;
-  p.sad.lr_max_diff = parse_int_or_off("--lr-check", a.lr_check, -1);
-  p.speckle_max_px = a.speckle == "auto" ? -1 : parse_int_or_off("--speckle-px", a.speckle, 0);
-  if (p.speckle_max_px < -1) usage("--speckle-px: expected N >= 0, auto or off");
-  if (a.matcher == "sad")
-    p.matcher = StereoMatcher::Sad;
-  else if (a.matcher == "sift")
-    p.matcher = StereoMatcher::Sift;
-  else if (a.matcher == "hybrid")
-    p.matcher = StereoMatcher::Hybrid;
-  else
-    usage("--matcher: expected sad, sift or hybrid, got '" + a.matcher + "'");
-  p.hybrid_sift_points = !a.hybrid_no_sift;
-  return p;
 }
 
 void print_summary(const StereoResult& r) {
@@ -135,7 +105,7 @@ int run(const StereoArgs& a) {
         "--depth-in");
   if (!a.left.empty() != !a.right.empty()) usage("--left and --right go together");
   if (!a.left_dir.empty() != !a.right_dir.empty()) usage("--left-dir and --right-dir go together");
-  StereoParams p = make_params(a);
+  StereoParams p = a.tuning.params();
   StereoCalibration calib = read_stereo_calibration(a.calib, a.calib_right);
   auto rt = a.flags.make_runtime();
   StereoObstacleDetector det(*rt, calib, p);
@@ -178,29 +148,7 @@ void add_stereo(CLI::App& app, Action& action) {
   cmd->add_option("--depth-in", a->depth_in,
                   "ready depth (PFM metres or 16-bit PNG mm) of the rectified left view");
   cmd->add_option("--out", a->out, "output directory")->required();
-  cmd->add_option("--bands", a->bands, "distance bands in metres, ascending (default 2.0,4.5)");
-  cmd->add_option("--uav-diameter", a->uav_diameter, "UAV diameter, metres (default 0.6)");
-  cmd->add_option("--margin", a->margin, "safety margin, metres (default 0.2)");
-  cmd->add_option("--min-area", a->min_area, "smallest obstacle, m^2 (default 0.08)");
-  cmd->add_option("--num-disparities", a->num_disparities, "disparity range (default 64)");
-  cmd->add_option(
-      "--matcher", a->matcher,
-      "disparity matcher: sad (default: fastest, as good on texture), sift, or hybrid (SAD + "
-      "a plane per low-texture segment from its row runs matched between the views and SIFT "
-      "points)");
-  cmd->add_flag("--hybrid-no-sift", a->hybrid_no_sift,
-                "hybrid: skip SIFT (no measurable gain on rendered scenes, most of its time)");
-  cmd->add_option("--block-size", a->block_size, "SAD block size, odd (default 9)");
-  cmd->add_option("--prefilter-cap", a->prefilter_cap,
-                  "x-Sobel prefilter cap N or off (default 31)");
-  cmd->add_option("--texture-threshold", a->texture_threshold,
-                  "minimum window texture (default 10)");
-  cmd->add_option("--uniqueness", a->uniqueness, "uniqueness ratio, percent (default 15)");
-  cmd->add_option("--lr-check", a->lr_check,
-                  "left-right check max difference PX or off (default 1)");
-  cmd->add_option("--speckle-px", a->speckle,
-                  "drop disparity patches smaller than N px: N, auto (W*H/8000) or off (default)");
-  cmd->add_flag("--keep-ground", a->keep_ground, "do not remove the ground plane");
+  a->tuning.add_to(cmd);
   cmd->add_flag("--save-images", a->save_images, "sequence: write every frame's pictures too");
   a->flags.add_to(cmd);
   add_mavlink_options(cmd, a->mavlink);

@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "frame_source.hpp"
 #include "mavlink_options.hpp"
+#include "stereo_shared.hpp"
 #include "uav/poses.hpp"
 
 namespace uav::cli {
@@ -28,7 +29,7 @@ struct SequenceArgs {
   double realtime_fps = 0;  ///< 0: every frame, as fast as it goes
   int queue = 1;            ///< --realtime queue capacity
   double min_baseline = 0.05;
-  std::string speckle = "off";  ///< stereo: --speckle-px N | auto | off
+  StereoFlags tuning;  ///< stereo: the pipeline's tuning flags
   BackendFlags flags;
   MavlinkOptions mavlink;
 };

@@ -9,7 +9,26 @@
 #include "uav/calibration.hpp"
 #include "uav/stereo_detector.hpp"
 
+namespace CLI {
+class App;
+}
+
 namespace uav::cli {
+
+/// The stereo pipeline's tuning flags, one group for every subcommand that runs it (stereo,
+/// sequence): matcher and its knobs, disparity range, bands, vehicle size, ground.
+struct StereoFlags {
+  std::string bands = "2.0,4.5", prefilter_cap = "31", lr_check = "1", matcher = "sgm";
+  std::string speckle = "off";
+  double uav_diameter = 0.6, margin = 0.2, min_area = 0.08, min_range = 0.5;
+  int num_disparities = 0, block_size = 9, texture_threshold = 10, uniqueness = -1;
+  int sgm_paths = 4, sgm_p1 = 10, sgm_p2 = 120;
+  bool keep_ground = false, hybrid_no_sift = false;
+
+  void add_to(CLI::App* cmd);
+  /// The detector parameters; throws Error{InvalidArgument} naming the flag.
+  StereoParams params() const;
+};
 
 /// The image files (png jpg pgm ppm bmp tif tiff) of directory `dir`, in name order. Throws
 /// Error{Io} naming `flag` and `dir` when it is not a directory or holds no image.

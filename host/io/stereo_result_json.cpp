@@ -28,9 +28,16 @@ std::string stereo_result_json(const StereoResult& r, const StereoParams& p, int
                     {"ground", r.timing.ground},     {"obstacles", r.timing.obstacles},
                     {"feasible", r.timing.feasible}, {"reconstruct", r.timing.reconstruct},
                     {"total", r.timing.total}};
-  j["disparity"] = {{"num_disparities", p.sad.num_disparities},
-                    {"block_size", p.sad.block_size},
-                    {"valid_fraction", r.valid_fraction}};
+  const DisparityRange& dr = r.disparity_range;
+  const int ndisp = dr.num_disparities > 0 ? dr.num_disparities : p.sad.num_disparities;
+  j["disparity"] = {
+      {"num_disparities", ndisp},
+      {"block_size", p.matcher == StereoMatcher::Sgm ? p.sgm.census_width : p.sad.block_size},
+      {"valid_fraction", r.valid_fraction}};
+  if (!r.matcher.empty()) j["disparity"]["matcher"] = r.matcher;
+  j["disparity_range"] = {{"min_disparity", dr.min_disparity},
+                          {"num_disparities", ndisp},
+                          {"min_range_m", finite_or_zero(dr.min_range_m)}};
   if (r.ground)
     j["ground_plane"] = {
         {"normal", {r.ground->normal[0], r.ground->normal[1], r.ground->normal[2]}},

@@ -106,10 +106,16 @@ ObstacleDistance obstacle_distance_from_stereo(const StereoResult& r, const Rect
                                                ObstacleDistanceParams p) {
   if (r.ground) p.ground = r.ground;
   if (!r.rectified_right.empty()) {
-    p.view_columns = sad_valid_columns(r.depth.cols, stereo.sad);
+    // SAD measures only columns whose whole disparity range fits; SGM every column some
+    // disparity reaches (0 <= x - d <= W - 1).
+    const int w = r.depth.cols, m = stereo.sgm.min_disparity;
+    p.view_columns = stereo.matcher == StereoMatcher::Sgm
+                         ? cv::Range(std::clamp(m, 0, w),
+                                     std::clamp(w + m + stereo.sgm.num_disparities - 1, 0, w))
+                         : sad_valid_columns(w, stereo.sad);
     if (p.view_columns.empty())
       throw Error(ErrorCode::InvalidArgument,
-                  "obstacle_distance_from_stereo: SAD measures no column of a " +
+                  "obstacle_distance_from_stereo: the matcher measures no column of a " +
                       std::to_string(r.depth.cols) + "-pixel-wide image");
   }
   return obstacle_distance_from_depth(stereo_fan_depth(r, rig), rig.fx, rig.fy, rig.cx, rig.cy, p);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iostream>
 #include <opencv2/imgproc.hpp>
 
 #include "fallback/parallel.hpp"
@@ -61,6 +62,11 @@ void validate(const StereoParams& p, const RectifiedStereo& rig) {
   if (!(p.margin_m >= 0) || !std::isfinite(p.margin_m)) bad("margin: must be >= 0 metres");
   if (!(p.min_obstacle_area_m2 >= 0)) bad("min-area: must be >= 0 m^2");
   if (!(p.grid_cell_m > 0)) bad("grid-cell: must be > 0 m");
+  if (p.num_disparities < 0 || p.num_disparities > 256)
+    bad("num_disparities: " + std::to_string(p.num_disparities) +
+        " is outside 1..256 (0 = from the rig and min_range)");
+  if (p.num_disparities == 0 && !(p.min_range_m > 0 && std::isfinite(p.min_range_m)))
+    bad("min_range: must be a positive number of metres");
   // A search wider than the image leaves no column with a full disparity range.
   if (p.sad.num_disparities > 0 && p.sad.min_disparity + p.sad.num_disparities > rig.size.width)
     bad("num_disparities: " + std::to_string(p.sad.num_disparities) + " disparities from " +
@@ -76,12 +82,59 @@ void validate(const StereoParams& p, const RectifiedStereo& rig) {
         "x" + std::to_string(rig.size.height) + " view");
 }
 
+const char* matcher_name(StereoMatcher m) {
+  switch (m) {
+    case StereoMatcher::Sgm:
+      return "sgm";
+    case StereoMatcher::Sad:
+      return "sad";
+    case StereoMatcher::Sift:
+      return "sift";
+    case StereoMatcher::Hybrid:
+      return "hybrid";
+  }
+  return "sgm";
+}
+
+/// The disparities the rig needs to see min_range_m: ceil(fx B / M) up to a multiple of 16,
+/// capped at 256 and half the image width (in multiples of 16 where the width allows).
+int disparities_for_range(const RectifiedStereo& rig, double min_range_m) {
+  const double need = std::ceil(rig.fx * rig.baseline / min_range_m - 1e-9);
+  const int rounded = std::max(16, int(std::ceil(need / 16.0)) * 16);
+  const int half = rig.size.width / 2;
+  const int cap = std::min(256, half >= 16 ? half / 16 * 16 : std::max(1, half));
+  if (rounded > cap) {
+    std::cerr << "warning: min_range " << min_range_m << " m needs " << int(need)
+              << " disparities; capped at " << cap << ", the nearest measurable distance is "
+              << rig.fx * rig.baseline / std::max(1, cap - 1) << " m\n";
+    return cap;
+  }
+  return rounded;
+}
+
 }  // namespace
 
 StereoObstacleDetector::StereoObstacleDetector(Runtime& rt, const StereoCalibration& calib,
                                                StereoParams params)
     : rt_(rt), calib_(calib), rig_(make_rectification(calib)), params_(std::move(params)) {
+  if (params_.num_disparities > 0 && params_.num_disparities <= 256) {
+    params_.sad.num_disparities = params_.num_disparities;
+  } else if (params_.num_disparities == 0 && params_.min_range_m > 0 &&
+             std::isfinite(params_.min_range_m)) {
+    params_.sad.num_disparities = disparities_for_range(rig_, params_.min_range_m);
+  }
+  params_.sgm.num_disparities = params_.sad.num_disparities;
+  params_.sgm.min_disparity = params_.sad.min_disparity;
   validate(params_, rig_);
+}
+
+DisparityRange StereoObstacleDetector::disparity_range() const {
+  DisparityRange d;
+  d.min_disparity = params_.sad.min_disparity;
+  d.num_disparities = params_.sad.num_disparities;
+  const int dmax = d.min_disparity + d.num_disparities - 1;
+  d.min_range_m = dmax > 0 ? rig_.fx * rig_.baseline / dmax : 0.0;
+  return d;
 }
 
 StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Mat& right_in) {
@@ -106,7 +159,13 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
   r.timing.rectify = ms_since(t);
   t = Clock::now();
   const SadParams& sp = params_.sad;
-  if (params_.matcher != StereoMatcher::Sift) {
+  if (params_.matcher == StereoMatcher::Sgm) {
+    sgm_disparity(rt_, r.rectified_left, r.rectified_right, r.disparity16, params_.sgm);
+    stereo::remove_speckles(
+        r.disparity16,
+        params_.speckle_max_px < 0 ? stereo::auto_speckle_px(rig_.size) : params_.speckle_max_px,
+        short((sp.min_disparity - 1) * 16));
+  } else if (params_.matcher != StereoMatcher::Sift) {
     sad_disparity(rt_, r.rectified_left, r.rectified_right, r.disparity16, sp);
     stereo::remove_speckles(
         r.disparity16,
@@ -114,7 +173,7 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
         short((sp.min_disparity - 1) * 16));
   }
   r.timing.disparity = ms_since(t);
-  if (params_.matcher != StereoMatcher::Sad) {
+  if (params_.matcher == StereoMatcher::Sift || params_.matcher == StereoMatcher::Hybrid) {
     const auto ts = Clock::now();
     const bool need_sift = params_.matcher == StereoMatcher::Sift || params_.hybrid_sift_points ||
                            params_.hybrid_hole_fill;
@@ -165,6 +224,7 @@ StereoResult StereoObstacleDetector::detect_from_disparity(const cv::Mat& dispar
         std::to_string(disparity16.rows) + " but the calibration is for " +
         std::to_string(rig_.size.width) + "x" + std::to_string(rig_.size.height));
   StereoResult r;
+  r.matcher = "input";
   if (disparity16.type() == CV_16UC1) {
     // Guidance / PNG: unsigned x16, 0 = invalid.
     disparity16.convertTo(r.disparity16, CV_16SC1);
@@ -197,6 +257,7 @@ StereoResult StereoObstacleDetector::detect_from_depth(const cv::Mat& depth, con
         " but the calibration is for " + std::to_string(rig_.size.width) + "x" +
         std::to_string(rig_.size.height));
   StereoResult r;
+  r.matcher = "input";
   r.depth = depth.clone();
   // Non-finite or negative depth is invalid.
   r.depth.setTo(0, ~(r.depth == r.depth));
@@ -210,6 +271,8 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms) {
   const stereo::Pinhole cam = pinhole(rig_);
   r.backend = rt_.describe();
   r.image_size = rig_.size;
+  r.disparity_range = disparity_range();
+  if (r.matcher.empty()) r.matcher = matcher_name(params_.matcher);
   r.valid_fraction = double(cv::countNonZero(r.depth > 0)) / double(r.depth.total());
 
   // Ground: fit, then hide its pixels from the band masks.

@@ -19,12 +19,15 @@
 #include "uav/ground_plane.hpp"
 #include "uav/runtime.hpp"
 #include "uav/sad_disparity.hpp"
+#include "uav/sgm_disparity.hpp"
 #include "uav/sift.hpp"
 
 namespace uav {
 
 /// Which matcher gives the disparity of a rectified pair (StereoObstacleDetector::detect).
-/// * Sad: dense SAD block matching (sad_disparity).
+/// * Sgm: semi-global matching, census cost (sgm_disparity): dense also where texture is
+///   weak; the default.
+/// * Sad: dense SAD block matching (sad_disparity), the Guidance paper's method.
 /// * Sift: SIFT keypoints of both images matched along the same row (|dy| <= 1 px, ratio
 ///   test, 0 < d <= num_disparities), disparity x_l - x_r (sub-pixel); the sparse points are
 ///   grown into discs (radius max(sift_disc_min_radius_px, keypoint size / 2)) of their
@@ -46,19 +49,26 @@ namespace uav {
 ///   against 0.8 % without, and lowered obstacle recall). On rendered scenes the SIFT points
 ///   change nothing measurable (bench/README.md "Stereo matchers") and cost most of the
 ///   hybrid's time: hybrid_sift_points = false skips SIFT.
-enum class StereoMatcher { Sad, Sift, Hybrid };
+enum class StereoMatcher { Sad, Sift, Hybrid, Sgm };
 
 /// Everything the detector can be told. Defaults follow the Guidance paper where it gives
 /// numbers and work on real drone images otherwise.
 struct StereoParams {
-  SadParams sad;  ///< 64 disparities, block 9, prefilter, LR check
+  /// Disparities searched by every matcher; 0 = from the rig: ceil(fx * baseline /
+  /// min_range_m) rounded up to a multiple of 16, capped at 256 and at half the image width
+  /// (a warning on stderr says when the cap raises the nearest measurable distance). The
+  /// detector writes the value into sad.num_disparities and sgm.num_disparities.
+  int num_disparities = 0;
+  double min_range_m = 0.5;  ///< nearest distance the disparity range must reach, metres
+  SadParams sad;             ///< block 9, prefilter, LR check
+  SgmParams sgm;             ///< census 9x7, 4 paths, P1 10, P2 120
   /// SAD speckles: connected patches of the disparity (4-neighbours within 1 px) smaller than
   /// this many pixels are invalidated before anything else reads the disparity. On rendered
   /// flights they are isolated mismatches on far, faint texture that become phantom obstacles
   /// close to the vehicle; on real images (EuRoC) much of the far field is such small islands
   /// and the map loses it, so it is off by default. -1 = max(20, W H / 8000); 0 = off.
   int speckle_max_px = 0;
-  StereoMatcher matcher = StereoMatcher::Sad;   ///< see StereoMatcher
+  StereoMatcher matcher = StereoMatcher::Sgm;   ///< see StereoMatcher
   SiftParams sift{3, 1.6, 0.04, 10, false, 0};  ///< SIFT of the Sift / Hybrid matchers
   float sift_ratio = 0.8f;                      ///< Lowe's ratio of the row-constrained matching
   float sift_disc_min_radius_px = 3.0f;         ///< Sift matcher: smallest disc of a sparse point
@@ -132,8 +142,17 @@ struct StereoTiming {
          reconstruct = 0, total = 0;
 };
 
+/// The disparity range a detector searches: min_disparity, num_disparities, and the nearest
+/// distance it reaches, fx * baseline / (min_disparity + num_disparities - 1), metres.
+struct DisparityRange {
+  int min_disparity = 0, num_disparities = 0;
+  double min_range_m = 0;
+};
+
 /// The whole result of one frame.
 struct StereoResult {
+  std::string matcher;  ///< "sgm", "sad", "sift", "hybrid"; "input" for given disparity/depth
+  DisparityRange disparity_range;
   std::string backend;
   cv::Size image_size;
   StereoTiming timing;
@@ -168,6 +187,8 @@ class StereoObstacleDetector {
   StereoResult detect_from_depth(const cv::Mat& depth, const cv::Mat& left = {});
 
   const RectifiedStereo& rig() const { return rig_; }
+  /// The disparity range in use (also in every StereoResult).
+  DisparityRange disparity_range() const;
   const StereoParams& params() const { return params_; }
 
  private:

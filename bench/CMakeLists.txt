@@ -33,3 +33,7 @@ target_link_libraries(uav_eval_middlebury PRIVATE uav_test_support uavision open
 add_executable(uav_eval_matchers eval_matchers.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/stereo_scoring.cpp)
 target_link_libraries(uav_eval_matchers PRIVATE uav_test_support uavision opencv_calib3d)
+
+# sgm_disparity against cv::StereoSGBM: Middlebury 2001/2003 and rendered scenes.
+add_executable(uav_eval_sgm eval_sgm.cpp)
+target_link_libraries(uav_eval_sgm PRIVATE uav_test_support uavision opencv_calib3d)

@@ -345,32 +345,29 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
   for (int x = 0; x < width; ++x) {
     u16* s = sums + std::size_t(x) * dp;
     const std::size_t at = std::size_t(x) * dp;
-    for (int j = 0; j < nv; ++j)
-      store(s + j * kLanes, load(fw + at + j * kLanes) + load(bw + at + j * kLanes));
     const SgmLanes lanes = sgm_valid_lanes(x, width, p);
     out[x] = invalid;
     if (lanes.lo > lanes.hi) {
       std::fill_n(s, dp, u16(0xffff));  // no valid lane: no right pixel takes part
       continue;
     }
-    // Valid lanes keep their sums, the others read 0xffff (above any sum).
+    // One pass: sums of the valid lanes (the others read 0xffff, above any sum), and per
+    // vector position the smallest sum with its first lane.
     const v16 lo = v16{} + u16(lanes.lo), hi = v16{} + u16(lanes.hi);
-    v16 vm = none;
+    v16 vm = none, vi = none;
     for (int j = 0; j < nv; ++j) {
-      const v16 idx = lane_idx + u16(j * kLanes);
+      const int o = j * kLanes;
+      const v16 idx = lane_idx + u16(o);
       const v16 keep = v16((idx >= lo) & (idx <= hi));
-      const v16 v = (load(s + j * kLanes) & keep) | (none & ~keep);
-      store(s + j * kLanes, v);
-      vm = vmin(vm, v);
+      const v16 v = ((load(fw + at + o) + load(bw + at + o)) & keep) | (none & ~keep);
+      store(s + o, v);
+      const v16 lt = v16(v < vm);
+      vm = (v & lt) | (vm & ~lt);
+      vi = (idx & lt) | (vi & ~lt);
     }
     const u16 sb = hmin(vm);
-    v16 vk = none;
-    for (int j = 0; j < nv; ++j) {
-      const v16 idx = lane_idx + u16(j * kLanes);
-      const v16 hit = v16(load(s + j * kLanes) == sb);
-      vk = vmin(vk, (idx & hit) | (none & ~hit));
-    }
-    const int kb = hmin(vk);
+    const v16 hit = v16(vm == sb);
+    const int kb = hmin((vi & hit) | (none & ~hit));
     if (p.uniqueness_ratio > 0) {
       v16 v2 = none;
       const v16 kbv = v16{} + u16(kb - 1);

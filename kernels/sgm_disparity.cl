@@ -209,3 +209,218 @@ __kernel void sgm_disparity_median(__global const short* src, int w, int h,
   sort2(&v[4], &v[2]);
   dst[y * w + x] = v[4];
 }
+
+#if VEC == 16
+// ---- CPU-device layout (the twin's structure): two work-items, one per half of the paths
+// (0: from the left and the top, rows top-down; 1: from the right and the bottom), each
+// writing its own sum volume; then one work-item per row for select, right view and check.
+
+/// Lanes k-1 (down) and k+1 (up) of a vector from its neighbours (constant swizzles; PoCL
+/// calls a library function for shuffle2).
+#define SHIFT_DOWN(a, b) (ushort16)((a).sF, (b).s0, (b).s123, (b).s4567, (b).s89AB, (b).sCDE)
+#define SHIFT_UP(a, b) (ushort16)((a).s123, (a).s4567, (a).s89AB, (a).sCDE, (a).sF, (b).s0)
+#define LANE_IDX16 (ushort16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15)
+
+inline ushort hmin16(ushort16 v) {
+  ushort8 a = min(v.lo, v.hi);
+  ushort4 b = min(a.lo, a.hi);
+  ushort2 c = min(b.lo, b.hi);
+  return min(c.x, c.y);
+}
+
+/// One path step of one pixel: out = L(p, .) from prev = L(p - r, .) (slot lane 0, sentinels
+/// around) with minimum mprev; adds to *acc (NV vectors); returns min out.
+inline ushort path_step(__global const ushort* prev, ushort mprev, __global const ushort* cost,
+                        ushort p1, ushort p2e, __global ushort* out, __global ushort* acc,
+                        int first_path) {
+  ushort16 mins = (ushort16)(BIG);
+  ushort16 before = vload16(0, prev - 16), here = vload16(0, prev);
+  const ushort16 bound = (ushort16)((ushort)(mprev + p2e)), mv = (ushort16)(mprev);
+  for (int j = 0; j < NV; ++j) {
+    const ushort16 next = vload16(0, prev + j * 16 + 16);
+    const ushort16 b = SHIFT_DOWN(before, here) + (ushort16)(p1);
+    const ushort16 e = SHIFT_UP(here, next) + (ushort16)(p1);
+    const ushort16 t = min(min(here, b), min(e, bound));
+    // Pad lanes (k >= D) hold cost 0, so l <= P2 < 0x8000 there and l | BIG = BIG.
+    const ushort16 idx = LANE_IDX16 + (ushort16)((ushort)(j * 16));
+    const ushort16 l = (vload16(j, cost) + t - mv) |
+                       (as_ushort16(idx >= (ushort16)((ushort)DISP)) & (ushort16)(BIG));
+    vstore16(l, j, out);
+    mins = min(mins, l);
+    vstore16(first_path ? l : vload16(j, acc) + l, j, acc);
+    before = here;
+    here = next;
+  }
+  return hmin16(mins);
+}
+
+/// Slot of column x (-1..W) in a row buffer of (W + 2) slots of DS lanes, lane 0 at +16.
+#define SLOT(buf, b, x) ((buf) + ((size_t)(b) * (w + 2) + (size_t)((x) + 1)) * DS + 16)
+
+__kernel void sgm_disparity_aggregate_rows(__global const ulong* cl, __global const ulong* cr,
+                                           __global const uchar* img, int w, int h, int paths,
+                                           int p1, int p2, int p2_edge,
+                                           __global ushort* sums_fw, __global ushort* sums_bw,
+                                           __global ushort* scratch, __global ulong* revs) {
+  const int part = get_global_id(0);
+  if (part > 1) return;
+  const int forward = part == 0, sx = forward ? 1 : -1, npath = paths == 8 ? 4 : 2;
+  __global ushort* sums = forward ? sums_fw : sums_bw;
+  // Scratch of this half: cost row, line slots (2), then 2 row buffers per vertical path.
+  const size_t row_buf = (size_t)2 * (w + 2) * DS;
+  __global ushort* base = scratch + (size_t)part * ((size_t)w * DP + 2 * DS + 3 * row_buf +
+                                                    (size_t)3 * 2 * (w + 2));
+  __global ushort* cost = base;
+  __global ushort* line = cost + (size_t)w * DP;
+  __global ushort* rows = line + 2 * DS;                 // vert, diag a, diag b
+  __global ushort* mins = rows + 3 * row_buf;            // [path][b][x + 1]
+  __global ulong* rev = revs + (size_t)part * (w + DP);
+  for (size_t i = 0; i < 2 * DS; ++i) line[i] = BIG;
+  for (int v = 0; v < 3; ++v)
+    for (int b = 0; b < 2; ++b)
+      for (int x = -1; x <= w; ++x) {
+        __global ushort* s = SLOT(rows + v * row_buf, b, x);
+        for (int k = -16; k < DP + 16; ++k) s[k] = (k >= 0 && k < DISP) ? 0 : BIG;
+        mins[(v * 2 + b) * (w + 2) + x + 1] = 0;
+      }
+  int cur = 0;
+  for (int yi = 0; yi < h; ++yi) {
+    const int y = forward ? yi : h - 1 - yi;
+    const int yp = clamp(y - (forward ? 1 : -1), 0, h - 1);
+    // The right row reversed, rev[j] = codeR(W - 1 - m - j) (0 outside): lane k of pixel x
+    // reads rev[W - 1 - x + k], ascending, eight lanes a vector.
+    for (int j = 0; j < w + DP; ++j) {
+      const int xr = w - 1 - MINDISP - j;
+      rev[j] = xr >= 0 && xr < w ? cr[y * w + xr] : 0;
+    }
+    for (int x = 0; x < w; ++x) {
+      const ulong8 c = (ulong8)(cl[y * w + x]);
+      const int lo = max(0, x - MINDISP - w + 1), hi = min(DISP - 1, x - MINDISP);
+      __global ushort* o = cost + (size_t)x * DP;
+      __global const ulong* r = rev + (w - 1 - x);
+      for (int j = 0; j < DP / 8; ++j) {
+        const ushort8 pc = convert_ushort8(popcount(c ^ vload8(j, r)));
+        const ushort8 k = (ushort8)(0, 1, 2, 3, 4, 5, 6, 7) + (ushort8)((ushort)(j * 8));
+        const ushort8 valid = as_ushort8((k >= (ushort8)((ushort)lo)) & (k <= (ushort8)((ushort)hi)));
+        const ushort8 pad = as_ushort8(k >= (ushort8)((ushort)DISP));
+        vstore8(((pc & valid) | ((ushort8)(INVALID_COST) & ~valid)) & ~pad, j, o);
+      }
+    }
+    const int prev = cur ^ 1;
+    for (int k = 0; k < DISP; ++k) line[DS + 16 + k] = 0;  // slot 1: L = 0 before the row
+    ushort line_min = 0;
+    int lcur = 0;
+    for (int xi = 0; xi < w; ++xi) {
+      const int x = forward ? xi : w - 1 - xi;
+      const int xb = clamp(x - sx, 0, w - 1), xf = clamp(x + sx, 0, w - 1);
+      const int g = img[y * w + x];
+      __global const ushort* cx = cost + (size_t)x * DP;
+      __global ushort* acc = sums + ((size_t)y * w + x) * DP;
+      const int xs[3] = {x, x - sx, x + sx};  // previous columns of vert, diag a, diag b
+      const int gs[3] = {img[yp * w + x], img[yp * w + xb], img[yp * w + xf]};
+      line_min = path_step(line + (size_t)(lcur ^ 1) * DS + 16, line_min, cx, (ushort)p1,
+                           (ushort)p2_effective(p1, p2, p2_edge, g, img[y * w + xb]),
+                           line + (size_t)lcur * DS + 16, acc, 1);
+      for (int v = 0; v < npath - 1; ++v) {
+        __global ushort* rb = rows + v * row_buf;
+        __global ushort* mv = mins + (size_t)v * 2 * (w + 2);
+        mv[cur * (w + 2) + x + 1] = path_step(
+            SLOT(rb, prev, xs[v]), mv[prev * (w + 2) + xs[v] + 1], cx, (ushort)p1,
+            (ushort)p2_effective(p1, p2, p2_edge, g, gs[v]), SLOT(rb, cur, x), acc, 0);
+      }
+      lcur ^= 1;
+    }
+    cur ^= 1;
+  }
+}
+
+/// Select, right view and left-right check of row y (the twin's row order and rules).
+__kernel void sgm_disparity_select_rows(__global const ushort* fw, __global const ushort* bw,
+                                        int w, int h, int uniqueness, int subpixel,
+                                        int lr_max_diff, __global ushort* scratch,
+                                        __global short* raw) {
+  const int y = get_global_id(0);
+  if (y >= h) return;
+  // Row scratch: masked sums (W x DP), right minima and lanes (W + DP each), best (W).
+  __global ushort* s_row = scratch + (size_t)y * ((size_t)w * DP + 3 * (size_t)(w + DP));
+  __global ushort* rmin = s_row + (size_t)w * DP;
+  __global ushort* rlane = rmin + w + DP;
+  __global ushort* best = rlane + w + DP;
+  const short invalid = (short)((MINDISP - 1) * 16);
+  const ushort16 lane_idx = (ushort16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const ushort16 none = (ushort16)(0xffff);
+  for (int i = 0; i < w + DP; ++i) {
+    rmin[i] = 0xffff;
+    rlane[i] = 0xffff;
+  }
+  for (int x = 0; x < w; ++x) {
+    const size_t at = ((size_t)y * w + x) * DP;
+    __global ushort* s = s_row + (size_t)x * DP;
+    const int lo = max(0, x - MINDISP - w + 1), hi = min(DISP - 1, x - MINDISP);
+    raw[y * w + x] = invalid;
+    best[x] = 0xffff;
+    if (lo > hi) {
+      for (int j = 0; j < NV; ++j) vstore16(none, j, s);
+      continue;
+    }
+    ushort16 vm = none;
+    for (int j = 0; j < NV; ++j) {
+      const ushort16 idx = lane_idx + (ushort16)((ushort)(j * 16));
+      const ushort16 keep = as_ushort16((idx >= (ushort16)((ushort)lo)) & (idx <= (ushort16)((ushort)hi)));
+      const ushort16 v = ((vload16(j, fw + at) + vload16(j, bw + at)) & keep) | (none & ~keep);
+      vstore16(v, j, s);
+      vm = min(vm, v);
+    }
+    const ushort sb = hmin16(vm);
+    ushort16 vk = none;
+    for (int j = 0; j < NV; ++j) {
+      const ushort16 idx = lane_idx + (ushort16)((ushort)(j * 16));
+      const ushort16 hit = as_ushort16(vload16(j, s) == (ushort16)(sb));
+      vk = min(vk, (idx & hit) | (none & ~hit));
+    }
+    const int kb = hmin16(vk);
+    if (uniqueness > 0) {
+      ushort16 v2 = none;
+      const ushort16 kbv = (ushort16)((ushort)(kb - 1));
+      for (int j = 0; j < NV; ++j) {
+        const ushort16 idx = lane_idx + (ushort16)((ushort)(j * 16));
+        const ushort16 far = as_ushort16((ushort16)(idx - kbv) > (ushort16)(2));
+        v2 = min(v2, (vload16(j, s) & far) | (none & ~far));
+      }
+      const int s2 = hmin16(v2);
+      if (s2 != 0xffff && 100 * s2 <= (100 + uniqueness) * (int)sb) continue;
+    }
+    best[x] = (ushort)kb;
+    int d16 = (MINDISP + kb) * 16;
+    if (subpixel && kb != lo && kb != hi) {
+      const int cm = s[kb - 1], cp = s[kb + 1];
+      const int n = 16 * (cm - cp), q = 2 * (cm + cp - 2 * (int)sb);
+      if (q > 0) {
+        const int a = (2 * (int)abs(n) + q) / (2 * q);
+        d16 += n < 0 ? -a : a;
+      }
+    }
+    raw[y * w + x] = (short)d16;
+  }
+  if (lr_max_diff < 0) return;
+  for (int x0 = 0; x0 < 16; ++x0)
+    for (int x = x0; x < w; x += 16) {
+      __global const ushort* s = s_row + (size_t)x * DP;
+      for (int j = 0; j < NV; ++j) {
+        const int q = w - 1 - x + j * 16;
+        const ushort16 v = vload16(j, s), c = vload16(0, rmin + q), ck = vload16(0, rlane + q);
+        const ushort16 idx = lane_idx + (ushort16)((ushort)(j * 16));
+        const ushort16 better =
+            as_ushort16(v < c) | (as_ushort16(v == c) & as_ushort16(idx < ck));
+        vstore16((v & better) | (c & ~better), 0, rmin + q);
+        vstore16((idx & better) | (ck & ~better), 0, rlane + q);
+      }
+    }
+  for (int x = 0; x < w; ++x) {
+    const int kb = best[x];
+    if (kb == 0xffff) continue;
+    const int xr = x - MINDISP - kb;
+    if ((int)abs(kb - (int)rlane[w - 1 - MINDISP - xr]) > lr_max_diff) raw[y * w + x] = invalid;
+  }
+}
+#endif

@@ -40,6 +40,7 @@ add_executable(uav_tests
   support/cli_runner.cpp
   support/stereo_scoring.cpp
   test_stereo_pipeline.cpp
+  test_near_range.cpp
   test_stereo_matchers.cpp
   test_cli_info.cpp
   test_cli_stereo.cpp

@@ -51,7 +51,8 @@ TEST(ObstacleDistanceScenes, PipelineFanAgreesWithTheTrueNearestObstacle) {
     // on std::optional<GroundPlane> in the -O1 sanitizer build).
     const ObstacleDistance got =
         obstacle_distance_from_stereo(r, det.rig(), det.params(), ObstacleDistanceParams{});
-    const ObstacleDistance truth = true_fan(st.left, sad_valid_columns(cam.size.width, sp.sad));
+    const ObstacleDistance truth =
+        true_fan(st.left, stereo_view_columns(cam.size.width, det.params()));
     ASSERT_EQ(got.elements_in_view, truth.elements_in_view);
     ASSERT_FLOAT_EQ(got.angle_offset_deg, truth.angle_offset_deg);
     ASSERT_FLOAT_EQ(got.increment_deg, truth.increment_deg);

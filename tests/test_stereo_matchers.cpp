@@ -14,10 +14,13 @@ namespace {
 
 using testing::BandScore;
 
-// Scores `scenes` random scenes (both bands together) for one matcher.
+// Scores `scenes` random scenes (both bands together) for one matcher, with the 64-disparity
+// range these block-matching comparisons were made with (the rig's range, 112 here, widens
+// SAD's blind strip at the left border).
 BandScore run_scenes(StereoMatcher m, int scenes, bool low_texture, unsigned seed0) {
   StereoParams p;
   p.matcher = m;
+  p.num_disparities = 64;
   StereoObstacleDetector det(testing::fallback_runtime(),
                              synth::rectified_calibration(testing::scene_camera()), p);
   BandScore all;

@@ -1,12 +1,74 @@
-// OpenCL launcher of kernels/sgm_disparity.cl: census of both images, one aggregate launch per
-// path direction (each adds its L_r to the sum volume), select, then the left-right check and
-// the 3x3 median when asked for.
+// OpenCL launcher of kernels/sgm_disparity.cl: census of both images, aggregation and select in
+// the layout of the device (rows: CPU devices, the twin's structure; lines: GPUs, one
+// work-item per path line), then the 3x3 median when asked for.
 #include <string>
 
 #include "cl/launch.hpp"
 #include "cl/launchers.hpp"
 
 namespace uav::cl_launch {
+
+namespace {
+
+using Sources = std::vector<const kernels::KernelSource*>;
+
+/// CPU devices: the twin's layout - two work-items (the halves of the paths) with their own
+/// sum volumes, then one work-item per row for select, right view and check.
+void aggregate_and_select_rows(cl_detail::Launch& l, const Sources& src, const std::string& opts,
+                               const SgmParams& p, int w, int h, int dp, cl::Buffer& il,
+                               cl::Buffer& codes_l, cl::Buffer& codes_r, cl::Buffer& raw) {
+  const std::size_t n = std::size_t(w) * h, ds = std::size_t(dp) + 32;
+  const std::size_t row_buf = 2 * std::size_t(w + 2) * ds;
+  const std::size_t per_half =
+      std::size_t(w) * dp + 2 * ds + 3 * row_buf + 3 * 2 * std::size_t(w + 2);
+  cl::Buffer fw = l.alloc(n * dp * sizeof(cl_ushort)), bw = l.alloc(n * dp * sizeof(cl_ushort));
+  cl::Buffer scratch = l.alloc(2 * per_half * sizeof(cl_ushort));
+  cl::Buffer revs = l.alloc(2 * std::size_t(w + dp) * sizeof(cl_ulong));
+  cl::Kernel ka = l.kernel(src, opts, "sgm_disparity_aggregate_rows");
+  cl_detail::set_args(ka, codes_l, codes_r, il, w, h, p.paths, p.p1, p.p2, p.p2_edge, fw, bw,
+                      scratch, revs);
+  l.run(ka, cl::NDRange(2), cl::NDRange(1));
+  const std::size_t per_row = std::size_t(w) * dp + 3 * std::size_t(w + dp);
+  cl::Buffer rows = l.alloc(std::size_t(h) * per_row * sizeof(cl_ushort));
+  cl::Kernel ks = l.kernel(src, opts, "sgm_disparity_select_rows");
+  cl_detail::set_args(ks, fw, bw, w, h, p.uniqueness_ratio, p.subpixel ? 1 : 0, p.lr_max_diff, rows,
+                      raw);
+  l.run(ks, cl::NDRange(h), cl::NDRange(1));
+}
+
+/// Other devices: one work-item per line of each path direction (one launch per direction,
+/// each adding to one sum volume), then select, right view and check per pixel.
+void aggregate_and_select_lines(cl_detail::Launch& l, const Sources& src, const std::string& opts,
+                                const SgmParams& p, int w, int h, int dp, cl::Buffer& il,
+                                cl::Buffer& codes_l, cl::Buffer& codes_r, cl::Buffer& raw) {
+  const std::size_t n = std::size_t(w) * h;
+  const cl::NDRange image(cl_detail::round_up(w, 16), cl_detail::round_up(h, 4)), tile(16, 4);
+  cl::Buffer sums = l.alloc(n * dp * sizeof(cl_ushort));
+  cl::Kernel ka = l.kernel(src, opts, "sgm_disparity_aggregate");
+  static const int kDirs[8][2] = {{1, 0}, {-1, 0}, {0, 1},  {0, -1},
+                                  {1, 1}, {-1, 1}, {1, -1}, {-1, -1}};
+  for (int i = 0; i < p.paths; ++i) {
+    const int dx = kDirs[i][0], dy = kDirs[i][1];
+    const int lines = dx == 0 ? w : dy == 0 ? h : w + h - 1;
+    cl_detail::set_args(ka, codes_l, codes_r, il, w, h, dx, dy, lines, p.p1, p.p2, p.p2_edge,
+                        i == 0 ? 1 : 0, sums);
+    l.run(ka, cl::NDRange(cl_detail::round_up(lines, 8)), cl::NDRange(8));
+  }
+  cl::Buffer best = l.alloc(n * sizeof(cl_int));
+  cl::Kernel ks = l.kernel(src, opts, "sgm_disparity_select");
+  cl_detail::set_args(ks, sums, w, h, p.uniqueness_ratio, p.subpixel ? 1 : 0, raw, best);
+  l.run(ks, image, tile);
+  if (p.lr_max_diff < 0) return;
+  cl::Buffer right_lane = l.alloc(n * sizeof(cl_int));
+  cl::Kernel kr = l.kernel(src, opts, "sgm_disparity_right");
+  cl_detail::set_args(kr, sums, w, h, right_lane);
+  l.run(kr, image, tile);
+  cl::Kernel kl = l.kernel(src, opts, "sgm_disparity_lr");
+  cl_detail::set_args(kl, best, right_lane, w, h, p.lr_max_diff, raw);
+  l.run(kl, image, tile);
+}
+
+}  // namespace
 
 bool sgm_disparity(Runtime& rt, const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity,
                    const SgmParams& p) {
@@ -20,7 +82,7 @@ bool sgm_disparity(Runtime& rt, const cv::Mat& left, const cv::Mat& right, cv::M
                              " -DCH=" + std::to_string(p.census_height) +
                              " -DDISP=" + std::to_string(p.num_disparities) +
                              " -DMINDISP=" + std::to_string(p.min_disparity);
-    const std::vector<const kernels::KernelSource*> src{&kernels::common, &kernels::sgm_disparity};
+    const Sources src{&kernels::common, &kernels::sgm_disparity};
     const std::size_t n = std::size_t(w) * h;
     cl::Buffer il = l.upload(left), ir = l.upload(right);
     cl::Buffer cl_codes = l.alloc(n * sizeof(cl_ulong)), cr_codes = l.alloc(n * sizeof(cl_ulong));
@@ -31,31 +93,11 @@ bool sgm_disparity(Runtime& rt, const cv::Mat& left, const cv::Mat& right, cv::M
     cl_detail::set_args(kc, ir, w, h, cr_codes);
     l.run(kc, image, cl::NDRange(16, 4));
 
-    cl::Buffer sums = l.alloc(n * dp * sizeof(cl_ushort));
-    cl::Kernel ka = l.kernel(src, opts, "sgm_disparity_aggregate");
-    static const int kDirs[8][2] = {{1, 0}, {-1, 0}, {0, 1},  {0, -1},
-                                    {1, 1}, {-1, 1}, {1, -1}, {-1, -1}};
-    for (int i = 0; i < p.paths; ++i) {
-      const int dx = kDirs[i][0], dy = kDirs[i][1];
-      const int lines = dx == 0 ? w : dy == 0 ? h : w + h - 1;
-      cl_detail::set_args(ka, cl_codes, cr_codes, il, w, h, dx, dy, lines, p.p1, p.p2, p.p2_edge,
-                          i == 0 ? 1 : 0, sums);
-      l.run(ka, cl::NDRange(cl_detail::round_up(lines, 8)), cl::NDRange(8));
-    }
-
-    cl::Buffer raw = l.alloc(n * sizeof(cl_short)), best = l.alloc(n * sizeof(cl_int));
-    cl::Kernel ks = l.kernel(src, opts, "sgm_disparity_select");
-    cl_detail::set_args(ks, sums, w, h, p.uniqueness_ratio, p.subpixel ? 1 : 0, raw, best);
-    l.run(ks, image, cl::NDRange(16, 4));
-    if (p.lr_max_diff >= 0) {
-      cl::Buffer right_lane = l.alloc(n * sizeof(cl_int));
-      cl::Kernel kr = l.kernel(src, opts, "sgm_disparity_right");
-      cl_detail::set_args(kr, sums, w, h, right_lane);
-      l.run(kr, image, cl::NDRange(16, 4));
-      cl::Kernel kl = l.kernel(src, opts, "sgm_disparity_lr");
-      cl_detail::set_args(kl, best, right_lane, w, h, p.lr_max_diff, raw);
-      l.run(kl, image, cl::NDRange(16, 4));
-    }
+    cl::Buffer raw = l.alloc(n * sizeof(cl_short));
+    if (vec == 16)
+      aggregate_and_select_rows(l, src, opts, p, w, h, dp, il, cl_codes, cr_codes, raw);
+    else
+      aggregate_and_select_lines(l, src, opts, p, w, h, dp, il, cl_codes, cr_codes, raw);
     if (!p.median) {
       l.download(raw, disparity);
       return true;

@@ -101,18 +101,19 @@ cv::Mat stereo_fan_depth(const StereoResult& r, const RectifiedStereo& rig) {
   return depth;
 }
 
+cv::Range stereo_view_columns(int w, const StereoParams& stereo) {
+  if (stereo.matcher != StereoMatcher::Sgm) return sad_valid_columns(w, stereo.sad);
+  // Some disparity reaches x when 0 <= x - d <= W - 1 for a searched d.
+  const int m = stereo.sgm.min_disparity;
+  return cv::Range(std::clamp(m, 0, w), std::clamp(w + m + stereo.sgm.num_disparities - 1, 0, w));
+}
+
 ObstacleDistance obstacle_distance_from_stereo(const StereoResult& r, const RectifiedStereo& rig,
                                                const StereoParams& stereo,
                                                ObstacleDistanceParams p) {
   if (r.ground) p.ground = r.ground;
   if (!r.rectified_right.empty()) {
-    // SAD measures only columns whose whole disparity range fits; SGM every column some
-    // disparity reaches (0 <= x - d <= W - 1).
-    const int w = r.depth.cols, m = stereo.sgm.min_disparity;
-    p.view_columns = stereo.matcher == StereoMatcher::Sgm
-                         ? cv::Range(std::clamp(m, 0, w),
-                                     std::clamp(w + m + stereo.sgm.num_disparities - 1, 0, w))
-                         : sad_valid_columns(w, stereo.sad);
+    p.view_columns = stereo_view_columns(r.depth.cols, stereo);
     if (p.view_columns.empty())
       throw Error(ErrorCode::InvalidArgument,
                   "obstacle_distance_from_stereo: the matcher measures no column of a " +

@@ -1,6 +1,6 @@
 // sgm_disparity/d{64,128}/{opencl,fallback,opencv}/{320x240,640x480,752x480}: 4 paths against
 // cv::StereoSGBM MODE_SGBM with the same disparity range, and sgm_disparity/d128x8/.../640x480:
-// 8 paths against MODE_HH. Census 9x7, P1 10, P2 120, uniqueness 10, left-right check 1,
+// 8 paths against MODE_HH. Census 9x7, P1 10, P2 120, uniqueness 5, left-right check 3,
 // sub-pixel, 3x3 median; OpenCV: block 5, P1 8*25, P2 32*25, uniqueness 10, disp12MaxDiff 1,
 // speckle filter off. Synthetic textured pair (three planes at 8, 40 and 20 px).
 #include <opencv2/calib3d.hpp>

@@ -2,7 +2,9 @@
 // Middlebury 2001/2003 pairs and on rendered scenes: bad-2 counting empty pixels as wrong
 // (share of the pixels with ground truth that are off by more than 2 px or have no
 // disparity), density, and median time, as a markdown table.
-// Usage: uav_eval_sgm [runs [scenes]]   (Middlebury from UAV_DATA_DIR or ../shared/data)
+// Usage: uav_eval_sgm [runs [scenes [key=value ...]]]   (Middlebury from UAV_DATA_DIR or
+// ../shared/data); keys: paths p1 p2 edge uniq lr median (SgmParams fields; default: its
+// defaults).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -72,9 +74,11 @@ struct Totals {
   int n = 0;
 };
 
+SgmParams g_params;  ///< the parameters under test (num_disparities set per pair)
+
 void row(const char* name, const cv::Mat& l, const cv::Mat& r, const cv::Mat& gt, int ndisp,
          int runs, Totals& tot) {
-  SgmParams p;
+  SgmParams p = g_params;
   p.num_disparities = ndisp;
   auto ref = sgbm(ndisp, 4);
   cv::Mat ours, theirs;
@@ -102,6 +106,28 @@ void total_row(const char* what, const Totals& t) {
 int main(int argc, char** argv) {
   const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
   const int scenes = argc > 2 ? std::max(0, std::atoi(argv[2])) : 8;
+  for (int i = 3; i < argc; ++i) {
+    const std::string kv = argv[i];
+    const auto eq = kv.find('=');
+    const std::string k = kv.substr(0, eq);
+    const int v = eq == std::string::npos ? 0 : std::atoi(kv.c_str() + eq + 1);
+    int* field = k == "paths"  ? &g_params.paths
+                 : k == "p1"   ? &g_params.p1
+                 : k == "p2"   ? &g_params.p2
+                 : k == "edge" ? &g_params.p2_edge
+                 : k == "uniq" ? &g_params.uniqueness_ratio
+                 : k == "lr"   ? &g_params.lr_max_diff
+                 : k == "ct"   ? &g_params.census_threshold
+                               : nullptr;
+    if (k == "median")
+      g_params.median = v != 0;
+    else if (!field) {
+      std::fprintf(stderr, "unknown parameter '%s'\n", argv[i]);
+      return 2;
+    } else {
+      *field = v;
+    }
+  }
   std::printf(
       "| pair | size | D | sgm bad-2 | sgm density | StereoSGBM bad-2 | StereoSGBM density | "
       "ratio | sgm ms | StereoSGBM ms |\n|---|---|---|---|---|---|---|---|---|---|\n");
@@ -143,7 +169,8 @@ int main(int argc, char** argv) {
   }
   if (rs.n) total_row("rendered", rs);
   std::printf(
-      "\nsgm: census 9x7, 4 paths, P1 10, P2 120, uniqueness 10, left-right 1, median 3x3. "
+      "\nsgm: SgmParams defaults unless given (census 9x7, 4 paths, P1 10, P2 120, uniqueness 5, "
+      "left-right 3, median 3x3). "
       "StereoSGBM: MODE_SGBM, block 5, P1 200, P2 800, uniqueness 10, disp12MaxDiff 1, no "
       "speckle filter. bad-2: |d - gt| > 2 px or empty, over the pixels with ground truth.\n");
   return 0;

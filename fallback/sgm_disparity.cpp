@@ -303,7 +303,7 @@ T median9(T v[9]) {
 UAV_SGM_CLONES void sgm_disparity_census(const cv::Mat& img, const SgmParams& p,
                                          std::uint64_t* codes, int y0, int y1) {
   const int w = img.cols, h = img.rows, rw = (p.census_width - 1) / 2,
-            rh = (p.census_height - 1) / 2, pw = w + 2 * rw;
+            rh = (p.census_height - 1) / 2, pw = w + 2 * rw, t = p.census_threshold;
   std::vector<std::uint8_t> padded(std::size_t(2 * rh + 1) * pw);
   for (int y = y0; y < y1; ++y) {
     for (int j = 0; j <= 2 * rh; ++j) {  // window rows, replicated at the borders
@@ -320,7 +320,8 @@ UAV_SGM_CLONES void sgm_disparity_census(const cv::Mat& img, const SgmParams& p,
       for (int i = 0; i <= 2 * rw; ++i) {
         if (j == rh && i == rw) continue;
         const std::uint8_t* q = padded.data() + std::size_t(j) * pw + i;
-        for (int x = 0; x < w; ++x) out[x] = (out[x] << 1) | std::uint64_t(q[x] < centre[x]);
+        for (int x = 0; x < w; ++x)
+          out[x] = (out[x] << 1) | std::uint64_t(int(q[x]) + t < int(centre[x]));
       }
   }
 }

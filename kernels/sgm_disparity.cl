@@ -21,7 +21,7 @@
 #define DS (DP + 2 * VEC)
 
 /// Census code of pixel (x, y) (window CW x CH, replicate border, first offset highest).
-__kernel void sgm_disparity_census(__global const uchar* img, int w, int h,
+__kernel void sgm_disparity_census(__global const uchar* img, int w, int h, int t,
                                    __global ulong* codes) {
   const int x = get_global_id(0), y = get_global_id(1);
   if (x >= w || y >= h) return;
@@ -32,7 +32,7 @@ __kernel void sgm_disparity_census(__global const uchar* img, int w, int h,
     const int yy = border_replicate(y + j, h);
     for (int i = -rw; i <= rw; ++i) {
       if (j == 0 && i == 0) continue;
-      code = (code << 1) | (ulong)(img[yy * w + border_replicate(x + i, w)] < c);
+      code = (code << 1) | (ulong)((int)img[yy * w + border_replicate(x + i, w)] + t < c);
     }
   }
   codes[y * w + x] = code;

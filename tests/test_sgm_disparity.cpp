@@ -50,7 +50,8 @@ std::string describe(const SgmParams& p) {
          " paths=" + std::to_string(p.paths) + " P1=" + std::to_string(p.p1) +
          " P2=" + std::to_string(p.p2) + " edge=" + std::to_string(p.p2_edge) +
          " uniq=" + std::to_string(p.uniqueness_ratio) + " lr=" + std::to_string(p.lr_max_diff) +
-         " sub=" + std::to_string(p.subpixel) + " median=" + std::to_string(p.median);
+         " sub=" + std::to_string(p.subpixel) + " median=" + std::to_string(p.median) +
+         " t=" + std::to_string(p.census_threshold);
 }
 
 // Awkward parameter sets: 4 and 8 paths, D not a multiple of 16, negative and positive
@@ -67,6 +68,12 @@ const std::vector<Case>& cases() {
       {params(37, 3, 7, 1, 8, 4, 4, 32, 0, -1, false, true), false},
       {params(1, 2, 1, 1, 4, 1, 4000, 0, 25, 2, true, true), false},
       {params(16, 0, 3, 9, 4, 20, 60, 8, 100, 0, false, false), false},
+      {[] {
+         SgmParams p = params(48, 0, 9, 7, 8, 10, 120, 0, 5, 3, true, true);
+         p.census_threshold = 3;
+         return p;
+       }(),
+       false},
   };
   return c;
 }

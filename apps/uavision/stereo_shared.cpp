@@ -38,8 +38,9 @@ void StereoFlags::add_to(CLI::App* cmd) {
   cmd->add_option("--texture-threshold", texture_threshold,
                   "sad/hybrid: minimum window texture (default 10)");
   cmd->add_option("--uniqueness", uniqueness,
-                  "uniqueness ratio, percent (default 15 for sad, 10 for sgm)");
-  cmd->add_option("--lr-check", lr_check, "left-right check max difference PX or off (default 1)");
+                  "uniqueness ratio, percent (default 15 for sad, 5 for sgm)");
+  cmd->add_option("--lr-check", lr_check,
+                  "left-right check max difference PX or off (default 1 for sad, 3 for sgm)");
   cmd->add_option("--speckle-px", speckle,
                   "drop disparity patches smaller than N px: N, auto (W*H/8000) or off (default)");
   cmd->add_flag("--keep-ground", keep_ground, "do not remove the ground plane");
@@ -63,9 +64,11 @@ StereoParams StereoFlags::params() const {
   p.sad.block_size = block_size;
   p.sad.prefilter_cap = parse_int_or_off("--prefilter-cap", prefilter_cap, 0);
   p.sad.texture_threshold = texture_threshold;
-  const int lr = parse_int_or_off("--lr-check", lr_check, -1);
-  p.sad.lr_max_diff = lr;
-  p.sgm.lr_max_diff = lr;
+  if (!lr_check.empty()) {
+    const int lr = parse_int_or_off("--lr-check", lr_check, -1);
+    p.sad.lr_max_diff = lr;
+    p.sgm.lr_max_diff = lr;
+  }
   if (uniqueness >= 0) {
     p.sad.uniqueness_ratio = uniqueness;
     p.sgm.uniqueness_ratio = uniqueness;

@@ -18,7 +18,7 @@ namespace uav::cli {
 /// The stereo pipeline's tuning flags, one group for every subcommand that runs it (stereo,
 /// sequence): matcher and its knobs, disparity range, bands, vehicle size, ground.
 struct StereoFlags {
-  std::string bands = "2.0,4.5", prefilter_cap = "31", lr_check = "1", matcher = "sgm";
+  std::string bands = "2.0,4.5", prefilter_cap = "31", lr_check, matcher = "sgm";
   std::string speckle = "off";
   double uav_diameter = 0.6, margin = 0.2, min_area = 0.08, min_range = 0.5;
   int num_disparities = 0, block_size = 9, texture_threshold = 10, uniqueness = -1;

@@ -88,9 +88,9 @@ bool sgm_disparity(Runtime& rt, const cv::Mat& left, const cv::Mat& right, cv::M
     cl::Buffer cl_codes = l.alloc(n * sizeof(cl_ulong)), cr_codes = l.alloc(n * sizeof(cl_ulong));
     cl::Kernel kc = l.kernel(src, opts, "sgm_disparity_census");
     const cl::NDRange image(cl_detail::round_up(w, 16), cl_detail::round_up(h, 4));
-    cl_detail::set_args(kc, il, w, h, cl_codes);
+    cl_detail::set_args(kc, il, w, h, p.census_threshold, cl_codes);
     l.run(kc, image, cl::NDRange(16, 4));
-    cl_detail::set_args(kc, ir, w, h, cr_codes);
+    cl_detail::set_args(kc, ir, w, h, p.census_threshold, cr_codes);
     l.run(kc, image, cl::NDRange(16, 4));
 
     cl::Buffer raw = l.alloc(n * sizeof(cl_short));

@@ -23,6 +23,7 @@ void sgm_disparity(Runtime& rt, const cv::Mat& left, const cv::Mat& right, cv::M
   ops::require_range(op, "census_height", p.census_height, 1, 15);
   ops::require_odd(op, "census_height", p.census_height);
   ops::require_range(op, "census_width * census_height", p.census_width * p.census_height, 1, 65);
+  ops::require_range(op, "census_threshold", p.census_threshold, 0, 255);
   if (p.paths != 4 && p.paths != 8)
     throw Error(ErrorCode::InvalidArgument,
                 std::string(op) + ": paths must be 4 or 8, got " + std::to_string(p.paths));

@@ -9,18 +9,25 @@ namespace uav {
 
 /// Semi-global matching parameters. Disparities are in pixels of the left (reference) image.
 struct SgmParams {
-  int num_disparities = 64;   ///< D: disparities searched, 1..256
-  int min_disparity = 0;      ///< m: smallest disparity searched, -1024..1024
-  int census_width = 9;       ///< cw: odd census window width, 1..15, cw * ch - 1 <= 64
-  int census_height = 7;      ///< ch: odd census window height, 1..15
-  int paths = 4;              ///< aggregation directions: 4 (rows, columns) or 8 (+ diagonals)
-  int p1 = 10;                ///< P1: penalty of a 1 px disparity change along a path, 1..4000
-  int p2 = 120;               ///< P2: penalty of a larger change, p1..4000
-  int p2_edge = 0;            ///< g: P2 reduced across intensity edges (see below); 0 = off
-  int uniqueness_ratio = 10;  ///< u: percent margin of the best sum, 0..100; 0 = no check
-  int lr_max_diff = 1;        ///< largest left-right disparity difference, 0..255; < 0: no check
-  bool subpixel = true;       ///< parabola fit on the sums (else integer disparities x16)
-  bool median = true;         ///< 3x3 median of the result
+  int num_disparities = 64;  ///< D: disparities searched, 1..256
+  int min_disparity = 0;     ///< m: smallest disparity searched, -1024..1024
+  int census_width = 9;      ///< cw: odd census window width, 1..15, cw * ch - 1 <= 64
+  int census_height = 7;     ///< ch: odd census window height, 1..15
+  /// t: a census bit is set only where the centre is brighter by more than t grey levels,
+  /// 0..255; t > 0 keeps image noise on flat surfaces out of the codes (they read 0 in both
+  /// views and aggregation carries the disparity of their edges in).
+  int census_threshold = 4;
+  int paths = 4;             ///< aggregation directions: 4 (rows, columns) or 8 (+ diagonals)
+  int p1 = 10;               ///< P1: penalty of a 1 px disparity change along a path, 1..4000
+  int p2 = 120;              ///< P2: penalty of a larger change, p1..4000
+  int p2_edge = 0;           ///< g: P2 reduced across intensity edges (see below); 0 = off
+  /// u: percent margin of the best sum, 0..100; 0 = no check. 5, with lr_max_diff 3: on the
+  /// Middlebury 2001/2003 pairs and rendered scenes the densest setting whose bad-2 (empty
+  /// counted as wrong) beats the stricter checks (bench/README.md, "Semi-global matching").
+  int uniqueness_ratio = 5;
+  int lr_max_diff = 3;   ///< largest left-right disparity difference, 0..255; < 0: no check
+  bool subpixel = true;  ///< parabola fit on the sums (else integer disparities x16)
+  bool median = true;    ///< 3x3 median of the result
 };
 
 /// Dense disparity of a rectified pair by semi-global matching.
@@ -30,7 +37,7 @@ struct SgmParams {
 ///
 /// 1. Census (each image): rw = (cw - 1) / 2, rh = (ch - 1) / 2. For the window offsets
 ///    (dx, dy), dy = -rh..rh outer, dx = -rw..rw inner, the centre skipped, in that order:
-///    code = (code << 1) | (I(x + dx, y + dy) < I(x, y)), coordinates clamped to the image
+///    code = (code << 1) | (I(x + dx, y + dy) + t < I(x, y)), coordinates clamped to the image
 ///    (replicate border). The first offset (top-left) ends in the most significant used bit
 ///    of the 64-bit code; unused high bits are 0.
 /// 2. Cost: lane k of pixel (x, y) is valid when 0 <= x - m - k <= W - 1 (a disparity the

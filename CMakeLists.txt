@@ -80,6 +80,8 @@ endif()
 # Install: headers, libraries, CLI and a CMake package config for find_package(uavision).
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/uav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The JSON Schemas of the CLI's outputs (contracts/, kept identical to ../shared/contracts).
+install(DIRECTORY contracts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/uavision/contracts)
 install(TARGETS uavision_core uavision EXPORT uavisionTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -59,18 +59,49 @@ std::string scratch_dir(const std::string& name) {
   return d.string();
 }
 
+std::string contracts_dir() {
+  return std::string(UAV_SOURCE_DIR) + "/contracts";
+}
+
 bool contract_valid(const std::string& json_path, const std::string& schema, std::string& report) {
-  const std::string contracts = std::string(UAV_SOURCE_DIR) + "/../shared/contracts";
-  if (!std::filesystem::exists(contracts + "/" + schema)) {
-    report = "contracts not found";
-    return true;
+  namespace fs = std::filesystem;
+  report.clear();
+  const std::string schema_path = contracts_dir() + "/" + schema;
+  if (!fs::is_regular_file(schema_path)) {
+    report = "schema " + schema_path + " not found: cannot validate " + json_path;
+    return false;
+  }
+  if (!fs::is_regular_file(json_path)) {
+    report = "document " + json_path + " not found";
+    return false;
   }
   const std::string cmd =
-      "python3 -m jsonschema -i '" + json_path + "' '" + contracts + "/" + schema + "' 2>&1";
+      "python3 -m jsonschema -i '" + json_path + "' '" + schema_path + "' 2>&1 </dev/null";
   FILE* p = popen(cmd.c_str(), "r");
+  if (!p) {
+    report = "cannot start the validator (popen failed): " + cmd;
+    return false;
+  }
   std::array<char, 512> buf;
-  while (p && fgets(buf.data(), int(buf.size()), p)) report += buf.data();
-  return p && pclose(p) == 0;
+  std::string out;
+  while (fgets(buf.data(), int(buf.size()), p)) out += buf.data();
+  const int status = pclose(p);
+  if (status == -1 || !WIFEXITED(status)) {
+    report = "the validator did not run to its end: " + cmd + "\n" + out;
+    return false;
+  }
+  const int code = WEXITSTATUS(status);
+  if (code == 0) {
+    report = out;
+    return true;
+  }
+  if (code == 127)
+    report = "validator not runnable (python3 not found): " + cmd + "\n" + out;
+  else if (out.find("No module named") != std::string::npos)
+    report = "validator not installed (python3 -m jsonschema: python3-jsonschema): " + out;
+  else
+    report = json_path + " does not satisfy " + schema_path + ":\n" + out;
+  return false;
 }
 
 }  // namespace uav::testing

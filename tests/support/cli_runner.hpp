@@ -16,9 +16,14 @@ CliResult run_cli(const std::string& args, const std::string& env = "");
 /// process (scratch/p<pid>/<name>: concurrent ctest processes never share one).
 std::string scratch_dir(const std::string& name);
 
-/// Validates the JSON file `json_path` against ../shared/contracts/<schema> with Debian's
-/// python3-jsonschema. True when valid, or when the contracts are missing (`report` then says
-/// "contracts not found"); false with the validator's report otherwise.
+/// The project's JSON Schemas: <source>/contracts (installed under share/uavision/contracts).
+std::string contracts_dir();
+
+/// Validates the JSON file `json_path` against contracts/<schema> with `python3 -m jsonschema`.
+/// True only when the validator ran and accepted the document. False, with `report` saying
+/// which, when the document is invalid, the schema or the document is missing, or the
+/// validator cannot run (no python3, no jsonschema module): a check that could not be made
+/// never passes.
 bool contract_valid(const std::string& json_path, const std::string& schema, std::string& report);
 
 }  // namespace uav::testing

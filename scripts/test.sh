@@ -11,6 +11,11 @@ if command -v clinfo >/dev/null && clinfo -l 2>/dev/null | grep -q "Device"; the
   export UAV_REQUIRE_OPENCL=1
 fi
 export UAV_DATA_DIR="${UAV_DATA_DIR:-$(pwd)/../shared/data}"
+# Where the shared data exists (CI), a test that skips for missing data fails instead; a fresh
+# clone without ../shared still passes, with those tests reported as skipped.
+if [ -d "$UAV_DATA_DIR" ]; then
+  export UAV_REQUIRE_DATA=1
+fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
 rc=0

@@ -43,6 +43,7 @@ add_executable(uav_tests
   test_cli_info.cpp
   test_cli_stereo.cpp
   test_contracts.cpp
+  test_data_required.cpp
   support/ray_cast_depth.cpp
   test_sift_quality.cpp
   test_obstacle_distance.cpp

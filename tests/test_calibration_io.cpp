@@ -52,10 +52,7 @@ std::string opencv_yaml(const std::map<std::string, std::string>& edit = {}) {
   return out;
 }
 
-std::string euroc_dir() {
-  const std::string d = testing::data_dir();
-  return d.empty() ? "" : d + "/euroc_v1_01_easy/clip/mav0";
-}
+constexpr const char* kEurocMav = "euroc_v1_01_easy/clip/mav0";
 
 std::string read_text(const std::string& path) {
   std::ifstream f(path);
@@ -268,8 +265,7 @@ TEST(CalibrationIo, BadFilesAreIoErrorsWithLineNumbers) {
 }
 
 TEST(CalibrationEuroc, ReadsTheRealSensorYamlPair) {
-  const std::string d = euroc_dir();
-  if (d.empty()) GTEST_SKIP() << "EuRoC data absent (UAV_DATA_DIR / ../shared/data)";
+  UAV_DATA_OR_SKIP(d, kEurocMav);
   const auto c = read_stereo_calibration(d + "/cam0/sensor.yaml", d + "/cam1/sensor.yaml");
   EXPECT_FALSE(c.rectified);
   EXPECT_DOUBLE_EQ(c.left.K(0, 0), 458.654);
@@ -294,8 +290,7 @@ TEST(CalibrationEuroc, ReadsTheRealSensorYamlPair) {
 }
 
 TEST(CalibrationEuroc, AcceptsHeaderlessAslAndRejectsBadModels) {
-  const std::string d = euroc_dir();
-  if (d.empty()) GTEST_SKIP() << "EuRoC data absent (UAV_DATA_DIR / ../shared/data)";
+  UAV_DATA_OR_SKIP(d, kEurocMav);
   const std::string dir = testing::scratch_dir("calib_euroc_bad");
   const std::string cam0 = read_text(d + "/cam0/sensor.yaml");
   const std::string cam1 = read_text(d + "/cam1/sensor.yaml");

@@ -154,15 +154,12 @@ TEST_F(CliSequence, BadInputIsAClearErrorWithoutOutputs) {
 // or drift: occupied cells change by < 5 % over the last two thirds of the 30 frames, and no
 // frame in between strays more than 10 % from the start of that stretch.
 TEST(CliSequenceEuroc, StandingVehicleMapStaysPut) {
-  const std::string d = testing::data_dir() + "/euroc_v1_01_easy";
-  const std::string mav = d + "/clip/mav0";
-  if (!fs::exists(mav + "/cam0/sensor.yaml") || !fs::exists(d + "/groundtruth/body_euroc.csv"))
-    GTEST_SKIP() << "EuRoC clip not found under " << d;
+  UAV_DATA_OR_SKIP(gt, "euroc_v1_01_easy/groundtruth/body_euroc.csv");
+  UAV_DATA_OR_SKIP(mav, "euroc_v1_01_easy/clip/mav0");
   const std::string out = testing::scratch_dir("cli_sequence_euroc");
   auto r = run_cli("sequence --calib " + mav + "/cam0/sensor.yaml --calib-right " + mav +
                    "/cam1/sensor.yaml --left-dir " + mav + "/cam0/data --right-dir " + mav +
-                   "/cam1/data --poses " + d +
-                   "/groundtruth/body_euroc.csv --backend fallback --out " + out);
+                   "/cam1/data --poses " + gt + " --backend fallback --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const json s = read_json(out + "/summary.json");
   EXPECT_EQ(s["poses_frame"].get<std::string>(), "body");

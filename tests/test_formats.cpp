@@ -169,10 +169,7 @@ TEST(FormatsDisparity, Png16RoundTripAndConventions) {
 }
 
 TEST(FormatsDisparity, MiddleburyGroundTruthReads) {
-  const std::string data = testing::data_dir();
-  if (data.empty()) GTEST_SKIP() << "Middlebury data absent (UAV_DATA_DIR / ../shared/data)";
-  const std::string gt = data + "/middlebury/tsukuba/disp2.png";
-  if (!std::filesystem::exists(gt)) GTEST_SKIP() << gt << " absent";
+  UAV_DATA_OR_SKIP(gt, "middlebury/tsukuba/disp2.png");
   const cv::Mat d = read_disparity_image(gt, 16);
   double lo = 0, hi = 0;
   cv::minMaxLoc(d, &lo, &hi);

@@ -14,10 +14,8 @@ namespace uav {
 namespace {
 
 TEST(MiddleburyFallback, NoWorseThanStereoBM) {
-  const std::string data = testing::data_dir();
-  if (data.empty() || !std::filesystem::is_directory(data + "/middlebury"))
-    GTEST_SKIP() << "Middlebury data absent: no " << (data.empty() ? "shared data dir" : data)
-                 << "/middlebury (set UAV_DATA_DIR)";
+  UAV_DATA_OR_SKIP(middlebury, "middlebury");
+  const std::string data = std::filesystem::path(middlebury).parent_path().string();
   int scored = 0;
   for (const auto& c : testing::middlebury_cases()) {
     testing::MiddleburyPair pair;

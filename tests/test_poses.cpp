@@ -123,9 +123,7 @@ TEST(PosesInterpolation, IsometryConversions) {
 }
 
 TEST(PosesEuroc, RealGroundTruthFilesAgree) {
-  const std::string data = testing::data_dir();
-  if (data.empty()) GTEST_SKIP() << "EuRoC data absent (UAV_DATA_DIR / ../shared/data)";
-  const std::string gt = data + "/euroc_v1_01_easy/groundtruth";
+  UAV_DATA_OR_SKIP(gt, "euroc_v1_01_easy/groundtruth");
   const auto euroc = read_euroc_groundtruth(gt + "/body_euroc.csv");
   const auto tum = read_tum_trajectory(gt + "/body_tum.txt");
   ASSERT_GT(euroc.size(), 100u);
@@ -146,9 +144,7 @@ TEST(PosesEuroc, RealGroundTruthFilesAgree) {
 }
 
 TEST(PosesEuroc, TBSGivesTheDatasetCameraPoses) {
-  const std::string data = testing::data_dir();
-  if (data.empty()) GTEST_SKIP() << "EuRoC data absent (UAV_DATA_DIR / ../shared/data)";
-  const std::string clip = data + "/euroc_v1_01_easy/clip";
+  UAV_DATA_OR_SKIP(clip, "euroc_v1_01_easy/clip");
   const Eigen::Isometry3d T_BS0 = read_euroc_T_BS(clip + "/mav0/cam0/sensor.yaml");
   const Eigen::Isometry3d T_BS1 = read_euroc_T_BS(clip + "/mav0/cam1/sensor.yaml");
   EXPECT_NEAR(T_BS0.translation().x(), -0.0216401454975, 1e-15);

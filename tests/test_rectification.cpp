@@ -159,15 +159,13 @@ RowAlignment row_alignment(const cv::Mat& left, const cv::Mat& right) {
 }
 
 TEST(RectificationEuroc, FirstFrameRowsAlignWithinHalfPixel) {
-  const std::string data = testing::data_dir();
-  if (data.empty()) GTEST_SKIP() << "EuRoC data absent (UAV_DATA_DIR / ../shared/data)";
-  const std::string mav = data + "/euroc_v1_01_easy/clip/mav0";
   const std::string frame = "1403715273262142976.png";
-  if (!std::filesystem::exists(mav + "/cam0/data/" + frame))
-    GTEST_SKIP() << "EuRoC clip frame " << frame << " absent";
+  UAV_DATA_OR_SKIP(mav, "euroc_v1_01_easy/clip/mav0");
   const StereoCalibration c =
       read_stereo_calibration(mav + "/cam0/sensor.yaml", mav + "/cam1/sensor.yaml");
   const RectifiedStereo r = make_rectification(c);
+  if (!std::filesystem::exists(mav + "/cam0/data/" + frame))
+    UAV_DATA_SKIP("EuRoC clip frame " << frame << " absent");
   const cv::Mat left = read_image_gray(mav + "/cam0/data/" + frame);
   const cv::Mat right = read_image_gray(mav + "/cam1/data/" + frame);
   ASSERT_EQ(left.size(), r.size);

@@ -67,8 +67,8 @@ Score score_opencv(const CvFeatures& a, const CvFeatures& b, const cv::Matx33d& 
 }
 
 TEST(SiftQuality, OxfordAffineSetsAgainstOpenCV) {
+  UAV_DATA_OR_SKIP(affine, "vgg_affine");
   const std::string root = testing::data_dir();
-  if (root.empty()) GTEST_SKIP() << "no data directory (set UAV_DATA_DIR)";
   Runtime& rt = testing::fallback_runtime();
   const cv::Ptr<cv::SIFT> reference = cv::SIFT::create();
   std::printf(
@@ -104,7 +104,7 @@ TEST(SiftQuality, OxfordAffineSetsAgainstOpenCV) {
     }
   }
   std::fflush(stdout);
-  if (sets == 0) GTEST_SKIP() << "no Oxford affine set under " << root << "/vgg_affine";
+  if (sets == 0) UAV_DATA_SKIP("no Oxford affine set under " << affine);
 }
 
 }  // namespace

@@ -152,10 +152,7 @@ TEST(StereoPipelineFallback, RejectsBadParameters) {
 }
 
 TEST(StereoPipelineEuRoC, RealDronePairIsPlausible) {
-  const std::string dir = testing::data_dir();
-  if (dir.empty()) GTEST_SKIP() << "shared data not found (set UAV_DATA_DIR)";
-  const std::string mav = dir + "/euroc_v1_01_easy/clip/mav0";
-  if (!std::filesystem::exists(mav)) GTEST_SKIP() << mav << " not found";
+  UAV_DATA_OR_SKIP(mav, "euroc_v1_01_easy/clip/mav0");
   std::vector<std::filesystem::path> frames;
   for (auto& e : std::filesystem::directory_iterator(mav + "/cam0/data"))
     frames.push_back(e.path());

@@ -132,11 +132,27 @@ std::string data_dir() {
   return fs::is_directory(dir) ? dir : "";
 }
 
+std::string data_path(const std::string& rel, std::string* why) {
+  const std::string root = data_dir();
+  if (root.empty()) {
+    if (why) *why = "no data directory (set UAV_DATA_DIR or provide ../shared/data)";
+    return "";
+  }
+  const std::string path = root + "/" + rel;
+  if (std::filesystem::exists(path)) return path;
+  if (why) *why = path + " not found";
+  return "";
+}
+
 }  // namespace uav::testing
 
 namespace uav::testing {
 bool opencl_required() {
   const char* v = std::getenv("UAV_REQUIRE_OPENCL");
+  return v && std::string(v) == "1";
+}
+bool data_required() {
+  const char* v = std::getenv("UAV_REQUIRE_DATA");
   return v && std::string(v) == "1";
 }
 }  // namespace uav::testing

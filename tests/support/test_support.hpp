@@ -39,6 +39,9 @@ double max_abs_diff(const cv::Mat& a, const cv::Mat& b);
 
 /// UAV_DATA_DIR or ../shared/data relative to the source tree; empty when absent.
 std::string data_dir();
+/// <data_dir()>/<rel> when that file or directory exists; else empty with `why` saying what
+/// is missing.
+std::string data_path(const std::string& rel, std::string* why);
 
 }  // namespace uav::testing
 
@@ -55,4 +58,21 @@ std::string data_dir();
 namespace uav::testing {
 /// UAV_REQUIRE_OPENCL=1 in the environment.
 bool opencl_required();
+/// UAV_REQUIRE_DATA=1 in the environment (scripts/test.sh sets it where the data dir exists).
+bool data_required();
 }  // namespace uav::testing
+
+/// The one way a test gives up for missing data: skips saying why, or fails instead when
+/// UAV_REQUIRE_DATA=1. `why` is anything streamable.
+#define UAV_DATA_SKIP(why)                                                                        \
+  do {                                                                                            \
+    if (::uav::testing::data_required()) FAIL() << "data required (UAV_REQUIRE_DATA=1): " << why; \
+    GTEST_SKIP() << "data test skipped: " << why;                                                 \
+  } while (false)
+
+/// Declares `const std::string var` = <data dir>/<rel>, or gives up through UAV_DATA_SKIP when
+/// the data dir or that path is missing.
+#define UAV_DATA_OR_SKIP(var, rel)                                    \
+  std::string var##_why;                                              \
+  const std::string var = ::uav::testing::data_path(rel, &var##_why); \
+  if (var.empty()) UAV_DATA_SKIP(var##_why)

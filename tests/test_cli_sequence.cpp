@@ -138,7 +138,7 @@ TEST_F(CliSequence, BadInputIsAClearErrorWithoutOutputs) {
       {args(poses) + " --goal 1,2", 2, "--goal"},
       {args(poses) + " --goal a,b,c", 2, "--goal"},
       {base(poses) + " --up 0,0,0", 2, "--up"},
-      {base(poses) + " --poses-frame body", 2, "T_BS"},
+      {base(poses) + " --poses-frame body", 1, "T_BS"},  // found in the calibration file
       {args(poses) + " --poses-format xyz", 2, "--poses-format"},
   };
   for (const auto& k : cases) {

@@ -64,9 +64,9 @@ TEST_F(CliStereo, BadInputIsAClearErrorWithoutPartialOutput) {
       {c + pair + " --bands -1", 2, "bands"},
       {c + pair + " --bands 4.5,2", 2, "ascending"},
       {c + pair + " --bands two", 2, "--bands"},
-      {c + pair + " --uav-diameter 9", 2, "uav-diameter"},
+      {c + pair + " --uav-diameter 9", 1, "uav-diameter"},  // too big for this calibration
       {c + pair + " --block-size 8", 2, "block"},
-      {c + pair + " --num-disparities 0", 2, "num_disparities"},
+      {c + pair + " --num-disparities 0", 2, "--num-disparities"},
       {c + pair + " --lr-check maybe", 2, "--lr-check"},
       {c + " --left " + scene_ + "/left.png --right " + scene_ + "/gt_disparity_color.png", 0, ""},
       {c, 2, "exactly one input"},

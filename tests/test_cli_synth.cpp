@@ -182,11 +182,12 @@ TEST(CliEvalStereo, ErrorsNameTheFiles) {
   auto missing = run_cli("eval-stereo --disparity " + out + "/none.pfm --gt " + out + "/a.pfm");
   EXPECT_EQ(missing.exit_code, 1) << missing.output;
   EXPECT_NE(missing.output.find("none.pfm"), std::string::npos) << missing.output;
+  // Found after parsing (the files' contents): runtime failures.
   auto size = run_cli("eval-stereo --disparity " + out + "/a.pfm --gt " + out + "/b.pfm");
-  EXPECT_EQ(size.exit_code, 2) << size.output;
+  EXPECT_EQ(size.exit_code, 1) << size.output;
   EXPECT_NE(size.output.find("b.pfm"), std::string::npos) << size.output;
   auto scale = run_cli("eval-stereo --disparity " + out + "/a.pfm --gt " + out + "/u8.png");
-  EXPECT_EQ(scale.exit_code, 2) << scale.output;
+  EXPECT_EQ(scale.exit_code, 1) << scale.output;
   EXPECT_NE(scale.output.find("u8.png"), std::string::npos) << scale.output;
   auto ok =
       run_cli("eval-stereo --disparity " + out + "/a.pfm --gt " + out + "/u8.png --gt-scale 8");

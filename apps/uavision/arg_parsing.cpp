@@ -61,6 +61,24 @@ cv::Size parse_size(const std::string& flag, const std::string& text) {
   return {w, h};
 }
 
+CLI::Validator odd_in_range(int lo, int hi) {
+  const std::string want = "an odd integer in " + std::to_string(lo) + ".." + std::to_string(hi);
+  return CLI::Validator(
+      [lo, hi, want](std::string& s) -> std::string {
+        std::size_t used = 0;
+        int v = 0;
+        try {
+          v = std::stoi(s, &used);
+        } catch (const std::exception&) {
+          return "'" + s + "': expected " + want;
+        }
+        if (used != s.size() || v < lo || v > hi || v % 2 == 0)
+          return "'" + s + "': expected " + want;
+        return "";
+      },
+      want);
+}
+
 cv::Vec3d parse_vec3(const std::string& flag, const std::string& text) {
   std::vector<double> v = parse_double_list(flag, text);
   if (v.size() != 3) bad(flag, text, "three numbers X,Y,Z");

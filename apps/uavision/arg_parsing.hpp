@@ -1,5 +1,6 @@
 // Parsing of option values the CLI11 validators do not cover (lists, "N|off", WxH).
 #pragma once
+#include <CLI/CLI.hpp>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -14,5 +15,7 @@ int parse_int_or_off(const std::string& flag, const std::string& text, int off_v
 cv::Size parse_size(const std::string& flag, const std::string& text);
 /// "X,Y,Z" -> Vec3d; throws Error{InvalidArgument} naming `flag`.
 cv::Vec3d parse_vec3(const std::string& flag, const std::string& text);
+/// CLI11 check: an odd integer in [lo, hi] (window sizes).
+CLI::Validator odd_in_range(int lo, int hi);
 
 }  // namespace uav::cli

@@ -74,11 +74,14 @@ void add_box_filter(CLI::App& app, Action& action) {
   auto a = std::make_shared<BoxArgs>();
   cmd->add_option("--in", a->in, "input image (default: a generated pattern)");
   cmd->add_option("--size", a->size, "generated pattern size WxH");
-  cmd->add_option("--ksize", a->ksize, "odd window size 1..31");
+  cmd->add_option("--ksize", a->ksize, "odd window size 1..31")->check(odd_in_range(1, 31));
   cmd->add_option("--repeat", a->repeat, "timed runs")->check(CLI::Range(1, 10000));
   cmd->add_option("--out", a->out, "output directory")->required();
   a->flags.add_to(cmd);
-  cmd->callback([&action, a] { action = [a] { return run(*a); }; });
+  cmd->callback([&action, a] {
+    if (a->in.empty()) parse_size("--size", a->size);  // checked at parse time: exit code 2
+    action = [a] { return run(*a); };
+  });
 }
 
 }  // namespace uav::cli

@@ -94,9 +94,7 @@ class FrameFeed {
 int run(const SequenceArgs& a) {
   const SequenceInputs in = read_sequence_inputs(a);
   StereoParams sp;
-  sp.speckle_max_px = a.speckle == "auto" ? -1 : parse_int_or_off("--speckle-px", a.speckle, 0);
-  if (sp.speckle_max_px < -1)
-    throw Error(ErrorCode::InvalidArgument, "--speckle-px: expected N >= 0, auto or off");
+  sp.speckle_max_px = speckle_px(a);
   auto rt = a.flags.make_runtime();
   auto mav = make_mavlink_output(a.mavlink);
   MonoSequenceParams mp;
@@ -317,7 +315,10 @@ void add_sequence(CLI::App& app, Action& action) {
       ->check(CLI::PositiveNumber);
   a->flags.add_to(cmd);
   add_mavlink_options(cmd, a->mavlink);
-  cmd->callback([&action, a] { action = [a] { return run(*a); }; });
+  cmd->callback([&action, a] {
+    check_sequence_args(*a);  // at parse time: exit code 2
+    action = [a] { return run(*a); };
+  });
 }
 
 }  // namespace uav::cli

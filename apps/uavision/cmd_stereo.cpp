@@ -126,7 +126,9 @@ int run_sequence(const StereoArgs& a, StereoObstacleDetector& det, const StereoP
   return 0;
 }
 
-int run(const StereoArgs& a) {
+// What the options alone decide: one input, and parameter values. Run while the command
+// line is parsed (exit code 2); what needs the calibration or the images is checked later.
+void check_args(const StereoArgs& a) {
   const int inputs = int(!a.left.empty() || !a.right.empty()) + int(!a.left_dir.empty()) +
                      int(!a.disparity_in.empty()) + int(!a.depth_in.empty());
   if (inputs != 1)
@@ -135,6 +137,15 @@ int run(const StereoArgs& a) {
         "--depth-in");
   if (!a.left.empty() != !a.right.empty()) usage("--left and --right go together");
   if (!a.left_dir.empty() != !a.right_dir.empty()) usage("--left-dir and --right-dir go together");
+  const StereoParams p = make_params(a);
+  for (std::size_t i = 0; i < p.bands_m.size(); ++i) {
+    if (!(p.bands_m[i] > 0))
+      usage("--bands: " + std::to_string(p.bands_m[i]) + " m is not a positive distance");
+    if (i && p.bands_m[i] <= p.bands_m[i - 1]) usage("--bands: distances must be ascending");
+  }
+}
+
+int run(const StereoArgs& a) {
   StereoParams p = make_params(a);
   StereoCalibration calib = read_stereo_calibration(a.calib, a.calib_right);
   auto rt = a.flags.make_runtime();
@@ -179,10 +190,14 @@ void add_stereo(CLI::App& app, Action& action) {
                   "ready depth (PFM metres or 16-bit PNG mm) of the rectified left view");
   cmd->add_option("--out", a->out, "output directory")->required();
   cmd->add_option("--bands", a->bands, "distance bands in metres, ascending (default 2.0,4.5)");
-  cmd->add_option("--uav-diameter", a->uav_diameter, "UAV diameter, metres (default 0.6)");
-  cmd->add_option("--margin", a->margin, "safety margin, metres (default 0.2)");
-  cmd->add_option("--min-area", a->min_area, "smallest obstacle, m^2 (default 0.08)");
-  cmd->add_option("--num-disparities", a->num_disparities, "disparity range (default 64)");
+  cmd->add_option("--uav-diameter", a->uav_diameter, "UAV diameter, metres (default 0.6)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--margin", a->margin, "safety margin, metres (default 0.2)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--min-area", a->min_area, "smallest obstacle, m^2 (default 0.08)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--num-disparities", a->num_disparities, "disparity range (default 64)")
+      ->check(CLI::Range(1, 256));
   cmd->add_option(
       "--matcher", a->matcher,
       "disparity matcher: sad (default: fastest, as good on texture), sift, or hybrid (SAD + "
@@ -190,7 +205,8 @@ void add_stereo(CLI::App& app, Action& action) {
       "points)");
   cmd->add_flag("--hybrid-no-sift", a->hybrid_no_sift,
                 "hybrid: skip SIFT (no measurable gain on rendered scenes, most of its time)");
-  cmd->add_option("--block-size", a->block_size, "SAD block size, odd (default 9)");
+  cmd->add_option("--block-size", a->block_size, "SAD block size, odd (default 9)")
+      ->check(odd_in_range(3, 31));
   cmd->add_option("--prefilter-cap", a->prefilter_cap,
                   "x-Sobel prefilter cap N or off (default 31)");
   cmd->add_option("--texture-threshold", a->texture_threshold,
@@ -204,7 +220,10 @@ void add_stereo(CLI::App& app, Action& action) {
   cmd->add_flag("--save-images", a->save_images, "sequence: write every frame's pictures too");
   a->flags.add_to(cmd);
   add_mavlink_options(cmd, a->mavlink);
-  cmd->callback([&action, a] { action = [a] { return run(*a); }; });
+  cmd->callback([&action, a] {
+    check_args(*a);
+    action = [a] { return run(*a); };
+  });
 }
 
 }  // namespace uav::cli

@@ -223,7 +223,10 @@ void add_synth(CLI::App& app, Action& action) {
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--fps", a->fps, "sequence frame rate")->check(CLI::Range(1.0, 1000.0));
   cmd->add_option("--speed", a->speed, "sequence speed, m/s")->check(CLI::Range(0.05, 30.0));
-  cmd->callback([&action, a] { action = [a] { return run(*a); }; });
+  cmd->callback([&action, a] {
+    parse_size(a->size);  // checked at parse time: exit code 2
+    action = [a] { return run(*a); };
+  });
 }
 
 }  // namespace uav::cli

@@ -1,5 +1,7 @@
-// uavision command line: parses the subcommand and maps errors to exit codes
-// (0 ok, 2 usage / invalid argument, 1 runtime failure).
+// uavision command line: parses the subcommand and maps errors to exit codes: 0 ok; 2 for a
+// problem found while parsing the command line (CLI11's errors and the argument checks the
+// subcommands' callbacks run during parsing); 1 for anything found later, whatever its kind
+// (an unreadable file, a device error, an invalid argument the pipeline meets half-way).
 #include <iostream>
 
 #include "commands.hpp"
@@ -42,12 +44,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
-  }
-  try {
-    return action ? action() : 2;
-  } catch (const uav::Error& e) {
+  } catch (const uav::Error& e) {  // an argument check run at parse time
     std::cerr << "uavision: error: " << e.what() << "\n";
-    return e.code() == uav::ErrorCode::InvalidArgument ? 2 : 1;
+    return 2;
+  }
+  if (!action) return 2;
+  try {
+    return action();
   } catch (const std::exception& e) {
     std::cerr << "uavision: error: " << e.what() << "\n";
     return 1;

@@ -85,18 +85,32 @@ void open_source(const SequenceArgs& a, SequenceInputs& in) {
 
 }  // namespace
 
-SequenceInputs read_sequence_inputs(const SequenceArgs& a) {
-  SequenceInputs in;
-  in.mono = a.camera == "mono";
-  check_input_choice(a, in.mono);
-  if (!a.goal.empty()) in.goal = parse_vec3("--goal", a.goal);
-  in.up = parse_vec3("--up", a.up);
-  if (!(cv::norm(in.up) > 1e-9)) usage("--up '" + a.up + "': must not be zero");
-  in.up /= cv::norm(in.up);
+int speckle_px(const SequenceArgs& a) {
+  const int px = a.speckle == "auto" ? -1 : parse_int_or_off("--speckle-px", a.speckle, 0);
+  if (px < -1) usage("--speckle-px: expected N >= 0, auto or off");
+  return px;
+}
+
+void check_sequence_args(const SequenceArgs& a) {
+  const bool mono = a.camera == "mono";
+  check_input_choice(a, mono);
+  if (!a.goal.empty()) parse_vec3("--goal", a.goal);
+  const cv::Vec3d up = parse_vec3("--up", a.up);
+  if (!(cv::norm(up) > 1e-9)) usage("--up '" + a.up + "': must not be zero");
   if (a.max_frames < 0) usage("--max-frames must be >= 0");
   if (a.realtime_fps < 0) usage("--realtime must be > 0 frames per second");
   if (a.queue < 1) usage("--queue must be >= 1");
-  if (in.mono && !(a.min_baseline > 0)) usage("--min-baseline must be > 0");
+  if (mono && !(a.min_baseline > 0)) usage("--min-baseline must be > 0");
+  if (!mono) speckle_px(a);
+}
+
+SequenceInputs read_sequence_inputs(const SequenceArgs& a) {
+  check_sequence_args(a);
+  SequenceInputs in;
+  in.mono = a.camera == "mono";
+  if (!a.goal.empty()) in.goal = parse_vec3("--goal", a.goal);
+  in.up = parse_vec3("--up", a.up);
+  in.up /= cv::norm(in.up);
   std::optional<Eigen::Isometry3d> T_BS;
   try {
     T_BS = read_euroc_T_BS(a.calib);

@@ -48,6 +48,13 @@ struct SequenceInputs {
   Eigen::Isometry3d T_BS = Eigen::Isometry3d::Identity();  ///< camera to body
 };
 
+/// Checks what the options alone decide (one input that suits the camera, vectors, counts,
+/// --speckle-px); run while the command line is parsed. Throws Error{InvalidArgument} naming
+/// the option.
+void check_sequence_args(const SequenceArgs& a);
+/// --speckle-px as StereoParams::speckle_max_px (-1 = auto); throws Error{InvalidArgument}.
+int speckle_px(const SequenceArgs& a);
+
 /// Checks the options, reads the trajectory and opens the frame source. Throws
 /// Error{InvalidArgument} (usage) or Error{Io} naming the option.
 SequenceInputs read_sequence_inputs(const SequenceArgs& a);

@@ -207,6 +207,8 @@ RuntimeStats Runtime::stats() const noexcept {
   s.opencl_ops = impl_->opencl_ops.load();
   s.fallback_ops = impl_->fallback_ops.load();
   s.programs_built = impl_->programs_built.load();
+  s.program_build_failures = impl_->program_build_failures.load();
+  s.queues_dropped = impl_->queues_dropped.load();
   s.program_build_ms = impl_->build_us.load() / 1000.0;
   return s;
 }

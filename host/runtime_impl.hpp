@@ -27,6 +27,8 @@ struct Runtime::Impl {
   std::atomic<std::uint64_t> opencl_ops{0};
   std::atomic<std::uint64_t> fallback_ops{0};
   std::atomic<std::uint64_t> programs_built{0};
+  std::atomic<std::uint64_t> program_build_failures{0};
+  std::atomic<std::uint64_t> queues_dropped{0};
   std::atomic<std::uint64_t> build_us{0};
 
   std::mutex log_mutex;

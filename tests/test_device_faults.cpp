@@ -61,6 +61,58 @@ TEST(DeviceFaultsOpenCL, BuildFailureNonStrictFallsBackOnceWarned) {
   EXPECT_EQ(f.rt->stats().fallback_ops, 3u);
 }
 
+// A program that failed to build is remembered per (device, sources, options): over 100
+// calls it is built once, every call gives the fallback's result, and there is one warning.
+TEST(DeviceFaultsOpenCL, FailedBuildIsNotRetried) {
+  UAV_OPENCL_RUNTIME_OR_SKIP(cl);
+  // Options of this test only: the failure is remembered for the whole process.
+  const std::string broken = "-DIS_U8=( -DUAV_FAULT_NOT_RETRIED=1";
+  auto f = make(FaultInjection{broken, false}, false);
+  int warnings = 0;
+  f.rt->set_log([&](const std::string&) { ++warnings; });
+  const cv::Mat src = testing::random_image({64, 48, false}, CV_8UC1, 3), ref = reference(src);
+  cv::Mat dst;
+  for (int i = 0; i < 100; ++i) {
+    box_filter(*f.rt, src, dst, BoxFilterParams{5});
+    ASSERT_EQ(testing::exact_mismatch(dst, ref), "") << "call " << i;
+  }
+  const RuntimeStats s = f.rt->stats();
+  EXPECT_EQ(s.program_build_failures, 1u);
+  EXPECT_EQ(s.programs_built, 0u);
+  EXPECT_EQ(s.fallback_ops, 100u);
+  EXPECT_EQ(s.opencl_ops, 0u);
+  EXPECT_EQ(s.queues_dropped, 0u);  // a build failure is no fault of the queue
+  EXPECT_EQ(warnings, 1);
+  // A strict runtime still reports the (remembered) failure with its build log, unbuilt.
+  auto strict = make(FaultInjection{broken, false}, true);
+  try {
+    box_filter(*strict.rt, src, dst, BoxFilterParams{5});
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::OpenCL);
+    EXPECT_NE(std::string(e.what()).find("build log"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("not rebuilt"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(strict.rt->stats().program_build_failures, 0u);
+}
+
+// A queue on which a command failed is released, not given back to the pool; a healthy op
+// gives its queue back.
+TEST(DeviceFaultsOpenCL, FailedQueueIsNotReused) {
+  UAV_OPENCL_RUNTIME_OR_SKIP(cl);
+  const cv::Mat src = testing::random_image({40, 30, false}, CV_8UC1, 4);
+  cv::Mat dst;
+  auto lenient = make(FaultInjection{"", true}, false);
+  lenient.rt->set_log([](const std::string&) {});
+  for (int i = 0; i < 3; ++i) box_filter(*lenient.rt, src, dst, BoxFilterParams{5});
+  EXPECT_EQ(testing::exact_mismatch(dst, reference(src)), "");
+  EXPECT_EQ(lenient.rt->stats().queues_dropped, 3u);
+  auto healthy = make(FaultInjection{}, true);
+  for (int i = 0; i < 3; ++i) box_filter(*healthy.rt, src, dst, BoxFilterParams{5});
+  EXPECT_EQ(healthy.rt->stats().queues_dropped, 0u);
+  EXPECT_EQ(healthy.rt->stats().opencl_ops, 3u);
+}
+
 TEST(DeviceFaultsOpenCL, EnqueueFailure) {
   UAV_OPENCL_RUNTIME_OR_SKIP(cl);
   cv::Mat src = testing::random_image({40, 30, false}, CV_8UC1, 2), dst;

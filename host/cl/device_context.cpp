@@ -86,7 +86,8 @@ BuiltProgram DeviceContext::program(const std::vector<const kernels::KernelSourc
     entry = slot;
   }
   std::lock_guard<std::mutex> lock(entry->build_mutex);
-  if (entry->built) return {entry->program, 0.0};
+  if (entry->built) return {entry->program, 0.0, false, ""};
+  if (!entry->error.empty()) return {cl::Program(), 0.0, false, entry->error};
 
   std::string names;
   cl::Program::Sources texts;
@@ -95,6 +96,9 @@ BuiltProgram DeviceContext::program(const std::vector<const kernels::KernelSourc
     names += (names.empty() ? "" : "+") + std::string(s->name) + ".cl";
   }
   auto t0 = std::chrono::steady_clock::now();
+  const auto ms_since_t0 = [&t0] {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  };
   cl::Program program(context_, texts);
   try {
     program.build(std::vector<cl::Device>{device_}, options.c_str());
@@ -105,14 +109,13 @@ BuiltProgram DeviceContext::program(const std::vector<const kernels::KernelSourc
     } catch (const cl::Error&) {
       log = "(no build log)";
     }
-    throw Error(ErrorCode::OpenCL, "clBuildProgram(" + names + ", options \"" + options +
-                                       "\") on " + info_.name + ": " + error_name(e.err()) +
-                                       "\nbuild log:\n" + log);
+    entry->error = "clBuildProgram(" + names + ", options \"" + options + "\") on " + info_.name +
+                   ": " + error_name(e.err()) + "\nbuild log:\n" + log;
+    return {cl::Program(), ms_since_t0(), true, entry->error};
   }
-  auto t1 = std::chrono::steady_clock::now();
   entry->program = program;
   entry->built = true;
-  return {program, std::chrono::duration<double, std::milli>(t1 - t0).count()};
+  return {program, ms_since_t0(), true, ""};
 }
 
 cl::CommandQueue DeviceContext::acquire_queue() {

@@ -18,10 +18,14 @@ DeviceInfo describe_device(const cl::Device& device);
 /// Every device of every platform; `problem` receives why the list is empty, if it is.
 std::vector<cl::Device> all_devices(std::string* problem);
 
-/// A built program and what building it cost (0 when it came from the cache).
+/// A built program and what building it cost (0 when it came from the cache). `error` is
+/// set when the program failed to build: now (`attempted`, `build_ms` = the failed attempt)
+/// or in an earlier call (remembered, not retried).
 struct BuiltProgram {
   cl::Program program;
   double build_ms = 0;
+  bool attempted = false;
+  std::string error;
 };
 
 /// One per device per process, shared by every Runtime that picked that device, so that each
@@ -36,13 +40,16 @@ class DeviceContext {
   const DeviceInfo& info() const { return info_; }
 
   /// The program made of `sources` (concatenated in order) built with `options`. Cached by
-  /// (device, SHA-1 of every source, options); a failed build throws Error{OpenCL} with the
-  /// build log and is not cached.
+  /// (device, SHA-1 of every source, options), failures too: a program that failed to build
+  /// is never built again in this process; every later call gets the same `error` (the
+  /// clBuildProgram failure with its build log) at once.
   BuiltProgram program(const std::vector<const kernels::KernelSource*>& sources,
                        const std::string& options);
 
   /// A command queue of this device's own (a pool: one per concurrent user).
   cl::CommandQueue acquire_queue();
+  /// Gives a queue back to the pool. A queue on which a command failed is not given back:
+  /// the caller drops it (its handle is released) and the pool makes a fresh one when needed.
   void release_queue(cl::CommandQueue queue);
 
  private:
@@ -51,6 +58,7 @@ class DeviceContext {
   struct ProgramEntry {
     std::mutex build_mutex;
     bool built = false;
+    std::string error;  ///< non-empty: the build failed; not retried
     cl::Program program;
   };
 

@@ -1,6 +1,8 @@
 // Launch: queue lease, program lookup, buffer transfers and kernel enqueue for one op call.
 #include "cl/launch.hpp"
 
+#include <exception>
+
 #include "uav/error.hpp"
 
 namespace uav::cl_detail {
@@ -11,15 +13,25 @@ void throw_cl_error(const char* op, const char* call, cl_int code) {
 }
 
 Launch::Launch(Runtime& rt, const char* op)
-    : rt_(rt.impl()), ctx_(rt.impl().cl.get()), queue_(ctx_->acquire_queue()), op_(op) {}
+    : rt_(rt.impl()),
+      ctx_(rt.impl().cl.get()),
+      queue_(ctx_->acquire_queue()),
+      op_(op),
+      exceptions_at_start_(std::uncaught_exceptions()) {}
 
 Launch::~Launch() {
   // Wait for every command of this op before the caller's host memory can go away: after an
   // error (or an early return) a non-blocking upload may still be reading from it.
+  // The op is throwing, and not because a program failed to build (no queue was involved).
+  bool failed = std::uncaught_exceptions() > exceptions_at_start_ && !build_failed_;
   try {
     queue_.finish();
   } catch (const cl::Error&) {
-    // The op already failed and said so; the queue goes back as it is.
+    failed = true;  // the op already failed and said so
+  }
+  if (failed) {
+    rt_.queues_dropped.fetch_add(1);  // released with queue_, never reused
+    return;
   }
   ctx_->release_queue(std::move(queue_));
 }
@@ -29,10 +41,14 @@ cl::Kernel Launch::kernel(const std::vector<const kernels::KernelSource*>& sourc
   std::string opts = "-cl-std=CL1.2 " + options;
   if (!rt_.faults.extra_build_options.empty()) opts += " " + rt_.faults.extra_build_options;
   BuiltProgram built = ctx_->program(sources, opts);
-  if (built.build_ms > 0) {
-    rt_.programs_built.fetch_add(1);
+  if (built.attempted) {
+    (built.error.empty() ? rt_.programs_built : rt_.program_build_failures).fetch_add(1);
     rt_.build_us.fetch_add(static_cast<std::uint64_t>(built.build_ms * 1000.0));
   }
+  build_failed_ = !built.error.empty();
+  if (build_failed_)
+    throw Error(ErrorCode::OpenCL, std::string(op_) + ": " + built.error +
+                                       (built.attempted ? "" : "\n(remembered: not rebuilt)"));
   return cl::Kernel(built.program, name);
 }
 

@@ -10,7 +10,9 @@
 namespace uav::cl_detail {
 
 /// Scoped use of the runtime's device by one operation call: takes a command queue from the
-/// pool and gives it back; translates OpenCL failures into Error{OpenCL} naming the op.
+/// pool and gives it back, unless the op failed (an exception leaves the scope, or the final
+/// clFinish fails): that queue is released, not reused. Translates OpenCL failures into
+/// Error{OpenCL} naming the op.
 class Launch {
  public:
   Launch(Runtime& rt, const char* op);
@@ -19,7 +21,9 @@ class Launch {
   Launch& operator=(const Launch&) = delete;
 
   /// Kernel `name` from the program built of `sources` with `options` (plus the runtime's
-  /// injected faults). Build time goes to the runtime's build counters.
+  /// injected faults). Build time goes to the runtime's build counters. A program that
+  /// failed to build throws Error{OpenCL} with the build log, now and (without rebuilding) on
+  /// every later call: run_op then takes the fallback, or a strict runtime reports it.
   cl::Kernel kernel(const std::vector<const kernels::KernelSource*>& sources,
                     const std::string& options, const char* name);
 
@@ -48,6 +52,8 @@ class Launch {
   DeviceContext* ctx_;
   cl::CommandQueue queue_;
   const char* op_;
+  int exceptions_at_start_;
+  bool build_failed_ = false;
 };
 
 /// Sets kernel arguments 0, 1, 2, ... from `args` in order.

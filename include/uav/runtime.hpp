@@ -58,6 +58,11 @@ struct RuntimeStats {
   std::uint64_t opencl_ops = 0;    ///< operations that ran on the OpenCL device
   std::uint64_t fallback_ops = 0;  ///< operations that ran on the CPU fallback
   std::uint64_t programs_built = 0;
+  /// Program builds that failed. Each (device, sources, options) is tried once per process: a
+  /// failure is remembered and the op runs on the fallback from then on (strict: throws).
+  std::uint64_t program_build_failures = 0;
+  /// Command queues released after a command on them failed, instead of going back to the pool.
+  std::uint64_t queues_dropped = 0;
   double program_build_ms = 0;  ///< OpenCL program build time, kept apart from run time
 };
 

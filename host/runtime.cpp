@@ -23,6 +23,15 @@ const char* env(const char* name) {
   return (v && *v) ? v : nullptr;
 }
 
+// "gpu" | "cpu" (any case) -> "GPU" | "CPU"; "" -> "" (the device's own type).
+std::string parse_profile(const std::string& text) {
+  const std::string t = lower(text);
+  if (t.empty()) return "";
+  if (t == "gpu" || t == "cpu") return t == "gpu" ? "GPU" : "CPU";
+  throw Error(ErrorCode::InvalidArgument,
+              "OpenCL profile (UAV_OPENCL_PROFILE) '" + text + "': expected gpu or cpu");
+}
+
 bool env_flag(const char* name) {
   const char* v = env(name);
   return v && std::string(v) != "0" && lower(v) != "off" && lower(v) != "false";
@@ -129,7 +138,10 @@ Runtime::Runtime(RuntimeOptions o) : impl_(std::make_unique<Impl>()) {
     const char* d = env("UAV_OPENCL_DEVICE");
     if (d && o.device.empty()) o.device = d;
     if (env_flag("UAV_AUTO_CPU_OPENCL")) o.auto_allows_cpu_opencl = true;
+    const char* profile = env("UAV_OPENCL_PROFILE");
+    if (profile && o.opencl_profile.empty()) o.opencl_profile = profile;
   }
+  impl_->kernel_profile = parse_profile(o.opencl_profile);
   impl_->strict = o.strict;
   impl_->faults = o.faults;
   impl_->sync = o.use_env && env_flag("UAV_CL_SYNC");
@@ -173,13 +185,24 @@ bool Runtime::synchronous() const noexcept {
 std::string Runtime::device_name() const {
   return impl_->device_name;
 }
+std::string Runtime::kernel_profile() const {
+  if (impl_->backend != Backend::OpenCL) return "";
+#ifdef UAV_HAVE_OPENCL
+  if (impl_->kernel_profile.empty()) return impl_->cl->info().type;
+#endif
+  return impl_->kernel_profile;
+}
+
 std::string Runtime::reason() const {
   return impl_->reason;
 }
 
 std::string Runtime::describe() const {
   if (impl_->backend == Backend::OpenCL)
-    return "opencl (" + impl_->device_name + " on " + impl_->platform_name + ")";
+    return "opencl (" + impl_->device_name + " on " + impl_->platform_name +
+           (impl_->kernel_profile.empty() ? ""
+                                          : ", kernels configured for " + impl_->kernel_profile) +
+           ")";
   return "fallback (CPU)";
 }
 

@@ -23,6 +23,9 @@ struct Runtime::Impl {
   std::string platform_name;
   std::string reason;
   FaultInjection faults;
+  /// "GPU" or "CPU" (UAV_OPENCL_PROFILE / RuntimeOptions::opencl_profile): the device type
+  /// every kernel is configured for. Empty: the device's own type.
+  std::string kernel_profile;
 
   std::atomic<std::uint64_t> opencl_ops{0};
   std::atomic<std::uint64_t> fallback_ops{0};

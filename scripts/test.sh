@@ -20,5 +20,15 @@ fi
 jobs=$(nproc 2>/dev/null || echo 2)
 rc=0
 (cd build && ctest -j"$jobs" --output-on-failure --output-junit ctest-results.xml) || rc=$?
-python3 scripts/test_summary.py build/ctest-results.xml || rc=1
+if [ "${UAV_REQUIRE_OPENCL:-0}" = 1 ]; then
+  python3 scripts/test_summary.py --profile device build/ctest-results.xml || rc=1
+  # The GPU configuration of every kernel (vector width 4, aligned vectors, the columns layout,
+  # the tiled matcher) on the same device (PoCL in CI): the OpenCL suites (suite names contain
+  # "OpenCL") again, still bit for bit against the fallback.
+  (cd build && UAV_OPENCL_PROFILE=gpu ctest -j"$jobs" -R '^[A-Za-z0-9_]*OpenCL[A-Za-z0-9_]*\.' \
+    --output-on-failure --output-junit ctest-gpu-profile.xml) || rc=$?
+  python3 scripts/test_summary.py --profile gpu build/ctest-gpu-profile.xml || rc=1
+else
+  python3 scripts/test_summary.py build/ctest-results.xml || rc=1
+fi
 exit $rc

@@ -10,7 +10,9 @@
 #include "kernel_sources.hpp"
 #include "support/test_support.hpp"
 #include "uav/box_filter.hpp"
+#include "uav/depth.hpp"
 #include "uav/error.hpp"
+#include "uav/sad_disparity.hpp"
 
 namespace uav {
 namespace {
@@ -40,6 +42,78 @@ TEST(Runtime, EnvironmentSelectsFallbackButExplicitOptionWins) {
   no_env.auto_allows_cpu_opencl = true;
   Runtime ignoring(no_env);
   EXPECT_NE(ignoring.reason(), "fallback requested");
+}
+
+TEST(Runtime, BadOpenclProfileIsInvalidArgument) {
+  EnvGuard g("UAV_OPENCL_PROFILE", "fpga");
+  try {
+    Runtime rt{RuntimeOptions{}};
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("fpga"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RuntimeOpenCL, ProfileFromEnvironmentAndOption) {
+  UAV_OPENCL_RUNTIME_OR_SKIP(cl);
+  RuntimeOptions o;
+  o.backend = Backend::OpenCL;
+  {
+    EnvGuard g("UAV_OPENCL_PROFILE", "gpu");
+    Runtime by_env(o);
+    EXPECT_EQ(by_env.kernel_profile(), "GPU");
+    EXPECT_NE(by_env.describe().find("configured for GPU"), std::string::npos);
+    RuntimeOptions explicit_cpu = o;
+    explicit_cpu.opencl_profile = "CPU";
+    EXPECT_EQ(Runtime(explicit_cpu).kernel_profile(), "CPU");
+  }
+  o.use_env = false;
+  const Runtime own(o);
+  std::string own_type;  // without a profile: the type the device reports
+  for (const DeviceInfo& d : list_opencl_devices())
+    if (d.name == own.device_name()) own_type = d.type;
+  EXPECT_FALSE(own_type.empty());
+  EXPECT_EQ(own.kernel_profile(), own_type);
+  EXPECT_EQ(own.describe().find("configured for"), std::string::npos);
+  RuntimeOptions fb;
+  fb.backend = Backend::Fallback;
+  EXPECT_EQ(Runtime(fb).kernel_profile(), "");
+}
+
+// The GPU configuration (vector width 4, aligned vectors, the columns layout of sad_disparity)
+// on this device, whatever it reports: the fallback's results, bit for bit. scripts/test.sh
+// also runs every OpenCL suite with UAV_OPENCL_PROFILE=gpu.
+TEST(RuntimeOpenCL, GpuProfileGivesTheFallbacksResults) {
+  UAV_OPENCL_RUNTIME_OR_SKIP(cl);
+  RuntimeOptions o;
+  o.backend = Backend::OpenCL;
+  o.strict = true;
+  o.opencl_profile = "gpu";
+  Runtime gpu(o);
+  Runtime& fb = testing::fallback_runtime();
+  const testing::GridSize size{131, 67, true};
+  const cv::Mat left = testing::random_image(size, CV_8UC1, 7);
+  cv::Mat right = left.clone();
+  left(cv::Rect(5, 0, size.width - 5, size.height))
+      .copyTo(right(cv::Rect(0, 0, size.width - 5, size.height)));  // 5 px disparity
+  cv::Mat a, b;
+  box_filter(gpu, left, a, BoxFilterParams{7});
+  box_filter(fb, left, b, BoxFilterParams{7});
+  EXPECT_EQ(testing::exact_mismatch(a, b), "");
+  SadParams sp;
+  sp.num_disparities = 24;
+  sp.block_size = 7;
+  sad_disparity(gpu, left, right, a, sp);
+  sad_disparity(fb, left, right, b, sp);
+  EXPECT_EQ(testing::exact_mismatch(a, b), "");
+  EXPECT_GT(cv::countNonZero(b == 5 * 16), 100);  // the shift was found: a real comparison
+  cv::Mat za, zb;
+  disparity_to_depth(gpu, b, za, DepthParams{700.0f, 0.12f, 0});
+  disparity_to_depth(fb, b, zb, DepthParams{700.0f, 0.12f, 0});
+  EXPECT_EQ(testing::exact_mismatch(za, zb), "");
+  EXPECT_EQ(gpu.stats().fallback_ops, 0u);
+  EXPECT_EQ(gpu.stats().opencl_ops, 3u);
 }
 
 TEST(Runtime, BadBackendNameIsInvalidArgument) {

@@ -17,7 +17,7 @@ bool band_masks(Runtime& rt, const cv::Mat& depth, const std::vector<float>& max
                 std::vector<cv::Mat>& masks, const BandMaskParams& p) {
   return cl_detail::guarded("band_masks", [&] {
     cl_detail::Launch l(rt, "band_masks");
-    const bool cpu = l.device().type == "CPU";
+    const bool cpu = l.device_type() == "CPU";
     const int vec = l.vector_width(), rows = cpu ? 64 : 8;
     const int w = depth.cols, h = depth.rows, nbands = int(max_distances_m.size());
     const fallback::BandMaskShape s = fallback::band_mask_shape(p);

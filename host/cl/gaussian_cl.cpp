@@ -16,7 +16,7 @@ cl::Buffer gaussian_weights(Launch& l, const std::vector<float>& half) {
 }
 
 void run_image_kernel(Launch& l, cl::Kernel& k, const cl::NDRange& global) {
-  if (l.device().type != "CPU") {
+  if (l.device_type() != "CPU") {
     l.run(k, global);
     return;
   }

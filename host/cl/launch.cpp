@@ -36,6 +36,10 @@ Launch::~Launch() {
   ctx_->release_queue(std::move(queue_));
 }
 
+const std::string& Launch::device_type() const {
+  return rt_.kernel_profile.empty() ? ctx_->info().type : rt_.kernel_profile;
+}
+
 cl::Kernel Launch::kernel(const std::vector<const kernels::KernelSource*>& sources,
                           const std::string& options, const char* name) {
   std::string opts = "-cl-std=CL1.2 " + options;

@@ -41,9 +41,14 @@ class Launch {
   const DeviceInfo& device() const { return ctx_->info(); }
   /// The device's context, for buffers made another way (e.g. CL_MEM_COPY_HOST_PTR).
   const cl::Context& context() const { return ctx_->context(); }
+  /// The device type the kernels are configured for: the device's own ("GPU", "CPU", ...),
+  /// or the runtime's UAV_OPENCL_PROFILE ("GPU" / "CPU") when set. Every launcher choice that
+  /// depends on the kind of device (vector width, unaligned vectors, layouts, work-group
+  /// shapes, tiled variants) asks this, never DeviceInfo::type.
+  const std::string& device_type() const;
   /// Pixels per work-item along x for kernels written with a -DVEC option: 16 on CPU devices
   /// (PoCL vectorises explicit vectors far better than implicit loops), 4 elsewhere.
-  int vector_width() const { return ctx_->info().type == "CPU" ? 16 : 4; }
+  int vector_width() const { return device_type() == "CPU" ? 16 : 4; }
   cl::CommandQueue& queue() { return queue_; }
   const char* op() const { return op_; }
 

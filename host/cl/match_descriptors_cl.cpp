@@ -23,7 +23,7 @@ bool use_tiled(const cl_detail::Launch& l, int dim) {
   const char* env = std::getenv("UAV_MATCH_VARIANT");
   if (env && std::strcmp(env, "tiled") == 0) return true;
   if (env && std::strcmp(env, "vector") == 0) return false;
-  return l.device().type == "GPU" && dim <= kMaxTiledDim;
+  return l.device_type() == "GPU" && dim <= kMaxTiledDim;
 }
 
 cv::Mat wrap(std::vector<float>& v, int cols) {

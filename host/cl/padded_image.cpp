@@ -8,7 +8,7 @@ PaddedLayout::PaddedLayout(int cols_, int rows_, int margin_, int vec)
 
 std::string vector_access_options(const Launch& l) {
   return "-DVEC=" + std::to_string(l.vector_width()) +
-         " -DUNALIGNED_VECTORS=" + (l.device().type == "CPU" ? "1" : "0");
+         " -DUNALIGNED_VECTORS=" + (l.device_type() == "CPU" ? "1" : "0");
 }
 
 cl::Buffer upload_padded(Launch& l, const cv::Mat& m, const PaddedLayout& layout) {

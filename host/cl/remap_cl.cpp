@@ -11,7 +11,7 @@ bool remap_bilinear(Runtime& rt, const cv::Mat& src, const cv::Mat& map_x, const
     const int vec = l.vector_width(), w = dst.cols, h = dst.rows;
     cl::Buffer in = l.upload(src), mx = l.upload(map_x), my = l.upload(map_y);
     cl::Buffer out = l.alloc(dst.total(), CL_MEM_WRITE_ONLY);
-    const bool cpu = l.device().type == "CPU";
+    const bool cpu = l.device_type() == "CPU";
     cl::Kernel k = l.kernel({&kernels::common, &kernels::remap},
                             "-DVEC=" + std::to_string(vec) + " -DUNALIGNED=" + (cpu ? "1" : "0"),
                             "remap_bilinear");

@@ -36,7 +36,7 @@ bool use_columns(cl_detail::Launch& l, const SadParams& p, int r, std::size_t es
   const std::string forced = env ? env : "";
   if (forced == "bands") return false;
   if (forced == "columns") return fits;
-  return fits && l.device().type != "CPU";
+  return fits && l.device_type() != "CPU";
 }
 
 void match_bands(cl_detail::Launch& l, const std::vector<const kernels::KernelSource*>& src,
@@ -100,7 +100,7 @@ bool sad_disparity(Runtime& rt, const cv::Mat& left, const cv::Mat& right, cv::M
     }
     cl_detail::Launch l(rt, "sad_disparity");
     const int vec = l.vector_width(), nv = (p.num_disparities + vec - 1) / vec, dp = nv * vec;
-    const bool c16 = fallback::sad_cost_fits_16(p), cpu = l.device().type == "CPU";
+    const bool c16 = fallback::sad_cost_fits_16(p), cpu = l.device_type() == "CPU";
     const std::size_t esize = c16 ? 2 : 4;
     const auto options = [&](bool columns) {
       std::string o = "-DVEC=" + std::to_string(vec) + " -DNV=" + std::to_string(nv) +

@@ -40,6 +40,13 @@ struct RuntimeOptions {
   /// on a CPU-only machine the fallback is faster than PoCL (see bench/README.md).
   /// UAV_AUTO_CPU_OPENCL=1 turns it on.
   bool auto_allows_cpu_opencl = false;
+
+  /// "gpu" or "cpu": configure every kernel as for that kind of device (vector width, unaligned
+  /// vectors, sad_disparity layout, work-group shapes, the tiled matcher), whatever the device
+  /// reports, so that CI can run the GPU configuration on PoCL. Empty: the device's own type;
+  /// UAV_OPENCL_PROFILE=gpu|cpu sets it (read once, when the Runtime is made). Results are the
+  /// same bit for bit either way; only speed differs.
+  std::string opencl_profile;
   FaultInjection faults;
 };
 
@@ -96,6 +103,9 @@ class Runtime {
   std::string describe() const;
   /// OpenCL device name, or "CPU fallback".
   std::string device_name() const;
+  /// The device type the kernels are configured for ("GPU", "CPU", ...: the device's own, or
+  /// the one opencl_profile / UAV_OPENCL_PROFILE asks for); empty on the fallback.
+  std::string kernel_profile() const;
   /// Why this backend was chosen (one line).
   std::string reason() const;
 

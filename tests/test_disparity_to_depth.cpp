@@ -40,18 +40,33 @@ double max_depth(const DepthParams& p) {
   return double(p.focal_px) * p.baseline_m * 16.0;  // at d = 1 (1/16 px)
 }
 
-TEST(DepthOpenCL, ParityFloat) {
+// Exact: the band masks downstream threshold this depth, so the devices must agree bit for
+// bit (the division is correctly rounded everywhere, see uav/depth.hpp).
+TEST(DepthOpenCL, ParityExact) {
   UAV_OPENCL_RUNTIME_OR_SKIP(cl);
   for (const auto& s : parity_sizes()) {
     cv::Mat d = disparities(s, 17);
     for (const auto& p : kParams) {
       SCOPED_TRACE(s.name() + " min_disparity=" + std::to_string(p.min_disparity));
-      EXPECT_EQ(testing::float_mismatch(run(*cl, d, p), run(fallback_runtime(), d, p), 1e-5,
-                                        1e-5 * max_depth(p)),
-                "");
+      EXPECT_EQ(testing::exact_mismatch(run(*cl, d, p), run(fallback_runtime(), d, p)), "");
     }
   }
   EXPECT_EQ(cl->stats().fallback_ops, 0u);
+}
+
+// Every 16-bit disparity, for focal lengths and baselines whose f B is not a round number:
+// the correctly rounded quotient on the device equals the fallback's in every case.
+TEST(DepthOpenCL, EveryDisparityExact) {
+  UAV_OPENCL_RUNTIME_OR_SKIP(cl);
+  cv::Mat d(256, 256, CV_16SC1);
+  for (int i = 0; i < 65536; ++i) d.at<short>(i / 256, i % 256) = short(i - 32768);
+  for (const DepthParams& p : {DepthParams{458.654f, 0.110074f, 0},
+                               DepthParams{718.856f, 0.537166f, -5}, DepthParams{3.3f, 7.1f, 3}}) {
+    SCOPED_TRACE(std::to_string(p.focal_px) + " px, " + std::to_string(p.baseline_m) + " m");
+    const cv::Mat z = run(fallback_runtime(), d, p);
+    EXPECT_EQ(testing::exact_mismatch(run(*cl, d, p), z), "");
+    EXPECT_GT(cv::countNonZero(z), 32000);  // the valid half was compared, not zeros
+  }
 }
 
 TEST(DepthFallback, HandComputed) {

@@ -72,7 +72,11 @@ std::shared_ptr<DeviceContext> DeviceContext::of(const cl::Device& device) {
 }
 
 DeviceContext::DeviceContext(const cl::Device& device)
-    : device_(device), context_(device), info_(describe_device(device)) {}
+    : device_(device),
+      context_(device),
+      info_(describe_device(device)),
+      correctly_rounded_divide_((device.getInfo<CL_DEVICE_SINGLE_FP_CONFIG>() &
+                                 CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT) != 0) {}
 
 BuiltProgram DeviceContext::program(const std::vector<const kernels::KernelSource*>& sources,
                                     const std::string& options) {

@@ -38,6 +38,9 @@ class DeviceContext {
   const cl::Context& context() const { return context_; }
   const cl::Device& device() const { return device_; }
   const DeviceInfo& info() const { return info_; }
+  /// CL_DEVICE_SINGLE_FP_CONFIG has CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT: programs built with
+  /// -cl-fp32-correctly-rounded-divide-sqrt divide like IEEE 754 (and like the fallback).
+  bool correctly_rounded_divide() const { return correctly_rounded_divide_; }
 
   /// The program made of `sources` (concatenated in order) built with `options`. Cached by
   /// (device, SHA-1 of every source, options), failures too: a program that failed to build
@@ -65,6 +68,7 @@ class DeviceContext {
   cl::Device device_;
   cl::Context context_;
   DeviceInfo info_;
+  bool correctly_rounded_divide_ = false;
   std::mutex mutex_;
   std::map<std::string, std::shared_ptr<ProgramEntry>> programs_;
   std::vector<cl::CommandQueue> free_queues_;

@@ -39,6 +39,8 @@ class Launch {
   void finish();
 
   const DeviceInfo& device() const { return ctx_->info(); }
+  /// The device can build programs with -cl-fp32-correctly-rounded-divide-sqrt.
+  bool correctly_rounded_divide() const { return ctx_->correctly_rounded_divide(); }
   /// The device's context, for buffers made another way (e.g. CL_MEM_COPY_HOST_PTR).
   const cl::Context& context() const { return ctx_->context(); }
   /// The device type the kernels are configured for: the device's own ("GPU", "CPU", ...),

@@ -32,6 +32,11 @@ struct BandMaskParams {
 /// the smallest c whose rounded mean floor(255 c / k^2 + 0.5) reaches mean_threshold.
 /// OpenCL: one upload of `depth`, one launch of each stage (per 8 bands for the first), one
 /// download per mask.
+/// Exactness across devices: the band test 0 < z < t is one comparison of float bit patterns
+/// (exact on every device, see kernels/band_mask.cl), the mean test an integer comparison of
+/// counts against cmin computed once on the host, and morphology is integer min/max, so the
+/// masks are identical on every backend when `depth` is; disparity_to_depth makes it so by
+/// dividing correctly rounded everywhere (see uav/depth.hpp).
 /// `depth` CV_32FC1 (an ROI is processed as an image of its own); `masks` gets one CV_8UC1
 /// image of depth's size per band, in the order of `max_distances_m` (existing images of the
 /// right size and type are reused; they must not overlap each other or `depth`).

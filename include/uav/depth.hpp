@@ -21,8 +21,17 @@ struct DepthParams {
 ///   z(x, y) = 0                     otherwise (invalid, zero or negative disparity)
 ///
 /// f * B is rounded to float first and the quotient computed as (16 f B) / d, the same value
-/// because scaling by 16 is exact. The fallback (and PoCL) round the division correctly; other
-/// OpenCL devices may be within OpenCL's 2.5 ulp for single-precision division.
+/// because scaling by 16 is exact.
+///
+/// Exactness across devices (a design decision): the band masks, boxes and obstacle
+/// distances downstream compare this depth with thresholds, so every backend must give the
+/// same float, bit for bit. The quotient is the correctly rounded IEEE 754 single-precision
+/// division on every backend: the fallback divides in C++ floats; the OpenCL program is built
+/// with -cl-fp32-correctly-rounded-divide-sqrt (OpenCL 1.2 otherwise allows 2.5 ulp), and
+/// only on a device whose CL_DEVICE_SINGLE_FP_CONFIG has CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT;
+/// on any other device the op runs on the fallback (a strict runtime reports it). Products
+/// and sums in the kernels are correctly rounded by OpenCL itself, and FP_CONTRACT is off
+/// (kernels/common.cl), so no multiply-add is fused on one device and not on another.
 /// `disp16` may be an ROI; `depth` is (re)allocated as CV_32FC1 of its size.
 /// Throws Error{InvalidArgument} for an empty image or another type, a focal length or
 /// baseline that is not finite and positive, or min_disparity outside [-2047, 2048] (where

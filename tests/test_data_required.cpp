@@ -32,7 +32,9 @@ class ScopedEnv {
   std::string old_;
 };
 
-void needs_missing_data() { UAV_DATA_OR_SKIP(d, "no_such_data_set"); }
+void needs_missing_data() {
+  UAV_DATA_OR_SKIP(d, "no_such_data_set");
+}
 
 TEST(DataRequired, MissingPathIsNamed) {
   ScopedEnv dir("UAV_DATA_DIR", UAV_SOURCE_DIR);

@@ -85,12 +85,6 @@ void open_source(const SequenceArgs& a, SequenceInputs& in) {
 
 }  // namespace
 
-int speckle_px(const SequenceArgs& a) {
-  const int px = a.speckle == "auto" ? -1 : parse_int_or_off("--speckle-px", a.speckle, 0);
-  if (px < -1) usage("--speckle-px: expected N >= 0, auto or off");
-  return px;
-}
-
 void check_sequence_args(const SequenceArgs& a) {
   const bool mono = a.camera == "mono";
   check_input_choice(a, mono);
@@ -101,7 +95,7 @@ void check_sequence_args(const SequenceArgs& a) {
   if (a.realtime_fps < 0) usage("--realtime must be > 0 frames per second");
   if (a.queue < 1) usage("--queue must be >= 1");
   if (mono && !(a.min_baseline > 0)) usage("--min-baseline must be > 0");
-  if (!mono) speckle_px(a);
+  if (!mono) a.tuning.params();  // the stereo tuning flags
 }
 
 SequenceInputs read_sequence_inputs(const SequenceArgs& a) {

@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "frame_source.hpp"
 #include "mavlink_options.hpp"
+#include "stereo_shared.hpp"
 #include "uav/poses.hpp"
 
 namespace uav::cli {
@@ -28,7 +29,7 @@ struct SequenceArgs {
   double realtime_fps = 0;  ///< 0: every frame, as fast as it goes
   int queue = 1;            ///< --realtime queue capacity
   double min_baseline = 0.05;
-  std::string speckle = "off";  ///< stereo: --speckle-px N | auto | off
+  StereoFlags tuning;  ///< stereo: the pipeline's tuning flags
   BackendFlags flags;
   MavlinkOptions mavlink;
 };
@@ -49,11 +50,9 @@ struct SequenceInputs {
 };
 
 /// Checks what the options alone decide (one input that suits the camera, vectors, counts,
-/// --speckle-px); run while the command line is parsed. Throws Error{InvalidArgument} naming
-/// the option.
+/// the stereo tuning flags); run while the command line is parsed. Throws
+/// Error{InvalidArgument} naming the option.
 void check_sequence_args(const SequenceArgs& a);
-/// --speckle-px as StereoParams::speckle_max_px (-1 = auto); throws Error{InvalidArgument}.
-int speckle_px(const SequenceArgs& a);
 
 /// Checks the options, reads the trajectory and opens the frame source. Throws
 /// Error{InvalidArgument} (usage) or Error{Io} naming the option.

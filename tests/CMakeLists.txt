@@ -44,6 +44,8 @@ add_executable(uav_tests
   test_stereo_matchers.cpp
   test_cli_info.cpp
   test_cli_stereo.cpp
+  test_contracts.cpp
+  test_data_required.cpp
   support/ray_cast_depth.cpp
   test_sift_quality.cpp
   test_obstacle_distance.cpp

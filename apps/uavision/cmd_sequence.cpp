@@ -312,7 +312,10 @@ void add_sequence(CLI::App& app, Action& action) {
       ->check(CLI::PositiveNumber);
   a->flags.add_to(cmd);
   add_mavlink_options(cmd, a->mavlink);
-  cmd->callback([&action, a] { action = [a] { return run(*a); }; });
+  cmd->callback([&action, a] {
+    check_sequence_args(*a);  // at parse time: exit code 2
+    action = [a] { return run(*a); };
+  });
 }
 
 }  // namespace uav::cli

@@ -2,6 +2,7 @@
 // or a whole recording (--left-dir / --right-dir: frames.jsonl + summary.json).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -96,7 +97,9 @@ int run_sequence(const StereoArgs& a, StereoObstacleDetector& det, const StereoP
   return 0;
 }
 
-int run(const StereoArgs& a) {
+// What the options alone decide: one input, and parameter values. Run while the command
+// line is parsed (exit code 2); what needs the calibration or the images is checked later.
+void check_args(const StereoArgs& a) {
   const int inputs = int(!a.left.empty() || !a.right.empty()) + int(!a.left_dir.empty()) +
                      int(!a.disparity_in.empty()) + int(!a.depth_in.empty());
   if (inputs != 1)
@@ -105,6 +108,22 @@ int run(const StereoArgs& a) {
         "--depth-in");
   if (!a.left.empty() != !a.right.empty()) usage("--left and --right go together");
   if (!a.left_dir.empty() != !a.right_dir.empty()) usage("--left-dir and --right-dir go together");
+  const StereoParams p = a.tuning.params();
+  for (std::size_t i = 0; i < p.bands_m.size(); ++i) {
+    if (!(p.bands_m[i] > 0))
+      usage("--bands: " + std::to_string(p.bands_m[i]) + " m is not a positive distance");
+    if (i && p.bands_m[i] <= p.bands_m[i - 1]) usage("--bands: distances must be ascending");
+  }
+  if (!(p.uav_diameter_m > 0) || !std::isfinite(p.uav_diameter_m))
+    usage("--uav-diameter: must be a positive number of metres");
+  if (!(p.margin_m >= 0) || !std::isfinite(p.margin_m)) usage("--margin: must be >= 0 metres");
+  if (!(p.min_obstacle_area_m2 >= 0)) usage("--min-area: must be >= 0 m^2");
+  if (p.sad.block_size < 3 || p.sad.block_size > 31 || p.sad.block_size % 2 == 0)
+    usage("--block-size: expected an odd integer in 3..31, got " +
+          std::to_string(p.sad.block_size));
+}
+
+int run(const StereoArgs& a) {
   StereoParams p = a.tuning.params();
   StereoCalibration calib = read_stereo_calibration(a.calib, a.calib_right);
   auto rt = a.flags.make_runtime();
@@ -152,7 +171,10 @@ void add_stereo(CLI::App& app, Action& action) {
   cmd->add_flag("--save-images", a->save_images, "sequence: write every frame's pictures too");
   a->flags.add_to(cmd);
   add_mavlink_options(cmd, a->mavlink);
-  cmd->callback([&action, a] { action = [a] { return run(*a); }; });
+  cmd->callback([&action, a] {
+    check_args(*a);
+    action = [a] { return run(*a); };
+  });
 }
 
 }  // namespace uav::cli

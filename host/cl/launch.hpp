@@ -10,7 +10,9 @@
 namespace uav::cl_detail {
 
 /// Scoped use of the runtime's device by one operation call: takes a command queue from the
-/// pool and gives it back; translates OpenCL failures into Error{OpenCL} naming the op.
+/// pool and gives it back, unless the op failed (an exception leaves the scope, or the final
+/// clFinish fails): that queue is released, not reused. Translates OpenCL failures into
+/// Error{OpenCL} naming the op.
 class Launch {
  public:
   Launch(Runtime& rt, const char* op);
@@ -19,7 +21,9 @@ class Launch {
   Launch& operator=(const Launch&) = delete;
 
   /// Kernel `name` from the program built of `sources` with `options` (plus the runtime's
-  /// injected faults). Build time goes to the runtime's build counters.
+  /// injected faults). Build time goes to the runtime's build counters. A program that
+  /// failed to build throws Error{OpenCL} with the build log, now and (without rebuilding) on
+  /// every later call: run_op then takes the fallback, or a strict runtime reports it.
   cl::Kernel kernel(const std::vector<const kernels::KernelSource*>& sources,
                     const std::string& options, const char* name);
 
@@ -35,11 +39,18 @@ class Launch {
   void finish();
 
   const DeviceInfo& device() const { return ctx_->info(); }
+  /// The device can build programs with -cl-fp32-correctly-rounded-divide-sqrt.
+  bool correctly_rounded_divide() const { return ctx_->correctly_rounded_divide(); }
   /// The device's context, for buffers made another way (e.g. CL_MEM_COPY_HOST_PTR).
   const cl::Context& context() const { return ctx_->context(); }
+  /// The device type the kernels are configured for: the device's own ("GPU", "CPU", ...),
+  /// or the runtime's UAV_OPENCL_PROFILE ("GPU" / "CPU") when set. Every launcher choice that
+  /// depends on the kind of device (vector width, unaligned vectors, layouts, work-group
+  /// shapes, tiled variants) asks this, never DeviceInfo::type.
+  const std::string& device_type() const;
   /// Pixels per work-item along x for kernels written with a -DVEC option: 16 on CPU devices
   /// (PoCL vectorises explicit vectors far better than implicit loops), 4 elsewhere.
-  int vector_width() const { return ctx_->info().type == "CPU" ? 16 : 4; }
+  int vector_width() const { return device_type() == "CPU" ? 16 : 4; }
   cl::CommandQueue& queue() { return queue_; }
   const char* op() const { return op_; }
 
@@ -48,6 +59,8 @@ class Launch {
   DeviceContext* ctx_;
   cl::CommandQueue queue_;
   const char* op_;
+  int exceptions_at_start_;
+  bool build_failed_ = false;
 };
 
 /// Sets kernel arguments 0, 1, 2, ... from `args` in order.

@@ -55,6 +55,7 @@ add_executable(uav_tests
   test_formats.cpp
   test_poses.cpp
   test_synth.cpp
+  test_synth_variations.cpp
   test_cli_synth.cpp
   test_middlebury.cpp
   test_global_map.cpp

@@ -1,5 +1,7 @@
 // random_scene: seeded placement of boxes, poles and open frames in front of the camera,
-// without overlaps, some side by side at different depths.
+// without overlaps, some side by side at different depths; the variations of unseen scenes
+// (texture scale, hanging boxes, touching boxes, near obstacles) from a second generator.
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -48,9 +50,48 @@ Obstacle random_shape(Sampler& s) {
   return o;
 }
 
-}  // namespace
+bool clear_of(const std::vector<Obstacle>& placed, const Obstacle& o, const Obstacle* except) {
+  for (const Obstacle& q : placed) {
+    if (&q == except) continue;
+    const double gap = std::hypot(q.base.x() - o.base.x(), q.base.z() - o.base.z());
+    if (gap < footprint_radius(q) + footprint_radius(o) + 0.05) return false;
+  }
+  return true;
+}
 
-SynthScene random_scene(unsigned seed, const SceneOptions& opt) {
+// True when the obstacle's centre is inside the horizontal field of view.
+bool in_view(const Obstacle& o, double tan_fov) {
+  return std::fabs(o.base.x()) <= o.base.z() * tan_fov;
+}
+
+double texture_scale(Sampler& v, const SceneOptions& opt) {
+  if (opt.texture_scale_min == opt.texture_scale_max) return opt.texture_scale_min;
+  return std::exp(v.uniform(std::log(opt.texture_scale_min), std::log(opt.texture_scale_max)));
+}
+
+// A box touching the side of box `a` (same yaw, side faces in contact), its front face within
+// +-touching_depth_ratio of a's front depth; false when it would leave the view or collide.
+bool touching_box(Sampler& v, const SceneOptions& opt, const std::vector<Obstacle>& placed,
+                  const Obstacle& a, double tan_fov, Obstacle& b) {
+  b = Obstacle();
+  b.kind = ObstacleKind::Box;
+  b.yaw = a.yaw;
+  b.width = v.uniform(0.3, 1.2);
+  b.height = v.uniform(0.5, 2.0);
+  b.depth = v.uniform(0.3, 1.0);
+  const double a_front = a.base.z() - a.depth / 2;
+  const double dz = v.uniform(-opt.touching_depth_ratio, opt.touching_depth_ratio) * a_front;
+  const double side = v.chance(0.5) ? 1 : -1;
+  // b's centre in a's frame: beside a along x, its front face dz behind a's.
+  const Eigen::Vector3d local(side * (a.width + b.width) / 2, 0, (b.depth - a.depth) / 2 + dz);
+  b.base = obstacle_to_world(a) * local;
+  b.base.y() = a.base.y();
+  b.textured = a.textured;
+  b.albedo = v.uniform(0.3, 0.75);
+  return in_view(b, tan_fov) && b.base.z() - b.depth / 2 > 0.3 && clear_of(placed, b, &a);
+}
+
+void validate(const SceneOptions& opt) {
   if (opt.min_obstacles < 0 || opt.max_obstacles < opt.min_obstacles || opt.max_obstacles > 64)
     throw Error(ErrorCode::InvalidArgument,
                 "random_scene: need 0 <= min_obstacles <= max_obstacles <= 64");
@@ -61,12 +102,43 @@ SynthScene random_scene(unsigned seed, const SceneOptions& opt) {
   if (!(opt.camera_height > 0) || !(opt.half_fov_x > 0 && opt.half_fov_x < 1.5))
     throw Error(ErrorCode::InvalidArgument,
                 "random_scene: camera_height must be > 0 and half_fov_x in (0, 1.5)");
+  if (!(opt.texture_scale_min > 0) || !(opt.texture_scale_max >= opt.texture_scale_min) ||
+      !std::isfinite(opt.texture_scale_max) || !(opt.background_texture_scale > 0) ||
+      !std::isfinite(opt.background_texture_scale))
+    throw Error(ErrorCode::InvalidArgument,
+                "random_scene: need 0 < texture_scale_min <= texture_scale_max and "
+                "background_texture_scale > 0");
+  for (double f : {opt.hanging_fraction, opt.touching_fraction, opt.near_fraction})
+    if (!(f >= 0 && f <= 1))
+      throw Error(ErrorCode::InvalidArgument,
+                  "random_scene: hanging_, touching_ and near_fraction must be in [0, 1]");
+  if (!(opt.hanging_min_m >= 0) || !(opt.hanging_max_m >= opt.hanging_min_m) ||
+      !(opt.hanging_max_height_m >= 0.3))
+    throw Error(ErrorCode::InvalidArgument,
+                "random_scene: need 0 <= hanging_min_m <= hanging_max_m and "
+                "hanging_max_height_m >= 0.3");
+  if (!(opt.touching_depth_ratio >= 0 && opt.touching_depth_ratio < 0.5))
+    throw Error(ErrorCode::InvalidArgument,
+                "random_scene: touching_depth_ratio must be in [0, 0.5)");
+  if (!(opt.near_min_distance > 0) || !(opt.near_max_distance >= opt.near_min_distance) ||
+      !(opt.wall_distance > opt.near_max_distance + 1))
+    throw Error(
+        ErrorCode::InvalidArgument,
+        "random_scene: need 0 < near_min_distance <= near_max_distance < wall_distance - 1");
+}
+
+}  // namespace
+
+SynthScene random_scene(unsigned seed, const SceneOptions& opt) {
+  validate(opt);
   Sampler s{std::mt19937(seed)};
+  Sampler var{std::mt19937(seed ^ 0x9E3779B9u)};  // the variations' draws
   SynthScene scene;
   scene.seed = seed;
   scene.ground_y = opt.camera_height;
   scene.wall_z = opt.wall_distance;
   scene.textured_ground = scene.textured_wall = opt.textured_background;
+  scene.background_texture_scale = opt.background_texture_scale;
   const int count = std::uniform_int_distribution<int>(opt.min_obstacles, opt.max_obstacles)(s.rng);
   const double tan_fov = std::tan(opt.half_fov_x);
   for (int i = 0; i < count; ++i) {
@@ -83,22 +155,34 @@ SynthScene random_scene(unsigned seed, const SceneOptions& opt) {
         const double side = s.chance(0.5) ? 1 : -1;
         x = p.base.x() + side * (footprint_radius(p) + footprint_radius(o) + s.uniform(0.05, 0.5));
       } else {
+        if (var.chance(opt.near_fraction))
+          front = var.uniform(opt.near_min_distance, opt.near_max_distance);
         const double half_span = (front + o.depth / 2) * tan_fov * 0.85;
         x = s.uniform(-half_span, half_span);
       }
-      o.base = Eigen::Vector3d(x, opt.camera_height, front + o.depth / 2);
-      if (std::fabs(x) > (front + o.depth / 2) * tan_fov) continue;  // outside the view
-      bool clear = true;
-      for (const Obstacle& q : scene.obstacles) {
-        const double gap = std::hypot(q.base.x() - x, q.base.z() - o.base.z());
-        if (gap < footprint_radius(q) + footprint_radius(o) + 0.05) clear = false;
+      double elevation = 0;
+      if (o.kind == ObstacleKind::Box && var.chance(opt.hanging_fraction)) {
+        elevation = var.uniform(opt.hanging_min_m, opt.hanging_max_m);
+        o.height = std::min(o.height, var.uniform(0.3, opt.hanging_max_height_m));
       }
-      if (!clear) continue;
+      o.base = Eigen::Vector3d(x, opt.camera_height - elevation, front + o.depth / 2);
+      if (!in_view(o, tan_fov)) continue;
+      if (!clear_of(scene.obstacles, o, nullptr)) continue;
       o.id = int(scene.obstacles.size());
       o.textured = !s.chance(opt.low_texture_fraction);
       o.albedo = s.uniform(0.3, 0.75);
       o.texture_seed = seed * 97u + unsigned(o.id) * 7919u + 13u;
+      o.texture_scale = texture_scale(var, opt);
       scene.obstacles.push_back(o);
+      Obstacle b;
+      if (o.kind == ObstacleKind::Box && var.chance(opt.touching_fraction) &&
+          touching_box(var, opt, scene.obstacles, scene.obstacles.back(), tan_fov, b) &&
+          scene.obstacles.size() < 64) {
+        b.id = int(scene.obstacles.size());
+        b.texture_seed = seed * 97u + unsigned(b.id) * 7919u + 13u;
+        b.texture_scale = texture_scale(var, opt);
+        scene.obstacles.push_back(b);
+      }
       break;
     }
   }

@@ -131,8 +131,8 @@ SynthView render_view(const SynthScene& scene, const SynthCamera& camera,
           const double cosine = std::fabs(hit.normal.dot(d)) / d.norm();
           // Geometric mean of the footprint ellipse axes (z / f and z / (f cos)).
           const double footprint = hit.t / camera.fx / std::sqrt(std::max(cosine, 0.02));
-          const double albedo =
-              detail::surface_albedo(hit.u, hit.v, hit.seed, hit.textured, hit.albedo, footprint);
+          const double albedo = detail::surface_albedo(hit.u, hit.v, hit.seed, hit.textured,
+                                                       hit.albedo, footprint, hit.texture_scale);
           const double lambert = std::max(0.0, hit.normal.dot(light));
           sum += 255.0 * albedo * (ambient + (1.0 - ambient) * lambert);
         }

@@ -66,7 +66,12 @@ double value_noise(double u, double v, unsigned seed) {
 }
 
 double surface_albedo(double u, double v, unsigned seed, bool textured, double base,
-                      double footprint_m) {
+                      double footprint_m, double scale) {
+  // Stretching the texture by `scale` = shrinking the coordinates and the footprint (x / 1
+  // is exact: scale 1 gives the unscaled texture bit for bit).
+  u /= scale;
+  v /= scale;
+  footprint_m /= scale;
   double sum = 0, amplitude = 1, wavelength = kLongest;
   for (int k = 0; k < kOctaves; ++k, wavelength *= 0.5, amplitude *= kGain) {
     const double w = std::clamp((wavelength / footprint_m - 2.0) * 0.5, 0.0, 1.0);

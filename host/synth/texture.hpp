@@ -9,10 +9,10 @@ namespace uav::synth::detail {
 double value_noise(double u, double v, unsigned seed);
 
 /// Reflectance of a surface point with texture coordinates (u, v) in metres.
-/// textured: base + multi-scale blobs (wavelengths 0.9 m .. 3.5 mm); else base + faint noise.
-/// Octaves with a wavelength under 4 `footprint_m` (the pixel size on the surface) fade out,
-/// none remain under 2. Clamped to [0.02, 0.98].
+/// textured: base + multi-scale blobs (wavelengths scale x (0.9 m .. 3.5 mm)); else base +
+/// faint noise. Octaves with a wavelength under 4 `footprint_m` (the pixel size on the
+/// surface) fade out, none remain under 2. Clamped to [0.02, 0.98].
 double surface_albedo(double u, double v, unsigned seed, bool textured, double base,
-                      double footprint_m);
+                      double footprint_m, double scale);
 
 }  // namespace uav::synth::detail

@@ -83,15 +83,17 @@ SceneTracer::SceneTracer(const SynthScene& scene) : scene_(scene) {
     g.seed = o.texture_seed;
     g.textured = o.textured;
     g.albedo = o.albedo;
+    g.texture_scale = o.texture_scale;
     const Eigen::Isometry3d T = obstacle_to_world(o);
     if (o.kind == ObstacleKind::Pole) {
       g.cylinder = true;
       g.cx = o.base.x();
       g.cz = o.base.z();
       g.radius = o.width / 2;
-      g.y_top = o.base.y() - o.height;
+      g.y_bottom = o.base.y();
+      g.y_top = g.y_bottom - o.height;
       g.lo = Eigen::Vector3d(g.cx - g.radius, g.y_top, g.cz - g.radius);
-      g.hi = Eigen::Vector3d(g.cx + g.radius, o.base.y(), g.cz + g.radius);
+      g.hi = Eigen::Vector3d(g.cx + g.radius, g.y_bottom, g.cz + g.radius);
     } else {
       g.first_box = int(boxes_.size());
       g.lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
@@ -132,6 +134,7 @@ bool SceneTracer::hit_box(const Box& b, const Group& g, const Eigen::Vector3d& o
   hit.seed = g.seed * 8u + unsigned(axis * 2 + (n[axis] > 0));
   hit.textured = g.textured;
   hit.albedo = g.albedo;
+  hit.texture_scale = g.texture_scale;
   return true;
 }
 
@@ -147,7 +150,7 @@ bool SceneTracer::hit_cylinder(const Group& g, const Eigen::Vector3d& o, const E
     if (disc >= 0) {
       const double t = (-b - std::sqrt(disc)) / (2 * a);
       const double y = o.y() + t * d.y();
-      if (t > kEps && t < hit.t && y >= g.y_top && y <= scene_.ground_y) {
+      if (t > kEps && t < hit.t && y >= g.y_top && y <= g.y_bottom) {
         const double px = ox + t * d.x(), pz = oz + t * d.z();
         hit.t = t;
         hit.normal = Eigen::Vector3d(px, 0, pz) / g.radius;
@@ -158,15 +161,18 @@ bool SceneTracer::hit_cylinder(const Group& g, const Eigen::Vector3d& o, const E
       }
     }
   }
-  if (d.y() > 1e-15 && o.y() < g.y_top) {  // the top cap, seen from above
-    const double t = (g.y_top - o.y()) / d.y();
+  // The caps: the top seen from above, the bottom (of a hanging pole) seen from below.
+  const bool from_above = d.y() > 1e-15 && o.y() < g.y_top;
+  const bool from_below = d.y() < -1e-15 && o.y() > g.y_bottom;
+  if (from_above || from_below) {
+    const double t = ((from_above ? g.y_top : g.y_bottom) - o.y()) / d.y();
     const double px = ox + t * d.x(), pz = oz + t * d.z();
     if (t > kEps && t < hit.t && px * px + pz * pz <= g.radius * g.radius) {
       hit.t = t;
-      hit.normal = Eigen::Vector3d(0, -1, 0);
+      hit.normal = Eigen::Vector3d(0, from_above ? -1 : 1, 0);
       hit.u = px;
       hit.v = pz;
-      hit.seed = g.seed * 8u + 1u;
+      hit.seed = g.seed * 8u + (from_above ? 1u : 2u);
       found = true;
     }
   }
@@ -174,6 +180,7 @@ bool SceneTracer::hit_cylinder(const Group& g, const Eigen::Vector3d& o, const E
     hit.label = g.label;
     hit.textured = g.textured;
     hit.albedo = g.albedo;
+    hit.texture_scale = g.texture_scale;
   }
   return found;
 }
@@ -193,6 +200,7 @@ bool SceneTracer::trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, Surf
       hit.seed = scene_.seed * 8u + 6u;
       hit.textured = scene_.textured_ground;
       hit.albedo = scene_.ground_albedo;
+      hit.texture_scale = scene_.background_texture_scale;
     }
   }
   if (d.z() > 0) {
@@ -207,6 +215,7 @@ bool SceneTracer::trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, Surf
       hit.seed = scene_.seed * 8u + 7u;
       hit.textured = scene_.textured_wall;
       hit.albedo = scene_.wall_albedo;
+      hit.texture_scale = scene_.background_texture_scale;
     }
   }
   for (const Group& g : groups_) {

@@ -17,6 +17,7 @@ struct SurfaceHit {
   unsigned seed = 0;                                 ///< texture seed of the surface (face)
   bool textured = true;
   double albedo = 0.5;
+  double texture_scale = 1;  ///< Obstacle::texture_scale of the surface
 };
 
 /// The boxes making up a box or frame obstacle, in the obstacle's frame (centre, half size).
@@ -42,11 +43,11 @@ class SceneTracer {
     Eigen::Vector3d lo, hi;
     int first_box = 0, boxes = 0;
     bool cylinder = false;
-    double cx = 0, cz = 0, radius = 0, y_top = 0;
+    double cx = 0, cz = 0, radius = 0, y_top = 0, y_bottom = 0;
     int label = 0;
     unsigned seed = 0;
     bool textured = true;
-    double albedo = 0.5;
+    double albedo = 0.5, texture_scale = 1;
   };
   bool hit_box(const Box& b, const Group& g, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                SurfaceHit& hit) const;

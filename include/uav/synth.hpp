@@ -23,9 +23,10 @@ enum class ObstacleKind { Box, Pole, Frame };
 /// "box", "pole", "frame".
 const char* to_string(ObstacleKind kind);
 
-/// An obstacle standing on the ground. Its own frame: origin `base` (the centre of its
-/// footprint, on the ground), y down like the world, x and z turned by `yaw` about the
-/// vertical (positive yaw turns +z towards +x).
+/// An obstacle standing on the ground or hanging above it. Its own frame: origin `base` (the
+/// centre of its underside: on the ground, y = ground_y, or above it for a hanging obstacle,
+/// y < ground_y), y down like the world, x and z turned by `yaw` about the vertical
+/// (positive yaw turns +z towards +x).
 ///  * Box: width (x) x height x depth (z).
 ///  * Pole: vertical cylinder of diameter `width` (= depth) and `height`.
 ///  * Frame: an open rectangular frame, outer width x height, `depth` thick (z): two posts
@@ -42,6 +43,9 @@ struct Obstacle {
   bool textured = true;  ///< false: nearly uniform surface with faint noise
   double albedo = 0.5;   ///< mean reflectance 0..1
   unsigned texture_seed = 0;
+  /// Stretches the texture's features (1: wavelengths 0.9 m .. 3.5 mm; 16: 14 m .. 5.6 cm,
+  /// smooth at pixel scale over a 9x7 window from 1-2 m).
+  double texture_scale = 1;
 };
 
 /// The obstacle's frame to the world (rotation by yaw about y, translation to base).
@@ -52,8 +56,9 @@ struct SynthScene {
   double wall_z = 15;     ///< back wall plane z, metres
   bool textured_ground = true, textured_wall = true;
   double ground_albedo = 0.45, wall_albedo = 0.6;
-  unsigned seed = 0;                ///< seeds the ground and wall textures
-  std::vector<Obstacle> obstacles;  ///< ids are their indices
+  double background_texture_scale = 1;  ///< Obstacle::texture_scale of the ground and the wall
+  unsigned seed = 0;                    ///< seeds the ground and wall textures
+  std::vector<Obstacle> obstacles;      ///< ids are their indices
 };
 
 /// Parameters of random_scene.
@@ -66,10 +71,29 @@ struct SceneOptions {
   double low_texture_fraction = 0.25;  ///< probability that an obstacle is low-texture
   double side_by_side_fraction = 0.4;  ///< probability of standing beside the previous one
   bool textured_background = true;     ///< ground and wall textured (else low-texture)
+  // Variations of unseen scenes. Their random draws come from a second generator, so the
+  // defaults (all off, scale 1) give the scenes of earlier releases for every seed.
+  /// Each obstacle's texture_scale, log-uniform in [min, max].
+  double texture_scale_min = 1, texture_scale_max = 1;
+  double background_texture_scale = 1;  ///< = SynthScene::background_texture_scale
+  /// Probability that a box hangs: its underside hanging_min_m..hanging_max_m above the
+  /// ground (a sign, a beam), its height at most hanging_max_height_m.
+  double hanging_fraction = 0;
+  double hanging_min_m = 0.4, hanging_max_m = 1.6, hanging_max_height_m = 1.0;
+  /// Probability that a box gets a second box touching its side (same yaw, the side faces in
+  /// contact) whose front face is within +-touching_depth_ratio of the first one's depth.
+  /// The neighbour comes on top of max_obstacles.
+  double touching_fraction = 0;
+  double touching_depth_ratio = 0.04;
+  /// Probability that an obstacle not placed beside another has its front
+  /// near_min_distance..near_max_distance ahead (may be nearer than min_distance).
+  double near_fraction = 0;
+  double near_min_distance = 0.6, near_max_distance = 1.3;
 };
 
 /// A random scene (deterministic for a seed): obstacles min..max_distance ahead inside the
-/// field of view, not intersecting, some side by side at different depths.
+/// field of view, not intersecting, some side by side at different depths, with the
+/// variations of SceneOptions. Throws Error{InvalidArgument} for inconsistent options.
 SynthScene random_scene(unsigned seed, const SceneOptions& options = {});
 
 /// A pinhole stereo camera; `pose` is the left camera's camera-to-world. The right camera is

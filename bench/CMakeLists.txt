@@ -33,3 +33,8 @@ target_link_libraries(uav_eval_middlebury PRIVATE uav_test_support uavision open
 add_executable(uav_eval_matchers eval_matchers.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/stereo_scoring.cpp)
 target_link_libraries(uav_eval_matchers PRIVATE uav_test_support uavision opencv_calib3d)
+
+# Rendered scene sets: matchers, ground-truth disparity and the depth oracle, one scoring.
+add_executable(uav_eval_scenes eval_scenes.cpp depth_oracle.cpp scene_diagnosis.cpp
+  scene_sets.cpp ${PROJECT_SOURCE_DIR}/tests/support/stereo_scoring.cpp)
+target_link_libraries(uav_eval_scenes PRIVATE uav_test_support uavision)

@@ -41,29 +41,41 @@ double iou(const cv::Rect& a, const cv::Rect& b) {
   return uni > 0 ? inter / uni : 0.0;
 }
 
-BandScore score_band(const BandResult& band, const std::vector<BandTruth>& truth, double min_iou) {
-  BandScore s;
-  s.truths = int(truth.size());
-  s.detections = int(band.obstacles.size());
+std::vector<int> match_band(const BandResult& band, const std::vector<BandTruth>& truth,
+                            double min_iou) {
+  const int detections = int(band.obstacles.size()), truths = int(truth.size());
   struct Pair {
     double iou;
     int d, t;
   };
   std::vector<Pair> pairs;
-  for (int d = 0; d < s.detections; ++d)
-    for (int t = 0; t < s.truths; ++t) {
+  for (int d = 0; d < detections; ++d)
+    for (int t = 0; t < truths; ++t) {
       const double v = iou(band.obstacles[d].bbox_px, truth[t].bbox);
       if (v >= min_iou) pairs.push_back({v, d, t});
     }
   std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.iou > b.iou; });
-  std::vector<bool> dused(s.detections, false), tused(s.truths, false);
+  std::vector<bool> dused(detections, false);
+  std::vector<int> match(truths, -1);
   for (const auto& p : pairs) {
-    if (dused[p.d] || tused[p.t]) continue;
-    dused[p.d] = tused[p.t] = true;
+    if (dused[p.d] || match[p.t] >= 0) continue;
+    dused[p.d] = true;
+    match[p.t] = p.d;
+  }
+  return match;
+}
+
+BandScore score_band(const BandResult& band, const std::vector<BandTruth>& truth, double min_iou) {
+  BandScore s;
+  s.truths = int(truth.size());
+  s.detections = int(band.obstacles.size());
+  const std::vector<int> match = match_band(band, truth, min_iou);
+  for (int t = 0; t < s.truths; ++t) {
+    if (match[t] < 0) continue;
     ++s.found;
     ++s.correct;
-    const double zt = truth[p.t].median_depth;
-    s.depth_errors.push_back(std::abs(band.obstacles[p.d].median_distance_m - zt) / zt);
+    const double zt = truth[t].median_depth;
+    s.depth_errors.push_back(std::abs(band.obstacles[match[t]].median_distance_m - zt) / zt);
   }
   return s;
 }

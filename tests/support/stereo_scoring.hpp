@@ -34,6 +34,11 @@ struct BandScore {
   std::string describe() const;
 };
 
+/// Greedy one-to-one matching by IoU (>= min_iou, highest first) between the detections of
+/// `band` and the truths: for each truth, the index of its detection, or -1.
+std::vector<int> match_band(const BandResult& band, const std::vector<BandTruth>& truth,
+                            double min_iou = 0.3);
+
 /// Greedy one-to-one matching by IoU (>= min_iou) between the detections of `band` and the
 /// truths. A detection is correct only when matched: a second box on one obstacle (a
 /// fragment), the ground or a phantom lowers precision, as it should.

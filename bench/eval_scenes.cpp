@@ -1,0 +1,273 @@
+// uav_eval_scenes: obstacle recall and precision on rendered scene sets (textured,
+// low-texture and the variations of unseen scenes; 320x240 and 640x480; narrow and wide
+// baselines), for the matchers through the pipeline, the ground-truth disparity through the
+// pipeline and the depth oracle, all scored with one box per obstacle (IoU >= 0.3); printed
+// as Markdown tables, with the extraction's losses (ground truth against the oracle) counted
+// by cause and, with --diagnose N, listed.
+// Usage: uav_eval_scenes [--scenes N] [--seed S] [--sets a,b,..] [--sizes 320,640]
+//                        [--baselines 0.06,0.2] [--diagnose N]
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "depth_oracle.hpp"
+#include "scene_diagnosis.hpp"
+#include "scene_sets.hpp"
+#include "support/stereo_scoring.hpp"
+#include "support/test_support.hpp"
+#include "uav/stereo_detector.hpp"
+#include "uav/synth.hpp"
+
+namespace {
+
+using namespace uav;
+
+struct Options {
+  int scenes = 20;
+  unsigned seed = 900;
+  std::vector<std::string> sets;
+  std::vector<int> sizes{320, 640};
+  std::vector<double> baselines{0.06, 0.20};
+  int diagnose = 0;
+};
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+[[noreturn]] void usage(const char* why) {
+  std::fprintf(stderr,
+               "uav_eval_scenes: %s\nusage: uav_eval_scenes [--scenes N] [--seed S] "
+               "[--sets a,b,..] [--sizes 320,640] [--baselines 0.06,0.2] [--diagnose N]\n"
+               "sets:",
+               why);
+  for (const auto& k : bench::scene_kinds()) std::fprintf(stderr, " %s", k.name.c_str());
+  std::fprintf(stderr, "\n");
+  std::exit(2);
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (const auto& k : bench::scene_kinds()) o.sets.push_back(k.name);
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (i + 1 >= argc) usage(("missing value after " + flag).c_str());
+    const std::string value = argv[++i];
+    if (flag == "--scenes") {
+      o.scenes = std::atoi(value.c_str());
+    } else if (flag == "--seed") {
+      o.seed = unsigned(std::strtoul(value.c_str(), nullptr, 10));
+    } else if (flag == "--sets") {
+      o.sets = split(value);
+    } else if (flag == "--sizes") {
+      o.sizes.clear();
+      for (const auto& s : split(value)) o.sizes.push_back(std::atoi(s.c_str()));
+    } else if (flag == "--baselines") {
+      o.baselines.clear();
+      for (const auto& s : split(value)) o.baselines.push_back(std::atof(s.c_str()));
+    } else if (flag == "--diagnose") {
+      o.diagnose = std::atoi(value.c_str());
+    } else {
+      usage(("unknown flag " + flag).c_str());
+    }
+  }
+  if (o.scenes < 1) usage("--scenes must be >= 1");
+  for (int s : o.sizes)
+    if (s < 64 || s % 4) usage("--sizes: widths >= 64, multiples of 4");
+  for (double b : o.baselines)
+    if (!(b > 0.005 && b < 2)) usage("--baselines: metres in (0.005, 2)");
+  for (const auto& name : o.sets) {
+    bool known = false;
+    for (const auto& k : bench::scene_kinds()) known |= k.name == name;
+    if (!known) usage(("unknown set " + name).c_str());
+  }
+  return o;
+}
+
+// The rows of each set: the two matchers, the rendered disparity, the depth oracle.
+enum Row { kSgm, kSad, kTruth, kOracle, kRows };
+constexpr const char* kRowNames[kRows] = {"sgm", "sad", "GT disparity", "oracle"};
+
+struct SetResult {
+  std::string kind;
+  int width = 0;
+  double baseline = 0;
+  int num_disparities = 0;
+  std::array<testing::BandScore, kRows> rows;
+  std::array<int, bench::kLossCauses> causes{};  ///< GT-disparity losses the oracle found
+  int false_boxes = 0;                           ///< GT-disparity boxes matching nothing
+  std::vector<std::string> notes;                ///< diagnosed examples
+  double seconds = 0;
+};
+
+// Rendered truth disparity as the pipeline takes it: CV_16SC1 x16, invalid -16.
+cv::Mat disparity16_of(const cv::Mat& disparity) {
+  cv::Mat d16(disparity.size(), CV_16SC1);
+  for (int y = 0; y < disparity.rows; ++y) {
+    const float* d = disparity.ptr<float>(y);
+    short* o = d16.ptr<short>(y);
+    for (int x = 0; x < disparity.cols; ++x)
+      o[x] = d[x] > 0 ? cv::saturate_cast<short>(std::lround(16.0 * d[x])) : short(-16);
+  }
+  return d16;
+}
+
+StereoParams params_for(StereoMatcher m) {
+  StereoParams p;
+  p.matcher = m;
+  return p;
+}
+
+void note(SetResult& out, const Options& opt, unsigned seed, const BandResult& band,
+          const std::string& text) {
+  if (int(out.notes.size()) >= opt.diagnose) return;
+  char head[96];
+  std::snprintf(head, sizeof head, "seed %u, band %.1f m: ", seed, band.max_distance_m);
+  out.notes.push_back(head + text);
+}
+
+SetResult run_set(const bench::SceneKind& kind, int width, double baseline, const Options& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SetResult out;
+  out.kind = kind.name;
+  out.width = width;
+  out.baseline = baseline;
+  const synth::SynthCamera rig = bench::scene_rig(width, baseline);
+  const StereoCalibration calib = synth::rectified_calibration(rig);
+  Runtime& rt = testing::fallback_runtime();
+  StereoObstacleDetector sgm(rt, calib, params_for(StereoMatcher::Sgm));
+  StereoObstacleDetector sad(rt, calib, params_for(StereoMatcher::Sad));
+  out.num_disparities = sgm.disparity_range().num_disparities;
+  for (int i = 0; i < opt.scenes; ++i) {
+    const unsigned seed = opt.seed + unsigned(i);
+    const synth::SynthScene scene = synth::random_scene(seed, kind.options);
+    const synth::SynthStereo st =
+        synth::render_stereo(scene, rig, bench::scene_render_options(seed));
+    const std::array<StereoResult, 3> results = {
+        sgm.detect(st.left.image, st.right.image), sad.detect(st.left.image, st.right.image),
+        sgm.detect_from_disparity(disparity16_of(st.disparity), st.left.image)};
+    const StereoResult& gt = results[kTruth];
+    for (std::size_t b = 0; b < gt.bands.size(); ++b) {
+      const double band_m = gt.bands[b].max_distance_m, min_area = gt.bands[b].min_area_px;
+      const auto truth = testing::band_truth(st.left, band_m, min_area);
+      for (int row = 0; row < kTruth + 1; ++row)
+        out.rows[std::size_t(row)].add(
+            testing::score_band(results[std::size_t(row)].bands[b], truth));
+      const BandResult oracle = bench::depth_oracle_band(st.left, band_m, min_area);
+      out.rows[kOracle].add(testing::score_band(oracle, truth));
+      const std::vector<int> by_gt = testing::match_band(gt.bands[b], truth);
+      const std::vector<int> by_oracle = testing::match_band(oracle, truth);
+      for (std::size_t t = 0; t < truth.size(); ++t) {
+        if (by_gt[t] >= 0 || by_oracle[t] < 0) continue;
+        const bench::Loss loss = bench::diagnose_loss(scene, st.left, gt, b, truth, t);
+        ++out.causes[std::size_t(loss.cause)];
+        note(out, opt, seed, gt.bands[b], loss.text);
+      }
+      std::vector<bool> used(gt.bands[b].obstacles.size(), false);
+      for (int d : by_gt)
+        if (d >= 0) used[std::size_t(d)] = true;
+      for (std::size_t d = 0; d < used.size(); ++d) {
+        if (used[d]) continue;
+        ++out.false_boxes;
+        note(out, opt, seed, gt.bands[b],
+             "false " + bench::describe_false_box(st.left, gt.bands[b], d));
+      }
+    }
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+std::string recall_precision(const testing::BandScore& s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f / %.2f", s.recall(), s.precision());
+  return buf;
+}
+
+std::string of_oracle(const testing::BandScore& s, const testing::BandScore& oracle) {
+  char buf[16];
+  if (oracle.recall() > 0)
+    std::snprintf(buf, sizeof buf, "%.2f", s.recall() / oracle.recall());
+  else
+    std::snprintf(buf, sizeof buf, "-");
+  return buf;
+}
+
+void print_row(const char* set, const std::string& rig, const SetResult& r) {
+  std::printf("| %s | %s | %d | %s | %s | %s | %s | %s | %s | %s |\n", set, rig.c_str(),
+              r.rows[kOracle].truths, recall_precision(r.rows[kSgm]).c_str(),
+              recall_precision(r.rows[kSad]).c_str(), recall_precision(r.rows[kTruth]).c_str(),
+              recall_precision(r.rows[kOracle]).c_str(),
+              of_oracle(r.rows[kSgm], r.rows[kOracle]).c_str(),
+              of_oracle(r.rows[kSad], r.rows[kOracle]).c_str(),
+              of_oracle(r.rows[kTruth], r.rows[kOracle]).c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options opt = parse(argc, argv);
+  std::vector<SetResult> results;
+  for (const auto& kind : bench::scene_kinds()) {
+    bool wanted = false;
+    for (const auto& s : opt.sets) wanted |= s == kind.name;
+    if (!wanted) continue;
+    for (int width : opt.sizes)
+      for (double baseline : opt.baselines) {
+        results.push_back(run_set(kind, width, baseline, opt));
+        std::fprintf(stderr, "%s %d B %.2f: %.1f s\n", kind.name.c_str(), width, baseline,
+                     results.back().seconds);
+      }
+  }
+  std::printf(
+      "\nRecall / precision over both bands (2.0 m, 4.5 m), one box per obstacle (IoU >= 0.3); "
+      "%d scenes per set, seeds %u..%u; default StereoParams (disparity range from the rig, "
+      "--min-range 0.5 m).\n\n"
+      "| set | rig | truths | %s | %s | %s | %s | %s / oracle | %s / oracle | %s / oracle |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n",
+      opt.scenes, opt.seed, opt.seed + unsigned(opt.scenes) - 1, kRowNames[kSgm], kRowNames[kSad],
+      kRowNames[kTruth], kRowNames[kOracle], kRowNames[kSgm], kRowNames[kSad], kRowNames[kTruth]);
+  std::string last;
+  SetResult all;
+  auto flush = [&] {
+    if (!last.empty() && opt.sizes.size() * opt.baselines.size() > 1)
+      print_row(("**" + last + "**").c_str(), "all", all);
+    all = SetResult();
+  };
+  for (const SetResult& r : results) {
+    if (r.kind != last) flush();
+    last = r.kind;
+    char rig[64];
+    std::snprintf(rig, sizeof rig, "%dx%d, B %.2f, %d disp", r.width, r.width * 3 / 4, r.baseline,
+                  r.num_disparities);
+    print_row(r.kind.c_str(), rig, r);
+    for (int k = 0; k < kRows; ++k) all.rows[std::size_t(k)].add(r.rows[std::size_t(k)]);
+  }
+  flush();
+  std::printf(
+      "\nGround-truth disparity against the oracle: obstacles the oracle finds and the "
+      "pipeline misses, by cause; boxes matching no obstacle.\n\n"
+      "| set | rig | merged | split | partial | ground | mask | false boxes |\n"
+      "|---|---|---|---|---|---|---|---|\n");
+  for (const SetResult& r : results)
+    std::printf("| %s | %dx%d, B %.2f | %d | %d | %d | %d | %d | %d |\n", r.kind.c_str(), r.width,
+                r.width * 3 / 4, r.baseline, r.causes[0], r.causes[1], r.causes[2], r.causes[3],
+                r.causes[4], r.false_boxes);
+  if (opt.diagnose > 0) {
+    std::printf("\nDiagnosed (ground-truth disparity through the pipeline):\n\n");
+    for (const SetResult& r : results)
+      for (const std::string& n : r.notes)
+        std::printf("* %s %dx%d B %.2f, %s\n", r.kind.c_str(), r.width, r.width * 3 / 4, r.baseline,
+                    n.c_str());
+  }
+  return 0;
+}

@@ -105,7 +105,8 @@ struct SetResult {
   std::array<testing::BandScore, kRows> rows;
   std::array<int, bench::kLossCauses> causes{};  ///< GT-disparity losses the oracle found
   int false_boxes = 0;                           ///< GT-disparity boxes matching nothing
-  std::vector<std::string> notes;                ///< diagnosed examples
+  int oracle_misses = 0;           ///< obstacles GT disparity finds and the oracle misses
+  std::vector<std::string> notes;  ///< diagnosed examples
   double seconds = 0;
 };
 
@@ -171,6 +172,16 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
         const bench::Loss loss = bench::diagnose_loss(scene, st.left, gt, b, truth, t);
         ++out.causes[std::size_t(loss.cause)];
         note(out, opt, seed, gt.bands[b], loss.text);
+      }
+      for (std::size_t t = 0; t < truth.size(); ++t) {
+        if (by_oracle[t] >= 0 || by_gt[t] < 0) continue;
+        StereoResult as_result;  // the oracle band as a result without a ground mask
+        as_result.bands.resize(b + 1);
+        as_result.bands[b] = oracle;
+        ++out.oracle_misses;
+        note(out, opt, seed, oracle,
+             "oracle misses (GT disparity finds) " +
+                 bench::diagnose_loss(scene, st.left, as_result, b, truth, t).text);
       }
       std::vector<bool> used(gt.bands[b].obstacles.size(), false);
       for (int d : by_gt)
@@ -255,13 +266,14 @@ int main(int argc, char** argv) {
   flush();
   std::printf(
       "\nGround-truth disparity against the oracle: obstacles the oracle finds and the "
-      "pipeline misses, by cause; boxes matching no obstacle.\n\n"
-      "| set | rig | merged | split | partial | ground | mask | false boxes |\n"
-      "|---|---|---|---|---|---|---|---|\n");
+      "pipeline misses, by cause; its boxes matching no obstacle; obstacles it finds and the "
+      "oracle misses.\n\n"
+      "| set | rig | merged | split | partial | ground | mask | false boxes | oracle misses |\n"
+      "|---|---|---|---|---|---|---|---|---|\n");
   for (const SetResult& r : results)
-    std::printf("| %s | %dx%d, B %.2f | %d | %d | %d | %d | %d | %d |\n", r.kind.c_str(), r.width,
-                r.width * 3 / 4, r.baseline, r.causes[0], r.causes[1], r.causes[2], r.causes[3],
-                r.causes[4], r.false_boxes);
+    std::printf("| %s | %dx%d, B %.2f | %d | %d | %d | %d | %d | %d | %d |\n", r.kind.c_str(),
+                r.width, r.width * 3 / 4, r.baseline, r.causes[0], r.causes[1], r.causes[2],
+                r.causes[3], r.causes[4], r.false_boxes, r.oracle_misses);
   if (opt.diagnose > 0) {
     std::printf("\nDiagnosed (ground-truth disparity through the pipeline):\n\n");
     for (const SetResult& r : results)

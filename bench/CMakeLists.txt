@@ -37,3 +37,8 @@ target_link_libraries(uav_eval_matchers PRIVATE uav_test_support uavision opencv
 # sgm_disparity against cv::StereoSGBM: Middlebury 2001/2003 and rendered scenes.
 add_executable(uav_eval_sgm eval_sgm.cpp)
 target_link_libraries(uav_eval_sgm PRIVATE uav_test_support uavision opencv_calib3d)
+
+# Rendered scene sets: matchers, ground-truth disparity and the depth oracle, one scoring.
+add_executable(uav_eval_scenes eval_scenes.cpp depth_oracle.cpp scene_diagnosis.cpp
+  scene_sets.cpp ${PROJECT_SOURCE_DIR}/tests/support/stereo_scoring.cpp)
+target_link_libraries(uav_eval_scenes PRIVATE uav_test_support uavision)

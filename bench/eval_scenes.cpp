@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,7 +21,9 @@
 #include "scene_sets.hpp"
 #include "support/stereo_scoring.hpp"
 #include "support/test_support.hpp"
+#include "uav/image_io.hpp"
 #include "uav/stereo_detector.hpp"
+#include "uav/stereo_output.hpp"
 #include "uav/synth.hpp"
 
 namespace {
@@ -34,6 +37,7 @@ struct Options {
   std::vector<int> sizes{320, 640};
   std::vector<double> baselines{0.06, 0.20};
   int diagnose = 0;
+  std::string dump;  ///< --dump DIR: each scene's sgm result files (overlay, disparity, ...)
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -74,6 +78,8 @@ Options parse(int argc, char** argv) {
     } else if (flag == "--baselines") {
       o.baselines.clear();
       for (const auto& s : split(value)) o.baselines.push_back(std::atof(s.c_str()));
+    } else if (flag == "--dump") {
+      o.dump = value;
     } else if (flag == "--diagnose") {
       o.diagnose = std::atoi(value.c_str());
     } else {
@@ -157,6 +163,14 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
         sgm.detect(st.left.image, st.right.image), sad.detect(st.left.image, st.right.image),
         sgm.detect_from_disparity(disparity16_of(st.disparity), st.left.image)};
     const StereoResult& gt = results[kTruth];
+    if (!opt.dump.empty()) {
+      const std::string d = opt.dump + "/" + kind.name + "_" + std::to_string(width) + "_" +
+                            std::to_string(int(std::lround(100 * baseline))) + "_" +
+                            std::to_string(seed);
+      std::filesystem::create_directories(d);
+      write_stereo_outputs(d, results[0], sgm.params());
+      write_image(d + "/left.png", st.left.image);
+    }
     for (std::size_t b = 0; b < gt.bands.size(); ++b) {
       const double band_m = gt.bands[b].max_distance_m, min_area = gt.bands[b].min_area_px;
       const auto truth = testing::band_truth(st.left, band_m, min_area);

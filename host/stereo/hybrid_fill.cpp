@@ -238,14 +238,14 @@ int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& 
         smooth += l[x] == lab && m[x];
       }
     }
-    if (smooth >= p.max_sad_smooth * area) continue;
+    if (smooth >= p.max_sad_smooth * area || (!ok && p.keep_unfilled)) continue;
     for (int y = box.y; y < box.y + box.height; ++y) {
       const int* l = labels.ptr<int>(y);
       short* d = disparity16.ptr<short>(y);
       for (int x = box.x; x < box.x + box.width; ++x) {
         if (l[x] != lab) continue;
         if (!ok) {
-          d[x] = short(valid_min - 16);
+          if (!p.keep_unfilled) d[x] = short(valid_min - 16);
           continue;
         }
         filled += set_plane_disparity(d[x], pl, x, y, lo, hi);

@@ -23,8 +23,9 @@ struct SegmentFillParams {
   double min_side_fraction = 0.3;    ///< share of each side's (left / right) evidence on it
   double min_side_evidence = 0.2;    ///< a side votes when its evidence count is >= this x rows
   double max_sad_smooth = 0.6;       ///< segments with this share of smooth SAD are kept as is
-  double max_slant = 1.5;  ///< |dd/dx|, |dd/dy| <= max_slant * d / focal_px (tan of the slant)
-  double focal_px = 450;   ///< focal length of the rectified rig, pixels
+  double max_slant = 1.5;      ///< |dd/dx|, |dd/dy| <= max_slant * d / focal_px (tan of the slant)
+  bool keep_unfilled = false;  ///< a segment without a plane keeps its values (dense matchers)
+  double focal_px = 450;       ///< focal length of the rectified rig, pixels
 };
 
 /// Fills the low-texture segments of a rectified pair's SAD disparity (CV_16SC1 x16, invalid

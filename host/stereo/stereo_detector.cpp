@@ -161,6 +161,15 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
   const SadParams& sp = params_.sad;
   if (params_.matcher == StereoMatcher::Sgm) {
     sgm_disparity(rt_, r.rectified_left, r.rectified_right, r.disparity16, params_.sgm);
+    if (params_.sgm_segment_fill && params_.hybrid_flat_threshold > 0) {
+      stereo::SegmentFillParams fp;
+      fp.texture_threshold = params_.hybrid_flat_threshold;
+      fp.focal_px = rig_.fx;
+      fp.keep_unfilled = true;
+      fp.max_sad_smooth = 1.01;  // SGM is smooth everywhere: the plane decides
+      stereo::fill_low_texture_segments(rt_, r.disparity16, r.rectified_left, r.rectified_right, {},
+                                        sp.min_disparity, sp.num_disparities, fp);
+    }
     stereo::remove_speckles(
         r.disparity16,
         params_.speckle_max_px < 0 ? stereo::auto_speckle_px(rig_.size) : params_.speckle_max_px,

@@ -72,6 +72,9 @@ struct StereoParams {
   SiftParams sift{3, 1.6, 0.04, 10, false, 0};  ///< SIFT of the Sift / Hybrid matchers
   float sift_ratio = 0.8f;                      ///< Lowe's ratio of the row-constrained matching
   float sift_disc_min_radius_px = 3.0f;         ///< Sift matcher: smallest disc of a sparse point
+  /// Sgm: each low-texture segment also gets the hybrid's plane from its row runs (see
+  /// Hybrid), replacing SGM's values inside it; a segment without a plane keeps them.
+  bool sgm_segment_fill = true;
   bool hybrid_sift_points = true;    ///< Hybrid: SIFT support points join the segment evidence
   bool hybrid_hole_fill = false;     ///< Hybrid: SIFT-plane fill of the other holes
   int hybrid_margin_px = 6;          ///< Hybrid: support points this far around a hole

@@ -7,6 +7,7 @@
 // defaults).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
@@ -43,11 +44,13 @@ std::vector<double> median_ms(int runs, const std::vector<std::function<void()>>
 
 struct Score {
   double bad2 = 0, density = 0;  ///< over the pixels with ground truth
+  double sigma = 0;              ///< std of d - gt over the valid pixels within 2 px
 };
 
 /// `disp16` x16 (negative = empty) against `gt_px` (0 = unknown).
 Score score(const cv::Mat& disp16, const cv::Mat& gt_px) {
-  int known = 0, bad = 0, valid = 0;
+  int known = 0, bad = 0, valid = 0, near = 0;
+  double sum = 0, sum2 = 0;
   for (int y = 0; y < gt_px.rows; ++y)
     for (int x = 0; x < gt_px.cols; ++x) {
       const float g = gt_px.at<float>(y, x);
@@ -59,9 +62,17 @@ Score score(const cv::Mat& disp16, const cv::Mat& gt_px) {
         continue;
       }
       ++valid;
-      bad += std::abs(d / 16.0 - g) > 2.0;
+      const double e = d / 16.0 - g;
+      bad += std::abs(e) > 2.0;
+      if (std::abs(e) <= 2.0) {
+        ++near;
+        sum += e;
+        sum2 += e * e;
+      }
     }
-  return {known ? double(bad) / known : 0, known ? double(valid) / known : 0};
+  const double mean = near ? sum / near : 0;
+  return {known ? double(bad) / known : 0, known ? double(valid) / known : 0,
+          near ? std::sqrt(std::max(0.0, sum2 / near - mean * mean)) : 0};
 }
 
 cv::Ptr<cv::StereoSGBM> sgbm(int ndisp, int paths) {
@@ -86,9 +97,10 @@ void row(const char* name, const cv::Mat& l, const cv::Mat& r, const cv::Mat& gt
       median_ms(runs, {[&] { sgm_disparity(testing::fallback_runtime(), l, r, ours, p); },
                        [&] { ref->compute(l, r, theirs); }});
   const Score a = score(ours, gt), b = score(theirs, gt);
-  std::printf("| %s | %dx%d | %d | %.2f%% | %.1f%% | %.2f%% | %.1f%% | %.2f | %.2f | %.2f |\n",
-              name, l.cols, l.rows, ndisp, 100 * a.bad2, 100 * a.density, 100 * b.bad2,
-              100 * b.density, b.bad2 > 0 ? a.bad2 / b.bad2 : 0.0, t[0], t[1]);
+  std::printf(
+      "| %s | %dx%d | %d | %.2f%% | %.1f%% | %.2f | %.2f%% | %.1f%% | %.2f | %.2f | %.2f |\n", name,
+      l.cols, l.rows, ndisp, 100 * a.bad2, 100 * a.density, a.sigma, 100 * b.bad2, 100 * b.density,
+      b.bad2 > 0 ? a.bad2 / b.bad2 : 0.0, t[0], t[1]);
   tot.ours += a.bad2;
   tot.theirs += b.bad2;
   tot.density += a.density;
@@ -96,7 +108,7 @@ void row(const char* name, const cv::Mat& l, const cv::Mat& r, const cv::Mat& gt
 }
 
 void total_row(const char* what, const Totals& t) {
-  std::printf("| **mean, %s** | | | %.2f%% | %.1f%% | %.2f%% | | %.2f | | |\n", what,
+  std::printf("| **mean, %s** | | | %.2f%% | %.1f%% | | %.2f%% | | %.2f | | |\n", what,
               100 * t.ours / t.n, 100 * t.density / t.n, 100 * t.theirs / t.n,
               t.theirs > 0 ? t.ours / t.theirs : 0.0);
 }
@@ -129,8 +141,9 @@ int main(int argc, char** argv) {
     }
   }
   std::printf(
-      "| pair | size | D | sgm bad-2 | sgm density | StereoSGBM bad-2 | StereoSGBM density | "
-      "ratio | sgm ms | StereoSGBM ms |\n|---|---|---|---|---|---|---|---|---|---|\n");
+      "| pair | size | D | sgm bad-2 | sgm density | sgm sigma px | StereoSGBM bad-2 | "
+      "StereoSGBM density | ratio | sgm ms | StereoSGBM ms |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n");
   Totals mb;
   const std::string data = testing::data_dir();
   if (data.empty())
@@ -172,6 +185,8 @@ int main(int argc, char** argv) {
       "\nsgm: SgmParams defaults unless given (census 9x7, 4 paths, P1 10, P2 120, uniqueness 5, "
       "left-right 3, median 3x3). "
       "StereoSGBM: MODE_SGBM, block 5, P1 200, P2 800, uniqueness 10, disp12MaxDiff 1, no "
-      "speckle filter. bad-2: |d - gt| > 2 px or empty, over the pixels with ground truth.\n");
+      "speckle filter. bad-2: |d - gt| > 2 px or empty, over the pixels with ground truth; sigma: "
+      "std of "
+      "d - gt over the valid pixels within 2 px.\n");
   return 0;
 }

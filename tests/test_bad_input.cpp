@@ -380,8 +380,13 @@ TEST_F(BadInput, ApiCases) {
       {"num_disparities wider than the image",
        detector(params([](auto& p) { p.num_disparities = 200; })), ErrorCode::InvalidArgument,
        "num_disparities"},
-      {"even block size", detector(params([](auto& p) { p.sad.block_size = 8; })),
+      {"even block size", detector(params([](auto& p) {
+         p.matcher = StereoMatcher::Sad;
+         p.sad.block_size = 8;
+       })),
        ErrorCode::InvalidArgument, "block_size"},
+      {"sgm P2 below P1", detector(params([](auto& p) { p.sgm.p2 = 5; })),
+       ErrorCode::InvalidArgument, "p2"},
       {"negative band", detector(params([](auto& p) { p.bands_m = {-1.0}; })),
        ErrorCode::InvalidArgument, "bands"},
       {"no band", detector(params([](auto& p) { p.bands_m.clear(); })), ErrorCode::InvalidArgument,

@@ -140,6 +140,7 @@ int run(const SequenceArgs& a) {
       GlobalMapParams gp;
       gp.up = in.up;
       gp.ground_height_m = start.dot(in.up) - *fr.ground_below_m;
+      if (fr.max_hit_range_m) gp.max_range_m = std::min(gp.max_range_m, *fr.max_hit_range_m);
       map = std::make_unique<GlobalMap>(gp);
     }
     if (map) {

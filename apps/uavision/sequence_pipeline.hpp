@@ -25,6 +25,9 @@ struct FrameResult {
   /// Distance from the camera down to the ground, metres, when this frame measured it (the
   /// map's ground height is set from the first frame that did).
   std::optional<double> ground_below_m;
+  /// Farthest distance at which this pipeline's points are trusted as map hits, metres
+  /// (nearer than the map's own max_range_m); unset: the map's.
+  std::optional<double> max_hit_range_m;
   /// Parts of the image judged free now (next_waypoint); unset when the pipeline gives none
   /// (the next waypoint is then the path's carrot, status "map_only").
   std::optional<std::vector<FreeImageRegion>> free;

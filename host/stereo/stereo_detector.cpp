@@ -128,6 +128,14 @@ StereoObstacleDetector::StereoObstacleDetector(Runtime& rt, const StereoCalibrat
   validate(params_, rig_);
 }
 
+double StereoObstacleDetector::disparity_sigma_px() const {
+  return params_.matcher == StereoMatcher::Sift ? 0.5 : 0.4;
+}
+
+double StereoObstacleDetector::max_map_range(double max_sigma_m) const {
+  return std::sqrt(max_sigma_m * rig_.fx * rig_.baseline / disparity_sigma_px());
+}
+
 DisparityRange StereoObstacleDetector::disparity_range() const {
   DisparityRange d;
   d.min_disparity = params_.sad.min_disparity;

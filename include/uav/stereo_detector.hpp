@@ -192,6 +192,14 @@ class StereoObstacleDetector {
   const RectifiedStereo& rig() const { return rig_; }
   /// The disparity range in use (also in every StereoResult).
   DisparityRange disparity_range() const;
+  /// Disparity noise of the matcher in use, pixels: one standard deviation of the disparity
+  /// error, outliers beyond 2 px left out, taken at the high end of what uav_eval_sgm measures
+  /// for SGM (0.26-0.41 px on Middlebury 2001/2003 and rendered scenes, bench/README.md
+  /// "Semi-global matching"): 0.4 for sgm, sad and hybrid, 0.5 for sift.
+  double disparity_sigma_px() const;
+  /// Distance up to which a point's depth uncertainty sigma_z = z^2 sigma_d / (fx B) stays
+  /// within `max_sigma_m`: sqrt(max_sigma_m fx B / sigma_d), metres.
+  double max_map_range(double max_sigma_m) const;
   const StereoParams& params() const { return params_; }
 
  private:

@@ -37,6 +37,7 @@ struct Options {
   std::vector<int> sizes{320, 640};
   std::vector<double> baselines{0.06, 0.20};
   int diagnose = 0;
+  bool diagnose_sgm = false;  ///< --diagnose-sgm 1: notes name the sgm row's false boxes
   std::string dump;  ///< --dump DIR: each scene's sgm result files (overlay, disparity, ...)
 };
 
@@ -78,6 +79,8 @@ Options parse(int argc, char** argv) {
     } else if (flag == "--baselines") {
       o.baselines.clear();
       for (const auto& s : split(value)) o.baselines.push_back(std::atof(s.c_str()));
+    } else if (flag == "--diagnose-sgm") {
+      o.diagnose_sgm = std::atoi(value.c_str()) != 0;
     } else if (flag == "--dump") {
       o.dump = value;
     } else if (flag == "--diagnose") {
@@ -196,6 +199,16 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
         note(out, opt, seed, oracle,
              "oracle misses (GT disparity finds) " +
                  bench::diagnose_loss(scene, st.left, as_result, b, truth, t).text);
+      }
+      if (opt.diagnose_sgm) {
+        const std::vector<int> by_sgm = testing::match_band(results[0].bands[b], truth);
+        std::vector<bool> hit(results[0].bands[b].obstacles.size(), false);
+        for (int d : by_sgm)
+          if (d >= 0) hit[std::size_t(d)] = true;
+        for (std::size_t d = 0; d < hit.size(); ++d)
+          if (!hit[d])
+            note(out, opt, seed, results[0].bands[b],
+                 "sgm false " + bench::describe_false_box(st.left, results[0].bands[b], d));
       }
       std::vector<bool> used(gt.bands[b].obstacles.size(), false);
       for (int d : by_gt)

@@ -41,6 +41,7 @@ add_executable(uav_tests
   support/stereo_scoring.cpp
   test_stereo_pipeline.cpp
   test_near_range.cpp
+  test_kitti.cpp
   test_stereo_matchers.cpp
   test_cli_info.cpp
   test_cli_stereo.cpp

@@ -14,6 +14,7 @@
 #include <opencv2/calib3d.hpp>
 #include <vector>
 
+#include "median_time.hpp"
 #include "support/middlebury.hpp"
 #include "support/test_support.hpp"
 #include "uav/sgm_disparity.hpp"
@@ -22,25 +23,7 @@
 namespace {
 
 using namespace uav;
-
-/// Median wall time of each of `fns` over `runs` interleaved rounds, ms (after a warm-up).
-std::vector<double> median_ms(int runs, const std::vector<std::function<void()>>& fns) {
-  std::vector<std::vector<double>> t(fns.size());
-  for (const auto& f : fns) f();
-  for (int i = 0; i < runs; ++i)
-    for (std::size_t k = 0; k < fns.size(); ++k) {
-      const auto t0 = std::chrono::steady_clock::now();
-      fns[k]();
-      t[k].push_back(
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    }
-  std::vector<double> med;
-  for (auto& v : t) {
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    med.push_back(v[v.size() / 2]);
-  }
-  return med;
-}
+using bench::median_ms;
 
 struct Score {
   double bad2 = 0, density = 0;  ///< over the pixels with ground truth

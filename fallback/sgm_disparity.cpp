@@ -1,14 +1,17 @@
 // sgm_disparity CPU fallback. Census codes of both images; then two aggregation passes, one
 // over the paths that come from the left and the top (rows top-down, columns left to right),
-// one over the paths from the right and the bottom (rows bottom-up), each summing its paths'
-// L_r into its own 16-bit volume (they run concurrently on two threads); then the select
-// stage row by row on the sum of both volumes, the left-right check, and the 3x3 median.
+// one over the paths from the right and the bottom (rows bottom-up), concurrently on two
+// threads; the pass that finishes a row first parks its 16-bit sums in one volume, the
+// second adds its own and runs the select stage and the left-right check on that row; then
+// the 3x3 median.
 // Vectors run over 16 disparity lanes; lanes past D are held at kBig so that they never
 // become a minimum.
 #include "fallback/sgm_disparity.hpp"
 
 #include <algorithm>
 #include <cstring>
+#include <functional>
+#include <mutex>
 
 #include "fallback/parallel.hpp"
 #include "fallback/simd_clones.hpp"
@@ -173,15 +176,43 @@ struct LineRow {
 
 /// Stage aggregate, one half of the paths. forward: rows top-down, pixels left to right,
 /// paths (1,0), (0,1) [, (1,1), (-1,1)]; backward: rows bottom-up, right to left, paths
-/// (-1,0), (0,-1) [, (-1,-1), (1,-1)]. Writes the sum of its paths' L into `sums`
-/// (H x W x Dp).
+/// (-1,0), (0,-1) [, (-1,-1), (1,-1)]. Hands each row's sum of its paths' L (W x Dp) to
+/// `meeting`.
+/// Where the two halves meet: the half that finishes a row first parks its sums in the shared
+/// volume; the second adds its own and runs select on the row (so one volume, written and
+/// read once). Results do not depend on which half comes first.
+struct RowMeeting {
+  std::vector<u16>* parked;  ///< H x W x Dp
+  std::vector<std::mutex> locks;
+  std::vector<char> done;
+  std::function<void(int y, const u16* mine, const u16* other)> select;
+  RowMeeting(std::vector<u16>* volume, int h,
+             std::function<void(int, const u16*, const u16*)> on_second)
+      : parked(volume),
+        locks(std::size_t(h)),
+        done(std::size_t(h), 0),
+        select(std::move(on_second)) {}
+  void meet(int y, const u16* row, std::size_t row_lanes) {
+    u16* slot = parked->data() + std::size_t(y) * row_lanes;
+    {
+      std::lock_guard<std::mutex> lock(locks[std::size_t(y)]);
+      if (!done[std::size_t(y)]) {
+        std::copy(row, row + row_lanes, slot);
+        done[std::size_t(y)] = 1;
+        return;
+      }
+    }
+    select(y, row, slot);
+  }
+};
+
 UAV_SGM_CLONES void sgm_disparity_aggregate(const cv::Mat& left, const std::uint64_t* cl,
                                             const std::uint64_t* cr, const SgmParams& p,
-                                            bool forward, u16* sums) {
+                                            bool forward, RowMeeting& meeting) {
   const int w = left.cols, h = left.rows, dp = padded_lanes(p.num_disparities);
   const int nv = dp / kLanes, sx = forward ? 1 : -1;
   const bool diagonals = p.paths == 8;
-  std::vector<u16> cost(std::size_t(w) * dp), pad(dp, 0);
+  std::vector<u16> cost(std::size_t(w) * dp), pad(dp, 0), row_sums(std::size_t(w) * dp);
   std::vector<std::uint64_t> rev(std::size_t(w + dp));
   std::fill(pad.begin() + p.num_disparities, pad.end(), kBig);
   PathRows vert, diag_a, diag_b;  // (0, sy), (sx, sy), (-sx, sy)
@@ -214,7 +245,7 @@ UAV_SGM_CLONES void sgm_disparity_aggregate(const cv::Mat& left, const std::uint
       const int x = forward ? xi : w - 1 - xi;
       const int xb = std::clamp(x - sx, 0, w - 1), xf = std::clamp(x + sx, 0, w - 1);
       const u16* c = cost.data() + std::size_t(x) * dp;
-      u16* s = sums + (std::size_t(y) * w + x) * dp;
+      u16* s = row_sums.data() + std::size_t(x) * dp;
       const int g = img[x];
       // The previous row of the first row, and the end slots, hold L = 0 (outside pixels).
       const u16* pv_vert = vert.lane0(prev, x);
@@ -250,6 +281,7 @@ UAV_SGM_CLONES void sgm_disparity_aggregate(const cv::Mat& left, const std::uint
       }
       lcur ^= 1;
     }
+    meeting.meet(y, row_sums.data(), row_sums.size());
     cur ^= 1;
   }
 }
@@ -447,45 +479,38 @@ void sgm_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity
   // Kept between calls on this thread: fresh pages of the sum volumes cost more than a
   // small frame's whole aggregation.
   thread_local std::vector<std::uint64_t> kept_cl, kept_cr;
-  thread_local std::vector<u16> kept_fw, kept_bw;
+  thread_local std::vector<u16> kept_parked;
   thread_local cv::Mat kept_raw;
   std::vector<std::uint64_t>&cl = kept_cl, &cr = kept_cr;
-  std::vector<u16>&fw = kept_fw, &bw = kept_bw;
+  std::vector<u16>& parked = kept_parked;
   cl.resize(n);
   cr.resize(n);
-  fw.resize(n * dp);
-  bw.resize(n * dp);
+  parked.resize(n * dp);
   const int threads = thread_budget();
   const int census_bands = n < 100000 ? 1 : std::min(threads, h);
   parallel_bands(h, census_bands, [&](int y0, int y1) {
     sgm_disparity_census(left, p, cl.data(), y0, y1);
     sgm_disparity_census(right, p, cr.data(), y0, y1);
   });
-  parallel_bands(2, std::min(threads, 2), [&](int i0, int i1) {
-    for (int i = i0; i < i1; ++i)
-      sgm_disparity_aggregate(left, cl.data(), cr.data(), p, i == 0,
-                              i == 0 ? fw.data() : bw.data());
-  });
   cv::Mat& raw = kept_raw;
   if (p.median)
     raw.create(h, w, CV_16SC1);
   else
     raw = disparity;
-  parallel_bands(h, std::min(threads, h), [&](int y0, int y1) {
-    std::vector<u16> sums(std::size_t(w) * dp);
-    for (int y = y0; y < y1; ++y) {
-      const std::size_t at = std::size_t(y) * w * dp;
-      sgm_disparity_select(fw.data() + at, bw.data() + at, w, p, sums.data(), raw.ptr<short>(y));
-    }
+  RowMeeting meeting(&parked, h, [&](int y, const u16* mine, const u16* other) {
+    thread_local std::vector<u16> sums;
+    sums.resize(std::size_t(w) * dp);
+    sgm_disparity_select(mine, other, w, p, sums.data(), raw.ptr<short>(y));
+  });
+  parallel_bands(2, std::min(threads, 2), [&](int i0, int i1) {
+    for (int i = i0; i < i1; ++i)
+      sgm_disparity_aggregate(left, cl.data(), cr.data(), p, i == 0, meeting);
   });
   if (p.median)
     parallel_bands(h, std::min(threads, h),
                    [&](int y0, int y1) { sgm_disparity_median(raw, disparity, y0, y1); });
-  // Volumes of large frames are not kept (a 1280x720 frame with 256 disparities: 0.9 GB).
-  if (fw.size() * sizeof(u16) > (std::size_t(128) << 20)) {
-    std::vector<u16>().swap(fw);
-    std::vector<u16>().swap(bw);
-  }
+  // The volume of a large frame is not kept (1280x720 with 256 disparities: 0.47 GB).
+  if (parked.size() * sizeof(u16) > (std::size_t(128) << 20)) std::vector<u16>().swap(parked);
 }
 
 }  // namespace uav::fallback

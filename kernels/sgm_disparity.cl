@@ -215,6 +215,14 @@ __kernel void sgm_disparity_median(__global const short* src, int w, int h,
 // (0: from the left and the top, rows top-down; 1: from the right and the bottom), each
 // writing its own sum volume; then one work-item per row for select, right view and check.
 
+// Unaligned 16-lane accesses through an under-aligned vector type: PoCL splits vload16 /
+// vstore16 into single elements (as sad_disparity.cl notes).
+typedef ushort16 __attribute__((aligned(2))) ushort16_u;
+typedef ushort8 __attribute__((aligned(2))) ushort8_u;
+typedef ulong8 __attribute__((aligned(8))) ulong8_u;
+#define LD16(p) (*(__global const ushort16_u*)(p))
+#define ST16(v, p) (*(__global ushort16_u*)(p) = (v))
+
 /// Lanes k-1 (down) and k+1 (up) of a vector from its neighbours (constant swizzles; PoCL
 /// calls a library function for shuffle2).
 #define SHIFT_DOWN(a, b) (ushort16)((a).sF, (b).s0, (b).s123, (b).s4567, (b).s89AB, (b).sCDE)
@@ -234,20 +242,20 @@ inline ushort path_step(__global const ushort* prev, ushort mprev, __global cons
                         ushort p1, ushort p2e, __global ushort* out, __global ushort* acc,
                         int first_path) {
   ushort16 mins = (ushort16)(BIG);
-  ushort16 before = vload16(0, prev - 16), here = vload16(0, prev);
+  ushort16 before = LD16(prev - 16), here = LD16(prev);
   const ushort16 bound = (ushort16)((ushort)(mprev + p2e)), mv = (ushort16)(mprev);
   for (int j = 0; j < NV; ++j) {
-    const ushort16 next = vload16(0, prev + j * 16 + 16);
+    const ushort16 next = LD16(prev + j * 16 + 16);
     const ushort16 b = SHIFT_DOWN(before, here) + (ushort16)(p1);
     const ushort16 e = SHIFT_UP(here, next) + (ushort16)(p1);
     const ushort16 t = min(min(here, b), min(e, bound));
     // Pad lanes (k >= D) hold cost 0, so l <= P2 < 0x8000 there and l | BIG = BIG.
     const ushort16 idx = LANE_IDX16 + (ushort16)((ushort)(j * 16));
-    const ushort16 l = (vload16(j, cost) + t - mv) |
+    const ushort16 l = (LD16((cost) + j * 16) + t - mv) |
                        (as_ushort16(idx >= (ushort16)((ushort)DISP)) & (ushort16)(BIG));
-    vstore16(l, j, out);
+    ST16(l, out + j * 16);
     mins = min(mins, l);
-    vstore16(first_path ? l : vload16(j, acc) + l, j, acc);
+    ST16(first_path ? l : LD16((acc) + j * 16) + l, acc + j * 16);
     before = here;
     here = next;
   }
@@ -299,11 +307,11 @@ __kernel void sgm_disparity_aggregate_rows(__global const ulong* cl, __global co
       __global ushort* o = cost + (size_t)x * DP;
       __global const ulong* r = rev + (w - 1 - x);
       for (int j = 0; j < DP / 8; ++j) {
-        const ushort8 pc = convert_ushort8(popcount(c ^ vload8(j, r)));
+        const ushort8 pc = convert_ushort8(popcount(c ^ *(__global const ulong8_u*)(r + j * 8)));
         const ushort8 k = (ushort8)(0, 1, 2, 3, 4, 5, 6, 7) + (ushort8)((ushort)(j * 8));
         const ushort8 valid = as_ushort8((k >= (ushort8)((ushort)lo)) & (k <= (ushort8)((ushort)hi)));
         const ushort8 pad = as_ushort8(k >= (ushort8)((ushort)DISP));
-        vstore8(((pc & valid) | ((ushort8)(INVALID_COST) & ~valid)) & ~pad, j, o);
+        *(__global ushort8_u*)(o + j * 8) = ((pc & valid) | ((ushort8)(INVALID_COST) & ~valid)) & ~pad;
       }
     }
     const int prev = cur ^ 1;
@@ -360,22 +368,22 @@ __kernel void sgm_disparity_select_rows(__global const ushort* fw, __global cons
     raw[y * w + x] = invalid;
     best[x] = 0xffff;
     if (lo > hi) {
-      for (int j = 0; j < NV; ++j) vstore16(none, j, s);
+      for (int j = 0; j < NV; ++j) ST16(none, s + j * 16);
       continue;
     }
     ushort16 vm = none;
     for (int j = 0; j < NV; ++j) {
       const ushort16 idx = lane_idx + (ushort16)((ushort)(j * 16));
       const ushort16 keep = as_ushort16((idx >= (ushort16)((ushort)lo)) & (idx <= (ushort16)((ushort)hi)));
-      const ushort16 v = ((vload16(j, fw + at) + vload16(j, bw + at)) & keep) | (none & ~keep);
-      vstore16(v, j, s);
+      const ushort16 v = ((LD16((fw + at) + j * 16) + LD16((bw + at) + j * 16)) & keep) | (none & ~keep);
+      ST16(v, s + j * 16);
       vm = min(vm, v);
     }
     const ushort sb = hmin16(vm);
     ushort16 vk = none;
     for (int j = 0; j < NV; ++j) {
       const ushort16 idx = lane_idx + (ushort16)((ushort)(j * 16));
-      const ushort16 hit = as_ushort16(vload16(j, s) == (ushort16)(sb));
+      const ushort16 hit = as_ushort16(LD16((s) + j * 16) == (ushort16)(sb));
       vk = min(vk, (idx & hit) | (none & ~hit));
     }
     const int kb = hmin16(vk);
@@ -385,7 +393,7 @@ __kernel void sgm_disparity_select_rows(__global const ushort* fw, __global cons
       for (int j = 0; j < NV; ++j) {
         const ushort16 idx = lane_idx + (ushort16)((ushort)(j * 16));
         const ushort16 far = as_ushort16((ushort16)(idx - kbv) > (ushort16)(2));
-        v2 = min(v2, (vload16(j, s) & far) | (none & ~far));
+        v2 = min(v2, (LD16((s) + j * 16) & far) | (none & ~far));
       }
       const int s2 = hmin16(v2);
       if (s2 != 0xffff && 100 * s2 <= (100 + uniqueness) * (int)sb) continue;
@@ -408,12 +416,12 @@ __kernel void sgm_disparity_select_rows(__global const ushort* fw, __global cons
       __global const ushort* s = s_row + (size_t)x * DP;
       for (int j = 0; j < NV; ++j) {
         const int q = w - 1 - x + j * 16;
-        const ushort16 v = vload16(j, s), c = vload16(0, rmin + q), ck = vload16(0, rlane + q);
+        const ushort16 v = LD16((s) + j * 16), c = LD16(rmin + q), ck = LD16(rlane + q);
         const ushort16 idx = lane_idx + (ushort16)((ushort)(j * 16));
         const ushort16 better =
             as_ushort16(v < c) | (as_ushort16(v == c) & as_ushort16(idx < ck));
-        vstore16((v & better) | (c & ~better), 0, rmin + q);
-        vstore16((idx & better) | (ck & ~better), 0, rlane + q);
+        ST16((v & better) | (c & ~better), rmin + q);
+        ST16((idx & better) | (ck & ~better), rlane + q);
       }
     }
   for (int x = 0; x < w; ++x) {

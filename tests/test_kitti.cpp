@@ -1,11 +1,19 @@
-// KITTI odometry sequence 00, frame 0 (../shared/data/kitti_seq00, calibration from its
-// SOURCE.txt): the stereo pipeline on a real street. The road ahead is ground and holds no
-// obstacle within 4.5 m; with bands 2, 4.5 and 9 m the car parked on the right (about 7-8 m
-// away; its box labelled by hand on the image) is one obstacle of the 9 m band.
+// KITTI odometry sequence 00, frames 0-1 (../shared/data/kitti_seq00, calibration from its
+// SOURCE.txt): the stereo pipeline on a real street (the road ahead is ground and holds no
+// obstacle within 4.5 m; with bands 2, 4.5 and 9 m the car parked on the right, about 7-8 m
+// away, its box labelled by hand on the image, is one obstacle of the 9 m band), and the
+// monocular pipeline on frames 0 and 1 with the KITTI poses checked against frame 0's stereo
+// depth: two pipelines checking each other on real images.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "support/cli_runner.hpp"
 #include "support/stereo_scoring.hpp"
 #include "support/test_support.hpp"
 #include "uav/calibration.hpp"
@@ -69,6 +77,85 @@ TEST(Kitti, StreetFrameRoadIsGroundAndTheParkedCarIsOneObstacle) {
     EXPECT_LT(o.median_distance_m, 8.5);
   }
   EXPECT_EQ(on_car, 1);
+}
+
+/// KITTI pose row i (3x4 [R|t], camera i in the frame-0 camera frame) as TUM lines 0..n-1.
+std::string tum_from_kitti(const std::string& path, int n) {
+  std::ifstream in(path);
+  std::ostringstream out;
+  out.precision(12);
+  for (int i = 0; i < n; ++i) {
+    Eigen::Matrix3d r;
+    Eigen::Vector3d t;
+    for (int row = 0; row < 3; ++row) in >> r(row, 0) >> r(row, 1) >> r(row, 2) >> t[row];
+    const Eigen::Quaterniond q(r);
+    out << i << " " << t.x() << " " << t.y() << " " << t.z() << " " << q.x() << " " << q.y() << " "
+        << q.z() << " " << q.w() << "\n";
+  }
+  return out.str();
+}
+
+TEST(Kitti, MonoPointsAgreeWithStereoDepthUpToThePosesScale) {
+  UAV_DATA_OR_SKIP(left0, "kitti_seq00/image_0/000000.png");
+  UAV_DATA_OR_SKIP(left1, "kitti_seq00/image_0/000001.png");
+  UAV_DATA_OR_SKIP(right0, "kitti_seq00/image_1/000000.png");
+  UAV_DATA_OR_SKIP(poses, "kitti_seq00/groundtruth/poses_frames0-5.txt");
+  const std::string dir = testing::scratch_dir("kitti_mono");
+  std::ofstream(dir + "/poses.txt") << tum_from_kitti(poses, 2);
+  std::ofstream(dir + "/intrinsics.yaml")
+      << "%YAML:1.0\nfx: 718.856\nfy: 718.856\ncx: 607.1928\ncy: 185.2157\n"
+         "image_width: 1241\nimage_height: 376\n";
+  const auto r =
+      testing::run_cli("mono --calib " + dir + "/intrinsics.yaml --frames " + left0 + " " + left1 +
+                       " --poses " + dir + "/poses.txt --out " + dir + "/out --backend fallback");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const cv::Mat l = read_image_gray(left0);
+  StereoObstacleDetector det(testing::fallback_runtime(), kitti_calibration(l.size()), {});
+  const cv::Mat depth = det.detect(l, read_image_gray(right0)).depth;
+  // Mono points are in frame 1's camera: move them into frame 0's with the pose of frame 1.
+  std::ifstream pin(poses);
+  std::string skip;
+  std::getline(pin, skip);
+  Eigen::Matrix3d rot;
+  Eigen::Vector3d tr;
+  for (int row = 0; row < 3; ++row) pin >> rot(row, 0) >> rot(row, 1) >> rot(row, 2) >> tr[row];
+  std::ifstream csv(dir + "/out/points.csv");
+  std::string line;
+  std::getline(csv, line);  // header
+  std::vector<double> ratio;
+  while (std::getline(csv, line)) {
+    std::stringstream ss(line);
+    std::string src, u, v, x, y, z;
+    std::getline(ss, src, ',');
+    std::getline(ss, u, ',');
+    std::getline(ss, v, ',');
+    std::getline(ss, x, ',');
+    std::getline(ss, y, ',');
+    std::getline(ss, z, ',');
+    const Eigen::Vector3d p = rot * Eigen::Vector3d(std::stod(x), std::stod(y), std::stod(z)) + tr;
+    if (p.z() < 1) continue;
+    const int iu = int(std::lround(718.856 * p.x() / p.z() + 607.1928));
+    const int iv = int(std::lround(718.856 * p.y() / p.z() + 185.2157));
+    if (iu < 0 || iv < 0 || iu >= depth.cols || iv >= depth.rows) continue;
+    const float d = depth.at<float>(iv, iu);
+    if (d > 0) ratio.push_back(p.z() / d);
+  }
+  ASSERT_GT(ratio.size(), 100u);
+  std::sort(ratio.begin(), ratio.end());
+  const double q1 = ratio[ratio.size() / 4], med = ratio[ratio.size() / 2],
+               q3 = ratio[3 * ratio.size() / 4];
+  std::cout << ratio.size() << " points, mono z / stereo z: quartiles " << q1 << " " << med << " "
+            << q3 << "\n";
+  // The two agree on the scene's structure: the ratio is one scale for all points (half the
+  // interquartile range within 8 % of the median; measured 5.6 %: stereo alone is uncertain
+  // by z sigma_d / (fx B) = 2 % at 20 m, and forward motion gives the mono pair little
+  // parallax near the image centre). That scale is not 1 (measured 1.31): the
+  // pose of frame 1 moves 0.86 m, more than these two images' own motion. SOURCE.txt infers
+  // the frame identity and notes that its disparity, too, needed a factor of about 1.2 to
+  // fit the motion.
+  EXPECT_LT(0.5 * (q3 - q1) / med, 0.08);
+  EXPECT_GT(med, 0.8);
+  EXPECT_LT(med, 1.6);
 }
 
 }  // namespace

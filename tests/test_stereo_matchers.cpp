@@ -56,6 +56,16 @@ TEST(StereoMatchersFallback, HybridRecoversLowTextureObstacles) {
   EXPECT_GE(hyb.precision(), 0.85);
 }
 
+/// Obstacle pixels of the rendered left view whose disparity is within 1 px of the truth.
+int obstacle_pixels_right(const StereoResult& r, const synth::SynthStereo& st) {
+  int n = 0;
+  for (int y = 0; y < r.disparity16.rows; ++y)
+    for (int x = 0; x < r.disparity16.cols; ++x)
+      n += st.left.labels.at<int>(y, x) >= 0 &&
+           std::abs(r.disparity16.at<short>(y, x) / 16.0f - st.disparity.at<float>(y, x)) <= 1;
+  return n;
+}
+
 // Low-texture scene 602 at 320x240, and its results under two parameter sets.
 struct TwoRuns {
   synth::SynthStereo st;
@@ -83,15 +93,7 @@ TEST(StereoMatchersFallback, SegmentFillIsOffWithZeroThreshold) {
   const synth::SynthStereo& st = runs.st;
   const StereoResult &a = runs.a, &b = runs.b;
   // On the obstacles' pixels the fill gives many more disparities within 1 px of the truth.
-  auto good = [&](const StereoResult& r) {
-    int n = 0;
-    for (int y = 0; y < r.disparity16.rows; ++y)
-      for (int x = 0; x < r.disparity16.cols; ++x)
-        n += st.left.labels.at<int>(y, x) >= 0 &&
-             std::abs(r.disparity16.at<short>(y, x) / 16.0f - st.disparity.at<float>(y, x)) <= 1;
-    return n;
-  };
-  EXPECT_GT(good(a), 1.1 * good(b));
+  EXPECT_GT(obstacle_pixels_right(a, st), 1.1 * obstacle_pixels_right(b, st));
 }
 
 TEST(StereoMatchersFallback, SiftGivesSparseRowConsistentDisparity) {
@@ -136,7 +138,12 @@ TEST(StereoMatchersFallback, HybridWithoutSiftStillFillsLowTextureSegments) {
   const TwoRuns runs = low_texture_runs(sad, hyb);
   const StereoResult &a = runs.a, &b = runs.b;
   EXPECT_EQ(b.sift_points, 0);
-  EXPECT_GT(cv::countNonZero(a.disparity16 != b.disparity16), 1000);
+  // Against the rendered truth: the segment fill without SIFT gets many more of the
+  // low-texture obstacles' pixels right than SAD alone.
+  const int sad_right = obstacle_pixels_right(a, runs.st),
+            hyb_right = obstacle_pixels_right(b, runs.st);
+  std::cout << "obstacle pixels within 1 px: sad " << sad_right << ", hybrid " << hyb_right << "\n";
+  EXPECT_GT(hyb_right, 1.25 * sad_right);  // measured 11784 against 8247
 }
 
 TEST(StereoMatchersFallback, SiftHoleFillIsOptInAndFillsHoles) {
@@ -148,7 +155,21 @@ TEST(StereoMatchersFallback, SiftHoleFillIsOptInAndFillsHoles) {
   const TwoRuns runs = low_texture_runs(plain, holes);
   const StereoResult &a = runs.a, &b = runs.b;
   ASSERT_GT(b.sift_points, 0);
-  EXPECT_GT(cv::countNonZero(b.disparity16 >= 0), cv::countNonZero(a.disparity16 >= 0) + 200);
+  // The pixels the hole fill adds, scored against the rendered truth.
+  const synth::SynthStereo& st = runs.st;
+  int added = 0, added_right = 0;
+  for (int y = 0; y < a.disparity16.rows; ++y)
+    for (int x = 0; x < a.disparity16.cols; ++x) {
+      if (a.disparity16.at<short>(y, x) >= 0 || b.disparity16.at<short>(y, x) < 0) continue;
+      ++added;
+      added_right +=
+          std::abs(b.disparity16.at<short>(y, x) / 16.0f - st.disparity.at<float>(y, x)) <= 1;
+    }
+  std::cout << "hole fill: " << added << " pixels added, " << added_right << " within 1 px\n";
+  // About half of them are right (1000 of 1961): the fill is opt-in because it also fills
+  // occlusion strips with the nearer object's plane.
+  EXPECT_GT(added, 200);
+  EXPECT_GT(added_right, 0.4 * added);
 }
 
 }  // namespace

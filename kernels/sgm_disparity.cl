@@ -177,8 +177,7 @@ inline void sort2(short* a, short* b) {
 }
 
 /// 3x3 median (the twin's exchange network; border pixels copied).
-__kernel void sgm_disparity_median(__global const short* src, int w, int h,
-                                   __global short* dst) {
+__kernel void sgm_disparity_median(__global const short* src, int w, int h, __global short* dst) {
   const int x = get_global_id(0), y = get_global_id(1);
   if (x >= w || y >= h) return;
   if (x == 0 || y == 0 || x == w - 1 || y == h - 1) {
@@ -267,21 +266,21 @@ inline ushort path_step(__global const ushort* prev, ushort mprev, __global cons
 
 __kernel void sgm_disparity_aggregate_rows(__global const ulong* cl, __global const ulong* cr,
                                            __global const uchar* img, int w, int h, int paths,
-                                           int p1, int p2, int p2_edge,
-                                           __global ushort* sums_fw, __global ushort* sums_bw,
-                                           __global ushort* scratch, __global ulong* revs) {
+                                           int p1, int p2, int p2_edge, __global ushort* sums_fw,
+                                           __global ushort* sums_bw, __global ushort* scratch,
+                                           __global ulong* revs) {
   const int part = get_global_id(0);
   if (part > 1) return;
   const int forward = part == 0, sx = forward ? 1 : -1, npath = paths == 8 ? 4 : 2;
   __global ushort* sums = forward ? sums_fw : sums_bw;
   // Scratch of this half: cost row, line slots (2), then 2 row buffers per vertical path.
   const size_t row_buf = (size_t)2 * (w + 2) * DS;
-  __global ushort* base = scratch + (size_t)part * ((size_t)w * DP + 2 * DS + 3 * row_buf +
-                                                    (size_t)3 * 2 * (w + 2));
+  __global ushort* base =
+      scratch + (size_t)part * ((size_t)w * DP + 2 * DS + 3 * row_buf + (size_t)3 * 2 * (w + 2));
   __global ushort* cost = base;
   __global ushort* line = cost + (size_t)w * DP;
-  __global ushort* rows = line + 2 * DS;                 // vert, diag a, diag b
-  __global ushort* mins = rows + 3 * row_buf;            // [path][b][x + 1]
+  __global ushort* rows = line + 2 * DS;       // vert, diag a, diag b
+  __global ushort* mins = rows + 3 * row_buf;  // [path][b][x + 1]
   __global ulong* rev = revs + (size_t)part * (w + DP);
   for (size_t i = 0; i < 2 * DS; ++i) line[i] = BIG;
   for (int v = 0; v < 3; ++v)
@@ -309,9 +308,11 @@ __kernel void sgm_disparity_aggregate_rows(__global const ulong* cl, __global co
       for (int j = 0; j < DP / 8; ++j) {
         const ushort8 pc = convert_ushort8(popcount(c ^ *(__global const ulong8_u*)(r + j * 8)));
         const ushort8 k = (ushort8)(0, 1, 2, 3, 4, 5, 6, 7) + (ushort8)((ushort)(j * 8));
-        const ushort8 valid = as_ushort8((k >= (ushort8)((ushort)lo)) & (k <= (ushort8)((ushort)hi)));
+        const ushort8 valid =
+            as_ushort8((k >= (ushort8)((ushort)lo)) & (k <= (ushort8)((ushort)hi)));
         const ushort8 pad = as_ushort8(k >= (ushort8)((ushort)DISP));
-        *(__global ushort8_u*)(o + j * 8) = ((pc & valid) | ((ushort8)(INVALID_COST) & ~valid)) & ~pad;
+        *(__global ushort8_u*)(o + j * 8) =
+            ((pc & valid) | ((ushort8)(INVALID_COST) & ~valid)) & ~pad;
       }
     }
     const int prev = cur ^ 1;
@@ -332,9 +333,9 @@ __kernel void sgm_disparity_aggregate_rows(__global const ulong* cl, __global co
       for (int v = 0; v < npath - 1; ++v) {
         __global ushort* rb = rows + v * row_buf;
         __global ushort* mv = mins + (size_t)v * 2 * (w + 2);
-        mv[cur * (w + 2) + x + 1] = path_step(
-            SLOT(rb, prev, xs[v]), mv[prev * (w + 2) + xs[v] + 1], cx, (ushort)p1,
-            (ushort)p2_effective(p1, p2, p2_edge, g, gs[v]), SLOT(rb, cur, x), acc, 0);
+        mv[cur * (w + 2) + x + 1] =
+            path_step(SLOT(rb, prev, xs[v]), mv[prev * (w + 2) + xs[v] + 1], cx, (ushort)p1,
+                      (ushort)p2_effective(p1, p2, p2_edge, g, gs[v]), SLOT(rb, cur, x), acc, 0);
       }
       lcur ^= 1;
     }
@@ -343,10 +344,9 @@ __kernel void sgm_disparity_aggregate_rows(__global const ulong* cl, __global co
 }
 
 /// Select, right view and left-right check of row y (the twin's row order and rules).
-__kernel void sgm_disparity_select_rows(__global const ushort* fw, __global const ushort* bw,
-                                        int w, int h, int uniqueness, int subpixel,
-                                        int lr_max_diff, __global ushort* scratch,
-                                        __global short* raw) {
+__kernel void sgm_disparity_select_rows(__global const ushort* fw, __global const ushort* bw, int w,
+                                        int h, int uniqueness, int subpixel, int lr_max_diff,
+                                        __global ushort* scratch, __global short* raw) {
   const int y = get_global_id(0);
   if (y >= h) return;
   // Row scratch: masked sums (W x DP), right minima and lanes (W + DP each), best (W).
@@ -374,8 +374,10 @@ __kernel void sgm_disparity_select_rows(__global const ushort* fw, __global cons
     ushort16 vm = none;
     for (int j = 0; j < NV; ++j) {
       const ushort16 idx = lane_idx + (ushort16)((ushort)(j * 16));
-      const ushort16 keep = as_ushort16((idx >= (ushort16)((ushort)lo)) & (idx <= (ushort16)((ushort)hi)));
-      const ushort16 v = ((LD16((fw + at) + j * 16) + LD16((bw + at) + j * 16)) & keep) | (none & ~keep);
+      const ushort16 keep =
+          as_ushort16((idx >= (ushort16)((ushort)lo)) & (idx <= (ushort16)((ushort)hi)));
+      const ushort16 v =
+          ((LD16((fw + at) + j * 16) + LD16((bw + at) + j * 16)) & keep) | (none & ~keep);
       ST16(v, s + j * 16);
       vm = min(vm, v);
     }
@@ -418,8 +420,7 @@ __kernel void sgm_disparity_select_rows(__global const ushort* fw, __global cons
         const int q = w - 1 - x + j * 16;
         const ushort16 v = LD16((s) + j * 16), c = LD16(rmin + q), ck = LD16(rlane + q);
         const ushort16 idx = lane_idx + (ushort16)((ushort)(j * 16));
-        const ushort16 better =
-            as_ushort16(v < c) | (as_ushort16(v == c) & as_ushort16(idx < ck));
+        const ushort16 better = as_ushort16(v < c) | (as_ushort16(v == c) & as_ushort16(idx < ck));
         ST16((v & better) | (c & ~better), rmin + q);
         ST16((idx & better) | (ck & ~better), rlane + q);
       }

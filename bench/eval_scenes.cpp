@@ -119,18 +119,6 @@ struct SetResult {
   double seconds = 0;
 };
 
-// Rendered truth disparity as the pipeline takes it: CV_16SC1 x16, invalid -16.
-cv::Mat disparity16_of(const cv::Mat& disparity) {
-  cv::Mat d16(disparity.size(), CV_16SC1);
-  for (int y = 0; y < disparity.rows; ++y) {
-    const float* d = disparity.ptr<float>(y);
-    short* o = d16.ptr<short>(y);
-    for (int x = 0; x < disparity.cols; ++x)
-      o[x] = d[x] > 0 ? cv::saturate_cast<short>(std::lround(16.0 * d[x])) : short(-16);
-  }
-  return d16;
-}
-
 StereoParams params_for(StereoMatcher m) {
   StereoParams p;
   p.matcher = m;
@@ -164,7 +152,7 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
         synth::render_stereo(scene, rig, bench::scene_render_options(seed));
     const std::array<StereoResult, 3> results = {
         sgm.detect(st.left.image, st.right.image), sad.detect(st.left.image, st.right.image),
-        sgm.detect_from_disparity(disparity16_of(st.disparity), st.left.image)};
+        sgm.detect_from_disparity(testing::truth_disparity16(st.disparity), st.left.image)};
     const StereoResult& gt = results[kTruth];
     if (!opt.dump.empty()) {
       const std::string d = opt.dump + "/" + kind.name + "_" + std::to_string(width) + "_" +

@@ -11,6 +11,7 @@
 
 #include "parallel.hpp"
 #include "row_clones.hpp"
+#include "subpixel.hpp"
 
 namespace uav::fallback {
 
@@ -207,14 +208,6 @@ class Matcher {
     const int disp16 = (g_.dmax - jb) * 16;
     if (!p_.subpixel || jb == 0 || jb == d_ - 1) return short(disp16);
     return short(disp16 + subpixel_offset(cost_[jb + 1], best, cost_[jb - 1]));
-  }
-
-  /// Stage sub-pixel: the parabola's vertex x16, rounded half away from zero.
-  static int subpixel_offset(std::int64_t cm, std::int64_t c0, std::int64_t cp) {
-    const std::int64_t n = 16 * (cm - cp), q = 2 * (cm + cp - 2 * c0);
-    if (q <= 0) return 0;
-    const std::int64_t a = (2 * std::abs(n) + q) / (2 * q);
-    return int(n < 0 ? -a : a);
   }
 
   static CostT mask(bool b) { return CostT(CostT(0) - CostT(b)); }

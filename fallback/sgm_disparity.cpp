@@ -15,6 +15,7 @@
 
 #include "fallback/parallel.hpp"
 #include "fallback/simd_clones.hpp"
+#include "fallback/subpixel.hpp"
 
 // The vector helpers below are internal (inlined, anonymous namespace): no ABI crosses them.
 #pragma GCC diagnostic ignored "-Wpsabi"
@@ -284,14 +285,6 @@ UAV_SGM_CLONES void sgm_disparity_aggregate(const cv::Mat& left, const std::uint
     meeting.meet(y, row_sums.data(), row_sums.size());
     cur ^= 1;
   }
-}
-
-/// Sub-pixel offset x16 of the parabola through (cm, c0, cp), rounded half away from zero.
-int subpixel_offset(int cm, int c0, int cp) {
-  const int n = 16 * (cm - cp), q = 2 * (cm + cp - 2 * c0);
-  if (q <= 0) return 0;
-  const int a = (2 * std::abs(n) + q) / (2 * q);
-  return n < 0 ? -a : a;
 }
 
 inline void sort2(s16& a, s16& b) {

@@ -22,17 +22,6 @@ struct SceneRun {
   BandScore ceiling;  ///< both bands from the rendered (true) disparity through the pipeline
 };
 
-/// The rendered disparity (px, 0 = none) as the detector's x16 input (-16 = invalid).
-cv::Mat true_disparity16(const cv::Mat& px) {
-  cv::Mat d16(px.size(), CV_16SC1);
-  for (int y = 0; y < px.rows; ++y)
-    for (int x = 0; x < px.cols; ++x) {
-      const float d = px.at<float>(y, x);
-      d16.at<short>(y, x) = d > 0 ? cv::saturate_cast<short>(std::lround(16.0 * d)) : short(-16);
-    }
-  return d16;
-}
-
 // Renders `scenes` random scenes and scores the detector per band, and the same pipeline on
 // the true disparity (the ceiling a matcher can reach with this extraction).
 SceneRun run_scenes(Runtime& rt, int scenes, bool low_texture, unsigned seed0) {
@@ -41,7 +30,8 @@ SceneRun run_scenes(Runtime& rt, int scenes, bool low_texture, unsigned seed0) {
   SceneRun run;
   testing::for_each_scene(scenes, low_texture, seed0, [&](unsigned, const synth::SynthStereo& st) {
     StereoResult r = det.detect(st.left.image, st.right.image);
-    StereoResult c = det.detect_from_disparity(true_disparity16(st.disparity), st.left.image);
+    StereoResult c =
+        det.detect_from_disparity(testing::truth_disparity16(st.disparity), st.left.image);
     for (std::size_t b = 0; b < r.bands.size(); ++b) {
       auto truth = testing::band_truth(st.left, r.bands[b].max_distance_m, r.bands[b].min_area_px);
       BandScore s = testing::score_band(r.bands[b], truth);

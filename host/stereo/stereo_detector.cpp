@@ -178,12 +178,10 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
       stereo::fill_low_texture_segments(rt_, r.disparity16, r.rectified_left, r.rectified_right, {},
                                         sp.min_disparity, sp.num_disparities, fp);
     }
-    stereo::remove_speckles(
-        r.disparity16,
-        params_.speckle_max_px < 0 ? stereo::auto_speckle_px(rig_.size) : params_.speckle_max_px,
-        short((sp.min_disparity - 1) * 16));
   } else if (params_.matcher != StereoMatcher::Sift) {
     sad_disparity(rt_, r.rectified_left, r.rectified_right, r.disparity16, sp);
+  }
+  if (params_.matcher != StereoMatcher::Sift) {
     stereo::remove_speckles(
         r.disparity16,
         params_.speckle_max_px < 0 ? stereo::auto_speckle_px(rig_.size) : params_.speckle_max_px,

@@ -1,5 +1,6 @@
 // Stereo scoring against synthetic ground truth.
 #include "support/stereo_scoring.hpp"
+#include <cmath>
 
 #include <algorithm>
 #include <map>
@@ -117,6 +118,17 @@ void for_each_scene(int scenes, bool low_texture, unsigned seed0,
     const unsigned seed = seed0 + unsigned(i);
     visit(seed, synth::render_stereo(synth::random_scene(seed, so), cam, ro));
   }
+}
+
+cv::Mat truth_disparity16(const cv::Mat& disparity_px) {
+  cv::Mat d16(disparity_px.size(), CV_16SC1);
+  for (int y = 0; y < disparity_px.rows; ++y) {
+    const float* d = disparity_px.ptr<float>(y);
+    short* o = d16.ptr<short>(y);
+    for (int x = 0; x < disparity_px.cols; ++x)
+      o[x] = d[x] > 0 ? cv::saturate_cast<short>(std::lround(16.0 * d[x])) : short(-16);
+  }
+  return d16;
 }
 
 }  // namespace uav::testing

@@ -45,6 +45,10 @@ std::vector<int> match_band(const BandResult& band, const std::vector<BandTruth>
 BandScore score_band(const BandResult& band, const std::vector<BandTruth>& truth,
                      double min_iou = 0.3);
 
+/// A rendered disparity (CV_32FC1 px, 0 = none) as the detector's input: CV_16SC1 x16,
+/// invalid -16 (StereoObstacleDetector::detect_from_disparity).
+cv::Mat truth_disparity16(const cv::Mat& disparity_px);
+
 /// IoU of two boxes.
 double iou(const cv::Rect& a, const cv::Rect& b);
 

@@ -39,6 +39,7 @@ struct Options {
   int diagnose = 0;
   bool diagnose_sgm = false;  ///< --diagnose-sgm 1: notes name the sgm row's false boxes
   std::string dump;  ///< --dump DIR: each scene's sgm result files (overlay, disparity, ...)
+  bool sgm_fill = true;  ///< --sgm-fill 0: the sgm row without the segment fill
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -81,6 +82,8 @@ Options parse(int argc, char** argv) {
       for (const auto& s : split(value)) o.baselines.push_back(std::atof(s.c_str()));
     } else if (flag == "--diagnose-sgm") {
       o.diagnose_sgm = std::atoi(value.c_str()) != 0;
+    } else if (flag == "--sgm-fill") {
+      o.sgm_fill = std::atoi(value.c_str()) != 0;
     } else if (flag == "--dump") {
       o.dump = value;
     } else if (flag == "--diagnose") {
@@ -142,7 +145,9 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
   const synth::SynthCamera rig = bench::scene_rig(width, baseline);
   const StereoCalibration calib = synth::rectified_calibration(rig);
   Runtime& rt = testing::fallback_runtime();
-  StereoObstacleDetector sgm(rt, calib, params_for(StereoMatcher::Sgm));
+  StereoParams sgm_params = params_for(StereoMatcher::Sgm);
+  sgm_params.sgm_segment_fill = opt.sgm_fill;
+  StereoObstacleDetector sgm(rt, calib, sgm_params);
   StereoObstacleDetector sad(rt, calib, params_for(StereoMatcher::Sad));
   out.num_disparities = sgm.disparity_range().num_disparities;
   for (int i = 0; i < opt.scenes; ++i) {
@@ -193,6 +198,11 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
         std::vector<bool> hit(results[0].bands[b].obstacles.size(), false);
         for (int d : by_sgm)
           if (d >= 0) hit[std::size_t(d)] = true;
+        for (std::size_t t = 0; t < truth.size(); ++t)
+          if (by_sgm[t] < 0 && by_gt[t] >= 0)
+            note(out, opt, seed, results[0].bands[b],
+                 "sgm misses (GT disparity finds) " +
+                     bench::diagnose_loss(scene, st.left, results[0], b, truth, t).text);
         for (std::size_t d = 0; d < hit.size(); ++d)
           if (!hit[d])
             note(out, opt, seed, results[0].bands[b],

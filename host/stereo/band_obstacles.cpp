@@ -17,6 +17,7 @@ struct Part {
   cv::Rect box;  // bounding box of the part's pixels (inside roi)
   double median_z = 0;
   int area = 0;
+  int surface = 0;  // the surface label most of its pixels carry (0 = none or unknown)
 };
 
 double percentile(std::vector<float>& v, double q) {
@@ -82,6 +83,34 @@ int box_gap(const cv::Rect& a, const cv::Rect& b) {
   const int gx = std::max({0, b.x - (a.x + a.width), a.x - (b.x + b.width)});
   const int gy = std::max({0, b.y - (a.y + a.height), a.y - (b.y + b.height)});
   return std::max(gx, gy);
+}
+
+// The surface label most of the part's labelled pixels carry, when it holds at least half.
+int majority_surface(const Part& part, const cv::Mat& surfaces) {
+  if (surfaces.empty()) return 0;
+  std::vector<std::pair<int, int>> counts;  // label, count (few labels per part)
+  int total = 0;
+  const cv::Rect& box = part.box;
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    const uchar* m = part.mask.ptr<uchar>(y - part.roi.y);
+    const int* l = surfaces.ptr<int>(y);
+    for (int x = box.x; x < box.x + box.width; ++x) {
+      if (!m[x - part.roi.x] || !l[x]) continue;
+      ++total;
+      auto it = std::find_if(counts.begin(), counts.end(),
+                             [&](const std::pair<int, int>& c) { return c.first == l[x]; });
+      if (it == counts.end())
+        counts.push_back({l[x], 1});
+      else
+        ++it->second;
+    }
+  }
+  if (counts.empty()) return 0;
+  const auto best = *std::max_element(
+      counts.begin(), counts.end(), [](const std::pair<int, int>& a, const std::pair<int, int>& b) {
+        return a.second < b.second;
+      });
+  return 2 * best.second >= total ? best.first : 0;
 }
 
 }  // namespace
@@ -193,7 +222,8 @@ int depth_segments(const cv::Mat& region, const cv::Mat& depth, const cv::Rect& 
 
 std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& depth,
                                            const cv::Mat& full_depth, const Pinhole& cam,
-                                           const BandObstacleParams& p, cv::Mat& kept) {
+                                           const BandObstacleParams& p, cv::Mat& kept,
+                                           const cv::Mat& surfaces) {
   kept = cv::Mat::zeros(mask.size(), CV_8UC1);
   // Scratch reused between frames (large buffers would otherwise cost page faults each call).
   thread_local cv::Mat labels, region, seg;
@@ -247,6 +277,7 @@ std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& d
       if (zs.empty()) continue;
       part.median_z = percentile(zs, 0.5);
       part.area = cv::countNonZero(local);
+      part.surface = majority_surface(part, surfaces);
       parts.push_back(std::move(part));
     }
   }
@@ -256,11 +287,17 @@ std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& d
     for (std::size_t a = 0; a < parts.size() && !merged; ++a)
       for (std::size_t b = a + 1; b < parts.size() && !merged; ++b) {
         const double za = parts[a].median_z, zb = parts[b].median_z;
-        if (std::max(za, zb) > std::min(za, zb) * (1.0 + p.split_ratio)) continue;
         const double gap_px = cam.fx * p.merge_gap_m / std::min(za, zb);
-        if (box_gap(parts[a].box, parts[b].box) > gap_px &&
-            !occluded_between(parts[a].box, parts[b].box, full_depth, std::min(za, zb)))
-          continue;
+        const int gap = box_gap(parts[a].box, parts[b].box);
+        const bool one_surface = parts[a].surface && parts[a].surface == parts[b].surface &&
+                                 gap <= 3 * gap_px &&
+                                 std::max(za, zb) <= std::min(za, zb) * (1.0 + 2 * p.split_ratio);
+        if (!one_surface) {
+          if (std::max(za, zb) > std::min(za, zb) * (1.0 + p.split_ratio)) continue;
+          if (gap > gap_px &&
+              !occluded_between(parts[a].box, parts[b].box, full_depth, std::min(za, zb)))
+            continue;
+        }
         const cv::Rect roi = parts[a].roi | parts[b].roi;
         parts[a].mask = merged_mask(parts[a], parts[b], roi);
         parts[a].roi = roi;
@@ -268,6 +305,8 @@ std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& d
         parts[a].area += parts[b].area;
         auto zs = depths_in(parts[a], depth, z_max);
         parts[a].median_z = percentile(zs, 0.5);
+        if (parts[a].surface != parts[b].surface)
+          parts[a].surface = majority_surface(parts[a], surfaces);
         parts.erase(parts.begin() + b);
         merged = true;
       }
@@ -313,6 +352,15 @@ std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& d
   });
   for (std::size_t i = 0; i < out.size(); ++i) out[i].id = int(i) + 1;
   return out;
+}
+
+cv::Mat surface_labels(const cv::Mat& depth, double step) {
+  const cv::Rect all(0, 0, depth.cols, depth.rows);
+  cv::Mat region = depth > 0, labels;
+  std::vector<int> parent;
+  depth_segments(region, depth, all, all, step, std::numeric_limits<float>::infinity(), labels,
+                 parent);
+  return labels;
 }
 
 }  // namespace uav::stereo

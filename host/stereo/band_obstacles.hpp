@@ -26,9 +26,20 @@ inline double min_area_px_at(double area_m2, const Pinhole& cam, double z_m) {
 /// ground already removed). `full_depth` is the whole depth map (any distance): parts of one
 /// obstacle separated by a nearer occluder are merged. `kept` receives the mask of the
 /// reported obstacles only.
+///
+/// `surfaces` (CV_32SC1, optional) labels the depth-continuous surfaces of the whole frame
+/// (surface_labels): two parts of one layer whose pixels lie mostly on the same surface are
+/// one obstacle cut by the band's edge or by matching noise, and merge when their boxes are
+/// near (within three merge gaps).
 std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& depth,
                                            const cv::Mat& full_depth, const Pinhole& cam,
-                                           const BandObstacleParams& p, cv::Mat& kept);
+                                           const BandObstacleParams& p, cv::Mat& kept,
+                                           const cv::Mat& surfaces = cv::Mat());
+
+/// Depth-continuous surfaces of a depth map (CV_32FC1 m, 0 = invalid, ground removed), at
+/// any distance: 4-neighbours join when their depths differ by at most `step` (relative).
+/// CV_32SC1 labels 1.., 0 where there is no depth.
+cv::Mat surface_labels(const cv::Mat& depth, double step = 0.04);
 
 /// Depth ranges [lo, hi) that split a set of depths into layers: modes of the log-depth
 /// histogram separated by more than `split_ratio` with a clear valley between them.

@@ -318,6 +318,7 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms) {
   // Bands are independent: one task each (the pool's threads and this one), obstacles then
   // feasible regions. Stage times split the wall time where the last band's obstacles ended.
   const int nb = int(bands.size());
+  const cv::Mat surfaces = stereo::surface_labels(obstacle_depth);
   std::vector<Clock::time_point> obstacles_done(bands.size(), t);
   fallback::parallel_bands(nb, nb, [&](int b0, int b1) {
     for (int b = b0; b < b1; ++b) {
@@ -329,7 +330,7 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms) {
       op.min_area_px = band.min_area_px;
       op.split_ratio = params_.depth_split_ratio;
       band.obstacles =
-          stereo::band_obstacles(masks[b], obstacle_depth, r.depth, cam, op, band.mask);
+          stereo::band_obstacles(masks[b], obstacle_depth, r.depth, cam, op, band.mask, surfaces);
       obstacles_done[std::size_t(b)] = Clock::now();
       const double need =
           stereo::clearance_px(cam, params_.uav_diameter_m, params_.margin_m, band.max_distance_m);

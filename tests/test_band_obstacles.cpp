@@ -1,0 +1,78 @@
+// stereo::surface_labels and band_obstacles' merging of fragments that lie on one surface.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "stereo/band_obstacles.hpp"
+
+namespace uav {
+namespace {
+
+// A 200x160 depth map, 0 outside columns [x0, x1): depth(x) from f.
+template <typename F>
+cv::Mat columns_depth(int x0, int x1, F f) {
+  cv::Mat z(160, 200, CV_32FC1, cv::Scalar(0));
+  for (int y = 20; y < 140; ++y)
+    for (int x = x0; x < x1; ++x) z.at<float>(y, x) = float(f(x));
+  return z;
+}
+
+TEST(SurfaceLabels, RampIsOneSurfaceAndAJumpSplitsIt) {
+  const cv::Mat ramp = columns_depth(20, 180, [](int x) { return 2.0 + 0.01 * x; });
+  cv::Mat l = stereo::surface_labels(ramp);
+  EXPECT_EQ(l.at<int>(80, 20), l.at<int>(80, 179));
+  EXPECT_GT(l.at<int>(80, 20), 0);
+  EXPECT_EQ(l.at<int>(10, 100), 0);  // no depth: no surface
+  const cv::Mat step = columns_depth(20, 180, [](int x) { return x < 100 ? 2.0 : 2.5; });
+  l = stereo::surface_labels(step);
+  EXPECT_NE(l.at<int>(80, 99), l.at<int>(80, 100));
+  EXPECT_GT(l.at<int>(80, 99), 0);
+  EXPECT_GT(l.at<int>(80, 100), 0);
+}
+
+// A face whose middle lies beyond the band (a corner pointing away, 4.2 m at its ends, 4.8 m
+// in the middle): the band sees two blobs 60 px apart with the farther middle between them.
+// Without the surfaces they stay two obstacles (the gap is three merge gaps and shows
+// something farther, not an occluder); on one surface they are one obstacle.
+TEST(BandObstacles, FragmentsOfOneSurfaceCutByTheBandMerge) {
+  const cv::Mat z =
+      columns_depth(40, 160, [](int x) { return 4.8 - 0.6 * std::abs(x - 100) / 60.0; });
+  stereo::BandObstacleParams p;
+  p.band_m = 4.5;
+  p.min_area_px = 100;
+  stereo::Pinhole cam;
+  cam.fx = cam.fy = 600;
+  cam.cx = 100;
+  cam.cy = 80;
+  cv::Mat band = (z > 0) & (z < p.band_m), kept;
+  cv::Mat in_band = z.clone();
+  in_band.setTo(0, ~band);
+  const auto apart = stereo::band_obstacles(band, in_band, z, cam, p, kept);
+  ASSERT_EQ(apart.size(), 2u);
+  const auto joined =
+      stereo::band_obstacles(band, in_band, z, cam, p, kept, stereo::surface_labels(z));
+  ASSERT_EQ(joined.size(), 1u);
+  EXPECT_LE(joined[0].bbox_px.x, 41);
+  EXPECT_GE(joined[0].bbox_px.x + joined[0].bbox_px.width, 159);
+}
+
+// Two faces at the same depth but on different surfaces (a gap showing the far wall between
+// them) stay apart even with the surfaces given.
+TEST(BandObstacles, SameDepthOnTwoSurfacesStaysApart) {
+  const cv::Mat z = columns_depth(40, 160, [](int x) { return x < 70 || x >= 130 ? 4.3 : 9.0; });
+  stereo::BandObstacleParams p;
+  p.band_m = 4.5;
+  p.min_area_px = 100;
+  stereo::Pinhole cam;
+  cam.fx = cam.fy = 600;
+  cam.cx = 100;
+  cam.cy = 80;
+  cv::Mat band = (z > 0) & (z < p.band_m), kept;
+  cv::Mat in_band = z.clone();
+  in_band.setTo(0, ~band);
+  EXPECT_EQ(
+      stereo::band_obstacles(band, in_band, z, cam, p, kept, stereo::surface_labels(z)).size(), 2u);
+}
+
+}  // namespace
+}  // namespace uav

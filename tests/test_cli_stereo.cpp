@@ -5,7 +5,11 @@
 
 #include <filesystem>
 
+#include <fstream>
+#include <opencv2/core.hpp>
+
 #include "support/cli_runner.hpp"
+#include "support/json_files.hpp"
 
 namespace uav {
 namespace {
@@ -39,6 +43,44 @@ TEST_F(CliStereo, WritesEveryOutputAndFollowsTheContract) {
       << report;
 }
 
+// A UAV wider than the view at every band is not a usage error: each band reads blocked,
+// with one warning naming the size.
+TEST_F(CliStereo, UavWiderThanTheViewReadsBlocked) {
+  const std::string out = testing::scratch_dir("cli_stereo_wide_uav");
+  auto r =
+      run_cli("stereo --calib " + scene_ + "/calib.yaml --left " + scene_ + "/left.png --right " +
+              scene_ + "/right.png --uav-diameter 9 --backend " + "fallback --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("read blocked"), std::string::npos) << r.output;
+  const auto j = testing::read_json(out + "/result.json");
+  ASSERT_FALSE(j["bands"].empty());
+  for (const auto& b : j["bands"]) EXPECT_TRUE(b["blocked"].get<bool>()) << b.dump();
+}
+
+// A calibration without an image size takes the frames'; one whose size differs from the
+// frames' is an error naming both.
+TEST_F(CliStereo, ImageSizeComesFromTheFramesWhenTheCalibrationHasNone) {
+  const std::string out = testing::scratch_dir("cli_stereo_sizeless");
+  const cv::FileStorage in(scene_ + "/calib.yaml", cv::FileStorage::READ);
+  const double fx = in["fx"], cx = in["cx"], cy = in["cy"], b = in["baseline"];
+  ASSERT_GT(fx, 0);
+  for (const std::string size : {"", "image_width: 640\nimage_height: 480\n"}) {
+    std::ofstream(out + "/calib.yaml") << "%YAML:1.0\nfx: " << fx << "\ncx: " << cx
+                                       << "\ncy: " << cy << "\nbaseline: " << b << "\n"
+                                       << size;
+    auto r =
+        run_cli("stereo --calib " + out + "/calib.yaml --left " + scene_ + "/left.png --right " +
+                scene_ + "/right.png --backend fallback --out " + out + "/o");
+    if (size.empty()) {
+      EXPECT_EQ(r.exit_code, 0) << r.output;
+      EXPECT_TRUE(fs::exists(out + "/o/result.json"));
+    } else {
+      EXPECT_EQ(r.exit_code, 1) << r.output;
+      EXPECT_NE(r.output.find("image size 640x480 but"), std::string::npos) << r.output;
+    }
+  }
+}
+
 TEST_F(CliStereo, DepthInputRunsTheRestOfThePipeline) {
   const std::string out = testing::scratch_dir("cli_stereo_depth");
   auto r = run_cli("stereo --calib " + scene_ + "/calib.yaml --depth-in " + scene_ +
@@ -64,7 +106,6 @@ TEST_F(CliStereo, BadInputIsAClearErrorWithoutPartialOutput) {
       {c + pair + " --bands -1", 2, "bands"},
       {c + pair + " --bands 4.5,2", 2, "ascending"},
       {c + pair + " --bands two", 2, "--bands"},
-      {c + pair + " --uav-diameter 9", 1, "uav-diameter"},  // too big for this calibration
       {c + pair + " --block-size 8", 2, "block"},
       {c + pair + " --num-disparities 300", 2, "num_disparities"},
       {c + pair + " --lr-check maybe", 2, "--lr-check"},

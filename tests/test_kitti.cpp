@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "support/cli_runner.hpp"
+#include "support/json_files.hpp"
 #include "support/stereo_scoring.hpp"
 #include "support/test_support.hpp"
 #include "uav/calibration.hpp"
@@ -93,6 +94,23 @@ std::string tum_from_kitti(const std::string& path, int n) {
         << q.z() << " " << q.w() << "\n";
   }
   return out.str();
+}
+
+// The rectified rig written as the help says, "fx cx cy baseline" without an image size: the
+// size comes from the frames (1241x376), and the pair runs through `uavision stereo`.
+TEST(Kitti, SizelessRectifiedCalibrationTakesTheFramesSize) {
+  UAV_DATA_OR_SKIP(left, "kitti_seq00/image_0/000000.png");
+  UAV_DATA_OR_SKIP(right, "kitti_seq00/image_1/000000.png");
+  const std::string dir = testing::scratch_dir("kitti_sizeless");
+  std::ofstream(dir + "/calib.yaml")
+      << "%YAML:1.0\nfx: 718.856\ncx: 607.1928\ncy: 185.2157\nbaseline: 0.5372\n";
+  const auto r =
+      testing::run_cli("stereo --calib " + dir + "/calib.yaml --left " + left + " --right " +
+                       right + " --out " + dir + "/out --backend fallback");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = testing::read_json(dir + "/out/result.json");
+  EXPECT_EQ(j["image_size"][0], 1241);
+  EXPECT_EQ(j["image_size"][1], 376);
 }
 
 TEST(Kitti, MonoPointsAgreeWithStereoDepthUpToThePosesScale) {

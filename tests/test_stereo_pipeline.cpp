@@ -146,9 +146,6 @@ TEST(StereoPipelineFallback, RejectsBadParameters) {
   p.bands_m = {4.5, 2.0};
   EXPECT_EQ(code(p), ErrorCode::InvalidArgument);
   p = {};
-  p.uav_diameter_m = 5.0;  // needs more than the view at 2 m
-  EXPECT_EQ(code(p), ErrorCode::InvalidArgument);
-  p = {};
   p.uav_diameter_m = 0;
   EXPECT_EQ(code(p), ErrorCode::InvalidArgument);
   StereoObstacleDetector det(testing::fallback_runtime(), calib, {});

@@ -125,7 +125,15 @@ void check_args(const StereoArgs& a) {
 
 int run(const StereoArgs& a) {
   StereoParams p = a.tuning.params();
-  StereoCalibration calib = read_stereo_calibration(a.calib, a.calib_right);
+  // The first input image gives the image size where the calibration has none.
+  const std::string first = !a.left.empty() ? a.left
+                            : !a.left_dir.empty()
+                                ? image_files(a.left_dir, "--left-dir").front().string()
+                            : !a.disparity_in.empty() ? a.disparity_in
+                                                      : a.depth_in;
+  const cv::Mat first_image = first == a.depth_in ? read_depth_image(first) : read_image_raw(first);
+  const StereoCalibration calib =
+      with_image_size(read_stereo_calibration(a.calib, a.calib_right), first_image.size(), first);
   auto rt = a.flags.make_runtime();
   StereoObstacleDetector det(*rt, calib, p);
   ensure_output_dir(a.out);

@@ -122,4 +122,19 @@ CameraIntrinsics read_camera_intrinsics(const std::string& path) {
   return c;
 }
 
+StereoCalibration with_image_size(StereoCalibration c, cv::Size frame,
+                                  const std::string& frame_name) {
+  auto sz = [](cv::Size s) { return std::to_string(s.width) + "x" + std::to_string(s.height); };
+  if (frame.width <= 0 || frame.height <= 0)
+    throw Error(ErrorCode::InvalidArgument, frame_name + ": empty image, no size for " + c.source);
+  for (CameraIntrinsics* cam : {&c.left, &c.right}) {
+    if (cam->image_size.empty())
+      cam->image_size = frame;
+    else if (cam->image_size != frame)
+      throw Error(ErrorCode::InvalidArgument, c.source + ": image size " + sz(cam->image_size) +
+                                                  " but " + frame_name + " is " + sz(frame));
+  }
+  return c;
+}
+
 }  // namespace uav

@@ -72,14 +72,24 @@ void validate(const StereoParams& p, const RectifiedStereo& rig) {
     bad("num_disparities: " + std::to_string(p.sad.num_disparities) + " disparities from " +
         std::to_string(p.sad.min_disparity) + " reach past the " + std::to_string(rig.size.width) +
         " px wide image");
-  // The UAV must fit in the view at the nearest band, or nothing can ever be free.
-  const double need =
-      2.0 * stereo::clearance_px(pinhole(rig), p.uav_diameter_m, p.margin_m, p.bands_m.front());
-  if (need >= std::min(rig.size.width, rig.size.height))
-    bad("uav-diameter: a " + std::to_string(p.uav_diameter_m) + " m UAV with " +
-        std::to_string(p.margin_m) + " m margin needs " + std::to_string(int(need)) + " px at " +
-        std::to_string(p.bands_m.front()) + " m, more than the " + std::to_string(rig.size.width) +
-        "x" + std::to_string(rig.size.height) + " view");
+}
+
+// Bands where the UAV (with its margin) is wider than the view can never be free: they read
+// blocked. Said once, when the detector is built.
+void warn_bands_too_narrow(const StereoParams& p, const RectifiedStereo& rig) {
+  std::string bands;
+  double need_first = 0, band_first = 0;
+  for (double b : p.bands_m) {
+    const double need = 2.0 * stereo::clearance_px(pinhole(rig), p.uav_diameter_m, p.margin_m, b);
+    if (need < std::min(rig.size.width, rig.size.height)) continue;
+    if (bands.empty()) need_first = need, band_first = b;
+    bands += (bands.empty() ? "" : ", ") + std::to_string(b).substr(0, 4) + " m";
+  }
+  if (bands.empty()) return;
+  std::cerr << "warning: uav-diameter: a " << p.uav_diameter_m << " m UAV with " << p.margin_m
+            << " m margin needs " << int(need_first) << " px at " << band_first
+            << " m, more than the " << rig.size.width << "x" << rig.size.height
+            << " view: the band(s) at " << bands << " read blocked\n";
 }
 
 const char* matcher_name(StereoMatcher m) {
@@ -117,6 +127,10 @@ int disparities_for_range(const RectifiedStereo& rig, double min_range_m) {
 StereoObstacleDetector::StereoObstacleDetector(Runtime& rt, const StereoCalibration& calib,
                                                StereoParams params)
     : rt_(rt), calib_(calib), rig_(make_rectification(calib)), params_(std::move(params)) {
+  if (rig_.size.width <= 0 || rig_.size.height <= 0)
+    bad(calib.source +
+        ": image size unknown (the calibration gives no image_width / image_height): take it "
+        "from the frames (with_image_size) before building the detector");
   if (params_.num_disparities > 0 && params_.num_disparities <= 256) {
     params_.sad.num_disparities = params_.num_disparities;
   } else if (params_.num_disparities == 0 && params_.min_range_m > 0 &&
@@ -126,6 +140,7 @@ StereoObstacleDetector::StereoObstacleDetector(Runtime& rt, const StereoCalibrat
   params_.sgm.num_disparities = params_.sad.num_disparities;
   params_.sgm.min_disparity = params_.sad.min_disparity;
   validate(params_, rig_);
+  warn_bands_too_narrow(params_, rig_);
 }
 
 double StereoObstacleDetector::disparity_sigma_px() const {

@@ -40,6 +40,13 @@ struct StereoCalibration {
 StereoCalibration read_stereo_calibration(const std::string& path,
                                           const std::string& right_path = "");
 
+/// `c` with the size of its frames: where the file gave no image size (the pre-rectified
+/// "fx cx cy baseline" form usually has none) both cameras get `frame`; where it gave one, it
+/// must be `frame`. Throws Error{InvalidArgument} "<c.source>: image size WxH but
+/// <frame_name> is W'xH'" on a mismatch or an empty `frame`.
+StereoCalibration with_image_size(StereoCalibration c, cv::Size frame,
+                                  const std::string& frame_name);
+
 /// Reads one camera: K1/D1 (or K/D, M1, camera_matrix/distortion_coefficients) with optional
 /// image_width/image_height, or fx fy cx cy [D] [image_width image_height], or an EuRoC
 /// sensor.yaml. Errors as read_stereo_calibration.

@@ -306,10 +306,10 @@ TEST(CalibrationEuroc, AcceptsHeaderlessAslAndRejectsBadModels) {
   };
   const std::vector<Case> cases{
       {"omni", "camera_model: pinhole", "camera_model: omni", {"field camera_model", "'omni'"}},
-      {"equi",
+      {"dsphere",
        "distortion_model: radial-tangential",
-       "distortion_model: equidistant",
-       {"field distortion_model", "'equidistant'"}},
+       "distortion_model: double-sphere",
+       {"field distortion_model", "'double-sphere'"}},
       {"intr3",
        "[458.654, 457.296, 367.215, 248.375]",
        "[458.654, 457.296, 367.215]",

@@ -3,13 +3,17 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "support/cli_runner.hpp"
 #include "support/io_fixtures.hpp"
 #include "support/test_support.hpp"
 #include "uav/calibration.hpp"
+#include "uav/error.hpp"
 #include "uav/image_io.hpp"
 
 namespace uav {
@@ -181,6 +185,165 @@ TEST(RectificationEuroc, FirstFrameRowsAlignWithinHalfPixel) {
   EXPECT_LT(rect.median_abs_dy, 0.5);
   EXPECT_GT(raw.median_abs_dy, rect.median_abs_dy);
   EXPECT_NEAR(r.baseline, 0.110, 0.002);
+}
+
+}  // namespace
+}  // namespace uav
+
+namespace uav {
+namespace {
+
+// Writes a Kalibr camchain.yaml (no OpenCV header line, as Kalibr writes it).
+void write_camchain(const std::string& path, const std::array<CameraIntrinsics, 2>& cams,
+                    const std::string& model, const cv::Matx44d& T_cn_cnm1, bool with_T = true) {
+  std::ofstream f(path);
+  f.precision(17);
+  for (int i = 0; i < 2; ++i) {
+    const CameraIntrinsics& c = cams[std::size_t(i)];
+    f << "cam" << i << ":\n";
+    if (i == 1 && with_T) {
+      f << "  T_cn_cnm1:\n";
+      for (int y = 0; y < 4; ++y)
+        f << "  - [" << T_cn_cnm1(y, 0) << ", " << T_cn_cnm1(y, 1) << ", " << T_cn_cnm1(y, 2)
+          << ", " << T_cn_cnm1(y, 3) << "]\n";
+    }
+    f << "  camera_model: pinhole\n  distortion_coeffs: [";
+    for (int k = 0; k < 4; ++k) f << (k ? ", " : "") << c.D.at<double>(k);
+    f << "]\n  distortion_model: " << model << "\n  intrinsics: [" << c.K(0, 0) << ", " << c.K(1, 1)
+      << ", " << c.K(0, 2) << ", " << c.K(1, 2) << "]\n  resolution: [" << c.image_size.width
+      << ", " << c.image_size.height << "]\n  rostopic: /cam" << i << "/image_raw\n";
+  }
+}
+
+// T_BS of an EuRoC sensor.yaml, read here with cv::FileStorage (not the library's reader).
+cv::Matx44d sensor_T_BS(const std::string& path) {
+  cv::FileStorage fs(path, cv::FileStorage::READ);
+  std::vector<double> d;
+  fs["T_BS"]["data"] >> d;
+  EXPECT_EQ(d.size(), 16u) << path;
+  cv::Matx44d T;
+  for (int i = 0; i < 16 && i < int(d.size()); ++i) T(i / 4, i % 4) = d[std::size_t(i)];
+  return T;
+}
+
+double max_abs_diff(const cv::Mat& a, const cv::Mat& b) {
+  double m = 0;
+  cv::minMaxLoc(cv::abs(a - b), nullptr, &m);
+  return m;
+}
+
+// The EuRoC rig written as a Kalibr camchain (cam1's T_cn_cnm1 = T_BS1^-1 T_BS0) rectifies
+// exactly as the two sensor.yaml files do.
+TEST(RectificationEuroc, KalibrCamchainMatchesTheSensorYamlPair) {
+  UAV_DATA_OR_SKIP(mav, "euroc_v1_01_easy/clip/mav0");
+  const StereoCalibration asl =
+      read_stereo_calibration(mav + "/cam0/sensor.yaml", mav + "/cam1/sensor.yaml");
+  const cv::Matx44d T =
+      sensor_T_BS(mav + "/cam1/sensor.yaml").inv() * sensor_T_BS(mav + "/cam0/sensor.yaml");
+  const std::string path = testing::scratch_dir("kalibr") + "/camchain.yaml";
+  write_camchain(path, {asl.left, asl.right}, "radtan", T);
+  const StereoCalibration kalibr = read_stereo_calibration(path);
+  EXPECT_EQ(kalibr.left.image_size, asl.left.image_size);
+  const RectifiedStereo a = make_rectification(asl), b = make_rectification(kalibr);
+  EXPECT_LT(max_abs_diff(a.map_left_x, b.map_left_x), 0.1);
+  EXPECT_LT(max_abs_diff(a.map_left_y, b.map_left_y), 0.1);
+  EXPECT_LT(max_abs_diff(a.map_right_x, b.map_right_x), 0.1);
+  EXPECT_LT(max_abs_diff(a.map_right_y, b.map_right_y), 0.1);
+  EXPECT_NEAR(a.baseline, b.baseline, 1e-6);
+  // cam0 alone is the mono camera.
+  EXPECT_EQ(read_camera_intrinsics(path).K, asl.left.K);
+  // Without the extrinsics the error names the field.
+  write_camchain(path, {asl.left, asl.right}, "radtan", T, false);
+  try {
+    read_stereo_calibration(path);
+    ADD_FAILURE() << "a camchain without cam1.T_cn_cnm1 was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cam1.T_cn_cnm1"), std::string::npos) << e.what();
+  }
+}
+
+// The rectified pixel whose source (map_x, map_y) is `p`: nearest map entry, then Newton steps
+// on the bilinear map.
+cv::Point2d invert_map(const cv::Mat& mx, const cv::Mat& my, cv::Point2d p) {
+  double best = 1e30;
+  cv::Point2d q;
+  for (int y = 0; y < mx.rows; ++y)
+    for (int x = 0; x < mx.cols; ++x) {
+      const double d = std::hypot(mx.at<float>(y, x) - p.x, my.at<float>(y, x) - p.y);
+      if (d < best) best = d, q = {double(x), double(y)};
+    }
+  auto at = [](const cv::Mat& m, cv::Point2d s) {
+    cv::Mat v;
+    cv::getRectSubPix(m, {1, 1}, cv::Point2f(float(s.x), float(s.y)), v);
+    return double(v.at<float>(0, 0));
+  };
+  for (int it = 0; it < 10; ++it) {
+    const double fx = at(mx, q) - p.x, fy = at(my, q) - p.y;
+    const double a = at(mx, q + cv::Point2d(1, 0)) - at(mx, q),
+                 b = at(mx, q + cv::Point2d(0, 1)) - at(mx, q);
+    const double c = at(my, q + cv::Point2d(1, 0)) - at(my, q),
+                 d = at(my, q + cv::Point2d(0, 1)) - at(my, q);
+    const double det = a * d - b * c;
+    if (std::abs(det) < 1e-12) break;
+    q -= cv::Point2d((d * fx - b * fy) / det, (-c * fx + a * fy) / det);
+  }
+  return q;
+}
+
+// A fisheye (equidistant) rig with known coefficients: points projected into its two
+// distorted views land on the same rectified row (within 0.5 px) at the disparity of their
+// depth.
+TEST(Rectification, EquidistantRigAlignsRowsAndKeepsDepth) {
+  StereoCalibration c;
+  c.left.K = cv::Matx33d(210, 0, 161, 0, 209, 119, 0, 0, 1);
+  c.right.K = cv::Matx33d(212, 0, 158, 0, 211, 122, 0, 0, 1);
+  c.left.D = (cv::Mat_<double>(1, 4) << 0.06, -0.012, 0.003, -0.0006);
+  c.right.D = (cv::Mat_<double>(1, 4) << 0.05, -0.010, 0.002, -0.0004);
+  c.left.model = c.right.model = LensModel::Equidistant;
+  c.left.image_size = c.right.image_size = cv::Size(320, 240);
+  cv::Mat R;
+  cv::Rodrigues(cv::Vec3d(0.004, -0.01, 0.003), R);
+  c.R = cv::Matx33d(R.ptr<double>());
+  c.T = cv::Vec3d(-0.10, 0.001, -0.002);
+  c.source = "fisheye rig";
+  // Through the file formats: camchain with the equidistant model.
+  const std::string path = testing::scratch_dir("kalibr_equi") + "/camchain.yaml";
+  cv::Matx44d T = cv::Matx44d::eye();
+  for (int y = 0; y < 3; ++y) {
+    for (int x = 0; x < 3; ++x) T(y, x) = c.R(y, x);
+    T(y, 3) = c.T[y];
+  }
+  write_camchain(path, {c.left, c.right}, "equidistant", T);
+  const StereoCalibration read = read_stereo_calibration(path);
+  ASSERT_EQ(read.left.model, LensModel::Equidistant);
+  const RectifiedStereo r = make_rectification(read);
+  ASSERT_FALSE(r.identity());
+  cv::RNG rng(7);
+  int checked = 0;
+  for (int i = 0; i < 40; ++i) {
+    const double z = rng.uniform(1.0, 8.0);
+    const cv::Point3d X(rng.uniform(-0.5, 0.5) * z, rng.uniform(-0.35, 0.35) * z, z);
+    const cv::Matx31d Xr = c.R * cv::Matx31d(X.x, X.y, X.z) + cv::Matx31d(c.T[0], c.T[1], c.T[2]);
+    std::vector<cv::Point3d> ol{X}, orr{cv::Point3d(Xr(0), Xr(1), Xr(2))};
+    std::vector<cv::Point2d> pl, pr;
+    cv::fisheye::projectPoints(ol, pl, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), cv::Mat(c.left.K),
+                               c.left.D);
+    cv::fisheye::projectPoints(orr, pr, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), cv::Mat(c.right.K),
+                               c.right.D);
+    const cv::Point2f ql = original_to_rectified_left(r, read, cv::Point2f(pl[0]));
+    if (ql.x < 5 || ql.y < 5 || ql.x > 314 || ql.y > 234) continue;
+    const cv::Point2d qr = invert_map(r.map_right_x, r.map_right_y, pr[0]);
+    if (qr.x < 5 || qr.x > 314) continue;
+    ++checked;
+    EXPECT_LT(std::abs(ql.y - qr.y), 0.5) << "point " << X;
+    // Depth along the rectified left camera's axis from the disparity.
+    const cv::Matx31d Xrect = r.R1 * cv::Matx31d(X.x, X.y, X.z);
+    EXPECT_NEAR(r.fx * r.baseline / (ql.x - qr.x), Xrect(2), 0.02 * Xrect(2)) << "point " << X;
+    // The left pixel maps back to where the fisheye camera saw it.
+    const cv::Point2f back = rectified_to_original_left(r, read, ql);
+    EXPECT_LT(cv::norm(cv::Point2d(back) - pl[0]), 0.05);
+  }
+  EXPECT_GE(checked, 20);
 }
 
 }  // namespace

@@ -89,25 +89,41 @@ cv::Vec3d check_stereo_translation(const FieldReader& r, const std::string& fiel
   return T;
 }
 
+LensModel read_lens_model(const FieldReader& r) {
+  if (!r.has("distortion_model")) return LensModel::RadTan;
+  const std::string m = r.text("distortion_model");
+  if (m == "equidistant" || m == "fisheye") return LensModel::Equidistant;
+  if (m != "radtan" && m != "radial-tangential")
+    r.fail("distortion_model", "'" + m + "' is not supported (radtan or equidistant)");
+  return LensModel::RadTan;
+}
+
+bool is_kalibr_camchain(const FieldReader& r) {
+  return r.has("cam0") && r.has("cam1");
+}
+
 bool is_euroc_sensor(const FieldReader& r) {
   return r.has("camera_model") || r.has("intrinsics") || r.has("T_BS");
 }
 
 Eigen::Isometry3d read_T_BS(const FieldReader& r) {
-  const cv::Mat m = r.matrix("T_BS", 4, 4);
+  return read_rigid(r, "T_BS");
+}
+
+Eigen::Isometry3d read_rigid(const FieldReader& r, const std::string& field) {
+  const cv::Mat m = r.matrix(field, 4, 4);
   Eigen::Matrix4d T;
   for (int y = 0; y < 4; ++y)
     for (int x = 0; x < 4; ++x) T(y, x) = m.at<double>(y, x);
   if (T(3, 0) != 0 || T(3, 1) != 0 || T(3, 2) != 0 || T(3, 3) != 1)
-    r.fail("T_BS", "last row must be 0 0 0 1");
+    r.fail(field, "last row must be 0 0 0 1");
   cv::Matx33d R;
   for (int y = 0; y < 3; ++y)
     for (int x = 0; x < 3; ++x) R(y, x) = T(y, x);
   double err = 0, det = 0;
   rotation_error(R, err, det);
   if (err > 1e-4 || det < 0)
-    r.fail("T_BS",
-           "not a rigid transform (|R^T R - I| = " + num(err) + ", det = " + num(det) + ")");
+    r.fail(field, "not a rigid transform (|R^T R - I| = " + num(err) + ", det = " + num(det) + ")");
   Eigen::Isometry3d iso = Eigen::Isometry3d::Identity();
   iso.matrix() = T;
   return iso;
@@ -126,12 +142,18 @@ CameraIntrinsics read_euroc_intrinsics(const FieldReader& r) {
   if (!(fu > 0) || !(fv > 0))
     r.fail("intrinsics", "focal lengths fu, fv must be > 0, got " + num(fu) + ", " + num(fv));
   c.K = cv::Matx33d(fu, 0, in.at<double>(2), 0, fv, in.at<double>(3), 0, 0, 1);
+  // EuRoC sensor.yaml: distortion_coefficients; Kalibr camchain: distortion_coeffs.
   const std::string dist = r.text("distortion_model");
-  if (dist == "radtan" || dist == "radial-tangential") {
-    c.D = r.matrix("distortion_coefficients", 1, 4).clone();
+  const std::string coeffs = r.first_present({"distortion_coefficients", "distortion_coeffs"});
+  if (dist == "radtan" || dist == "radial-tangential" || dist == "equidistant" || dist == "equi" ||
+      dist == "fisheye") {
+    if (coeffs.empty()) r.fail("distortion_coeffs", "missing (distortion_model is " + dist + ")");
+    c.D = r.matrix(coeffs, 1, 4).clone();
+    c.model = dist.rfind("radtan", 0) == 0 || dist == "radial-tangential" ? LensModel::RadTan
+                                                                          : LensModel::Equidistant;
   } else if (dist != "none") {
     r.fail("distortion_model",
-           "'" + dist + "' is not supported (only radtan / radial-tangential or none)");
+           "'" + dist + "' is not supported (radtan / radial-tangential, equidistant or none)");
   }
   const cv::Mat res = r.matrix("resolution", 1, 2);
   const double w = res.at<double>(0), h = res.at<double>(1);

@@ -29,7 +29,14 @@ double check_baseline(const FieldReader& r, const std::string& field, double b);
 bool is_euroc_sensor(const FieldReader& r);
 /// T_BS (sensor to body) of an EuRoC sensor.yaml: a rigid 4x4 transform.
 Eigen::Isometry3d read_T_BS(const FieldReader& r);
-/// The intrinsics of an EuRoC camera sensor.yaml (pinhole, radtan or none).
+/// A rigid 4x4 transform (row-major, last row 0 0 0 1) in `field`.
+Eigen::Isometry3d read_rigid(const FieldReader& r, const std::string& field);
+/// The optional distortion_model field of the OpenCV forms: radtan (default) or equidistant.
+LensModel read_lens_model(const FieldReader& r);
+/// True when the file has the cam0 and cam1 maps of a Kalibr camchain.yaml.
+bool is_kalibr_camchain(const FieldReader& r);
+/// The intrinsics of an EuRoC camera sensor.yaml or of one camera of a Kalibr camchain
+/// (pinhole; radtan, equidistant or none).
 CameraIntrinsics read_euroc_intrinsics(const FieldReader& r);
 
 }  // namespace uav::io_detail

@@ -44,6 +44,9 @@ StereoCalibration read_opencv_stereo(const FieldReader& r) {
   c.left.D = io_detail::read_distortion(r, "D1");
   c.right.D = io_detail::read_distortion(r, "D2");
   c.left.image_size = c.right.image_size = io_detail::read_image_size(r);
+  // Optional: "equidistant" for fisheye rigs (cv::fisheye::stereoCalibrate output), D1 and D2
+  // then k1 k2 k3 k4.
+  c.left.model = c.right.model = io_detail::read_lens_model(r);
   c.R = io_detail::read_rotation(r, "R");
   c.T = io_detail::read_stereo_translation(r, "T");
   c.source = r.path();
@@ -69,6 +72,26 @@ StereoCalibration read_euroc_pair(const FieldReader& l, const FieldReader& r) {
   return c;
 }
 
+// Kalibr camchain.yaml: cam0 = left, cam1 = right, cam1.T_cn_cnm1 maps cam0 points to cam1.
+StereoCalibration read_kalibr_pair(const FieldReader& r) {
+  const FieldReader c0 = r.child("cam0"), c1 = r.child("cam1");
+  StereoCalibration c;
+  c.left = io_detail::read_euroc_intrinsics(c0);
+  c.right = io_detail::read_euroc_intrinsics(c1);
+  if (c.left.image_size != c.right.image_size)
+    c1.fail("resolution", "differs from cam0's (" + std::to_string(c.left.image_size.width) + "x" +
+                              std::to_string(c.left.image_size.height) + ")");
+  if (c.left.model != c.right.model)
+    c1.fail("distortion_model", "differs from cam0's (both cameras must share one model)");
+  const Eigen::Isometry3d T = io_detail::read_rigid(c1, "T_cn_cnm1");
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 3; ++x) c.R(y, x) = T.linear()(y, x);
+  const Eigen::Vector3d t = T.translation();
+  c.T = io_detail::check_stereo_translation(c1, "T_cn_cnm1", cv::Vec3d(t.x(), t.y(), t.z()));
+  c.source = r.path();
+  return c;
+}
+
 [[noreturn]] void unrecognised(const FieldReader& r, const std::string& what) {
   throw Error(ErrorCode::InvalidArgument, r.path() + ": not a recognised " + what);
 }
@@ -89,6 +112,12 @@ StereoCalibration read_stereo_calibration(const std::string& path, const std::st
                    "EuRoC sensor.yaml (no camera_model, intrinsics or T_BS) for the right camera");
     return read_euroc_pair(r, rr);
   }
+  if (io_detail::is_kalibr_camchain(r)) {
+    if (!right_path.empty())
+      throw Error(ErrorCode::InvalidArgument, right_path + ": a Kalibr camchain (" + path +
+                                                  ") holds both cameras; no second file is used");
+    return read_kalibr_pair(r);
+  }
   if (!right_path.empty())
     throw Error(ErrorCode::InvalidArgument,
                 right_path +
@@ -99,12 +128,14 @@ StereoCalibration read_stereo_calibration(const std::string& path, const std::st
   if (r.has("K1") || r.has("M1")) return read_opencv_stereo(r);
   unrecognised(r,
                "stereo calibration: expected K1 D1 K2 D2 R T (OpenCV), fx cx cy baseline "
-               "(rectified) or an EuRoC sensor.yaml pair (camera_model, intrinsics, T_BS)");
+               "(rectified), an EuRoC sensor.yaml pair (camera_model, intrinsics, T_BS) or a "
+               "Kalibr camchain.yaml (cam0, cam1)");
 }
 
 CameraIntrinsics read_camera_intrinsics(const std::string& path) {
   const FieldReader r(path);
   if (io_detail::is_euroc_sensor(r)) return io_detail::read_euroc_intrinsics(r);
+  if (io_detail::is_kalibr_camchain(r)) return io_detail::read_euroc_intrinsics(r.child("cam0"));
   const std::string k = r.first_present({"K1", "K", "M1", "camera_matrix"});
   CameraIntrinsics c;
   if (!k.empty()) {
@@ -119,6 +150,7 @@ CameraIntrinsics read_camera_intrinsics(const std::string& path) {
   }
   const std::string d = r.first_present({"D1", "D", "distortion_coefficients"});
   if (!d.empty()) c.D = io_detail::read_distortion(r, d);
+  c.model = io_detail::read_lens_model(r);
   return c;
 }
 

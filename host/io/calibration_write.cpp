@@ -40,6 +40,9 @@ void write_stereo_calibration(const std::string& path, const StereoCalibration& 
     }
     fs << "K1" << cv::Mat(c.left.K) << "D1" << c.left.D << "K2" << cv::Mat(c.right.K) << "D2"
        << c.right.D << "R" << cv::Mat(c.R) << "T" << cv::Mat(c.T);
+    if (c.left.model == LensModel::Equidistant)
+      fs << "distortion_model"
+         << "equidistant";
     write_size(fs, c.left.image_size);
   });
 }
@@ -48,6 +51,9 @@ void write_camera_intrinsics(const std::string& path, const CameraIntrinsics& c)
   write_yaml(path, [&](cv::FileStorage& fs) {
     fs << "fx" << c.K(0, 0) << "fy" << c.K(1, 1) << "cx" << c.K(0, 2) << "cy" << c.K(1, 2);
     if (!c.D.empty()) fs << "D" << c.D;
+    if (c.model == LensModel::Equidistant)
+      fs << "distortion_model"
+         << "equidistant";
     write_size(fs, c.image_size);
   });
 }

@@ -57,20 +57,50 @@ std::vector<double> numbers_of(const FieldReader& r, const std::string& field,
   return v;
 }
 
+// PyYAML (Kalibr, ASL tools) writes a block sequence at its key's own indentation:
+//   T_cn_cnm1:
+//   - [1, 0, 0, 0]
+// which OpenCV's YAML parser refuses. Indents such items under their key.
+std::string indent_block_sequences(const std::string& text) {
+  std::istringstream in(text);
+  std::string out, line;
+  int key_indent = -1;    // indentation of the last "key:" line without a value
+  bool shifting = false;  // inside a sequence at that key's indentation
+  while (std::getline(in, line)) {
+    const std::size_t first = line.find_first_not_of(' ');
+    bool shift = false;
+    if (first != std::string::npos && line[first] != '#') {
+      const int indent = int(first);
+      if (shifting && indent > key_indent) {
+        shift = true;  // the item's own continuation lines
+      } else if (line[first] == '-' && indent == key_indent) {
+        shift = shifting = true;
+      } else {
+        shifting = false;
+        const std::size_t end = line.find_last_not_of(" \t\r");
+        key_indent = line[end] == ':' ? indent : -1;
+      }
+    }
+    out += (shift ? "  " : "") + line + "\n";
+  }
+  return out;
+}
+
 }  // namespace
 
-FieldReader::FieldReader(const std::string& path) : path_(path) {
+FieldReader::FieldReader(const std::string& path)
+    : path_(path), fs_(std::make_shared<cv::FileStorage>()) {
   std::string text = read_all(path);
   const std::size_t first = text.find_first_not_of(" \t\r\n");
   if (first == std::string::npos) throw Error(ErrorCode::Io, path + ": empty file");
   int line_offset = 0;
   const char c = text[first];
   if (c != '<' && c != '{' && text.compare(first, 5, "%YAML") != 0) {
-    text = "%YAML:1.0\n" + text;  // ASL / Kalibr YAML has no OpenCV header line
+    text = "%YAML:1.0\n" + indent_block_sequences(text);  // ASL / Kalibr: no OpenCV header
     line_offset = 1;
   }
   try {
-    fs_.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
+    fs_->open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
   } catch (const cv::Exception& e) {
     throw Error(ErrorCode::Io,
                 path + ": not a valid YAML/XML/JSON file: " + parse_error_text(e, line_offset));
@@ -79,22 +109,32 @@ FieldReader::FieldReader(const std::string& path) : path_(path) {
     // (std::length_error from a garbled multi-line value).
     throw Error(ErrorCode::Io, path + ": not a valid YAML/XML/JSON file (" + e.what() + ")");
   }
-  if (!fs_.isOpened()) throw Error(ErrorCode::Io, path + ": not a valid YAML/XML/JSON file");
-  if (!fs_.root().isMap()) throw Error(ErrorCode::Io, path + ": top level is not a map of fields");
+  if (!fs_->isOpened()) throw Error(ErrorCode::Io, path + ": not a valid YAML/XML/JSON file");
+  root_ = fs_->root();
+  if (!root_.isMap()) throw Error(ErrorCode::Io, path + ": top level is not a map of fields");
+}
+
+FieldReader FieldReader::child(const std::string& field) const {
+  const cv::FileNode n = node(field);
+  if (!n.isMap()) fail(field, "expected a map of fields, got " + describe_type(n));
+  FieldReader c = *this;
+  c.root_ = n;
+  c.prefix_ = prefix_ + field + ".";
+  return c;
 }
 
 void FieldReader::fail(const std::string& field, const std::string& what, ErrorCode code) const {
-  throw Error(code, path_ + ": field " + field + ": " + what);
+  throw Error(code, path_ + ": field " + prefix_ + field + ": " + what);
 }
 
 cv::FileNode FieldReader::node(const std::string& field) const {
-  cv::FileNode n = fs_[field];
+  cv::FileNode n = root_[field];
   if (n.isNone()) fail(field, "missing");
   return n;
 }
 
 bool FieldReader::has(const std::string& field) const {
-  return !fs_[field].isNone();
+  return !root_[field].isNone();
 }
 
 std::string FieldReader::first_present(const std::vector<std::string>& names) const {
@@ -171,6 +211,19 @@ cv::Mat FieldReader::matrix(const std::string& field, int rows, int cols) const 
     if (m.empty() && n["rows"].isNone())
       fail(field, "not a matrix (needs rows, cols, dt and data)");
     if (!m.empty()) m.convertTo(m, CV_64F);
+  } else if (n.isSeq() && n.size() > 0 && n[0].isSeq()) {
+    // A sequence of rows (Kalibr's T_cn_cnm1: [[...], [...], ...]).
+    std::vector<double> data;
+    std::size_t width = 0;
+    for (const auto& row : n) {
+      const std::vector<double> v = numbers_of(*this, field, row);
+      if (width && v.size() != width)
+        fail(field, "rows of different lengths (" + std::to_string(width) + " and " +
+                        std::to_string(v.size()) + ")");
+      width = v.size();
+      data.insert(data.end(), v.begin(), v.end());
+    }
+    m = cv::Mat(data, true).reshape(1, int(n.size()));
   } else if (n.isSeq()) {
     const std::vector<double> data = numbers_of(*this, field, n);
     if (data.empty()) {

@@ -1,6 +1,7 @@
 // FieldReader: strict typed access to the fields of an OpenCV FileStorage file (YAML/XML/JSON)
 // with errors naming the file and the field. Internal to the uavision library.
 #pragma once
+#include <memory>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
@@ -17,6 +18,10 @@ namespace uav::io_detail {
 class FieldReader {
  public:
   explicit FieldReader(const std::string& path);
+
+  /// The fields of the map `field` (e.g. a Kalibr camchain's `cam0`), with errors naming
+  /// "<field>.<name>". Throws when `field` is missing or not a map.
+  FieldReader child(const std::string& field) const;
 
   const std::string& path() const { return path_; }
   bool has(const std::string& field) const;
@@ -44,7 +49,9 @@ class FieldReader {
  private:
   cv::FileNode node(const std::string& field) const;
   std::string path_;
-  cv::FileStorage fs_;
+  std::shared_ptr<cv::FileStorage> fs_;  // shared by the children, whose nodes live in it
+  cv::FileNode root_;
+  std::string prefix_;  // "cam0." for a child
 };
 
 /// "3x2" for a matrix's rows x cols.

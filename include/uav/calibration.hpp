@@ -6,10 +6,19 @@
 
 namespace uav {
 
-/// Pinhole camera with OpenCV's distortion model. Pixel centres are at integer coordinates.
+/// Lens distortion model of a pinhole camera.
+enum class LensModel {
+  RadTan,       ///< OpenCV's radial-tangential: D = k1 k2 p1 p2 [k3 ...]
+  Equidistant,  ///< fisheye (cv::fisheye, Kalibr "equidistant"): D = k1 k2 k3 k4 of theta
+};
+
+/// Pinhole camera with a distortion model. Pixel centres are at integer coordinates.
 struct CameraIntrinsics {
   cv::Matx33d K = cv::Matx33d::eye();  ///< [fx 0 cx; 0 fy cy; 0 0 1], pixels
-  cv::Mat D;            ///< 1xN CV_64F (k1 k2 p1 p2 [k3 ...]), N in {4,5,8,12,14}; empty = none
+  /// 1xN CV_64F; RadTan: (k1 k2 p1 p2 [k3 ...]), N in {4,5,8,12,14}; Equidistant: N = 4;
+  /// empty = none.
+  cv::Mat D;
+  LensModel model = LensModel::RadTan;
   cv::Size image_size;  ///< 0x0 when the file does not say
 };
 
@@ -33,6 +42,11 @@ struct StereoCalibration {
 ///      (radial-tangential), distortion_coefficients [k1 k2 p1 p2], resolution [w h], T_BS
 ///      (sensor-to-body, 4x4 row-major). The extrinsics are T_C1C0 = inv(T_BS1) * T_BS0.
 ///  (c) a pre-rectified rig: fx cx cy baseline (metres) [fy] [image_width image_height].
+///  (d) a Kalibr camchain.yaml: cam0 (left) and cam1 (right), each with camera_model pinhole,
+///      intrinsics [fu fv pu pv], distortion_model radtan or equidistant, distortion_coeffs
+///      [4], resolution [w h]; cam1.T_cn_cnm1 (4x4, cam0 -> cam1) is the extrinsics.
+/// Sensor.yaml files (b) may use the equidistant model too. Equidistant rigs are rectified
+/// with cv::fisheye (make_rectification).
 /// Throws Error{Io} for a missing/unreadable/unparsable file and Error{InvalidArgument}
 /// "<file>: field <F>: ..." for a missing field, wrong matrix size, non-finite value,
 /// non-positive focal length, |T| == 0 or |T| > 5 m (millimetres?), a right camera that is not
@@ -48,8 +62,8 @@ StereoCalibration with_image_size(StereoCalibration c, cv::Size frame,
                                   const std::string& frame_name);
 
 /// Reads one camera: K1/D1 (or K/D, M1, camera_matrix/distortion_coefficients) with optional
-/// image_width/image_height, or fx fy cx cy [D] [image_width image_height], or an EuRoC
-/// sensor.yaml. Errors as read_stereo_calibration.
+/// image_width/image_height, or fx fy cx cy [D] [image_width image_height], an EuRoC
+/// sensor.yaml, or cam0 of a Kalibr camchain.yaml. Errors as read_stereo_calibration.
 CameraIntrinsics read_camera_intrinsics(const std::string& path);
 
 /// Writes `c` atomically as OpenCV FileStorage YAML: the fx fy cx cy baseline form when
@@ -79,7 +93,9 @@ struct RectifiedStereo {
 };
 
 /// Bouguet rectification (cv::stereoRectify with CALIB_ZERO_DISPARITY, alpha 0, same output
-/// size) and cv::initUndistortRectifyMap (CV_32FC1). For c.rectified: no maps, identity R1,
+/// size) and cv::initUndistortRectifyMap (CV_32FC1); for equidistant cameras the cv::fisheye
+/// versions (balance 0: only valid pixels, the same output size). Both cameras must share one
+/// model. For c.rectified: no maps, identity R1,
 /// Q from fx cx cy baseline. Throws Error{InvalidArgument} naming c.source when the image size
 /// is unknown (set c.left.image_size / c.right.image_size from the images first).
 RectifiedStereo make_rectification(const StereoCalibration& c);

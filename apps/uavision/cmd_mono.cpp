@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "sequence_pipeline.hpp"
 #include "uav/calibration.hpp"
 #include "uav/error.hpp"
 #include "uav/image_io.hpp"
@@ -25,7 +26,7 @@ struct MonoArgs {
 };
 
 int run_mono(const MonoArgs& a) {
-  CameraIntrinsics intr = read_camera_intrinsics(a.calib);
+  CameraIntrinsics intr = read_mono_intrinsics(a.calib);
   std::vector<std::string> warnings;
   std::vector<Pose> poses = read_tum_trajectory(a.poses, &warnings);
   for (auto& w : warnings) std::cerr << "uavision: warning: " << w << "\n";

@@ -97,9 +97,19 @@ class MonoPipeline : public SequencePipeline {
 
 }  // namespace
 
+CameraIntrinsics read_mono_intrinsics(const std::string& path) {
+  CameraIntrinsics c = read_camera_intrinsics(path);
+  if (c.model == LensModel::Equidistant)
+    throw Error(ErrorCode::InvalidArgument,
+                path +
+                    ": an equidistant (fisheye) camera: the monocular pipeline supports "
+                    "radial-tangential distortion only (undistort the frames first)");
+  return c;
+}
+
 std::unique_ptr<SequencePipeline> make_mono_pipeline(Runtime& rt, const std::string& calib,
                                                      const MonoSequenceParams& params) {
-  return std::make_unique<MonoPipeline>(rt, read_camera_intrinsics(calib), params);
+  return std::make_unique<MonoPipeline>(rt, read_mono_intrinsics(calib), params);
 }
 
 }  // namespace uav::cli

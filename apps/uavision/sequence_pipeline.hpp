@@ -12,6 +12,7 @@
 #include "frame_source.hpp"
 #include "frame_stats.hpp"
 #include "mavlink_options.hpp"
+#include "uav/calibration.hpp"
 #include "uav/mavlink_sink.hpp"
 #include "uav/next_waypoint.hpp"
 #include "uav/runtime.hpp"
@@ -54,6 +55,11 @@ std::unique_ptr<SequencePipeline> make_stereo_pipeline(Runtime& rt, const std::s
                                                        const StereoParams& params,
                                                        MavlinkOutput* mav,
                                                        const MavlinkOptions& mavlink);
+
+/// The camera of the monocular pipeline (read_camera_intrinsics). Throws Error{InvalidArgument}
+/// naming the file for an equidistant (fisheye) camera: the monocular pipeline undistorts with
+/// OpenCV's radial-tangential model only.
+CameraIntrinsics read_mono_intrinsics(const std::string& path);
 
 /// Tuning of the monocular sequence pipeline.
 struct MonoSequenceParams {

@@ -66,8 +66,9 @@ int run_sequence(const StereoArgs& a, StereoObstacleDetector& det, const StereoP
   FrameStats stats;
   const auto t0 = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < lefts.size(); ++i) {
-    StereoResult r =
-        det.detect(read_image_gray(lefts[i].string()), read_image_gray(rights[i].string()));
+    cv::Mat l, rr;
+    read_pair_gray(lefts[i].string(), rights[i].string(), p.input_bits, l, rr);
+    StereoResult r = det.detect(l, rr);
     auto j = nlohmann::json::parse(stereo_result_json(r, p, -1));
     j["frame"] = i;
     j["left"] = lefts[i].filename().string();
@@ -142,7 +143,8 @@ int run(const StereoArgs& a) {
 
   StereoResult r;
   if (!a.left.empty()) {
-    cv::Mat l = read_image_gray(a.left), rr = read_image_gray(a.right);
+    cv::Mat l, rr;
+    read_pair_gray(a.left, a.right, p.input_bits, l, rr);
     det.detect(l, rr);  // warm-up: OpenCL programs are built once, outside the frame time
     r = det.detect(l, rr);
   } else if (!a.disparity_in.empty()) {

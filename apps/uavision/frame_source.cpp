@@ -28,8 +28,12 @@ class DirectorySource : public FrameSource {
   bool next(SourceFrame& f) override {
     if (next_ >= lefts_.size()) return false;
     f.index = next_;
-    f.left = read_image_gray(lefts_[next_].string());
-    f.right = rights_.empty() ? cv::Mat() : read_image_gray(rights_[next_].string());
+    if (rights_.empty()) {
+      f.left = read_image_gray(lefts_[next_].string());
+      f.right = cv::Mat();
+    } else {
+      read_pair_gray(lefts_[next_].string(), rights_[next_].string(), 0, f.left, f.right);
+    }
     f.time_s = name_seconds(lefts_[next_]);
     f.name = lefts_[next_].filename().string();
     ++next_;
@@ -44,14 +48,8 @@ class DirectorySource : public FrameSource {
 
 /// Grey copy of a captured frame, split into halves for side-by-side stereo.
 void split_frame(const cv::Mat& frame, bool stereo, const std::string& what, SourceFrame& f) {
-  cv::Mat grey;
-  if (frame.channels() == 3)
-    cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
-  else if (frame.channels() == 4)
-    cv::cvtColor(frame, grey, cv::COLOR_BGRA2GRAY);
-  else
-    grey = frame.clone();
-  if (grey.depth() != CV_8U) grey.convertTo(grey, CV_8U);
+  cv::Mat grey = to_gray8(frame, 0, what);
+  if (grey.data == frame.data) grey = grey.clone();
   if (!stereo) {
     f.left = grey;
     f.right = cv::Mat();

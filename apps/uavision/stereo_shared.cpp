@@ -28,6 +28,9 @@ void StereoFlags::add_to(CLI::App* cmd) {
                   "low-texture segment from its row runs matched between the views and SIFT "
                   "points)");
   cmd->add_option("--sgm-paths", sgm_paths, "sgm: aggregation paths, 4 or 8 (default 4)");
+  cmd->add_option("--input-bits", input_bits,
+                  "bit depth of 16-bit frames, 8..16 (default: the PNG's sBIT chunk, else the "
+                  "highest set bit of the pair)");
   cmd->add_option("--sgm-p1", sgm_p1, "sgm: penalty of a 1 px disparity step (default 10)");
   cmd->add_option("--sgm-p2", sgm_p2, "sgm: penalty of a larger step (default 120)");
   cmd->add_flag("--hybrid-no-sift", hybrid_no_sift,
@@ -57,6 +60,9 @@ StereoParams StereoFlags::params() const {
   if (!(min_range > 0) || !std::isfinite(min_range))
     usage("--min-range: expected a positive distance in metres");
   p.min_range_m = min_range;
+  if (input_bits != 0 && (input_bits < 8 || input_bits > 16))
+    usage("--input-bits: expected 8..16, got " + std::to_string(input_bits));
+  p.input_bits = input_bits;
   if (num_disparities < 0 || num_disparities > 256)
     usage("--num-disparities: expected 1..256 (num_disparities), got " +
           std::to_string(num_disparities));

@@ -22,7 +22,7 @@ struct StereoFlags {
   std::string speckle = "off";
   double uav_diameter = 0.6, margin = 0.2, min_area = 0.08, min_range = 0.5;
   int num_disparities = 0, block_size = 9, texture_threshold = 10, uniqueness = -1;
-  int sgm_paths = 4, sgm_p1 = 10, sgm_p2 = 120;
+  int sgm_paths = 4, sgm_p1 = 10, sgm_p2 = 120, input_bits = 0;
   bool keep_ground = false, hybrid_no_sift = false;
 
   void add_to(CLI::App* cmd);

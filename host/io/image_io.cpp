@@ -3,6 +3,8 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -47,23 +49,89 @@ cv::Mat read_image_raw(const std::string& path) {
   return m;
 }
 
-cv::Mat read_image_gray(const std::string& path) {
-  cv::Mat m = read_image_raw(path);
+int png_significant_bits(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  unsigned char sig[8];
+  if (!f.read(reinterpret_cast<char*>(sig), 8)) return 0;
+  static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (std::memcmp(sig, kPng, 8) != 0) return 0;
+  // Chunks: length (4, big-endian), type (4), data, CRC (4); sBIT comes before IDAT.
+  for (int chunk = 0; chunk < 64; ++chunk) {
+    unsigned char head[8];
+    if (!f.read(reinterpret_cast<char*>(head), 8)) return 0;
+    const std::uint32_t len = std::uint32_t(head[0]) << 24 | std::uint32_t(head[1]) << 16 |
+                              std::uint32_t(head[2]) << 8 | head[3];
+    const std::string type(reinterpret_cast<char*>(head + 4), 4);
+    if (type == "IDAT" || type == "IEND" || len > (1u << 28)) return 0;
+    if (type == "sBIT") {
+      unsigned char bits = 0;
+      if (len < 1 || !f.read(reinterpret_cast<char*>(&bits), 1)) return 0;
+      return bits;
+    }
+    f.seekg(std::streamoff(len) + 4, std::ios::cur);
+  }
+  return 0;
+}
+
+cv::Mat to_gray8(const cv::Mat& in, int input_bits, const std::string& what) {
+  if (input_bits != 0 && (input_bits < 8 || input_bits > 16))
+    throw Error(ErrorCode::InvalidArgument,
+                "input-bits: " + std::to_string(input_bits) + " is outside 8..16 (0 = automatic)");
+  cv::Mat m = in;
+  if (m.channels() == 3) cv::cvtColor(m, m, cv::COLOR_BGR2GRAY);
+  if (m.channels() == 4) cv::cvtColor(m, m, cv::COLOR_BGRA2GRAY);
+  if (m.channels() != 1)
+    throw Error(ErrorCode::Io, what + ": unsupported channel count " + std::to_string(m.channels()));
   if (m.depth() == CV_16U) {
-    m.convertTo(m, CV_8U, 1.0 / 256.0);
+    const int bits = input_bits ? input_bits : highest_set_bit(m);
+    m.convertTo(m, CV_8U, 1.0 / double(1 << (bits - 8)));
   } else if (m.depth() == CV_32F || m.depth() == CV_64F) {
     double lo = 0, hi = 0;
-    cv::minMaxLoc(m.reshape(1), &lo, &hi);
+    cv::minMaxLoc(m, &lo, &hi);
     m.convertTo(m, CV_8U, hi > lo ? 255.0 / (hi - lo) : 1.0, hi > lo ? -lo * 255.0 / (hi - lo) : 0);
   } else if (m.depth() != CV_8U) {
     m.convertTo(m, CV_8U);
   }
-  if (m.channels() == 3) cv::cvtColor(m, m, cv::COLOR_BGR2GRAY);
-  if (m.channels() == 4) cv::cvtColor(m, m, cv::COLOR_BGRA2GRAY);
-  if (m.channels() != 1)
-    throw Error(ErrorCode::Io,
-                path + ": unsupported channel count " + std::to_string(m.channels()));
   return m;
+}
+
+int highest_set_bit(const cv::Mat& a, const cv::Mat& b) {
+  double hi = 0;
+  for (const cv::Mat* m : {&a, &b}) {
+    if (m->empty() || m->depth() != CV_16U) continue;
+    double v = 0;
+    cv::minMaxLoc(m->reshape(1), nullptr, &v);
+    hi = std::max(hi, v);
+  }
+  int bits = 8;
+  while (bits < 16 && hi >= double(1 << bits)) ++bits;
+  return bits;
+}
+
+namespace {
+
+// The sBIT of a 16-bit PNG when it is a usable 16-bit depth (8..16), else 0.
+int significant_bits_16(const std::string& path, const cv::Mat& m) {
+  if (m.depth() != CV_16U) return 0;
+  const int bits = png_significant_bits(path);
+  return bits >= 8 && bits <= 16 ? bits : 0;
+}
+
+}  // namespace
+
+void read_pair_gray(const std::string& left_path, const std::string& right_path, int input_bits,
+                    cv::Mat& left, cv::Mat& right) {
+  const cv::Mat l = read_image_raw(left_path), r = read_image_raw(right_path);
+  int bits = input_bits;
+  if (bits == 0) bits = significant_bits_16(left_path, l);
+  if (bits == 0 && (l.depth() == CV_16U || r.depth() == CV_16U)) bits = highest_set_bit(l, r);
+  left = to_gray8(l, bits, left_path);
+  right = to_gray8(r, bits, right_path);
+}
+
+cv::Mat read_image_gray(const std::string& path, int input_bits) {
+  const cv::Mat m = read_image_raw(path);
+  return to_gray8(m, input_bits ? input_bits : significant_bits_16(path, m), path);
 }
 
 void write_image(const std::string& path, const cv::Mat& image) {

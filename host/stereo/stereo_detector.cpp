@@ -11,6 +11,7 @@
 #include "stereo/band_obstacles.hpp"
 #include "stereo/feasible_region.hpp"
 #include "stereo/ground_plane.hpp"
+#include "uav/image_io.hpp"
 #include "stereo/height_grid.hpp"
 #include "stereo/hybrid_fill.hpp"
 #include "stereo/sift_stereo.hpp"
@@ -38,19 +39,18 @@ stereo::Pinhole pinhole(const RectifiedStereo& r) {
   return {r.fx, r.fy, r.cx, r.cy};
 }
 
-cv::Mat to_grey(const cv::Mat& m, const char* name) {
+cv::Mat to_grey(const cv::Mat& m, const char* name, int bits) {
   if (m.empty()) bad(std::string(name) + " image is empty");
-  cv::Mat g = m;
-  if (g.depth() == CV_16U) g.convertTo(g, CV_8U, 1.0 / 256.0);
-  if (g.depth() != CV_8U)
+  if (m.depth() != CV_8U && m.depth() != CV_16U)
     bad(std::string(name) + " image: unsupported depth " + cv::typeToString(m.type()));
-  if (g.channels() == 3) cv::cvtColor(g, g, cv::COLOR_BGR2GRAY);
-  if (g.channels() == 4) cv::cvtColor(g, g, cv::COLOR_BGRA2GRAY);
-  if (g.channels() != 1) bad(std::string(name) + " image: unsupported channel count");
-  return g;
+  if (m.channels() != 1 && m.channels() != 3 && m.channels() != 4)
+    bad(std::string(name) + " image: unsupported channel count");
+  return to_gray8(m, bits, std::string(name) + " image");
 }
 
 void validate(const StereoParams& p, const RectifiedStereo& rig) {
+  if (p.input_bits != 0 && (p.input_bits < 8 || p.input_bits > 16))
+    bad("input-bits: " + std::to_string(p.input_bits) + " is outside 8..16 (0 = automatic)");
   if (p.bands_m.empty()) bad("bands: at least one distance band is needed");
   for (std::size_t i = 0; i < p.bands_m.size(); ++i) {
     if (!(p.bands_m[i] > 0) || !std::isfinite(p.bands_m[i]))
@@ -162,7 +162,9 @@ DisparityRange StereoObstacleDetector::disparity_range() const {
 
 StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Mat& right_in) {
   const auto t0 = Clock::now();
-  cv::Mat left = to_grey(left_in, "left"), right = to_grey(right_in, "right");
+  // One bit depth for both views, so that they scale alike.
+  const int bits = params_.input_bits ? params_.input_bits : highest_set_bit(left_in, right_in);
+  cv::Mat left = to_grey(left_in, "left", bits), right = to_grey(right_in, "right", bits);
   if (left.size() != right.size())
     bad("left (" + std::to_string(left.cols) + "x" + std::to_string(left.rows) + ") and right (" +
         std::to_string(right.cols) + "x" + std::to_string(right.rows) + ") differ in size");
@@ -266,7 +268,9 @@ StereoResult StereoObstacleDetector::detect_from_disparity(const cv::Mat& dispar
     bad("disparity image must be 16-bit (x16 fixed point), got " +
         cv::typeToString(disparity16.type()));
   }
-  if (!left.empty()) r.rectified_left = to_grey(left, "left");
+  if (!left.empty())
+    r.rectified_left =
+        to_grey(left, "left", params_.input_bits ? params_.input_bits : highest_set_bit(left));
   auto t = Clock::now();
   DepthParams dp;
   dp.focal_px = float(rig_.fx);
@@ -292,7 +296,9 @@ StereoResult StereoObstacleDetector::detect_from_depth(const cv::Mat& depth, con
   // Non-finite or negative depth is invalid.
   r.depth.setTo(0, ~(r.depth == r.depth));
   r.depth.setTo(0, r.depth < 0);
-  if (!left.empty()) r.rectified_left = to_grey(left, "left");
+  if (!left.empty())
+    r.rectified_left =
+        to_grey(left, "left", params_.input_bits ? params_.input_bits : highest_set_bit(left));
   finish(r, std::chrono::duration<double, std::milli>(t0.time_since_epoch()).count());
   return r;
 }

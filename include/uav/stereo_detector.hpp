@@ -68,6 +68,9 @@ struct StereoParams {
   /// close to the vehicle; on real images (EuRoC) much of the far field is such small islands
   /// and the map loses it, so it is off by default. -1 = max(20, W H / 8000); 0 = off.
   int speckle_max_px = 0;
+  /// Bit depth of 16-bit input pairs (8..16; 0 = the highest set bit of the pair): both views
+  /// are scaled to 8 bits by 2^-(bits - 8) (image_io.hpp, to_gray8).
+  int input_bits = 0;
   StereoMatcher matcher = StereoMatcher::Sgm;   ///< see StereoMatcher
   SiftParams sift{3, 1.6, 0.04, 10, false, 0};  ///< SIFT of the Sift / Hybrid matchers
   float sift_ratio = 0.8f;                      ///< Lowe's ratio of the row-constrained matching

@@ -113,6 +113,7 @@ set_tests_properties(MavlinkInterop.NodeMavlinkDecodesFrames PROPERTIES SKIP_RET
 target_link_libraries(uav_core_tests PRIVATE opencv_calib3d)
 target_sources(uav_tests PRIVATE test_components.cpp)
 target_sources(uav_tests PRIVATE test_band_obstacles.cpp)
+target_sources(uav_tests PRIVATE test_input_bits.cpp)
 target_sources(uav_tests PRIVATE test_speckles.cpp)
 target_sources(uav_tests PRIVATE test_hybrid_fill.cpp)
 target_sources(uav_tests PRIVATE test_flat_runs.cpp)

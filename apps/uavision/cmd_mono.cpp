@@ -21,6 +21,7 @@ struct MonoArgs {
   std::string calib, poses, out;
   std::vector<std::string> frames;
   bool sequential = false;
+  int input_bits = 0;
   float sift_ratio = MonoParams{}.sift_ratio, mops_ratio = MonoParams{}.mops_ratio;
   BackendFlags flags;
 };
@@ -33,7 +34,8 @@ int run_mono(const MonoArgs& a) {
   if (poses.size() < 2)
     throw Error(ErrorCode::Io, a.poses + ": " + std::to_string(poses.size()) +
                                    " pose(s) for 2 frames (line i is the pose of frame i)");
-  cv::Mat prev = read_image_gray(a.frames[0]), cur = read_image_gray(a.frames[1]);
+  cv::Mat prev, cur;  // one bit depth for both frames
+  read_pair_gray(a.frames[0], a.frames[1], a.input_bits, prev, cur);
   auto rt = a.flags.make_runtime();
   MonoParams p;
   p.concurrent = !a.sequential;
@@ -105,6 +107,10 @@ void add_mono(CLI::App& app, Action& action) {
   cmd->add_option("--poses", a->poses, "TUM trajectory, camera-to-world; line i = frame i")
       ->required();
   cmd->add_option("--out", a->out, "output directory")->required();
+  cmd->add_option("--input-bits", a->input_bits,
+                  "bit depth of 16-bit frames, 8..16 (default: the PNG's sBIT chunk, else the "
+                  "highest set bit of the two frames)")
+      ->check(CLI::Range(0, 16));
   cmd->add_flag("--sequential", a->sequential,
                 "run the MOPS and SIFT branches one after the other, each with the threads it "
                 "has in a concurrent run (half the cores)");

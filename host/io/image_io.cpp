@@ -1,10 +1,10 @@
 // Image reading (grey conversion) and atomic writes (temporary name, then rename).
 #include "uav/image_io.hpp"
 
-#include <cerrno>
-#include <cstdio>
 #include <algorithm>
+#include <cerrno>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -81,7 +81,8 @@ cv::Mat to_gray8(const cv::Mat& in, int input_bits, const std::string& what) {
   if (m.channels() == 3) cv::cvtColor(m, m, cv::COLOR_BGR2GRAY);
   if (m.channels() == 4) cv::cvtColor(m, m, cv::COLOR_BGRA2GRAY);
   if (m.channels() != 1)
-    throw Error(ErrorCode::Io, what + ": unsupported channel count " + std::to_string(m.channels()));
+    throw Error(ErrorCode::Io,
+                what + ": unsupported channel count " + std::to_string(m.channels()));
   if (m.depth() == CV_16U) {
     const int bits = input_bits ? input_bits : highest_set_bit(m);
     m.convertTo(m, CV_8U, 1.0 / double(1 << (bits - 8)));

@@ -11,7 +11,6 @@
 #include "stereo/band_obstacles.hpp"
 #include "stereo/feasible_region.hpp"
 #include "stereo/ground_plane.hpp"
-#include "uav/image_io.hpp"
 #include "stereo/height_grid.hpp"
 #include "stereo/hybrid_fill.hpp"
 #include "stereo/sift_stereo.hpp"
@@ -19,6 +18,7 @@
 #include "uav/band_mask.hpp"
 #include "uav/depth.hpp"
 #include "uav/error.hpp"
+#include "uav/image_io.hpp"
 #include "uav/remap.hpp"
 
 namespace uav {

@@ -133,6 +133,8 @@ add_library(uavision
   mavlink/mavlink_file_sink.cpp
   mavlink/mavlink_udp_sink.cpp
   mavlink/mavlink_output.cpp
+  mavlink/mavlink_parser.cpp
+  mavlink/mavlink_decode.cpp
   io/field_reader.cpp
   io/calibration_fields.cpp
   io/calibration_read.cpp

@@ -7,6 +7,7 @@
 
 #include "uav/error.hpp"
 #include "uav/mavlink.hpp"
+#include "uav/mavlink_receive.hpp"
 
 namespace uav::mavlink {
 
@@ -71,6 +72,15 @@ std::vector<std::uint8_t> obstacle_distance_payload(const ObstacleDistance& od) 
   w.f32(od.increment_deg);
   w.f32(od.angle_offset_deg);
   w.u8(od.frame);
+  return w.take();
+}
+
+std::vector<std::uint8_t> timesync_payload(const Timesync& t) {
+  Writer w(kTimesyncLength);
+  w.u64(static_cast<std::uint64_t>(t.tc1));
+  w.u64(static_cast<std::uint64_t>(t.ts1));
+  w.u8(t.target_system);
+  w.u8(t.target_component);
   return w.take();
 }
 

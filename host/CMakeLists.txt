@@ -135,6 +135,11 @@ add_library(uavision
   mavlink/mavlink_output.cpp
   mavlink/mavlink_parser.cpp
   mavlink/mavlink_decode.cpp
+  mavlink/mavlink_udpin.cpp
+  mavlink/mavlink_serial.cpp
+  mavlink/mavlink_transport.cpp
+  mavlink/mavlink_connection.cpp
+  mavlink/mavlink_pose.cpp
   io/field_reader.cpp
   io/calibration_fields.cpp
   io/calibration_read.cpp

@@ -45,9 +45,23 @@ struct UdpEndpoint {
   int port = 0;      ///< 1..65535
 };
 
+/// A link that sends frames (write(), throwing Error{Io} on failure) and reads what the other
+/// side sends; write() and read() may be called from different threads. Opened from a spec by
+/// open_mavlink_transport (mavlink_transport.hpp).
+class MavlinkTransport : public MavlinkSink {
+ public:
+  /// Waits up to `timeout_ms` for input and returns it: one datagram for UDP, the bytes
+  /// available for serial; empty on timeout. Throws Error{Io} naming the link when reading
+  /// fails (a serial device that went away).
+  virtual std::vector<std::uint8_t> read(int timeout_ms) = 0;
+  /// True when read() returns whole datagrams (a frame never spans two reads).
+  virtual bool datagrams() const = 0;
+};
+
 /// Sends each frame as one UDP datagram (POSIX sockets, IPv4 or IPv6) to a fixed endpoint,
-/// e.g. PX4 SITL's onboard link udp:127.0.0.1:14580 or a MAVProxy / mavlink-router input.
-class MavlinkUdpSink : public MavlinkSink {
+/// e.g. PX4 SITL's onboard link udp:127.0.0.1:14580 or a MAVProxy / mavlink-router input, and
+/// reads the datagrams that come back to its socket (bound to an ephemeral port).
+class MavlinkUdpSink : public MavlinkTransport {
  public:
   /// Parses `spec` and resolves its host (first address getaddrinfo returns). Throws
   /// Error{InvalidArgument} for a malformed spec or a host that does not resolve, Error{Io}
@@ -63,6 +77,8 @@ class MavlinkUdpSink : public MavlinkSink {
 
   void write(const MavlinkFrame& frame) override;
   std::string describe() const override { return spec_; }
+  std::vector<std::uint8_t> read(int timeout_ms) override;
+  bool datagrams() const override { return true; }
 
  private:
   std::string spec_;
@@ -71,22 +87,31 @@ class MavlinkUdpSink : public MavlinkSink {
 };
 
 /// Sends obstacle fans as MAVLink: one link (ids, sequence, heartbeat pacing) shared by all
-/// sinks, so every sink sees the same frames.
+/// sinks, so every sink sees the same frames. A sink that fails does not stop the others nor
+/// the caller: its failure is counted (send_errors, last_error) and the next frame is tried
+/// again, so a lost link is survived.
 class MavlinkOutput {
  public:
   MavlinkOutput(MavlinkLink link, std::vector<std::unique_ptr<MavlinkSink>> sinks)
       : link_(link), sinks_(std::move(sinks)) {}
 
   /// Encodes `od` at time `now_s` (seconds; a HEARTBEAT first when due) and writes every
-  /// frame to every sink. Throws what a sink throws.
+  /// frame to every sink; never throws for a sink's failure.
   void publish(const ObstacleDistance& od, double now_s);
+  /// Writes one frame to every sink, counting as publish does.
+  void send(const MavlinkFrame& frame);
 
   MavlinkLink& link() { return link_; }
   const std::vector<std::unique_ptr<MavlinkSink>>& sinks() const { return sinks_; }
+  std::uint64_t sent() const { return sent_; }                ///< frames written (per sink)
+  std::uint64_t send_errors() const { return send_errors_; }  ///< writes that failed
+  const std::string& last_error() const { return last_error_; }
 
  private:
   MavlinkLink link_;
   std::vector<std::unique_ptr<MavlinkSink>> sinks_;
+  std::uint64_t sent_ = 0, send_errors_ = 0;
+  std::string last_error_;
 };
 
 }  // namespace uav

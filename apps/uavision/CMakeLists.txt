@@ -16,6 +16,10 @@ add_executable(uavision_cli
   sequence_inputs.cpp
   sequence_stereo.cpp
   sequence_mono.cpp
+  cmd_fly.cpp
+  fly_loop.cpp
+  fly_course.cpp
+  fly_sources.cpp
 )
 set_target_properties(uavision_cli PROPERTIES OUTPUT_NAME uavision)
 target_link_libraries(uavision_cli PRIVATE uavision CLI11::CLI11 nlohmann_json::nlohmann_json)

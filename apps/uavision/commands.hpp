@@ -29,5 +29,6 @@ void add_mono(CLI::App& app, Action& action);
 void add_synth(CLI::App& app, Action& action);
 void add_eval_stereo(CLI::App& app, Action& action);
 void add_sequence(CLI::App& app, Action& action);
+void add_fly(CLI::App& app, Action& action);
 
 }  // namespace uav::cli

@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   uav::cli::add_synth(app, action);
   uav::cli::add_eval_stereo(app, action);
   uav::cli::add_sequence(app, action);
+  uav::cli::add_fly(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -18,14 +18,16 @@ void add_mavlink_options(CLI::App* cmd, MavlinkOptions& o) {
   const CLI::Validator endpoint(
       [](std::string& spec) -> std::string {
         try {
-          MavlinkUdpSink::parse_spec(spec);
+          check_mavlink_transport_spec(spec);
         } catch (const Error& e) {
           return e.what();
         }
         return {};
       },
-      "udp:HOST:PORT");
-  g->add_option("--mavlink", o.udp, "send MAVLink to udp:HOST:PORT (PX4 SITL: udp:127.0.0.1:14580)")
+      "LINK");
+  g->add_option("--mavlink", o.link,
+                "MAVLink link: udp:HOST:PORT (PX4 SITL: udp:127.0.0.1:14580), udpin:IP:PORT "
+                "(listen, answer the last sender) or serial:DEVICE:BAUD (8N1)")
       ->check(endpoint);
   g->add_option("--mavlink-file", o.file, "append the raw MAVLink frames to FILE");
   g->add_option("--mavlink-height-band", o.height_band_m,
@@ -43,7 +45,7 @@ void add_mavlink_options(CLI::App* cmd, MavlinkOptions& o) {
 
 std::vector<std::unique_ptr<MavlinkSink>> make_mavlink_sinks(const MavlinkOptions& o) {
   std::vector<std::unique_ptr<MavlinkSink>> sinks;
-  if (!o.udp.empty()) sinks.push_back(std::make_unique<MavlinkUdpSink>(o.udp));
+  if (!o.link.empty()) sinks.push_back(open_mavlink_transport(o.link));
   if (!o.file.empty()) sinks.push_back(std::make_unique<MavlinkFileSink>(o.file));
   return sinks;
 }

@@ -6,13 +6,14 @@
 #include <vector>
 
 #include "uav/mavlink_sink.hpp"
+#include "uav/mavlink_transport.hpp"
 #include "uav/obstacle_distance.hpp"
 
 namespace uav::cli {
 
 /// What the --mavlink* flags ask for.
 struct MavlinkOptions {
-  std::string udp;               ///< --mavlink udp:HOST:PORT
+  std::string link;              ///< --mavlink udp:HOST:PORT | udpin:IP:PORT | serial:DEVICE:BAUD
   std::string file;              ///< --mavlink-file FILE (raw frames appended)
   double height_band_m = 1.0;    ///< --mavlink-height-band, metres either side of the camera
   double max_distance_m = 10.0;  ///< --mavlink-max-distance, metres
@@ -20,7 +21,7 @@ struct MavlinkOptions {
   int compid = mavlink::kCompIdObstacleAvoidance;  ///< --mavlink-compid
 
   /// True when --mavlink or --mavlink-file was given.
-  bool enabled() const { return !udp.empty() || !file.empty(); }
+  bool enabled() const { return !link.empty() || !file.empty(); }
   /// Obstacle fan parameters: band and max distance from the flags, the rest default.
   ObstacleDistanceParams params() const;
 };
@@ -30,8 +31,8 @@ struct MavlinkOptions {
 /// Malformed values are CLI11 parse errors (exit code 2).
 void add_mavlink_options(CLI::App* cmd, MavlinkOptions& o);
 
-/// The sinks the options ask for: UDP first, then the file. Throws Error (InvalidArgument
-/// for a bad endpoint, Io for a file that cannot be opened).
+/// The sinks the options ask for: the link first (open_mavlink_transport), then the file. Throws
+/// Error (InvalidArgument for a bad endpoint, Io for a file that cannot be opened).
 std::vector<std::unique_ptr<MavlinkSink>> make_mavlink_sinks(const MavlinkOptions& o);
 
 /// A MavlinkOutput with the options' ids and sinks, or nullptr when !o.enabled().

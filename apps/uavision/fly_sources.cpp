@@ -1,0 +1,164 @@
+// sim_source: a render thread with a one-frame latest-wins slot; feed_source: RealtimeFeed.
+#include "fly_sources.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <exception>
+
+#include "uav/mavlink_connection.hpp"
+
+namespace uav::cli {
+
+namespace {
+
+constexpr double kSmoothing = 0.2;  // weight of a new sample in the period and render estimates
+
+class SimSource : public LiveSource {
+ public:
+  SimSource(const SimCourse& course, const MavlinkPoseTracker& poses)
+      : course_(course), poses_(poses) {
+    options_.threads = 1;  // leave the other core to processing
+    options_.supersample = 1;
+    options_.noise_sigma = course.noise_sigma;
+    thread_ = std::thread([this] { run(); });
+  }
+  ~SimSource() override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    changed_.notify_all();
+    thread_.join();
+  }
+
+  bool next(LiveFrame& f, double timeout_s) override {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait_for(lock, std::chrono::duration<double>(timeout_s),
+                      [this] { return slot_.has_value() || error_; });
+    if (error_) std::rethrow_exception(error_);
+    if (!slot_) return false;
+    f = std::move(*slot_);
+    slot_.reset();
+    const double now = steady_seconds();
+    if (last_take_s_ > 0) period_s_ += kSmoothing * (std::min(now - last_take_s_, 1.0) - period_s_);
+    last_take_s_ = now;
+    changed_.notify_all();
+    return true;
+  }
+  bool ended() const override { return false; }
+  std::size_t produced() const override { return produced_; }
+  std::size_t dropped() const override { return dropped_; }
+
+ private:
+  /// Renders just in time: once the last frame was taken, waits until the next take is
+  /// expected (the pipeline's period) less the render time, so that a frame waits as little
+  /// as possible between its stamp and its processing. False when stopping.
+  bool wait_for_turn() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [this] { return !slot_ || stop_; });
+    if (stop_) return false;
+    const double start = last_take_s_ + period_s_ - render_est_s_;
+    const double wait = std::min(start - steady_seconds(), 1.0);
+    if (wait > 0)
+      changed_.wait_for(lock, std::chrono::duration<double>(wait), [this] { return stop_; });
+    return !stop_;
+  }
+
+  void run() {
+    double last_pose_s = -1;
+    try {
+      for (std::size_t index = 0;; ++index) {
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (stop_) return;
+        }
+        if (!wait_for_turn()) return;
+        const std::optional<VehiclePose> pose = poses_.latest();
+        if (!pose || pose->local_s <= last_pose_s) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(5));
+          --index;
+          continue;
+        }
+        last_pose_s = pose->local_s;
+        const double render_start = steady_seconds();
+        synth::SynthCamera cam = course_.camera;
+        cam.pose = ned_to_synth(pose->body_to_ned * course_.camera_to_body);
+        options_.noise_seed = unsigned(index * 2 + 1);
+        synth::SynthStereo s = synth::render_stereo(course_.scene, cam, options_);
+        LiveFrame f;
+        f.frame.index = index;
+        f.frame.left = s.left.image;
+        f.frame.right = s.right.image;
+        f.frame.time_s = pose->local_s;
+        f.frame.name = "sim " + std::to_string(index);
+        f.capture_s = pose->local_s;
+        f.render_s = steady_seconds() - std::max(pose->local_s, render_start);
+        const double render_took = steady_seconds() - render_start;
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          render_est_s_ += kSmoothing * (render_took - render_est_s_);
+          if (slot_) ++dropped_;
+          slot_ = std::move(f);
+          ++produced_;
+        }
+        changed_.notify_all();
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      error_ = std::current_exception();
+      changed_.notify_all();
+    }
+  }
+
+  const SimCourse course_;
+  const MavlinkPoseTracker& poses_;
+  synth::RenderOptions options_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::optional<LiveFrame> slot_;
+  std::atomic<std::size_t> produced_{0}, dropped_{0};
+  double last_take_s_ = 0, period_s_ = 0, render_est_s_ = 0;  // guarded by mutex_
+  bool stop_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;
+};
+
+constexpr double kCameraFps = 1000;  // no pacing: the camera's read blocks until a frame
+
+class FeedSource : public LiveSource {
+ public:
+  FeedSource(std::unique_ptr<FrameSource> source, double fps)
+      : source_(std::move(source)), feed_(*source_, fps > 0 ? fps : kCameraFps, 1, 0) {}
+
+  bool next(LiveFrame& f, double) override {
+    ArrivedFrame a;
+    if (!feed_.pop(a)) {
+      ended_ = true;
+      return false;
+    }
+    f.frame = std::move(a.frame);
+    f.capture_s = std::chrono::duration<double>(a.arrival.time_since_epoch()).count();
+    return true;
+  }
+  bool ended() const override { return ended_; }
+  std::size_t produced() const override { return feed_.arrived(); }
+  std::size_t dropped() const override { return feed_.dropped(); }
+
+ private:
+  std::unique_ptr<FrameSource> source_;
+  RealtimeFeed feed_;
+  bool ended_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<LiveSource> sim_source(const SimCourse& course, const MavlinkPoseTracker& poses) {
+  return std::make_unique<SimSource>(course, poses);
+}
+
+std::unique_ptr<LiveSource> feed_source(std::unique_ptr<FrameSource> source, double fps) {
+  return std::make_unique<FeedSource>(std::move(source), fps);
+}
+
+}  // namespace uav::cli

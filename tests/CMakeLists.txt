@@ -109,6 +109,31 @@ add_test(NAME MavlinkInterop.NodeMavlinkDecodesFrames
           ${CMAKE_CURRENT_SOURCE_DIR}/mavlink_interop)
 set_tests_properties(MavlinkInterop.NodeMavlinkDecodesFrames PROPERTIES SKIP_RETURN_CODE 77
   TIMEOUT 600)
+# The closed loop: a node-mavlink simulated autopilot flies three courses with `uavision fly
+# --sim` on each backend (one at a time: they time the loop on shared cores).
+foreach(backend OpenCL Fallback)
+  string(TOLOWER ${backend} backend_flag)
+  foreach(course Wall PostBeforeWall GapBetweenBoxes)
+    if(course STREQUAL "Wall")
+      set(course_file course_wall.json)
+    elseif(course STREQUAL "PostBeforeWall")
+      set(course_file course_post.json)
+    else()
+      set(course_file course_gap.json)
+    endif()
+    add_test(NAME Sitl${backend}.${course}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sitl/run_sitl.sh $<TARGET_FILE:uavision_cli>
+              ${CMAKE_CURRENT_BINARY_DIR}/sitl ${CMAKE_CURRENT_SOURCE_DIR}/sitl ${course_file}
+              ${backend_flag})
+    set_tests_properties(Sitl${backend}.${course} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
+      RESOURCE_LOCK sitl_loop FIXTURES_REQUIRED node_mavlink)
+  endforeach()
+endforeach()
+add_test(NAME Sitl.InstallNodeMavlink
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mavlink_interop/install_node_mavlink.sh
+          ${CMAKE_CURRENT_BINARY_DIR}/sitl ${CMAKE_CURRENT_SOURCE_DIR}/mavlink_interop)
+set_tests_properties(Sitl.InstallNodeMavlink PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+  FIXTURES_SETUP node_mavlink)
 # StereoBM and initUndistortRectifyMap, the references of sad_disparity and remap.
 target_link_libraries(uav_core_tests PRIVATE opencv_calib3d)
 target_sources(uav_tests PRIVATE test_components.cpp)

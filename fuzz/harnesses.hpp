@@ -26,5 +26,6 @@ void fuzz_poses(const uint8_t* data, size_t size);        ///< TUM and EuRoC pos
 void fuzz_pfm(const uint8_t* data, size_t size);          ///< PFM reader
 void fuzz_stereo(const uint8_t* data, size_t size);       ///< StereoObstacleDetector
 void fuzz_mono(const uint8_t* data, size_t size);         ///< MonoObstacleDetector
+void fuzz_mavlink(const uint8_t* data, size_t size);      ///< MAVLink parser, decoders, pose
 
 }  // namespace uav::fuzz

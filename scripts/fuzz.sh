@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(fuzz_calibration fuzz_poses fuzz_pfm fuzz_stereo fuzz_mono)
+[ ${#targets[@]} -eq 0 ] && targets=(fuzz_calibration fuzz_poses fuzz_pfm fuzz_stereo fuzz_mono fuzz_mavlink)
 jobs=$(nproc 2>/dev/null || echo 2)
 command -v clang++ >/dev/null || { echo "fuzz.sh: needs clang++ with libFuzzer (apt-get install clang)" >&2; exit 2; }
 # -O1 -g1: libFuzzer's recommended optimisation, line tables for the reports; ccache when present.

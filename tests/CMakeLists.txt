@@ -53,6 +53,9 @@ add_executable(uav_tests
   test_obstacle_distance_scenes.cpp
   test_mavlink.cpp
   test_mavlink_options.cpp
+  test_mavlink_receive.cpp
+  test_cli_fly.cpp
+  ${PROJECT_SOURCE_DIR}/apps/uavision/fly_course.cpp
   ${PROJECT_SOURCE_DIR}/apps/uavision/mavlink_options.cpp
   test_calibration_io.cpp
   test_rectification.cpp
@@ -145,7 +148,7 @@ target_sources(uav_tests PRIVATE test_ground_plane.cpp)
 target_sources(uav_tests PRIVATE test_fuzz_regressions.cpp
   ${PROJECT_SOURCE_DIR}/fuzz/harness_calibration.cpp ${PROJECT_SOURCE_DIR}/fuzz/harness_poses.cpp
   ${PROJECT_SOURCE_DIR}/fuzz/harness_pfm.cpp ${PROJECT_SOURCE_DIR}/fuzz/harness_stereo.cpp
-  ${PROJECT_SOURCE_DIR}/fuzz/harness_mono.cpp)
+  ${PROJECT_SOURCE_DIR}/fuzz/harness_mono.cpp ${PROJECT_SOURCE_DIR}/fuzz/harness_mavlink.cpp)
 # Determinism run after run, detectors in threads on one shared Runtime.
 target_sources(uav_tests PRIVATE test_determinism.cpp)
 # Bad input, table-driven, through the CLI and the API.

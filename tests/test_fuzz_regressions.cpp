@@ -55,6 +55,9 @@ TEST(FuzzRegressions, Pfm) {
 TEST(FuzzRegressions, Stereo) {
   replay("fuzz_stereo", fuzz::fuzz_stereo);
 }
+TEST(FuzzRegressions, Mavlink) {
+  EXPECT_GT(replay("fuzz_mavlink", fuzz::fuzz_mavlink), 0u);
+}
 TEST(FuzzRegressions, Mono) {
   EXPECT_GT(replay("fuzz_mono", fuzz::fuzz_mono), 0u);
 }

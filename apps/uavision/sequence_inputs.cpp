@@ -95,6 +95,10 @@ void check_sequence_args(const SequenceArgs& a) {
   if (a.realtime_fps < 0) usage("--realtime must be > 0 frames per second");
   if (a.queue < 1) usage("--queue must be >= 1");
   if (mono && !(a.min_baseline > 0)) usage("--min-baseline must be > 0");
+  if (mono && a.mavlink.enabled())
+    usage(
+        "--mavlink and --mavlink-file apply only to --camera stereo (the mono pipeline "
+        "publishes no obstacle fan)");
   if (!mono) a.tuning.params();  // the stereo tuning flags
 }
 

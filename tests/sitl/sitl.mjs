@@ -7,6 +7,7 @@
 // when no message came for 0.5 s. It starts uavision itself and checks the flight: never
 // within 0.5 m of a box, ended stopped 0.7-2.0 m from the wall.
 // Usage: node sitl.mjs COURSE.json OUT_DIR UAVISION [uavision fly options...]
+//        UAV_SITL_PORT=N node sitl.mjs COURSE.json OUT_DIR -   (the autopilot alone)
 import dgram from 'node:dgram'
 import { spawn } from 'node:child_process'
 import { readFileSync, writeFileSync, mkdirSync } from 'node:fs'
@@ -138,8 +139,16 @@ function step() {
   send(lp)
 }
 
-sock.bind(0, '127.0.0.1', () => {
+// UAV_SITL_PORT=N: the autopilot alone on a fixed port, flying until killed (scripts/soak_fly.sh
+// kills and restarts it under a running `uavision fly`); no uavision started, nothing checked.
+const fixedPort = Number(process.env.UAV_SITL_PORT || 0)
+sock.bind(fixedPort, '127.0.0.1', () => {
   const port = sock.address().port
+  if (fixedPort) {
+    console.log(`sitl: autopilot alone on 127.0.0.1:${port}`)
+    setInterval(step, 1000 / RATE_HZ)
+    return
+  }
   const args = ['fly', '--sim', coursePath, '--mavlink', `udp:127.0.0.1:${port}`,
     '--goal', goal.join(','), '--out', `${outDir}/fly`, ...flyArgs]
   console.log(`sitl: autopilot on 127.0.0.1:${port}; ${uavision} ${args.join(' ')}`)

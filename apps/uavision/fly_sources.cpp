@@ -34,15 +34,18 @@ class SimSource : public LiveSource {
 
   bool next(LiveFrame& f, double timeout_s) override {
     std::unique_lock<std::mutex> lock(mutex_);
+    if (last_take_s_ > 0 && !asked_since_take_) {  // the caller's time with the last frame
+      process_s_ += kSmoothing * (std::min(steady_seconds() - last_take_s_, 1.0) - process_s_);
+      asked_since_take_ = true;
+    }
     changed_.wait_for(lock, std::chrono::duration<double>(timeout_s),
                       [this] { return slot_.has_value() || error_; });
     if (error_) std::rethrow_exception(error_);
     if (!slot_) return false;
     f = std::move(*slot_);
     slot_.reset();
-    const double now = steady_seconds();
-    if (last_take_s_ > 0) period_s_ += kSmoothing * (std::min(now - last_take_s_, 1.0) - period_s_);
-    last_take_s_ = now;
+    last_take_s_ = steady_seconds();
+    asked_since_take_ = false;
     changed_.notify_all();
     return true;
   }
@@ -51,14 +54,15 @@ class SimSource : public LiveSource {
   std::size_t dropped() const override { return dropped_; }
 
  private:
-  /// Renders just in time: once the last frame was taken, waits until the next take is
-  /// expected (the pipeline's period) less the render time, so that a frame waits as little
-  /// as possible between its stamp and its processing. False when stopping.
+  /// Renders just in time: once the last frame was taken, waits until the caller is expected
+  /// to ask again (its processing time, measured from take to the next call) less the render
+  /// time, so that a frame waits as little as possible between its stamp and its processing.
+  /// False when stopping.
   bool wait_for_turn() {
     std::unique_lock<std::mutex> lock(mutex_);
     changed_.wait(lock, [this] { return !slot_ || stop_; });
     if (stop_) return false;
-    const double start = last_take_s_ + period_s_ - render_est_s_;
+    const double start = last_take_s_ + process_s_ - render_est_s_;
     const double wait = std::min(start - steady_seconds(), 1.0);
     if (wait > 0)
       changed_.wait_for(lock, std::chrono::duration<double>(wait), [this] { return stop_; });
@@ -118,7 +122,8 @@ class SimSource : public LiveSource {
   std::condition_variable changed_;
   std::optional<LiveFrame> slot_;
   std::atomic<std::size_t> produced_{0}, dropped_{0};
-  double last_take_s_ = 0, period_s_ = 0, render_est_s_ = 0;  // guarded by mutex_
+  double last_take_s_ = 0, process_s_ = 0, render_est_s_ = 0;  // guarded by mutex_
+  bool asked_since_take_ = false;
   bool stop_ = false;
   std::exception_ptr error_;
   std::thread thread_;

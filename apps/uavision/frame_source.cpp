@@ -127,6 +127,14 @@ std::unique_ptr<FrameSource> directory_source(std::vector<fs::path> lefts,
 }
 
 std::unique_ptr<FrameSource> video_source(const std::string& file, bool stereo) {
+  if (file.find('!') != std::string::npos) {  // a GStreamer pipeline: a live source
+    auto cap = std::make_unique<cv::VideoCapture>(file, cv::CAP_GSTREAMER);
+    if (!cap->isOpened())
+      throw Error(ErrorCode::Io, "--video '" + file +
+                                     "': cannot open the GStreamer pipeline (OpenCV without "
+                                     "GStreamer, or the pipeline does not start)");
+    return std::make_unique<CaptureSource>(std::move(cap), stereo, true, "--video pipeline");
+  }
   std::error_code ec;
   if (!fs::is_regular_file(file, ec))
     throw Error(ErrorCode::Io, "--video " + file + ": no such file");

@@ -40,7 +40,9 @@ std::unique_ptr<FrameSource> directory_source(std::vector<std::filesystem::path>
 /// right image in its right half (even width); otherwise the whole frame is the image. time_s
 /// is the frame's position in the video (seconds from its start; index / fps when the
 /// container gives no position). Colour frames are converted to grey. Throws Error{Io} naming
-/// `--video` and the file when it is missing or cannot be opened (no decoder for it).
+/// `--video` and the file when it is missing or cannot be opened (no decoder for it). A `file`
+/// holding '!' is a GStreamer pipeline (ending in appsink), opened as a live source whose
+/// time_s is the steady clock since its first frame, like a camera's.
 std::unique_ptr<FrameSource> video_source(const std::string& file, bool stereo);
 
 /// Frames of camera `index` (OpenCV videoio), split as video_source. time_s is the steady

@@ -167,6 +167,10 @@ int run_fly(const FlyArgs& a) {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) rect_to_cam.linear()(i, j) = det.rig().R1(j, i);
 
+  {  // Warm-up before the link opens: OpenCL programs are built on the first frame (seconds).
+    const cv::Mat blank(det.rig().size, CV_8UC1, cv::Scalar(128));
+    det.detect(blank, blank);
+  }
   ensure_output_dir(a.out);
   const std::string tmp = a.out + "/.frames.jsonl.tmp";
   std::ofstream lines(tmp);

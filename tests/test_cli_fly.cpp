@@ -1,11 +1,7 @@
 // uavision fly: usage errors naming the flag, bad course files, and a run without an
 // autopilot (HEARTBEAT at start, no frame without a pose, outputs written, stops by itself).
-#include <arpa/inet.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
 #include <poll.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -13,6 +9,7 @@
 
 #include "fly_course.hpp"
 #include "support/cli_runner.hpp"
+#include "support/udp_loopback.hpp"
 #include "uav/error.hpp"
 
 namespace uav::cli {
@@ -110,24 +107,18 @@ TEST(CliFly, LevelledFanFrameRemovesPitchButKeepsYaw) {
 TEST(CliFly, WithoutAnAutopilotSendsHeartbeatsAndStopsByItself) {
   const std::string dir = testing::scratch_dir("fly_no_autopilot");
   const std::string course = write_course(dir, kCourse);
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-  socklen_t len = sizeof a;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  const auto r = run_cli("fly --sim " + course +
-                         " --mavlink udp:127.0.0.1:" + std::to_string(ntohs(a.sin_port)) +
-                         " --duration 1.2 --backend fallback" + " --out " + dir + "/o");
+  testing::UdpLoopback rx;
+  ASSERT_GE(rx.fd(), 0);
+  const auto r =
+      run_cli("fly --sim " + course + " --mavlink udp:127.0.0.1:" + std::to_string(rx.port()) +
+              " --duration 1.2 --backend fallback --out " + dir + "/o");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::vector<int> msgids;
-  for (pollfd p{fd, POLLIN, 0}; ::poll(&p, 1, 0) == 1;) {
+  for (pollfd p{rx.fd(), POLLIN, 0}; ::poll(&p, 1, 0) == 1;) {
     unsigned char buf[300];
-    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+    const ssize_t n = ::recv(rx.fd(), buf, sizeof buf, 0);
     if (n >= 10) msgids.push_back(buf[7] | buf[8] << 8 | buf[9] << 16);
   }
-  ::close(fd);
   ASSERT_GE(msgids.size(), 2u);  // HEARTBEAT at start and one a second; TIMESYNC requests
   EXPECT_EQ(msgids.front(), 0);
   EXPECT_EQ(std::count(msgids.begin(), msgids.end(), 330), 0);  // no pose: no frame, no fan

@@ -1,15 +1,12 @@
 // MAVLink receiver: frames built byte by byte (v1, v2, truncated payloads, signatures), bad
 // CRC / truncated / garbage / unknown counted and skipped, the decoders' field offsets, the
 // pose tracker's time base and interpolation, and the links' errors.
-#include <arpa/inet.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
 
+#include "support/udp_loopback.hpp"
 #include "uav/error.hpp"
 #include "uav/mavlink_pose.hpp"
 #include "uav/mavlink_receive.hpp"
@@ -273,14 +270,9 @@ TEST(MavlinkLinks, MissingSerialDeviceAndPortInUseAreClearErrors) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("not a serial device"), std::string::npos) << e.what();
   }
-  int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-  socklen_t len = sizeof a;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  const std::string spec = "udpin:127.0.0.1:" + std::to_string(ntohs(a.sin_port));
+  const testing::UdpLoopback taken;
+  ASSERT_GE(taken.fd(), 0);
+  const std::string spec = "udpin:127.0.0.1:" + std::to_string(taken.port());
   try {
     open_mavlink_transport(spec);
     ADD_FAILURE() << "no error";
@@ -288,23 +280,15 @@ TEST(MavlinkLinks, MissingSerialDeviceAndPortInUseAreClearErrors) {
     EXPECT_EQ(e.code(), ErrorCode::Io);
     EXPECT_NE(std::string(e.what()).find("in use"), std::string::npos) << e.what();
   }
-  ::close(fd);
   for (const std::string bad : {"serial:/dev/ttyS0:12345", "serial::57600", "udpin:1.2.3.4",
                                 "tcp:1.2.3.4:5", "udpin:not-an-ip:14540"})
     EXPECT_THROW(open_mavlink_transport(bad), Error) << bad;
 }
 
 TEST(MavlinkLinks, UdpSendsAndReadsTheAnswerUdpinAnswersTheLastSender) {
-  // A free port: bound by a probe socket, then released for the udpin link.
-  int probe = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(probe, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t len = sizeof a;
-  ::getsockname(probe, reinterpret_cast<sockaddr*>(&a), &len);
-  const int port = ntohs(a.sin_port);
-  ::close(probe);
+  testing::UdpLoopback probe;  // a free port, released for the udpin link
+  const int port = probe.port();
+  probe.close();
   auto server = open_mavlink_transport("udpin:127.0.0.1:" + std::to_string(port));
   EXPECT_THROW(server->write(Bytes{1, 2, 3}), Error);  // no peer yet
   auto client = open_mavlink_transport("udp:127.0.0.1:" + std::to_string(port));

@@ -48,6 +48,9 @@ void check_fly_args(const FlyArgs& a) {
   if (given(a, "--camera-mount") && a.pose != "mavlink" &&
       !(a.pose.empty() && !a.mavlink.link.empty()))
     usage("--camera-mount applies only to --pose mavlink");
+  const bool file_pose = !a.pose.empty() && a.pose != "mavlink" && a.pose != "none";
+  if (given(a, "--up") && !file_pose) usage("--up applies only to --pose FILE (MAVLink is NED)");
+  if (!(cv::norm(parse_vec3("--up", a.up)) > 1e-9)) usage("--up '" + a.up + "': must not be zero");
   parse_vec3("--camera-mount", a.camera_mount);
   if (!a.goal.empty()) parse_vec3("--goal", a.goal);
   if (!(a.duration_s >= 0)) usage("--duration: expected seconds >= 0");
@@ -80,7 +83,9 @@ void add_fly(CLI::App& app, Action& action) {
   cmd->add_option("--camera-mount", a->camera_mount,
                   "camera on the body: roll,pitch,yaw degrees (default 0,0,0: looking along "
                   "body x)");
-  cmd->add_option("--goal", a->goal, "goal N,E,D in the local NED frame, metres");
+  cmd->add_option("--goal", a->goal,
+                  "goal N,E,D in the local NED frame, metres (--pose FILE: the file's world)");
+  cmd->add_option("--up", a->up, "--pose FILE: world up vector X,Y,Z (default 0,0,1)");
   cmd->add_option("--duration", a->duration_s,
                   "stop after S seconds (default: run until the "
                   "source ends or SIGINT/SIGTERM)");

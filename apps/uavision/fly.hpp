@@ -18,6 +18,7 @@ struct FlyArgs {
   double realtime_fps = 0;  ///< --left-dir / --video: frame rate (0: as fast as they are read)
   std::string pose;         ///< mavlink | FILE | none (default: mavlink with --mavlink)
   std::string camera_mount = "0,0,0";
+  std::string up = "0,0,1";  ///< --pose FILE: the trajectory's world up (MAVLink: NED, up = -D)
   std::string goal, out;
   double duration_s = 0;  ///< 0: until the source ends or SIGINT / SIGTERM
   StereoFlags tuning;

@@ -270,7 +270,8 @@ int run_fly(const FlyArgs& a) {
       const Eigen::Vector3d c = cam_to_world->translation();
       const cv::Vec3d start(c.x(), c.y(), c.z());
       track.push_back(start);
-      const cv::Vec3d up(0, 0, -1);
+      const cv::Vec3d up = in.pose_mode == "file" ? cv::normalize(parse_vec3("--up", a.up))
+                                                  : cv::Vec3d(0, 0, -1);  // NED: up = -D
       if (!map && r.ground) {
         GlobalMapParams gp;
         gp.up = up;

@@ -20,6 +20,7 @@ add_executable(uavision_cli
   fly_loop.cpp
   fly_course.cpp
   fly_sources.cpp
+  map_outputs.cpp
 )
 set_target_properties(uavision_cli PROPERTIES OUTPUT_NAME uavision)
 target_link_libraries(uavision_cli PRIVATE uavision CLI11::CLI11 nlohmann_json::nlohmann_json)

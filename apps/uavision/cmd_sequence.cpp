@@ -2,8 +2,6 @@
 // directories, a video or a camera), fused into a GlobalMap with a path planned to --goal every
 // frame (frames.jsonl, summary.json, map.png/.ply/.bt, path.json); --realtime feeds the frames
 // at the camera rate through a latest-wins queue.
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -16,6 +14,7 @@
 #include "arg_parsing.hpp"
 #include "commands.hpp"
 #include "frame_stats.hpp"
+#include "map_outputs.hpp"
 #include "realtime_feed.hpp"
 #include "sequence_inputs.hpp"
 #include "sequence_pipeline.hpp"
@@ -46,13 +45,6 @@ json pose_json(const Eigen::Isometry3d& T) {
 
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-/// Peak resident set size of this process so far, MiB.
-double peak_rss_mb() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_maxrss) / 1024.0;  // Linux: kilobytes
 }
 
 /// Frames per second over the frames ending at `ends[i0 .. i1)` (seconds since the start).
@@ -213,12 +205,7 @@ int run(const SequenceArgs& a) {
   if (!lines) throw Error(ErrorCode::Io, tmp + ": write failed");
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
 
-  GlobalMap::PngOptions po;
-  po.track_world = track;
-  if (last_plan.found) po.path_world = last_plan.waypoints;
-  write_image(a.out + "/map.png", map->to_png(po));
-  map->write_ply(a.out + "/map.ply");
-  map->write_octomap_bt(a.out + "/map.bt");
+  write_map_files(a.out, *map, track, last_plan);
   write_file(a.out + "/path.json",
              in.goal ? path_json(last_plan) + "\n" : no_goal_path().dump(2) + "\n");
   fs::rename(tmp, a.out + "/frames.jsonl");

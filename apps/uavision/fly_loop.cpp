@@ -1,7 +1,7 @@
 // run_fly: frames from the source, the pose at each frame's capture time, the stereo detector,
 // the levelled fan sent to the autopilot, the map and the plan; outputs on the way and at the
 // end (also after SIGINT / SIGTERM).
-#include <sys/resource.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <csignal>
@@ -15,6 +15,7 @@
 #include "fly_course.hpp"
 #include "fly_sources.hpp"
 #include "frame_stats.hpp"
+#include "map_outputs.hpp"
 #include "uav/error.hpp"
 #include "uav/global_map.hpp"
 #include "uav/image_io.hpp"
@@ -72,12 +73,6 @@ Eigen::Isometry3d mount_from(const std::string& text) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = camera_to_body_rotation(rpy[0], rpy[1], rpy[2]);
   return T;
-}
-
-double peak_rss_mb() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_maxrss) / 1024.0;
 }
 
 /// Current resident set size, MiB (/proc/self/statm), for the soak's growth check.
@@ -332,14 +327,7 @@ int run_fly(const FlyArgs& a) {
   lines.close();
   const double wall = steady_seconds() - t0;
   fs::rename(tmp, a.out + "/frames.jsonl");
-  if (map) {
-    GlobalMap::PngOptions po;
-    po.track_world = track;
-    if (last_plan.found) po.path_world = last_plan.waypoints;
-    write_image(a.out + "/map.png", map->to_png(po));
-    map->write_ply(a.out + "/map.ply");
-    map->write_octomap_bt(a.out + "/map.bt");
-  }
+  if (map) write_map_files(a.out, *map, track, last_plan);
   write_file(a.out + "/path.json",
              goal && map ? path_json(last_plan) + "\n"
                          : json{{"found", false},

@@ -103,6 +103,15 @@ json counters_json(const MavlinkCounters& c) {
           {"last_error", c.last_error}};
 }
 
+/// Removes a temporary file when it goes out of scope (nothing when it was renamed).
+struct TempFile {
+  std::string path;
+  ~TempFile() {
+    std::error_code ec;
+    fs::remove(path, ec);
+  }
+};
+
 /// Where the frames come from and the rig they were taken with.
 struct Inputs {
   std::optional<SimCourse> course;
@@ -170,6 +179,7 @@ int run_fly(const FlyArgs& a) {
   const std::string tmp = a.out + "/.frames.jsonl.tmp";
   std::ofstream lines(tmp);
   if (!lines) throw Error(ErrorCode::Io, tmp + ": cannot create");
+  const TempFile tmp_guard{tmp};  // an error half-way leaves no partial frames file
 
   MavlinkPoseTracker tracker;
   std::atomic<MavlinkConnection*> conn_ptr{nullptr};

@@ -133,6 +133,13 @@ add_library(uavision
   mavlink/mavlink_file_sink.cpp
   mavlink/mavlink_udp_sink.cpp
   mavlink/mavlink_output.cpp
+  mavlink/mavlink_parser.cpp
+  mavlink/mavlink_decode.cpp
+  mavlink/mavlink_udpin.cpp
+  mavlink/mavlink_serial.cpp
+  mavlink/mavlink_transport.cpp
+  mavlink/mavlink_connection.cpp
+  mavlink/mavlink_pose.cpp
   io/field_reader.cpp
   io/calibration_fields.cpp
   io/calibration_read.cpp

@@ -53,6 +53,9 @@ add_executable(uav_tests
   test_obstacle_distance_scenes.cpp
   test_mavlink.cpp
   test_mavlink_options.cpp
+  test_mavlink_receive.cpp
+  test_cli_fly.cpp
+  ${PROJECT_SOURCE_DIR}/apps/uavision/fly_course.cpp
   ${PROJECT_SOURCE_DIR}/apps/uavision/mavlink_options.cpp
   test_calibration_io.cpp
   test_rectification.cpp
@@ -109,6 +112,31 @@ add_test(NAME MavlinkInterop.NodeMavlinkDecodesFrames
           ${CMAKE_CURRENT_SOURCE_DIR}/mavlink_interop)
 set_tests_properties(MavlinkInterop.NodeMavlinkDecodesFrames PROPERTIES SKIP_RETURN_CODE 77
   TIMEOUT 600)
+# The closed loop: a node-mavlink simulated autopilot flies three courses with `uavision fly
+# --sim` on each backend (one at a time: they time the loop on shared cores).
+foreach(backend OpenCL Fallback)
+  string(TOLOWER ${backend} backend_flag)
+  foreach(course Wall PostBeforeWall GapBetweenBoxes)
+    if(course STREQUAL "Wall")
+      set(course_file course_wall.json)
+    elseif(course STREQUAL "PostBeforeWall")
+      set(course_file course_post.json)
+    else()
+      set(course_file course_gap.json)
+    endif()
+    add_test(NAME Sitl${backend}.${course}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sitl/run_sitl.sh $<TARGET_FILE:uavision_cli>
+              ${CMAKE_CURRENT_BINARY_DIR}/sitl ${CMAKE_CURRENT_SOURCE_DIR}/sitl ${course_file}
+              ${backend_flag})
+    set_tests_properties(Sitl${backend}.${course} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
+      RESOURCE_LOCK sitl_loop FIXTURES_REQUIRED node_mavlink)
+  endforeach()
+endforeach()
+add_test(NAME Sitl.InstallNodeMavlink
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mavlink_interop/install_node_mavlink.sh
+          ${CMAKE_CURRENT_BINARY_DIR}/sitl ${CMAKE_CURRENT_SOURCE_DIR}/mavlink_interop)
+set_tests_properties(Sitl.InstallNodeMavlink PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+  FIXTURES_SETUP node_mavlink)
 # StereoBM and initUndistortRectifyMap, the references of sad_disparity and remap.
 target_link_libraries(uav_core_tests PRIVATE opencv_calib3d)
 target_sources(uav_tests PRIVATE test_components.cpp)
@@ -122,7 +150,7 @@ target_sources(uav_tests PRIVATE test_ground_plane.cpp)
 target_sources(uav_tests PRIVATE test_fuzz_regressions.cpp
   ${PROJECT_SOURCE_DIR}/fuzz/harness_calibration.cpp ${PROJECT_SOURCE_DIR}/fuzz/harness_poses.cpp
   ${PROJECT_SOURCE_DIR}/fuzz/harness_pfm.cpp ${PROJECT_SOURCE_DIR}/fuzz/harness_stereo.cpp
-  ${PROJECT_SOURCE_DIR}/fuzz/harness_mono.cpp)
+  ${PROJECT_SOURCE_DIR}/fuzz/harness_mono.cpp ${PROJECT_SOURCE_DIR}/fuzz/harness_mavlink.cpp)
 # Determinism run after run, detectors in threads on one shared Runtime.
 target_sources(uav_tests PRIVATE test_determinism.cpp)
 # Bad input, table-driven, through the CLI and the API.

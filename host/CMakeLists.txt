@@ -101,6 +101,8 @@ set(UAV_MAP_SOURCES
   map/box_clearance.cpp
   map/plan_grid.cpp
   map/planner.cpp
+  map/goal_tolerance.cpp
+  map/ground_height.cpp
   map/path_json.cpp
   map/next_waypoint.cpp
 )

@@ -64,6 +64,7 @@ add_executable(uav_tests
   test_middlebury.cpp
   test_global_map.cpp
   test_global_map_exports.cpp
+  test_global_map_sensor.cpp
   test_planner.cpp
   test_planner_course.cpp
   test_next_waypoint.cpp

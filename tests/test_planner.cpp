@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <nlohmann/json.hpp>
 
@@ -157,14 +158,59 @@ class PlannerReasons : public ::testing::Test {
 
 TEST_F(PlannerReasons, GoalInsideAnObstacle) {
   // On the pillar's surface (its unseen interior is unknown, not an obstacle).
-  const PlanResult r = plan({-5, 0, 1.5}, {0.0, -0.45, 1.5});
+  const cv::Vec3d g(0.0, -0.45, 1.5);
+  PlannerParams exact;
+  exact.goal_tolerance_m = 0;
+  const PlanResult r = plan_path(map_, {-5, 0, 1.5}, g, exact);
   EXPECT_FALSE(r.found);
   EXPECT_EQ(r.reason, "goal inside an obstacle");
   EXPECT_TRUE(r.waypoints.empty());
+  // Tolerance 0.6 m: no point of the pillar's 0.5 m clearance ring is that close.
+  PlannerParams short_reach;
+  short_reach.goal_tolerance_m = 0.6;
+  const PlanResult n = plan_path(map_, {-5, 0, 1.5}, g, short_reach);
+  EXPECT_FALSE(n.found);
+  EXPECT_EQ(n.reason, "goal inside an obstacle; no point within 0.60 m of it keeps 0.50 m")
+      << n.reason;
+}
+
+// The default goal tolerance (1 m): the path ends at the nearest point that keeps the
+// clearance, and says so.
+TEST_F(PlannerReasons, BlockedGoalIsReplacedByTheNearestClearPoint) {
+  for (const cv::Vec3d g : {cv::Vec3d(0.0, -0.45, 1.5), cv::Vec3d(-0.85, 0, 1.5)}) {
+    SCOPED_TRACE(g);
+    const PlanResult r = plan({-5, 0, 1.5}, g);
+    ASSERT_TRUE(r.found) << r.reason;
+    EXPECT_FALSE(r.goal_reached_exactly);
+    EXPECT_NE(r.reason.find("; planned to the nearest clear point, "), std::string::npos)
+        << r.reason;
+    const cv::Vec3d end = r.waypoints.back();
+    EXPECT_EQ(r.path_end, end);
+    const double off = std::hypot(end[0] - g[0], end[1] - g[1]);
+    EXPECT_LE(off, 1.0);
+    // The nearest clear point: the pillar's cells reach ~0.6 m from its centre, so the end lies
+    // just outside 0.6 + 0.5 m of it, on the goal's side.
+    const double from_axis = std::hypot(end[0], end[1]);
+    EXPECT_GT(from_axis, 1.0);
+    EXPECT_LT(from_axis, 1.35);
+    EXPECT_GE(course_.polyline_distance(r.waypoints), 0.5);
+    const nlohmann::json j = nlohmann::json::parse(path_json(r));
+    EXPECT_FALSE(j.at("goal_reached_exactly").get<bool>());
+    EXPECT_EQ(j.at("reason").get<std::string>(), r.reason);
+    EXPECT_EQ(j.at("path_end").size(), 3u);
+  }
+  // A free goal is reached exactly.
+  const PlanResult free = plan({-5, 0, 1.5}, {-2, 1, 1.5});
+  ASSERT_TRUE(free.found);
+  EXPECT_TRUE(free.goal_reached_exactly);
+  EXPECT_TRUE(free.reason.empty());
+  EXPECT_TRUE(nlohmann::json::parse(path_json(free)).at("goal_reached_exactly").get<bool>());
 }
 
 TEST_F(PlannerReasons, GoalTooCloseToAnObstacle) {
-  const PlanResult r = plan({-5, 0, 1.5}, {-0.85, 0, 1.5});
+  PlannerParams exact;
+  exact.goal_tolerance_m = 0;
+  const PlanResult r = plan_path(map_, {-5, 0, 1.5}, {-0.85, 0, 1.5}, exact);
   EXPECT_FALSE(r.found);
   EXPECT_EQ(r.reason.rfind("goal too close to an obstacle", 0), 0u) << r.reason;
 }
@@ -212,11 +258,27 @@ TEST_F(PlannerReasons, FarGoalIsClippedToTheWindowWhenAsked) {
   EXPECT_NE(path_json(r).find("\"goal_clipped\": true"), std::string::npos);
 }
 
+// The reason names the walls: their cells' count and world box (the room spans x 6..10,
+// y -2..2).
 TEST_F(PlannerReasons, GoalInAClosedRoomIsUnreachable) {
   const PlanResult r = plan({-5, 0, 1.5}, {8, 0, 1.5});
   EXPECT_FALSE(r.found);
-  EXPECT_EQ(r.reason, "no path: goal unreachable");
   EXPECT_GT(r.expanded, 100);
+  const std::string head = "no path: goal unreachable; blocked by ";
+  ASSERT_EQ(r.reason.rfind(head, 0), 0u) << r.reason;
+  int cells = 0;
+  double x0, y0, z0, x1, y1, z1;
+  ASSERT_EQ(std::sscanf(r.reason.c_str() + head.size(),
+                        "%d occupied cells between (%lf, %lf, %lf) and (%lf, %lf, %lf)", &cells,
+                        &x0, &y0, &z0, &x1, &y1, &z1),
+            7)
+      << r.reason;
+  EXPECT_GT(cells, 20);
+  EXPECT_NEAR(x0, 6.0, 0.35);
+  EXPECT_NEAR(x1, 10.0, 0.35);
+  EXPECT_NEAR(y0, -2.0, 0.35);
+  EXPECT_NEAR(y1, 2.0, 0.35);
+  EXPECT_DOUBLE_EQ(z0, 1.5);
 }
 
 TEST(PlannerJson, FollowsThePathSchema) {
@@ -250,6 +312,7 @@ TEST(PlannerBadInput, ParamsAndPointsThrow) {
       {[](PlannerParams& p) { p.risk_weight = -1; }, "risk_weight"},
       {[](PlannerParams& p) { p.unknown_penalty = NAN; }, "unknown_penalty"},
       {[](PlannerParams& p) { p.flight_height_m = INFINITY; }, "flight_height_m"},
+      {[](PlannerParams& p) { p.goal_tolerance_m = -0.5; }, "goal_tolerance_m"},
   };
   for (const auto& [mutate, name] : cases) {
     PlannerParams p;

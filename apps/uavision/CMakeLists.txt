@@ -16,6 +16,7 @@ add_executable(uavision_cli
   sequence_inputs.cpp
   sequence_stereo.cpp
   sequence_mono.cpp
+  map_flags.cpp
 )
 set_target_properties(uavision_cli PROPERTIES OUTPUT_NAME uavision)
 target_link_libraries(uavision_cli PRIVATE uavision CLI11::CLI11 nlohmann_json::nlohmann_json)

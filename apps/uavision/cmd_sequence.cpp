@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -21,6 +22,7 @@
 #include "sequence_pipeline.hpp"
 #include "uav/error.hpp"
 #include "uav/global_map.hpp"
+#include "uav/ground_height.hpp"
 #include "uav/image_io.hpp"
 #include "uav/next_waypoint.hpp"
 #include "uav/planner.hpp"
@@ -106,6 +108,7 @@ int run(const SequenceArgs& a) {
   pp.uav_radius_m = 0.5 * sp.uav_diameter_m;
   pp.margin_m = sp.margin_m;
   pp.clip_goal_to_window = true;
+  a.map.apply(pp);
   PathPlanner planner(pp);
 
   ensure_output_dir(a.out);
@@ -114,6 +117,7 @@ int run(const SequenceArgs& a) {
   if (!lines) throw Error(ErrorCode::Io, tmp + ": cannot create");
 
   std::unique_ptr<GlobalMap> map;
+  GroundHeightFilter ground;  // the map's ground: median of the recent frames' ground planes
   std::vector<cv::Vec3d> track;
   std::vector<double> frame_ends;  // seconds since t0 at which each processed frame ended
   PlanResult last_plan;
@@ -136,12 +140,19 @@ int run(const SequenceArgs& a) {
     const cv::Vec3d start(c.x(), c.y(), c.z());
 
     auto tm = Clock::now();
-    if (!map && fr.ground_below_m) {
+    if (fr.ground_below_m) ground.add(start.dot(in.up) - *fr.ground_below_m);
+    if (!map && ground.value()) {
       GlobalMapParams gp;
       gp.up = in.up;
-      gp.ground_height_m = start.dot(in.up) - *fr.ground_below_m;
-      if (fr.max_hit_range_m) gp.max_range_m = std::min(gp.max_range_m, *fr.max_hit_range_m);
+      gp.ground_height_m = *ground.value();
+      if (fr.depth_noise) {
+        gp.disparity_sigma_px = fr.depth_noise->disparity_sigma_px;
+        gp.focal_baseline_px_m = fr.depth_noise->focal_baseline_px_m;
+      }
+      a.map.apply(gp);
       map = std::make_unique<GlobalMap>(gp);
+    } else if (map && fr.ground_below_m) {
+      map->set_ground_height(*ground.value());
     }
     if (map) {
       map->integrate(fr.points, fr.camera_to_world, stamp);
@@ -188,7 +199,9 @@ int run(const SequenceArgs& a) {
     j["pose"] = pose_json(fr.camera_to_world);
     j["plan"] = plan;
     j["map"] = {{"occupied_cells", map ? map->occupied_cells() : 0},
-                {"known_cells", map ? map->known_cells() : 0}};
+                {"known_cells", map ? map->known_cells() : 0},
+                {"occupied_voxels", map ? map->occupied_voxels().size() : 0},
+                {"ground_height_m", map ? json(map->params().ground_height_m) : json(nullptr)}};
     j["end_to_end_ms"] = e2e;
     lines << j.dump() << "\n";
     stats.add("frame", ms_since(tf));
@@ -247,6 +260,11 @@ int run(const SequenceArgs& a) {
           {{"cell_m", map->params().cell_m},
            {"occupied_cells", map->occupied_cells()},
            {"known_cells", map->known_cells()},
+           {"occupied_voxels", map->occupied_voxels().size()},
+           {"ground_height_m", map->params().ground_height_m},
+           {"ground_frames", ground.count()},
+           {"max_sigma_depth_m",
+            std::isfinite(map->max_sigma_depth()) ? json(map->max_sigma_depth()) : json(nullptr)},
            {"memory_bytes", map->memory_bytes()}}},
          {"path_found", in.goal ? json(last_plan.found) : json(nullptr)}};
   if (a.realtime_fps > 0)
@@ -307,6 +325,7 @@ void add_sequence(CLI::App& app, Action& action) {
   cmd->add_option("--queue", a->queue, "--realtime queue capacity (default 1)")
       ->check(CLI::Range(1, 16));
   a->tuning.add_to(cmd);
+  a->map.add_to(cmd);
   cmd->add_option("--min-baseline", a->min_baseline,
                   "mono: camera motion that makes a new pair with the key frame, metres "
                   "(default 0.05)")

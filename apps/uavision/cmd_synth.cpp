@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "commands.hpp"
 #include "uav/error.hpp"
@@ -25,6 +26,8 @@ struct SynthArgs {
   double baseline = 0.12, focal = 450, noise = 1.0, fps = 20, speed = 1.5;
   bool low_texture = false, mono = false;
   int sequence = 0;
+  std::string course = "weave";  ///< --course weave | gap
+  int jpeg_quality = 0;          ///< --jpeg-quality: sequence frames as JPEG (0 = PNG)
 };
 
 const double kBands[] = {2.0, 4.5};  // the stereo method's default distance bands, metres
@@ -142,20 +145,25 @@ int run_sequence(const SynthArgs& a, const SynthCamera& cam, const RenderOptions
   co.fps = a.fps;
   co.speed = a.speed;
   if (a.low_texture) co.low_texture_fraction = 1.0;
+  if (a.course == "gap") co.layout = CourseLayout::GapRow;
   const FlightSequence seq(a.seed, cam, co, ro);
+  const std::string ext = a.jpeg_quality > 0 ? ".jpg" : ".png";
+  const std::vector<int> codec = a.jpeg_quality > 0
+                                     ? std::vector<int>{cv::IMWRITE_JPEG_QUALITY, a.jpeg_quality}
+                                     : std::vector<int>{};
   const std::vector<std::string> dirs =
       a.mono ? std::vector<std::string>{"/frames"} : std::vector<std::string>{"/left", "/right"};
   for (const std::string& d : dirs) ensure_output_dir(a.out + d);
   const auto t0 = std::chrono::steady_clock::now();
   std::string frames_csv = "#timestamp [ns],filename\n";
   for (int i = 0; i < seq.size(); ++i) {
-    const std::string stamp = std::to_string(seq.timestamp_ns(i)), name = stamp + ".png";
+    const std::string stamp = std::to_string(seq.timestamp_ns(i)), name = stamp + ext;
     if (a.mono) {
-      write_image(a.out + "/frames/" + name, seq.view(i).image);
+      write_image(a.out + "/frames/" + name, seq.view(i).image, codec);
     } else {
       const SynthFrame f = seq.frame(i);
-      write_image(a.out + "/left/" + name, f.stereo.left.image);
-      write_image(a.out + "/right/" + name, f.stereo.right.image);
+      write_image(a.out + "/left/" + name, f.stereo.left.image, codec);
+      write_image(a.out + "/right/" + name, f.stereo.right.image, codec);
     }
     frames_csv += stamp + "," + name + "\n";
   }
@@ -169,6 +177,9 @@ int run_sequence(const SynthArgs& a, const SynthCamera& cam, const RenderOptions
   json obstacles = json::array();
   for (const Obstacle& o : seq.scene().obstacles) obstacles.push_back(world_shape(o));
   course["obstacles"] = obstacles;
+  course["layout"] = a.course;
+  course["goal_m"] = vec(seq.goal());
+  if (a.jpeg_quality > 0) course["jpeg_quality"] = a.jpeg_quality;
   course["ground_y_m"] = seq.scene().ground_y;
   course["wall_z_m"] = seq.scene().wall_z;
   course["path"] = {{"x", "A * (1 - cos(2 pi z / period))"},
@@ -223,6 +234,14 @@ void add_synth(CLI::App& app, Action& action) {
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--fps", a->fps, "sequence frame rate")->check(CLI::Range(1.0, 1000.0));
   cmd->add_option("--speed", a->speed, "sequence speed, m/s")->check(CLI::Range(0.05, 30.0));
+  cmd->add_option("--course", a->course,
+                  "sequence course: weave (boxes, poles and frames along a weaving path) or gap "
+                  "(a straight approach to a row of boxes with a gap under 2 m and a post "
+                  "behind it; course.json gives the goal)")
+      ->check(CLI::IsMember({"weave", "gap"}));
+  cmd->add_option("--jpeg-quality", a->jpeg_quality,
+                  "sequence frames as JPEG of this quality (1..100) instead of PNG")
+      ->check(CLI::Range(1, 100));
   cmd->callback([&action, a] {
     parse_size(a->size);  // checked at parse time: exit code 2
     action = [a] { return run(*a); };

@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "frame_source.hpp"
+#include "map_flags.hpp"
 #include "mavlink_options.hpp"
 #include "stereo_shared.hpp"
 #include "uav/poses.hpp"
@@ -30,6 +31,7 @@ struct SequenceArgs {
   int queue = 1;            ///< --realtime queue capacity
   double min_baseline = 0.05;
   StereoFlags tuning;  ///< stereo: the pipeline's tuning flags
+  MapFlags map;        ///< --map-max-sigma, --goal-tolerance
   BackendFlags flags;
   MavlinkOptions mavlink;
 };

@@ -18,16 +18,21 @@
 
 namespace uav::cli {
 
+/// The depth noise of a stereo pipeline's points (GlobalMap's sensor model).
+struct DepthNoise {
+  double disparity_sigma_px = 0;   ///< the matcher's disparity sigma, pixels
+  double focal_baseline_px_m = 0;  ///< f B of the rectified rig, pixel metres
+};
+
 /// What a pipeline made of one frame.
 struct FrameResult {
   Eigen::Isometry3d camera_to_world;  ///< the camera the points and pixels belong to
   std::vector<cv::Vec3f> points;      ///< 3-D points in that camera frame, metres
   /// Distance from the camera down to the ground, metres, when this frame measured it (the
-  /// map's ground height is set from the first frame that did).
+  /// map's ground height is the median of the recent frames' measurements, GroundHeightFilter).
   std::optional<double> ground_below_m;
-  /// Farthest distance at which this pipeline's points are trusted as map hits, metres
-  /// (nearer than the map's own max_range_m); unset: the map's.
-  std::optional<double> max_hit_range_m;
+  /// The points' depth noise; unset: the points are exact.
+  std::optional<DepthNoise> depth_noise;
   /// Parts of the image judged free now (next_waypoint); unset when the pipeline gives none
   /// (the next waypoint is then the path's carrot, status "map_only").
   std::optional<std::vector<FreeImageRegion>> free;

@@ -23,9 +23,6 @@ std::vector<FreeImageRegion> free_regions(const StereoResult& r) {
   return out;
 }
 
-/// Depth uncertainty a map hit may have: half a 0.3 m cell.
-constexpr double kMapMaxSigmaM = 0.15;
-
 class StereoPipeline : public SequencePipeline {
  public:
   StereoPipeline(Runtime& rt, const StereoCalibration& calib, const StereoParams& params,
@@ -49,7 +46,7 @@ class StereoPipeline : public SequencePipeline {
     out.camera_to_world = sensor_to_world * rect_to_cam_;
     out.points.assign(r.points.begin(), r.points.end());
     if (r.ground) out.ground_below_m = r.ground->d;  // never assumed: unset without a plane
-    out.max_hit_range_m = det_.max_map_range(kMapMaxSigmaM);
+    out.depth_noise = DepthNoise{det_.disparity_sigma_px(), det_.rig().fx * det_.rig().baseline};
     out.free = free_regions(r);
     out.record = nlohmann::json::parse(stereo_result_json(r, params_, -1));
     publish_stereo_fan(mav_, mavlink_, det_, r);

@@ -66,14 +66,14 @@ cv::Mat read_image_gray(const std::string& path) {
   return m;
 }
 
-void write_image(const std::string& path, const cv::Mat& image) {
+void write_image(const std::string& path, const cv::Mat& image, const std::vector<int>& params) {
   if (image.empty())
     throw Error(ErrorCode::InvalidArgument, path + ": refusing to write an empty image");
   const std::string ext = fs::path(path).extension().string();
   std::vector<uchar> bytes;
   bool ok = false;
   try {
-    ok = cv::imencode(ext, image, bytes);
+    ok = cv::imencode(ext, image, bytes, params);
   } catch (const cv::Exception& e) {
     throw Error(ErrorCode::Io, path + ": cannot encode image (" + e.what() + ")");
   }

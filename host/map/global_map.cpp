@@ -44,6 +44,12 @@ void validate(const GlobalMapParams& p) {
     bad("support_fraction must be in [0, 1]");
   if (!(p.min_crossing_cells >= 0 && p.min_crossing_cells < 1))
     bad("min_crossing_cells must be in [0, 1)");
+  if (!(p.disparity_sigma_px >= 0) || !finite(p.disparity_sigma_px))
+    bad("disparity_sigma_px must be >= 0");
+  if (p.disparity_sigma_px > 0 && (!(p.focal_baseline_px_m > 0) || !finite(p.focal_baseline_px_m)))
+    bad("focal_baseline_px_m must be > 0 with a disparity_sigma_px");
+  if (!std::isnan(p.max_sigma_m) && (!(p.max_sigma_m > 0) || !finite(p.max_sigma_m)))
+    bad("max_sigma_m must be > 0 (or NaN: half a cell)");
 }
 
 int floor_div(int a, int n) {
@@ -66,6 +72,11 @@ GlobalMap::GlobalMap(const GlobalMapParams& params) : params_(params) {
   n_ = std::max(2, static_cast<int>(std::lround(params_.window_m / params_.cell_m)));
   bin_m_ = (params_.hist_max_m - params_.hist_min_m) / params_.hist_bins;
   inv_bin_m_ = 1.0 / bin_m_;
+  max_sigma_m_ = std::isnan(params_.max_sigma_m) ? 0.5 * params_.cell_m : params_.max_sigma_m;
+  if (params_.disparity_sigma_px > 0) {
+    sigma_per_z2_ = params_.disparity_sigma_px / params_.focal_baseline_px_m;
+    max_sigma_depth_ = std::sqrt(max_sigma_m_ / sigma_per_z2_);
+  }
   for (int b = 0; b < params_.hist_bins; ++b) {
     const double lo = bin_bottom(b), hi = bin_bottom(b + 1);
     if (hi > params_.flight_band_min_m && lo < params_.flight_band_max_m) band_bins_ |= 1u << b;
@@ -147,6 +158,13 @@ void GlobalMap::clear_footprint(const cv::Vec3d& vehicle_world, double radius_m,
         if (band_bins_ >> b & 1u) h[b] = 0;
       stamp_[s] = stamp_s;
     }
+}
+
+void GlobalMap::set_ground_height(double world_height_m) {
+  if (!std::isfinite(world_height_m))
+    throw Error(ErrorCode::InvalidArgument,
+                "GlobalMap::set_ground_height: world_height_m must be finite");
+  params_.ground_height_m = world_height_m;
 }
 
 void GlobalMap::recenter(const cv::Vec3d& world) {

@@ -14,6 +14,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::uint16_t kHistCap = 4096;
 constexpr int kMaxRuns = 16;
+constexpr double kSqrt3 = 1.7320508075688772;
 
 /// Bits lo..hi (inclusive) set.
 std::uint32_t bit_range(int lo, int hi) {
@@ -44,6 +45,18 @@ void GlobalMap::add_point(std::size_t s, int bin) {
     for (int b = 0; b < params_.hist_bins; ++b) h[b] = static_cast<std::uint16_t>(h[b] >> 1);
 }
 
+GlobalMap::Bucket& GlobalMap::bucket_at(int col, int row) {
+  std::int32_t& bi = bucket_of_[window_slot(col, row)];
+  if (bi < 0) {
+    bi = static_cast<std::int32_t>(buckets_.size());
+    Bucket b;
+    b.col = col;
+    b.row = row;
+    buckets_.push_back(b);  // capacity: one bucket per window cell, never reallocates
+  }
+  return buckets_[bi];
+}
+
 void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
                           const Eigen::Isometry3d& camera_to_world, double stamp_s) {
   if (!std::isfinite(stamp_s))
@@ -66,49 +79,63 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
   const double band_lo = params_.flight_band_min_m, band_hi = params_.flight_band_max_m;
   buckets_.clear();
 
+  const bool spread = sigma_per_z2_ > 0;
+  auto in_band = [&](double h) { return h >= band_lo && h <= band_hi; };
+  // A window coordinate kept inside the window.
+  auto cell_u = [&](double d) { return std::clamp(d, 0.0, hi_u); };
   for (const cv::Vec3f& p : points_camera) {
     const double x = p[0], y = p[1], z = p[2];
     const double d2 = x * x + y * y + z * z;
     if (!(d2 > 1e-12) || !std::isfinite(d2)) continue;
-    double du = (ra[0] * x + ra[1] * y + ra[2] * z) * inv_cell;
-    double dv = (rb[0] * x + rb[1] * y + rb[2] * z) * inv_cell;
-    double dh = rh[0] * x + rh[1] * y + rh[2] * z;
+    const double du = (ra[0] * x + ra[1] * y + ra[2] * z) * inv_cell;
+    const double dv = (rb[0] * x + rb[1] * y + rb[2] * z) * inv_cell;
+    const double dh = rh[0] * x + rh[1] * y + rh[2] * z;
+    // The point's nodes lie at scales 1 and 1 -+ rel of its ray (rel = sqrt(3) sigma_z / z).
+    double rel = spread && z > 0 ? kSqrt3 * z * sigma_per_z2_ : 0.0;
+    double s = 1.0;  // where the ray ends
     bool is_point = true;
-    double s = 1.0;
-    if (d2 > range2) s = params_.max_range_m / std::sqrt(d2);
-    // Keep the ray end inside the window (the camera is inside it).
-    if (cam_u + s * du >= hi_u) s = std::min(s, (hi_u - cam_u) / du);
-    if (cam_u + s * du < 0) s = std::min(s, -cam_u / du);
-    if (cam_v + s * dv >= hi_u) s = std::min(s, (hi_u - cam_v) / dv);
-    if (cam_v + s * dv < 0) s = std::min(s, -cam_v / dv);
-    if (s < 1.0) {
+    if (d2 > range2) {
+      s = params_.max_range_m / std::sqrt(d2);
       is_point = false;
-      du *= s;
-      dv *= s;
-      dh *= s;
     }
-    const double u = std::clamp(cam_u + du, 0.0, hi_u), v = std::clamp(cam_v + dv, 0.0, hi_u);
-    const int col = static_cast<int>(u), row = static_cast<int>(v);
-    const double h = h0 + dh;
-    const int bin = bin_of(h);
-    const std::size_t sl = window_slot(col, row);
-    std::int32_t& bi = bucket_of_[sl];
-    if (bi < 0) {
-      bi = static_cast<std::int32_t>(buckets_.size());
-      Bucket b;
-      b.col = col;
-      b.row = row;
-      buckets_.push_back(b);
+    if (z > max_sigma_depth_) {
+      s = std::min(s, max_sigma_depth_ / z);
+      is_point = false;
     }
-    Bucket& bk = buckets_[bi];
-    ++bk.rays;
-    bk.sum_u += u;
-    bk.sum_v += v;
-    bk.bins |= 1u << bin;
-    if (is_point) {
-      ++bk.points;
-      add_point(sl, bin);
-      if (h >= band_lo && h <= band_hi) ++bk.band_points;
+    if (!is_point) rel = 0;
+    // Keep the ray end inside the window (the camera is inside it).
+    double s_win = kInf;
+    if (du > 0) s_win = std::min(s_win, (hi_u - cam_u) / du);
+    if (du < 0) s_win = std::min(s_win, -cam_u / du);
+    if (dv > 0) s_win = std::min(s_win, (hi_u - cam_v) / dv);
+    if (dv < 0) s_win = std::min(s_win, -cam_v / dv);
+    if (s_win < s * (1 + rel)) {
+      is_point = false;
+      rel = 0;
+      s = std::min(s, s_win);
+    }
+    const double s_end = s * (1 - rel);
+    Bucket& end = bucket_at(static_cast<int>(cell_u(cam_u + s_end * du)),
+                            static_cast<int>(cell_u(cam_v + s_end * dv)));
+    ++end.rays;
+    end.sum_u += cell_u(cam_u + s_end * du);
+    end.sum_v += cell_u(cam_v + s_end * dv);
+    end.bins |= 1u << bin_of(h0 + s_end * dh);
+    if (!is_point) continue;
+    Bucket& at =
+        bucket_at(static_cast<int>(cell_u(cam_u + du)), static_cast<int>(cell_u(cam_v + dv)));
+    ++at.points;
+    add_point(window_slot(at.col, at.row), bin_of(h0 + dh));
+    if (rel == 0) {
+      if (in_band(h0 + dh)) at.band_sixths += 6;
+      continue;
+    }
+    if (in_band(h0 + dh)) at.band_sixths += 4;
+    for (const double k : {1 - rel, 1 + rel}) {
+      if (!in_band(h0 + k * dh)) continue;
+      Bucket& b = bucket_at(static_cast<int>(cell_u(cam_u + k * du)),
+                            static_cast<int>(cell_u(cam_v + k * dv)));
+      ++b.band_sixths;
     }
   }
   for (const Bucket& bk : buckets_) cast(bk, cam_u, cam_v, h0);
@@ -131,7 +158,7 @@ void GlobalMap::cast(const Bucket& bk, double cam_u, double cam_v, double cam_h)
     ++runs;
     b = e + 1;
   }
-  if (runs == 0) return;
+  if (runs == 0 || bk.rays == 0) return;
   const double band_lo = params_.flight_band_min_m, band_hi = params_.flight_band_max_m;
   // The part of the fan inside the band: highest ray >= band_lo and lowest ray <= band_hi.
   double t_lo = 0, t_hi = 1;
@@ -139,7 +166,7 @@ void GlobalMap::cast(const Bucket& bk, double cam_u, double cam_v, double cam_h)
   restrict_linear(cam_h, run_lo[0] - cam_h, band_hi, false, t_lo, t_hi);
   if (!(t_lo < t_hi)) return;
 
-  const bool hit = bk.band_points >= params_.min_hit_points;
+  const bool hit = is_hit(bk);
   const double end_u = bk.sum_u / bk.rays, end_v = bk.sum_v / bk.rays;
   const double du = end_u - cam_u, dv = end_v - cam_v;
   const double len = std::sqrt(du * du + dv * dv);
@@ -196,8 +223,8 @@ void GlobalMap::apply_evidence(double stamp_s) {
               hi = static_cast<float>(params_.clamp_max);
   for (const Bucket& bk : buckets_) {
     const std::size_t sl = window_slot(bk.col, bk.row);
-    if (bk.band_points >= params_.min_hit_points) log_odds_[sl] = std::min(hi, log_odds_[sl] + hit);
-    if (bk.points > 0) stamp_[sl] = stamp_s;
+    if (is_hit(bk)) log_odds_[sl] = std::min(hi, log_odds_[sl] + hit);
+    if (bk.points > 0 || bk.band_sixths > 0) stamp_[sl] = stamp_s;
   }
   for (const std::int32_t idx : cleared_list_) {
     const std::size_t sl = static_cast<std::size_t>(idx);
@@ -205,7 +232,7 @@ void GlobalMap::apply_evidence(double stamp_s) {
     cleared_[sl] = 0;
     stamp_[sl] = stamp_s;
     const std::int32_t bi = bucket_of_[sl];
-    if (bi >= 0 && buckets_[bi].band_points >= params_.min_hit_points) continue;
+    if (bi >= 0 && is_hit(buckets_[bi])) continue;
     const std::uint32_t support = supported_bins(sl, band_bins_);
     if (support != 0 && (seen & support) == 0) continue;
     log_odds_[sl] = std::max(lo, log_odds_[sl] + miss);

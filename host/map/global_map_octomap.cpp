@@ -10,9 +10,9 @@
 
 namespace uav {
 
-void GlobalMap::write_octomap_bt(const std::string& path) const {
+std::vector<cv::Vec3d> GlobalMap::occupied_voxels() const {
+  std::vector<cv::Vec3d> out;
   const double res = params_.cell_m;
-  octomap::OcTree tree(res);
   const double band_lo = params_.flight_band_min_m, band_hi = params_.flight_band_max_m;
   for (int r = 0; r < n_; ++r) {
     for (int c = 0; c < n_; ++c) {
@@ -23,13 +23,19 @@ void GlobalMap::write_octomap_bt(const std::string& path) const {
       const cv::Vec2d centre = cell_center(cell);
       for (double h = span[0] + 0.5 * res; h < span[1]; h += res) {
         if (!keep_band && h >= band_lo && h <= band_hi) continue;
-        const cv::Vec3d w = to_world(centre, h);
-        tree.updateNode(octomap::point3d(static_cast<float>(w[0]), static_cast<float>(w[1]),
-                                         static_cast<float>(w[2])),
-                        true, true);
+        out.push_back(to_world(centre, h));
       }
     }
   }
+  return out;
+}
+
+void GlobalMap::write_octomap_bt(const std::string& path) const {
+  octomap::OcTree tree(params_.cell_m);
+  for (const cv::Vec3d& w : occupied_voxels())
+    tree.updateNode(octomap::point3d(static_cast<float>(w[0]), static_cast<float>(w[1]),
+                                     static_cast<float>(w[2])),
+                    true, true);
   tree.updateInnerOccupancy();
   std::ostringstream bytes;
   if (!tree.writeBinary(bytes))

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "map/box_clearance.hpp"
+#include "map/goal_tolerance.hpp"
 #include "map/plan_grid.hpp"
 #include "uav/error.hpp"
 
@@ -31,12 +32,20 @@ void validate(const PlannerParams& p) {
   if (!(p.risk_weight >= 0) || !std::isfinite(p.risk_weight)) bad("risk_weight must be >= 0");
   if (!(p.unknown_penalty >= 0) || !std::isfinite(p.unknown_penalty))
     bad("unknown_penalty must be >= 0");
+  if (!(p.goal_tolerance_m >= 0) || !std::isfinite(p.goal_tolerance_m))
+    bad("goal_tolerance_m must be >= 0");
   if (std::isinf(p.flight_height_m)) bad("flight_height_m must be finite or NaN");
 }
 
 std::string metres(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.2f m", v);
+  return b;
+}
+
+std::string point_text(const cv::Vec3d& p) {
+  char b[96];
+  std::snprintf(b, sizeof b, "(%.2f, %.2f, %.2f)", p[0], p[1], p[2]);
   return b;
 }
 
@@ -260,29 +269,75 @@ PlanResult PathPlanner::plan(const GlobalMap& map, const cv::Vec3d& start_world,
   const int seed_rings = static_cast<int>(std::ceil(need)) + 2;
   if (!params_.unknown_passable && !b.known.data[cell_at(s)])
     return fail("start blocked: in unknown space (unknown cells not passable)");
-  if (b.obstacle.data[cell_at(g)]) return fail("goal inside an obstacle");
-  const double g_clr = grid.point_clearance(g, need);
-  if (g_clr < need)
-    return fail("goal too close to an obstacle: clearance " + metres(g_clr * cell) + " < " + req +
-                " required");
-  if (!params_.unknown_passable && !b.known.data[cell_at(g)])
-    return fail("goal in unknown space: unknown cells not passable");
+  const double h = (std::isnan(params_.flight_height_m) ? start_world.dot(map.axis_up())
+                                                        : params_.flight_height_m) -
+                   map.params().ground_height_m;  // waypoint height above the ground
+  // The goal, or when it cannot end the path, the tolerance points nearest it.
+  std::string goal_why;
+  if (b.obstacle.data[cell_at(g)]) {
+    goal_why = "goal inside an obstacle";
+  } else if (const double g_clr = grid.point_clearance(g, need); g_clr < need) {
+    goal_why = "goal too close to an obstacle: clearance " + metres(g_clr * cell) + " < " + req +
+               " required";
+  } else if (!params_.unknown_passable && !b.known.data[cell_at(g)]) {
+    goal_why = "goal in unknown space: unknown cells not passable";
+  }
+  std::vector<cv::Point2d> ends{g};
+  if (!goal_why.empty()) {
+    ends = params_.goal_tolerance_m > 0
+               ? map_detail::goal_candidates(grid, b, g, params_.goal_tolerance_m / cell,
+                                             !params_.unknown_passable)
+               : std::vector<cv::Point2d>{};
+    if (ends.empty())
+      return fail(params_.goal_tolerance_m > 0
+                      ? goal_why + "; no point within " + metres(params_.goal_tolerance_m) +
+                            " of it keeps " + req
+                      : goal_why);
+  }
 
+  // A search to the nearest end; when it fails, the nearest other end next to what it
+  // searched (at most one more search).
   std::vector<cv::Point2d> path;
-  if (grid.segment_clear(s, g) && grid.segment_cheapest(s, g)) {
-    path = {s, g};
-  } else {
+  cv::Point2d end = ends.front();
+  for (int attempt = 0; attempt < 2 && path.empty(); ++attempt) {
+    if (grid.segment_clear(s, end) && grid.segment_cheapest(s, end)) {
+      path = {s, end};
+      break;
+    }
     std::vector<cv::Point2d> chain;
     std::vector<double> cum;
-    if (!astar(grid, b, s, g, start_req, seed_rings, chain, cum, res.expanded))
-      return fail(s_clr < need ? s_why + " and no way out of it" : "no path: goal unreachable");
-    path = pull(grid, chain, cum, start_req);
+    if (astar(grid, b, s, end, start_req, seed_rings, chain, cum, res.expanded)) {
+      path = pull(grid, chain, cum, start_req);
+      break;
+    }
+    if (s_clr < need) return fail(s_why + " and no way out of it");
+    const auto next = std::find_if(ends.begin() + 1, ends.end(), [&](cv::Point2d e) {
+      return map_detail::reachable_from_searched(grid, b, e);
+    });
+    if (attempt == 0 && next != ends.end()) {
+      end = *next;
+      continue;
+    }
+    std::string why = goal_why.empty() ? "no path: goal unreachable"
+                                       : goal_why + "; no path to a clear point near it";
+    const map_detail::BlockingCells bc =
+        map_detail::blocking_cells(b, end, static_cast<int>(std::ceil(need)) + 1);
+    if (bc.count > 0) {
+      auto corner = [&](int c, int r) {
+        return map.to_world({(c + org.x) * cell, (r + org.y) * cell}, h);
+      };
+      why += "; blocked by " + std::to_string(bc.count) + " occupied cells between " +
+             point_text(corner(bc.box.x, bc.box.y)) + " and " +
+             point_text(corner(bc.box.x + bc.box.width, bc.box.y + bc.box.height));
+    }
+    return fail(why);
+  }
+  if (end != g) {
+    res.goal_reached_exactly = false;
+    res.reason = goal_why + "; planned to the nearest clear point, " + metres(dist(end, g) * cell) +
+                 " from the goal";
   }
   res.start_escape = s_clr < need;
-
-  const double fh = std::isnan(params_.flight_height_m) ? start_world.dot(map.axis_up())
-                                                        : params_.flight_height_m;
-  const double h = fh - map.params().ground_height_m;
   res.found = true;
   for (std::size_t k = 0; k < path.size(); ++k) {
     const cv::Vec2d plane((path[k].x + org.x) * cell, (path[k].y + org.y) * cell);
@@ -292,6 +347,7 @@ PlanResult PathPlanner::plan(const GlobalMap& map, const cv::Vec3d& start_world,
       res.cost += grid.segment_cost(path[k - 1], path[k]) * cell;
     }
   }
+  res.path_end = res.waypoints.back();
   const double mc = grid.polyline_clearance(path);
   res.min_clearance_m = mc < kInf ? mc * cell : kInf;
   return res;

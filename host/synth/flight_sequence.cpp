@@ -26,24 +26,35 @@ void validate(const CourseOptions& c) {
                 "0.6 m, weave_amplitude >= 0 and obstacle_spacing >= 1.5 m");
 }
 
-SynthScene build_course(unsigned seed, const CourseOptions& c) {
-  std::mt19937 rng(seed);
-  auto uniform = [&rng](double lo, double hi) {
+/// A course's random draws and its scene: obstacles get their id, texture and albedo on add.
+struct Builder {
+  Builder(unsigned seed, const CourseOptions& c) : rng(seed), options(c) {
+    scene.seed = seed;
+    scene.ground_y = c.camera_height;
+  }
+  double uniform(double lo, double hi) {
     return std::uniform_real_distribution<double>(lo, hi)(rng);
-  };
+  }
+  void add(Obstacle o) {
+    o.id = int(scene.obstacles.size());
+    o.textured = uniform(0, 1) >= options.low_texture_fraction;
+    o.albedo = uniform(0.3, 0.75);
+    o.texture_seed = scene.seed * 97u + unsigned(o.id) * 7919u + 13u;
+    scene.obstacles.push_back(o);
+  }
+  std::mt19937 rng;
+  const CourseOptions& options;
   SynthScene scene;
-  scene.seed = seed;
-  scene.ground_y = c.camera_height;
+};
+
+SynthScene build_course(unsigned seed, const CourseOptions& c) {
+  Builder b(seed, c);
+  SynthScene& scene = b.scene;
+  auto uniform = [&b](double lo, double hi) { return b.uniform(lo, hi); };
   const double length = c.speed * (c.frames - 1) / c.fps;
   scene.wall_z = length + 12;
   const double h = c.camera_height;
-  auto add = [&](Obstacle o) {
-    o.id = int(scene.obstacles.size());
-    o.textured = uniform(0, 1) >= c.low_texture_fraction;
-    o.albedo = uniform(0.3, 0.75);
-    o.texture_seed = seed * 97u + unsigned(o.id) * 7919u + 13u;
-    scene.obstacles.push_back(o);
-  };
+  auto add = [&b](Obstacle o) { b.add(o); };
   for (double z = 3.0; z < length + 6.0; z += c.obstacle_spacing) {
     const double px = course_path_x(c, z);
     if (uniform(0, 1) < c.frame_fraction) {
@@ -81,7 +92,45 @@ SynthScene build_course(unsigned seed, const CourseOptions& c) {
       add(o);
     }
   }
-  return scene;
+  return std::move(scene);
+}
+
+/// The GapRow course (see CourseLayout); `goal` gets the point 1.5 m past the post.
+SynthScene build_gap_row(unsigned seed, const CourseOptions& c, Eigen::Vector3d& goal) {
+  Builder b(seed, c);
+  SynthScene& scene = b.scene;
+  auto uniform = [&b](double lo, double hi) { return b.uniform(lo, hi); };
+  const double h = c.camera_height, length = c.speed * (c.frames - 1) / c.fps;
+  const double front = length + 2.0;
+  const double gap_x = uniform(-0.8, 0.8), gap_w = uniform(1.5, 1.95);
+  double row_back = front;
+  auto add = [&b](Obstacle o) { b.add(o); };
+  // Boxes side by side from each gap edge outwards to |x| = 4.5.
+  for (int side = -1; side <= 1; side += 2) {
+    double edge = gap_x + side * 0.5 * gap_w;
+    while (side * edge < 4.5) {
+      Obstacle o;
+      o.kind = ObstacleKind::Box;
+      o.width = uniform(0.6, 1.5);
+      o.depth = uniform(0.3, 0.6);
+      o.height = uniform(1.6, 2.6);
+      o.base = Eigen::Vector3d(edge + side * 0.5 * o.width, h, front + 0.5 * o.depth);
+      row_back = std::max(row_back, front + o.depth);
+      edge += side * o.width;
+      add(o);
+    }
+  }
+  Obstacle post;
+  post.kind = ObstacleKind::Pole;
+  post.width = post.depth = uniform(0.2, 0.3);
+  post.height = 2.5;
+  const double post_side = uniform(0, 1) < 0.5 ? -1 : 1;
+  const double post_z = row_back + uniform(1.0, 1.6) + 0.5 * post.depth;
+  post.base = Eigen::Vector3d(gap_x + post_side * uniform(0.3, 0.7), h, post_z);
+  add(post);
+  scene.wall_z = post_z + 12;
+  goal = Eigen::Vector3d(gap_x, 0, post_z + 0.5 * post.depth + 1.5);
+  return std::move(scene);
 }
 
 }  // namespace
@@ -94,7 +143,14 @@ FlightSequence::FlightSequence(unsigned seed, const SynthCamera& camera,
                                const CourseOptions& course, const RenderOptions& options)
     : camera_(camera), course_(course), options_(options) {
   validate(course);
-  scene_ = build_course(seed, course);
+  if (course_.layout == CourseLayout::GapRow) {
+    course_.weave_amplitude = 0;  // straight towards the row
+    scene_ = build_gap_row(seed, course_, goal_);
+  } else {
+    scene_ = build_course(seed, course_);
+    const double end = course_.speed * (course_.frames - 1) / course_.fps;
+    goal_ = Eigen::Vector3d(course_path_x(course_, end), 0, end);
+  }
   camera_.pose = Eigen::Isometry3d::Identity();
 }
 

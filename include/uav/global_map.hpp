@@ -15,9 +15,22 @@
 // flight band, occupied == "obstacle the planner must avoid": the ground, a canopy or a ceiling
 // above the band raise the histogram, never L.
 //
+// Sensor model (stereo; off when disparity_sigma_px = 0, then every point is exact). A point's
+// depth z is its camera-frame z; its disparity d = f B / z carries the matcher's noise
+// sigma_d (pixels), so by first-order propagation its depth is uncertain by
+//   sigma_z = z^2 sigma_d / (f B)        (f B = focal_baseline_px_m, pixel metres).
+// Points with sigma_z > max_sigma_m are not hits and add nothing to the histograms; their rays
+// clear space up to the depth z_max = sqrt(max_sigma_m f B / sigma_d) where sigma_z reaches the
+// bound. Every other point is spread over the cells it may fall in along its ray, by the
+// three-point Gauss-Hermite rule for its Gaussian depth (exact for the moments up to the fifth):
+// hit weight 2/3 at its measured depth z and 1/6 at each of z -+ sqrt(3) sigma_z, each counted
+// in its own cell and at its own height. Its height-histogram count goes to the cell of its
+// measured position; its ray ends at the nearest node, z - sqrt(3) sigma_z, so free space is
+// carved only up to the cell before the first cell the point may lie in.
+//
 // Evidence per frame (each cell updated at most once per frame, hits first, as OctoMap does):
-//  * hit: the cell received >= min_hit_points points with heights inside the band:
-//    L <- min(clamp_max, L + log_odds_hit);
+//  * hit: the cell received a hit weight >= min_hit_points (points; a spread point gives its
+//    cells 2/3 and 1/6) with heights inside the band: L <- min(clamp_max, L + log_odds_hit);
 //  * miss: otherwise, when a ray from the camera to a point crossed the cell inside the band.
 //    Rays are cast once per (end cell, run of consecutive height bins) with a 2-D
 //    Amanatides-Woo traversal in the plane; the heights the rays had over each crossed cell are
@@ -28,6 +41,12 @@
 //    an obstacle's heights makes it fade (moving things, noise). Crossings shorter than
 //    min_crossing_cells of a cell (grazed corners) are ignored.
 //  * points farther than max_range_m are not hits; their rays clear space up to max_range_m.
+// The clamps keep L within a few updates of the threshold, so a cell changes its mind after a
+// bounded number of contrary frames however long it was seen one way (OctoMap's clamping).
+//
+// Ground. Heights are measured from ground_height_m, which set_ground_height() may move during
+// a flight (a ground estimate smoothed over frames, GroundHeightFilter): later points and all
+// queries use the new height; the histogram counts already stored keep their bins.
 //
 // Bounded extent: the map keeps a square window of `window_m` around the vehicle (recentred on
 // the camera at every integrate()); cells leaving it are forgotten. Storage is a fixed ring
@@ -36,6 +55,7 @@
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -63,6 +83,12 @@ struct GlobalMapParams {
   int min_support_points = 3;       ///< a bin is supported with this many points ...
   double support_fraction = 0.1;    ///< ... and (robust height) this fraction of the fullest bin
   double min_crossing_cells = 0.2;  ///< shorter ray crossings (in cells) do not clear
+  /// Sensor model (see the file comment): the matcher's disparity noise, pixels (>= 0; 0 = the
+  /// points are exact and the model is off).
+  double disparity_sigma_px = 0;
+  double focal_baseline_px_m = 0;  ///< f B of the rig, pixel metres (> 0 when sigma_d > 0)
+  /// Points whose depth sigma exceeds this are not hits, metres (> 0); NaN = half a cell.
+  double max_sigma_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// World-frame 2.5-D occupancy and height map with a rolling window (see the file comment for
@@ -90,6 +116,14 @@ class GlobalMap {
   /// can be: it would already have hit it). Throws Error{InvalidArgument} for a non-finite
   /// point or stamp or a negative radius.
   void clear_footprint(const cv::Vec3d& vehicle_world, double radius_m, double stamp_s);
+
+  /// Sets the ground's world height (p . up) for the frames to come and every query (see the
+  /// file comment). Throws Error{InvalidArgument} when not finite.
+  void set_ground_height(double world_height_m);
+  /// Depth sigma of a point at camera-frame depth z, metres (0 without the sensor model).
+  double depth_sigma(double z) const { return z * z * sigma_per_z2_; }
+  /// Depth beyond which points are not hits under the sensor model (+inf without it), metres.
+  double max_sigma_depth() const { return max_sigma_depth_; }
 
   /// Moves the window so that its centre cell holds `world` (cells leaving it are dropped).
   void recenter(const cv::Vec3d& world);
@@ -184,13 +218,15 @@ class GlobalMap {
   /// of a cell only when it is occupied (faded obstacles leave no voxels). Written atomically;
   /// throws Error{Io}.
   void write_octomap_bt(const std::string& path) const;
+  /// Centres of the voxels write_octomap_bt writes (world frame), cell by cell in window order.
+  std::vector<cv::Vec3d> occupied_voxels() const;
 
  private:
   /// Points of one frame that ended in one cell.
   struct Bucket {
     int col = 0, row = 0;         // window cell
-    int band_points = 0;          // points inside the flight band (hits)
-    int rays = 0;                 // ray ends (points, or range-clipped ends) in the cell
+    int band_sixths = 0;          // hit weight inside the flight band, sixths of a point
+    int rays = 0;                 // ray ends (nearer spread points, or clipped ends) in the cell
     int points = 0;               // points added to the histogram
     double sum_u = 0, sum_v = 0;  // sum of ray ends, window cell units
     std::uint32_t bins = 0;       // height bins of the ray ends
@@ -205,6 +241,8 @@ class GlobalMap {
   void recenter_plane(double a, double b);
   std::uint32_t supported_bins(std::size_t s, std::uint32_t mask) const;
   void add_point(std::size_t s, int bin);
+  Bucket& bucket_at(int col, int row);
+  bool is_hit(const Bucket& b) const { return b.band_sixths >= 6 * params_.min_hit_points; }
   void cast(const Bucket& bucket, double cam_u, double cam_v, double cam_h);
   void apply_evidence(double stamp_s);
   double bin_bottom(int bin) const { return params_.hist_min_m + bin * bin_m_; }
@@ -221,6 +259,9 @@ class GlobalMap {
   int ring_c_ = 0, ring_r_ = 0;  // ring slot column / row of window cell (0, 0)
   double bin_m_ = 0, inv_bin_m_ = 0;
   std::uint32_t band_bins_ = 0;  // bins overlapping the flight band
+  double sigma_per_z2_ = 0;      // sigma_d / (f B), 1 / metres
+  double max_sigma_m_ = 0;       // resolved max_sigma_m
+  double max_sigma_depth_ = std::numeric_limits<double>::infinity();
 
   std::vector<std::uint16_t> hist_;  // n*n*bins
   std::vector<float> log_odds_;      // n*n

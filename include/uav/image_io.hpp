@@ -2,6 +2,7 @@
 #pragma once
 #include <opencv2/core.hpp>
 #include <string>
+#include <vector>
 
 namespace uav {
 
@@ -14,8 +15,9 @@ cv::Mat read_image_raw(const std::string& path);
 
 /// Writes an image (format from the extension) to `path` atomically: into a temporary file
 /// beside it, then renamed. Throws Error{Io} naming the file on any failure; nothing is left
-/// behind at `path` then.
-void write_image(const std::string& path, const cv::Mat& image);
+/// behind at `path` then. `params`: cv::imwrite flags (e.g. cv::IMWRITE_JPEG_QUALITY, 90).
+void write_image(const std::string& path, const cv::Mat& image,
+                 const std::vector<int>& params = {});
 
 /// Writes `bytes` to `path` atomically (temporary file + rename). Throws Error{Io}.
 void write_file(const std::string& path, const std::string& bytes);

@@ -23,6 +23,14 @@
 // is outside it: passages narrower than a cell stay open (e.g. a gap whose clear corridor
 // falls between two rows of centres). Cells inside the zone cost as much as its edge.
 //
+// Goal tolerance: when the goal cannot end the path (inside an obstacle, closer than radius +
+// margin to one, or in unknown space that is not passable) the path ends at the nearest point
+// within goal_tolerance_m that keeps the clearance and can be reached (a quarter-cell lattice
+// around the goal, nearest first): found, goal_reached_exactly = false, and reason says why the
+// goal itself was not taken and how far the end lies from it. When no point can be reached,
+// the reason names the occupied cells that separate the searched region from the goal (their
+// number and world bounding box).
+//
 // Frames: start, goal and waypoints are world points (the map's world frame, metres). The path
 // is planned in the map's horizontal plane; every waypoint lies at the flight height (the
 // start's height along up unless flight_height_m is set), the last at the goal's horizontal
@@ -58,6 +66,9 @@ struct PlannerParams {
   /// leaves the window (inset by the clearance and a cell): the path leads towards it
   /// (PlanResult::goal_clipped). false: "goal outside the map window".
   bool clip_goal_to_window = false;
+  /// A blocked goal is replaced by the nearest clear, reachable point this close (metres, >= 0;
+  /// 0 = never: the blocked goal fails the plan).
+  double goal_tolerance_m = 1.0;
   /// World height (p . up) of the waypoints; NaN = the start's.
   double flight_height_m = std::numeric_limits<double>::quiet_NaN();
 };
@@ -65,10 +76,18 @@ struct PlannerParams {
 /// What plan() found. When found is false, reason says why and waypoints is empty.
 struct PlanResult {
   bool found = false;
-  /// "" when found; otherwise one of: "start outside the map window", "goal outside the map
-  /// window", "start blocked: ...", "goal inside an obstacle", "goal too close to an obstacle:
-  /// ...", "goal in unknown space: ...", "no path: goal unreachable".
+  /// "" when found at the goal; otherwise it begins with one of: "start outside the map
+  /// window", "goal outside the map window", "start blocked: ...", "goal inside an obstacle",
+  /// "goal too close to an obstacle: ...", "goal in unknown space: ...", "no path: goal
+  /// unreachable" (then "; blocked by N occupied cells between (x, y, z) and (x, y, z)" when
+  /// such cells are found). A path found to a goal tolerance point keeps the goal's reason
+  /// followed by "; planned to the nearest clear point, D m from the goal".
   std::string reason;
+  /// False when the path ends at a goal tolerance point instead of the goal.
+  bool goal_reached_exactly = true;
+  /// Where the path ends (world frame, at the flight height); the goal's horizontal position
+  /// when goal_reached_exactly.
+  cv::Vec3d path_end;
   cv::Vec3d start, goal;             ///< as given, world frame
   std::vector<cv::Vec3d> waypoints;  ///< world frame, start first, goal (or clipped goal) last
   double length_m = 0;               ///< polyline length
@@ -85,8 +104,9 @@ struct PlanResult {
 };
 
 /// path.json (contracts/path.schema.json): found, waypoints [[x, y, z], ...], start, goal,
-/// length_m, min_clearance_m (omitted when infinite), reason (when not found); extra fields:
-/// cost (when found), start_escape and goal_clipped (when true). indent < 0 gives one line.
+/// length_m, min_clearance_m (omitted when infinite), reason (when not found, or found short of
+/// the goal); extra fields: cost, goal_reached_exactly and path_end (when found), start_escape
+/// and goal_clipped (when true). indent < 0 gives one line.
 std::string path_json(const PlanResult& result, int indent = 2);
 
 /// Plans on a GlobalMap. Keeps its buffers between calls (plan every frame without

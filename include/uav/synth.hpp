@@ -186,8 +186,18 @@ struct SynthMonoPair {
 SynthMonoPair render_mono_pair(const SynthScene& scene, const SynthCamera& camera, unsigned seed,
                                const MonoOptions& mono = {}, const RenderOptions& options = {});
 
+/// Which obstacle course a flight goes through.
+///  * Weave: a weaving path through rows of boxes and poles beside it and open frames over it.
+///  * GapRow: a straight flight (x = 0) towards a row of boxes across the path (x in
+///    [-4.5, 4.5], fronts 2 m ahead of the last frame's camera, each box 0.6-1.5 m wide, 0.3-0.6
+///    m deep, 1.6-2.6 m high) with one gap 1.5-1.95 m wide centred within 0.8 m of the path,
+///    and a post (0.2-0.3 m thick) 1.0-1.6 m behind the row, 0.3-0.7 m beside the gap's
+///    centre. The goal lies 1.5 m past the post, behind the gap's centre.
+enum class CourseLayout { Weave, GapRow };
+
 /// Parameters of a flight through an obstacle course.
 struct CourseOptions {
+  CourseLayout layout = CourseLayout::Weave;
   int frames = 100;
   double fps = 20;
   double speed = 1.5;             ///< metres per second along z
@@ -225,6 +235,9 @@ class FlightSequence {
   std::vector<Pose> poses() const;
   /// Renders frame `index`. Throws Error{InvalidArgument} outside 0..size()-1.
   SynthFrame frame(int index) const;
+  /// Where the flight is meant to end (world, at the camera's height): the path's point at the
+  /// last frame (Weave), the point 1.5 m past the post behind the gap (GapRow).
+  Eigen::Vector3d goal() const { return goal_; }
   /// Renders only the left view of frame `index` (the same image as frame(index).stereo.left,
   /// for monocular flights). Throws Error{InvalidArgument} outside 0..size()-1.
   SynthView view(int index) const;
@@ -233,6 +246,7 @@ class FlightSequence {
   SynthScene scene_;
   SynthCamera camera_;
   CourseOptions course_;
+  Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
   RenderOptions options_;
 };
 

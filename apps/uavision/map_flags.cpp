@@ -1,0 +1,30 @@
+// MapFlags: --map-max-sigma and --goal-tolerance.
+#include "map_flags.hpp"
+
+#include <limits>
+
+namespace uav::cli {
+
+void MapFlags::add_to(CLI::App* cmd) {
+  const std::string group = "Map and planner";
+  cmd->add_option("--map-max-sigma", max_sigma_m,
+                  "stereo points whose depth sigma z^2 sigma_d / (f B) exceeds this are not map "
+                  "hits, metres (default 0: half a map cell)")
+      ->check(CLI::NonNegativeNumber)
+      ->group(group);
+  cmd->add_option("--goal-tolerance", goal_tolerance_m,
+                  "a blocked goal is replaced by the nearest point this close that keeps the "
+                  "clearance, metres (default 1.0; 0 = never)")
+      ->check(CLI::NonNegativeNumber)
+      ->group(group);
+}
+
+void MapFlags::apply(GlobalMapParams& map) const {
+  map.max_sigma_m = max_sigma_m > 0 ? max_sigma_m : std::numeric_limits<double>::quiet_NaN();
+}
+
+void MapFlags::apply(PlannerParams& planner) const {
+  planner.goal_tolerance_m = goal_tolerance_m;
+}
+
+}  // namespace uav::cli

@@ -1,0 +1,170 @@
+// GlobalMap's stereo sensor model: points spread over the cells their depth sigma reaches,
+// points past max_sigma_m only clear, a standing camera with stereo noise converges; the
+// ground height filter.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "map_test_helpers.hpp"
+#include "uav/error.hpp"
+#include "uav/global_map.hpp"
+#include "uav/ground_height.hpp"
+
+namespace uav {
+namespace {
+
+using testing::Course;
+using testing::look_pose;
+using testing::render_points;
+
+constexpr double kSigmaD = 0.4;  // px, the SGM matcher's (StereoObstacleDetector)
+
+GlobalMapParams stereo_params(double focal_baseline) {
+  GlobalMapParams p;
+  p.disparity_sigma_px = kSigmaD;
+  p.focal_baseline_px_m = focal_baseline;
+  return p;
+}
+
+/// Points of a flat face at forward distance x (camera looking along +x from (0, 0, 1.5)):
+/// lateral y in [-0.6, 0.6], heights 0.5 .. 2.0 m, every 2 cm.
+std::vector<cv::Vec3f> face_points(double x) {
+  std::vector<cv::Vec3f> out;
+  for (double y = -0.6; y <= 0.6; y += 0.02)
+    for (double h = 0.5; h <= 2.0; h += 0.02)
+      out.emplace_back(float(-y), float(1.5 - h), float(x));  // camera: x right, y down
+  return out;
+}
+
+/// Stereo-like noise: each point's disparity fB / z gets Gaussian noise of sigma_d; a fraction
+/// `outliers` of the points gets a random disparity instead (mismatches, 0.8 .. 20 m).
+std::vector<cv::Vec3f> stereo_noise(const std::vector<cv::Vec3f>& pts, double fb, cv::RNG& rng,
+                                    double outliers) {
+  std::vector<cv::Vec3f> out;
+  out.reserve(pts.size());
+  for (const cv::Vec3f& p : pts) {
+    const double z = p[2];
+    double d = fb / z + rng.gaussian(kSigmaD);
+    if (rng.uniform(0.0, 1.0) < outliers) d = rng.uniform(fb / 20, fb / 0.8);
+    if (d <= 0.05) continue;
+    out.push_back(p * float(fb / d / z));
+  }
+  return out;
+}
+
+TEST(GlobalMapSensor, ModelIsValidated) {
+  GlobalMapParams p;
+  p.disparity_sigma_px = 0.4;  // without f B
+  EXPECT_THROW(GlobalMap{p}, Error);
+  p.focal_baseline_px_m = 27;
+  p.max_sigma_m = -1;
+  EXPECT_THROW(GlobalMap{p}, Error);
+  p.max_sigma_m = NAN;  // half a cell
+  const GlobalMap map(p);
+  EXPECT_NEAR(map.max_sigma_depth(), std::sqrt(0.15 * 27 / 0.4), 1e-12);
+  EXPECT_NEAR(map.depth_sigma(3.0), 9 * 0.4 / 27, 1e-12);
+  EXPECT_TRUE(std::isinf(GlobalMap().max_sigma_depth()));
+  EXPECT_EQ(GlobalMap().depth_sigma(10.0), 0.0);
+}
+
+// A face at 2.95 m with f B = 27 (320x240 at f 225, B 0.12): sigma_z = 0.13 m, so its points
+// may lie in the cell of 2.7 .. 3.0 m or in the one behind; both are hits, the ray stops before
+// them. Exact points hit only their own cell.
+TEST(GlobalMapSensor, PointSpreadsOverTheCellsItMayFallIn) {
+  const Eigen::Isometry3d pose = look_pose({0, 0, 1.5}, 0.0);
+  const auto pts = face_points(2.95);
+  GlobalMap model(stereo_params(27)), exact;
+  for (int i = 0; i < 3; ++i) {
+    model.integrate(pts, pose, i);
+    exact.integrate(pts, pose, i);
+  }
+  const cv::Point own = exact.cell_of({2.85, 0.0}), behind = exact.cell_of({3.15, 0.0}),
+                  before = exact.cell_of({2.55, 0.0});
+  EXPECT_TRUE(exact.occupied(own));
+  EXPECT_FALSE(exact.occupied(behind));
+  EXPECT_TRUE(model.occupied(own));
+  EXPECT_TRUE(model.occupied(behind));
+  EXPECT_TRUE(model.known(before));
+  EXPECT_FALSE(model.occupied(before));
+  EXPECT_LT(model.log_odds(before), 0);
+  // Heights are counted once per point, in the cell of its measured position.
+  EXPECT_EQ(model.histogram(own), exact.histogram(own));
+}
+
+// f B = 27: sigma_z reaches half a cell (0.15 m) at 3.18 m. A wall at 6 m is not a hit; its
+// rays clear up to 3.18 m.
+TEST(GlobalMapSensor, PointsPastMaxSigmaOnlyClear) {
+  GlobalMap map(stereo_params(27));
+  const Eigen::Isometry3d pose = look_pose({0, 0, 1.5}, 0.0);
+  for (int i = 0; i < 3; ++i) map.integrate(face_points(6.0), pose, i);
+  EXPECT_EQ(map.occupied_cells(), 0);
+  EXPECT_FALSE(map.known(map.cell_of({6.05, 0.0})));
+  EXPECT_FALSE(map.known(map.cell_of({3.5, 0.0})));
+  EXPECT_TRUE(map.known(map.cell_of({2.9, 0.0})));
+  EXPECT_LT(map.log_odds(map.cell_of({2.9, 0.0})), 0);
+  // A looser bound reaches the wall.
+  GlobalMapParams loose = stereo_params(27);
+  loose.max_sigma_m = 0.6;
+  GlobalMap far(loose);
+  for (int i = 0; i < 3; ++i) far.integrate(face_points(6.0), pose, i);
+  EXPECT_TRUE(far.occupied(far.cell_of({6.05, 0.0})));
+}
+
+// A camera standing still in front of pillars and a wall (640x480 rig: f B = 54, sigma_z half
+// a cell at 4.5 m), with Gaussian disparity noise and 2 % mismatches per frame: the occupied
+// cells and voxels after 10 and after 30 frames differ by < 5 %, and what is occupied lies on
+// the true obstacles.
+TEST(GlobalMapSensor, StandingStillWithStereoNoiseConverges) {
+  Course course;
+  course.cylinders.push_back({{2.5, 0.8}, 0.35, 2.0});
+  course.cylinders.push_back({{3.2, -1.0}, 0.3, 2.5});
+  course.boxes.push_back({{4.0, -3}, {4.3, 3}, 0, 2.5});
+  const Eigen::Isometry3d pose = look_pose({0, 0, 1.4}, 0.0, 0.15);
+  const auto pts = render_points(course, pose);
+  GlobalMap map(stereo_params(54));
+  cv::RNG rng(11);
+  int occ10 = 0;
+  std::size_t vox10 = 0;
+  for (int i = 0; i < 30; ++i) {
+    map.integrate(stereo_noise(pts, 54, rng, 0.02), pose, i * 0.05);
+    if (i == 9) {
+      occ10 = map.occupied_cells();
+      vox10 = map.occupied_voxels().size();
+    }
+  }
+  const int occ30 = map.occupied_cells();
+  const std::size_t vox30 = map.occupied_voxels().size();
+  EXPECT_GT(occ10, 15);
+  EXPECT_LE(std::abs(occ30 - occ10), 0.05 * occ10) << occ10 << " -> " << occ30;
+  EXPECT_LE(std::abs(double(vox30) - double(vox10)), 0.05 * double(vox10))
+      << vox10 << " -> " << vox30;
+  const testing::OccupancyAudit a = testing::audit(map, course, 0.45);
+  EXPECT_LE(a.far, 1) << a.near << " near, " << a.far << " far";
+}
+
+TEST(GroundHeightFilter, MedianOfTheRecentFramesIgnoresAnOutlier) {
+  GroundHeightFilter f(5);
+  EXPECT_FALSE(f.value().has_value());
+  f.add(-1.20);
+  EXPECT_DOUBLE_EQ(*f.value(), -1.20);
+  f.add(-1.24);
+  EXPECT_DOUBLE_EQ(*f.value(), -1.22);
+  for (double h : {-1.21, -0.30, -1.22}) f.add(h);  // one frame saw a box's top as ground
+  EXPECT_DOUBLE_EQ(*f.value(), -1.21);
+  // A real change is followed once it holds for most of the window.
+  for (int i = 0; i < 3; ++i) f.add(-0.9);
+  EXPECT_DOUBLE_EQ(*f.value(), -0.9);
+  EXPECT_EQ(f.count(), 8u);
+  EXPECT_THROW(f.add(NAN), Error);
+  EXPECT_THROW(GroundHeightFilter(0), Error);
+}
+
+TEST(GlobalMapSensor, GroundHeightMovesWithTheFilter) {
+  GlobalMap map;
+  map.set_ground_height(0.4);
+  EXPECT_DOUBLE_EQ(map.height_above_ground({0, 0, 1.5}), 1.1);
+  EXPECT_THROW(map.set_ground_height(INFINITY), Error);
+}
+
+}  // namespace
+}  // namespace uav

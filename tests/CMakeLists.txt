@@ -72,6 +72,8 @@ add_executable(uav_tests
   test_epipolar_refine.cpp
   test_cli_sequence.cpp
   test_cli_sequence_sources.cpp
+  support/course_flight.cpp
+  test_course_flights.cpp
 )
 target_include_directories(uav_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/uavision)
 target_link_libraries(uav_tests PRIVATE CLI11::CLI11)

@@ -177,7 +177,7 @@ TEST_F(PlannerReasons, GoalInsideAnObstacle) {
 // The default goal tolerance (1 m): the path ends at the nearest point that keeps the
 // clearance, and says so.
 TEST_F(PlannerReasons, BlockedGoalIsReplacedByTheNearestClearPoint) {
-  for (const cv::Vec3d g : {cv::Vec3d(0.0, -0.45, 1.5), cv::Vec3d(-0.85, 0, 1.5)}) {
+  for (const cv::Vec3d& g : {cv::Vec3d(0.0, -0.45, 1.5), cv::Vec3d(-0.85, 0, 1.5)}) {
     SCOPED_TRACE(g);
     const PlanResult r = plan({-5, 0, 1.5}, g);
     ASSERT_TRUE(r.found) << r.reason;

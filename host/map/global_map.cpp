@@ -38,6 +38,8 @@ void validate(const GlobalMapParams& p) {
   if (!(p.occupied_threshold >= p.clamp_min && p.occupied_threshold < p.clamp_max))
     bad("occupied_threshold must be in [clamp_min, clamp_max)");
   if (!(p.max_range_m > 0) || !finite(p.max_range_m)) bad("max_range_m must be > 0");
+  if (!(p.min_point_height_m < p.flight_band_min_m) || !finite(p.min_point_height_m))
+    bad("min_point_height_m must be < flight_band_min_m");
   if (p.min_hit_points < 1) bad("min_hit_points must be >= 1");
   if (p.min_support_points < 1) bad("min_support_points must be >= 1");
   if (!(p.support_fraction >= 0 && p.support_fraction <= 1))

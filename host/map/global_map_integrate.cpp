@@ -102,6 +102,7 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
       s = std::min(s, max_sigma_depth_ / z);
       is_point = false;
     }
+    if (h0 + dh < params_.min_point_height_m) is_point = false;
     if (!is_point) rel = 0;
     // Keep the ray end inside the window (the camera is inside it).
     double s_win = kInf;

@@ -62,6 +62,8 @@ void validate(const StereoParams& p, const RectifiedStereo& rig) {
   if (!(p.margin_m >= 0) || !std::isfinite(p.margin_m)) bad("margin: must be >= 0 metres");
   if (!(p.min_obstacle_area_m2 >= 0)) bad("min-area: must be >= 0 m^2");
   if (!(p.grid_cell_m > 0)) bad("grid-cell: must be > 0 m");
+  if (!(p.flying_pixel_ratio >= 0) || !std::isfinite(p.flying_pixel_ratio))
+    bad("flying_pixel_ratio: must be >= 0");
   if (p.num_disparities < 0 || p.num_disparities > 256)
     bad("num_disparities: " + std::to_string(p.num_disparities) +
         " is outside 1..256 (0 = from the rig and min_range)");
@@ -348,11 +350,25 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms) {
   r.point_colors.clear();
   r.points.reserve(std::size_t((r.depth.rows + 1) / 2) * ((r.depth.cols + 1) / 2));
   r.point_colors.reserve(r.points.capacity());
+  // A flying pixel: its inverse depth (disparity) differs from a valid 4-neighbour's by more
+  // than flying_pixel_ratio of its own.
+  const float fly = static_cast<float>(params_.flying_pixel_ratio);
+  auto flying = [&](int u, int v, float zc) {
+    if (fly <= 0) return false;
+    const int du[4] = {1, -1, 0, 0}, dv[4] = {0, 0, 1, -1};
+    for (int k = 0; k < 4; ++k) {
+      const int x = u + du[k], y = v + dv[k];
+      if (x < 0 || y < 0 || x >= r.depth.cols || y >= r.depth.rows) continue;
+      const float zn = r.depth.at<float>(y, x);
+      if (zn > 0 && std::abs(zc / zn - 1.0f) > fly) return true;
+    }
+    return false;
+  };
   for (int v = 0; v < r.depth.rows; v += 2) {
     const float* z = r.depth.ptr<float>(v);
     const uchar* g = r.rectified_left.empty() ? nullptr : r.rectified_left.ptr<uchar>(v);
     for (int u = 0; u < r.depth.cols; u += 2) {
-      if (!(z[u] > 0) || z[u] > params_.max_range_m) continue;
+      if (!(z[u] > 0) || z[u] > params_.max_range_m || flying(u, v, z[u])) continue;
       const cv::Vec3d p = cam.ray(u, v) * double(z[u]);
       r.points.emplace_back(float(p[0]), float(p[1]), float(p[2]));
       const uchar c = g ? g[u] : 200;

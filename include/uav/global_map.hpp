@@ -41,6 +41,8 @@
 //    an obstacle's heights makes it fade (moving things, noise). Crossings shorter than
 //    min_crossing_cells of a cell (grazed corners) are ignored.
 //  * points farther than max_range_m are not hits; their rays clear space up to max_range_m.
+//  * points lower than min_point_height_m (under the ground's surface: mismatches, mostly of
+//    weak ground texture) are neither hits nor histogram counts; their rays clear.
 // The clamps keep L within a few updates of the threshold, so a cell changes its mind after a
 // bounded number of contrary frames however long it was seen one way (OctoMap's clamping).
 //
@@ -79,9 +81,12 @@ struct GlobalMapParams {
   double clamp_max = 3.5;
   double occupied_threshold = 0.5;  ///< occupied when L > this (log-odds)
   double max_range_m = 15.0;        ///< points farther from the camera are not hits
+  /// Points lower than this above the ground (i.e. under its surface, where the ground would
+  /// hide them) are mismatches: their rays clear, they add no counts (< flight_band_min_m).
+  double min_point_height_m = -0.3;
   int min_hit_points = 2;           ///< band points a cell needs in one frame for a hit
   int min_support_points = 3;       ///< a bin is supported with this many points ...
-  double support_fraction = 0.1;    ///< ... and (robust height) this fraction of the fullest bin
+  double support_fraction = 0.15;   ///< ... and (robust height) this fraction of the fullest bin
   double min_crossing_cells = 0.2;  ///< shorter ray crossings (in cells) do not clear
   /// Sensor model (see the file comment): the matcher's disparity noise, pixels (>= 0; 0 = the
   /// points are exact and the model is off).

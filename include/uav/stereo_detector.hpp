@@ -95,6 +95,11 @@ struct StereoParams {
   double depth_split_ratio = 0.15;          ///< depth gap (relative) that splits an obstacle
   double grid_cell_m = 0.3;                 ///< height grid cell
   double max_range_m = 20.0;                ///< points beyond are ignored in 3-D outputs
+  /// Mixed ("flying") pixels at depth edges: a pixel whose disparity differs from one of its
+  /// 4-neighbours' by more than this fraction of its own gives no 3-D point (its value is a
+  /// blend of the nearer and the farther surface: the streaks behind an obstacle's edge that
+  /// otherwise become phantom map cells). 0 = off. The depth image keeps it.
+  double flying_pixel_ratio = 0.1;
 };
 
 /// One detected obstacle (pixels in the rectified left image).

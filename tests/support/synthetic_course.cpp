@@ -21,17 +21,43 @@ double seg_point_distance(cv::Point2d a, cv::Point2d b, cv::Point2d p) {
   return cv::norm(a + d * t - p);
 }
 
+double box_point_distance(const Box& b, cv::Point2d p) {
+  const double dx = std::max({b.min.x - p.x, 0.0, p.x - b.max.x});
+  const double dy = std::max({b.min.y - p.y, 0.0, p.y - b.max.y});
+  return std::hypot(dx, dy);
+}
+
+/// Distance between segment p-q and a box footprint: 0 when the segment enters it (clipped
+/// against the slabs), else the least of the ends to the box and the corners to the segment.
+double segment_box_distance(const Box& b, cv::Point2d p, cv::Point2d q) {
+  double t0 = 0, t1 = 1;
+  const double o[2] = {p.x, p.y}, d[2] = {q.x - p.x, q.y - p.y};
+  const double lo[2] = {b.min.x, b.min.y}, hi[2] = {b.max.x, b.max.y};
+  for (int k = 0; k < 2 && t0 <= t1; ++k) {
+    if (d[k] == 0) {
+      if (o[k] < lo[k] || o[k] > hi[k]) t0 = kInf;
+      continue;
+    }
+    double ta = (lo[k] - o[k]) / d[k], tb = (hi[k] - o[k]) / d[k];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  if (t0 <= t1) return 0;
+  double best = std::min(box_point_distance(b, p), box_point_distance(b, q));
+  for (const cv::Point2d& c :
+       {b.min, b.max, cv::Point2d(b.min.x, b.max.y), cv::Point2d(b.max.x, b.min.y)})
+    best = std::min(best, seg_point_distance(p, q, c));
+  return best;
+}
+
 }  // namespace
 
 double Course::footprint_distance(cv::Point2d p) const {
   double best = kInf;
   for (const Cylinder& c : cylinders)
     best = std::min(best, std::max(0.0, cv::norm(p - c.centre) - c.radius));
-  for (const Box& b : boxes) {
-    const double dx = std::max({b.min.x - p.x, 0.0, p.x - b.max.x});
-    const double dy = std::max({b.min.y - p.y, 0.0, p.y - b.max.y});
-    best = std::min(best, std::hypot(dx, dy));
-  }
+  for (const Box& b : boxes) best = std::min(best, box_point_distance(b, p));
   return best;
 }
 
@@ -119,27 +145,45 @@ std::vector<cv::Vec3f> render_points(const Course& course, const Eigen::Isometry
 
 double shortest_path_around_cylinders(const Course& course, cv::Point2d a, cv::Point2d b,
                                       double clearance, int samples) {
-  // Nodes on circumscribed polygons of the inflated circles: chords stay outside the circles.
+  Course only;
+  only.cylinders = course.cylinders;
+  return shortest_path_with_clearance(only, a, b, clearance, samples);
+}
+
+double shortest_path_with_clearance(const Course& course, cv::Point2d a, cv::Point2d b,
+                                    double clearance, int samples) {
+  // Nodes on circumscribed polygons of the inflated circles and of the inflated boxes' corner
+  // arcs: chords between them stay outside the inflated obstacles.
   std::vector<cv::Point2d> nodes{a, b};
-  std::vector<double> rad;
-  for (const Cylinder& c : course.cylinders) rad.push_back(c.radius + clearance);
+  const double rr = clearance / std::cos(kPi / samples);
   auto free_point = [&](cv::Point2d p) {
-    for (std::size_t k = 0; k < rad.size(); ++k)
-      if (cv::norm(p - course.cylinders[k].centre) < rad[k] - 1e-9) return false;
+    for (const Cylinder& c : course.cylinders)
+      if (cv::norm(p - c.centre) < c.radius + clearance - 1e-9) return false;
+    for (const Box& x : course.boxes)
+      if (box_point_distance(x, p) < clearance - 1e-9) return false;
     return true;
   };
-  for (std::size_t k = 0; k < rad.size(); ++k) {
-    const double rr = rad[k] / std::cos(kPi / samples);
-    for (int i = 0; i < samples; ++i) {
+  auto ring = [&](cv::Point2d centre, double radius, int from, int to) {
+    for (int i = from; i <= to; ++i) {
       const double ang = 2 * kPi * i / samples;
-      const cv::Point2d p =
-          course.cylinders[k].centre + cv::Point2d(std::cos(ang), std::sin(ang)) * rr;
+      const cv::Point2d p = centre + cv::Point2d(std::cos(ang), std::sin(ang)) * radius;
       if (free_point(p)) nodes.push_back(p);
     }
+  };
+  for (const Cylinder& c : course.cylinders)
+    ring(c.centre, (c.radius + clearance) / std::cos(kPi / samples), 0, samples - 1);
+  const int q = samples / 4;
+  for (const Box& x : course.boxes) {
+    ring({x.max.x, x.max.y}, rr, 0, q);
+    ring({x.min.x, x.max.y}, rr, q, 2 * q);
+    ring({x.min.x, x.min.y}, rr, 2 * q, 3 * q);
+    ring({x.max.x, x.min.y}, rr, 3 * q, samples);
   }
-  auto visible = [&](cv::Point2d p, cv::Point2d q) {
-    for (std::size_t k = 0; k < rad.size(); ++k)
-      if (seg_point_distance(p, q, course.cylinders[k].centre) < rad[k] - 1e-9) return false;
+  auto visible = [&](cv::Point2d p, cv::Point2d q2) {
+    for (const Cylinder& c : course.cylinders)
+      if (seg_point_distance(p, q2, c.centre) < c.radius + clearance - 1e-9) return false;
+    for (const Box& x : course.boxes)
+      if (segment_box_distance(x, p, q2) < clearance - 1e-9) return false;
     return true;
   };
   const std::size_t n = nodes.size();

@@ -58,6 +58,13 @@ std::vector<cv::Vec3f> render_points(const Course& course, const Eigen::Isometry
 double shortest_path_around_cylinders(const Course& course, cv::Point2d a, cv::Point2d b,
                                       double clearance, int samples = 120);
 
+/// Length of the shortest path from a to b keeping horizontal distance >= `clearance` from
+/// every cylinder and box: visibility graph over `samples` points on each inflated circle and
+/// samples / 4 + 1 on each inflated box corner arc (circumscribed, so chords stay clear).
+/// Negative when none.
+double shortest_path_with_clearance(const Course& course, cv::Point2d a, cv::Point2d b,
+                                    double clearance, int samples = 120);
+
 /// Length of the shortest path from a to b around one convex polygon (CCW or CW), a and b
 /// outside it: the shorter way round the convex hull of the polygon and the two points.
 double shortest_path_around_convex(const std::vector<cv::Point2d>& polygon, cv::Point2d a,

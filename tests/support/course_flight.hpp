@@ -1,0 +1,52 @@
+// Closed-loop flights through rendered gap courses (synth CourseLayout::GapRow): render the
+// stereo pair at the vehicle's pose (optionally through a JPEG round trip), detect, fuse into a
+// GlobalMap with the stereo sensor model and the filtered ground, plan to the course's goal and
+// fly a step along the plan; then score the flown track against the true obstacles.
+#pragma once
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "support/synthetic_course.hpp"
+#include "uav/runtime.hpp"
+#include "uav/synth.hpp"
+
+namespace uav::testing {
+
+struct CourseFlightOptions {
+  cv::Size size{320, 240};
+  double focal = 225;    ///< pixels (baseline 0.12 m)
+  int jpeg_quality = 0;  ///< 1..100: frames pass through JPEG of this quality; 0: none
+  double step_m = 0.3;   ///< flown per frame along the plan
+  int max_frames = 45;   ///< gives up after this many frames
+  double low_texture_fraction = 0.4;
+  double clearance_m = 0.35;  ///< the scoring clearance from the true obstacles
+};
+
+/// What one flight did and how it scores.
+struct CourseFlight {
+  unsigned seed = 0;
+  bool arrived = false;     ///< reached the goal, or the tolerance point the planner named
+  bool goal_exact = true;   ///< the last plan ended at the goal itself
+  std::string last_reason;  ///< of the last plan ("" when it reached the goal exactly)
+  int frames = 0;
+  std::vector<cv::Vec3d> track;  ///< plane points (x, z of the synth world, 0): start first
+  double length_m = 0;
+  double shortest_m = 0;   ///< shortest start -> end path keeping clearance_m (analytic)
+  double clearance_m = 0;  ///< least distance of the track to a true obstacle
+  Course truth;            ///< the course's obstacles in the plane (x, z)
+  /// Arrived, track clearance >= clearance_m and length <= 1.15 x shortest_m.
+  bool passed(double min_clearance) const {
+    return arrived && clearance_m >= min_clearance && shortest_m > 0 &&
+           length_m <= 1.15 * shortest_m;
+  }
+};
+
+/// The true obstacles of a synth scene as a Course in the horizontal plane (x, z): boxes
+/// (yaw 0) and poles; frames are not supported (throws std::invalid_argument).
+Course plane_course(const synth::SynthScene& scene);
+
+/// Flies gap course `seed` closed loop (see the file comment).
+CourseFlight fly_gap_course(Runtime& rt, unsigned seed, const CourseFlightOptions& options = {});
+
+}  // namespace uav::testing

@@ -42,3 +42,8 @@ target_link_libraries(uav_eval_sgm PRIVATE uav_test_support uavision opencv_cali
 add_executable(uav_eval_scenes eval_scenes.cpp depth_oracle.cpp scene_diagnosis.cpp
   scene_sets.cpp ${PROJECT_SOURCE_DIR}/tests/support/stereo_scoring.cpp)
 target_link_libraries(uav_eval_scenes PRIVATE uav_test_support uavision)
+
+# Closed-loop flights through rendered gap courses: 320x240 / 640x480, PNG / JPEG q70-90.
+add_executable(uav_eval_courses eval_courses.cpp
+  ${PROJECT_SOURCE_DIR}/tests/support/course_flight.cpp)
+target_link_libraries(uav_eval_courses PRIVATE uav_test_support uavision)

@@ -1,7 +1,9 @@
 // map_update_and_plan/320x240: one frame of a forward flight through a rendered course (points
 // of a 320x240 view every 2nd pixel, as the stereo pipeline subsamples) integrated into a
 // GlobalMap with a 40 m window, then a plan 18 m ahead. map_update/... and map_plan/... time
-// the two halves. Counters: points per frame, per-frame p50 / p95 in microseconds.
+// the two halves. .../sensor_model: the same with the stereo sensor model (sigma_d 0.4 px,
+// f B = 54 px m as a 640x480 rig at f 450, B 0.12: points spread over their cells, dropped past
+// 4.5 m). Counters: points per frame, per-frame p50 / p95 in microseconds.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -68,10 +70,19 @@ void report(benchmark::State& state, std::vector<double>& us, std::size_t points
   state.SetLabel("CPU, 40 m window, 0.3 m cells");
 }
 
+GlobalMapParams map_params(bool sensor_model) {
+  GlobalMapParams p;
+  if (sensor_model) {
+    p.disparity_sigma_px = 0.4;
+    p.focal_baseline_px_m = 54;
+  }
+  return p;
+}
+
 /// mode: 0 update + plan, 1 update only, 2 plan only (map filled by all frames first).
-void run(benchmark::State& state, int mode) {
+void run(benchmark::State& state, int mode, bool sensor_model = false) {
   const std::vector<Frame>& frames = flight();
-  GlobalMap map;
+  GlobalMap map(map_params(sensor_model));
   PathPlanner planner;
   std::size_t points = 0;
   for (const Frame& f : frames) points += f.points.size();
@@ -101,6 +112,10 @@ void run(benchmark::State& state, int mode) {
 const bool registered = [] {
   benchmark::RegisterBenchmark("map_update_and_plan/320x240",
                                [](benchmark::State& s) { run(s, 0); })
+      ->Unit(benchmark::kMicrosecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark("map_update_and_plan/320x240/sensor_model",
+                               [](benchmark::State& s) { run(s, 0, true); })
       ->Unit(benchmark::kMicrosecond)
       ->UseRealTime();
   benchmark::RegisterBenchmark("map_update/320x240", [](benchmark::State& s) { run(s, 1); })

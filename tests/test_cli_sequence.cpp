@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <octomap/OcTree.h>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -150,36 +151,44 @@ TEST_F(CliSequence, BadInputIsAClearErrorWithoutOutputs) {
   }
 }
 
-// EuRoC V1_01 clip: the vehicle stands still, so after the first frames the map must not grow
-// or drift: occupied cells change by < 5 % over the last two thirds of the 30 frames, and no
-// frame in between strays more than 10 % from the start of that stretch. With SAD: the map's
-// fusion of the default SGM's denser points still creeps (51 -> 55 cells over frames 15-29),
-// which the sensor-model work of the map issue is to fix.
+// EuRoC V1_01 clip with the default matcher (SGM): the vehicle stands still, so the map must
+// converge: occupied cells and OctoMap voxels after 30 frames within 5 % of those after 10
+// (the sensor model drops points whose depth sigma exceeds half a cell, spreads the others
+// over the cells they may lie in, and clamped log-odds let noise fade), and no frame after the
+// 10th strays more than 10 % from it. The last frame's voxel count is the one map.bt holds.
 TEST(CliSequenceEuroc, StandingVehicleMapStaysPut) {
   UAV_DATA_OR_SKIP(gt, "euroc_v1_01_easy/groundtruth/body_euroc.csv");
   UAV_DATA_OR_SKIP(mav, "euroc_v1_01_easy/clip/mav0");
   const std::string out = testing::scratch_dir("cli_sequence_euroc");
   auto r = run_cli("sequence --calib " + mav + "/cam0/sensor.yaml --calib-right " + mav +
                    "/cam1/sensor.yaml --left-dir " + mav + "/cam0/data --right-dir " + mav +
-                   "/cam1/data --poses " + gt + " --matcher sad --backend fallback --out " + out);
+                   "/cam1/data --poses " + gt + " --backend fallback --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const json s = read_json(out + "/summary.json");
   EXPECT_EQ(s["poses_frame"].get<std::string>(), "body");
   EXPECT_EQ(s["processed"].get<int>(), 30);
+  EXPECT_EQ(s["map"]["ground_frames"].get<int>(), 30);
   const auto lines = read_lines(out + "/frames.jsonl");
   ASSERT_EQ(lines.size(), 30u);
-  // Change from the start of the last two thirds (frame 10) to the end (frame 29).
-  const int first = lines[10]["map"]["occupied_cells"].get<int>();
-  const int last = lines.back()["map"]["occupied_cells"].get<int>();
-  ASSERT_GT(first, 0) << "no occupied cell at all";
-  EXPECT_LT(std::abs(last - first), 0.05 * first)
-      << "occupied cells: frame 10 " << first << ", frame 29 " << last;
-  // No transient growth either: every frame of the last two thirds stays within 10 % of frame
-  // 10 (fallback, measured 2026-12-13: 86 at frame 10, 84..91 after, 87 at the end).
-  for (std::size_t i = 10; i < lines.size(); ++i) {
-    const int n = lines[i]["map"]["occupied_cells"].get<int>();
-    EXPECT_LE(std::abs(n - first), 0.10 * first) << "frame " << i << ": " << n << " occupied cells";
+  for (const char* what : {"occupied_cells", "occupied_voxels"}) {
+    SCOPED_TRACE(what);
+    const int first = lines[9]["map"][what].get<int>();
+    const int last = lines.back()["map"][what].get<int>();
+    ASSERT_GT(first, 20);
+    EXPECT_LE(std::abs(last - first), 0.05 * first)
+        << "after 10 frames " << first << ", after 30 " << last;
+    for (std::size_t i = 9; i < lines.size(); ++i) {
+      const int n = lines[i]["map"][what].get<int>();
+      EXPECT_LE(std::abs(n - first), 0.10 * first) << "frame " << i << ": " << n;
+    }
   }
+  octomap::OcTree tree(0.3);
+  ASSERT_TRUE(tree.readBinary(out + "/map.bt"));
+  std::size_t voxels = 0;  // pruned leaves stand for 8^k voxels
+  for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it)
+    if (tree.isNodeOccupied(*it))
+      voxels += std::size_t(1) << (3 * (tree.getTreeDepth() - it.getDepth()));
+  EXPECT_EQ(voxels, lines.back()["map"]["occupied_voxels"].get<std::size_t>());
 }
 
 }  // namespace

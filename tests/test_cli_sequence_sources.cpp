@@ -207,8 +207,12 @@ TEST_F(CliSequenceSources, SideBySideStereoVideoMatchesTheDirectoryRun) {
                   by_dirs[i]["pose"]["position_m"][k].get<double>(), 1e-6);
     EXPECT_EQ(by_video[i]["left"], "frame " + std::to_string(i));
   }
-  // JPEG-compressed frames: a similar but not identical scene.
-  EXPECT_GT(by_video.back()["map"]["occupied_cells"].get<int>(), 0);
+  // MJPEG-compressed frames (what USB stereo cameras send): the compression noise must not
+  // become obstacles: the occupied cells stay within 10 % of the PNG flight's.
+  const int png = by_dirs.back()["map"]["occupied_cells"].get<int>();
+  const int mjpeg = by_video.back()["map"]["occupied_cells"].get<int>();
+  EXPECT_GT(png, 10);
+  EXPECT_LE(std::abs(mjpeg - png), 0.10 * png) << "PNG " << png << ", MJPEG " << mjpeg;
 }
 
 TEST_F(CliSequenceSources, MonoVideoByIndexUsesWholeFrames) {

@@ -84,9 +84,9 @@ struct GlobalMapParams {
   /// Points lower than this above the ground (i.e. under its surface, where the ground would
   /// hide them) are mismatches: their rays clear, they add no counts (< flight_band_min_m).
   double min_point_height_m = -0.3;
-  int min_hit_points = 2;           ///< band points a cell needs in one frame for a hit
+  int min_hit_points = 3;           ///< band points a cell needs in one frame for a hit
   int min_support_points = 3;       ///< a bin is supported with this many points ...
-  double support_fraction = 0.15;   ///< ... and (robust height) this fraction of the fullest bin
+  double support_fraction = 0.2;    ///< ... and (robust height) this fraction of the fullest bin
   double min_crossing_cells = 0.2;  ///< shorter ray crossings (in cells) do not clear
   /// Sensor model (see the file comment): the matcher's disparity noise, pixels (>= 0; 0 = the
   /// points are exact and the model is off).

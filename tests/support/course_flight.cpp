@@ -95,26 +95,25 @@ CourseFlight fly_gap_course(Runtime& rt, unsigned seed, const CourseFlightOption
     map->integrate(pts, pose, 0.1 * k);
     map->clear_footprint(pos, pp.uav_radius_m, 0.1 * k);
     const PlanResult plan = planner.plan(*map, pos, goal);
+    out.last_reason = plan.reason;
+    if (!plan.found || plan.waypoints.size() < 2) continue;  // hover and look again
+    out.goal_exact = plan.goal_reached_exactly;
+    const cv::Vec3d d = plan.waypoints[1] - pos;
+    const double len = std::hypot(d[0], d[2]);
+    const bool last_leg = plan.waypoints.size() == 2;
+    if (len > 1e-9) {
+      pos += d * (std::min(o.step_m, len) / len);
+      yaw = std::atan2(d[0], d[2]);
+    }
+    out.track.push_back({pos[0], pos[2], 0});
+    out.arrived = last_leg && len <= o.step_m && !plan.goal_clipped;
   }
-  out.last_reason = plan.reason;
-  if (!plan.found || plan.waypoints.size() < 2) continue;  // hover and look again
-  out.goal_exact = plan.goal_reached_exactly;
-  const cv::Vec3d d = plan.waypoints[1] - pos;
-  const double len = std::hypot(d[0], d[2]);
-  const bool last_leg = plan.waypoints.size() == 2;
-  if (len > 1e-9) {
-    pos += d * (std::min(o.step_m, len) / len);
-    yaw = std::atan2(d[0], d[2]);
-  }
-  out.track.push_back({pos[0], pos[2], 0});
-  out.arrived = last_leg && len <= o.step_m && !plan.goal_clipped;
-}
-for (std::size_t k = 1; k < out.track.size(); ++k)
-  out.length_m += cv::norm(out.track[k] - out.track[k - 1]);
-out.clearance_m = out.truth.polyline_distance(out.track, 0.01);
-const cv::Vec3d end = out.track.back();
-out.shortest_m = shortest_path_with_clearance(out.truth, {0, 0}, {end[0], end[1]}, o.clearance_m);
-return out;
+  for (std::size_t k = 1; k < out.track.size(); ++k)
+    out.length_m += cv::norm(out.track[k] - out.track[k - 1]);
+  out.clearance_m = out.truth.polyline_distance(out.track, 0.01);
+  const cv::Vec3d end = out.track.back();
+  out.shortest_m = shortest_path_with_clearance(out.truth, {0, 0}, {end[0], end[1]}, o.clearance_m);
+  return out;
 }
 
 }  // namespace uav::testing

@@ -1,0 +1,50 @@
+// uav_eval_courses: closed-loop flights through rendered gap courses (tests/support/
+// course_flight.hpp) at 320x240 and 640x480, PNG and JPEG q70/80/90 frames, scored against the
+// true obstacles: arrival, clearance >= 0.35 m, <= 1.15 x the shortest path with that
+// clearance. Usage: uav_eval_courses [FIRST_SEED [COUNT]] (default 101 10: seeds the map and
+// planner were not tuned on).
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "support/course_flight.hpp"
+#include "uav/runtime.hpp"
+
+int main(int argc, char** argv) {
+  using namespace uav;
+  const unsigned first = argc > 1 ? unsigned(std::atoi(argv[1])) : 101u;
+  const int count = argc > 2 ? std::atoi(argv[2]) : 10;
+  if (count < 1) {
+    std::fprintf(stderr, "uav_eval_courses: COUNT must be >= 1\n");
+    return 2;
+  }
+  RuntimeOptions ro;
+  ro.backend = Backend::Fallback;
+  Runtime rt(ro);
+  std::printf("%-8s %-8s %5s %8s %7s %9s %8s %6s %s\n", "size", "frames", "seed", "arrived",
+              "length", "shortest", "ratio", "clear", "end");
+  for (const int quality : {0, 70, 80, 90})
+    for (const cv::Size size : {cv::Size(320, 240), cv::Size(640, 480)}) {
+      testing::CourseFlightOptions o;
+      o.size = size;
+      o.focal = 225.0 * size.width / 320;
+      o.jpeg_quality = quality;
+      int passed = 0, crossed = 0;
+      for (int k = 0; k < count; ++k) {
+        const testing::CourseFlight f = testing::fly_gap_course(rt, first + unsigned(k), o);
+        const std::string codec = quality ? "jpeg" + std::to_string(quality) : "png";
+        std::printf("%-8s %-8s %5u %8s %7.2f %9.2f %8.3f %6.3f %s\n",
+                    (std::to_string(size.width) + "x" + std::to_string(size.height)).c_str(),
+                    codec.c_str(), f.seed, f.arrived ? "yes" : "no", f.length_m, f.shortest_m,
+                    f.shortest_m > 0 ? f.length_m / f.shortest_m : 0.0, f.clearance_m,
+                    f.goal_exact ? "goal" : f.last_reason.c_str());
+        passed += f.passed(o.clearance_m);
+        crossed += f.clearance_m <= 0;
+      }
+      std::printf("== %dx%d %s: %d of %d pass, %d cross an obstacle\n", size.width, size.height,
+                  quality ? ("jpeg q" + std::to_string(quality)).c_str() : "png", passed, count,
+                  crossed);
+      std::fflush(stdout);
+    }
+  return 0;
+}

@@ -3,7 +3,8 @@
 // GlobalMap with a 40 m window, then a plan 18 m ahead. map_update/... and map_plan/... time
 // the two halves. .../sensor_model: the same with the stereo sensor model (sigma_d 0.4 px,
 // f B = 54 px m as a 640x480 rig at f 450, B 0.12: points spread over their cells, dropped past
-// 4.5 m). Counters: points per frame, per-frame p50 / p95 in microseconds.
+// 4.5 m, 3 points for a hit: stereo_map_params). Counters: points per frame, per-frame p50 / p95 in
+// microseconds.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -71,12 +72,7 @@ void report(benchmark::State& state, std::vector<double>& us, std::size_t points
 }
 
 GlobalMapParams map_params(bool sensor_model) {
-  GlobalMapParams p;
-  if (sensor_model) {
-    p.disparity_sigma_px = 0.4;
-    p.focal_baseline_px_m = 54;
-  }
-  return p;
+  return sensor_model ? stereo_map_params(0.4, 54) : GlobalMapParams{};
 }
 
 /// mode: 0 update + plan, 1 update only, 2 plan only (map filled by all frames first).

@@ -73,8 +73,10 @@ TEST(GapCourse, FlightsThroughTheGapOnNineOfTenUnseenCourses) {
         o.jpeg_quality ? "320x240 jpeg q" + std::to_string(o.jpeg_quality) : "320x240 png";
     print(f, variant.c_str());
     EXPECT_GT(f.clearance_m, 0.0) << "seed " << seed << ": the track enters an obstacle";
-    if (!f.goal_exact)
-      EXPECT_NE(f.last_reason.find("planned to the nearest clear point"), std::string::npos);
+    if (!f.goal_exact) {
+      EXPECT_NE(f.last_reason.find("planned to the nearest clear point"), std::string::npos)
+          << f.last_reason;
+    }
     passed += f.passed(o.clearance_m);
   }
   EXPECT_GE(passed, 9);

@@ -147,9 +147,11 @@ TEST(GlobalMapFusion, SurveyedPillarAndWallOccupyTheirFootprints) {
     covered += map.occupied(cell);
   }
   EXPECT_EQ(covered, total);
-  // Heights: the pillar's top (2.5 m) is inside its cells' highest supported bin.
+  // Heights: the pillar's top (2.5 m) is inside its cells' highest supported bin, or the bin
+  // below it: the top bin [2.4, 2.7) holds 0.1 m of the pillar, seen from 8 m by fewer points
+  // than the 20 % of the fullest bin a bin needs.
   const double h = map.robust_height(map.cell_of({0.45, 0.0}));
-  EXPECT_GE(h, 2.5 - 1e-9);
+  EXPECT_GE(h, 2.5 - 0.3 - 1e-9);
   EXPECT_LE(h, 2.5 + 0.3 + 1e-9);
   const double hw = map.robust_height(map.cell_of({3.15, 0.0}));
   EXPECT_GE(hw, 1.8 - 1e-9);

@@ -142,13 +142,11 @@ int run(const SequenceArgs& a) {
     auto tm = Clock::now();
     if (fr.ground_below_m) ground.add(start.dot(in.up) - *fr.ground_below_m);
     if (!map && ground.value()) {
-      GlobalMapParams gp;
+      GlobalMapParams gp = fr.depth_noise ? stereo_map_params(fr.depth_noise->disparity_sigma_px,
+                                                              fr.depth_noise->focal_baseline_px_m)
+                                          : GlobalMapParams{};
       gp.up = in.up;
       gp.ground_height_m = *ground.value();
-      if (fr.depth_noise) {
-        gp.disparity_sigma_px = fr.depth_noise->disparity_sigma_px;
-        gp.focal_baseline_px_m = fr.depth_noise->focal_baseline_px_m;
-      }
       a.map.apply(gp);
       map = std::make_unique<GlobalMap>(gp);
     } else if (map && fr.ground_below_m) {

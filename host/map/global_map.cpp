@@ -63,6 +63,14 @@ int mod(int a, int n) {
 
 }  // namespace
 
+GlobalMapParams stereo_map_params(double disparity_sigma_px, double focal_baseline_px_m) {
+  GlobalMapParams p;
+  p.disparity_sigma_px = disparity_sigma_px;
+  p.focal_baseline_px_m = focal_baseline_px_m;
+  p.min_hit_points = 3;
+  return p;
+}
+
 GlobalMap::GlobalMap(const GlobalMapParams& params) : params_(params) {
   validate(params_);
   up_ = params_.up / cv::norm(params_.up);

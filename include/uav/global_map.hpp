@@ -84,7 +84,7 @@ struct GlobalMapParams {
   /// Points lower than this above the ground (i.e. under its surface, where the ground would
   /// hide them) are mismatches: their rays clear, they add no counts (< flight_band_min_m).
   double min_point_height_m = -0.3;
-  int min_hit_points = 3;           ///< band points a cell needs in one frame for a hit
+  int min_hit_points = 2;           ///< band points a cell needs in one frame for a hit
   int min_support_points = 3;       ///< a bin is supported with this many points ...
   double support_fraction = 0.2;    ///< ... and (robust height) this fraction of the fullest bin
   double min_crossing_cells = 0.2;  ///< shorter ray crossings (in cells) do not clear
@@ -95,6 +95,11 @@ struct GlobalMapParams {
   /// Points whose depth sigma exceeds this are not hits, metres (> 0); NaN = half a cell.
   double max_sigma_m = std::numeric_limits<double>::quiet_NaN();
 };
+
+/// Parameters of a map fed by a stereo matcher: the sensor model with the matcher's sigma_d
+/// (pixels) and the rig's f B (pixel metres), and 3 band points per cell and frame for a hit
+/// (on the EuRoC standing clip, 2 let single-frame clusters of mismatches flicker in and out).
+GlobalMapParams stereo_map_params(double disparity_sigma_px, double focal_baseline_px_m);
 
 /// World-frame 2.5-D occupancy and height map with a rolling window (see the file comment for
 /// the frames, the update rule and the bounds). Single-threaded object.

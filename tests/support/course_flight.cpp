@@ -81,11 +81,10 @@ CourseFlight fly_gap_course(Runtime& rt, unsigned seed, const CourseFlightOption
     const StereoResult r = det.detect(left, right);
     if (r.ground) ground.add(pos.dot(up) - r.ground->d);
     if (!map && ground.value()) {
-      GlobalMapParams gp;
+      GlobalMapParams gp =
+          stereo_map_params(det.disparity_sigma_px(), det.rig().fx * det.rig().baseline);
       gp.up = up;
       gp.ground_height_m = *ground.value();
-      gp.disparity_sigma_px = det.disparity_sigma_px();
-      gp.focal_baseline_px_m = det.rig().fx * det.rig().baseline;
       map = std::make_unique<GlobalMap>(gp);
     } else if (map && r.ground) {
       map->set_ground_height(*ground.value());

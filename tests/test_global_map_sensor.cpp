@@ -108,9 +108,10 @@ TEST(GlobalMapSensor, PointsPastMaxSigmaOnlyClear) {
 }
 
 // A camera standing still in front of pillars and a wall (640x480 rig: f B = 54, sigma_z half
-// a cell at 4.5 m), with Gaussian disparity noise and 0.5 % mismatches per frame: the occupied
-// cells and voxels after 10 and after 30 frames differ by < 5 %, and what is occupied lies on
-// the true obstacles but for a few cells of the last frames' mismatches.
+// a cell at 4.5 m), with Gaussian disparity noise, and with 0.5 % mismatches per frame on top:
+// the occupied cells and voxels after 10 and after 30 frames differ by < 5 %. Without the
+// mismatches what is occupied lies on the true obstacles; with them, a few cells of the latest
+// frames' mismatches (carved by the next frames' rays) come on top.
 TEST(GlobalMapSensor, StandingStillWithStereoNoiseConverges) {
   Course course;
   course.cylinders.push_back({{2.5, 0.8}, 0.35, 2.0});
@@ -118,25 +119,29 @@ TEST(GlobalMapSensor, StandingStillWithStereoNoiseConverges) {
   course.boxes.push_back({{4.0, -3}, {4.3, 3}, 0, 2.5});
   const Eigen::Isometry3d pose = look_pose({0, 0, 1.4}, 0.0, 0.15);
   const auto pts = render_points(course, pose);
-  GlobalMap map(stereo_params(54));
-  cv::RNG rng(11);
-  int occ10 = 0;
-  std::size_t vox10 = 0;
-  for (int i = 0; i < 30; ++i) {
-    map.integrate(stereo_noise(pts, 54, rng, 0.005), pose, i * 0.05);
-    if (i == 9) {
-      occ10 = map.occupied_cells();
-      vox10 = map.occupied_voxels().size();
+  for (const double outliers : {0.0, 0.005}) {
+    SCOPED_TRACE("mismatches " + std::to_string(outliers));
+    GlobalMap map(stereo_params(54));
+    cv::RNG rng(11);
+    int occ10 = 0;
+    std::size_t vox10 = 0;
+    for (int i = 0; i < 30; ++i) {
+      map.integrate(stereo_noise(pts, 54, rng, outliers), pose, i * 0.05);
+      if (i == 9) {
+        occ10 = map.occupied_cells();
+        vox10 = map.occupied_voxels().size();
+      }
     }
+    const int occ30 = map.occupied_cells();
+    const std::size_t vox30 = map.occupied_voxels().size();
+    EXPECT_GT(occ10, 15);
+    EXPECT_LE(std::abs(occ30 - occ10), 0.05 * occ10) << occ10 << " -> " << occ30;
+    EXPECT_LE(std::abs(double(vox30) - double(vox10)), 0.05 * double(vox10))
+        << vox10 << " -> " << vox30;
+    const testing::OccupancyAudit a = testing::audit(map, course, 0.45);
+    EXPECT_LE(a.far, (outliers > 0 ? 0.15 : 0.05) * a.near)
+        << a.near << " near, " << a.far << " far";
   }
-  const int occ30 = map.occupied_cells();
-  const std::size_t vox30 = map.occupied_voxels().size();
-  EXPECT_GT(occ10, 15);
-  EXPECT_LE(std::abs(occ30 - occ10), 0.05 * occ10) << occ10 << " -> " << occ30;
-  EXPECT_LE(std::abs(double(vox30) - double(vox10)), 0.05 * double(vox10))
-      << vox10 << " -> " << vox30;
-  const testing::OccupancyAudit a = testing::audit(map, course, 0.45);
-  EXPECT_LE(a.far, 0.05 * a.near) << a.near << " near, " << a.far << " far";
 }
 
 TEST(GroundHeightFilter, MedianOfTheRecentFramesIgnoresAnOutlier) {

@@ -123,8 +123,10 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
     end.sum_v += cell_u(cam_v + s_end * dv);
     end.bins |= 1u << bin_of(h0 + s_end * dh);
     if (!is_point) continue;
-    Bucket& at =
-        bucket_at(static_cast<int>(cell_u(cam_u + du)), static_cast<int>(cell_u(cam_v + dv)));
+    // An exact point's ray ends where it lies.
+    Bucket& at = rel == 0 ? end
+                          : bucket_at(static_cast<int>(cell_u(cam_u + du)),
+                                      static_cast<int>(cell_u(cam_v + dv)));
     ++at.points;
     add_point(window_slot(at.col, at.row), bin_of(h0 + dh));
     if (rel == 0) {

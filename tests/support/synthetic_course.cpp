@@ -21,6 +21,22 @@ double seg_point_distance(cv::Point2d a, cv::Point2d b, cv::Point2d p) {
   return cv::norm(a + d * t - p);
 }
 
+/// Narrows [t0, t1] to the parameters where o + t d lies inside [lo, hi] in each of `dims`
+/// axes (Kay-Kajiya slabs); empty (t0 > t1) when the line misses the box.
+void clip_to_slabs(int dims, const double* o, const double* d, const double* lo, const double* hi,
+                   double& t0, double& t1) {
+  for (int k = 0; k < dims; ++k) {
+    if (d[k] == 0) {
+      if (o[k] < lo[k] || o[k] > hi[k]) t0 = kInf;
+      continue;
+    }
+    double ta = (lo[k] - o[k]) / d[k], tb = (hi[k] - o[k]) / d[k];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+}
+
 double box_point_distance(const Box& b, cv::Point2d p) {
   const double dx = std::max({b.min.x - p.x, 0.0, p.x - b.max.x});
   const double dy = std::max({b.min.y - p.y, 0.0, p.y - b.max.y});
@@ -33,16 +49,7 @@ double segment_box_distance(const Box& b, cv::Point2d p, cv::Point2d q) {
   double t0 = 0, t1 = 1;
   const double o[2] = {p.x, p.y}, d[2] = {q.x - p.x, q.y - p.y};
   const double lo[2] = {b.min.x, b.min.y}, hi[2] = {b.max.x, b.max.y};
-  for (int k = 0; k < 2 && t0 <= t1; ++k) {
-    if (d[k] == 0) {
-      if (o[k] < lo[k] || o[k] > hi[k]) t0 = kInf;
-      continue;
-    }
-    double ta = (lo[k] - o[k]) / d[k], tb = (hi[k] - o[k]) / d[k];
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
-  }
+  clip_to_slabs(2, o, d, lo, hi, t0, t1);
   if (t0 <= t1) return 0;
   double best = std::min(box_point_distance(b, p), box_point_distance(b, q));
   for (const cv::Point2d& c :
@@ -124,16 +131,7 @@ std::vector<cv::Vec3f> render_points(const Course& course, const Eigen::Isometry
       for (const Box& bx : course.boxes) {
         const double lo[3] = {bx.min.x, bx.min.y, bx.z_min}, hi[3] = {bx.max.x, bx.max.y, bx.z_max};
         double t0 = -kInf, t1 = kInf;
-        for (int k = 0; k < 3; ++k) {
-          if (d[k] == 0) {
-            if (o[k] < lo[k] || o[k] > hi[k]) t0 = kInf;
-            continue;
-          }
-          double ta = (lo[k] - o[k]) / d[k], tb = (hi[k] - o[k]) / d[k];
-          if (ta > tb) std::swap(ta, tb);
-          t0 = std::max(t0, ta);
-          t1 = std::min(t1, tb);
-        }
+        clip_to_slabs(3, o.data(), d.data(), lo, hi, t0, t1);
         if (t0 <= t1 && t0 > 0 && t0 < best) best = t0;
       }
       if (best < kInf && best * dc.norm() <= cam.max_range_m)

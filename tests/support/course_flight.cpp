@@ -49,6 +49,7 @@ CourseFlight fly_gap_course(Runtime& rt, unsigned seed, const CourseFlightOption
   co.low_texture_fraction = o.low_texture_fraction;
   synth::RenderOptions ro;
   ro.noise_sigma = 1.0;
+  ro.supersample = 1;  // one ray per pixel: the render is most of a frame's time
   ro.noise_seed = seed;
   synth::SynthCamera cam = synth::SynthCamera::make(o.size, o.focal, 0.12);
   const synth::FlightSequence seq(seed, cam, co, ro);

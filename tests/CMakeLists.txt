@@ -67,6 +67,7 @@ add_executable(uav_tests
   test_middlebury.cpp
   test_global_map.cpp
   test_global_map_exports.cpp
+  test_global_map_sensor.cpp
   test_planner.cpp
   test_planner_course.cpp
   test_next_waypoint.cpp
@@ -74,6 +75,8 @@ add_executable(uav_tests
   test_epipolar_refine.cpp
   test_cli_sequence.cpp
   test_cli_sequence_sources.cpp
+  support/course_flight.cpp
+  test_course_flights.cpp
 )
 target_include_directories(uav_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/uavision)
 target_link_libraries(uav_tests PRIVATE CLI11::CLI11)

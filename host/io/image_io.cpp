@@ -135,14 +135,14 @@ cv::Mat read_image_gray(const std::string& path, int input_bits) {
   return to_gray8(m, input_bits ? input_bits : significant_bits_16(path, m), path);
 }
 
-void write_image(const std::string& path, const cv::Mat& image) {
+void write_image(const std::string& path, const cv::Mat& image, const std::vector<int>& params) {
   if (image.empty())
     throw Error(ErrorCode::InvalidArgument, path + ": refusing to write an empty image");
   const std::string ext = fs::path(path).extension().string();
   std::vector<uchar> bytes;
   bool ok = false;
   try {
-    ok = cv::imencode(ext, image, bytes);
+    ok = cv::imencode(ext, image, bytes, params);
   } catch (const cv::Exception& e) {
     throw Error(ErrorCode::Io, path + ": cannot encode image (" + e.what() + ")");
   }

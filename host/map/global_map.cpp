@@ -38,12 +38,20 @@ void validate(const GlobalMapParams& p) {
   if (!(p.occupied_threshold >= p.clamp_min && p.occupied_threshold < p.clamp_max))
     bad("occupied_threshold must be in [clamp_min, clamp_max)");
   if (!(p.max_range_m > 0) || !finite(p.max_range_m)) bad("max_range_m must be > 0");
+  if (!(p.min_point_height_m < p.flight_band_min_m) || !finite(p.min_point_height_m))
+    bad("min_point_height_m must be < flight_band_min_m");
   if (p.min_hit_points < 1) bad("min_hit_points must be >= 1");
   if (p.min_support_points < 1) bad("min_support_points must be >= 1");
   if (!(p.support_fraction >= 0 && p.support_fraction <= 1))
     bad("support_fraction must be in [0, 1]");
   if (!(p.min_crossing_cells >= 0 && p.min_crossing_cells < 1))
     bad("min_crossing_cells must be in [0, 1)");
+  if (!(p.disparity_sigma_px >= 0) || !finite(p.disparity_sigma_px))
+    bad("disparity_sigma_px must be >= 0");
+  if (p.disparity_sigma_px > 0 && (!(p.focal_baseline_px_m > 0) || !finite(p.focal_baseline_px_m)))
+    bad("focal_baseline_px_m must be > 0 with a disparity_sigma_px");
+  if (!std::isnan(p.max_sigma_m) && (!(p.max_sigma_m > 0) || !finite(p.max_sigma_m)))
+    bad("max_sigma_m must be > 0 (or NaN: half a cell)");
 }
 
 int floor_div(int a, int n) {
@@ -54,6 +62,14 @@ int mod(int a, int n) {
 }
 
 }  // namespace
+
+GlobalMapParams stereo_map_params(double disparity_sigma_px, double focal_baseline_px_m) {
+  GlobalMapParams p;
+  p.disparity_sigma_px = disparity_sigma_px;
+  p.focal_baseline_px_m = focal_baseline_px_m;
+  p.min_hit_points = 3;
+  return p;
+}
 
 GlobalMap::GlobalMap(const GlobalMapParams& params) : params_(params) {
   validate(params_);
@@ -66,6 +82,11 @@ GlobalMap::GlobalMap(const GlobalMapParams& params) : params_(params) {
   n_ = std::max(2, static_cast<int>(std::lround(params_.window_m / params_.cell_m)));
   bin_m_ = (params_.hist_max_m - params_.hist_min_m) / params_.hist_bins;
   inv_bin_m_ = 1.0 / bin_m_;
+  max_sigma_m_ = std::isnan(params_.max_sigma_m) ? 0.5 * params_.cell_m : params_.max_sigma_m;
+  if (params_.disparity_sigma_px > 0) {
+    sigma_per_z2_ = params_.disparity_sigma_px / params_.focal_baseline_px_m;
+    max_sigma_depth_ = std::sqrt(max_sigma_m_ / sigma_per_z2_);
+  }
   for (int b = 0; b < params_.hist_bins; ++b) {
     const double lo = bin_bottom(b), hi = bin_bottom(b + 1);
     if (hi > params_.flight_band_min_m && lo < params_.flight_band_max_m) band_bins_ |= 1u << b;
@@ -147,6 +168,13 @@ void GlobalMap::clear_footprint(const cv::Vec3d& vehicle_world, double radius_m,
         if (band_bins_ >> b & 1u) h[b] = 0;
       stamp_[s] = stamp_s;
     }
+}
+
+void GlobalMap::set_ground_height(double world_height_m) {
+  if (!std::isfinite(world_height_m))
+    throw Error(ErrorCode::InvalidArgument,
+                "GlobalMap::set_ground_height: world_height_m must be finite");
+  params_.ground_height_m = world_height_m;
 }
 
 void GlobalMap::recenter(const cv::Vec3d& world) {

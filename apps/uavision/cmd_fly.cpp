@@ -91,6 +91,7 @@ void add_fly(CLI::App& app, Action& action) {
                   "source ends or SIGINT/SIGTERM)");
   cmd->add_option("--out", a->out, "output directory")->required();
   a->tuning.add_to(cmd);
+  a->map.add_to(cmd);
   a->flags.add_to(cmd);
   add_mavlink_options(cmd, a->mavlink);
   cmd->callback([&action, a, cmd] {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "map_flags.hpp"
 #include "mavlink_options.hpp"
 #include "stereo_shared.hpp"
 
@@ -22,6 +23,7 @@ struct FlyArgs {
   std::string goal, out;
   double duration_s = 0;  ///< 0: until the source ends or SIGINT / SIGTERM
   StereoFlags tuning;
+  MapFlags map;  ///< --map-max-sigma, --goal-tolerance (shared with sequence)
   BackendFlags flags;
   MavlinkOptions mavlink;
   /// Options given on the command line (for the "does not apply to this mode" checks).

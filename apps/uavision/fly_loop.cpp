@@ -18,6 +18,7 @@
 #include "map_outputs.hpp"
 #include "uav/error.hpp"
 #include "uav/global_map.hpp"
+#include "uav/ground_height.hpp"
 #include "uav/image_io.hpp"
 #include "uav/mavlink_connection.hpp"
 #include "uav/mavlink_pose.hpp"
@@ -35,7 +36,6 @@ namespace {
 
 constexpr double kStalePoseS = 0.5;  // an older pose stops map updates for the frame
 constexpr double kStaleFanS = 0.5;   // a fan of an older capture is never sent
-constexpr double kMapMaxSigmaM = 0.15;
 constexpr double kStatusPeriodS = 1.0;
 
 std::atomic<int> g_stop_signal{0};
@@ -204,8 +204,10 @@ int run_fly(const FlyArgs& a) {
   pp.uav_radius_m = 0.5 * sp.uav_diameter_m;
   pp.margin_m = sp.margin_m;
   pp.clip_goal_to_window = true;
+  a.map.apply(pp);
   PathPlanner planner(pp);
   std::unique_ptr<GlobalMap> map;
+  GroundHeightFilter ground;
   PlanResult last_plan;
   std::vector<cv::Vec3d> track;
   FrameStats stats;
@@ -277,12 +279,17 @@ int run_fly(const FlyArgs& a) {
       track.push_back(start);
       const cv::Vec3d up = in.pose_mode == "file" ? cv::normalize(parse_vec3("--up", a.up))
                                                   : cv::Vec3d(0, 0, -1);  // NED: up = -D
-      if (!map && r.ground) {
-        GlobalMapParams gp;
+      // The map's ground: the median of the recent frames' ground planes, never assumed.
+      if (r.ground) ground.add(start.dot(up) - r.ground->d);
+      if (!map && ground.value()) {
+        GlobalMapParams gp =
+            stereo_map_params(det.disparity_sigma_px(), det.rig().fx * det.rig().baseline);
         gp.up = up;
-        gp.ground_height_m = start.dot(up) - r.ground->d;
-        gp.max_range_m = std::min(gp.max_range_m, det.max_map_range(kMapMaxSigmaM));
+        gp.ground_height_m = *ground.value();
+        a.map.apply(gp);
         map = std::make_unique<GlobalMap>(gp);
+      } else if (map && r.ground) {
+        map->set_ground_height(*ground.value());
       }
       if (map) {
         const std::vector<cv::Vec3f> points(r.points.begin(), r.points.end());

@@ -42,3 +42,7 @@ target_link_libraries(uav_eval_sgm PRIVATE uav_test_support uavision opencv_cali
 add_executable(uav_eval_scenes eval_scenes.cpp depth_oracle.cpp scene_diagnosis.cpp
   scene_sets.cpp ${PROJECT_SOURCE_DIR}/tests/support/stereo_scoring.cpp)
 target_link_libraries(uav_eval_scenes PRIVATE uav_test_support uavision)
+
+# The monocular pipeline on rendered pairs of unseen scenes: recall, shape classes, depth, time.
+add_executable(uav_eval_mono eval_mono.cpp mono_scenes.cpp scene_sets.cpp)
+target_link_libraries(uav_eval_mono PRIVATE uav_test_support uavision)

@@ -1,0 +1,213 @@
+// uav_eval_mono: the monocular pipeline on the rendered pairs of mono_scenes.hpp (near weakly
+// textured boxes, open frames of three shapes, far textured obstacles): solid obstacles over
+// 2000 px reported (IoU >= 0.3 with their true box) and classified closed or convex, open
+// frames `open`, solid obstacles called `open`, the depth error of the triangulated points
+// against the rendered depth, and wall times (ours concurrent, ours sequential, the OpenCV-only
+// SIFT pipeline), interleaved per pair.
+// Usage: uav_eval_mono [--pairs N] [--seed S] [--runs R] [--verbose 1]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "median_time.hpp"
+#include "mono_scenes.hpp"
+#include "support/opencv_mono_reference.hpp"
+#include "support/test_support.hpp"
+#include "uav/mono_detector.hpp"
+
+namespace {
+
+using namespace uav;
+
+struct Options {
+  int pairs = 20;
+  unsigned seed = 1000;
+  int runs = 3;  ///< timing rounds per pair (0: no timing)
+  bool verbose = false;
+};
+
+[[noreturn]] void usage(const std::string& why) {
+  std::fprintf(stderr,
+               "uav_eval_mono: %s\nusage: uav_eval_mono [--pairs N] [--seed S] [--runs R] "
+               "[--verbose 0|1]\n",
+               why.c_str());
+  std::exit(2);
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (i + 1 >= argc) usage("missing value after " + flag);
+    const std::string value = argv[++i];
+    char* end = nullptr;
+    const long v = std::strtol(value.c_str(), &end, 10);
+    if (*end != '\0' || value.empty()) usage(flag + ": not an integer: " + value);
+    if (flag == "--pairs")
+      o.pairs = int(v);
+    else if (flag == "--seed")
+      o.seed = unsigned(v);
+    else if (flag == "--runs")
+      o.runs = int(v);
+    else if (flag == "--verbose")
+      o.verbose = v != 0;
+    else
+      usage("unknown flag " + flag);
+  }
+  if (o.pairs < 1 || o.pairs > 10000) usage("--pairs must be in 1..10000");
+  if (o.runs < 0 || o.runs > 100) usage("--runs must be in 0..100");
+  return o;
+}
+
+double iou(const cv::Rect2d& a, const cv::Rect2d& b) {
+  const double inter = (a & b).area(), uni = a.area() + b.area() - inter;
+  return uni > 0 ? inter / uni : 0;
+}
+
+bool solid(synth::ObstacleKind k) {
+  return k != synth::ObstacleKind::Frame;
+}
+
+constexpr int kMinArea = 2000;
+constexpr double kMinIou = 0.3;
+
+struct Tally {
+  int solids = 0, solids_found = 0, solids_ok = 0;
+  int frames = 0, frames_found = 0, frames_open = 0;
+  int solid_open = 0;
+  std::vector<double> rel;  ///< |z - z_true| / z_true of every point
+  std::vector<double> t_conc, t_seq, t_cv, ratio_cv, ratio_seq;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+// The result obstacle of largest IoU with `box` (nullptr below kMinIou).
+const MonoObstacle* best_match(const MonoResult& r, const cv::Rect& box) {
+  const MonoObstacle* best = nullptr;
+  double best_iou = kMinIou;
+  for (const auto& o : r.obstacles) {
+    const double v = iou(o.bbox_px, cv::Rect2d(box));
+    if (v >= best_iou) {
+      best_iou = v;
+      best = &o;
+    }
+  }
+  return best;
+}
+
+void score(const bench::MonoScene& m, const MonoResult& r, Tally& t, bool verbose) {
+  const auto& truth = m.pair.cur_obstacles;
+  for (const auto& o : truth) {
+    if (o.area_px < kMinArea) continue;
+    const MonoObstacle* hit = best_match(r, o.bbox);
+    const char* what = hit ? to_string(hit->kind) : "missed";
+    if (solid(o.kind)) {
+      ++t.solids;
+      t.solids_found += hit != nullptr;
+      t.solids_ok += hit && (hit->kind == ObstacleKind::Closed || hit->kind == ObstacleKind::Convex);
+    } else {
+      ++t.frames;
+      t.frames_found += hit != nullptr;
+      t.frames_open += hit && hit->kind == ObstacleKind::Open;
+    }
+    if (verbose)
+      std::printf("  seed %u %s%s %d px at %.1f m: %s%s\n", m.seed, synth::to_string(o.kind),
+                  o.textured ? "" : " (weak texture)", o.area_px, o.median_depth, what,
+                  hit && hit->interior_points == 0 ? " (no interior points)" : "");
+  }
+  // Solid obstacles called open: an open result whose best-overlapping truth is solid.
+  for (const auto& ob : r.obstacles) {
+    if (ob.kind != ObstacleKind::Open) continue;
+    const synth::ObstacleTruth* best = nullptr;
+    double best_iou = 0;
+    for (const auto& o : truth) {
+      const double v = o.visible() ? iou(ob.bbox_px, cv::Rect2d(o.bbox)) : 0;
+      if (v > best_iou) {
+        best_iou = v;
+        best = &o;
+      }
+    }
+    if (best && solid(best->kind)) {
+      ++t.solid_open;
+      if (verbose) std::printf("  seed %u: a solid %s called open\n", m.seed, to_string(best->kind));
+    }
+  }
+  const cv::Mat& depth = m.pair.cur.depth;
+  for (const auto& p : r.points) {
+    const int x = int(std::lround(p.pixel.x)), y = int(std::lround(p.pixel.y));
+    if (x < 0 || y < 0 || x >= depth.cols || y >= depth.rows) continue;
+    const double gt = depth.at<float>(y, x);
+    if (gt > 0) t.rel.push_back(std::abs(p.point.z - gt) / gt);
+  }
+}
+
+void time_pair(const bench::MonoScene& m, MonoObstacleDetector& conc, MonoObstacleDetector& seq,
+               int runs, Tally& t) {
+  auto sift = cv::SIFT::create();
+  const cv::Mat Pa = bench::projection_matrix(m.camera, m.pose_prev),
+                Pb = bench::projection_matrix(m.camera, m.pose_cur);
+  const cv::Mat &a = m.pair.prev.image, &b = m.pair.cur.image;
+  const std::vector<double> ms = bench::median_ms(
+      runs, {[&] { conc.detect(a, b, m.pose_prev, m.pose_cur); },
+             [&] { seq.detect(a, b, m.pose_prev, m.pose_cur); },
+             [&] { testing::opencv_sift_triangulate(*sift, a, b, Pa, Pb); }});
+  t.t_conc.push_back(ms[0]);
+  t.t_seq.push_back(ms[1]);
+  t.t_cv.push_back(ms[2]);
+  t.ratio_cv.push_back(ms[0] / ms[2]);
+  t.ratio_seq.push_back(ms[0] / ms[1]);
+}
+
+double share_within(std::vector<double> v, double limit) {
+  if (v.empty()) return 0;
+  return double(std::count_if(v.begin(), v.end(), [&](double e) { return e <= limit; })) /
+         double(v.size());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options opt = parse(argc, argv);
+  Runtime& rt = testing::fallback_runtime();
+  Tally t;
+  for (int i = 0; i < opt.pairs; ++i) {
+    const unsigned seed = opt.seed + unsigned(i);
+    const bench::MonoScene m = bench::render_mono_scene(seed);
+    MonoParams ps;
+    ps.concurrent = false;
+    MonoObstacleDetector conc(rt, m.camera), seq(rt, m.camera, ps);
+    const MonoResult r = conc.detect(m.pair.prev.image, m.pair.cur.image, m.pose_prev, m.pose_cur);
+    if (opt.verbose)
+      std::printf("seed %u: frame %s %s %s, box %s; %zu points, %zu obstacles\n", seed,
+                  m.frame_shape.c_str(), m.frame_near ? "near" : "far",
+                  m.frame_textured ? "textured" : "weak", m.box_textured ? "smooth" : "weak",
+                  r.points.size(), r.obstacles.size());
+    score(m, r, t, opt.verbose);
+    if (opt.runs > 0) time_pair(m, conc, seq, opt.runs, t);
+  }
+  std::sort(t.rel.begin(), t.rel.end());
+  std::printf("\n| pairs (seeds) | solids >= %d px: reported / closed or convex | open frames: "
+              "reported / open | solids called open | points | median depth error | within "
+              "10 %% |\n|---|---|---|---|---|---|---|\n",
+              kMinArea);
+  std::printf("| %d (%u-%u) | %d / %d of %d | %d / %d of %d | %d | %zu | %.2f %% | %.1f %% |\n",
+              opt.pairs, opt.seed, opt.seed + unsigned(opt.pairs) - 1, t.solids_found, t.solids_ok,
+              t.solids, t.frames_found, t.frames_open, t.frames, t.solid_open, t.rel.size(),
+              100 * median(t.rel), 100 * share_within(t.rel, 0.10));
+  if (opt.runs > 0)
+    std::printf("\nwall time per pair (median over pairs of the median of %d runs, fallback): "
+                "ours %.1f ms, ours --sequential %.1f ms, OpenCV pipeline %.1f ms; ours / "
+                "OpenCV %.2f (median of per-pair ratios %.2f), concurrent / sequential %.2f "
+                "(%.2f)\n",
+                opt.runs, median(t.t_conc), median(t.t_seq), median(t.t_cv),
+                median(t.t_conc) / median(t.t_cv), median(t.ratio_cv),
+                median(t.t_conc) / median(t.t_seq), median(t.ratio_seq));
+  return 0;
+}

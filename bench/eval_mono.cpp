@@ -4,7 +4,7 @@
 // frames `open`, solid obstacles called `open`, the depth error of the triangulated points
 // against the rendered depth, and wall times (ours concurrent, ours sequential, the OpenCV-only
 // SIFT pipeline), interleaved per pair.
-// Usage: uav_eval_mono [--pairs N] [--seed S] [--runs R] [--verbose 1]
+// Usage: uav_eval_mono [--pairs N] [--seed S] [--runs R] [--verbose 1] [--dump DIR]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -16,7 +16,9 @@
 #include "mono_scenes.hpp"
 #include "support/opencv_mono_reference.hpp"
 #include "support/test_support.hpp"
+#include "uav/image_io.hpp"
 #include "uav/mono_detector.hpp"
+#include "uav/mono_output.hpp"
 
 namespace {
 
@@ -27,12 +29,13 @@ struct Options {
   unsigned seed = 1000;
   int runs = 3;  ///< timing rounds per pair (0: no timing)
   bool verbose = false;
+  std::string dump;  ///< --dump DIR: each pair's `uavision mono` outputs in DIR/seed_S
 };
 
 [[noreturn]] void usage(const std::string& why) {
   std::fprintf(stderr,
                "uav_eval_mono: %s\nusage: uav_eval_mono [--pairs N] [--seed S] [--runs R] "
-               "[--verbose 0|1]\n",
+               "[--verbose 0|1] [--dump DIR]\n",
                why.c_str());
   std::exit(2);
 }
@@ -43,6 +46,10 @@ Options parse(int argc, char** argv) {
     const std::string flag = argv[i];
     if (i + 1 >= argc) usage("missing value after " + flag);
     const std::string value = argv[++i];
+    if (flag == "--dump") {
+      o.dump = value;
+      continue;
+    }
     char* end = nullptr;
     const long v = std::strtol(value.c_str(), &end, 10);
     if (*end != '\0' || value.empty()) usage(flag + ": not an integer: " + value);
@@ -78,7 +85,8 @@ struct Tally {
   int solids = 0, solids_found = 0, solids_ok = 0;
   int frames = 0, frames_found = 0, frames_open = 0;
   int solid_open = 0;
-  std::vector<double> rel;  ///< |z - z_true| / z_true of every point
+  std::vector<double> rel;     ///< |z - z_true| / z_true of every point
+  std::vector<double> dm_rel;  ///< |DM - median true depth| / that, silhouette outlines
   std::vector<double> t_conc, t_seq, t_cv, ratio_cv, ratio_seq;
 };
 
@@ -108,19 +116,24 @@ void score(const bench::MonoScene& m, const MonoResult& r, Tally& t, bool verbos
     if (o.area_px < kMinArea) continue;
     const MonoObstacle* hit = best_match(r, o.bbox);
     const char* what = hit ? to_string(hit->kind) : "missed";
+    if (hit && hit->silhouette)
+      t.dm_rel.push_back(std::abs(hit->outline_distance_m - o.median_depth) / o.median_depth);
     if (solid(o.kind)) {
       ++t.solids;
       t.solids_found += hit != nullptr;
-      t.solids_ok += hit && (hit->kind == ObstacleKind::Closed || hit->kind == ObstacleKind::Convex);
+      t.solids_ok +=
+          hit && (hit->kind == ObstacleKind::Closed || hit->kind == ObstacleKind::Convex);
     } else {
       ++t.frames;
       t.frames_found += hit != nullptr;
       t.frames_open += hit && hit->kind == ObstacleKind::Open;
     }
     if (verbose)
-      std::printf("  seed %u %s%s %d px at %.1f m: %s%s\n", m.seed, synth::to_string(o.kind),
-                  o.textured ? "" : " (weak texture)", o.area_px, o.median_depth, what,
-                  hit && hit->interior_points == 0 ? " (no interior points)" : "");
+      std::printf("  seed %u %s%s %d px at %.1f m: %s%s%s DM %.2f\n", m.seed,
+                  synth::to_string(o.kind), o.textured ? "" : " (weak texture)", o.area_px,
+                  o.median_depth, what,
+                  hit && hit->interior_points == 0 ? " (no interior points)" : "",
+                  hit && hit->silhouette ? " silhouette" : "", hit ? hit->outline_distance_m : 0.0);
   }
   // Solid obstacles called open: an open result whose best-overlapping truth is solid.
   for (const auto& ob : r.obstacles) {
@@ -136,7 +149,8 @@ void score(const bench::MonoScene& m, const MonoResult& r, Tally& t, bool verbos
     }
     if (best && solid(best->kind)) {
       ++t.solid_open;
-      if (verbose) std::printf("  seed %u: a solid %s called open\n", m.seed, to_string(best->kind));
+      if (verbose)
+        std::printf("  seed %u: a solid %s called open\n", m.seed, to_string(best->kind));
     }
   }
   const cv::Mat& depth = m.pair.cur.depth;
@@ -154,10 +168,10 @@ void time_pair(const bench::MonoScene& m, MonoObstacleDetector& conc, MonoObstac
   const cv::Mat Pa = bench::projection_matrix(m.camera, m.pose_prev),
                 Pb = bench::projection_matrix(m.camera, m.pose_cur);
   const cv::Mat &a = m.pair.prev.image, &b = m.pair.cur.image;
-  const std::vector<double> ms = bench::median_ms(
-      runs, {[&] { conc.detect(a, b, m.pose_prev, m.pose_cur); },
-             [&] { seq.detect(a, b, m.pose_prev, m.pose_cur); },
-             [&] { testing::opencv_sift_triangulate(*sift, a, b, Pa, Pb); }});
+  const std::vector<double> ms =
+      bench::median_ms(runs, {[&] { conc.detect(a, b, m.pose_prev, m.pose_cur); },
+                              [&] { seq.detect(a, b, m.pose_prev, m.pose_cur); },
+                              [&] { testing::opencv_sift_triangulate(*sift, a, b, Pa, Pb); }});
   t.t_conc.push_back(ms[0]);
   t.t_seq.push_back(ms[1]);
   t.t_cv.push_back(ms[2]);
@@ -190,24 +204,31 @@ int main(int argc, char** argv) {
                   m.frame_textured ? "textured" : "weak", m.box_textured ? "smooth" : "weak",
                   r.points.size(), r.obstacles.size());
     score(m, r, t, opt.verbose);
+    if (!opt.dump.empty()) {
+      const std::string dir = opt.dump + "/seed_" + std::to_string(seed);
+      ensure_output_dir(dir);
+      write_mono_outputs(dir, r, m.pair.prev.image, m.pair.cur.image);
+    }
     if (opt.runs > 0) time_pair(m, conc, seq, opt.runs, t);
   }
   std::sort(t.rel.begin(), t.rel.end());
-  std::printf("\n| pairs (seeds) | solids >= %d px: reported / closed or convex | open frames: "
-              "reported / open | solids called open | points | median depth error | within "
-              "10 %% |\n|---|---|---|---|---|---|---|\n",
-              kMinArea);
+  std::printf(
+      "\n| pairs (seeds) | solids >= %d px: reported / closed or convex | open frames: "
+      "reported / open | solids called open | points | median depth error | within "
+      "10 %% |\n|---|---|---|---|---|---|---|\n",
+      kMinArea);
   std::printf("| %d (%u-%u) | %d / %d of %d | %d / %d of %d | %d | %zu | %.2f %% | %.1f %% |\n",
               opt.pairs, opt.seed, opt.seed + unsigned(opt.pairs) - 1, t.solids_found, t.solids_ok,
               t.solids, t.frames_found, t.frames_open, t.frames, t.solid_open, t.rel.size(),
               100 * median(t.rel), 100 * share_within(t.rel, 0.10));
   if (opt.runs > 0)
-    std::printf("\nwall time per pair (median over pairs of the median of %d runs, fallback): "
-                "ours %.1f ms, ours --sequential %.1f ms, OpenCV pipeline %.1f ms; ours / "
-                "OpenCV %.2f (median of per-pair ratios %.2f), concurrent / sequential %.2f "
-                "(%.2f)\n",
-                opt.runs, median(t.t_conc), median(t.t_seq), median(t.t_cv),
-                median(t.t_conc) / median(t.t_cv), median(t.ratio_cv),
-                median(t.t_conc) / median(t.t_seq), median(t.ratio_seq));
+    std::printf(
+        "\nwall time per pair (median over pairs of the median of %d runs, fallback): "
+        "ours %.1f ms, ours --sequential %.1f ms, OpenCV pipeline %.1f ms; ours / "
+        "OpenCV %.2f (median of per-pair ratios %.2f), concurrent / sequential %.2f "
+        "(%.2f)\n",
+        opt.runs, median(t.t_conc), median(t.t_seq), median(t.t_cv),
+        median(t.t_conc) / median(t.t_cv), median(t.ratio_cv), median(t.t_conc) / median(t.t_seq),
+        median(t.ratio_seq));
   return 0;
 }

@@ -31,8 +31,9 @@ struct MonoScene {
 ///   wide 2.6 x 1.5 m), near (3.5-4.5 m) or far (5.5-7 m), textured or nearly uniform;
 /// * a textured box or pole 7.5-11 m ahead in the middle lane;
 /// ground and wall textured, their texture scale 1-2, the obstacles' textured albedos 0.3-0.75.
-synth::SynthScene mono_scene(unsigned seed, std::string* shape = nullptr, bool* frame_near = nullptr,
-                             bool* frame_textured = nullptr, bool* box_textured = nullptr);
+synth::SynthScene mono_scene(unsigned seed, std::string* shape = nullptr,
+                             bool* frame_near = nullptr, bool* frame_textured = nullptr,
+                             bool* box_textured = nullptr);
 
 /// Renders the pair of `seed`: mono_scene(seed) seen by a 640x480 camera of focal 448 px that
 /// moves 0.2-0.5 m within 1.2 rad of forward (render_mono_pair), image noise 1.5 grey levels.

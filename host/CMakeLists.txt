@@ -123,6 +123,7 @@ add_library(uavision
   mono/triangulation.cpp
   mono/epipolar_refine.cpp
   mono/merge.cpp
+  mono/silhouettes.cpp
   mono/ground_points.cpp
   mono/mono_detector.cpp
   io/mono_outputs.cpp

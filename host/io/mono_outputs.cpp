@@ -79,7 +79,8 @@ std::string mono_result_json(const MonoResult& r, int indent) {
          {"centroid_m", {o.centroid_m[0], o.centroid_m[1], o.centroid_m[2]}},
          {"size_m", {o.size_m[0], o.size_m[1], o.size_m[2]}},
          {"outline_points", o.outline_points},
-         {"interior_points", o.interior_points}});
+         {"interior_points", o.interior_points},
+         {"outline_from", o.silhouette ? "silhouette" : "mops"}});
   return j.dump(indent);
 }
 

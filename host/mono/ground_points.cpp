@@ -17,8 +17,10 @@ constexpr int kIterations = 300;
 
 }  // namespace
 
-std::vector<bool> ground_points(const std::vector<const MonoPoint*>& pts, const MonoParams& p) {
+std::vector<bool> ground_points(const std::vector<const MonoPoint*>& pts, const MonoParams& p,
+                                cv::Vec4d* plane) {
   std::vector<bool> best(pts.size(), false);
+  if (plane) *plane = cv::Vec4d(0, 0, 0, 0);
   if (!p.remove_ground || int(pts.size()) < std::max(3, p.ground_min_points)) return best;
   const cv::Vec3d up = cv::normalize(p.up_camera);
   const double cos_tilt = std::cos(p.ground_max_tilt_deg * M_PI / 180.0);
@@ -45,9 +47,13 @@ std::vector<bool> ground_points(const std::vector<const MonoPoint*>& pts, const 
     if (count > best_count) {
       best_count = count;
       best = in;
+      if (plane) *plane = cv::Vec4d(n[0], n[1], n[2], d);
     }
   }
-  if (best_count < p.ground_min_points) std::fill(best.begin(), best.end(), false);
+  if (best_count < p.ground_min_points) {
+    std::fill(best.begin(), best.end(), false);
+    if (plane) *plane = cv::Vec4d(0, 0, 0, 0);
+  }
   return best;
 }
 

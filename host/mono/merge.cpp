@@ -1,7 +1,9 @@
-// The MOPS/SIFT merge (Lee et al., equations 4-6): outlines from clustered MOPS points,
-// interior distance from the SIFT points inside them, shape class from DM vs DS.
+// The MOPS/SIFT merge (Lee et al., equations 4-6): outlines from clustered MOPS points and
+// from the silhouettes of flat faces, interior distance from the points inside them, shape
+// class from DM vs DS.
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 
@@ -33,46 +35,149 @@ double median(std::vector<double> v) {
   return v[k];
 }
 
-// Union-find over points linked when near in the image and in relative depth.
-std::vector<int> clusters(const std::vector<MonoPoint>& pts, double px, double depth_ratio) {
-  std::vector<int> parent(pts.size());
+bool similar_depth(double za, double zb, double ratio) {
+  return std::max(za, zb) <= std::min(za, zb) * (1.0 + ratio);
+}
+
+// Union-find over n items linked by `linked(i, j)`: each item's group label.
+std::vector<int> groups(std::size_t n,
+                        const std::function<bool(std::size_t, std::size_t)>& linked) {
+  std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int i) {
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
   };
-  const double px2 = px * px;
-  for (std::size_t i = 0; i < pts.size(); ++i)
-    for (std::size_t j = i + 1; j < pts.size(); ++j) {
-      const cv::Point2f d = pts[i].pixel - pts[j].pixel;
-      if (d.dot(d) > px2) continue;
-      const double zi = pts[i].point.z, zj = pts[j].point.z;
-      if (std::max(zi, zj) > std::min(zi, zj) * (1.0 + depth_ratio)) continue;
-      parent[find(int(i))] = find(int(j));
-    }
-  std::vector<int> label(pts.size());
-  for (std::size_t i = 0; i < pts.size(); ++i) label[i] = find(int(i));
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      if (linked(i, j)) parent[find(int(i))] = find(int(j));
+  std::vector<int> label(n);
+  for (std::size_t i = 0; i < n; ++i) label[i] = find(int(i));
   return label;
 }
 
-// The MOPS points off the ground plane (fitted to the MOPS and SIFT points together).
-std::vector<MonoPoint> off_ground(const std::vector<MonoPoint>& mops,
-                                  const std::vector<MonoPoint>& sift, const MonoParams& p) {
-  std::vector<const MonoPoint*> all;
-  for (const auto& m : mops) all.push_back(&m);
-  for (const auto& s : sift) all.push_back(&s);
-  const std::vector<bool> ground = mono::ground_points(all, p);
-  std::vector<MonoPoint> out;
-  for (std::size_t i = 0; i < mops.size(); ++i)
-    if (!ground[i]) out.push_back(mops[i]);
+// Points linked when near in the image and in relative depth.
+std::vector<int> clusters(const std::vector<MonoPoint>& pts, double px, double depth_ratio) {
+  const double px2 = px * px;
+  return groups(pts.size(), [&](std::size_t i, std::size_t j) {
+    const cv::Point2f d = pts[i].pixel - pts[j].pixel;
+    return d.dot(d) <= px2 && similar_depth(pts[i].point.z, pts[j].point.z, depth_ratio);
+  });
+}
+
+// The ground plane (n, d; zeros when none) and whether x lies on or below it.
+bool on_ground(const cv::Point3d& x, const cv::Vec4d& g, const MonoParams& p) {
+  if (g[3] <= 0) return false;
+  return g[0] * x.x + g[1] * x.y + g[2] * x.z + g[3] <=
+         p.ground_tolerance_m + p.ground_tolerance_ratio * x.z;
+}
+
+// An obstacle over `outline_px` whose distance comes from `pts` (the outline's 3-D points);
+// false when the outline has no area.
+bool make_obstacle(const std::vector<cv::Point2f>& outline_px, const std::vector<cv::Point3d>& pts,
+                   MonoObstacle& o) {
+  cv::convexHull(outline_px, o.outline);
+  if (pts.empty() || cv::contourArea(o.outline) < 1.0) return false;  // collinear: no outline
+  std::vector<double> z;
+  cv::Vec3d lo(1e300, 1e300, 1e300), hi(-1e300, -1e300, -1e300), sum(0, 0, 0);
+  for (const auto& x : pts) {
+    z.push_back(x.z);
+    const cv::Vec3d q(x.x, x.y, x.z);
+    sum += q;
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], q[k]);
+      hi[k] = std::max(hi[k], q[k]);
+    }
+  }
+  o.outline_distance_m = median(z);
+  o.outline_points = int(pts.size());
+  o.centroid_m = sum / double(pts.size());
+  o.size_m = hi - lo;
+  o.bbox_px = cv::boundingRect(o.outline);
+  return true;
+}
+
+// Interior points (the hull shrunk about its centroid, so points on the outline itself are not
+// taken for the inside) and the shape class from DM vs DS.
+void classify(MonoObstacle& o, const std::vector<const MonoPoint*>& candidates,
+              const MonoParams& p) {
+  const cv::Moments mo = cv::moments(o.outline);
+  const cv::Point2f c(float(mo.m10 / mo.m00), float(mo.m01 / mo.m00));
+  std::vector<cv::Point2f> inner;
+  for (auto& q : o.outline) inner.push_back(c + (q - c) * float(p.interior_shrink));
+  std::vector<double> zi;
+  for (const MonoPoint* s : candidates)
+    if (cv::pointPolygonTest(inner, s->pixel, false) >= 0) zi.push_back(s->point.z);
+  o.interior_points = int(zi.size());
+  if (zi.empty()) return;  // no evidence against a closed face
+  const double dm = o.outline_distance_m, ds = median(zi);
+  o.interior_distance_m = ds;
+  const double diff = std::abs(dm - ds), t1 = p.t1_ratio * dm, t2 = p.t2_ratio * dm;
+  if (diff <= t1)
+    o.kind = ObstacleKind::Closed;
+  else if (diff <= t2)
+    o.kind = ds < dm ? ObstacleKind::Convex : ObstacleKind::Concave;
+  else
+    o.kind = ds > dm ? ObstacleKind::Open : ObstacleKind::Convex;
+}
+
+// Silhouette obstacles: faces off the ground, touching faces at one depth joined.
+std::vector<MonoObstacle> face_obstacles(const std::vector<SilhouetteFace>& faces_in,
+                                         const cv::Vec4d& ground, const MonoParams& p) {
+  std::vector<const SilhouetteFace*> faces;
+  for (const auto& f : faces_in) {
+    const auto low = std::count_if(f.outline_m.begin(), f.outline_m.end(),
+                                   [&](const cv::Point3d& x) { return on_ground(x, ground, p); });
+    if (2 * low < std::ptrdiff_t(f.outline_m.size())) faces.push_back(&f);
+  }
+  const int gap = 2 * p.silhouette_band_px + 2;
+  std::vector<cv::Rect> boxes;
+  for (const auto* f : faces) {
+    const cv::Rect b = cv::boundingRect(f->outline);
+    boxes.emplace_back(b.x - gap, b.y - gap, b.width + 2 * gap, b.height + 2 * gap);
+  }
+  const std::vector<int> label = groups(faces.size(), [&](std::size_t i, std::size_t j) {
+    return (boxes[i] & boxes[j]).area() > 0 &&
+           similar_depth(faces[i]->depth_m, faces[j]->depth_m, p.cluster_depth_ratio);
+  });
+  std::vector<MonoObstacle> out;
+  for (std::size_t root = 0; root < faces.size(); ++root) {
+    std::vector<cv::Point2f> px;
+    std::vector<cv::Point3d> pts;
+    for (std::size_t i = 0; i < faces.size(); ++i)
+      if (label[i] == int(root)) {
+        px.insert(px.end(), faces[i]->outline.begin(), faces[i]->outline.end());
+        pts.insert(pts.end(), faces[i]->outline_m.begin(), faces[i]->outline_m.end());
+      }
+    MonoObstacle o;
+    o.silhouette = true;
+    if (!px.empty() && make_obstacle(px, pts, o)) out.push_back(std::move(o));
+  }
   return out;
+}
+
+bool overlapping(const MonoObstacle& a, const MonoObstacle& b, double depth_ratio) {
+  const cv::Rect2d inter = a.bbox_px & b.bbox_px;
+  const double small = std::min(a.bbox_px.area(), b.bbox_px.area());
+  return small > 0 && inter.area() >= 0.5 * small &&
+         similar_depth(a.outline_distance_m, b.outline_distance_m, depth_ratio);
 }
 
 }  // namespace
 
 std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
-                                          const std::vector<MonoPoint>& sift, const MonoParams& p) {
-  const std::vector<MonoPoint> mops = off_ground(mops_in, sift, p);
+                                          const std::vector<MonoPoint>& sift, const MonoParams& p,
+                                          const std::vector<SilhouetteFace>& faces) {
+  // The MOPS points off the ground plane (fitted to the MOPS and SIFT points together).
+  std::vector<const MonoPoint*> all;
+  for (const auto& m : mops_in) all.push_back(&m);
+  for (const auto& s : sift) all.push_back(&s);
+  cv::Vec4d ground;
+  const std::vector<bool> on_plane = mono::ground_points(all, p, &ground);
+  std::vector<MonoPoint> mops;
+  for (std::size_t i = 0; i < mops_in.size(); ++i)
+    if (!on_plane[i]) mops.push_back(mops_in[i]);
+
   const std::vector<int> label = clusters(mops, p.cluster_px, p.cluster_depth_ratio);
   std::vector<int> roots = label;
   std::sort(roots.begin(), roots.end());
@@ -80,55 +185,40 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
   std::vector<MonoObstacle> out;
   for (int root : roots) {
     std::vector<cv::Point2f> px;
-    std::vector<const MonoPoint*> members;
+    std::vector<cv::Point3d> pts;
+    std::vector<const MonoPoint*> others;
+    for (const auto& s : sift) others.push_back(&s);
     for (std::size_t i = 0; i < mops.size(); ++i)
       if (label[i] == root) {
         px.push_back(mops[i].pixel);
-        members.push_back(&mops[i]);
+        pts.push_back(mops[i].point);
+      } else {
+        others.push_back(&mops[i]);
       }
-    if (int(members.size()) < p.min_outline_points) continue;
+    if (int(pts.size()) < p.min_outline_points) continue;
     MonoObstacle o;
-    cv::convexHull(px, o.outline);
-    if (cv::contourArea(o.outline) < 1.0) continue;  // collinear: no outline
-    std::vector<double> z;
-    cv::Vec3d lo(1e300, 1e300, 1e300), hi(-1e300, -1e300, -1e300), sum(0, 0, 0);
-    for (auto* m : members) {
-      z.push_back(m->point.z);
-      const cv::Vec3d q(m->point.x, m->point.y, m->point.z);
-      sum += q;
-      for (int k = 0; k < 3; ++k) {
-        lo[k] = std::min(lo[k], q[k]);
-        hi[k] = std::max(hi[k], q[k]);
+    if (!make_obstacle(px, pts, o)) continue;
+    classify(o, others, p);
+    out.push_back(std::move(o));
+  }
+  std::vector<const MonoPoint*> points;
+  for (const auto& s : sift) points.push_back(&s);
+  for (const auto& m : mops) points.push_back(&m);
+  for (MonoObstacle& f : face_obstacles(faces, ground, p)) {
+    classify(f, points, p);
+    // One obstacle where a MOPS outline and a silhouette cover one place at one depth.
+    bool covered = false;
+    for (auto it = out.begin(); it != out.end();) {
+      if (!overlapping(*it, f, p.cluster_depth_ratio)) {
+        ++it;
+      } else if (it->bbox_px.area() >= f.bbox_px.area()) {
+        covered = true;
+        ++it;
+      } else {
+        it = out.erase(it);
       }
     }
-    o.outline_distance_m = median(z);
-    o.outline_points = int(members.size());
-    o.centroid_m = sum / double(members.size());
-    o.size_m = hi - lo;
-    o.bbox_px = cv::boundingRect(o.outline);
-    // Interior: the hull shrunk about its centroid, so points on the outline itself are not
-    // taken for the inside.
-    cv::Moments mo = cv::moments(o.outline);
-    const cv::Point2f c(float(mo.m10 / mo.m00), float(mo.m01 / mo.m00));
-    std::vector<cv::Point2f> inner;
-    for (auto& q : o.outline) inner.push_back(c + (q - c) * float(p.interior_shrink));
-    std::vector<double> zi;
-    for (const auto& s : sift)
-      if (cv::pointPolygonTest(inner, s.pixel, false) >= 0) zi.push_back(s.point.z);
-    o.interior_points = int(zi.size());
-    const double dm = o.outline_distance_m;
-    if (!zi.empty()) {
-      const double ds = median(zi);
-      o.interior_distance_m = ds;
-      const double diff = std::abs(dm - ds), t1 = p.t1_ratio * dm, t2 = p.t2_ratio * dm;
-      if (diff <= t1)
-        o.kind = ObstacleKind::Closed;
-      else if (diff <= t2)
-        o.kind = ds < dm ? ObstacleKind::Convex : ObstacleKind::Concave;
-      else
-        o.kind = ds > dm ? ObstacleKind::Open : ObstacleKind::Convex;
-    }
-    out.push_back(std::move(o));
+    if (!covered) out.push_back(std::move(f));
   }
   std::sort(out.begin(), out.end(), [](const MonoObstacle& a, const MonoObstacle& b) {
     return a.outline_distance_m < b.outline_distance_m;

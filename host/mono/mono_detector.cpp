@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "mono/epipolar_refine.hpp"
+#include "mono/silhouettes.hpp"
 #include "scheduler.hpp"
 #include "uav/error.hpp"
 #include "uav/match.hpp"
@@ -168,8 +169,15 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
     b.stats.ms = ms_since(tb);
   };
   Branch mops, sift;
-  run_branches([&] { run(mops, true, params_.mops_ratio); },
-               [&] { run(sift, false, params_.sift_ratio); }, params_.concurrent);
+  std::vector<SilhouetteFace> faces;
+  // The silhouettes need only the images and the poses: they go with the lighter MOPS branch.
+  run_branches(
+      [&] {
+        run(mops, true, params_.mops_ratio);
+        if (params_.silhouettes)
+          faces = mono::flat_faces(prev, cur, camera_, pose_prev, pose_cur, params_);
+      },
+      [&] { run(sift, false, params_.sift_ratio); }, params_.concurrent);
   r.mops = mops.stats;
   r.sift = sift.stats;
   r.mops_matches = mops.pairs;
@@ -178,7 +186,7 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
   const auto tm = Clock::now();
   r.points = mops.points;
   r.points.insert(r.points.end(), sift.points.begin(), sift.points.end());
-  r.obstacles = merge_obstacles(mops.points, sift.points, params_);
+  r.obstacles = merge_obstacles(mops.points, sift.points, params_, faces);
   r.merge_ms = ms_since(tm);
   if (r.obstacles.empty()) {
     if (mops.stats.keypoints_cur == 0 && sift.stats.keypoints_cur == 0)

@@ -81,6 +81,25 @@ struct MonoParams {
   double ground_tolerance_ratio = 0.02;  ///< ... plus this times the point's depth z
   int ground_min_points = 15;            ///< fewer inliers: no ground plane
   bool concurrent = true;                ///< run the MOPS and SIFT branches concurrently
+  /// Outlines from silhouettes of flat faces (host/mono/silhouettes.hpp): a near face smooth
+  /// at pixel scale gives neither corners nor points inside, but its boundary against the
+  /// background moves with its depth between the views.
+  bool silhouettes = true;
+  int flat_radius = 4;                ///< flat mask: mean gradient over (2 r + 1)^2 pixels ...
+  float flat_max_gradient = 16;       ///< ... below this (|Sobel_x| + |Sobel_y|, 8x grey levels)
+  int flat_min_area_px = 1600;        ///< smaller flat parts are no face
+  int silhouette_band_px = 6;         ///< band inside and outside the boundary that is swept
+  double silhouette_min_score = 0.8;  ///< share of band pixels whose flatness PREV confirms
+  double silhouette_min_contrast = 0.12;  ///< best score above the sweep's median score
+};
+
+/// A flat face found by its silhouette (see MonoParams::silhouettes).
+struct SilhouetteFace {
+  std::vector<cv::Point2f> outline;    ///< convex hull of the face, CUR pixels
+  std::vector<cv::Point3d> outline_m;  ///< those points at the face's depth, CUR camera frame
+  double depth_m = 0;                  ///< z of the plane that fits the silhouette best
+  double score = 0;                    ///< share of boundary pixels PREV confirms at that depth
+  int area_px = 0;                     ///< flat pixels of the face
 };
 
 /// A 3-D point with where it came from.
@@ -101,6 +120,9 @@ struct MonoObstacle {
   cv::Vec3d centroid_m;
   cv::Vec3d size_m;  ///< width, height, depth extent of its points
   int outline_points = 0, interior_points = 0;
+  /// The outline is the silhouette of flat faces (SilhouetteFace), DM their depth; else the
+  /// hull of a cluster of MOPS points.
+  bool silhouette = false;
 };
 
 /// Statistics of one branch (MOPS or SIFT).
@@ -143,9 +165,15 @@ class MonoObstacleDetector {
 
 /// The merge step alone (for tests): drops the MOPS points on the ground plane (RANSAC over
 /// all points, see MonoParams::remove_ground), clusters the rest into outlines (neighbours
-/// within cluster_px in CUR's image and cluster_depth_ratio in depth), finds the SIFT points
-/// inside each, and classifies by DM vs DS.
+/// within cluster_px in CUR's image and cluster_depth_ratio in depth); drops the faces whose
+/// outline lies mostly on (or below) that plane and joins faces that touch at one depth into
+/// one silhouette outline; where a MOPS outline and a silhouette outline overlap at one depth
+/// keeps the larger. The interior of an outline is its hull shrunk by interior_shrink; its
+/// points are the SIFT points and the off-ground MOPS points of other clusters in it (DS:
+/// their median depth); the class is the paper's rule on DM vs DS, `closed` without interior
+/// points.
 std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops,
-                                          const std::vector<MonoPoint>& sift, const MonoParams& p);
+                                          const std::vector<MonoPoint>& sift, const MonoParams& p,
+                                          const std::vector<SilhouetteFace>& faces = {});
 
 }  // namespace uav

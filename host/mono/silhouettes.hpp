@@ -1,0 +1,33 @@
+// Obstacle outlines from the silhouettes of flat (untextured) faces: a face with no points
+// inside still has a boundary against its background, and where that boundary lies in PREV
+// for a given depth says how far the face is.
+#pragma once
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "uav/mono_detector.hpp"
+
+namespace uav::mono {
+
+/// Flat mask of a grey image (CV_8UC1, 255 = flat): the mean of |Sobel_x| + |Sobel_y| (3x3,
+/// i.e. 8x the grey-level gradient) over a (2 flat_radius + 1)^2 box is below
+/// p.flat_max_gradient.
+cv::Mat flat_mask(const cv::Mat& grey, const MonoParams& p);
+
+/// The flat faces of CUR (8-connected parts of its flat mask of at least p.flat_min_area_px
+/// pixels) whose depth a plane sweep finds: for depths z (log-spaced 0.5-40 m, then finer
+/// around the best), the pixels of a band of p.silhouette_band_px inside and outside the
+/// face's boundary are moved into PREV as points of the plane z = const of CUR's camera (a
+/// face seen nearly head-on), and the share of them whose flatness in PREV equals their
+/// flatness in CUR is its score. A face is kept when its best score is at least
+/// p.silhouette_min_score and exceeds the median score of the sweep by
+/// p.silhouette_min_contrast (a boundary whose position the motion does not change, e.g. an
+/// edge along the epipolar lines only, has no distinct best depth). Bands along the image
+/// border are not boundary and are left out. Outline: the convex hull of the face's outer
+/// contour (CUR pixels); its points at depth z (CUR camera frame).
+std::vector<SilhouetteFace> flat_faces(const cv::Mat& prev, const cv::Mat& cur,
+                                       const PinholeCamera& cam, const Eigen::Isometry3d& pose_prev,
+                                       const Eigen::Isometry3d& pose_cur, const MonoParams& p);
+
+}  // namespace uav::mono

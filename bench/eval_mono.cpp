@@ -4,11 +4,13 @@
 // frames `open`, solid obstacles called `open`, the depth error of the triangulated points
 // against the rendered depth, and wall times (ours concurrent, ours sequential, the OpenCV-only
 // SIFT pipeline), interleaved per pair.
-// Usage: uav_eval_mono [--pairs N] [--seed S] [--runs R] [--verbose 1] [--dump DIR]
+// Usage: uav_eval_mono [--pairs N] [--seed S] [--runs R] [--verbose 1] [--flat G]
+//                      [--mops-keep a,b,..] [--sift-max N] [--dump DIR]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -29,13 +31,16 @@ struct Options {
   unsigned seed = 1000;
   int runs = 3;  ///< timing rounds per pair (0: no timing)
   bool verbose = false;
+  float flat_max_gradient = MonoParams{}.flat_max_gradient;      ///< --flat G
+  std::vector<int> mops_keep = MonoParams{}.mops.keep_by_level;  ///< --mops-keep a,b,..
+  int sift_max = MonoParams{}.sift.max_features;                 ///< --sift-max N
   std::string dump;  ///< --dump DIR: each pair's `uavision mono` outputs in DIR/seed_S
 };
 
 [[noreturn]] void usage(const std::string& why) {
   std::fprintf(stderr,
                "uav_eval_mono: %s\nusage: uav_eval_mono [--pairs N] [--seed S] [--runs R] "
-               "[--verbose 0|1] [--dump DIR]\n",
+               "[--verbose 0|1] [--flat G] [--mops-keep a,b,..] [--sift-max N] [--dump DIR]\n",
                why.c_str());
   std::exit(2);
 }
@@ -50,6 +55,15 @@ Options parse(int argc, char** argv) {
       o.dump = value;
       continue;
     }
+    if (flag == "--mops-keep") {
+      o.mops_keep.clear();
+      for (std::size_t a = 0; a < value.size();) {
+        const std::size_t b = std::min(value.find(',', a), value.size());
+        o.mops_keep.push_back(std::atoi(value.substr(a, b - a).c_str()));
+        a = b + 1;
+      }
+      continue;
+    }
     char* end = nullptr;
     const long v = std::strtol(value.c_str(), &end, 10);
     if (*end != '\0' || value.empty()) usage(flag + ": not an integer: " + value);
@@ -59,6 +73,10 @@ Options parse(int argc, char** argv) {
       o.seed = unsigned(v);
     else if (flag == "--runs")
       o.runs = int(v);
+    else if (flag == "--sift-max")
+      o.sift_max = int(v);
+    else if (flag == "--flat")
+      o.flat_max_gradient = float(v);
     else if (flag == "--verbose")
       o.verbose = v != 0;
     else
@@ -87,8 +105,16 @@ struct Tally {
   int solid_open = 0;
   std::vector<double> rel;     ///< |z - z_true| / z_true of every point
   std::vector<double> dm_rel;  ///< |DM - median true depth| / that, silhouette outlines
+  std::vector<double> mops_ms, sift_ms, merge_ms;  ///< per branch, the scored run
+  std::vector<double> cpu_ms;                      ///< process CPU time of the scored run
   std::vector<double> t_conc, t_seq, t_cv, ratio_cv, ratio_seq;
 };
+
+double cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return 1e3 * double(ts.tv_sec) + 1e-6 * double(ts.tv_nsec);
+}
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
@@ -194,16 +220,25 @@ int main(int argc, char** argv) {
   for (int i = 0; i < opt.pairs; ++i) {
     const unsigned seed = opt.seed + unsigned(i);
     const bench::MonoScene m = bench::render_mono_scene(seed);
-    MonoParams ps;
+    MonoParams pc;
+    pc.flat_max_gradient = opt.flat_max_gradient;
+    pc.mops.keep_by_level = opt.mops_keep;
+    pc.sift.max_features = opt.sift_max;
+    MonoParams ps = pc;
     ps.concurrent = false;
-    MonoObstacleDetector conc(rt, m.camera), seq(rt, m.camera, ps);
+    MonoObstacleDetector conc(rt, m.camera, pc), seq(rt, m.camera, ps);
+    const double c0 = cpu_ms();
     const MonoResult r = conc.detect(m.pair.prev.image, m.pair.cur.image, m.pose_prev, m.pose_cur);
+    t.cpu_ms.push_back(cpu_ms() - c0);
     if (opt.verbose)
       std::printf("seed %u: frame %s %s %s, box %s; %zu points, %zu obstacles\n", seed,
                   m.frame_shape.c_str(), m.frame_near ? "near" : "far",
                   m.frame_textured ? "textured" : "weak", m.box_textured ? "smooth" : "weak",
                   r.points.size(), r.obstacles.size());
     score(m, r, t, opt.verbose);
+    t.mops_ms.push_back(r.mops.ms);
+    t.sift_ms.push_back(r.sift.ms);
+    t.merge_ms.push_back(r.merge_ms);
     if (!opt.dump.empty()) {
       const std::string dir = opt.dump + "/seed_" + std::to_string(seed);
       ensure_output_dir(dir);
@@ -221,6 +256,12 @@ int main(int argc, char** argv) {
               opt.pairs, opt.seed, opt.seed + unsigned(opt.pairs) - 1, t.solids_found, t.solids_ok,
               t.solids, t.frames_found, t.frames_open, t.frames, t.solid_open, t.rel.size(),
               100 * median(t.rel), 100 * share_within(t.rel, 0.10));
+  std::printf(
+      "\nsilhouette outlines on true obstacles: %zu, DM against the true median depth: "
+      "median error %.1f %%\nbranches (first run of each pair, median): MOPS %.1f ms, "
+      "SIFT %.1f ms, merge %.1f ms; CPU time (all threads) %.1f ms\n",
+      t.dm_rel.size(), 100 * median(t.dm_rel), median(t.mops_ms), median(t.sift_ms),
+      median(t.merge_ms), median(t.cpu_ms));
   if (opt.runs > 0)
     std::printf(
         "\nwall time per pair (median over pairs of the median of %d runs, fallback): "

@@ -42,6 +42,7 @@ void validate(const cv::Mat& image, const MopsParams& p) {
   ops::require_range(op, "sigma_o", p.sigma_o, 1e-3, 100);
   ops::require_range(op, "threshold", p.threshold, 0, 1e12);
   ops::require_range(op, "keep_per_level", p.keep_per_level, 0, 1e9);
+  for (int k : p.keep_by_level) ops::require_range(op, "keep_by_level", k, 0, 1e9);
   ops::require_range(op, "c_robust", p.c_robust, 1e-9, 1);
 }
 
@@ -79,7 +80,8 @@ Features detect_mops(Runtime& rt, const cv::Mat& image, const MopsParams& p) {
         pts.push_back({c.x, c.y});
         f.push_back(c.score);
       }
-    const std::vector<int> kept = anms(pts, f, p.keep_per_level, p.c_robust);
+    const int budget = l < int(p.keep_by_level.size()) ? p.keep_by_level[l] : p.keep_per_level;
+    const std::vector<int> kept = anms(pts, f, budget, p.c_robust);
     if (kept.empty()) continue;
     gaussian_blur(rt, level, ws.blurred, blur_s);
     const float scale = std::ldexp(1.0f, l);

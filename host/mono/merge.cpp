@@ -26,6 +26,21 @@ const char* to_string(ObstacleKind k) noexcept {
   return "?";
 }
 
+ObstacleKind kind_from_distances(double dm, double ds, const MonoParams& p) {
+  const double diff = std::abs(dm - ds), t1 = p.t1_ratio * dm, t2 = p.t2_ratio * dm;
+  if (diff <= t1) return ObstacleKind::Closed;
+  if (diff <= t2) return ds < dm ? ObstacleKind::Convex : ObstacleKind::Concave;
+  return ds > dm ? ObstacleKind::Open : ObstacleKind::Convex;
+}
+
+std::vector<cv::Point2f> interior_region(const MonoObstacle& o, const MonoParams& p) {
+  const cv::Moments mo = cv::moments(o.outline);
+  const cv::Point2f c(float(mo.m10 / mo.m00), float(mo.m01 / mo.m00));
+  std::vector<cv::Point2f> inner;
+  for (auto& q : o.outline) inner.push_back(c + (q - c) * float(p.interior_shrink));
+  return inner;
+}
+
 namespace {
 
 double median(std::vector<double> v) {
@@ -56,13 +71,69 @@ std::vector<int> groups(std::size_t n,
   return label;
 }
 
-// Points linked when near in the image and in relative depth.
-std::vector<int> clusters(const std::vector<MonoPoint>& pts, double px, double depth_ratio) {
+// Points linked when near in the image and in relative depth, density-based: only points with
+// at least `core` such neighbours link (a stray point or a thin trail of them, e.g. ground
+// points the plane missed, cannot chain two obstacles together); the others join the group
+// of one of their core neighbours or stay alone.
+std::vector<int> clusters(const std::vector<MonoPoint>& pts, double px, double depth_ratio,
+                          int core) {
   const double px2 = px * px;
-  return groups(pts.size(), [&](std::size_t i, std::size_t j) {
+  auto near = [&](std::size_t i, std::size_t j) {
     const cv::Point2f d = pts[i].pixel - pts[j].pixel;
     return d.dot(d) <= px2 && similar_depth(pts[i].point.z, pts[j].point.z, depth_ratio);
+  };
+  std::vector<int> neighbours(pts.size(), 0);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    for (std::size_t j = i + 1; j < pts.size(); ++j)
+      if (near(i, j)) {
+        ++neighbours[i];
+        ++neighbours[j];
+      }
+  auto is_core = [&](std::size_t i) { return neighbours[i] >= core; };
+  std::vector<int> label = groups(pts.size(), [&](std::size_t i, std::size_t j) {
+    return is_core(i) && is_core(j) && near(i, j);
   });
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (is_core(i)) continue;
+    for (std::size_t j = 0; j < pts.size(); ++j)
+      if (is_core(j) && near(i, j)) {
+        label[i] = label[j];
+        break;
+      }
+  }
+  return label;
+}
+
+// Clusters that are parts of one outline (a frame's posts and beams, split where a bar has no
+// points): at least 3 points each, median depths within cluster_depth_ratio, boxes at most
+// part_gap_px apart. Returns the joined labels.
+std::vector<int> join_parts(const std::vector<MonoPoint>& pts, const std::vector<int>& label,
+                            const MonoParams& p) {
+  std::vector<int> roots = label;
+  std::sort(roots.begin(), roots.end());
+  roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
+  std::vector<cv::Rect2f> box(roots.size());
+  std::vector<std::vector<double>> z(roots.size());
+  std::vector<int> index(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const int k = int(std::lower_bound(roots.begin(), roots.end(), label[i]) - roots.begin());
+    index[i] = k;
+    const cv::Rect2f one(pts[i].pixel, cv::Size2f(0, 0));
+    box[k] = z[k].empty() ? one : (box[k] | one);
+    z[k].push_back(pts[i].point.z);
+  }
+  std::vector<double> zm(roots.size());
+  for (std::size_t k = 0; k < roots.size(); ++k) zm[k] = median(z[k]);
+  const float gap = float(p.part_gap_px);
+  const std::vector<int> part = groups(roots.size(), [&](std::size_t a, std::size_t b) {
+    if (z[a].size() < 3 || z[b].size() < 3) return false;
+    const float dx = std::max({0.0f, box[a].x - box[b].br().x, box[b].x - box[a].br().x});
+    const float dy = std::max({0.0f, box[a].y - box[b].br().y, box[b].y - box[a].br().y});
+    return dx <= gap && dy <= gap && similar_depth(zm[a], zm[b], p.cluster_depth_ratio);
+  });
+  std::vector<int> out(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) out[i] = part[index[i]];
+  return out;
 }
 
 // The ground plane (n, d; zeros when none) and whether x lies on or below it.
@@ -97,28 +168,17 @@ bool make_obstacle(const std::vector<cv::Point2f>& outline_px, const std::vector
   return true;
 }
 
-// Interior points (the hull shrunk about its centroid, so points on the outline itself are not
-// taken for the inside) and the shape class from DM vs DS.
+// Interior points (in interior_region) and the shape class from DM vs DS.
 void classify(MonoObstacle& o, const std::vector<const MonoPoint*>& candidates,
               const MonoParams& p) {
-  const cv::Moments mo = cv::moments(o.outline);
-  const cv::Point2f c(float(mo.m10 / mo.m00), float(mo.m01 / mo.m00));
-  std::vector<cv::Point2f> inner;
-  for (auto& q : o.outline) inner.push_back(c + (q - c) * float(p.interior_shrink));
+  const std::vector<cv::Point2f> inner = interior_region(o, p);
   std::vector<double> zi;
   for (const MonoPoint* s : candidates)
     if (cv::pointPolygonTest(inner, s->pixel, false) >= 0) zi.push_back(s->point.z);
   o.interior_points = int(zi.size());
   if (zi.empty()) return;  // no evidence against a closed face
-  const double dm = o.outline_distance_m, ds = median(zi);
-  o.interior_distance_m = ds;
-  const double diff = std::abs(dm - ds), t1 = p.t1_ratio * dm, t2 = p.t2_ratio * dm;
-  if (diff <= t1)
-    o.kind = ObstacleKind::Closed;
-  else if (diff <= t2)
-    o.kind = ds < dm ? ObstacleKind::Convex : ObstacleKind::Concave;
-  else
-    o.kind = ds > dm ? ObstacleKind::Open : ObstacleKind::Convex;
+  o.interior_distance_m = median(zi);
+  o.kind = kind_from_distances(o.outline_distance_m, *o.interior_distance_m, p);
 }
 
 // Silhouette obstacles: faces off the ground, touching faces at one depth joined.
@@ -126,9 +186,10 @@ std::vector<MonoObstacle> face_obstacles(const std::vector<SilhouetteFace>& face
                                          const cv::Vec4d& ground, const MonoParams& p) {
   std::vector<const SilhouetteFace*> faces;
   for (const auto& f : faces_in) {
-    const auto low = std::count_if(f.outline_m.begin(), f.outline_m.end(),
-                                   [&](const cv::Point3d& x) { return on_ground(x, ground, p); });
-    if (2 * low < std::ptrdiff_t(f.outline_m.size())) faces.push_back(&f);
+    cv::Point3d mean(0, 0, 0);
+    for (const auto& x : f.outline_m) mean += x;
+    if (!f.outline_m.empty() && !on_ground(mean / double(f.outline_m.size()), ground, p))
+      faces.push_back(&f);
   }
   const int gap = 2 * p.silhouette_band_px + 2;
   std::vector<cv::Rect> boxes;
@@ -178,7 +239,8 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
   for (std::size_t i = 0; i < mops_in.size(); ++i)
     if (!on_plane[i]) mops.push_back(mops_in[i]);
 
-  const std::vector<int> label = clusters(mops, p.cluster_px, p.cluster_depth_ratio);
+  const std::vector<int> label = join_parts(
+      mops, clusters(mops, p.cluster_px, p.cluster_depth_ratio, p.cluster_core_neighbours), p);
   std::vector<int> roots = label;
   std::sort(roots.begin(), roots.end());
   roots.erase(std::unique(roots.begin(), roots.end()), roots.end());

@@ -187,6 +187,15 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
   r.points = mops.points;
   r.points.insert(r.points.end(), sift.points.begin(), sift.points.end());
   r.obstacles = merge_obstacles(mops.points, sift.points, params_, faces);
+  for (MonoObstacle& o : r.obstacles) {
+    if (o.interior_points >= params_.interior_min_points) continue;
+    const auto ds = mono::interior_depth(prev, cur, camera_, pose_prev, pose_cur,
+                                         interior_region(o, params_), params_);
+    if (!ds) continue;
+    o.interior_distance_m = ds->depth_m;
+    o.interior_from_sweep = true;
+    o.kind = kind_from_distances(o.outline_distance_m, ds->depth_m, params_);
+  }
   r.merge_ms = ms_since(tm);
   if (r.obstacles.empty()) {
     if (mops.stats.keypoints_cur == 0 && sift.stats.keypoints_cur == 0)

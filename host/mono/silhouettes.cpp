@@ -5,6 +5,7 @@
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 namespace uav::mono {
 
@@ -21,6 +22,34 @@ struct Band {
   std::vector<cv::Point3d> ray;
   std::vector<bool> flat;
 };
+
+std::vector<cv::Point3d> rays_of(const std::vector<cv::Point2f>& px, const PinholeCamera& cam) {
+  std::vector<cv::Point3d> rays;
+  if (px.empty()) return rays;
+  std::vector<cv::Point2f> norm;
+  cv::undistortPoints(px, norm, cv::Mat(cam.K), cam.D.empty() ? cv::noArray() : cam.D);
+  for (const auto& n : norm) rays.emplace_back(n.x, n.y, 1.0);
+  return rays;
+}
+
+// PREV <- CUR camera motion and the intrinsics.
+struct Motion {
+  cv::Matx33d R;
+  cv::Vec3d t;
+  PinholeCamera cam;
+};
+
+Motion motion(const PinholeCamera& cam, const Eigen::Isometry3d& pose_prev,
+              const Eigen::Isometry3d& pose_cur) {
+  const Eigen::Isometry3d cur_to_prev = pose_prev.inverse() * pose_cur;
+  Motion m;
+  m.cam = cam;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) m.R(r, c) = cur_to_prev.linear()(r, c);
+    m.t[r] = cur_to_prev.translation()[r];
+  }
+  return m;
+}
 
 Band boundary_band(const cv::Mat& labels, int label, const cv::Rect& bbox, const cv::Mat& flat,
                    const PinholeCamera& cam, int band) {
@@ -54,37 +83,35 @@ Band boundary_band(const cv::Mat& labels, int label, const cv::Rect& bbox, const
     b.px.resize(n);
     b.flat.resize(n);
   }
-  if (b.px.empty()) return b;
-  std::vector<cv::Point2f> norm;
-  cv::undistortPoints(b.px, norm, cv::Mat(cam.K), cam.D.empty() ? cv::noArray() : cam.D);
-  for (const auto& n : norm) b.ray.emplace_back(n.x, n.y, 1.0);
+  b.ray = rays_of(b.px, cam);
   return b;
+}
+
+// The CUR rays (z = 1) placed at depth z, in PREV's pixels ((-1, -1) behind PREV's camera).
+void project_at_depth(const std::vector<cv::Point3d>& rays, double z, const cv::Matx33d& R,
+                      const cv::Vec3d& t, const PinholeCamera& cam, std::vector<cv::Point2f>& q) {
+  std::vector<cv::Point3d> X(rays.size());
+  for (std::size_t i = 0; i < X.size(); ++i) {
+    const cv::Vec3d p = R * (cv::Vec3d(rays[i].x, rays[i].y, 1.0) * z) + t;
+    X[i] = {p[0], p[1], p[2]};
+  }
+  q.resize(X.size());
+  if (cam.D.empty()) {
+    for (std::size_t i = 0; i < X.size(); ++i)
+      q[i] = {float(cam.K(0, 0) * X[i].x / X[i].z + cam.K(0, 2)),
+              float(cam.K(1, 1) * X[i].y / X[i].z + cam.K(1, 2))};
+  } else if (!X.empty()) {
+    cv::projectPoints(X, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), cv::Mat(cam.K), cam.D, q);
+  }
+  for (std::size_t i = 0; i < X.size(); ++i)
+    if (X[i].z < 0.05) q[i] = {-1, -1};
 }
 
 // Share of the band's samples, placed at depth z in CUR, whose flatness in PREV equals theirs
 // in CUR (samples leaving PREV's image are not counted; -1 when fewer than half remain).
-double sweep_score(const Band& b, double z, const cv::Matx33d& R, const cv::Vec3d& t,
-                   const PinholeCamera& cam, const cv::Mat& prev_flat) {
-  std::vector<cv::Point3d> X(b.ray.size());
-  for (std::size_t i = 0; i < X.size(); ++i) {
-    const cv::Vec3d p = R * (cv::Vec3d(b.ray[i].x, b.ray[i].y, 1.0) * z) + t;
-    X[i] = {p[0], p[1], p[2]};
-  }
-  std::vector<cv::Point2f> q(X.size());
-  if (cam.D.empty()) {
-    for (std::size_t i = 0; i < X.size(); ++i) {
-      if (X[i].z < 0.05) {
-        q[i] = {-1, -1};
-        continue;
-      }
-      q[i] = {float(cam.K(0, 0) * X[i].x / X[i].z + cam.K(0, 2)),
-              float(cam.K(1, 1) * X[i].y / X[i].z + cam.K(1, 2))};
-    }
-  } else {
-    cv::projectPoints(X, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), cv::Mat(cam.K), cam.D, q);
-    for (std::size_t i = 0; i < X.size(); ++i)
-      if (X[i].z < 0.05) q[i] = {-1, -1};
-  }
+double sweep_score(const Band& b, double z, const Motion& m, const cv::Mat& prev_flat) {
+  std::vector<cv::Point2f> q;
+  project_at_depth(b.ray, z, m.R, m.t, m.cam, q);
   int valid = 0, agree = 0;
   for (std::size_t i = 0; i < q.size(); ++i) {
     const int x = int(std::lround(q[i].x)), y = int(std::lround(q[i].y));
@@ -93,6 +120,15 @@ double sweep_score(const Band& b, double z, const cv::Matx33d& R, const cv::Vec3
     agree += (prev_flat.at<uchar>(y, x) != 0) == b.flat[i];
   }
   return 2 * valid < int(q.size()) ? -1.0 : double(agree) / valid;
+}
+
+float bilinear(const cv::Mat& m, cv::Point2f q) {
+  const int x0 = int(std::floor(q.x)), y0 = int(std::floor(q.y));
+  const float fx = q.x - float(x0), fy = q.y - float(y0);
+  auto at = [&](int x, int y) { return float(m.at<uchar>(y, x)); };
+  const float top = at(x0, y0) + fx * (at(x0 + 1, y0) - at(x0, y0));
+  const float bottom = at(x0, y0 + 1) + fx * (at(x0 + 1, y0 + 1) - at(x0, y0 + 1));
+  return top + fy * (bottom - top);
 }
 
 }  // namespace
@@ -114,13 +150,7 @@ std::vector<SilhouetteFace> flat_faces(const cv::Mat& prev, const cv::Mat& cur,
   const cv::Mat cur_flat = flat_mask(cur, p), prev_flat = flat_mask(prev, p);
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(cur_flat, labels, stats, centroids, 8, CV_32S);
-  const Eigen::Isometry3d cur_to_prev = pose_prev.inverse() * pose_cur;
-  cv::Matx33d R;
-  cv::Vec3d t;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) R(r, c) = cur_to_prev.linear()(r, c);
-    t[r] = cur_to_prev.translation()[r];
-  }
+  const Motion mo = motion(cam, pose_prev, pose_cur);
   for (int label = 1; label < n; ++label) {
     if (stats.at<int>(label, cv::CC_STAT_AREA) < p.flat_min_area_px) continue;
     const cv::Rect bbox(
@@ -132,7 +162,7 @@ std::vector<SilhouetteFace> flat_faces(const cv::Mat& prev, const cv::Mat& cur,
     const double ratio = std::pow(kMaxDepth / kMinDepth, 1.0 / (kCoarseSteps - 1));
     int best = -1;
     for (int k = 0; k < kCoarseSteps; ++k) {
-      scores[k] = sweep_score(b, kMinDepth * std::pow(ratio, k), R, t, cam, prev_flat);
+      scores[k] = sweep_score(b, kMinDepth * std::pow(ratio, k), mo, prev_flat);
       if (best < 0 || scores[k] > scores[best]) best = k;
     }
     if (best <= 0 || best >= kCoarseSteps - 1 || scores[best] < p.silhouette_min_score) continue;
@@ -143,7 +173,7 @@ std::vector<SilhouetteFace> flat_faces(const cv::Mat& prev, const cv::Mat& cur,
     double z = kMinDepth * std::pow(ratio, best), score = scores[best];
     for (int k = 0; k <= kFineSteps; ++k) {
       const double zk = kMinDepth * std::pow(ratio, best - 1 + 2.0 * k / kFineSteps);
-      const double s = sweep_score(b, zk, R, t, cam, prev_flat);
+      const double s = sweep_score(b, zk, mo, prev_flat);
       if (s > score) {
         score = s;
         z = zk;
@@ -160,15 +190,68 @@ std::vector<SilhouetteFace> flat_faces(const cv::Mat& prev, const cv::Mat& cur,
     f.depth_m = z;
     f.score = score;
     f.area_px = stats.at<int>(label, cv::CC_STAT_AREA);
-    std::vector<cv::Point2f> hp(hull.begin(), hull.end()), norm;
-    cv::undistortPoints(hp, norm, cv::Mat(cam.K), cam.D.empty() ? cv::noArray() : cam.D);
-    for (std::size_t i = 0; i < hp.size(); ++i) {
-      f.outline.push_back(hp[i]);
-      f.outline_m.emplace_back(norm[i].x * z, norm[i].y * z, z);
-    }
+    f.outline.assign(hull.begin(), hull.end());
+    for (const auto& r : rays_of(f.outline, cam)) f.outline_m.push_back(r * z);
     out.push_back(std::move(f));
   }
   return out;
+}
+
+}  // namespace uav::mono
+
+namespace uav::mono {
+
+std::optional<InteriorDepth> interior_depth(const cv::Mat& prev, const cv::Mat& cur,
+                                            const PinholeCamera& cam,
+                                            const Eigen::Isometry3d& pose_prev,
+                                            const Eigen::Isometry3d& pose_cur,
+                                            const std::vector<cv::Point2f>& region,
+                                            const MonoParams& p) {
+  const cv::Rect box = cv::boundingRect(region) & cv::Rect(1, 1, cur.cols - 2, cur.rows - 2);
+  if (box.area() <= 0) return std::nullopt;
+  const int step = std::max(2, int(std::sqrt(double(box.area()) / double(kMaxSamples))));
+  std::vector<cv::Point2f> px;
+  std::vector<float> c;
+  for (int y = box.y; y < box.br().y; y += step)
+    for (int x = box.x; x < box.br().x; x += step)
+      if (cv::pointPolygonTest(region, cv::Point2f(float(x), float(y)), false) >= 0) {
+        px.emplace_back(float(x), float(y));
+        c.push_back(float(cur.at<uchar>(y, x)));
+      }
+  if (px.size() < 50) return std::nullopt;
+  double mean = 0, var = 0;
+  for (float v : c) mean += v;
+  mean /= double(c.size());
+  for (float v : c) var += (v - mean) * (v - mean);
+  if (std::sqrt(var / double(c.size())) < p.interior_min_sd) return std::nullopt;  // flat
+  const Motion mo = motion(cam, pose_prev, pose_cur);
+  const std::vector<cv::Point3d> rays = rays_of(px, cam);
+  const double ratio = std::pow(kMaxDepth / kMinDepth, 1.0 / (kCoarseSteps - 1));
+  std::vector<double> scores(kCoarseSteps, -1.0);
+  std::vector<cv::Point2f> q;
+  int best = 0;
+  for (int k = 0; k < kCoarseSteps; ++k) {
+    project_at_depth(rays, kMinDepth * std::pow(ratio, k), mo.R, mo.t, mo.cam, q);
+    double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      if (!(q[i].x >= 0 && q[i].y >= 0 && q[i].x < prev.cols - 1 && q[i].y < prev.rows - 1))
+        continue;
+      const double a = c[i], b = bilinear(prev, q[i]);
+      sa += a, sb += b, saa += a * a, sbb += b * b, sab += a * b;
+      ++n;
+    }
+    if (10 * n < 7 * int(q.size())) continue;  // most of the region leaves PREV
+    const double va = saa - sa * sa / n, vb = sbb - sb * sb / n;
+    if (va > 0 && vb > 0) scores[k] = (sab - sa * sb / n) / std::sqrt(va * vb);
+    if (scores[k] > scores[best]) best = k;
+  }
+  std::vector<double> sorted = scores;
+  std::nth_element(sorted.begin(), sorted.begin() + kCoarseSteps / 2, sorted.end());
+  if (scores[best] < p.interior_min_zncc ||
+      scores[best] - sorted[kCoarseSteps / 2] < p.silhouette_min_contrast)
+    return std::nullopt;
+  return InteriorDepth{kMinDepth * std::pow(ratio, best), scores[best]};
 }
 
 }  // namespace uav::mono

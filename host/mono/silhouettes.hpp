@@ -4,6 +4,7 @@
 #pragma once
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <vector>
 
 #include "uav/mono_detector.hpp"
@@ -29,5 +30,26 @@ cv::Mat flat_mask(const cv::Mat& grey, const MonoParams& p);
 std::vector<SilhouetteFace> flat_faces(const cv::Mat& prev, const cv::Mat& cur,
                                        const PinholeCamera& cam, const Eigen::Isometry3d& pose_prev,
                                        const Eigen::Isometry3d& pose_cur, const MonoParams& p);
+
+/// The depth at which a CUR region best matches PREV, and how well.
+struct InteriorDepth {
+  double depth_m = 0;
+  double zncc = 0;
+};
+
+/// Interior distance without interior points: a photometric plane sweep of `region` (a CUR
+/// polygon, e.g. an outline's shrunk hull): its pixels on a grid (at most 2500) are placed
+/// at depths z (log-spaced 0.5-40 m) of CUR's camera, moved into PREV and sampled there
+/// (bilinear); the z of the highest zero-mean normalised correlation between the CUR and PREV
+/// grey levels is returned when that correlation is at least p.interior_min_zncc and exceeds
+/// the sweep's median by p.silhouette_min_contrast. None for a flat region (grey-level sd
+/// below p.interior_min_sd), one leaving PREV at every depth, or no distinct best depth. A
+/// frame's hole shows what lies behind it: the best depth is the background's.
+std::optional<InteriorDepth> interior_depth(const cv::Mat& prev, const cv::Mat& cur,
+                                            const PinholeCamera& cam,
+                                            const Eigen::Isometry3d& pose_prev,
+                                            const Eigen::Isometry3d& pose_cur,
+                                            const std::vector<cv::Point2f>& region,
+                                            const MonoParams& p);
 
 }  // namespace uav::mono

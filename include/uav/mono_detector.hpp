@@ -67,8 +67,14 @@ struct MonoParams {
   double t2_ratio = 0.35;            ///< T2 = t2_ratio * DM (open when |DM - DS| > T2)
   double cluster_px = 60;            ///< outline points closer than this in the image ...
   double cluster_depth_ratio = 0.2;  ///< ... and this in relative depth join one obstacle
-  int min_outline_points = 6;        ///< smaller clusters are not obstacles
-  double interior_shrink = 0.7;      ///< interior = hull shrunk to this scale around its centre
+  /// Only points with this many such neighbours link others (density-based clustering: stray
+  /// points do not chain obstacles together); the rest join a neighbour's cluster.
+  int cluster_core_neighbours = 3;
+  int min_outline_points = 6;  ///< smaller clusters are not obstacles
+  /// Clusters of 3 or more points whose boxes are this close and whose median depths are
+  /// within cluster_depth_ratio are parts of one outline (a frame's posts and beams).
+  double part_gap_px = 100;
+  double interior_shrink = 0.7;  ///< interior = hull shrunk to this scale around its centre
   /// Ground removal before clustering: a RANSAC plane through all points whose normal is within
   /// ground_max_tilt_deg of up_camera and which lies below the camera; its inliers are not
   /// outline points. up_camera is "up" in the CUR camera frame: the default -y assumes a
@@ -90,7 +96,13 @@ struct MonoParams {
   int flat_min_area_px = 1600;        ///< smaller flat parts are no face
   int silhouette_band_px = 6;         ///< band inside and outside the boundary that is swept
   double silhouette_min_score = 0.8;  ///< share of band pixels whose flatness PREV confirms
-  double silhouette_min_contrast = 0.12;  ///< best score above the sweep's median score
+  double silhouette_min_contrast = 0.12;
+  /// Outlines with fewer interior points than this get DS from a photometric plane sweep of
+  /// their interior (mono::interior_depth) where it finds a distinct depth.
+  int interior_min_points = 5;
+  double interior_min_zncc = 0.5;  ///< correlation the sweep's best depth needs
+  double interior_min_sd = 4;  ///< grey-level sd below this: a flat interior, no sweep  ///< best
+                               ///< score above the sweep's median score
 };
 
 /// A flat face found by its silhouette (see MonoParams::silhouettes).
@@ -123,6 +135,9 @@ struct MonoObstacle {
   /// The outline is the silhouette of flat faces (SilhouetteFace), DM their depth; else the
   /// hull of a cluster of MOPS points.
   bool silhouette = false;
+  /// DS from the photometric sweep of the interior (MonoParams::interior_min_points), not from
+  /// interior points.
+  bool interior_from_sweep = false;
 };
 
 /// Statistics of one branch (MOPS or SIFT).
@@ -163,10 +178,19 @@ class MonoObstacleDetector {
   MonoParams params_;
 };
 
+/// The paper's rule (equations 4-6): closed when |DM - DS| <= T1, convex (DS < DM) or concave
+/// (DS > DM) when <= T2, beyond T2 open (DS > DM: one sees through) or convex; T1 = t1_ratio
+/// DM, T2 = t2_ratio DM.
+ObstacleKind kind_from_distances(double dm, double ds, const MonoParams& p);
+
+/// The interior of an outline: its hull shrunk by p.interior_shrink about its centroid (so
+/// points on the outline itself are not taken for the inside), CUR pixels.
+std::vector<cv::Point2f> interior_region(const MonoObstacle& o, const MonoParams& p);
+
 /// The merge step alone (for tests): drops the MOPS points on the ground plane (RANSAC over
 /// all points, see MonoParams::remove_ground), clusters the rest into outlines (neighbours
 /// within cluster_px in CUR's image and cluster_depth_ratio in depth); drops the faces whose
-/// outline lies mostly on (or below) that plane and joins faces that touch at one depth into
+/// outline's mean point lies on (or below) that plane and joins faces that touch at one depth into
 /// one silhouette outline; where a MOPS outline and a silhouette outline overlap at one depth
 /// keeps the larger. The interior of an outline is its hull shrunk by interior_shrink; its
 /// points are the SIFT points and the off-ground MOPS points of other clusters in it (DS:

@@ -1,6 +1,7 @@
 // MOPS: multi-scale oriented patches (Brown, Szeliski & Winder 2005).
 #pragma once
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "uav/keypoint.hpp"
 #include "uav/runtime.hpp"
@@ -16,7 +17,10 @@ struct MopsParams {
   double sigma_o = 4.5;      ///< blur of the gradient that gives the orientation, level pixels
   float threshold = 10.0f;   ///< minimum harmonic-mean strength, on a 0..255 grey scale
   int keep_per_level = 500;  ///< points kept per level by ANMS, >= 0
-  double c_robust = 0.9;     ///< ANMS robustness: suppressed only by points f_j > f_i / c
+  /// Per-level budget: level l keeps keep_by_level[l] points (>= 0) where given, else
+  /// keep_per_level.
+  std::vector<int> keep_by_level;
+  double c_robust = 0.9;  ///< ANMS robustness: suppressed only by points f_j > f_i / c
 };
 
 /// Number of floats in a MOPS descriptor: 8 x 8 samples.
@@ -31,7 +35,8 @@ constexpr double kMopsSampleSpacing = 5.0;
 /// * strength: harris_response HarmonicMean f = det(H) / tr(H) of the structure tensor
 ///   (sigma_d, sigma_i; border replicate), reported on the 0..255 grey scale;
 /// * corners: harris_nms 3 x 3 maxima with f > threshold, at least 1 px inside the level;
-/// * ANMS (uav::anms, c_robust): the keep_per_level points of largest suppression radius;
+/// * ANMS (uav::anms, c_robust): the level's budget (keep_by_level[l], else keep_per_level) of
+///   points of largest suppression radius;
 /// * sub-pixel position: the maximum of the 2-D quadratic through the 3 x 3 strengths,
 ///   x^ = -H^-1 g (central differences); kept at the pixel when H is not negative definite
 ///   or |x^| > 1 in either coordinate;

@@ -5,7 +5,8 @@
 // against the rendered depth, and wall times (ours concurrent, ours sequential, the OpenCV-only
 // SIFT pipeline), interleaved per pair.
 // Usage: uav_eval_mono [--pairs N] [--seed S] [--runs R] [--verbose 1] [--flat G]
-//                      [--mops-keep a,b,..] [--sift-max N] [--dump DIR]
+//                      [--mops-keep a,b,..] [--sift-max N] [--depth-ratio-pct P]
+//                      [--dump DIR]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -34,13 +35,15 @@ struct Options {
   float flat_max_gradient = MonoParams{}.flat_max_gradient;      ///< --flat G
   std::vector<int> mops_keep = MonoParams{}.mops.keep_by_level;  ///< --mops-keep a,b,..
   int sift_max = MonoParams{}.sift.max_features;                 ///< --sift-max N
+  double depth_ratio = MonoParams{}.cluster_depth_ratio;         ///< --depth-ratio-pct P (percent)
   std::string dump;  ///< --dump DIR: each pair's `uavision mono` outputs in DIR/seed_S
 };
 
 [[noreturn]] void usage(const std::string& why) {
   std::fprintf(stderr,
                "uav_eval_mono: %s\nusage: uav_eval_mono [--pairs N] [--seed S] [--runs R] "
-               "[--verbose 0|1] [--flat G] [--mops-keep a,b,..] [--sift-max N] [--dump DIR]\n",
+               "[--verbose 0|1] [--flat G] [--mops-keep a,b,..] [--sift-max N] [--depth-ratio-pct "
+               "P] [--dump DIR]\n",
                why.c_str());
   std::exit(2);
 }
@@ -73,6 +76,8 @@ Options parse(int argc, char** argv) {
       o.seed = unsigned(v);
     else if (flag == "--runs")
       o.runs = int(v);
+    else if (flag == "--depth-ratio-pct")
+      o.depth_ratio = double(v) / 100;
     else if (flag == "--sift-max")
       o.sift_max = int(v);
     else if (flag == "--flat")
@@ -224,6 +229,7 @@ int main(int argc, char** argv) {
     pc.flat_max_gradient = opt.flat_max_gradient;
     pc.mops.keep_by_level = opt.mops_keep;
     pc.sift.max_features = opt.sift_max;
+    pc.cluster_depth_ratio = opt.depth_ratio;
     MonoParams ps = pc;
     ps.concurrent = false;
     MonoObstacleDetector conc(rt, m.camera, pc), seq(rt, m.camera, ps);

@@ -66,7 +66,7 @@ struct MonoParams {
   double t1_ratio = 0.10;            ///< T1 = t1_ratio * DM (closed when |DM - DS| <= T1)
   double t2_ratio = 0.35;            ///< T2 = t2_ratio * DM (open when |DM - DS| > T2)
   double cluster_px = 60;            ///< outline points closer than this in the image ...
-  double cluster_depth_ratio = 0.2;  ///< ... and this in relative depth join one obstacle
+  double cluster_depth_ratio = 0.1;  ///< ... and this in relative depth join one obstacle
   /// Only points with this many such neighbours link others (density-based clustering: stray
   /// points do not chain obstacles together); the rest join a neighbour's cluster.
   int cluster_core_neighbours = 3;

@@ -19,6 +19,8 @@ add_executable(uav_bench
   bench_map.cpp
   bench_stereo_pipeline.cpp
   bench_mono_pipeline.cpp
+  mono_scenes.cpp
+  scene_sets.cpp
 )
 target_link_libraries(uav_bench PRIVATE uav_test_support benchmark::benchmark_main opencv_imgproc)
 target_link_libraries(uav_bench PRIVATE opencv_features2d)  # cv::BFMatcher reference

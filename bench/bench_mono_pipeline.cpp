@@ -1,75 +1,76 @@
-// mono_pipeline/{opencl,fallback,opencv}/640x480: one rendered moving-camera pair with known
-// poses to triangulated points. Ours: MonoObstacleDetector (MOPS and SIFT on both frames,
-// epipolar-constrained matching, refinement, triangulation, merge). OpenCV: cv::SIFT on both
-// frames + BFMatcher 2-NN + ratio 0.6 + triangulatePoints. mono_pipeline_upsample: ours with
-// SIFT's initial doubling on (MonoParams' default is off).
+// mono_pipeline/{opencl,fallback,opencv}/640x480: the rendered moving-camera pairs of
+// mono_scenes.hpp (seeds 1000-1019: near weakly textured boxes, open frames of three shapes,
+// far textured obstacles, texture scales varying), one pair per iteration in turn, to
+// triangulated points. Ours: MonoObstacleDetector (MOPS and SIFT on both frames,
+// epipolar-constrained matching, refinement, triangulation, silhouettes, merge).
+// OpenCV: cv::SIFT on both frames + BFMatcher 2-NN + ratio 0.6 + triangulatePoints.
+// mono_pipeline_sequential: ours with the branches one after the other (`--sequential`);
+// mono_pipeline_upsample: ours with SIFT's initial doubling on (MonoParams' default is off).
+#include <map>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
 
 #include "bench_support.hpp"
+#include "mono_scenes.hpp"
 #include "support/opencv_mono_reference.hpp"
 #include "uav/mono_detector.hpp"
-#include "uav/poses.hpp"
-#include "uav/synth.hpp"
 
 namespace uav::bench {
 namespace {
 
+constexpr unsigned kFirstSeed = 1000;
+constexpr int kPairs = 20;
+
 struct Pair {
-  PinholeCamera cam;
-  cv::Mat prev, cur;
-  Eigen::Isometry3d pose_prev, pose_cur;
+  MonoScene scene;
   cv::Mat P_prev, P_cur;  ///< 3x4 world -> pixel projections for triangulatePoints
 };
 
-cv::Mat projection(const PinholeCamera& cam, const Eigen::Isometry3d& cam_to_world) {
-  const Eigen::Matrix<double, 3, 4> P = cam_to_world.inverse().matrix().topRows<3>();
-  cv::Mat m(3, 4, CV_64F);
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 4; ++c) m.at<double>(r, c) = P(r, c);
-  return cv::Mat(cam.K) * m;
+// The pairs, rendered once per size for every benchmark of this file.
+const std::vector<Pair>& pairs(cv::Size size) {
+  static std::map<std::pair<int, int>, std::vector<Pair>> cache;
+  auto& v = cache[{size.width, size.height}];
+  if (v.empty())
+    for (int i = 0; i < kPairs; ++i) {
+      Pair p;
+      p.scene = render_mono_scene(kFirstSeed + unsigned(i), size);
+      p.P_prev = projection_matrix(p.scene.camera, p.scene.pose_prev);
+      p.P_cur = projection_matrix(p.scene.camera, p.scene.pose_cur);
+      v.push_back(std::move(p));
+    }
+  return v;
 }
 
-std::shared_ptr<Pair> render(cv::Size size) {
-  auto p = std::make_shared<Pair>();
-  const auto cam = synth::SynthCamera::make(size, 0.7 * size.width, 0.12);
-  synth::RenderOptions ro;
-  ro.noise_sigma = 1.5;
-  const auto pair = synth::render_mono_pair(synth::random_scene(3), cam, 3, {}, ro);
-  p->cam = {cv::Matx33d(cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1), cv::Mat()};
-  p->prev = pair.prev.image;
-  p->cur = pair.cur.image;
-  p->pose_prev = to_isometry(pair.prev_pose);
-  p->pose_cur = to_isometry(pair.cur_pose);
-  p->P_prev = projection(p->cam, p->pose_prev);
-  p->P_cur = projection(p->cam, p->pose_cur);
-  return p;
-}
-
-void opencv_pipeline(const Pair& f, cv::Ptr<cv::SIFT>& sift) {
-  const cv::Mat X = testing::opencv_sift_triangulate(*sift, f.prev, f.cur, f.P_prev, f.P_cur);
-  benchmark::DoNotOptimize(X.data);
-}
-
-MakeStep make(bool upsample) {
-  return [upsample](cv::Size size, Runtime* rt) -> Step {
-    auto f = render(size);
+MakeStep make(bool upsample, bool concurrent) {
+  return [upsample, concurrent](cv::Size size, Runtime* rt) -> Step {
+    const std::vector<Pair>* set = &pairs(size);
+    auto next = std::make_shared<std::size_t>(0);
     if (!rt) {
       auto sift = cv::SIFT::create();
-      return [f, sift]() mutable { opencv_pipeline(*f, sift); };
+      return [set, next, sift]() mutable {
+        const Pair& f = (*set)[(*next)++ % set->size()];
+        const cv::Mat X = testing::opencv_sift_triangulate(
+            *sift, f.scene.pair.prev.image, f.scene.pair.cur.image, f.P_prev, f.P_cur);
+        benchmark::DoNotOptimize(X.data);
+      };
     }
     MonoParams p;
-    if (upsample) p.sift.upsample = true;
-    auto det = std::make_shared<MonoObstacleDetector>(*rt, f->cam, p);
-    return [f, det] {
-      benchmark::DoNotOptimize(det->detect(f->prev, f->cur, f->pose_prev, f->pose_cur));
+    p.sift.upsample = upsample;
+    p.concurrent = concurrent;
+    // Every pair is rendered with the same camera.
+    auto det = std::make_shared<MonoObstacleDetector>(*rt, (*set)[0].scene.camera, p);
+    return [set, next, det] {
+      const MonoScene& f = (*set)[(*next)++ % set->size()].scene;
+      benchmark::DoNotOptimize(
+          det->detect(f.pair.prev.image, f.pair.cur.image, f.pose_prev, f.pose_cur));
     };
   };
 }
 
 const bool registered = [] {
-  register_op("mono_pipeline", make(false), {"opencl", "fallback", "opencv"}, {{640, 480}});
-  register_op("mono_pipeline_upsample", make(true), {"opencl", "fallback"}, {{640, 480}});
+  register_op("mono_pipeline", make(false, true), {"opencl", "fallback", "opencv"}, {{640, 480}});
+  register_op("mono_pipeline_sequential", make(false, false), {"opencl", "fallback"}, {{640, 480}});
+  register_op("mono_pipeline_upsample", make(true, true), {"opencl", "fallback"}, {{640, 480}});
   return true;
 }();
 

@@ -68,6 +68,7 @@ add_executable(uav_tests
   test_planner_course.cpp
   test_next_waypoint.cpp
   test_mono_pipeline.cpp
+  test_mono_silhouettes.cpp
   test_epipolar_refine.cpp
   test_cli_sequence.cpp
   test_cli_sequence_sources.cpp

@@ -1,0 +1,146 @@
+// The monocular pipeline on obstacles the sparse features miss: a near face smooth at pixel
+// scale (no points inside, an outline from its silhouette), open frames of three shapes
+// (square, tall, wide; weak and strong texture), and outlines that stay off the ground.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "support/test_support.hpp"
+#include "uav/mono_detector.hpp"
+#include "uav/synth.hpp"
+
+namespace uav {
+namespace {
+
+struct Seen {
+  MonoResult result;
+  synth::ObstacleTruth truth;          ///< obstacle 0 in CUR
+  const MonoObstacle* best = nullptr;  ///< the result obstacle of largest IoU with it
+  double iou = 0;
+};
+
+// Obstacle `o` alone before a textured wall 15 m away, on a textured ground; the camera steps
+// 0.3 m right and 0.2 m forward.
+Seen run(const synth::Obstacle& o, const MonoParams& p = {}) {
+  synth::SynthScene scene;
+  scene.seed = 21;
+  scene.obstacles.push_back(o);
+  const synth::SynthCamera cam = synth::SynthCamera::make({640, 480}, 448, 0.12);
+  Eigen::Isometry3d prev = Eigen::Isometry3d::Identity(), cur = prev;
+  cur.translation() = Eigen::Vector3d(0.3, 0, 0.2);
+  synth::RenderOptions ro;
+  ro.noise_sigma = 1.5;
+  const auto a = synth::render_view(scene, cam, prev, ro);
+  ro.noise_seed = 2;
+  const auto b = synth::render_view(scene, cam, cur, ro);
+  MonoObstacleDetector det(testing::fallback_runtime(),
+                           {cv::Matx33d(cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1), cv::Mat()},
+                           p);
+  Seen s;
+  s.result = det.detect(a.image, b.image, prev, cur);
+  s.truth = synth::obstacle_truth(scene, b)[0];
+  const cv::Rect2d t(s.truth.bbox);
+  for (const auto& ob : s.result.obstacles) {
+    const double inter = (ob.bbox_px & t).area(), uni = ob.bbox_px.area() + t.area() - inter;
+    if (uni > 0 && inter / uni > s.iou) {
+      s.iou = inter / uni;
+      s.best = &ob;
+    }
+  }
+  for (const auto& ob : s.result.obstacles)
+    std::cout << "obstacle " << ob.id << " " << to_string(ob.kind) << " DM "
+              << ob.outline_distance_m << " DS " << ob.interior_distance_m.value_or(-1)
+              << (ob.silhouette ? " silhouette" : " mops") << " interior " << ob.interior_points
+              << "\n";
+  return s;
+}
+
+synth::Obstacle weak_box() {
+  synth::Obstacle b;
+  b.kind = synth::ObstacleKind::Box;
+  b.base = Eigen::Vector3d(-0.9, 1.2, 2.8);
+  b.width = 1.0;
+  b.height = 1.6;
+  b.depth = 0.6;
+  b.textured = false;
+  b.albedo = 0.55;
+  return b;
+}
+
+// Without silhouettes this box is not found at all (no corner on its face, and the corners of
+// its silhouette straddle a background that moves between the views).
+TEST(MonoSilhouettes, NearWeakBoxIsReportedFromItsSilhouette) {
+  const Seen s = run(weak_box());
+  ASSERT_NE(s.best, nullptr);
+  EXPECT_GE(s.iou, 0.5);
+  EXPECT_TRUE(s.best->silhouette);
+  EXPECT_EQ(s.best->interior_points, 0);
+  EXPECT_TRUE(s.best->kind == ObstacleKind::Closed || s.best->kind == ObstacleKind::Convex)
+      << to_string(s.best->kind);
+  // DM lies on the box: between its nearest visible point and its far side (the front and the
+  // side face it shows may form one flat part, whose best depth lies between them).
+  EXPECT_GE(s.best->outline_distance_m, 0.9 * s.truth.min_depth);
+  EXPECT_LE(s.best->outline_distance_m, 1.1 * s.truth.aabb_max.z());
+  MonoParams off;
+  off.silhouettes = false;
+  const Seen without = run(weak_box(), off);
+  EXPECT_LT(without.iou, 0.3) << "the sparse features alone found the weak box";
+}
+
+synth::Obstacle frame(double width, double height, double z, bool textured) {
+  synth::Obstacle f;
+  f.kind = synth::ObstacleKind::Frame;
+  f.base = Eigen::Vector3d(0.2, 1.2, z);
+  f.width = width;
+  f.height = height;
+  f.depth = 0.18;
+  f.bar = 0.16;
+  f.sill = 0.3;
+  f.textured = textured;
+  f.texture_seed = 7;
+  return f;
+}
+
+TEST(MonoSilhouettes, OpenFramesOfEveryShapeAreOpen) {
+  struct Case {
+    const char* name;
+    synth::Obstacle f;
+  };
+  const Case cases[] = {{"square, textured, 4 m", frame(1.8, 1.8, 4.0, true)},
+                        {"tall, weak, 4 m", frame(1.3, 2.4, 4.0, false)},
+                        {"wide, textured, 4 m", frame(2.6, 1.5, 4.0, true)},
+                        {"wide, weak, 6 m", frame(2.6, 1.5, 6.0, false)},
+                        {"square, weak, 6 m", frame(1.8, 1.8, 6.0, false)}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const Seen s = run(c.f);
+    ASSERT_NE(s.best, nullptr);
+    EXPECT_GE(s.iou, 0.3);
+    EXPECT_EQ(s.best->kind, ObstacleKind::Open) << to_string(s.best->kind);
+  }
+}
+
+// A textured box on a textured ground: its outline ends where the box meets the ground (the
+// ground points in front of it are on the fitted plane and join no outline), and no outline
+// over it is called open.
+TEST(MonoSilhouettes, OutlineStaysOffTheGround) {
+  synth::Obstacle b = weak_box();
+  b.textured = true;
+  b.texture_seed = 3;
+  b.base = Eigen::Vector3d(0.3, 1.2, 3.5);
+  const Seen s = run(b);
+  ASSERT_NE(s.best, nullptr);
+  EXPECT_GE(s.iou, 0.5);
+  const double bottom = s.best->bbox_px.br().y, truth_bottom = s.truth.bbox.br().y;
+  EXPECT_LE(bottom, truth_bottom + 8)
+      << "the outline reaches " << bottom - truth_bottom << " px below the box onto the ground";
+  for (const auto& ob : s.result.obstacles) {
+    const double inter = (ob.bbox_px & cv::Rect2d(s.truth.bbox)).area();
+    if (inter > 0.5 * ob.bbox_px.area()) {
+      EXPECT_NE(ob.kind, ObstacleKind::Open);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace uav

@@ -48,3 +48,7 @@ target_link_libraries(uav_eval_scenes PRIVATE uav_test_support uavision)
 # The monocular pipeline on rendered pairs of unseen scenes: recall, shape classes, depth, time.
 add_executable(uav_eval_mono eval_mono.cpp mono_scenes.cpp scene_sets.cpp)
 target_link_libraries(uav_eval_mono PRIVATE uav_test_support uavision)
+
+# The monocular pipeline and the OpenCV SIFT pipeline on KITTI frames 0-5 against stereo depth.
+add_executable(uav_eval_mono_kitti eval_mono_kitti.cpp mono_scenes.cpp scene_sets.cpp)
+target_link_libraries(uav_eval_mono_kitti PRIVATE uav_test_support uavision)

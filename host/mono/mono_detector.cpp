@@ -170,14 +170,15 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
   };
   Branch mops, sift;
   std::vector<SilhouetteFace> faces;
-  // The silhouettes need only the images and the poses: they go with the lighter MOPS branch.
-  run_branches(
-      [&] {
-        run(mops, true, params_.mops_ratio);
-        if (params_.silhouettes)
-          faces = mono::flat_faces(prev, cur, camera_, pose_prev, pose_cur, params_);
-      },
-      [&] { run(sift, false, params_.sift_ratio); }, params_.concurrent);
+  // The silhouettes need only the images and the poses: they go with the lighter SIFT branch
+  // (MOPS, with its larger budget, has about three times the matches to refine).
+  run_branches([&] { run(mops, true, params_.mops_ratio); },
+               [&] {
+                 run(sift, false, params_.sift_ratio);
+                 if (params_.silhouettes)
+                   faces = mono::flat_faces(prev, cur, camera_, pose_prev, pose_cur, params_);
+               },
+               params_.concurrent);
   r.mops = mops.stats;
   r.sift = sift.stats;
   r.mops_matches = mops.pairs;

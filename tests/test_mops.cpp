@@ -140,6 +140,19 @@ TEST(MopsFallback, LevelsSizesAndCounts) {
     EXPECT_LE(per_level[l], p.keep_per_level);
     EXPECT_GT(per_level[l], 10) << "level " << l;
   }
+  // A budget per level: the given levels keep at most theirs (level 1 none), the rest
+  // keep_per_level, and level 0's points are the same ones as without the list.
+  p.keep_by_level = {60, 0};
+  const Features g = detect_mops(fallback_runtime(), img, p);
+  std::vector<int> by_level(p.levels, 0);
+  for (const Keypoint& k : g.keypoints) ++by_level[k.octave];
+  EXPECT_EQ(by_level[0], 60);
+  EXPECT_EQ(by_level[1], 0);
+  EXPECT_EQ(by_level[2], per_level[2]);
+  for (int i = 0; i < by_level[0]; ++i) {
+    EXPECT_EQ(g.keypoints[i].x, f.keypoints[i].x);
+    EXPECT_EQ(g.keypoints[i].y, f.keypoints[i].y);
+  }
 }
 
 // Anti-aliased rectangles (erf edges of 1 px) on a grey ground, the scene moved by `shift`.
@@ -241,6 +254,9 @@ TEST(MopsFallback, RejectsBadInput) {
   p = d;
   p.keep_per_level = -1;
   EXPECT_EQ(code_of(ok, p, "keep_per_level"), ErrorCode::InvalidArgument);
+  p = d;
+  p.keep_by_level = {10, -1};
+  EXPECT_EQ(code_of(ok, p, "keep_by_level"), ErrorCode::InvalidArgument);
   p = d;
   p.c_robust = 1.5;
   EXPECT_EQ(code_of(ok, p, "c_robust"), ErrorCode::InvalidArgument);

@@ -34,8 +34,8 @@ const std::vector<Pair>& pairs(cv::Size size) {
     for (int i = 0; i < kPairs; ++i) {
       Pair p;
       p.scene = render_mono_scene(kFirstSeed + unsigned(i), size);
-      p.P_prev = projection_matrix(p.scene.camera, p.scene.pose_prev);
-      p.P_cur = projection_matrix(p.scene.camera, p.scene.pose_cur);
+      p.P_prev = testing::projection_matrix(p.scene.camera, p.scene.pose_prev);
+      p.P_cur = testing::projection_matrix(p.scene.camera, p.scene.pose_cur);
       v.push_back(std::move(p));
     }
   return v;

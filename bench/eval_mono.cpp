@@ -196,8 +196,8 @@ void score(const bench::MonoScene& m, const MonoResult& r, Tally& t, bool verbos
 void time_pair(const bench::MonoScene& m, MonoObstacleDetector& conc, MonoObstacleDetector& seq,
                int runs, Tally& t) {
   auto sift = cv::SIFT::create();
-  const cv::Mat Pa = bench::projection_matrix(m.camera, m.pose_prev),
-                Pb = bench::projection_matrix(m.camera, m.pose_cur);
+  const cv::Mat Pa = testing::projection_matrix(m.camera, m.pose_prev),
+                Pb = testing::projection_matrix(m.camera, m.pose_cur);
   const cv::Mat &a = m.pair.prev.image, &b = m.pair.cur.image;
   const std::vector<double> ms =
       bench::median_ms(runs, {[&] { conc.detect(a, b, m.pose_prev, m.pose_cur); },

@@ -112,8 +112,8 @@ int main(int argc, char** argv) {
     for (const auto& p : r.points)
       ours.add(poses[k] * Eigen::Vector3d(p.point.x, p.point.y, p.point.z), depth);
     cv::Mat X =
-        testing::opencv_sift_triangulate(*sift, f0, fk, bench::projection_matrix(cam, poses[0]),
-                                         bench::projection_matrix(cam, poses[k]));
+        testing::opencv_sift_triangulate(*sift, f0, fk, testing::projection_matrix(cam, poses[0]),
+                                         testing::projection_matrix(cam, poses[k]));
     X.convertTo(X, CV_64F);
     for (int i = 0; i < X.cols; ++i) {
       const double w = X.at<double>(3, i);

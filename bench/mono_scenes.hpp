@@ -39,7 +39,4 @@ synth::SynthScene mono_scene(unsigned seed, std::string* shape = nullptr,
 /// moves 0.2-0.5 m within 1.2 rad of forward (render_mono_pair), image noise 1.5 grey levels.
 MonoScene render_mono_scene(unsigned seed, cv::Size size = {640, 480});
 
-/// 3x4 world -> pixel projection K [R | t] of a camera-to-world pose (cv::triangulatePoints).
-cv::Mat projection_matrix(const PinholeCamera& cam, const Eigen::Isometry3d& cam_to_world);
-
 }  // namespace uav::bench

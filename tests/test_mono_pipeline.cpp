@@ -22,22 +22,14 @@ PinholeCamera pinhole(const synth::SynthCamera& c) {
   return {cv::Matx33d(c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1), cv::Mat()};
 }
 
-// 3x4 world -> camera projection K [R | t] of a camera-to-world pose.
-cv::Mat projection(const PinholeCamera& cam, const Eigen::Isometry3d& cam_to_world) {
-  const Eigen::Matrix<double, 3, 4> P = cam_to_world.inverse().matrix().topRows<3>();
-  cv::Mat m(3, 4, CV_64F);
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 4; ++c) m.at<double>(r, c) = P(r, c);
-  return cv::Mat(cam.K) * m;
-}
-
 // The OpenCV-only pipeline: cv::SIFT on both frames, BFMatcher knn + ratio 0.6, then
 // cv::triangulatePoints with the known poses; points in front of both cameras (> 0.1 m).
 int opencv_points(const synth::SynthMonoPair& pair, const PinholeCamera& cam) {
   auto sift = cv::SIFT::create();
   const Eigen::Isometry3d wa = to_isometry(pair.prev_pose), wb = to_isometry(pair.cur_pose);
   cv::Mat X = testing::opencv_sift_triangulate(*sift, pair.prev.image, pair.cur.image,
-                                               projection(cam, wa), projection(cam, wb));
+                                               testing::projection_matrix(cam, wa),
+                                               testing::projection_matrix(cam, wb));
   if (X.empty()) return 0;
   X.convertTo(X, CV_64F);
   int n = 0;

@@ -6,6 +6,14 @@
 
 namespace uav::testing {
 
+cv::Mat projection_matrix(const PinholeCamera& cam, const Eigen::Isometry3d& cam_to_world) {
+  const Eigen::Matrix<double, 3, 4> P = cam_to_world.inverse().matrix().topRows<3>();
+  cv::Mat m(3, 4, CV_64F);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) m.at<double>(r, c) = P(r, c);
+  return cv::Mat(cam.K) * m;
+}
+
 cv::Mat opencv_sift_triangulate(cv::SIFT& sift, const cv::Mat& prev, const cv::Mat& cur,
                                 const cv::Mat& P_prev, const cv::Mat& P_cur) {
   std::vector<cv::KeyPoint> ka, kb;

@@ -3,7 +3,10 @@
 // MOPS gives obstacle outlines, SIFT points inside them; both are matched (ratio test plus the
 // epipolar constraint the known motion gives), triangulated, and merged into 3-D obstacles
 // classified as closed, convex, concave or open by comparing the outline distance DM with the
-// interior distance DS (the paper's equations 4-6).
+// interior distance DS (the paper's equations 4-6). Faces smooth at pixel scale, which give
+// neither corners nor points, get their outline from their silhouette (a plane sweep of its
+// boundary between the views) and, without interior points, DS from a photometric sweep of
+// their interior.
 //
 // Results are in the CUR (second) frame: pixels of CUR's image, 3-D in CUR's camera frame
 // (x right, y down, z forward, metres).
@@ -126,9 +129,12 @@ struct MonoObstacle {
   int id = 0;
   ObstacleKind kind = ObstacleKind::Closed;
   cv::Rect2d bbox_px;
-  std::vector<cv::Point2f> outline;           ///< convex hull of its MOPS points, CUR pixels
-  double outline_distance_m = 0;              ///< DM: median depth of the outline points
-  std::optional<double> interior_distance_m;  ///< DS: median depth of interior SIFT points
+  /// Convex hull of its MOPS points or of its flat faces' silhouettes, CUR pixels.
+  std::vector<cv::Point2f> outline;
+  double outline_distance_m = 0;  ///< DM: median depth of the outline points
+  /// DS: median depth of the interior points (SIFT, other clusters' MOPS), or the photometric
+  /// sweep's depth (interior_from_sweep); none without evidence (then `closed`).
+  std::optional<double> interior_distance_m;
   cv::Vec3d centroid_m;
   cv::Vec3d size_m;  ///< width, height, depth extent of its points
   int outline_points = 0, interior_points = 0;

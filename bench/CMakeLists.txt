@@ -49,6 +49,7 @@ target_link_libraries(uav_eval_scenes PRIVATE uav_test_support uavision)
 add_executable(uav_eval_mono eval_mono.cpp mono_scenes.cpp scene_sets.cpp)
 target_link_libraries(uav_eval_mono PRIVATE uav_test_support uavision)
 
-# The monocular pipeline and the OpenCV SIFT pipeline on KITTI frames 0-5 against stereo depth.
-add_executable(uav_eval_mono_kitti eval_mono_kitti.cpp mono_scenes.cpp scene_sets.cpp)
-target_link_libraries(uav_eval_mono_kitti PRIVATE uav_test_support uavision)
+# The monocular pipeline and the OpenCV SIFT pipeline on KITTI and EuRoC frames with poses
+# against the stereo depth of the same scene.
+add_executable(uav_eval_mono_real eval_mono_real.cpp)
+target_link_libraries(uav_eval_mono_real PRIVATE uav_test_support uavision)

@@ -101,7 +101,9 @@ void project_at_depth(const std::vector<cv::Point3d>& rays, double z, const cv::
       q[i] = {float(cam.K(0, 0) * X[i].x / X[i].z + cam.K(0, 2)),
               float(cam.K(1, 1) * X[i].y / X[i].z + cam.K(1, 2))};
   } else if (!X.empty()) {
-    cv::projectPoints(X, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), cv::Mat(cam.K), cam.D, q);
+    std::vector<cv::Point2d> qd;  // projectPoints gives the depth of its input points
+    cv::projectPoints(X, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), cv::Mat(cam.K), cam.D, qd);
+    for (std::size_t i = 0; i < qd.size(); ++i) q[i] = cv::Point2f(qd[i]);
   }
   for (std::size_t i = 0; i < X.size(); ++i)
     if (X[i].z < 0.05) q[i] = {-1, -1};

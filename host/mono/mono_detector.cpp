@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "mono/epipolar_refine.hpp"
@@ -46,6 +47,40 @@ cv::Vec3d translation(const Eigen::Isometry3d& T) {
   return {T.translation().x(), T.translation().y(), T.translation().z()};
 }
 
+// Pixels of the undistorted camera Ku back to the distorted image of cam (cv::projectPoints of
+// their rays).
+void distort(const cv::Matx33d& Ku, const PinholeCamera& cam, std::vector<cv::Point2f>& px) {
+  if (px.empty()) return;
+  std::vector<cv::Point3d> rays;
+  for (const auto& p : px)
+    rays.emplace_back((p.x - Ku(0, 2)) / Ku(0, 0), (p.y - Ku(1, 2)) / Ku(1, 1), 1.0);
+  std::vector<cv::Point2d> out;
+  cv::projectPoints(rays, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), cv::Mat(cam.K), cam.D, out);
+  for (std::size_t i = 0; i < px.size(); ++i) px[i] = cv::Point2f(out[i]);
+}
+
+// Every pixel of a result found on undistorted frames, into the input frames.
+void distort_pixels(const cv::Matx33d& Ku, const PinholeCamera& cam, MonoResult& r) {
+  std::vector<cv::Point2f> px;
+  for (const auto& p : r.points) px.push_back(p.pixel);
+  distort(Ku, cam, px);
+  for (std::size_t i = 0; i < px.size(); ++i) r.points[i].pixel = px[i];
+  for (auto* matches : {&r.mops_matches, &r.sift_matches}) {
+    std::vector<cv::Point2f> a, b;
+    for (const auto& m : *matches) {
+      a.push_back(m.first);
+      b.push_back(m.second);
+    }
+    distort(Ku, cam, a);
+    distort(Ku, cam, b);
+    for (std::size_t i = 0; i < a.size(); ++i) (*matches)[i] = {a[i], b[i]};
+  }
+  for (auto& o : r.obstacles) {
+    distort(Ku, cam, o.outline);
+    o.bbox_px = cv::boundingRect(o.outline);
+  }
+}
+
 struct Branch {
   Features prev, cur;
   std::vector<Match> matches;
@@ -69,9 +104,25 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
                                         const Eigen::Isometry3d& pose_prev,
                                         const Eigen::Isometry3d& pose_cur) {
   const auto t0 = Clock::now();
-  const cv::Mat prev = grey(prev_in, "PREV"), cur = grey(cur_in, "CUR");
+  cv::Mat prev = grey(prev_in, "PREV"), cur = grey(cur_in, "CUR");
   if (prev.size() != cur.size())
     throw Error(ErrorCode::InvalidArgument, "PREV and CUR frames differ in size");
+  // With distortion everything below works on undistorted frames whose camera, K_u, keeps
+  // only pixels the input sees (alpha 0: no border without image).
+  const bool distorted = !camera_.D.empty() && cv::countNonZero(camera_.D) > 0;
+  if (distorted && undistort_x_.size() != cur.size()) {
+    undistorted_K_ = cv::getOptimalNewCameraMatrix(camera_.K, camera_.D, cur.size(), 0.0);
+    cv::initUndistortRectifyMap(camera_.K, camera_.D, cv::noArray(), undistorted_K_, cur.size(),
+                                CV_32FC1, undistort_x_, undistort_y_);
+  }
+  const PinholeCamera cam{distorted ? undistorted_K_ : camera_.K, cv::Mat()};
+  if (distorted) {
+    cv::Mat up, uc;  // new images: prev and cur may share the caller's pixels
+    cv::remap(prev, up, undistort_x_, undistort_y_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    cv::remap(cur, uc, undistort_x_, undistort_y_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    prev = up;
+    cur = uc;
+  }
   if (!pose_prev.matrix().allFinite() || !pose_cur.matrix().allFinite())
     throw Error(ErrorCode::InvalidArgument, "poses must be finite");
   if ((pose_prev.translation() - pose_cur.translation()).norm() < 1e-6)
@@ -81,9 +132,8 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
   MonoResult r;
   r.backend = rt_.describe();
   r.concurrent = params_.concurrent;
-  const cv::Matx33f F =
-      fundamental_from_poses(camera_.K, rotation(pose_prev), translation(pose_prev),
-                             rotation(pose_cur), translation(pose_cur));
+  const cv::Matx33f F = fundamental_from_poses(cam.K, rotation(pose_prev), translation(pose_prev),
+                                               rotation(pose_cur), translation(pose_cur));
   cv::Mat prev_f, cur_f;
   if (params_.refine) {
     prev.convertTo(prev_f, CV_32F);
@@ -138,7 +188,7 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
     if (params_.refine) {
       // Local scale CUR / PREV from a first triangulation of the unrefined matches.
       const auto rough =
-          triangulate_points(camera_, pose_prev, pose_cur, pa, pb, params_.triangulation);
+          triangulate_points(cam, pose_prev, pose_cur, pa, pb, params_.triangulation);
       const Eigen::Isometry3d cur_to_prev = pose_prev.inverse() * pose_cur;
       std::vector<float> scale(pa.size(), 1.0f);
       for (std::size_t i = 0; i < pa.size(); ++i) {
@@ -162,7 +212,7 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
     }
     b.stats.matches = int(b.matches.size());
     for (std::size_t i = 0; i < pa.size(); ++i) b.pairs.emplace_back(pa[i], pb[i]);
-    auto tri = triangulate_points(camera_, pose_prev, pose_cur, pa, pb, params_.triangulation);
+    auto tri = triangulate_points(cam, pose_prev, pose_cur, pa, pb, params_.triangulation);
     for (std::size_t i = 0; i < tri.size(); ++i)
       if (tri[i].status == TriangulationStatus::Ok) b.points.push_back({pb[i], tri[i].point, mops});
     b.stats.points = int(b.points.size());
@@ -176,7 +226,7 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
                [&] {
                  run(sift, false, params_.sift_ratio);
                  if (params_.silhouettes)
-                   faces = mono::flat_faces(prev, cur, camera_, pose_prev, pose_cur, params_);
+                   faces = mono::flat_faces(prev, cur, cam, pose_prev, pose_cur, params_);
                },
                params_.concurrent);
   r.mops = mops.stats;
@@ -190,7 +240,7 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
   r.obstacles = merge_obstacles(mops.points, sift.points, params_, faces);
   for (MonoObstacle& o : r.obstacles) {
     if (o.interior_points >= params_.interior_min_points) continue;
-    const auto ds = mono::interior_depth(prev, cur, camera_, pose_prev, pose_cur,
+    const auto ds = mono::interior_depth(prev, cur, cam, pose_prev, pose_cur,
                                          interior_region(o, params_), params_);
     if (!ds) continue;
     o.interior_distance_m = ds->depth_m;
@@ -206,6 +256,7 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
     else
       r.note = "no cluster of outline points large enough for an obstacle";
   }
+  if (distorted) distort_pixels(cam.K, camera_, r);
   r.total_ms = ms_since(t0);
   return r;
 }

@@ -171,7 +171,10 @@ class MonoObstacleDetector {
  public:
   MonoObstacleDetector(Runtime& rt, PinholeCamera camera, MonoParams params = {});
 
-  /// Frames PREV and CUR (grey or colour) with their camera-to-world poses. Throws
+  /// Frames PREV and CUR (grey or colour) with their camera-to-world poses. A camera with
+  /// distortion has both frames undistorted first (cv::remap to the camera
+  /// cv::getOptimalNewCameraMatrix gives with alpha 0: no border without image); every result
+  /// pixel is mapped back into the input images. Throws
   /// Error{InvalidArgument} for identical camera centres (no baseline), non-finite poses, or
   /// images of different sizes; blank images or too few matches give an empty result whose
   /// `note` says why.
@@ -182,6 +185,9 @@ class MonoObstacleDetector {
   Runtime& rt_;
   PinholeCamera camera_;
   MonoParams params_;
+  /// With distortion: the undistorted camera and the remap maps of the last image size.
+  cv::Matx33d undistorted_K_;
+  cv::Mat undistort_x_, undistort_y_;
 };
 
 /// The paper's rule (equations 4-6): closed when |DM - DS| <= T1, convex (DS < DM) or concave

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "fallback/parallel.hpp"
 #include "scheduler.hpp"
@@ -84,6 +85,46 @@ TEST(MonoPipeline, DepthMatchesGroundTruthOnRenderedPairs) {
     EXPECT_GE(within, 0.90);
     EXPECT_GE(double(r.points.size()), double(reference));
   }
+}
+
+// A camera with radial distortion (k1 = -0.25, like EuRoC's): the rendered pinhole pair is
+// warped into the distorted images that camera would see; the detector undistorts them
+// first, leaves its inputs alone, and its pixels are those of the distorted images (moved
+// back into the pinhole view, they find the rendered depth).
+TEST(MonoPipeline, DistortedCameraKeepsTheDepthAccuracy) {
+  const synth::SynthCamera cam = synth::SynthCamera::make({640, 480}, 450, 0.12);
+  const PinholeCamera pin = pinhole(cam);
+  const cv::Mat D = (cv::Mat_<double>(1, 4) << -0.25, 0.05, 0, 0);
+  const auto pair = synth::render_mono_pair(synth::random_scene(3), cam, 3);
+  // Distorted pixel -> pinhole pixel: undistortPoints with P = K.
+  std::vector<cv::Point2f> grid, pinhole_px;
+  for (int y = 0; y < 480; ++y)
+    for (int x = 0; x < 640; ++x) grid.emplace_back(float(x), float(y));
+  cv::undistortPoints(grid, pinhole_px, cv::Mat(pin.K), D, cv::noArray(), cv::Mat(pin.K));
+  cv::Mat map(480, 640, CV_32FC2, pinhole_px.data());
+  cv::Mat prev, cur;
+  cv::remap(pair.prev.image, prev, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  cv::remap(pair.cur.image, cur, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  const cv::Mat cur_copy = cur.clone();
+  MonoObstacleDetector det(testing::fallback_runtime(), {pin.K, D});
+  const MonoResult r =
+      det.detect(prev, cur, to_isometry(pair.prev_pose), to_isometry(pair.cur_pose));
+  EXPECT_EQ(cv::norm(cur, cur_copy, cv::NORM_INF), 0.0) << "the detector changed its input";
+  std::vector<double> rel;
+  for (const auto& p : r.points) {
+    const int x = int(std::lround(p.pixel.x)), y = int(std::lround(p.pixel.y));
+    if (x < 0 || y < 0 || x >= 640 || y >= 480) continue;
+    const double gt = truth_depth(pair.cur.depth, pinhole_px[std::size_t(y) * 640 + x]);
+    if (gt > 0) rel.push_back(std::abs(p.point.z - gt) / gt);
+  }
+  ASSERT_GT(rel.size(), 300u);
+  std::sort(rel.begin(), rel.end());
+  const double within =
+      double(std::lower_bound(rel.begin(), rel.end(), 0.10) - rel.begin()) / double(rel.size());
+  std::cout << rel.size() << " points, median rel err " << rel[rel.size() / 2] << ", within 10% "
+            << within << "\n";
+  EXPECT_LE(rel[rel.size() / 2], 0.03);
+  EXPECT_GE(within, 0.90);
 }
 
 // One obstacle 4 m ahead, a textured wall 15 m away; the camera steps 0.4 m right and 0.1 m

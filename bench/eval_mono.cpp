@@ -62,7 +62,11 @@ Options parse(int argc, char** argv) {
       o.mops_keep.clear();
       for (std::size_t a = 0; a < value.size();) {
         const std::size_t b = std::min(value.find(',', a), value.size());
-        o.mops_keep.push_back(std::atoi(value.substr(a, b - a).c_str()));
+        const std::string item = value.substr(a, b - a);
+        char* end = nullptr;
+        const long k = std::strtol(item.c_str(), &end, 10);
+        if (item.empty() || *end != '\0' || k < 0) usage("--mops-keep: not a count: " + item);
+        o.mops_keep.push_back(int(k));
         a = b + 1;
       }
       continue;

@@ -112,14 +112,14 @@ std::vector<int> join_parts(const std::vector<MonoPoint>& pts, const std::vector
   std::vector<int> roots = label;
   std::sort(roots.begin(), roots.end());
   roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
-  std::vector<cv::Rect2f> box(roots.size());
+  std::vector<cv::Point2f> lo(roots.size(), {1e30f, 1e30f}), hi(roots.size(), {-1e30f, -1e30f});
   std::vector<std::vector<double>> z(roots.size());
   std::vector<int> index(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const int k = int(std::lower_bound(roots.begin(), roots.end(), label[i]) - roots.begin());
     index[i] = k;
-    const cv::Rect2f one(pts[i].pixel, cv::Size2f(0, 0));
-    box[k] = z[k].empty() ? one : (box[k] | one);
+    lo[k] = {std::min(lo[k].x, pts[i].pixel.x), std::min(lo[k].y, pts[i].pixel.y)};
+    hi[k] = {std::max(hi[k].x, pts[i].pixel.x), std::max(hi[k].y, pts[i].pixel.y)};
     z[k].push_back(pts[i].point.z);
   }
   std::vector<double> zm(roots.size());
@@ -127,8 +127,8 @@ std::vector<int> join_parts(const std::vector<MonoPoint>& pts, const std::vector
   const float gap = float(p.part_gap_px);
   const std::vector<int> part = groups(roots.size(), [&](std::size_t a, std::size_t b) {
     if (z[a].size() < 3 || z[b].size() < 3) return false;
-    const float dx = std::max({0.0f, box[a].x - box[b].br().x, box[b].x - box[a].br().x});
-    const float dy = std::max({0.0f, box[a].y - box[b].br().y, box[b].y - box[a].br().y});
+    const float dx = std::max({0.0f, lo[a].x - hi[b].x, lo[b].x - hi[a].x});
+    const float dy = std::max({0.0f, lo[a].y - hi[b].y, lo[b].y - hi[a].y});
     return dx <= gap && dy <= gap && similar_depth(zm[a], zm[b], p.cluster_depth_ratio);
   });
   std::vector<int> out(pts.size());

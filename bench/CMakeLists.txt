@@ -19,6 +19,8 @@ add_executable(uav_bench
   bench_map.cpp
   bench_stereo_pipeline.cpp
   bench_mono_pipeline.cpp
+  mono_scenes.cpp
+  scene_sets.cpp
 )
 target_link_libraries(uav_bench PRIVATE uav_test_support benchmark::benchmark_main opencv_imgproc)
 target_link_libraries(uav_bench PRIVATE opencv_features2d)  # cv::BFMatcher reference
@@ -47,3 +49,12 @@ target_link_libraries(uav_eval_scenes PRIVATE uav_test_support uavision)
 add_executable(uav_eval_courses eval_courses.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/course_flight.cpp)
 target_link_libraries(uav_eval_courses PRIVATE uav_test_support uavision)
+
+# The monocular pipeline on rendered pairs of unseen scenes: recall, shape classes, depth, time.
+add_executable(uav_eval_mono eval_mono.cpp mono_scenes.cpp scene_sets.cpp)
+target_link_libraries(uav_eval_mono PRIVATE uav_test_support uavision)
+
+# The monocular pipeline and the OpenCV SIFT pipeline on KITTI and EuRoC frames with poses
+# against the stereo depth of the same scene.
+add_executable(uav_eval_mono_real eval_mono_real.cpp)
+target_link_libraries(uav_eval_mono_real PRIVATE uav_test_support uavision)

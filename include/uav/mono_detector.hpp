@@ -3,7 +3,10 @@
 // MOPS gives obstacle outlines, SIFT points inside them; both are matched (ratio test plus the
 // epipolar constraint the known motion gives), triangulated, and merged into 3-D obstacles
 // classified as closed, convex, concave or open by comparing the outline distance DM with the
-// interior distance DS (the paper's equations 4-6).
+// interior distance DS (the paper's equations 4-6). Faces smooth at pixel scale, which give
+// neither corners nor points, get their outline from their silhouette (a plane sweep of its
+// boundary between the views) and, without interior points, DS from a photometric sweep of
+// their interior.
 //
 // Results are in the CUR (second) frame: pixels of CUR's image, 3-D in CUR's camera frame
 // (x right, y down, z forward, metres).
@@ -66,9 +69,15 @@ struct MonoParams {
   double t1_ratio = 0.10;            ///< T1 = t1_ratio * DM (closed when |DM - DS| <= T1)
   double t2_ratio = 0.35;            ///< T2 = t2_ratio * DM (open when |DM - DS| > T2)
   double cluster_px = 60;            ///< outline points closer than this in the image ...
-  double cluster_depth_ratio = 0.2;  ///< ... and this in relative depth join one obstacle
-  int min_outline_points = 6;        ///< smaller clusters are not obstacles
-  double interior_shrink = 0.7;      ///< interior = hull shrunk to this scale around its centre
+  double cluster_depth_ratio = 0.1;  ///< ... and this in relative depth join one obstacle
+  /// Only points with this many such neighbours link others (density-based clustering: stray
+  /// points do not chain obstacles together); the rest join a neighbour's cluster.
+  int cluster_core_neighbours = 3;
+  int min_outline_points = 6;  ///< smaller clusters are not obstacles
+  /// Clusters of 3 or more points whose boxes are this close and whose median depths are
+  /// within cluster_depth_ratio are parts of one outline (a frame's posts and beams).
+  double part_gap_px = 100;
+  double interior_shrink = 0.7;  ///< interior = hull shrunk to this scale around its centre
   /// Ground removal before clustering: a RANSAC plane through all points whose normal is within
   /// ground_max_tilt_deg of up_camera and which lies below the camera; its inliers are not
   /// outline points. up_camera is "up" in the CUR camera frame: the default -y assumes a
@@ -81,6 +90,31 @@ struct MonoParams {
   double ground_tolerance_ratio = 0.02;  ///< ... plus this times the point's depth z
   int ground_min_points = 15;            ///< fewer inliers: no ground plane
   bool concurrent = true;                ///< run the MOPS and SIFT branches concurrently
+  /// Outlines from silhouettes of flat faces (host/mono/silhouettes.hpp): a near face smooth
+  /// at pixel scale gives neither corners nor points inside, but its boundary against the
+  /// background moves with its depth between the views.
+  bool silhouettes = true;
+  int flat_radius = 4;                ///< flat mask: mean gradient over (2 r + 1)^2 pixels ...
+  float flat_max_gradient = 16;       ///< ... below this (|Sobel_x| + |Sobel_y|, 8x grey levels)
+  int flat_min_area_px = 1600;        ///< smaller flat parts are no face
+  int silhouette_band_px = 6;         ///< band inside and outside the boundary that is swept
+  double silhouette_min_score = 0.8;  ///< share of band pixels whose flatness PREV confirms
+  double silhouette_min_contrast = 0.12;
+  /// Outlines with fewer interior points than this get DS from a photometric plane sweep of
+  /// their interior (mono::interior_depth) where it finds a distinct depth.
+  int interior_min_points = 5;
+  double interior_min_zncc = 0.5;  ///< correlation the sweep's best depth needs
+  double interior_min_sd = 4;  ///< grey-level sd below this: a flat interior, no sweep  ///< best
+                               ///< score above the sweep's median score
+};
+
+/// A flat face found by its silhouette (see MonoParams::silhouettes).
+struct SilhouetteFace {
+  std::vector<cv::Point2f> outline;    ///< convex hull of the face, CUR pixels
+  std::vector<cv::Point3d> outline_m;  ///< those points at the face's depth, CUR camera frame
+  double depth_m = 0;                  ///< z of the plane that fits the silhouette best
+  double score = 0;                    ///< share of boundary pixels PREV confirms at that depth
+  int area_px = 0;                     ///< flat pixels of the face
 };
 
 /// A 3-D point with where it came from.
@@ -95,12 +129,21 @@ struct MonoObstacle {
   int id = 0;
   ObstacleKind kind = ObstacleKind::Closed;
   cv::Rect2d bbox_px;
-  std::vector<cv::Point2f> outline;           ///< convex hull of its MOPS points, CUR pixels
-  double outline_distance_m = 0;              ///< DM: median depth of the outline points
-  std::optional<double> interior_distance_m;  ///< DS: median depth of interior SIFT points
+  /// Convex hull of its MOPS points or of its flat faces' silhouettes, CUR pixels.
+  std::vector<cv::Point2f> outline;
+  double outline_distance_m = 0;  ///< DM: median depth of the outline points
+  /// DS: median depth of the interior points (SIFT, other clusters' MOPS), or the photometric
+  /// sweep's depth (interior_from_sweep); none without evidence (then `closed`).
+  std::optional<double> interior_distance_m;
   cv::Vec3d centroid_m;
   cv::Vec3d size_m;  ///< width, height, depth extent of its points
   int outline_points = 0, interior_points = 0;
+  /// The outline is the silhouette of flat faces (SilhouetteFace), DM their depth; else the
+  /// hull of a cluster of MOPS points.
+  bool silhouette = false;
+  /// DS from the photometric sweep of the interior (MonoParams::interior_min_points), not from
+  /// interior points.
+  bool interior_from_sweep = false;
 };
 
 /// Statistics of one branch (MOPS or SIFT).
@@ -128,7 +171,10 @@ class MonoObstacleDetector {
  public:
   MonoObstacleDetector(Runtime& rt, PinholeCamera camera, MonoParams params = {});
 
-  /// Frames PREV and CUR (grey or colour) with their camera-to-world poses. Throws
+  /// Frames PREV and CUR (grey or colour) with their camera-to-world poses. A camera with
+  /// distortion has both frames undistorted first (cv::remap to the camera
+  /// cv::getOptimalNewCameraMatrix gives with alpha 0: no border without image); every result
+  /// pixel is mapped back into the input images. Throws
   /// Error{InvalidArgument} for identical camera centres (no baseline), non-finite poses, or
   /// images of different sizes; blank images or too few matches give an empty result whose
   /// `note` says why.
@@ -139,13 +185,31 @@ class MonoObstacleDetector {
   Runtime& rt_;
   PinholeCamera camera_;
   MonoParams params_;
+  /// With distortion: the undistorted camera and the remap maps of the last image size.
+  cv::Matx33d undistorted_K_;
+  cv::Mat undistort_x_, undistort_y_;
 };
+
+/// The paper's rule (equations 4-6): closed when |DM - DS| <= T1, convex (DS < DM) or concave
+/// (DS > DM) when <= T2, beyond T2 open (DS > DM: one sees through) or convex; T1 = t1_ratio
+/// DM, T2 = t2_ratio DM.
+ObstacleKind kind_from_distances(double dm, double ds, const MonoParams& p);
+
+/// The interior of an outline: its hull shrunk by p.interior_shrink about its centroid (so
+/// points on the outline itself are not taken for the inside), CUR pixels.
+std::vector<cv::Point2f> interior_region(const MonoObstacle& o, const MonoParams& p);
 
 /// The merge step alone (for tests): drops the MOPS points on the ground plane (RANSAC over
 /// all points, see MonoParams::remove_ground), clusters the rest into outlines (neighbours
-/// within cluster_px in CUR's image and cluster_depth_ratio in depth), finds the SIFT points
-/// inside each, and classifies by DM vs DS.
+/// within cluster_px in CUR's image and cluster_depth_ratio in depth); drops the faces whose
+/// outline's mean point lies on (or below) that plane and joins faces that touch at one depth into
+/// one silhouette outline; where a MOPS outline and a silhouette outline overlap at one depth
+/// keeps the larger. The interior of an outline is its hull shrunk by interior_shrink; its
+/// points are the SIFT points and the off-ground MOPS points of other clusters in it (DS:
+/// their median depth); the class is the paper's rule on DM vs DS, `closed` without interior
+/// points.
 std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops,
-                                          const std::vector<MonoPoint>& sift, const MonoParams& p);
+                                          const std::vector<MonoPoint>& sift, const MonoParams& p,
+                                          const std::vector<SilhouetteFace>& faces = {});
 
 }  // namespace uav

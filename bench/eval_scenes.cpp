@@ -38,7 +38,7 @@ struct Options {
   std::vector<double> baselines{0.06, 0.20};
   int diagnose = 0;
   bool diagnose_sgm = false;  ///< --diagnose-sgm 1: notes name the sgm row's false boxes
-  std::string dump;  ///< --dump DIR: each scene's sgm result files (overlay, disparity, ...)
+  std::string dump;      ///< --dump DIR: each scene's sgm result files (overlay, disparity, ...)
   bool sgm_fill = true;  ///< --sgm-fill 0: the sgm row without the segment fill
 };
 

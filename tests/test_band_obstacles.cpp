@@ -17,6 +17,19 @@ cv::Mat columns_depth(int x0, int x1, F f) {
   return z;
 }
 
+// The obstacles of the 4.5 m band of depth map `z` (fx 600), with or without its surfaces.
+std::vector<StereoObstacle> band_4_5m(const cv::Mat& z, bool surfaces) {
+  stereo::BandObstacleParams p;
+  p.band_m = 4.5;
+  p.min_area_px = 100;
+  const stereo::Pinhole cam{600, 600, 100, 80};
+  cv::Mat band = (z > 0) & (z < p.band_m), kept;
+  cv::Mat in_band = z.clone();
+  in_band.setTo(0, ~band);
+  return stereo::band_obstacles(band, in_band, z, cam, p, kept,
+                                surfaces ? stereo::surface_labels(z) : cv::Mat());
+}
+
 TEST(SurfaceLabels, RampIsOneSurfaceAndAJumpSplitsIt) {
   const cv::Mat ramp = columns_depth(20, 180, [](int x) { return 2.0 + 0.01 * x; });
   cv::Mat l = stereo::surface_labels(ramp);
@@ -37,20 +50,8 @@ TEST(SurfaceLabels, RampIsOneSurfaceAndAJumpSplitsIt) {
 TEST(BandObstacles, FragmentsOfOneSurfaceCutByTheBandMerge) {
   const cv::Mat z =
       columns_depth(40, 160, [](int x) { return 4.8 - 0.6 * std::abs(x - 100) / 60.0; });
-  stereo::BandObstacleParams p;
-  p.band_m = 4.5;
-  p.min_area_px = 100;
-  stereo::Pinhole cam;
-  cam.fx = cam.fy = 600;
-  cam.cx = 100;
-  cam.cy = 80;
-  cv::Mat band = (z > 0) & (z < p.band_m), kept;
-  cv::Mat in_band = z.clone();
-  in_band.setTo(0, ~band);
-  const auto apart = stereo::band_obstacles(band, in_band, z, cam, p, kept);
-  ASSERT_EQ(apart.size(), 2u);
-  const auto joined =
-      stereo::band_obstacles(band, in_band, z, cam, p, kept, stereo::surface_labels(z));
+  ASSERT_EQ(band_4_5m(z, false).size(), 2u);
+  const auto joined = band_4_5m(z, true);
   ASSERT_EQ(joined.size(), 1u);
   EXPECT_LE(joined[0].bbox_px.x, 41);
   EXPECT_GE(joined[0].bbox_px.x + joined[0].bbox_px.width, 159);
@@ -60,18 +61,7 @@ TEST(BandObstacles, FragmentsOfOneSurfaceCutByTheBandMerge) {
 // them) stay apart even with the surfaces given.
 TEST(BandObstacles, SameDepthOnTwoSurfacesStaysApart) {
   const cv::Mat z = columns_depth(40, 160, [](int x) { return x < 70 || x >= 130 ? 4.3 : 9.0; });
-  stereo::BandObstacleParams p;
-  p.band_m = 4.5;
-  p.min_area_px = 100;
-  stereo::Pinhole cam;
-  cam.fx = cam.fy = 600;
-  cam.cx = 100;
-  cam.cy = 80;
-  cv::Mat band = (z > 0) & (z < p.band_m), kept;
-  cv::Mat in_band = z.clone();
-  in_band.setTo(0, ~band);
-  EXPECT_EQ(
-      stereo::band_obstacles(band, in_band, z, cam, p, kept, stereo::surface_labels(z)).size(), 2u);
+  EXPECT_EQ(band_4_5m(z, true).size(), 2u);
 }
 
 }  // namespace

@@ -108,8 +108,8 @@ int run(const SequenceArgs& a) {
   std::ofstream lines(tmp);
   if (!lines) throw Error(ErrorCode::Io, tmp + ": cannot create");
 
-  std::unique_ptr<GlobalMap> map;
-  GroundHeightFilter ground;  // the map's ground: median of the recent frames' ground planes
+  FlightMap flight(a.map, in.up);  // ground: the median of the recent frames' ground planes
+  GlobalMap* map = nullptr;
   std::vector<cv::Vec3d> track;
   std::vector<double> frame_ends;  // seconds since t0 at which each processed frame ended
   PlanResult last_plan;
@@ -132,18 +132,11 @@ int run(const SequenceArgs& a) {
     const cv::Vec3d start(c.x(), c.y(), c.z());
 
     auto tm = Clock::now();
-    if (fr.ground_below_m) ground.add(start.dot(in.up) - *fr.ground_below_m);
-    if (!map && ground.value()) {
-      GlobalMapParams gp = fr.depth_noise ? stereo_map_params(fr.depth_noise->disparity_sigma_px,
-                                                              fr.depth_noise->focal_baseline_px_m)
-                                          : GlobalMapParams{};
-      gp.up = in.up;
-      gp.ground_height_m = *ground.value();
-      a.map.apply(gp);
-      map = std::make_unique<GlobalMap>(gp);
-    } else if (map && fr.ground_below_m) {
-      map->set_ground_height(*ground.value());
-    }
+    flight.observe_ground(start, fr.ground_below_m,
+                          fr.depth_noise ? stereo_map_params(fr.depth_noise->disparity_sigma_px,
+                                                             fr.depth_noise->focal_baseline_px_m)
+                                         : GlobalMapParams{});
+    map = flight.map();
     if (map) {
       map->integrate(fr.points, fr.camera_to_world, stamp);
       map->clear_footprint(start, pp.uav_radius_m, stamp);  // the vehicle's own space is free
@@ -247,7 +240,7 @@ int run(const SequenceArgs& a) {
            {"known_cells", map->known_cells()},
            {"occupied_voxels", map->occupied_voxels().size()},
            {"ground_height_m", map->params().ground_height_m},
-           {"ground_frames", ground.count()},
+           {"ground_frames", flight.ground().count()},
            {"max_sigma_depth_m",
             std::isfinite(map->max_sigma_depth()) ? json(map->max_sigma_depth()) : json(nullptr)},
            {"memory_bytes", map->memory_bytes()}}},

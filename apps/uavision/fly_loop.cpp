@@ -18,7 +18,6 @@
 #include "map_outputs.hpp"
 #include "uav/error.hpp"
 #include "uav/global_map.hpp"
-#include "uav/ground_height.hpp"
 #include "uav/image_io.hpp"
 #include "uav/mavlink_connection.hpp"
 #include "uav/mavlink_pose.hpp"
@@ -206,8 +205,8 @@ int run_fly(const FlyArgs& a) {
   pp.clip_goal_to_window = true;
   a.map.apply(pp);
   PathPlanner planner(pp);
-  std::unique_ptr<GlobalMap> map;
-  GroundHeightFilter ground;
+  std::optional<FlightMap> flight;  // made at the first fresh pose (the world's up is known then)
+  GlobalMap* map = nullptr;
   PlanResult last_plan;
   std::vector<cv::Vec3d> track;
   FrameStats stats;
@@ -279,18 +278,11 @@ int run_fly(const FlyArgs& a) {
       track.push_back(start);
       const cv::Vec3d up = in.pose_mode == "file" ? cv::normalize(parse_vec3("--up", a.up))
                                                   : cv::Vec3d(0, 0, -1);  // NED: up = -D
-      // The map's ground: the median of the recent frames' ground planes, never assumed.
-      if (r.ground) ground.add(start.dot(up) - r.ground->d);
-      if (!map && ground.value()) {
-        GlobalMapParams gp =
-            stereo_map_params(det.disparity_sigma_px(), det.rig().fx * det.rig().baseline);
-        gp.up = up;
-        gp.ground_height_m = *ground.value();
-        a.map.apply(gp);
-        map = std::make_unique<GlobalMap>(gp);
-      } else if (map && r.ground) {
-        map->set_ground_height(*ground.value());
-      }
+      if (!flight) flight.emplace(a.map, up);
+      flight->observe_ground(
+          start, r.ground ? std::optional<double>(r.ground->d) : std::nullopt,
+          stereo_map_params(det.disparity_sigma_px(), det.rig().fx * det.rig().baseline));
+      map = flight->map();
       if (map) {
         const std::vector<cv::Vec3f> points(r.points.begin(), r.points.end());
         map->integrate(points, *cam_to_world, lf.capture_s);

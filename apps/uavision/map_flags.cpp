@@ -27,4 +27,19 @@ void MapFlags::apply(PlannerParams& planner) const {
   planner.goal_tolerance_m = goal_tolerance_m;
 }
 
+void FlightMap::observe_ground(const cv::Vec3d& camera, std::optional<double> below_m,
+                               const GlobalMapParams& base) {
+  if (!below_m) return;
+  ground_.add(camera.dot(up_) - *below_m);
+  if (map_) {
+    map_->set_ground_height(*ground_.value());
+    return;
+  }
+  GlobalMapParams gp = base;
+  gp.up = up_;
+  gp.ground_height_m = *ground_.value();
+  flags_.apply(gp);
+  map_ = std::make_unique<GlobalMap>(gp);
+}
+
 }  // namespace uav::cli

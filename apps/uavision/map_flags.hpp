@@ -3,7 +3,11 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include <memory>
+#include <optional>
+
 #include "uav/global_map.hpp"
+#include "uav/ground_height.hpp"
 #include "uav/planner.hpp"
 
 namespace uav::cli {
@@ -22,6 +26,28 @@ struct MapFlags {
   /// Writes the flags into the map's and the planner's parameters.
   void apply(GlobalMapParams& map) const;
   void apply(PlannerParams& planner) const;
+};
+
+/// The map of a flight (sequence, fly): made at the first frame whose ground plane is known,
+/// its ground height then the median of the recent frames' planes (GroundHeightFilter), never
+/// assumed.
+class FlightMap {
+ public:
+  FlightMap(const MapFlags& flags, const cv::Vec3d& up) : flags_(flags), up_(up) {}
+  /// One frame's ground: the camera at `camera` (world) measured the ground `below_m` under it
+  /// (unset: no plane this frame). A map made now starts from `base` (stereo_map_params for
+  /// stereo points) with the flags applied.
+  void observe_ground(const cv::Vec3d& camera, std::optional<double> below_m,
+                      const GlobalMapParams& base);
+  GlobalMap* map() { return map_.get(); }
+  const GlobalMap* map() const { return map_.get(); }
+  const GroundHeightFilter& ground() const { return ground_; }
+
+ private:
+  MapFlags flags_;
+  cv::Vec3d up_;
+  GroundHeightFilter ground_;
+  std::unique_ptr<GlobalMap> map_;
 };
 
 }  // namespace uav::cli

@@ -47,6 +47,26 @@ class CliSequence : public ::testing::Test {
 };
 std::string CliSequence::scene_;
 
+// A calibration without an image size ("fx cx cy baseline" only) takes the frames' size; the
+// flight then gives the same frames as with the full file.
+TEST_F(CliSequence, CalibrationWithoutImageSizeTakesTheFramesSize) {
+  const std::string out = testing::scratch_dir("cli_sequence_sizeless");
+  std::ifstream in(scene_ + "/calib.yaml");
+  std::ofstream calib(out + "/calib.yaml");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("image_", 0) != 0) calib << line << "\n";
+  calib.close();
+  std::string cmd = args(scene_ + "/poses.txt") + " --max-frames 2 --out " + out + "/o";
+  cmd.replace(cmd.find(scene_ + "/calib.yaml"), (scene_ + "/calib.yaml").size(),
+              out + "/calib.yaml");
+  auto r = run_cli(cmd);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto lines = read_lines(out + "/o/frames.jsonl");
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0]["image_size"][0], 320);
+  EXPECT_EQ(lines[0]["image_size"][1], 240);
+}
+
 TEST_F(CliSequence, RenderedFlightWritesEveryOutputAndPlansAhead) {
   const std::string out = testing::scratch_dir("cli_sequence_out");
   // 6 m ahead, on the course's weaving path (x = 0.6 (1 - cos(2 pi z / 12))), at flight height.

@@ -1,6 +1,7 @@
 // The stereo pipeline of `uavision sequence`: StereoObstacleDetector per pair, its points in the
 // rectified left camera, the nearest band's feasible regions as the free image regions.
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "sequence_pipeline.hpp"
 #include "stereo_shared.hpp"
@@ -27,13 +28,10 @@ class StereoPipeline : public SequencePipeline {
  public:
   StereoPipeline(Runtime& rt, const StereoCalibration& calib, const StereoParams& params,
                  MavlinkOutput* mav, const MavlinkOptions& mavlink)
-      : params_(params), det_(rt, calib, params_), mav_(mav), mavlink_(mavlink) {
-    const RectifiedStereo& rig = det_.rig();
-    Eigen::Matrix3d R1;
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) R1(i, j) = rig.R1(i, j);
-    rect_to_cam_.linear() = R1.transpose();
-    K_ = cv::Matx33d(rig.fx, 0, rig.cx, 0, rig.fy, rig.cy, 0, 0, 1);
+      : rt_(rt), calib_(calib), params_(params), mav_(mav), mavlink_(mavlink) {
+    // A calibration without an image size takes the first frame's (with_image_size); one with
+    // a size builds the detector now, so that its errors come before any frame.
+    if (!calib_.left.image_size.empty()) build(calib_);
   }
 
   FrameResult process(const SourceFrame& f, const Eigen::Isometry3d& sensor_to_world,
@@ -41,15 +39,17 @@ class StereoPipeline : public SequencePipeline {
     if (f.right.empty())
       throw Error(ErrorCode::InvalidArgument,
                   "sequence: stereo frame " + f.name + " has no right image");
-    const StereoResult r = det_.detect(f.left, f.right);
+    if (!det_) build(with_image_size(calib_, f.left.size(), f.name));
+    StereoObstacleDetector& det = *det_;
+    const StereoResult r = det.detect(f.left, f.right);
     FrameResult out;
     out.camera_to_world = sensor_to_world * rect_to_cam_;
     out.points.assign(r.points.begin(), r.points.end());
     if (r.ground) out.ground_below_m = r.ground->d;  // never assumed: unset without a plane
-    out.depth_noise = DepthNoise{det_.disparity_sigma_px(), det_.rig().fx * det_.rig().baseline};
+    out.depth_noise = DepthNoise{det.disparity_sigma_px(), det.rig().fx * det.rig().baseline};
     out.free = free_regions(r);
     out.record = nlohmann::json::parse(stereo_result_json(r, params_, -1));
-    publish_stereo_fan(mav_, mavlink_, det_, r);
+    publish_stereo_fan(mav_, mavlink_, det, r);
     add_stereo_timing(stats, r.timing);
     return out;
   }
@@ -57,8 +57,20 @@ class StereoPipeline : public SequencePipeline {
   cv::Matx33d camera_matrix() const override { return K_; }
 
  private:
+  void build(const StereoCalibration& calib) {
+    det_.emplace(rt_, calib, params_);
+    const RectifiedStereo& rig = det_->rig();
+    Eigen::Matrix3d R1;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) R1(i, j) = rig.R1(i, j);
+    rect_to_cam_.linear() = R1.transpose();
+    K_ = cv::Matx33d(rig.fx, 0, rig.cx, 0, rig.fy, rig.cy, 0, 0, 1);
+  }
+
+  Runtime& rt_;
+  const StereoCalibration calib_;
   const StereoParams params_;
-  StereoObstacleDetector det_;
+  std::optional<StereoObstacleDetector> det_;  // built at the first frame without a size
   MavlinkOutput* mav_;
   MavlinkOptions mavlink_;
   Eigen::Isometry3d rect_to_cam_ = Eigen::Isometry3d::Identity();

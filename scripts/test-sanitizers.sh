@@ -44,11 +44,13 @@ if [ "$run_asan" = 1 ]; then
   # halt_on_error / abort_on_error: the first report fails the test.
   export ASAN_OPTIONS="detect_leaks=0:halt_on_error=1:abort_on_error=1:strict_string_checks=1"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+  # The closed-loop SITL runs (Sitl*) are timed flights: ASan's slowdown would fail them on
+  # speed, not on memory. The MAVLink parser and links run under ASan in Mavlink*.
   asan_tests='Fallback|^Calibration|^Poses|^Formats|^Rectification|^Mavlink|^Cli\.|^Runtime|OpenCL|^BadInput|^FuzzRegressions|^Determinism'
   start=$(date +%s)
   build build-asan address,undefined uav_core_tests uav_tests
   built=$(date +%s)
-  (cd build-asan && ctest -j"$jobs" --output-on-failure -R "$asan_tests" -E "^CliOpenCL|^CliMono|^MavlinkInterop") || rc=1
+  (cd build-asan && ctest -j"$jobs" --output-on-failure -R "$asan_tests" -E "^CliOpenCL|^CliMono|^MavlinkInterop|^Sitl") || rc=1
   end=$(date +%s)
   summary+=("asan+ubsan: build $((built - start)) s, tests $((end - built)) s")
 fi

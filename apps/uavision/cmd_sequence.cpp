@@ -96,11 +96,7 @@ int run(const SequenceArgs& a) {
   std::unique_ptr<SequencePipeline> pipeline =
       in.mono ? make_mono_pipeline(*rt, a.calib, mp)
               : make_stereo_pipeline(*rt, a.calib, a.calib_right, sp, mav.get(), a.mavlink);
-  PlannerParams pp;
-  pp.uav_radius_m = 0.5 * sp.uav_diameter_m;
-  pp.margin_m = sp.margin_m;
-  pp.clip_goal_to_window = true;
-  a.map.apply(pp);
+  const PlannerParams pp = a.map.planner_params(sp.uav_diameter_m, sp.margin_m);
   PathPlanner planner(pp);
 
   ensure_output_dir(a.out);

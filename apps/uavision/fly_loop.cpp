@@ -199,11 +199,7 @@ int run_fly(const FlyArgs& a) {
   const StopSignals signals;
   std::unique_ptr<LiveSource> source = open_source(a, in, tracker);
 
-  PlannerParams pp;
-  pp.uav_radius_m = 0.5 * sp.uav_diameter_m;
-  pp.margin_m = sp.margin_m;
-  pp.clip_goal_to_window = true;
-  a.map.apply(pp);
+  const PlannerParams pp = a.map.planner_params(sp.uav_diameter_m, sp.margin_m);
   PathPlanner planner(pp);
   std::optional<FlightMap> flight;  // made at the first fresh pose (the world's up is known then)
   GlobalMap* map = nullptr;

@@ -27,6 +27,15 @@ void MapFlags::apply(PlannerParams& planner) const {
   planner.goal_tolerance_m = goal_tolerance_m;
 }
 
+PlannerParams MapFlags::planner_params(double uav_diameter_m, double margin_m) const {
+  PlannerParams pp;
+  pp.uav_radius_m = 0.5 * uav_diameter_m;
+  pp.margin_m = margin_m;
+  pp.clip_goal_to_window = true;
+  apply(pp);
+  return pp;
+}
+
 void FlightMap::observe_ground(const cv::Vec3d& camera, std::optional<double> below_m,
                                const GlobalMapParams& base) {
   if (!below_m) return;

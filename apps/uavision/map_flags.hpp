@@ -26,6 +26,9 @@ struct MapFlags {
   /// Writes the flags into the map's and the planner's parameters.
   void apply(GlobalMapParams& map) const;
   void apply(PlannerParams& planner) const;
+  /// The planner of a flight: a UAV of `uav_diameter_m` with `margin_m`, the goal clipped to the
+  /// map's window, these flags applied.
+  PlannerParams planner_params(double uav_diameter_m, double margin_m) const;
 };
 
 /// The map of a flight (sequence, fly): made at the first frame whose ground plane is known,

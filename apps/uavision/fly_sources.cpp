@@ -6,6 +6,10 @@
 #include <chrono>
 #include <exception>
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include "uav/mavlink_connection.hpp"
 
 namespace uav::cli {
@@ -13,6 +17,20 @@ namespace uav::cli {
 namespace {
 
 constexpr double kSmoothing = 0.2;  // weight of a new sample in the period and render estimates
+/// Nice value of the render thread: it stands in for a camera, which costs the companion
+/// board nothing, so processing gets the cores first and the renderer the rest.
+constexpr int kRenderNice = 19;
+
+/// Lowers the calling thread's scheduling priority (Linux: a thread is a task with its own
+/// nice value); false where that is refused, which only costs latency.
+bool lower_this_thread_priority(int nice_value) {
+#ifdef __linux__
+  return setpriority(PRIO_PROCESS, id_t(syscall(SYS_gettid)), nice_value) == 0;
+#else
+  (void)nice_value;
+  return false;
+#endif
+}
 
 class SimSource : public LiveSource {
  public:
@@ -70,6 +88,7 @@ class SimSource : public LiveSource {
   }
 
   void run() {
+    lower_this_thread_priority(kRenderNice);
     double last_pose_s = -1;
     try {
       for (std::size_t index = 0;; ++index) {

@@ -13,6 +13,10 @@
 #include <functional>
 #include <mutex>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 #include "fallback/parallel.hpp"
 #include "fallback/simd_clones.hpp"
 #include "fallback/subpixel.hpp"
@@ -95,12 +99,58 @@ UAV_SGM_CLONES void cost_row_plain(const std::uint64_t* cl, const std::uint64_t*
   cost_row_body(cl, rev, width, p, dp, out);
 }
 
-/// The census distances vectorise only with AVX-512 VPOPCNTDQ; elsewhere POPCNT per lane.
+#if defined(__x86_64__) && defined(UAV_SIMD_CLONES_ON)
+/// popcount(c ^ r[i]) for i = 0..3, one per 64-bit lane: nibble lookups (PSHUFB), byte sums
+/// (PSADBW).
+__attribute__((target("avx2"))) inline __m256i distances4(__m256i c, const std::uint64_t* r,
+                                                          __m256i lut, __m256i nibble) {
+  const __m256i v = _mm256_xor_si256(c, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r)));
+  const __m256i lo = _mm256_shuffle_epi8(lut, _mm256_and_si256(v, nibble));
+  const __m256i hi = _mm256_shuffle_epi8(lut, _mm256_and_si256(_mm256_srli_epi16(v, 4), nibble));
+  return _mm256_sad_epu8(_mm256_add_epi8(lo, hi), _mm256_setzero_si256());
+}
+
+/// AVX2: population counts of 64-bit lanes by nibble lookup (PSHUFB) and byte sums (PSADBW),
+/// 16 lanes per step; the tail of D past a multiple of 16 as the plain body does it.
+__attribute__((target("avx2"))) void cost_row_avx2(const std::uint64_t* cl,
+                                                   const std::uint64_t* rev, int width,
+                                                   const SgmParams& p, int dp, u16* out) {
+  const int d = p.num_disparities, full = d / kLanes * kLanes;
+  const __m256i lut = _mm256_setr_epi8(0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4, 0, 1, 1, 2,
+                                       1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4);
+  const __m256i nibble = _mm256_set1_epi8(0x0f);
+  // After two 32-to-16-bit packs the 32-bit pairs of lanes stand in the order 0 2 4 6 1 3 5 7.
+  const __m256i order = _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7);
+  for (int x = 0; x < width; ++x) {
+    u16* o = out + std::size_t(x) * dp;
+    const std::uint64_t c = cl[x];
+    const __m256i cv = _mm256_set1_epi64x(static_cast<long long>(c));
+    const std::uint64_t* r = rev + (width - 1 - x);
+    for (int k = 0; k < full; k += kLanes) {
+      const __m256i ab = _mm256_packus_epi32(distances4(cv, r + k, lut, nibble),
+                                             distances4(cv, r + k + 4, lut, nibble));
+      const __m256i cd = _mm256_packus_epi32(distances4(cv, r + k + 8, lut, nibble),
+                                             distances4(cv, r + k + 12, lut, nibble));
+      const __m256i sorted = _mm256_permutevar8x32_epi32(_mm256_packus_epi32(ab, cd), order);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(o + k), sorted);
+    }
+    for (int k = full; k < d; ++k) o[k] = u16(__builtin_popcountll(c ^ r[k]));
+    const SgmLanes lanes = sgm_valid_lanes(x, width, p);
+    for (int k = 0; k < lanes.lo; ++k) o[k] = u16(kSgmInvalidCost);
+    for (int k = std::max(0, lanes.hi + 1); k < d; ++k) o[k] = u16(kSgmInvalidCost);
+    for (int k = d; k < dp; ++k) o[k] = 0;  // L of a pad lane is forced to kBig
+  }
+}
+#endif
+
+/// The census distances: AVX-512 VPOPCNTDQ, else AVX2 nibble lookups, else POPCNT per lane.
 void cost_row(const std::uint64_t* cl, const std::uint64_t* rev, int width, const SgmParams& p,
               int dp, u16* out) {
 #if defined(__x86_64__) && defined(UAV_SIMD_CLONES_ON)
   static const bool vpopcnt = __builtin_cpu_supports("avx512vpopcntdq");
   if (vpopcnt) return cost_row_vpopcnt(cl, rev, width, p, dp, out);
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) return cost_row_avx2(cl, rev, width, p, dp, out);
 #endif
   cost_row_plain(cl, rev, width, p, dp, out);
 }

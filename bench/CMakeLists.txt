@@ -37,12 +37,12 @@ add_executable(uav_eval_matchers eval_matchers.cpp
 target_link_libraries(uav_eval_matchers PRIVATE uav_test_support uavision opencv_calib3d)
 
 # sgm_disparity against cv::StereoSGBM: Middlebury 2001/2003 and rendered scenes.
-add_executable(uav_eval_sgm eval_sgm.cpp)
+add_executable(uav_eval_sgm eval_sgm.cpp sgm_keys.cpp)
 target_link_libraries(uav_eval_sgm PRIVATE uav_test_support uavision opencv_calib3d)
 
 # Rendered scene sets: matchers, ground-truth disparity and the depth oracle, one scoring.
 add_executable(uav_eval_scenes eval_scenes.cpp depth_oracle.cpp scene_diagnosis.cpp
-  scene_sets.cpp ${PROJECT_SOURCE_DIR}/tests/support/stereo_scoring.cpp)
+  scene_sets.cpp sgm_keys.cpp ${PROJECT_SOURCE_DIR}/tests/support/stereo_scoring.cpp)
 target_link_libraries(uav_eval_scenes PRIVATE uav_test_support uavision)
 
 # Closed-loop flights through rendered gap courses: 320x240 / 640x480, PNG / JPEG q70-90.

@@ -3,7 +3,7 @@
 // (share of the pixels with ground truth that are off by more than 2 px or have no
 // disparity), density, and median time, as a markdown table.
 // Usage: uav_eval_sgm [runs [scenes [key=value ...]]]   (Middlebury from UAV_DATA_DIR or
-// ../shared/data); keys: paths p1 p2 edge uniq lr median (SgmParams fields; default: its
+// ../shared/data); keys: paths p1 p2 edge uniq lr ct cw ch median (SgmParams fields; default: its
 // defaults).
 #include <algorithm>
 #include <chrono>
@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "median_time.hpp"
+#include "sgm_keys.hpp"
 #include "support/middlebury.hpp"
 #include "support/test_support.hpp"
 #include "uav/sgm_disparity.hpp"
@@ -102,25 +103,9 @@ int main(int argc, char** argv) {
   const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
   const int scenes = argc > 2 ? std::max(0, std::atoi(argv[2])) : 8;
   for (int i = 3; i < argc; ++i) {
-    const std::string kv = argv[i];
-    const auto eq = kv.find('=');
-    const std::string k = kv.substr(0, eq);
-    const int v = eq == std::string::npos ? 0 : std::atoi(kv.c_str() + eq + 1);
-    int* field = k == "paths"  ? &g_params.paths
-                 : k == "p1"   ? &g_params.p1
-                 : k == "p2"   ? &g_params.p2
-                 : k == "edge" ? &g_params.p2_edge
-                 : k == "uniq" ? &g_params.uniqueness_ratio
-                 : k == "lr"   ? &g_params.lr_max_diff
-                 : k == "ct"   ? &g_params.census_threshold
-                               : nullptr;
-    if (k == "median")
-      g_params.median = v != 0;
-    else if (!field) {
+    if (!bench::apply_sgm_word(g_params, argv[i])) {
       std::fprintf(stderr, "unknown parameter '%s'\n", argv[i]);
       return 2;
-    } else {
-      *field = v;
     }
   }
   std::printf(

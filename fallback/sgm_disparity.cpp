@@ -379,7 +379,8 @@ UAV_SGM_CLONES void sgm_disparity_census(const cv::Mat& img, const SgmParams& p,
                                          std::uint64_t* codes, int y0, int y1) {
   const int w = img.cols, h = img.rows, rw = (p.census_width - 1) / 2,
             rh = (p.census_height - 1) / 2, pw = w + 2 * rw, t = p.census_threshold;
-  std::vector<std::uint8_t> padded(std::size_t(2 * rh + 1) * pw);
+  const std::size_t width = std::size_t(w);
+  std::vector<std::uint8_t> padded(std::size_t(2 * rh + 1) * pw), lowered(width), planes(8 * width);
   for (int y = y0; y < y1; ++y) {
     for (int j = 0; j <= 2 * rh; ++j) {  // window rows, replicated at the borders
       const std::uint8_t* r = img.ptr<std::uint8_t>(std::clamp(y + j - rh, 0, h - 1));
@@ -389,15 +390,32 @@ UAV_SGM_CLONES void sgm_disparity_census(const cv::Mat& img, const SgmParams& p,
       std::fill_n(q + rw + w, rw, r[w - 1]);
     }
     const std::uint8_t* centre = img.ptr<std::uint8_t>(y);
-    std::uint64_t* out = codes + std::size_t(y) * w;
-    std::fill_n(out, w, std::uint64_t(0));
+    // Bits in byte planes first (32 pixels per AVX2 step): q + t < c  <=>  q < c -sat t.
+    for (int x = 0; x < w; ++x) lowered[std::size_t(x)] = std::uint8_t(std::max(0, centre[x] - t));
+    int plane = 0, in_plane = 0;
+    std::fill(planes.begin(), planes.end(), std::uint8_t(0));
     for (int j = 0; j <= 2 * rh; ++j)
       for (int i = 0; i <= 2 * rw; ++i) {
         if (j == rh && i == rw) continue;
         const std::uint8_t* q = padded.data() + std::size_t(j) * pw + i;
-        for (int x = 0; x < w; ++x)
-          out[x] = (out[x] << 1) | std::uint64_t(int(q[x]) + t < int(centre[x]));
+        const std::uint8_t* c = lowered.data();
+        std::uint8_t* b = planes.data() + std::size_t(plane) * w;
+        for (int x = 0; x < w; ++x) b[x] = std::uint8_t((b[x] << 1) | (q[x] < c[x]));
+        if (++in_plane == 8) {
+          ++plane;
+          in_plane = 0;
+        }
       }
+    // Then the 64-bit codes: the first offset's bit is the most significant used one.
+    std::uint64_t* out = codes + std::size_t(y) * w;
+    std::fill_n(out, w, std::uint64_t(0));
+    const int nbits = p.census_width * p.census_height - 1;
+    for (int g = 0, done = 0; done < nbits; ++g) {
+      const int bits = std::min(8, nbits - done), shift = nbits - done - bits;
+      const std::uint8_t* b = planes.data() + std::size_t(g) * w;
+      for (int x = 0; x < w; ++x) out[x] |= std::uint64_t(b[x]) << shift;
+      done += bits;
+    }
   }
 }
 

@@ -6,6 +6,9 @@
 // by cause and, with --diagnose N, listed.
 // Usage: uav_eval_scenes [--scenes N] [--seed S] [--sets a,b,..] [--sizes 320,640]
 //                        [--baselines 0.06,0.2] [--diagnose N]
+//                        [--diagnose-sgm 1] [--sgm-fill 0] [--sgm k=v,..] [--mixed R] [--planes
+//                        0|1] [--sad 0]
+//                        [--dump DIR]
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -19,6 +22,7 @@
 #include "depth_oracle.hpp"
 #include "scene_diagnosis.hpp"
 #include "scene_sets.hpp"
+#include "sgm_keys.hpp"
 #include "support/stereo_scoring.hpp"
 #include "support/test_support.hpp"
 #include "uav/image_io.hpp"
@@ -40,6 +44,10 @@ struct Options {
   bool diagnose_sgm = false;  ///< --diagnose-sgm 1: notes name the sgm row's false boxes
   std::string dump;      ///< --dump DIR: each scene's sgm result files (overlay, disparity, ...)
   bool sgm_fill = true;  ///< --sgm-fill 0: the sgm row without the segment fill
+  SgmParams sgm;         ///< --sgm k=v,k=v: SgmParams of the sgm row (sgm_keys.hpp)
+  bool sad = true;       ///< --sad 0: leave the sad row out (empty in the table)
+  double mixed = StereoParams{}.mixed_pixel_ratio;  ///< --mixed R: the sgm row's ratio
+  bool planes = StereoParams{}.refit_planes;        ///< --planes 0|1: the sgm row's refit
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -84,6 +92,15 @@ Options parse(int argc, char** argv) {
       o.diagnose_sgm = std::atoi(value.c_str()) != 0;
     } else if (flag == "--sgm-fill") {
       o.sgm_fill = std::atoi(value.c_str()) != 0;
+    } else if (flag == "--sgm") {
+      for (const auto& word : split(value))
+        if (!bench::apply_sgm_word(o.sgm, word)) usage(("--sgm: unknown " + word).c_str());
+    } else if (flag == "--planes") {
+      o.planes = std::atoi(value.c_str()) != 0;
+    } else if (flag == "--mixed") {
+      o.mixed = std::atof(value.c_str());
+    } else if (flag == "--sad") {
+      o.sad = std::atoi(value.c_str()) != 0;
     } else if (flag == "--dump") {
       o.dump = value;
     } else if (flag == "--diagnose") {
@@ -147,6 +164,9 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
   Runtime& rt = testing::fallback_runtime();
   StereoParams sgm_params = params_for(StereoMatcher::Sgm);
   sgm_params.sgm_segment_fill = opt.sgm_fill;
+  sgm_params.sgm = opt.sgm;
+  sgm_params.mixed_pixel_ratio = opt.mixed;
+  sgm_params.refit_planes = opt.planes;
   StereoObstacleDetector sgm(rt, calib, sgm_params);
   StereoObstacleDetector sad(rt, calib, params_for(StereoMatcher::Sad));
   out.num_disparities = sgm.disparity_range().num_disparities;
@@ -156,7 +176,8 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
     const synth::SynthStereo st =
         synth::render_stereo(scene, rig, bench::scene_render_options(seed));
     const std::array<StereoResult, 3> results = {
-        sgm.detect(st.left.image, st.right.image), sad.detect(st.left.image, st.right.image),
+        sgm.detect(st.left.image, st.right.image),
+        opt.sad ? sad.detect(st.left.image, st.right.image) : StereoResult{},
         sgm.detect_from_disparity(testing::truth_disparity16(st.disparity), st.left.image)};
     const StereoResult& gt = results[kTruth];
     if (!opt.dump.empty()) {
@@ -171,8 +192,9 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
       const double band_m = gt.bands[b].max_distance_m, min_area = gt.bands[b].min_area_px;
       const auto truth = testing::band_truth(st.left, band_m, min_area);
       for (int row = 0; row < kTruth + 1; ++row)
-        out.rows[std::size_t(row)].add(
-            testing::score_band(results[std::size_t(row)].bands[b], truth));
+        if (row != kSad || opt.sad)
+          out.rows[std::size_t(row)].add(
+              testing::score_band(results[std::size_t(row)].bands[b], truth));
       const BandResult oracle = bench::depth_oracle_band(st.left, band_m, min_area);
       out.rows[kOracle].add(testing::score_band(oracle, truth));
       const std::vector<int> by_gt = testing::match_band(gt.bands[b], truth);

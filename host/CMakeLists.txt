@@ -119,6 +119,8 @@ add_library(uavision
   stereo/stereo_detector.cpp
   stereo/sift_stereo.cpp
   stereo/speckles.cpp
+  stereo/mixed_pixels.cpp
+  stereo/surface_planes.cpp
   stereo/hybrid_fill.cpp
   stereo/flat_runs.cpp
   scheduler.cpp

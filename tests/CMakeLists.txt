@@ -145,7 +145,7 @@ set_tests_properties(Sitl.InstallNodeMavlink PROPERTIES SKIP_RETURN_CODE 77 TIME
 # StereoBM and initUndistortRectifyMap, the references of sad_disparity and remap.
 target_link_libraries(uav_core_tests PRIVATE opencv_calib3d)
 target_sources(uav_tests PRIVATE test_components.cpp)
-target_sources(uav_tests PRIVATE test_band_obstacles.cpp)
+target_sources(uav_tests PRIVATE test_band_obstacles.cpp test_disparity_cleanup.cpp)
 target_sources(uav_tests PRIVATE test_input_bits.cpp)
 target_sources(uav_tests PRIVATE test_speckles.cpp)
 target_sources(uav_tests PRIVATE test_hybrid_fill.cpp)

@@ -13,8 +13,10 @@
 #include "stereo/ground_plane.hpp"
 #include "stereo/height_grid.hpp"
 #include "stereo/hybrid_fill.hpp"
+#include "stereo/mixed_pixels.hpp"
 #include "stereo/sift_stereo.hpp"
 #include "stereo/speckles.hpp"
+#include "stereo/surface_planes.hpp"
 #include "uav/band_mask.hpp"
 #include "uav/depth.hpp"
 #include "uav/error.hpp"
@@ -64,6 +66,8 @@ void validate(const StereoParams& p, const RectifiedStereo& rig) {
   if (!(p.grid_cell_m > 0)) bad("grid-cell: must be > 0 m");
   if (!(p.flying_pixel_ratio >= 0) || !std::isfinite(p.flying_pixel_ratio))
     bad("flying_pixel_ratio: must be >= 0");
+  if (!(p.mixed_pixel_ratio >= 0) || !std::isfinite(p.mixed_pixel_ratio))
+    bad("mixed_pixel_ratio: must be >= 0");
   if (p.num_disparities < 0 || p.num_disparities > 256)
     bad("num_disparities: " + std::to_string(p.num_disparities) +
         " is outside 1..256 (0 = from the rig and min_range)");
@@ -201,10 +205,17 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
     sad_disparity(rt_, r.rectified_left, r.rectified_right, r.disparity16, sp);
   }
   if (params_.matcher != StereoMatcher::Sift) {
+    const short invalid = short((sp.min_disparity - 1) * 16);
     stereo::remove_speckles(
         r.disparity16,
         params_.speckle_max_px < 0 ? stereo::auto_speckle_px(rig_.size) : params_.speckle_max_px,
-        short((sp.min_disparity - 1) * 16));
+        invalid);
+    // A strip beside an edge is as wide as about half the matching window.
+    const bool sgm = params_.matcher == StereoMatcher::Sgm;
+    const int reach_x = (sgm ? params_.sgm.census_width : sp.block_size) / 2 + 1;
+    const int reach_y = (sgm ? params_.sgm.census_height : sp.block_size) / 2 + 1;
+    stereo::invalidate_mixed_pixels(r.disparity16, params_.mixed_pixel_ratio, reach_x, reach_y,
+                                    invalid);
   }
   r.timing.disparity = ms_since(t);
   if (params_.matcher == StereoMatcher::Sift || params_.matcher == StereoMatcher::Hybrid) {
@@ -336,12 +347,20 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms) {
   bp.mean_ksize = params_.mean_ksize;
   bp.erode_ksize = params_.erode_ksize;
   bp.dilate_ksize = params_.dilate_ksize;
+  const cv::Mat surfaces = stereo::surface_labels(obstacle_depth);
+  if (params_.refit_planes) {
+    stereo::SurfacePlaneParams sp;
+    sp.focal_baseline = rig_.fx * rig_.baseline;
+    sp.sigma_px = disparity_sigma_px();
+    if (obstacle_depth.data == r.depth.data) obstacle_depth = r.depth.clone();
+    stereo::refit_surface_planes(
+        obstacle_depth, stereo::plane_segments(obstacle_depth, sp.focal_baseline, 0.25), sp);
+  }
   band_masks(rt_, obstacle_depth, bands, masks, bp);
   r.bands.resize(bands.size());
   // Bands are independent: one task each (the pool's threads and this one), obstacles then
   // feasible regions. Stage times split the wall time where the last band's obstacles ended.
   const int nb = int(bands.size());
-  const cv::Mat surfaces = stereo::surface_labels(obstacle_depth);
   std::vector<Clock::time_point> obstacles_done(bands.size(), t);
   fallback::parallel_bands(nb, nb, [&](int b0, int b1) {
     for (int b = b0; b < b1; ++b) {

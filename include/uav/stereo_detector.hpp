@@ -103,6 +103,17 @@ struct StereoParams {
   /// blend of the nearer and the farther surface: the streaks behind an obstacle's edge that
   /// otherwise become phantom map cells). 0 = off. The depth image keeps it.
   double flying_pixel_ratio = 0.1;
+  /// Mixed pixels of the matched disparity (SGM, SAD, hybrid): a pixel whose disparity lies
+  /// between its left and right (or upper and lower) neighbours' and differs from both by
+  /// more than this fraction of its own is invalidated before anything reads the disparity
+  /// (host/stereo/mixed_pixels.hpp): the ramp a matcher leaves across a depth edge, which
+  /// would become a thin obstacle beside the real one. 0 = off.
+  double mixed_pixel_ratio = 0.1;
+  /// Planar surfaces refit before the band masks: each depth-continuous surface whose
+  /// disparities one plane explains (within the matcher's noise) takes the plane's depths in
+  /// the bands and obstacles (host/stereo/surface_planes.hpp); `depth` and the 3-D points
+  /// keep the matched values.
+  bool refit_planes = true;
 };
 
 /// One detected obstacle (pixels in the rectified left image).

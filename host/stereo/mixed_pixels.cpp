@@ -1,0 +1,110 @@
+#include "stereo/mixed_pixels.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <vector>
+
+namespace uav::stereo {
+
+namespace {
+
+constexpr int kMinGap = 8;  // half a pixel (x16): finer steps are sub-pixel quantisation
+
+/// Walks from index `at` along `base` (element stride `stride`, `count` elements) in
+/// direction `dir` up to `reach` pixels, through values within `gap` of d, to the first jump
+/// larger than `gap`. Returns its direction (+1 to a larger disparity, -1 to a smaller one,
+/// 0 for none) and sets `steps` to the pixels walked to it.
+inline int jump_sign(const short* base, std::ptrdiff_t stride, int at, int dir, int reach,
+                     int count, int d, float gap, int invalid, int& steps) {
+  int prev = d;
+  for (int i = 1; i <= reach; ++i) {
+    const int j = at + i * dir;
+    if (j < 0 || j >= count) return 0;
+    const int v = base[std::ptrdiff_t(j) * stride];
+    if (v <= invalid) return 0;
+    steps = i;
+    if (float(v - prev) > gap) return +1;
+    if (float(prev - v) > gap) return -1;
+    if (float(std::abs(v - d)) > gap) return 0;  // drifted off the strip without a jump
+    prev = v;
+  }
+  return 0;
+}
+
+/// The pixel at `at` lies on a strip at most `reach` wide with jumps of opposite sense at
+/// both ends.
+inline bool on_strip(const short* base, std::ptrdiff_t stride, int at, int reach, int count, int d,
+                     float gap, int invalid) {
+  int back = 0, ahead = 0;
+  const int a = jump_sign(base, stride, at, -1, reach, count, d, gap, invalid, back);
+  if (!a) return false;
+  const int b = jump_sign(base, stride, at, +1, reach, count, d, gap, invalid, ahead);
+  return b == -a && back + ahead - 1 <= reach;
+}
+
+/// 1 where two valid neighbours differ by more than the smallest gap.
+inline int big_step(int a, int b, int invalid) {
+  return a > invalid && b > invalid && std::abs(a - b) > kMinGap;
+}
+
+}  // namespace
+
+int invalidate_mixed_pixels(cv::Mat& disparity16, double ratio, int reach_x, int reach_y,
+                            short invalid) {
+  CV_Assert(disparity16.type() == CV_16SC1);
+  const int w = disparity16.cols, h = disparity16.rows;
+  if (!(ratio > 0) || h < 3 || w < 3 || reach_x < 1 || reach_y < 1) return 0;
+  const cv::Mat in = disparity16.clone();
+  const std::ptrdiff_t stride = std::ptrdiff_t(in.step1());
+  const float r = float(ratio);
+  // A pixel can only be flagged with a step larger than the smallest gap within reach on
+  // both sides: counts of such steps (prefix sums along rows, running sums down columns)
+  // leave the walks to the few pixels near a depth edge.
+  std::vector<int> row_steps(std::size_t(w) + 1);
+  std::vector<int> col_steps(std::size_t(w) * std::size_t(h + 1), 0);  // [y][x]: steps above y
+  for (int y = 0; y + 1 < h; ++y) {
+    const short* a = in.ptr<short>(y);
+    const short* b = in.ptr<short>(y + 1);
+    const int* prev = col_steps.data() + std::size_t(y + 1) * w - w;
+    int* next = col_steps.data() + std::size_t(y + 1) * w;
+    for (int x = 0; x < w; ++x) next[x] = (y > 0 ? prev[x] : 0) + big_step(a[x], b[x], invalid);
+  }
+  auto col_count = [&](int x, int y0, int y1) {  // steps between rows y0..y1 (pairs y, y + 1)
+    y0 = std::max(y0, 0);
+    y1 = std::min(y1, h - 1);
+    if (y1 <= y0) return 0;
+    return col_steps[std::size_t(y1) * w + x] - col_steps[std::size_t(y0) * w + x];
+  };
+  int count = 0;
+  for (int y = 0; y < h; ++y) {
+    const short* row = in.ptr<short>(y);
+    short* out = disparity16.ptr<short>(y);
+    row_steps[0] = 0;
+    for (int x = 0; x < w; ++x)
+      row_steps[std::size_t(x) + 1] =
+          row_steps[std::size_t(x)] + (x + 1 < w ? big_step(row[x], row[x + 1], invalid) : 0);
+    auto row_count = [&](int x0, int x1) {  // steps between columns x0..x1 (pairs x, x + 1)
+      x0 = std::max(x0, 0);
+      x1 = std::min(x1, w - 1);
+      return x1 > x0 ? row_steps[std::size_t(x1)] - row_steps[std::size_t(x0)] : 0;
+    };
+    for (int x = 0; x < w; ++x) {
+      const int d = row[x];
+      if (d <= invalid || d <= 0) continue;
+      const bool maybe_x = row_count(x - reach_x, x) > 0 && row_count(x, x + reach_x) > 0;
+      const bool maybe_y = col_count(x, y - reach_y, y) > 0 && col_count(x, y, y + reach_y) > 0;
+      if (!maybe_x && !maybe_y) continue;
+      const float gap = std::max(r * float(d), float(kMinGap));
+      const bool mixed =
+          (maybe_x && on_strip(row, 1, x, reach_x, w, d, gap, invalid)) ||
+          (maybe_y && on_strip(in.ptr<short>(0) + x, stride, y, reach_y, h, d, gap, invalid));
+      if (mixed) {
+        out[x] = invalid;
+        ++count;
+      }
+    }
+  }
+  return count;
+}
+
+}  // namespace uav::stereo

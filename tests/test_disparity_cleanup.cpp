@@ -26,41 +26,45 @@ cv::Mat rows_of(F d) {
   return m;
 }
 
-TEST(MixedPixels, StripBetweenANearAndAFarSurfaceGoes) {
+// The mixed pixels of d with the detector's SGM reach (census 9x7: 5 across, 4 down).
+cv::Mat mixed_of(const cv::Mat& d, double ratio = 0.1) {
+  return stereo::mixed_pixel_mask(d, ratio, 5, 4, kInvalid);
+}
+
+TEST(MixedPixels, StripBetweenANearAndAFarSurfaceIsMixed) {
   // A post (10 px) left of x = 50, a 3 px strip at 8 px, the background (1 px) from x = 53.
-  cv::Mat d = rows_of([](int x, int) { return x < 50 ? 10.0 : x < 53 ? 8.0 : 1.0; });
-  const int n = stereo::invalidate_mixed_pixels(d, 0.1, 5, 4, kInvalid);
-  EXPECT_EQ(n, 3 * d.rows);
-  for (int x = 50; x < 53; ++x) EXPECT_EQ(d.at<short>(30, x), kInvalid) << x;
-  EXPECT_EQ(d.at<short>(30, 49), 160);  // the post's own edge stays
-  EXPECT_EQ(d.at<short>(30, 53), 16);   // and the background's
+  const cv::Mat d = rows_of([](int x, int) { return x < 50 ? 10.0 : x < 53 ? 8.0 : 1.0; });
+  const cv::Mat m = mixed_of(d);
+  EXPECT_EQ(cv::countNonZero(m), 3 * d.rows);
+  for (int x = 50; x < 53; ++x) EXPECT_EQ(m.at<uchar>(30, x), 255) << x;
+  EXPECT_EQ(m.at<uchar>(30, 49), 0);  // the post's own edge is not
+  EXPECT_EQ(m.at<uchar>(30, 53), 0);  // nor the background's
 }
 
-TEST(MixedPixels, StripWiderThanTheReachStays) {
+TEST(MixedPixels, StripWiderThanTheReachIsNot) {
   // A surface 8 px wide between the two: a real object, not a window's strip.
-  cv::Mat d = rows_of([](int x, int) { return x < 50 ? 10.0 : x < 58 ? 8.0 : 1.0; });
-  EXPECT_EQ(stereo::invalidate_mixed_pixels(d, 0.1, 5, 4, kInvalid), 0);
+  const cv::Mat d = rows_of([](int x, int) { return x < 50 ? 10.0 : x < 58 ? 8.0 : 1.0; });
+  EXPECT_EQ(cv::countNonZero(mixed_of(d)), 0);
 }
 
-TEST(MixedPixels, RecedingSurfacesAndOneSidedStepsStay) {
+TEST(MixedPixels, RecedingSurfacesAndOneSidedStepsAreNot) {
   // Ground-like: disparity growing 2 % a row; a plain step edge; a thin near pole.
-  cv::Mat ground = rows_of([](int, int y) { return 2.0 * std::pow(1.02, y); });
-  EXPECT_EQ(stereo::invalidate_mixed_pixels(ground, 0.1, 5, 4, kInvalid), 0);
-  cv::Mat step = rows_of([](int x, int) { return x < 50 ? 10.0 : 1.0; });
-  EXPECT_EQ(stereo::invalidate_mixed_pixels(step, 0.1, 5, 4, kInvalid), 0);
-  cv::Mat pole = rows_of([](int x, int) { return x >= 50 && x < 53 ? 12.0 : 3.0; });
-  EXPECT_EQ(stereo::invalidate_mixed_pixels(pole, 0.1, 5, 4, kInvalid), 0);
-  cv::Mat off = rows_of([](int x, int) { return x < 50 ? 10.0 : x < 53 ? 8.0 : 1.0; });
-  EXPECT_EQ(stereo::invalidate_mixed_pixels(off, 0, 5, 4, kInvalid), 0);  // ratio 0: off
+  EXPECT_EQ(cv::countNonZero(mixed_of(rows_of([](int, int y) { return 2.0 * std::pow(1.02, y); }))),
+            0);
+  EXPECT_EQ(cv::countNonZero(mixed_of(rows_of([](int x, int) { return x < 50 ? 10.0 : 1.0; }))), 0);
+  EXPECT_EQ(cv::countNonZero(
+                mixed_of(rows_of([](int x, int) { return x >= 50 && x < 53 ? 12.0 : 3.0; }))),
+            0);
+  const cv::Mat strip = rows_of([](int x, int) { return x < 50 ? 10.0 : x < 53 ? 8.0 : 1.0; });
+  EXPECT_EQ(cv::countNonZero(mixed_of(strip, 0)), 0);  // ratio 0: off
 }
 
-TEST(MixedPixels, HorizontalStripUnderABeamGoes) {
-  cv::Mat d = rows_of([](int, int y) { return y < 20 ? 9.0 : y < 22 ? 6.0 : 2.0; });
-  stereo::invalidate_mixed_pixels(d, 0.1, 5, 4, kInvalid);
-  EXPECT_EQ(d.at<short>(20, 60), kInvalid);
-  EXPECT_EQ(d.at<short>(21, 60), kInvalid);
-  EXPECT_EQ(d.at<short>(19, 60), 144);
-  EXPECT_EQ(d.at<short>(22, 60), 32);
+TEST(MixedPixels, HorizontalStripUnderABeamIsMixed) {
+  const cv::Mat m = mixed_of(rows_of([](int, int y) { return y < 20 ? 9.0 : y < 22 ? 6.0 : 2.0; }));
+  EXPECT_EQ(m.at<uchar>(20, 60), 255);
+  EXPECT_EQ(m.at<uchar>(21, 60), 255);
+  EXPECT_EQ(m.at<uchar>(19, 60), 0);
+  EXPECT_EQ(m.at<uchar>(22, 60), 0);
 }
 
 // Gaussian disparity noise of sigma px, smooth over 9x9 pixels as a matcher's window makes

@@ -49,12 +49,11 @@ inline int big_step(int a, int b, int invalid) {
 
 }  // namespace
 
-int invalidate_mixed_pixels(cv::Mat& disparity16, double ratio, int reach_x, int reach_y,
-                            short invalid) {
-  CV_Assert(disparity16.type() == CV_16SC1);
-  const int w = disparity16.cols, h = disparity16.rows;
-  if (!(ratio > 0) || h < 3 || w < 3 || reach_x < 1 || reach_y < 1) return 0;
-  const cv::Mat in = disparity16.clone();
+cv::Mat mixed_pixel_mask(const cv::Mat& in, double ratio, int reach_x, int reach_y, short invalid) {
+  CV_Assert(in.type() == CV_16SC1);
+  const int w = in.cols, h = in.rows;
+  cv::Mat mask(in.size(), CV_8UC1, cv::Scalar(0));
+  if (!(ratio > 0) || h < 3 || w < 3 || reach_x < 1 || reach_y < 1) return mask;
   const std::ptrdiff_t stride = std::ptrdiff_t(in.step1());
   const float r = float(ratio);
   // A pixel can only be flagged with a step larger than the smallest gap within reach on
@@ -75,10 +74,9 @@ int invalidate_mixed_pixels(cv::Mat& disparity16, double ratio, int reach_x, int
     if (y1 <= y0) return 0;
     return col_steps[std::size_t(y1) * w + x] - col_steps[std::size_t(y0) * w + x];
   };
-  int count = 0;
   for (int y = 0; y < h; ++y) {
     const short* row = in.ptr<short>(y);
-    short* out = disparity16.ptr<short>(y);
+    uchar* out = mask.ptr<uchar>(y);
     row_steps[0] = 0;
     for (int x = 0; x < w; ++x)
       row_steps[std::size_t(x) + 1] =
@@ -98,13 +96,10 @@ int invalidate_mixed_pixels(cv::Mat& disparity16, double ratio, int reach_x, int
       const bool mixed =
           (maybe_x && on_strip(row, 1, x, reach_x, w, d, gap, invalid)) ||
           (maybe_y && on_strip(in.ptr<short>(0) + x, stride, y, reach_y, h, d, gap, invalid));
-      if (mixed) {
-        out[x] = invalid;
-        ++count;
-      }
+      if (mixed) out[x] = 255;
     }
   }
-  return count;
+  return mask;
 }
 
 }  // namespace uav::stereo

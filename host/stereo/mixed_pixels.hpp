@@ -8,17 +8,16 @@
 
 namespace uav::stereo {
 
-/// Invalidates (sets to `invalid`) every pixel of `disparity16` (CV_16SC1, x16; values <=
-/// invalid are invalid) that lies on a short strip between two depth jumps of opposite sense:
+/// The pixels (255 in a CV_8UC1 mask) of `disparity16` (CV_16SC1, x16; values <= invalid are
+/// invalid) that lie on a short strip between two depth jumps of opposite sense:
 /// walking left and right (up and down) from it, through values within the gap of its own
 /// disparity d, a jump of more than the gap comes on both sides, to a nearer surface on one
 /// and a farther one on the other, and the strip between the jumps is at most `reach_x`
 /// (`reach_y`) pixels wide. The gap is ratio * d,
 /// at least half a pixel (finer steps are sub-pixel quantisation). A surface, even a receding
 /// one, has no such jumps; the strip beside an edge, as wide as about half the matching
-/// window, has them. All pixels are judged on the input values. ratio <= 0 does nothing.
-/// Returns the number of pixels invalidated.
-int invalidate_mixed_pixels(cv::Mat& disparity16, double ratio, int reach_x, int reach_y,
-                            short invalid);
+/// window, has them. ratio <= 0: an empty (all 0) mask.
+cv::Mat mixed_pixel_mask(const cv::Mat& disparity16, double ratio, int reach_x, int reach_y,
+                         short invalid);
 
 }  // namespace uav::stereo

@@ -190,6 +190,7 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
   r.timing.rectify = ms_since(t);
   t = Clock::now();
   const SadParams& sp = params_.sad;
+  cv::Mat mixed;  // mixed pixels at depth edges: kept out of the bands (not of the 3-D points)
   if (params_.matcher == StereoMatcher::Sgm) {
     sgm_disparity(rt_, r.rectified_left, r.rectified_right, r.disparity16, params_.sgm);
     if (params_.sgm_segment_fill && params_.hybrid_flat_threshold > 0) {
@@ -214,8 +215,8 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
     const bool sgm = params_.matcher == StereoMatcher::Sgm;
     const int reach_x = (sgm ? params_.sgm.census_width : sp.block_size) / 2 + 1;
     const int reach_y = (sgm ? params_.sgm.census_height : sp.block_size) / 2 + 1;
-    stereo::invalidate_mixed_pixels(r.disparity16, params_.mixed_pixel_ratio, reach_x, reach_y,
-                                    invalid);
+    mixed = stereo::mixed_pixel_mask(r.disparity16, params_.mixed_pixel_ratio, reach_x, reach_y,
+                                     invalid);
   }
   r.timing.disparity = ms_since(t);
   if (params_.matcher == StereoMatcher::Sift || params_.matcher == StereoMatcher::Hybrid) {
@@ -256,7 +257,7 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
   dp.min_disparity = params_.sad.min_disparity;
   disparity_to_depth(rt_, r.disparity16, r.depth, dp);
   r.timing.disparity += ms_since(t);
-  finish(r, std::chrono::duration<double, std::milli>(t0.time_since_epoch()).count());
+  finish(r, std::chrono::duration<double, std::milli>(t0.time_since_epoch()).count(), mixed);
   return r;
 }
 
@@ -316,7 +317,8 @@ StereoResult StereoObstacleDetector::detect_from_depth(const cv::Mat& depth, con
   return r;
 }
 
-void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms) {
+void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
+                                    const cv::Mat& not_obstacle) {
   const stereo::Pinhole cam = pinhole(rig_);
   r.backend = rt_.describe();
   r.image_size = rig_.size;
@@ -347,6 +349,10 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms) {
   bp.mean_ksize = params_.mean_ksize;
   bp.erode_ksize = params_.erode_ksize;
   bp.dilate_ksize = params_.dilate_ksize;
+  if (!not_obstacle.empty() && cv::countNonZero(not_obstacle)) {
+    if (obstacle_depth.data == r.depth.data) obstacle_depth = r.depth.clone();
+    obstacle_depth.setTo(0, not_obstacle);
+  }
   const cv::Mat surfaces = stereo::surface_labels(obstacle_depth);
   if (params_.refit_planes) {
     stereo::SurfacePlaneParams sp;

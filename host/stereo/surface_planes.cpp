@@ -144,7 +144,8 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
     const Fit& f = second[std::size_t(l)];
     if (!accept[std::size_t(l)]) return;
     const double plane_d = f.plane[0] * u + f.plane[1] * v + f.plane[2];
-    if (std::abs(d - plane_d) <= band && plane_d > 0 && plane_d <= far_d) depth.at<float>(y, x) = float(fb / plane_d);
+    if (std::abs(d - plane_d) <= band && plane_d > 0 && plane_d <= far_d)
+      depth.at<float>(y, x) = float(fb / plane_d);
   });
   return refit;
 }

@@ -103,11 +103,12 @@ struct StereoParams {
   /// blend of the nearer and the farther surface: the streaks behind an obstacle's edge that
   /// otherwise become phantom map cells). 0 = off. The depth image keeps it.
   double flying_pixel_ratio = 0.1;
-  /// Mixed pixels of the matched disparity (SGM, SAD, hybrid): a pixel whose disparity lies
-  /// between its left and right (or upper and lower) neighbours' and differs from both by
-  /// more than this fraction of its own is invalidated before anything reads the disparity
-  /// (host/stereo/mixed_pixels.hpp): the ramp a matcher leaves across a depth edge, which
-  /// would become a thin obstacle beside the real one. 0 = off.
+  /// Mixed pixels of the matched disparity (SGM, SAD, hybrid): a strip at most half a matching
+  /// window wide between a jump to a nearer surface on one side and to a farther one on the
+  /// other, jumps of more than this fraction of its own disparity (host/stereo/
+  /// mixed_pixels.hpp), takes no part in the bands and obstacles: it lies at no surface's
+  /// depth and would become a thin obstacle beside the real one. The disparity, the depth and
+  /// the 3-D points keep it (the points have the flying-pixel test). 0 = off.
   double mixed_pixel_ratio = 0.1;
   /// Planar surfaces refit before the band masks: each depth-continuous surface whose
   /// disparities one plane explains (within the matcher's noise) takes the plane's depths in
@@ -222,7 +223,9 @@ class StereoObstacleDetector {
   const StereoParams& params() const { return params_; }
 
  private:
-  void finish(StereoResult& r, double t_start_ms);
+  /// The bands, obstacles and 3-D outputs of r's depth; pixels of `not_obstacle` (CV_8UC1,
+  /// optional) take no part in the bands and obstacles.
+  void finish(StereoResult& r, double t_start_ms, const cv::Mat& not_obstacle = cv::Mat());
 
   Runtime& rt_;
   StereoCalibration calib_;

@@ -18,6 +18,7 @@ void fuzz_mavlink(const uint8_t* data, size_t size) {
   double t = 0;
   const MavlinkParser::Handler handle = [&](const mavlink::Message& m) {
     mavlink::decode_heartbeat(m);
+    mavlink::decode_attitude(m);
     mavlink::decode_attitude_quaternion(m);
     mavlink::decode_local_position_ned(m);
     mavlink::decode_odometry(m);
@@ -27,6 +28,7 @@ void fuzz_mavlink(const uint8_t* data, size_t size) {
     t += 0.01;
     tracker.pose_at(t);
     tracker.remote_usec(t);
+    tracker.attitude_source();
   };
   for (size_t at = 1; at < size; at += chunk) {
     parser.feed(data + at, std::min(chunk, size - at), handle);

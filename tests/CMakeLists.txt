@@ -55,7 +55,9 @@ add_executable(uav_tests
   test_mavlink_options.cpp
   test_mavlink_receive.cpp
   test_cli_fly.cpp
+  test_ground_tilt.cpp
   ${PROJECT_SOURCE_DIR}/apps/uavision/fly_course.cpp
+  ${PROJECT_SOURCE_DIR}/apps/uavision/fan_orientation.cpp
   ${PROJECT_SOURCE_DIR}/apps/uavision/mavlink_options.cpp
   test_calibration_io.cpp
   test_rectification.cpp

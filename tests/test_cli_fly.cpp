@@ -1,16 +1,24 @@
 // uavision fly: usage errors naming the flag, bad course files, and a run without an
-// autopilot (HEARTBEAT at start, no frame without a pose, outputs written, stops by itself).
+// autopilot (HEARTBEAT at start, no frame without a pose, outputs written, stops by itself),
+// and the fan's layout for a pitched vehicle and a yawed camera mount.
 #include <gtest/gtest.h>
 #include <poll.h>
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
+#include "fan_orientation.hpp"
 #include "fly_course.hpp"
 #include "support/cli_runner.hpp"
+#include "support/mavlink_file.hpp"
+#include "support/test_support.hpp"
 #include "support/udp_loopback.hpp"
 #include "uav/error.hpp"
+#include "uav/mavlink_sink.hpp"
+#include "uav/stereo_detector.hpp"
+#include "uav/synth.hpp"
 
 namespace uav::cli {
 namespace {
@@ -86,22 +94,76 @@ TEST(CliFly, BadCourseFilesNameTheField) {
   }
 }
 
-TEST(CliFly, LevelledFanFrameRemovesPitchButKeepsYaw) {
+TEST(CliFly, LevelledFanFrameRemovesPitchAndFollowsTheMountsYaw) {
   // Body pitched 10 deg nose down and yawed 30 deg; camera looking along body x.
   const double d = M_PI / 180;
+  const Eigen::Vector3d down(0, 0, 1);  // NED
   const Eigen::Matrix3d body = (Eigen::AngleAxisd(30 * d, Eigen::Vector3d::UnitZ()) *
                                 Eigen::AngleAxisd(-10 * d, Eigen::Vector3d::UnitY()))
                                    .toRotationMatrix();
-  const Eigen::Matrix3d cam = body * camera_to_body_rotation(0, 0, 0);
-  const Eigen::Matrix3d level = camera_to_level(cam, body);
+  ObstacleDistanceParams p;
+  orient_fan(p, body * camera_to_body_rotation(0, 0, 0), body, down);
   // The optical axis, levelled, points 10 deg down (y down) and straight ahead in azimuth.
-  const Eigen::Vector3d axis = level * Eigen::Vector3d::UnitZ();
-  EXPECT_NEAR(std::atan2(axis.y(), axis.z()), 10 * d, 1e-9);
-  EXPECT_NEAR(axis.x(), 0, 1e-9);
-  // A camera mounted yawed 90 deg right looks along the fan's +90 deg.
-  const Eigen::Matrix3d side = body * camera_to_body_rotation(0, 0, 90);
-  const Eigen::Vector3d s = camera_to_level(side, body) * Eigen::Vector3d::UnitZ();
-  EXPECT_NEAR(std::atan2(s.x(), s.z()), 0, 1e-9);  // level frame follows the camera's heading
+  const cv::Vec3d axis = p.camera_to_level * cv::Vec3d(0, 0, 1);
+  EXPECT_NEAR(std::atan2(axis[1], axis[2]), 10 * d, 1e-9);
+  EXPECT_NEAR(axis[0], 0, 1e-9);
+  EXPECT_NEAR(p.azimuth_offset_deg, 0, 1e-9);
+  // A camera mounted yawed 90 deg right: the level frame follows the camera's heading and the
+  // fan is turned by +90 deg to the body's front.
+  orient_fan(p, body * camera_to_body_rotation(0, 0, 90), body, down);
+  const cv::Vec3d s = p.camera_to_level * cv::Vec3d(0, 0, 1);
+  EXPECT_NEAR(std::atan2(s[0], s[2]), 0, 1e-9);
+  EXPECT_NEAR(p.azimuth_offset_deg, 90, 1e-6);
+  // Mounted 20 deg left and pitched 30 deg down on a level body: -20 deg.
+  orient_fan(p, camera_to_body_rotation(0, -30, -20), Eigen::Matrix3d::Identity(), down);
+  EXPECT_NEAR(p.azimuth_offset_deg, -20, 1e-6);
+}
+
+TEST(CliFly, BoxAheadOfACameraMountedThirtyDegreesRightShowsAtPlusThirty) {
+  // A box straight ahead of the camera, rendered and matched; the camera is mounted 30 deg
+  // right on a body heading 50 deg (east of north). The message's azimuths are the body's.
+  synth::SynthScene scene;
+  scene.wall_z = std::numeric_limits<double>::infinity();
+  synth::Obstacle box;
+  box.base = Eigen::Vector3d(0, scene.ground_y, 3.0);
+  box.width = 0.5;
+  box.height = 2.0;
+  box.depth = 0.5;
+  box.texture_seed = 5;
+  scene.obstacles.push_back(box);
+  const synth::SynthCamera cam = synth::SynthCamera::make(cv::Size(160, 120), 80, 0.12);
+  const synth::SynthStereo st = synth::render_stereo(scene, cam);
+  StereoObstacleDetector det(testing::fallback_runtime(), synth::rectified_calibration(cam),
+                             StereoParams{});
+  const StereoResult r = det.detect(st.left.image, st.right.image);
+  const double d = M_PI / 180;
+  const Eigen::Matrix3d body =
+      Eigen::AngleAxisd(50 * d, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  ObstacleDistanceParams p;
+  orient_fan(p, body * camera_to_body_rotation(0, 0, 30), body, Eigen::Vector3d(0, 0, 1));
+  const ObstacleDistance od = obstacle_distance_from_stereo(r, det.rig(), det.params(), p);
+  // Read back from the wire (the parser, the payload offsets of common.xml).
+  const std::string file = testing::scratch_dir("fly_yawed_mount") + "/fan.bin";
+  {
+    MavlinkFileSink sink(file);
+    sink.write(MavlinkLink().encode_obstacle_distance(od));
+  }
+  const std::vector<testing::FanMessage> sent = testing::read_fan_messages(file);
+  ASSERT_EQ(sent.size(), 1u);
+  const float offset = sent[0].angle_offset_deg, increment = sent[0].increment_deg;
+  EXPECT_EQ(sent[0].frame, 12);  // MAV_FRAME_BODY_FRD
+  int nearest = -1;
+  for (int i = 0; i < od.elements_in_view; ++i)
+    if (od.distances_cm[i] <= od.max_distance_cm &&
+        (nearest < 0 || od.distances_cm[i] < od.distances_cm[nearest]))
+      nearest = i;
+  ASSERT_GE(nearest, 0) << "the box was not seen";
+  EXPECT_NEAR(od.distances_cm[nearest], 300, 30);
+  const double azimuth = offset + nearest * increment;
+  EXPECT_NEAR(azimuth, 30, 1.5 * increment) << "offset " << offset << " element " << nearest;
+  // The fan spans the camera's view turned by 30 deg: its first element starts right of -hfov/2.
+  const double half_fov = std::atan(cam.size.width / 2.0 / cam.fx) / d;
+  EXPECT_GT(offset, -half_fov + 30 - increment);
 }
 
 TEST(CliFly, WithoutAnAutopilotSendsHeartbeatsAndStopsByItself) {
@@ -130,6 +192,40 @@ TEST(CliFly, WithoutAnAutopilotSendsHeartbeatsAndStopsByItself) {
   EXPECT_TRUE(s["mavlink"]["last_pose_age_ms"].is_null());
   EXPECT_TRUE(std::filesystem::exists(dir + "/o/frames.jsonl"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/o/path.json"));
+}
+
+// Frames at 1.5 a second (under the 2 Hz floor) from directories, with a calibration that has
+// no image size (taken from the first frame): the status line and summary.json warn.
+TEST(CliFly, SlowFansAreWarnedOfAndASizelessCalibrationTakesTheFramesSize) {
+  const std::string dir = testing::scratch_dir("fly_slow_fans");
+  auto r = run_cli("synth --seed 105 --size 160x120 --focal 112 --out " + dir + "/scene");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const cv::FileStorage in(dir + "/scene/calib.yaml", cv::FileStorage::READ);
+  const double fx = in["fx"], cx = in["cx"], cy = in["cy"], b = in["baseline"];
+  ASSERT_GT(fx, 0);
+  std::ofstream(dir + "/calib.yaml") << "%YAML:1.0\nfx: " << fx << "\ncx: " << cx << "\ncy: " << cy
+                                     << "\nbaseline: " << b << "\n";
+  for (const char* side : {"left", "right"}) {
+    std::filesystem::create_directories(dir + "/" + side);
+    for (int i = 0; i < 4; ++i)
+      std::filesystem::copy_file(dir + "/scene/" + side + ".png",
+                                 dir + "/" + side + "/" + std::to_string(i) + ".png");
+  }
+  testing::UdpLoopback rx;
+  ASSERT_GE(rx.fd(), 0);
+  r = run_cli("fly --calib " + dir + "/calib.yaml --left-dir " + dir + "/left --right-dir " + dir +
+              "/right --realtime 1.5 --pose none --matcher sad --mavlink udp:127.0.0.1:" +
+              std::to_string(rx.port()) + " --backend fallback --duration 6 --out " + dir + "/o");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("SLOW FANS"), std::string::npos) << r.output;
+  std::ifstream summary(dir + "/o/summary.json");
+  const auto s = nlohmann::json::parse(summary);
+  EXPECT_EQ(s["processed"], 4);
+  EXPECT_EQ(s["mavlink"]["fan_rate_floor_hz"], 2.0);
+  EXPECT_GE(s["mavlink"]["slow_fan_seconds"].get<int>(), 1);
+  EXPECT_LT(s["mavlink"]["slowest_fan_hz"].get<double>(), 2.0);
+  ASSERT_EQ(s["warnings"].size(), 1u);
+  EXPECT_NE(s["warnings"][0].get<std::string>().find("2 Hz"), std::string::npos);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <octomap/OcTree.h>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,7 @@
 
 #include "support/cli_runner.hpp"
 #include "support/json_files.hpp"
+#include "support/mavlink_file.hpp"
 #include "support/test_support.hpp"
 
 namespace uav {
@@ -112,6 +114,17 @@ TEST_F(CliSequence, RenderedFlightWritesEveryOutputAndPlansAhead) {
   const json path = read_json(out + "/path.json");
   ASSERT_TRUE(path["found"].get<bool>()) << path.dump();
   EXPECT_GE(path["waypoints"].size(), 2u);
+
+  // One fan per frame, stamped with the frame's time in the trajectory (its capture time),
+  // and the ground was searched around the up the poses give.
+  const auto fans = testing::read_fan_messages(out + "/fan.mavlink");
+  ASSERT_EQ(fans.size(), lines.size());
+  for (std::size_t i = 0; i < fans.size(); ++i) {
+    EXPECT_EQ(fans[i].time_usec,
+              std::uint64_t(std::llround(lines[i]["timestamp"].get<double>() * 1e6)))
+        << i;
+    EXPECT_EQ(lines[i]["ground_source"], "pose") << i;
+  }
 }
 
 TEST_F(CliSequence, NoGoalSaysSoInPathJson) {

@@ -3,13 +3,14 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
-
 #include <fstream>
 #include <opencv2/core.hpp>
 
 #include "support/cli_runner.hpp"
 #include "support/json_files.hpp"
+#include "support/mavlink_file.hpp"
 
 namespace uav {
 namespace {
@@ -41,6 +42,42 @@ TEST_F(CliStereo, WritesEveryOutputAndFollowsTheContract) {
   std::string report;
   EXPECT_TRUE(testing::contract_valid(out + "/result.json", "stereo-result.schema.json", report))
       << report;
+}
+
+// time_usec is the capture time: the file name's nanoseconds for a recording named by time,
+// else the wall clock when the pair was read.
+TEST_F(CliStereo, FansAreStampedWithTheCaptureTime) {
+  const std::string out = testing::scratch_dir("cli_stereo_capture_time");
+  const std::uint64_t ns[2] = {1403636579763555584ull, 1403636579813555456ull};
+  for (const char* side : {"left", "right"}) {
+    fs::create_directories(out + "/" + side);
+    for (std::uint64_t t : ns)
+      fs::copy_file(scene_ + "/" + side + ".png",
+                    out + "/" + side + "/" + std::to_string(t) + ".png");
+  }
+  auto r = run_cli("stereo --calib " + scene_ + "/calib.yaml --left-dir " + out +
+                   "/left --right-dir " + out + "/right --backend fallback --matcher sad --out " +
+                   out + "/o --mavlink-file " + out + "/fan.mavlink");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto named = testing::read_fan_messages(out + "/fan.mavlink");
+  ASSERT_EQ(named.size(), 2u);
+  for (int i = 0; i < 2; ++i) EXPECT_EQ(named[i].time_usec, ns[i] / 1000) << i;
+
+  const auto wall = [] {
+    return std::uint64_t(std::chrono::duration_cast<std::chrono::microseconds>(
+                             std::chrono::system_clock::now().time_since_epoch())
+                             .count());
+  };
+  const std::uint64_t before = wall();
+  r = run_cli("stereo --calib " + scene_ + "/calib.yaml --left " + scene_ + "/left.png --right " +
+              scene_ + "/right.png --backend fallback --matcher sad --out " + out +
+              "/p --mavlink-file " + out + "/pair.mavlink");
+  const std::uint64_t after = wall();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto pair = testing::read_fan_messages(out + "/pair.mavlink");
+  ASSERT_EQ(pair.size(), 1u);
+  EXPECT_GE(pair[0].time_usec, before);
+  EXPECT_LE(pair[0].time_usec, after);
 }
 
 // A UAV wider than the view at every band is not a usage error: each band reads blocked,

@@ -122,6 +122,60 @@ TEST(MavlinkParser, DecodesV1AttitudeAndTruncatedV2Payloads) {
   EXPECT_EQ(b->rates[0], 0.0f);
 }
 
+Bytes euler_attitude(std::uint32_t ms, float roll, float pitch, float yaw) {
+  Bytes p;
+  le(p, ms, 4);
+  for (float v : {roll, pitch, yaw, 0.01f, -0.02f, 0.03f}) f32(p, v);
+  return p;
+}
+
+/// Body FRD to NED of aeronautical Euler angles, written out element by element.
+Eigen::Matrix3d dcm(double r, double p, double y) {
+  const double cr = std::cos(r), sr = std::sin(r), cp = std::cos(p), sp = std::sin(p),
+               cy = std::cos(y), sy = std::sin(y);
+  Eigen::Matrix3d m;
+  m << cp * cy, sr * sp * cy - cr * sy, cr * sp * cy + sr * sy,  //
+      cp * sy, sr * sp * sy + cr * cy, cr * sp * sy - sr * cy,   //
+      -sp, sr * cp, cr * cp;
+  return m;
+}
+
+TEST(MavlinkParser, DecodesArduPilotsEulerAttitudeV1AndV2) {
+  // ATTITUDE (30), CRC_EXTRA 39 as published; v1 whole, v2 with the zero yawspeed cut off.
+  const Bytes v1 = v1_frame(30, euler_attitude(4321, 0.25f, -0.5f, 3.0f), 39);
+  Bytes payload = euler_attitude(4330, 0.0f, 0.125f, -1.0f);
+  payload.resize(24);
+  const Bytes v2 = v2_frame(30, payload, 39);
+  MavlinkParser p;
+  Collected c;
+  p.feed(v1.data(), v1.size(), c.handler());
+  p.feed(v2.data(), v2.size(), c.handler());
+  ASSERT_EQ(c.messages.size(), 2u);
+  const auto a = mavlink::decode_attitude(c.messages[0]);
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->time_boot_ms, 4321u);
+  EXPECT_EQ(a->roll, 0.25f);
+  EXPECT_EQ(a->pitch, -0.5f);
+  EXPECT_EQ(a->yaw, 3.0f);
+  EXPECT_EQ(a->rates[0], 0.01f);
+  EXPECT_EQ(a->rates[2], 0.03f);
+  EXPECT_FALSE(mavlink::decode_attitude_quaternion(c.messages[0]));
+  const auto b = mavlink::decode_attitude(c.messages[1]);
+  ASSERT_TRUE(b);
+  EXPECT_EQ(b->pitch, 0.125f);
+  EXPECT_EQ(b->yaw, -1.0f);
+  EXPECT_EQ(b->rates[1], -0.02f);
+  EXPECT_EQ(b->rates[2], 0.0f);  // the truncated field reads zero
+  // A flipped bit is a CRC error, as for the other messages.
+  Bytes bad = v1;
+  bad[9] ^= 0x10;
+  MavlinkParser q;
+  Collected d;
+  q.feed(bad.data(), bad.size(), d.handler());
+  EXPECT_TRUE(d.messages.empty());
+  EXPECT_EQ(q.stats().crc_errors, 1u);
+}
+
 TEST(MavlinkParser, TimesyncSystemTimeOdometryAndSignedFrames) {
   Bytes ts;
   le(ts, std::uint64_t(-5), 8);
@@ -234,6 +288,42 @@ TEST(MavlinkPoseTracker, InterpolatesAtTheCaptureTimeAndReportsAge) {
   t.on_message(parsed(v2_frame(32, local_position(50, 9, 9, 9), 185)), 0.3);
   EXPECT_EQ(t.resets(), 1u);
   EXPECT_FALSE(t.pose_at(0.3));  // no attitude since the restart
+}
+
+Bytes v2_attitude_euler(std::uint32_t ms, float r, float p, float y) {
+  return v2_frame(30, euler_attitude(ms, r, p, y), 39);
+}
+
+TEST(MavlinkPoseTracker, EulerAttitudeUntilAQuaternionArrives) {
+  MavlinkPoseTracker t;
+  EXPECT_EQ(t.attitude_source(), "none");
+  const float roll = 0.2f, pitch = -0.3f, yaw = 2.0f;
+  t.on_message(parsed(v2_frame(32, local_position(1000, 1, 2, -3), 185)), 0.0);
+  t.on_message(parsed(v2_attitude_euler(1000, roll, pitch, yaw)), 0.0);
+  EXPECT_EQ(t.attitude_source(), "euler");
+  const auto e = t.pose_at(0.0);
+  ASSERT_TRUE(e);
+  const Eigen::Matrix3d want = dcm(roll, pitch, yaw);
+  EXPECT_LT((e->body_to_ned.linear() - want).cwiseAbs().maxCoeff(), 1e-6)
+      << e->body_to_ned.linear() << "\nwant\n"
+      << want;
+  // Non-finite angles are ignored.
+  t.on_message(parsed(v2_attitude_euler(1010, NAN, 0, 0)), 0.01);
+  EXPECT_LT((t.pose_at(0.0)->body_to_ned.linear() - want).cwiseAbs().maxCoeff(), 1e-6);
+  // The first ATTITUDE_QUATERNION wins from then on: later Euler samples change nothing.
+  t.on_message(parsed(v2_frame(31, attitude(1020, 1, 0, 0, 0), 246)), 0.02);
+  t.on_message(parsed(v2_attitude_euler(1030, roll, pitch, yaw)), 0.03);
+  EXPECT_EQ(t.attitude_source(), "quaternion");
+  const auto q = t.pose_at(0.03);
+  ASSERT_TRUE(q);
+  EXPECT_LT((q->body_to_ned.linear() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-6);
+  // An autopilot restart (boot time back to zero) starts the choice again.
+  t.on_message(parsed(v2_frame(32, local_position(20, 0, 0, 0), 185)), 0.04);
+  t.on_message(parsed(v2_attitude_euler(20, 0, 0, yaw)), 0.04);
+  EXPECT_EQ(t.resets(), 1u);
+  EXPECT_EQ(t.attitude_source(), "euler");
+  const Eigen::Vector3d fwd = t.pose_at(0.04)->body_to_ned.linear() * Eigen::Vector3d::UnitX();
+  EXPECT_NEAR(std::atan2(fwd.y(), fwd.x()), yaw, 1e-6);
 }
 
 TEST(MavlinkPoseTracker, TimesyncSetsTheOffsetAndRequestsAreAnswered) {

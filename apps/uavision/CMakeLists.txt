@@ -19,6 +19,7 @@ add_executable(uavision_cli
   cmd_fly.cpp
   fly_loop.cpp
   fly_course.cpp
+  fan_orientation.cpp
   fly_sources.cpp
   map_outputs.cpp
   map_flags.cpp

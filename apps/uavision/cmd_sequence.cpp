@@ -19,6 +19,7 @@
 #include "realtime_feed.hpp"
 #include "sequence_inputs.hpp"
 #include "sequence_pipeline.hpp"
+#include "stereo_shared.hpp"
 #include "uav/error.hpp"
 #include "uav/global_map.hpp"
 #include "uav/ground_height.hpp"
@@ -95,7 +96,8 @@ int run(const SequenceArgs& a) {
   mp.up_world = in.up;
   std::unique_ptr<SequencePipeline> pipeline =
       in.mono ? make_mono_pipeline(*rt, a.calib, mp)
-              : make_stereo_pipeline(*rt, a.calib, a.calib_right, sp, mav.get(), a.mavlink);
+              : make_stereo_pipeline(*rt, a.calib, a.calib_right, sp, mav ? &a.mavlink : nullptr,
+                                     in.up);
   const PlannerParams pp = a.map.planner_params(sp.uav_diameter_m, sp.margin_m);
   PathPlanner planner(pp);
 
@@ -124,6 +126,9 @@ int run(const SequenceArgs& a) {
     }
     const auto tf = Clock::now();
     const FrameResult fr = pipeline->process(f, *sensor_to_world, stats);
+    // Stamped with the capture time: the recording's (the trajectory's time base), or the wall
+    // clock for a live camera.
+    if (fr.fan) publish_fan(mav.get(), *fr.fan, f.live ? wall_clock_s() : stamp);
     const Eigen::Vector3d c = fr.camera_to_world.translation();
     const cv::Vec3d start(c.x(), c.y(), c.z());
 

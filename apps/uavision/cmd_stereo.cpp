@@ -73,7 +73,7 @@ int run_sequence(const StereoArgs& a, StereoObstacleDetector& det, const StereoP
     j["frame"] = i;
     j["left"] = lefts[i].filename().string();
     lines << j.dump() << "\n";
-    publish_stereo_fan(mav, a.mavlink, det, r);
+    if (mav) publish_fan(mav, stereo_fan(a.mavlink, det, r), capture_seconds(lefts[i]));
     add_stereo_timing(stats, r.timing);
     if (a.save_images) {
       const std::string d = a.out + "/frames/" + lefts[i].stem().string();
@@ -152,7 +152,7 @@ int run(const StereoArgs& a) {
   } else {
     r = det.detect_from_depth(read_depth_image(a.depth_in));
   }
-  publish_stereo_fan(mav.get(), a.mavlink, det, r);
+  if (mav) publish_fan(mav.get(), stereo_fan(a.mavlink, det, r), capture_seconds(first));
   write_stereo_outputs(a.out, r, p);
   print_summary(r);
   std::cout << "wrote " << a.out << "/{result.json,overlay.png,disparity_color.png,grid.png,...}\n";

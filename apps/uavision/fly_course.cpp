@@ -65,24 +65,6 @@ Eigen::Isometry3d ned_to_synth(const Eigen::Isometry3d& camera_to_ned) {
   return T;
 }
 
-Eigen::Matrix3d camera_to_level(const Eigen::Matrix3d& camera_to_ned,
-                                const Eigen::Matrix3d& body_to_ned) {
-  Eigen::Vector3d f = camera_to_ned.col(2);
-  f.z() = 0;
-  if (f.norm() < 1e-3) {
-    f = body_to_ned.col(0);
-    f.z() = 0;
-  }
-  if (f.norm() < 1e-9) f = Eigen::Vector3d::UnitX();
-  f.normalize();
-  const Eigen::Vector3d down = Eigen::Vector3d::UnitZ();
-  Eigen::Matrix3d level_to_ned;
-  level_to_ned.col(0) = down.cross(f);
-  level_to_ned.col(1) = down;
-  level_to_ned.col(2) = f;
-  return level_to_ned.transpose() * camera_to_ned;
-}
-
 SimCourse read_course(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw Error(ErrorCode::Io, path + ": cannot read the course file");

@@ -30,10 +30,4 @@ Eigen::Matrix3d camera_to_body_rotation(double roll_deg, double pitch_deg, doubl
 /// A pose in NED (camera-to-NED) as the renderer's camera-to-world.
 Eigen::Isometry3d ned_to_synth(const Eigen::Isometry3d& camera_to_ned);
 
-/// The obstacle fan's camera_to_level of a camera at `camera_to_ned`: the rotation into the
-/// level frame whose z is the camera's forward direction projected on the horizontal plane
-/// (body x when the camera looks straight down or up), y is down, x = y cross z.
-Eigen::Matrix3d camera_to_level(const Eigen::Matrix3d& camera_to_ned,
-                                const Eigen::Matrix3d& body_to_ned);
-
 }  // namespace uav::cli

@@ -9,13 +9,16 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "arg_parsing.hpp"
+#include "fan_orientation.hpp"
 #include "fly.hpp"
 #include "fly_course.hpp"
 #include "fly_sources.hpp"
 #include "frame_stats.hpp"
 #include "map_outputs.hpp"
+#include "uav/calibration.hpp"
 #include "uav/error.hpp"
 #include "uav/global_map.hpp"
 #include "uav/image_io.hpp"
@@ -36,6 +39,11 @@ namespace {
 constexpr double kStalePoseS = 0.5;  // an older pose stops map updates for the frame
 constexpr double kStaleFanS = 0.5;   // a fan of an older capture is never sent
 constexpr double kStatusPeriodS = 1.0;
+// The slowest fan rate the autopilot's collision prevention is safe with (README: "Slow
+// fans"): PX4 drops obstacle data 0.5 s after it arrives, so below 2 Hz it flies on gaps and on
+// pictures up to 1 / rate + latency old (the closed loop stopped 0.26-0.33 m from a wall at
+// 1.8 Hz, against 0.9-1.0 m at 4-6 Hz).
+constexpr double kMinFanHz = 2.0;
 
 std::atomic<int> g_stop_signal{0};
 extern "C" void on_stop_signal(int sig) {
@@ -59,13 +67,6 @@ class StopSignals {
   void (*old_int_)(int);
   void (*old_term_)(int);
 };
-
-cv::Matx33d to_cv(const Eigen::Matrix3d& m) {
-  cv::Matx33d r;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) r(i, j) = m(i, j);
-  return r;
-}
 
 Eigen::Isometry3d mount_from(const std::string& text) {
   const cv::Vec3d rpy = parse_vec3("--camera-mount", text);
@@ -165,15 +166,19 @@ int run_fly(const FlyArgs& a) {
       a.goal.empty() ? std::nullopt : std::optional<cv::Vec3d>(parse_vec3("--goal", a.goal));
   const StereoParams sp = a.tuning.params();
   auto rt = a.flags.make_runtime();
-  StereoObstacleDetector det(*rt, in.calib, sp);
+  std::optional<StereoObstacleDetector> det;
   Eigen::Isometry3d rect_to_cam = Eigen::Isometry3d::Identity();
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) rect_to_cam.linear()(i, j) = det.rig().R1(j, i);
-
-  {  // Warm-up before the link opens: OpenCL programs are built on the first frame (seconds).
-    const cv::Mat blank(det.rig().size, CV_8UC1, cv::Scalar(128));
-    det.detect(blank, blank);
-  }
+  // The detector, warmed up (OpenCL programs are built on the first frame: seconds). A
+  // calibration with an image size builds it now, before the link opens; one without takes
+  // the first frame's size (with_image_size), and that frame waits for the warm-up.
+  const auto build_detector = [&](const StereoCalibration& calib) {
+    det.emplace(*rt, calib, sp);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) rect_to_cam.linear()(i, j) = det->rig().R1(j, i);
+    const cv::Mat blank(det->rig().size, CV_8UC1, cv::Scalar(128));
+    det->detect(blank, blank);
+  };
+  if (!in.calib.left.image_size.empty()) build_detector(in.calib);
   ensure_output_dir(a.out);
   const std::string tmp = a.out + "/.frames.jsonl.tmp";
   std::ofstream lines(tmp);
@@ -201,6 +206,9 @@ int run_fly(const FlyArgs& a) {
 
   const PlannerParams pp = a.map.planner_params(sp.uav_diameter_m, sp.margin_m);
   PathPlanner planner(pp);
+  const cv::Vec3d up = in.pose_mode == "file" ? cv::normalize(parse_vec3("--up", a.up))
+                                              : cv::Vec3d(0, 0, -1);  // NED: up = -D
+  const Eigen::Vector3d down(-up[0], -up[1], -up[2]);
   std::optional<FlightMap> flight;  // made at the first fresh pose (the world's up is known then)
   GlobalMap* map = nullptr;
   PlanResult last_plan;
@@ -210,7 +218,8 @@ int run_fly(const FlyArgs& a) {
   std::optional<double> last_pose_age_ms;
   const double t0 = steady_seconds();
   double last_status = -1, last_sync = -1, rss_after_1min = 0;
-  std::size_t window_frames = 0;
+  std::size_t window_frames = 0, window_fans_from = 0, slow_fan_windows = 0;
+  std::optional<double> slowest_fan_hz;
   double window_latency_ms = 0;
   LiveFrame lf;
   while (!g_stop_signal) {
@@ -226,6 +235,7 @@ int run_fly(const FlyArgs& a) {
       continue;
     }
     const SourceFrame& f = lf.frame;
+    if (!det) build_detector(with_image_size(in.calib, f.left.size(), f.name));
     // The pose of the rectified left camera at the capture time.
     std::optional<Eigen::Isometry3d> cam_to_world;
     std::optional<double> pose_age_s;
@@ -247,11 +257,13 @@ int run_fly(const FlyArgs& a) {
     if (!fresh) ++stale_pose_frames;
     if (pose_age_s) last_pose_age_ms = *pose_age_s * 1e3;
 
-    const StereoResult r = det.detect(f.left, f.right);
+    det->set_expected_up(fresh
+                             ? std::optional<cv::Vec3d>(up_in_camera(cam_to_world->linear(), down))
+                             : std::nullopt);
+    const StereoResult r = det->detect(f.left, f.right);
     ObstacleDistanceParams fan_params = a.mavlink.params();
-    if (cam_to_world)
-      fan_params.camera_to_level = to_cv(camera_to_level(cam_to_world->linear(), body_to_world));
-    ObstacleDistance od = obstacle_distance_from_stereo(r, det.rig(), det.params(), fan_params);
+    if (cam_to_world) orient_fan(fan_params, cam_to_world->linear(), body_to_world, down);
+    ObstacleDistance od = obstacle_distance_from_stereo(r, det->rig(), det->params(), fan_params);
     const std::optional<std::uint64_t> remote = tracker.remote_usec(lf.capture_s);
     od.time_usec = remote ? *remote : std::uint64_t(std::llround(lf.capture_s * 1e6));
     const double send_time = steady_seconds();
@@ -272,12 +284,10 @@ int run_fly(const FlyArgs& a) {
       const Eigen::Vector3d c = cam_to_world->translation();
       const cv::Vec3d start(c.x(), c.y(), c.z());
       track.push_back(start);
-      const cv::Vec3d up = in.pose_mode == "file" ? cv::normalize(parse_vec3("--up", a.up))
-                                                  : cv::Vec3d(0, 0, -1);  // NED: up = -D
       if (!flight) flight.emplace(a.map, up);
       flight->observe_ground(
           start, r.ground ? std::optional<double>(r.ground->d) : std::nullopt,
-          stereo_map_params(det.disparity_sigma_px(), det.rig().fx * det.rig().baseline));
+          stereo_map_params(det->disparity_sigma_px(), det->rig().fx * det->rig().baseline));
       map = flight->map();
       if (map) {
         const std::vector<cv::Vec3f> points(r.points.begin(), r.points.end());
@@ -322,9 +332,19 @@ int run_fly(const FlyArgs& a) {
         << ", nearest " << (near ? std::to_string(*near).substr(0, 4) + " m" : std::string("clear"))
         << ", link sent " << c.sent << " err " << c.send_errors << " rx " << c.received << " crc "
         << c.crc_errors;
+      const double fan_hz = (fans_sent - window_fans_from) / std::max(now - last_status, 1e-3);
+      if (conn && last_status >= 0) {
+        slowest_fan_hz = std::min(slowest_fan_hz.value_or(fan_hz), fan_hz);
+        if (fan_hz < kMinFanHz) {
+          ++slow_fan_windows;
+          s << ", SLOW FANS " << fan_hz << " Hz < " << kMinFanHz
+            << " Hz: collision prevention may stop too late";
+        }
+      }
       if (last_status >= 0) std::cerr << s.str() << "\n";
       last_status = now;
       window_frames = 0;
+      window_fans_from = fans_sent;
       window_latency_ms = 0;
     }
   }
@@ -348,10 +368,23 @@ int run_fly(const FlyArgs& a) {
     mav["link"] = conn->describe();
     mav["last_pose_age_ms"] = last_pose_age_ms ? json(*last_pose_age_ms) : json(nullptr);
     mav["time_source"] = tracker.time_source();
+    mav["attitude_source"] = tracker.attitude_source();
     mav["autopilot_restarts"] = tracker.resets();
     mav["obstacle_distance_sent"] = fans_sent;
     mav["obstacle_distance_stale_not_sent"] = fans_stale;
     mav["obstacle_distance_hz"] = fans_sent / std::max(wall, 1e-9);
+    mav["fan_rate_floor_hz"] = kMinFanHz;
+    mav["slow_fan_seconds"] = slow_fan_windows;
+    mav["slowest_fan_hz"] = slowest_fan_hz ? json(*slowest_fan_hz) : json(nullptr);
+  }
+  json warnings = json::array();
+  if (slow_fan_windows > 0) {
+    std::ostringstream w;
+    w << "obstacle fans fell below " << kMinFanHz << " Hz in " << slow_fan_windows
+      << " of the status seconds (slowest " << *slowest_fan_hz
+      << " Hz): the autopilot's collision prevention may stop too late (README: Slow fans)";
+    warnings.push_back(w.str());
+    std::cerr << "fly: warning: " << w.str() << "\n";
   }
   json s{{"command", "fly"},
          {"source", in.source_name},
@@ -373,7 +406,8 @@ int run_fly(const FlyArgs& a) {
          {"map",
           map ? json{{"occupied_cells", map->occupied_cells()}, {"known_cells", map->known_cells()}}
               : json(nullptr)},
-         {"path_found", goal ? json(last_plan.found) : json(nullptr)}};
+         {"path_found", goal ? json(last_plan.found) : json(nullptr)},
+         {"warnings", warnings}};
   write_file(a.out + "/summary.json", s.dump(2) + "\n");
   std::cout << processed << " frames, " << s["fps"].get<double>() << " fps, " << fans_sent
             << " fans sent; wrote " << a.out << "/{frames.jsonl,summary.json,path.json"

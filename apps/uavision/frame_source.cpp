@@ -77,6 +77,7 @@ class CaptureSource : public FrameSource {
     f.index = next_;
     f.name = "frame " + std::to_string(next_);
     split_frame(frame, stereo_, what_, f);
+    f.live = live_;
     if (live_) {
       const auto now = std::chrono::steady_clock::now();
       if (next_ == 0) start_ = now;

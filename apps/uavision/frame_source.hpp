@@ -18,6 +18,9 @@ struct SourceFrame {
   cv::Mat right;                 ///< CV_8UC1; empty for a mono source
   std::optional<double> time_s;  ///< the source's time of the frame, seconds (see the makers)
   std::string name;              ///< the file name, or "frame N" for video and camera frames
+  /// A live source (a camera, a GStreamer pipeline): time_s counts from its first frame and
+  /// the wall clock is the capture time an autopilot can use.
+  bool live = false;
 };
 
 /// A sequence of frames read one at a time. Single-threaded object.

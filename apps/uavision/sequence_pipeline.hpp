@@ -15,6 +15,7 @@
 #include "uav/calibration.hpp"
 #include "uav/mavlink_sink.hpp"
 #include "uav/next_waypoint.hpp"
+#include "uav/obstacle_distance.hpp"
 #include "uav/runtime.hpp"
 
 namespace uav::cli {
@@ -38,6 +39,9 @@ struct FrameResult {
   /// (the next waypoint is then the path's carrot, status "map_only").
   std::optional<std::vector<FreeImageRegion>> free;
   nlohmann::json record;  ///< the frame's result (frames.jsonl line before the sequence fields)
+  /// The frame's obstacle fan, levelled by the pose (stereo with a fan asked for; time_usec
+  /// unset: the caller stamps it with the capture time).
+  std::optional<ObstacleDistance> fan;
 };
 
 /// One pipeline over the frames of a sequence, in order. Single-threaded object.
@@ -53,13 +57,14 @@ class SequencePipeline {
 };
 
 /// The stereo pipeline (StereoObstacleDetector with `params`) on rectified pairs of
-/// `calib` (+ `calib_right` for EuRoC); publishes each frame's obstacle fan through `mav` when
-/// not null. Points are in the rectified left camera frame.
+/// `calib` (+ `calib_right` for EuRoC). Points are in the rectified left camera frame. With
+/// `fan` (the --mavlink* options; null: none) each result carries the frame's obstacle fan,
+/// levelled by the camera's roll and pitch in the world whose up is `up_world` (stereo_fan).
 std::unique_ptr<SequencePipeline> make_stereo_pipeline(Runtime& rt, const std::string& calib,
                                                        const std::string& calib_right,
                                                        const StereoParams& params,
-                                                       MavlinkOutput* mav,
-                                                       const MavlinkOptions& mavlink);
+                                                       const MavlinkOptions* fan,
+                                                       const cv::Vec3d& up_world);
 
 /// The camera of the monocular pipeline (read_camera_intrinsics). Throws Error{InvalidArgument}
 /// naming the file for an equidistant (fisheye) camera: the monocular pipeline undistorts with

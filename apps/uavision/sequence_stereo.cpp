@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "fan_orientation.hpp"
 #include "sequence_pipeline.hpp"
 #include "stereo_shared.hpp"
 #include "uav/calibration.hpp"
@@ -27,8 +28,12 @@ std::vector<FreeImageRegion> free_regions(const StereoResult& r) {
 class StereoPipeline : public SequencePipeline {
  public:
   StereoPipeline(Runtime& rt, const StereoCalibration& calib, const StereoParams& params,
-                 MavlinkOutput* mav, const MavlinkOptions& mavlink)
-      : rt_(rt), calib_(calib), params_(params), mav_(mav), mavlink_(mavlink) {
+                 const MavlinkOptions* fan, const cv::Vec3d& up_world)
+      : rt_(rt),
+        calib_(calib),
+        params_(params),
+        fan_(fan ? std::optional<MavlinkOptions>(*fan) : std::nullopt),
+        down_(-up_world[0], -up_world[1], -up_world[2]) {
     // A calibration without an image size takes the first frame's (with_image_size); one with
     // a size builds the detector now, so that its errors come before any frame.
     if (!calib_.left.image_size.empty()) build(calib_);
@@ -41,15 +46,16 @@ class StereoPipeline : public SequencePipeline {
                   "sequence: stereo frame " + f.name + " has no right image");
     if (!det_) build(with_image_size(calib_, f.left.size(), f.name));
     StereoObstacleDetector& det = *det_;
-    const StereoResult r = det.detect(f.left, f.right);
     FrameResult out;
     out.camera_to_world = sensor_to_world * rect_to_cam_;
+    det.set_expected_up(up_in_camera(out.camera_to_world.linear(), down_));
+    const StereoResult r = det.detect(f.left, f.right);
     out.points.assign(r.points.begin(), r.points.end());
     if (r.ground) out.ground_below_m = r.ground->d;  // never assumed: unset without a plane
     out.depth_noise = DepthNoise{det.disparity_sigma_px(), det.rig().fx * det.rig().baseline};
     out.free = free_regions(r);
     out.record = nlohmann::json::parse(stereo_result_json(r, params_, -1));
-    publish_stereo_fan(mav_, mavlink_, det, r);
+    if (fan_) out.fan = stereo_fan(*fan_, det, r, out.camera_to_world.linear(), down_);
     add_stereo_timing(stats, r.timing);
     return out;
   }
@@ -71,8 +77,8 @@ class StereoPipeline : public SequencePipeline {
   const StereoCalibration calib_;
   const StereoParams params_;
   std::optional<StereoObstacleDetector> det_;  // built at the first frame without a size
-  MavlinkOutput* mav_;
-  MavlinkOptions mavlink_;
+  std::optional<MavlinkOptions> fan_;
+  Eigen::Vector3d down_;  // the world's down
   Eigen::Isometry3d rect_to_cam_ = Eigen::Isometry3d::Identity();
   cv::Matx33d K_;
 };
@@ -82,10 +88,10 @@ class StereoPipeline : public SequencePipeline {
 std::unique_ptr<SequencePipeline> make_stereo_pipeline(Runtime& rt, const std::string& calib,
                                                        const std::string& calib_right,
                                                        const StereoParams& params,
-                                                       MavlinkOutput* mav,
-                                                       const MavlinkOptions& mavlink) {
+                                                       const MavlinkOptions* fan,
+                                                       const cv::Vec3d& up_world) {
   return std::make_unique<StereoPipeline>(rt, read_stereo_calibration(calib, calib_right), params,
-                                          mav, mavlink);
+                                          fan, up_world);
 }
 
 }  // namespace uav::cli

@@ -8,6 +8,8 @@
 #include <cstdint>
 
 #include "arg_parsing.hpp"
+#include "fan_orientation.hpp"
+#include "frame_source.hpp"
 #include "uav/error.hpp"
 
 namespace uav::cli {
@@ -120,14 +122,27 @@ std::vector<fs::path> image_files(const std::string& dir, const char* flag) {
   return out;
 }
 
-void publish_stereo_fan(MavlinkOutput* out, const MavlinkOptions& options,
-                        const StereoObstacleDetector& det, const StereoResult& r) {
+ObstacleDistance stereo_fan(const MavlinkOptions& options, const StereoObstacleDetector& det,
+                            const StereoResult& r,
+                            const std::optional<Eigen::Matrix3d>& camera_to_world,
+                            const Eigen::Vector3d& down_world) {
+  ObstacleDistanceParams p = options.params();
+  if (camera_to_world) orient_fan(p, *camera_to_world, *camera_to_world, down_world);
+  return obstacle_distance_from_stereo(r, det.rig(), det.params(), p);
+}
+
+double wall_clock_s() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+double capture_seconds(const std::filesystem::path& file) {
+  return name_seconds(file).value_or(wall_clock_s());
+}
+
+void publish_fan(MavlinkOutput* out, ObstacleDistance od, double capture_s) {
   if (!out) return;
-  ObstacleDistance od = obstacle_distance_from_stereo(r, det.rig(), det.params(), options.params());
-  const double now =
-      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-  od.time_usec = std::uint64_t(now * 1e6);
-  out->publish(od, now);
+  od.time_usec = to_usec(capture_s);
+  out->publish(od, wall_clock_s());
 }
 
 void add_stereo_timing(FrameStats& stats, const StereoTiming& t) {

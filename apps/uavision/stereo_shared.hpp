@@ -1,6 +1,8 @@
 // Helpers shared by the subcommands that run the stereo pipeline over frames (stereo, sequence).
 #pragma once
+#include <Eigen/Geometry>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,7 +18,7 @@ class App;
 namespace uav::cli {
 
 /// The stereo pipeline's tuning flags, one group for every subcommand that runs it (stereo,
-/// sequence): matcher and its knobs, disparity range, bands, vehicle size, ground.
+/// sequence, fly): matcher and its knobs, disparity range, bands, vehicle size, ground.
 struct StereoFlags {
   std::string bands = "2.0,4.5", prefilter_cap = "31", lr_check, matcher = "sgm";
   std::string speckle = "off";
@@ -37,10 +39,26 @@ std::vector<std::filesystem::path> image_files(const std::string& dir, const cha
 /// Adds one frame's per-stage stereo times to `stats` (the summary.json latency stages).
 void add_stereo_timing(FrameStats& stats, const StereoTiming& t);
 
-/// Publishes the frame's obstacle fan (MAVLink OBSTACLE_DISTANCE: obstacle_distance_from_stereo
-/// of the result with the detector's rig and parameters) through `out`, stamped with the wall
-/// clock; does nothing when `out` is null.
-void publish_stereo_fan(MavlinkOutput* out, const MavlinkOptions& options,
-                        const StereoObstacleDetector& det, const StereoResult& r);
+/// The frame's obstacle fan (MAVLink OBSTACLE_DISTANCE: obstacle_distance_from_stereo of the
+/// result with the detector's rig and parameters and the options' band and range). When
+/// `camera_to_world` (the rectified left camera's rotation into a world whose unit down is
+/// `down_world`) is given, the fan is levelled by the camera's roll and pitch (orient_fan with
+/// the camera as the body: azimuths relative to its heading). time_usec is left 0.
+ObstacleDistance stereo_fan(const MavlinkOptions& options, const StereoObstacleDetector& det,
+                            const StereoResult& r,
+                            const std::optional<Eigen::Matrix3d>& camera_to_world = std::nullopt,
+                            const Eigen::Vector3d& down_world = Eigen::Vector3d(0, 0, -1));
+
+/// Publishes `od` through `out` with time_usec = `capture_s` (seconds: the frame's capture
+/// time, see capture_seconds); HEARTBEATs are paced by the wall clock. Nothing when `out` is
+/// null.
+void publish_fan(MavlinkOutput* out, ObstacleDistance od, double capture_s);
+
+/// Wall clock, seconds since the Unix epoch.
+double wall_clock_s();
+
+/// Capture time of a recorded frame file: its name read as nanoseconds (the ASL layout) when
+/// it is one, else the wall clock now (the time it was read).
+double capture_seconds(const std::filesystem::path& file);
 
 }  // namespace uav::cli

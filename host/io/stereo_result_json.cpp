@@ -1,4 +1,6 @@
 // StereoResult -> JSON, following ../shared/contracts/stereo-result.schema.json.
+#include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "uav/stereo_output.hpp"
@@ -43,9 +45,15 @@ std::string stereo_result_json(const StereoResult& r, const StereoParams& p, int
         {"normal", {r.ground->normal[0], r.ground->normal[1], r.ground->normal[2]}},
         {"d", r.ground->d},
         {"inliers", r.ground->inliers},
-        {"camera_height_m", r.ground->d}};
+        {"camera_height_m", r.ground->d},
+        // Angle between the plane's normal and the camera's -y (the camera's tilt to it).
+        {"tilt_deg",
+         std::acos(std::clamp(-r.ground->normal[1] / cv::norm(r.ground->normal), -1.0, 1.0)) * 180 /
+             CV_PI},
+        {"source", r.ground_source}};
   else
     j["ground_plane"] = nullptr;
+  j["ground_source"] = r.ground_source.empty() ? json(nullptr) : json(r.ground_source);
   j["uav"] = {{"diameter_m", p.uav_diameter_m}, {"margin_m", p.margin_m}};
   j["bands"] = json::array();
   for (const auto& b : r.bands) {

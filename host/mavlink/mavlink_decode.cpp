@@ -46,6 +46,18 @@ std::optional<Heartbeat> decode_heartbeat(const Message& m) {
   return h;
 }
 
+std::optional<Attitude> decode_attitude(const Message& m) {
+  if (m.msgid != kMsgIdAttitude) return std::nullopt;
+  const Reader r(m);
+  Attitude a;
+  a.time_boot_ms = r.u32(0);
+  a.roll = r.f32(4);
+  a.pitch = r.f32(8);
+  a.yaw = r.f32(12);
+  for (int i = 0; i < 3; ++i) a.rates[i] = r.f32(16 + 4 * std::size_t(i));
+  return a;
+}
+
 std::optional<AttitudeQuaternion> decode_attitude_quaternion(const Message& m) {
   if (m.msgid != kMsgIdAttitudeQuaternion) return std::nullopt;
   const Reader r(m);

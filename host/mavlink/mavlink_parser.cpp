@@ -12,6 +12,9 @@ namespace mavlink {
 static_assert(crc_extra("SYSTEM_TIME", kSystemTimeBaseFields, std::size(kSystemTimeBaseFields)) ==
                   kCrcExtraSystemTime,
               "SYSTEM_TIME CRC_EXTRA from its definition");
+static_assert(crc_extra("ATTITUDE", kAttitudeBaseFields, std::size(kAttitudeBaseFields)) ==
+                  kCrcExtraAttitude,
+              "ATTITUDE CRC_EXTRA from its definition");
 static_assert(crc_extra("ATTITUDE_QUATERNION", kAttitudeQuaternionBaseFields,
                         std::size(kAttitudeQuaternionBaseFields)) == kCrcExtraAttitudeQuaternion,
               "ATTITUDE_QUATERNION CRC_EXTRA from its definition");
@@ -29,6 +32,7 @@ const MessageInfo* message_info(std::uint32_t msgid) {
   static constexpr MessageInfo kKnown[] = {
       {kMsgIdHeartbeat, kCrcExtraHeartbeat, kHeartbeatLength},
       {kMsgIdSystemTime, kCrcExtraSystemTime, 12},
+      {kMsgIdAttitude, kCrcExtraAttitude, 28},
       {kMsgIdAttitudeQuaternion, kCrcExtraAttitudeQuaternion, 48},
       {kMsgIdLocalPositionNed, kCrcExtraLocalPositionNed, 28},
       {kMsgIdTimesync, kCrcExtraTimesync, kTimesyncLength},

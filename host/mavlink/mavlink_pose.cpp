@@ -25,6 +25,13 @@ bool finite3(float x, float y, float z) {
   return std::isfinite(x) && std::isfinite(y) && std::isfinite(z);
 }
 
+/// Body FRD to NED of the aeronautical Euler angles: Rz(yaw) Ry(pitch) Rx(roll).
+Eigen::Quaterniond euler_zyx(double roll, double pitch, double yaw) {
+  return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+         Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX());
+}
+
 }  // namespace
 
 void MavlinkPoseTracker::trim(std::deque<Sample>& d) const {
@@ -37,6 +44,7 @@ void MavlinkPoseTracker::stamped(double remote_s, double arrival_s) {
     attitudes_.clear();
     arrivals_.clear();
     sync_offset_s_.reset();
+    attitude_from_ = AttitudeFrom::None;
     newest_remote_s_ = -1e300;
     ++resets_;
   }
@@ -55,10 +63,23 @@ std::optional<mavlink::Timesync> MavlinkPoseTracker::on_message(const mavlink::M
     d.insert(at, s);
     trim(d);
   };
+  // The quaternion messages replace Euler samples for good (see the header).
+  auto quaternion_attitude = [this] {
+    if (attitude_from_ == AttitudeFrom::Euler) attitudes_.clear();
+    attitude_from_ = AttitudeFrom::Quaternion;
+  };
   if (auto a = mavlink::decode_attitude_quaternion(m)) {
     const double t = a->time_boot_ms * 1e-3;
     stamped(t, arrival_s);
+    quaternion_attitude();
     insert(attitudes_, {t, Eigen::Vector3d::Zero(), quat(a->q)});
+  } else if (auto e = mavlink::decode_attitude(m)) {
+    if (!finite3(e->roll, e->pitch, e->yaw)) return std::nullopt;
+    const double t = e->time_boot_ms * 1e-3;
+    stamped(t, arrival_s);
+    if (attitude_from_ == AttitudeFrom::Quaternion) return std::nullopt;
+    attitude_from_ = AttitudeFrom::Euler;
+    insert(attitudes_, {t, Eigen::Vector3d::Zero(), euler_zyx(e->roll, e->pitch, e->yaw)});
   } else if (auto p = mavlink::decode_local_position_ned(m)) {
     if (!finite3(p->x, p->y, p->z)) return std::nullopt;
     const double t = p->time_boot_ms * 1e-3;
@@ -70,6 +91,7 @@ std::optional<mavlink::Timesync> MavlinkPoseTracker::on_message(const mavlink::M
     const double t = o->time_usec * 1e-6;
     stamped(t, arrival_s);
     insert(positions_, {t, Eigen::Vector3d(o->x, o->y, o->z), Eigen::Quaterniond::Identity()});
+    quaternion_attitude();
     insert(attitudes_, {t, Eigen::Vector3d::Zero(), quat(o->q)});
   } else if (auto ts = mavlink::decode_timesync(m)) {
     const double local_ns = arrival_s * 1e9;
@@ -163,6 +185,13 @@ std::optional<std::uint64_t> MavlinkPoseTracker::remote_usec(double local_s) con
 std::string MavlinkPoseTracker::time_source() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return sync_offset_s_ ? "timesync" : arrivals_.empty() ? "none" : "arrival";
+}
+
+std::string MavlinkPoseTracker::attitude_source() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return attitude_from_ == AttitudeFrom::Quaternion ? "quaternion"
+         : attitude_from_ == AttitudeFrom::Euler    ? "euler"
+                                                    : "none";
 }
 
 std::uint64_t MavlinkPoseTracker::resets() const {

@@ -37,6 +37,7 @@ void check_params(const char* op, const ObstacleDistanceParams& p) {
   if (!(p.increment_deg >= 0))
     bad(op, "increment_deg = " + num(p.increment_deg) + " must be >= 0 (0 = automatic)");
   if (p.min_points < 1) bad(op, "min_points = " + num(p.min_points) + " must be >= 1");
+  if (!std::isfinite(p.azimuth_offset_deg)) bad(op, "azimuth_offset_deg must be finite");
   const cv::Matx33d& r = p.camera_to_level;
   const cv::Matx33d should_be_eye = r.t() * r;
   double err = std::abs(cv::determinant(r) - 1.0);
@@ -69,6 +70,7 @@ FanLayout fan_layout(const char* op, double left_deg, double right_deg,
                 num(72 * p.increment_deg) + " deg, less than the field of view of " + num(fov) +
                 " deg");
   f.in_view = static_cast<int>(elements);
+  f.azimuth_offset_deg = p.azimuth_offset_deg;
   return f;
 }
 
@@ -114,7 +116,12 @@ void SectorAccumulator::add_level_point(double x, double y, double z) {
 ObstacleDistance SectorAccumulator::finish() const {
   ObstacleDistance od;
   od.increment_deg = static_cast<float>(fan_.increment_deg);
-  od.angle_offset_deg = static_cast<float>(fan_.first_edge_deg + fan_.increment_deg / 2);
+  // The centre of element 0 relative to the vehicle's front, wrapped into (-180, 180].
+  double offset =
+      std::fmod(fan_.first_edge_deg + fan_.increment_deg / 2 + fan_.azimuth_offset_deg, 360.0);
+  if (offset > 180) offset -= 360;
+  if (offset <= -180) offset += 360;
+  od.angle_offset_deg = static_cast<float>(offset);
   od.min_distance_cm = min_cm_;
   od.max_distance_cm = max_cm_;
   od.elements_in_view = fan_.in_view;

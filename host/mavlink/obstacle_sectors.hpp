@@ -13,6 +13,7 @@ struct FanLayout {
   double first_edge_deg = 0;
   double increment_deg = 1;
   int in_view = 0;
+  double azimuth_offset_deg = 0;  ///< added to the reported angle_offset only
 };
 
 /// The fan for a view spanning [left_deg, right_deg] of azimuth with the params' increment

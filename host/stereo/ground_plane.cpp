@@ -16,24 +16,29 @@ struct Plane {
   double d;
 };
 
-std::optional<Plane> plane_through(const cv::Vec3d& a, const cv::Vec3d& b, const cv::Vec3d& c) {
+/// The plane through three points, its normal on the side of `up`.
+std::optional<Plane> plane_through(const cv::Vec3d& a, const cv::Vec3d& b, const cv::Vec3d& c,
+                                   const cv::Vec3d& up) {
   cv::Vec3d n = (b - a).cross(c - a);
   const double len = cv::norm(n);
   if (len < 1e-9) return std::nullopt;
   n /= len;
-  if (n[1] > 0) n = -n;  // point up (-y)
+  if (n.dot(up) < 0) n = -n;
   return Plane{n, -n.dot(a)};
 }
 
-bool plausible_ground(const Plane& p) {
-  constexpr double kCosMaxTilt = 0.819;         // cos(35 deg)
-  return -p.n[1] >= kCosMaxTilt && p.d > 0.05;  // level-ish and below the camera
+/// Within the search's tilt of its up direction, and below the camera.
+bool plausible_ground(const Plane& p, const cv::Vec3d& up, double cos_max_tilt) {
+  return p.n.dot(up) >= cos_max_tilt && p.d > 0.05;
 }
 
 }  // namespace
 
 std::optional<GroundPlane> fit_ground_plane(const cv::Mat& depth, const Pinhole& cam,
-                                            double tolerance_m, int step) {
+                                            double tolerance_m, int step,
+                                            const GroundSearch& search) {
+  const cv::Vec3d up = cv::normalize(search.up);
+  const double cos_max_tilt = std::cos(search.max_tilt_deg * CV_PI / 180);
   std::vector<cv::Vec3d> pts;
   for (int v = 0; v < depth.rows; v += step) {
     const float* row = depth.ptr<float>(v);
@@ -70,8 +75,9 @@ std::optional<GroundPlane> fit_ground_plane(const cv::Mat& depth, const Pinhole&
   };
   for (int it = 0; it < iterations; ++it) {
     const int n = int(pts.size());
-    auto p = plane_through(pts[rng.uniform(0, n)], pts[rng.uniform(0, n)], pts[rng.uniform(0, n)]);
-    if (!p || !plausible_ground(*p)) continue;
+    auto p =
+        plane_through(pts[rng.uniform(0, n)], pts[rng.uniform(0, n)], pts[rng.uniform(0, n)], up);
+    if (!p || !plausible_ground(*p, up, cos_max_tilt)) continue;
     double score = 0;
     const int c = inliers_of(*p, nullptr, &score);
     if (score > best_score) {
@@ -94,9 +100,9 @@ std::optional<GroundPlane> fit_ground_plane(const cv::Mat& depth, const Pinhole&
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
   Eigen::Vector3d n = es.eigenvectors().col(0).normalized();
-  if (n.y() > 0) n = -n;
+  if (n.dot(Eigen::Vector3d(up[0], up[1], up[2])) < 0) n = -n;
   Plane refined{cv::Vec3d(n.x(), n.y(), n.z()), -n.dot(mean)};
-  if (!plausible_ground(refined)) refined = *best;
+  if (!plausible_ground(refined, up, cos_max_tilt)) refined = *best;
   GroundPlane g;
   g.normal = refined.n;
   g.d = refined.d;

@@ -13,17 +13,23 @@ struct Pinhole {
   cv::Vec3d ray(double u, double v) const { return {(u - cx) / fx, (v - cy) / fy, 1.0}; }
 };
 
+/// Where the ground's normal is looked for: within max_tilt_deg of `up` (unit, camera frame).
+struct GroundSearch {
+  cv::Vec3d up{0, -1, 0};
+  double max_tilt_deg = 60;
+};
+
 /// Fits n.X + d = 0 to the depth map's points nearer than 8 m (every `step`-th pixel) with
-/// RANSAC, accepting only planes below the camera whose normal is within 35 degrees of "up"
-/// (-y), scored by their inliers less twice the points clearly below them (more than three
-/// tolerances: the ground has next to nothing under it, while a level face above it, such as
-/// a box's top, has the ground itself), each point weighted by z^2 (the ground area its pixel
-/// covers: a band across a large near face is many pixels but little area), then refits to
-/// the inliers by least squares. nullopt when
-/// fewer than 5 % of the sampled valid points (or fewer than 50) support any such plane.
-/// Deterministic (fixed seed).
+/// RANSAC, accepting only planes below the camera whose normal is within search.max_tilt_deg
+/// of search.up (default: 60 degrees of the camera's -y), scored by their inliers less twice the
+/// points clearly below them (more than three tolerances: the ground has next to nothing under it,
+/// while a level face above it, such as a box's top, has the ground itself), each point weighted by
+/// z^2 (the ground area its pixel covers: a band across a large near face is many pixels but little
+/// area), then refits to the inliers by least squares. nullopt when fewer than 5 % of the sampled
+/// valid points (or fewer than 50) support any such plane. Deterministic (fixed seed).
 std::optional<GroundPlane> fit_ground_plane(const cv::Mat& depth, const Pinhole& cam,
-                                            double tolerance_m, int step = 4);
+                                            double tolerance_m, int step = 4,
+                                            const GroundSearch& search = {});
 
 /// Height tolerance at depth z: points within it of the plane are ground (noise grows with z).
 inline double ground_tolerance_at(double tolerance_m, double z) {

@@ -318,7 +318,15 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms) {
   cv::Mat obstacle_depth = r.depth;
   r.ground_mask = cv::Mat::zeros(r.depth.size(), CV_8UC1);
   if (params_.remove_ground) {
-    r.ground = stereo::fit_ground_plane(r.depth, cam, params_.ground_tolerance_m);
+    stereo::GroundSearch search;
+    search.max_tilt_deg = kSearchGroundTiltDeg;
+    r.ground_source = "search";
+    if (expected_up_ && cv::norm(*expected_up_) > 1e-9) {
+      search.up = *expected_up_;
+      search.max_tilt_deg = kPoseGroundToleranceDeg;
+      r.ground_source = "pose";
+    }
+    r.ground = stereo::fit_ground_plane(r.depth, cam, params_.ground_tolerance_m, 4, search);
     if (r.ground) {
       r.ground_mask = stereo::ground_mask(r.depth, cam, *r.ground, params_.ground_tolerance_m);
       stereo::reclaim_vertical_faces(r.depth, r.ground_mask);

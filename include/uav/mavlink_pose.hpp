@@ -32,8 +32,12 @@ struct VehiclePose {
 ///
 /// Pose: LOCAL_POSITION_NED and ATTITUDE_QUATERNION (time_boot_ms), or ODOMETRY (time_usec;
 /// frame_id MAV_FRAME_LOCAL_NED or MAV_FRAME_LOCAL_FRD, other frames ignored), kept for the
-/// last 3 s of remote time; pose_at() interpolates position linearly and attitude by slerp
-/// between the samples around the asked time, and holds the newest sample beyond them.
+/// last 3 s of remote time. The Euler ATTITUDE message (what ArduPilot streams by default) is
+/// the attitude until the first ATTITUDE_QUATERNION or ODOMETRY arrives; from then on it is
+/// ignored (the quaternion has no gimbal-lock ambiguity) and its samples are dropped, until an
+/// autopilot restart starts the choice again. Non-finite positions and angles are ignored;
+/// pose_at() interpolates position linearly and attitude by slerp between the samples around the
+/// asked time, and holds the newest sample beyond them.
 class MavlinkPoseTracker {
  public:
   /// Feeds one message that arrived at `arrival_s` (steady_seconds()). Returns the TIMESYNC
@@ -50,6 +54,9 @@ class MavlinkPoseTracker {
   std::optional<std::uint64_t> remote_usec(double local_s) const;
   /// "timesync", "arrival" or "none".
   std::string time_source() const;
+  /// Where the attitude comes from: "quaternion" (ATTITUDE_QUATERNION or ODOMETRY), "euler"
+  /// (ATTITUDE) or "none".
+  std::string attitude_source() const;
   std::uint64_t resets() const;
 
  private:
@@ -70,6 +77,7 @@ class MavlinkPoseTracker {
   double last_request_s_ = -1;
   double newest_remote_s_ = -1e300;
   std::uint64_t resets_ = 0;
+  enum class AttitudeFrom { None, Euler, Quaternion } attitude_from_ = AttitudeFrom::None;
 };
 
 }  // namespace uav

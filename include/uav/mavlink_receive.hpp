@@ -12,6 +12,9 @@
 //
 // Definitions (github.com/mavlink/mavlink message_definitions/v1.0, common.xml unless noted),
 // base fields in wire order (largest type first, stable), extensions after "|":
+//   ATTITUDE 30, CRC_EXTRA 39: time_boot_ms u32 (ms), roll pitch yaw float (rad, body FRD to
+//     local NED as R = Rz(yaw) Ry(pitch) Rx(roll), the aeronautical ZYX order), rollspeed
+//     pitchspeed yawspeed float (rad/s). Length 28. (ArduPilot's SR*_EXTRA1 stream.)
 //   ATTITUDE_QUATERNION 31, CRC_EXTRA 246: time_boot_ms u32 (ms), q1 q2 q3 q4 float (w x y z,
 //     body FRD to local NED), rollspeed pitchspeed yawspeed float (rad/s) | repr_offset_q
 //     float[4]. Length 32 (48).
@@ -46,11 +49,13 @@ constexpr std::uint8_t kIflagSigned = 0x01;
 constexpr std::size_t kSignatureLength = 13;
 
 constexpr std::uint32_t kMsgIdSystemTime = 2;
+constexpr std::uint32_t kMsgIdAttitude = 30;
 constexpr std::uint32_t kMsgIdAttitudeQuaternion = 31;
 constexpr std::uint32_t kMsgIdLocalPositionNed = 32;
 constexpr std::uint32_t kMsgIdTimesync = 111;
 constexpr std::uint32_t kMsgIdOdometry = 331;
 constexpr std::uint8_t kCrcExtraSystemTime = 137;
+constexpr std::uint8_t kCrcExtraAttitude = 39;
 constexpr std::uint8_t kCrcExtraAttitudeQuaternion = 246;
 constexpr std::uint8_t kCrcExtraLocalPositionNed = 185;
 constexpr std::uint8_t kCrcExtraTimesync = 34;
@@ -59,6 +64,11 @@ constexpr std::size_t kTimesyncLength = 18;
 
 inline constexpr FieldDef kSystemTimeBaseFields[] = {{"uint64_t", "time_unix_usec", 0},
                                                      {"uint32_t", "time_boot_ms", 0}};
+inline constexpr FieldDef kAttitudeBaseFields[] = {
+    {"uint32_t", "time_boot_ms", 0}, {"float", "roll", 0},
+    {"float", "pitch", 0},           {"float", "yaw", 0},
+    {"float", "rollspeed", 0},       {"float", "pitchspeed", 0},
+    {"float", "yawspeed", 0}};
 inline constexpr FieldDef kAttitudeQuaternionBaseFields[] = {{"uint32_t", "time_boot_ms", 0},
                                                              {"float", "q1", 0},
                                                              {"float", "q2", 0},
@@ -109,6 +119,11 @@ struct Message {
   std::array<std::uint8_t, 255> payload{};
 };
 
+struct Attitude {
+  std::uint32_t time_boot_ms = 0;
+  float roll = 0, pitch = 0, yaw = 0;  ///< radians, ZYX (see the table above)
+  float rates[3] = {0, 0, 0};          ///< rollspeed pitchspeed yawspeed, rad/s
+};
 struct AttitudeQuaternion {
   std::uint32_t time_boot_ms = 0;
   float q[4] = {1, 0, 0, 0};  ///< w x y z, body FRD to local NED
@@ -136,6 +151,7 @@ struct SystemTime {
 
 /// Decoders: nullopt when `m` is another message.
 std::optional<Heartbeat> decode_heartbeat(const Message& m);
+std::optional<Attitude> decode_attitude(const Message& m);
 std::optional<AttitudeQuaternion> decode_attitude_quaternion(const Message& m);
 std::optional<LocalPositionNed> decode_local_position_ned(const Message& m);
 std::optional<Odometry> decode_odometry(const Message& m);

@@ -21,10 +21,14 @@ struct ObstacleDistanceParams {
   double increment_deg = 0;
   /// Rotation from the camera frame (x right, y down, z forward) into a level frame with the
   /// same axis convention: X_level = R X_camera, with the vehicle's roll and pitch (and the
-  /// camera's mounting tilt) removed but not the vehicle's yaw, so that azimuths stay relative
-  /// to the vehicle's front as MAV_FRAME_BODY_FRD wants (a camera mounted yawed on the
-  /// vehicle includes that mounting yaw here).
+  /// camera's mounting tilt) removed, z_level the camera's heading (its optical axis projected
+  /// on the horizontal plane). Azimuths are measured in this frame, so the fan's layout
+  /// follows the camera's view.
   cv::Matx33d camera_to_level = cv::Matx33d::eye();
+  /// Heading of z_level relative to the vehicle's front, degrees, positive clockwise seen from
+  /// above (a camera mounted yawed 30 deg right: +30). Added to the fan's angle_offset, so that
+  /// the message's azimuths are relative to the vehicle's front as MAV_FRAME_BODY_FRD wants.
+  double azimuth_offset_deg = 0;
   /// When set, ground points (height above this plane below ground_margin_m) are dropped.
   /// `normal` need not be unit length here; the camera's side of the plane counts as up:
   /// h = s (n . X + d) / |n| with s = sign(d) (s = 1 when d = 0).
@@ -45,8 +49,9 @@ struct ObstacleDistanceParams {
 /// A horizontal fan of distances, laid out as MAVLink OBSTACLE_DISTANCE (common.xml, id 330).
 ///
 /// Element i covers the azimuth interval centred on angle_offset_deg + i * increment_deg
-/// (0 = straight ahead, positive clockwise seen from above, i.e. towards +x / right, the
-/// MAV_FRAME_BODY_FRD yaw sense), width increment_deg. Values, centimetres:
+/// (0 = the vehicle's front, positive clockwise seen from above, i.e. towards +x / right, the
+/// MAV_FRAME_BODY_FRD yaw sense; angle_offset_deg in (-180, 180]), width increment_deg.
+/// Values, centimetres:
 ///   * UINT16_MAX (kUnknown): the element is outside the camera's view;
 ///   * max_distance_cm + 1: inside the view, nothing closer than max_distance_cm;
 ///   * else the horizontal (level-plane) range to the obstacle, in [min_distance_cm,
@@ -89,7 +94,8 @@ struct ObstacleDistance {
 /// columns by default: c0 = 0, c1 = W), from the left edge of pixel column c0,
 /// atan((c0 - 0.5 - cx) / fx), to the right edge of column c1-1, atan((c1 - 0.5 - cx) / fx):
 /// the field of view fov is their difference and angle_offset = left edge + increment / 2
-/// (= -fov/2 + increment/2 when cx is centred). Elements that overlap the view are "in view"
+/// (= -fov/2 + increment/2 when cx is centred) + p.azimuth_offset_deg, wrapped into
+/// (-180, 180]. Elements that overlap the view are "in view"
 /// (never UINT16_MAX; max + 1 where nothing is seen, even where depth is invalid); the others
 /// are UINT16_MAX. Points outside the in-view elements are ignored.
 ///
@@ -110,7 +116,8 @@ ObstacleDistance obstacle_distance_from_depth(const cv::Mat& depth, double fx, d
 /// Throws Error{InvalidArgument} naming the argument when horizontal_fov_deg is not in
 /// (0, 360], height_band_m <= 0, min_distance_m <= 0 or >= max_distance_m, max_distance_m
 /// above 655 m (max + 1 cm must fit below UINT16_MAX), increment_deg < 0 or 72 elements of
-/// it do not cover the field of view, min_points < 1, or camera_to_level is not a rotation.
+/// it do not cover the field of view, min_points < 1, camera_to_level is not a rotation, or
+/// azimuth_offset_deg is not finite.
 ObstacleDistance obstacle_distance_from_points(const std::vector<cv::Point3f>& points_camera,
                                                double horizontal_fov_deg,
                                                const ObstacleDistanceParams& p);

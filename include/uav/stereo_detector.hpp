@@ -170,6 +170,10 @@ struct StereoResult {
   double valid_fraction = 0;
   int sift_points = 0;  ///< matched SIFT support points (Sift / Hybrid matchers)
   std::optional<GroundPlane> ground;
+  /// How the ground was looked for (remove_ground): "pose" (normal within 20 degrees of the
+  /// up direction the pose gives, StereoObstacleDetector::set_expected_up) or "search" (within
+  /// 60 degrees of the camera's -y); empty when remove_ground is off.
+  std::string ground_source;
   std::vector<BandResult> bands;
   GridSummary grid;
   cv::Mat rectified_left, rectified_right;  ///< CV_8UC1 (empty when disparity/depth given)
@@ -210,6 +214,15 @@ class StereoObstacleDetector {
   double max_map_range(double max_sigma_m) const;
   const StereoParams& params() const { return params_; }
 
+  /// The world's up direction in the rectified left camera frame (any length), from the pose
+  /// of the frames detected next; nullopt: unknown. With it the ground fit accepts normals
+  /// within kPoseGroundToleranceDeg of it (the ground's own slope and the attitude's error),
+  /// so a camera pitched down far keeps ground removal and a wall is never taken for ground;
+  /// without it, normals within kSearchGroundTiltDeg of the camera's -y.
+  void set_expected_up(const std::optional<cv::Vec3d>& up_camera) { expected_up_ = up_camera; }
+  static constexpr double kPoseGroundToleranceDeg = 20;
+  static constexpr double kSearchGroundTiltDeg = 60;
+
  private:
   void finish(StereoResult& r, double t_start_ms);
 
@@ -217,6 +230,7 @@ class StereoObstacleDetector {
   StereoCalibration calib_;
   RectifiedStereo rig_;
   StereoParams params_;
+  std::optional<cv::Vec3d> expected_up_;
 };
 
 }  // namespace uav

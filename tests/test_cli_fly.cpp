@@ -6,7 +6,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "fan_orientation.hpp"
@@ -123,7 +122,7 @@ TEST(CliFly, BoxAheadOfACameraMountedThirtyDegreesRightShowsAtPlusThirty) {
   // A box straight ahead of the camera, rendered and matched; the camera is mounted 30 deg
   // right on a body heading 50 deg (east of north). The message's azimuths are the body's.
   synth::SynthScene scene;
-  scene.wall_z = std::numeric_limits<double>::infinity();
+  scene.wall_z = 12;  // a textured back wall beyond the fan's 10 m (no textureless sky)
   synth::Obstacle box;
   box.base = Eigen::Vector3d(0, scene.ground_y, 3.0);
   box.width = 0.5;
@@ -131,7 +130,7 @@ TEST(CliFly, BoxAheadOfACameraMountedThirtyDegreesRightShowsAtPlusThirty) {
   box.depth = 0.5;
   box.texture_seed = 5;
   scene.obstacles.push_back(box);
-  const synth::SynthCamera cam = synth::SynthCamera::make(cv::Size(160, 120), 80, 0.12);
+  const synth::SynthCamera cam = synth::SynthCamera::make(cv::Size(320, 240), 160, 0.12);
   const synth::SynthStereo st = synth::render_stereo(scene, cam);
   StereoObstacleDetector det(testing::fallback_runtime(), synth::rectified_calibration(cam),
                              StereoParams{});
@@ -152,15 +151,18 @@ TEST(CliFly, BoxAheadOfACameraMountedThirtyDegreesRightShowsAtPlusThirty) {
   ASSERT_EQ(sent.size(), 1u);
   const float offset = sent[0].angle_offset_deg, increment = sent[0].increment_deg;
   EXPECT_EQ(sent[0].frame, 12);  // MAV_FRAME_BODY_FRD
-  int nearest = -1;
+  // The elements that see the box (its face 2.75 m away; the wall is beyond the fan's range)
+  // are centred on +30 deg.
+  double sum = 0;
+  int seen = 0;
   for (int i = 0; i < od.elements_in_view; ++i)
-    if (od.distances_cm[i] <= od.max_distance_cm &&
-        (nearest < 0 || od.distances_cm[i] < od.distances_cm[nearest]))
-      nearest = i;
-  ASSERT_GE(nearest, 0) << "the box was not seen";
-  EXPECT_NEAR(od.distances_cm[nearest], 300, 30);
-  const double azimuth = offset + nearest * increment;
-  EXPECT_NEAR(azimuth, 30, 1.5 * increment) << "offset " << offset << " element " << nearest;
+    if (od.distances_cm[i] <= 400) {
+      EXPECT_NEAR(od.distances_cm[i], 275, 40) << "element " << i;
+      sum += offset + i * increment;
+      ++seen;
+    }
+  ASSERT_GE(seen, 3) << "the box was not seen";
+  EXPECT_NEAR(sum / seen, 30, 2.0) << "offset " << offset << ", " << seen << " elements";
   // The fan spans the camera's view turned by 30 deg: its first element starts right of -hfov/2.
   const double half_fov = std::atan(cam.size.width / 2.0 / cam.fx) / d;
   EXPECT_GT(offset, -half_fov + 30 - increment);
@@ -203,8 +205,8 @@ TEST(CliFly, SlowFansAreWarnedOfAndASizelessCalibrationTakesTheFramesSize) {
   const cv::FileStorage in(dir + "/scene/calib.yaml", cv::FileStorage::READ);
   const double fx = in["fx"], cx = in["cx"], cy = in["cy"], b = in["baseline"];
   ASSERT_GT(fx, 0);
-  std::ofstream(dir + "/calib.yaml") << "%YAML:1.0\nfx: " << fx << "\ncx: " << cx << "\ncy: " << cy
-                                     << "\nbaseline: " << b << "\n";
+  std::ofstream(dir + "/calib.yaml")
+      << "%YAML:1.0\nfx: " << fx << "\ncx: " << cx << "\ncy: " << cy << "\nbaseline: " << b << "\n";
   for (const char* side : {"left", "right"}) {
     std::filesystem::create_directories(dir + "/" + side);
     for (int i = 0; i < 4; ++i)

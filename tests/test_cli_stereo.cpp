@@ -61,7 +61,9 @@ TEST_F(CliStereo, FansAreStampedWithTheCaptureTime) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto named = testing::read_fan_messages(out + "/fan.mavlink");
   ASSERT_EQ(named.size(), 2u);
-  for (int i = 0; i < 2; ++i) EXPECT_EQ(named[i].time_usec, ns[i] / 1000) << i;
+  // Within 1 us: the name's seconds pass through a double (ulp 0.24 us at 1.4e9 s).
+  for (int i = 0; i < 2; ++i)
+    EXPECT_NEAR(double(named[i].time_usec), double(ns[i] / 1000), 1.0) << i;
 
   const auto wall = [] {
     return std::uint64_t(std::chrono::duration_cast<std::chrono::microseconds>(

@@ -52,7 +52,7 @@ Bytes v2_frame(std::uint32_t msgid, const Bytes& payload, std::uint8_t crc_extra
 
 Bytes v1_frame(std::uint8_t msgid, const Bytes& payload, std::uint8_t crc_extra) {
   Bytes f = {0xFE, std::uint8_t(payload.size()), 3, 1, 1, msgid};
-  f.insert(f.end(), payload.begin(), payload.end());
+  for (std::uint8_t b : payload) f.push_back(b);  // (insert trips GCC 12's -Warray-bounds)
   le(f, crc_bits(f, 1, f.size(), crc_extra), 2);
   return f;
 }

@@ -1,10 +1,11 @@
 // Simulated autopilot for the closed-loop test of `uavision fly --sim` (ctest Sitl.*), written
 // with node-mavlink, independent of uavision's decoder. Over UDP on 127.0.0.1 it sends
-// HEARTBEAT (1 Hz), ATTITUDE_QUATERNION and LOCAL_POSITION_NED (50 Hz), answers TIMESYNC,
-// flies toward the course's goal at 1.5 m/s (pitching forward while it accelerates, as a
-// multicopter does) and limits its speed PX4-style from the OBSTACLE_DISTANCE it receives: it
-// stops CP_DIST = 1.0 m before the nearest obstacle within +-15 deg of its course, and stops
-// when no message came for 0.5 s. It starts uavision itself and checks the flight: never
+// HEARTBEAT (1 Hz), ATTITUDE_QUATERNION (or, with UAV_SITL_ATTITUDE=euler, ATTITUDE as
+// ArduPilot streams it) and LOCAL_POSITION_NED (50 Hz), answers TIMESYNC, flies toward the
+// course's goal at 1.5 m/s (pitching forward while it accelerates, as a multicopter does) and
+// limits its speed PX4-style from the OBSTACLE_DISTANCE it receives: it stops CP_DIST = 1.0 m
+// before the nearest obstacle within +-15 deg of its course, and stops when no message came
+// for 0.5 s. It starts uavision itself and checks the flight: never
 // within 0.5 m of a box, ended stopped 0.7-2.0 m from the wall.
 // Usage: node sitl.mjs COURSE.json OUT_DIR UAVISION [uavision fly options...]
 //        UAV_SITL_PORT=N node sitl.mjs COURSE.json OUT_DIR -   (the autopilot alone)
@@ -26,6 +27,8 @@ const CRUISE = 1.5, CP_DIST = 1.0, CONE_DEG = 15, NO_DATA_S = 0.5
 const ACCEL = 1.0, BRAKE = 1.0, MAX_DECEL = 3.0, G = 9.81, RATE_HZ = 50
 const WALL_MIN = 0.7, WALL_MAX = 2.0, CLEARANCE = 0.5
 const WALL_LIMIT_S = Number(process.env.UAV_SITL_SECONDS || 40)  // hard bound of one run
+// UAV_SITL_ATTITUDE=euler: the Euler ATTITUDE message instead of ATTITUDE_QUATERNION.
+const EULER = process.env.UAV_SITL_ATTITUDE === 'euler'
 
 const pos = [...course.sitl.start], goal = course.sitl.goal, wall = course.boxes[course.sitl.wall]
 const yaw = Math.atan2(goal[1] - pos[1], goal[0] - pos[0])  // heading held toward the goal
@@ -128,11 +131,18 @@ function step() {
     send(hb)
     lastHeartbeat = now
   }
-  const [w, x, y, z] = quaternion(0, pitch, yaw)
-  const att = new common.AttitudeQuaternion()
-  Object.assign(att, { timeBootMs: ms, q1: w, q2: x, q3: y, q4: z, rollspeed: 0, pitchspeed: 0,
-    yawspeed: 0, reprOffsetQ: [0, 0, 0, 0] })
-  send(att)
+  if (EULER) {  // what ArduPilot streams by default (SR*_EXTRA1)
+    const att = new common.Attitude()
+    Object.assign(att, { timeBootMs: ms, roll: 0, pitch, yaw, rollspeed: 0, pitchspeed: 0,
+      yawspeed: 0 })
+    send(att)
+  } else {
+    const [w, x, y, z] = quaternion(0, pitch, yaw)
+    const att = new common.AttitudeQuaternion()
+    Object.assign(att, { timeBootMs: ms, q1: w, q2: x, q3: y, q4: z, rollspeed: 0, pitchspeed: 0,
+      yawspeed: 0, reprOffsetQ: [0, 0, 0, 0] })
+    send(att)
+  }
   const lp = new common.LocalPositionNed()
   Object.assign(lp, { timeBootMs: ms, x: pos[0], y: pos[1], z: pos[2],
     vx: speed * Math.cos(yaw), vy: speed * Math.sin(yaw), vz: 0 })

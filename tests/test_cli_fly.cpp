@@ -209,7 +209,7 @@ TEST(CliFly, SlowFansAreWarnedOfAndASizelessCalibrationTakesTheFramesSize) {
       << "%YAML:1.0\nfx: " << fx << "\ncx: " << cx << "\ncy: " << cy << "\nbaseline: " << b << "\n";
   for (const char* side : {"left", "right"}) {
     std::filesystem::create_directories(dir + "/" + side);
-    for (int i = 0; i < 4; ++i)
+    for (int i = 0; i < 3; ++i)  // at 0, 0.67 and 1.33 s: 2 fans in the first status second
       std::filesystem::copy_file(dir + "/scene/" + side + ".png",
                                  dir + "/" + side + "/" + std::to_string(i) + ".png");
   }
@@ -222,7 +222,7 @@ TEST(CliFly, SlowFansAreWarnedOfAndASizelessCalibrationTakesTheFramesSize) {
   EXPECT_NE(r.output.find("SLOW FANS"), std::string::npos) << r.output;
   std::ifstream summary(dir + "/o/summary.json");
   const auto s = nlohmann::json::parse(summary);
-  EXPECT_EQ(s["processed"], 4);
+  EXPECT_EQ(s["processed"], 3);
   EXPECT_EQ(s["mavlink"]["fan_rate_floor_hz"], 2.0);
   EXPECT_GE(s["mavlink"]["slow_fan_seconds"].get<int>(), 1);
   EXPECT_LT(s["mavlink"]["slowest_fan_hz"].get<double>(), 2.0);

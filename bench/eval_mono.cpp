@@ -163,12 +163,18 @@ void score(const bench::MonoScene& m, const MonoResult& r, Tally& t, bool verbos
       t.frames_found += hit != nullptr;
       t.frames_open += hit && hit->kind == ObstacleKind::Open;
     }
-    if (verbose)
-      std::printf("  seed %u %s%s %d px at %.1f m: %s%s%s DM %.2f\n", m.seed,
-                  synth::to_string(o.kind), o.textured ? "" : " (weak texture)", o.area_px,
-                  o.median_depth, what,
-                  hit && hit->interior_points == 0 ? " (no interior points)" : "",
-                  hit && hit->silhouette ? " silhouette" : "", hit ? hit->outline_distance_m : 0.0);
+    if (verbose) {
+      std::printf("  seed %u %s%s %d px at %.1f m: %s", m.seed, synth::to_string(o.kind),
+                  o.textured ? "" : " (weak texture)", o.area_px, o.median_depth, what);
+      if (hit)
+        std::printf("%s DM %.2f (%d points), DS %s%.2f (%d interior points%s), box %dx%d", 
+                    hit->silhouette ? " silhouette" : "", hit->outline_distance_m,
+                    hit->outline_points, hit->interior_distance_m ? "" : "none ",
+                    hit->interior_distance_m.value_or(0.0), hit->interior_points,
+                    hit->interior_from_sweep ? ", sweep" : "", int(hit->bbox_px.width),
+                    int(hit->bbox_px.height));
+      std::printf("; truth box %dx%d\n", o.bbox.width, o.bbox.height);
+    }
   }
   // Solid obstacles called open: an open result whose best-overlapping truth is solid.
   for (const auto& ob : r.obstacles) {

@@ -14,6 +14,36 @@ cv::Vec3d vec(const MonoPoint* m) {
 }
 
 constexpr int kIterations = 300;
+constexpr int kRefits = 2;
+
+// The least-squares plane (n, d) of the flagged points, n towards `up`; false when it is
+// tilted beyond cos_tilt or does not lie below the camera.
+bool refit(const std::vector<const MonoPoint*>& pts, const std::vector<bool>& flagged,
+           const cv::Vec3d& up, double cos_tilt, cv::Vec4d& plane) {
+  cv::Vec3d mean(0, 0, 0);
+  int n = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (flagged[i]) {
+      mean += vec(pts[i]);
+      ++n;
+    }
+  mean /= double(n);
+  cv::Matx33d cov = cv::Matx33d::zeros();
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (flagged[i]) {
+      const cv::Vec3d d = vec(pts[i]) - mean;
+      cov += d * d.t();
+    }
+  cv::Vec3d values;
+  cv::Matx33d vectors;
+  cv::eigen(cov, values, vectors);  // descending: the normal is the last row
+  cv::Vec3d normal(vectors(2, 0), vectors(2, 1), vectors(2, 2));
+  if (normal.dot(up) < 0) normal = -normal;
+  const double d = -normal.dot(mean);
+  if (normal.dot(up) < cos_tilt || d <= 0) return false;
+  plane = cv::Vec4d(normal[0], normal[1], normal[2], d);
+  return true;
+}
 
 }  // namespace
 
@@ -49,6 +79,23 @@ std::vector<bool> ground_points(const std::vector<const MonoPoint*>& pts, const 
       best = in;
       if (plane) *plane = cv::Vec4d(n[0], n[1], n[2], d);
     }
+  }
+  // The sampled plane passes through three noisy points: refit it to its inliers (least
+  // squares) while that keeps the tilt limit and does not lose inliers.
+  for (int round = 0; round < kRefits && best_count >= 3; ++round) {
+    cv::Vec4d fit;
+    if (!refit(pts, best, up, cos_tilt, fit)) break;
+    int count = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const cv::Vec3d x = vec(pts[i]);
+      in[i] = std::abs(fit[0] * x[0] + fit[1] * x[1] + fit[2] * x[2] + fit[3]) <=
+              p.ground_tolerance_m + p.ground_tolerance_ratio * x[2];
+      count += in[i];
+    }
+    if (count < best_count) break;
+    best_count = count;
+    best = in;
+    if (plane) *plane = fit;
   }
   if (best_count < p.ground_min_points) {
     std::fill(best.begin(), best.end(), false);

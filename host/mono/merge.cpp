@@ -238,6 +238,11 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
   std::vector<MonoPoint> mops;
   for (std::size_t i = 0; i < mops_in.size(); ++i)
     if (!on_plane[i]) mops.push_back(mops_in[i]);
+  // Interior evidence is off the ground too: ground seen through a frame's hole lies just
+  // behind its sill, and ground an outline's hull spills over lies in front of the face.
+  std::vector<const MonoPoint*> sift_off;
+  for (std::size_t i = 0; i < sift.size(); ++i)
+    if (!on_plane[mops_in.size() + i]) sift_off.push_back(&sift[i]);
 
   const std::vector<int> label = join_parts(
       mops, clusters(mops, p.cluster_px, p.cluster_depth_ratio, p.cluster_core_neighbours), p);
@@ -248,8 +253,7 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
   for (int root : roots) {
     std::vector<cv::Point2f> px;
     std::vector<cv::Point3d> pts;
-    std::vector<const MonoPoint*> others;
-    for (const auto& s : sift) others.push_back(&s);
+    std::vector<const MonoPoint*> others = sift_off;
     for (std::size_t i = 0; i < mops.size(); ++i)
       if (label[i] == root) {
         px.push_back(mops[i].pixel);
@@ -263,8 +267,7 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
     classify(o, others, p);
     out.push_back(std::move(o));
   }
-  std::vector<const MonoPoint*> points;
-  for (const auto& s : sift) points.push_back(&s);
+  std::vector<const MonoPoint*> points = sift_off;
   for (const auto& m : mops) points.push_back(&m);
   for (MonoObstacle& f : face_obstacles(faces, ground, p)) {
     classify(f, points, p);

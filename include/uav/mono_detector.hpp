@@ -94,7 +94,9 @@ struct MonoParams {
   /// at pixel scale gives neither corners nor points inside, but its boundary against the
   /// background moves with its depth between the views.
   bool silhouettes = true;
-  int flat_radius = 4;                ///< flat mask: mean gradient over (2 r + 1)^2 pixels ...
+  /// Flat mask: mean gradient over (2 r + 1)^2 pixels (r = 2 keeps a flat core in a bar
+  /// 10-15 px wide, a far frame's post) ...
+  int flat_radius = 2;
   float flat_max_gradient = 16;       ///< ... below this (|Sobel_x| + |Sobel_y|, 8x grey levels)
   int flat_min_area_px = 1600;        ///< smaller flat parts are no face
   int silhouette_band_px = 6;         ///< band inside and outside the boundary that is swept
@@ -102,7 +104,7 @@ struct MonoParams {
   double silhouette_min_contrast = 0.12;
   /// Outlines with fewer interior points than this get DS from a photometric plane sweep of
   /// their interior (mono::interior_depth) where it finds a distinct depth.
-  int interior_min_points = 5;
+  int interior_min_points = 10;
   double interior_min_zncc = 0.5;  ///< correlation the sweep's best depth needs
   double interior_min_sd = 4;  ///< grey-level sd below this: a flat interior, no sweep  ///< best
                                ///< score above the sweep's median score

@@ -110,7 +110,9 @@ TEST(MonoSilhouettes, OpenFramesOfEveryShapeAreOpen) {
                         {"tall, weak, 4 m", frame(1.3, 2.4, 4.0, false)},
                         {"wide, textured, 4 m", frame(2.6, 1.5, 4.0, true)},
                         {"wide, weak, 6 m", frame(2.6, 1.5, 6.0, false)},
-                        {"square, weak, 6 m", frame(1.8, 1.8, 6.0, false)}};
+                        {"square, weak, 6 m", frame(1.8, 1.8, 6.0, false)},
+                        // posts about 11 px wide: only a 5 x 5 flatness window leaves them a core
+                        {"tall, weak, 6.5 m", frame(1.3, 2.4, 6.5, false)}};
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
     const Seen s = run(c.f);

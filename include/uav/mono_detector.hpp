@@ -30,16 +30,13 @@ const char* to_string(ObstacleKind k) noexcept;
 
 /// Parameters of the monocular pipeline.
 struct MonoParams {
-  /// MOPS with a lower strength threshold (2 instead of the paper's 10): weakly textured
-  /// obstacles (an open frame in front of a contrasty wall) get outline points at all; the
-  /// epipolar refinement verifies the extra matches. Budget 700 points at the two finest
-  /// levels, 400 at the coarser ones: the MOPS branch then takes about the SIFT branch's time
-  /// (2000 per level cost a third more CPU time and found no more obstacles on rendered pairs).
+  /// MOPS with a lower strength threshold (2 instead of the paper's 10) and 2000 points per
+  /// level instead of 500: weakly textured obstacles (an open frame in front of a contrasty
+  /// wall) get outline points at all. The epipolar refinement verifies the extra matches.
   MopsParams mops = [] {
     MopsParams m;
     m.threshold = 2.0f;
-    m.keep_by_level = {700, 700};
-    m.keep_per_level = 400;
+    m.keep_per_level = 2000;
     return m;
   }();
   /// Lowe's SIFT with the contrast threshold 0.03 / s (not 0.04 / s) and without the initial

@@ -5,7 +5,8 @@
 // against the rendered depth, and wall times (ours concurrent, ours sequential, the OpenCV-only
 // SIFT pipeline), interleaved per pair.
 // Usage: uav_eval_mono [--pairs N] [--seed S] [--runs R] [--verbose 1] [--flat G]
-//                      [--mops-keep a,b,..] [--sift-max N] [--depth-ratio-pct P]
+//                      [--flat-radius R] [--thin-radius R] [--mops-keep a,b,..] [--sift-max N]
+//                      [--depth-ratio-pct P]
 //                      [--dump DIR]
 #include <algorithm>
 #include <chrono>
@@ -33,6 +34,8 @@ struct Options {
   int runs = 3;  ///< timing rounds per pair (0: no timing)
   bool verbose = false;
   float flat_max_gradient = MonoParams{}.flat_max_gradient;      ///< --flat G
+  int flat_radius = MonoParams{}.flat_radius;                    ///< --flat-radius R
+  int thin_radius = MonoParams{}.thin_flat_radius;               ///< --thin-radius R (0: none)
   std::vector<int> mops_keep = MonoParams{}.mops.keep_by_level;  ///< --mops-keep a,b,..
   int sift_max = MonoParams{}.sift.max_features;                 ///< --sift-max N
   double depth_ratio = MonoParams{}.cluster_depth_ratio;         ///< --depth-ratio-pct P (percent)
@@ -42,7 +45,9 @@ struct Options {
 [[noreturn]] void usage(const std::string& why) {
   std::fprintf(stderr,
                "uav_eval_mono: %s\nusage: uav_eval_mono [--pairs N] [--seed S] [--runs R] "
-               "[--verbose 0|1] [--flat G] [--mops-keep a,b,..] [--sift-max N] [--depth-ratio-pct "
+               "[--verbose 0|1] [--flat G] [--flat-radius R] [--thin-radius R] [--mops-keep "
+               "a,b,..] [--sift-max N] "
+               "[--depth-ratio-pct "
                "P] [--dump DIR]\n",
                why.c_str());
   std::exit(2);
@@ -86,6 +91,10 @@ Options parse(int argc, char** argv) {
       o.sift_max = int(v);
     else if (flag == "--flat")
       o.flat_max_gradient = float(v);
+    else if (flag == "--flat-radius")
+      o.flat_radius = int(v);
+    else if (flag == "--thin-radius")
+      o.thin_radius = int(v);
     else if (flag == "--verbose")
       o.verbose = v != 0;
     else
@@ -93,6 +102,8 @@ Options parse(int argc, char** argv) {
   }
   if (o.pairs < 1 || o.pairs > 10000) usage("--pairs must be in 1..10000");
   if (o.runs < 0 || o.runs > 100) usage("--runs must be in 0..100");
+  if (o.flat_radius < 1 || o.flat_radius > 20) usage("--flat-radius must be in 1..20");
+  if (o.thin_radius < 0 || o.thin_radius > 20) usage("--thin-radius must be in 0..20");
   return o;
 }
 
@@ -237,6 +248,8 @@ int main(int argc, char** argv) {
     const bench::MonoScene m = bench::render_mono_scene(seed);
     MonoParams pc;
     pc.flat_max_gradient = opt.flat_max_gradient;
+    pc.flat_radius = opt.flat_radius;
+    pc.thin_flat_radius = opt.thin_radius;
     pc.mops.keep_by_level = opt.mops_keep;
     pc.sift.max_features = opt.sift_max;
     pc.cluster_depth_ratio = opt.depth_ratio;

@@ -133,26 +133,13 @@ float bilinear(const cv::Mat& m, cv::Point2f q) {
   return top + fy * (bottom - top);
 }
 
-}  // namespace
-
-cv::Mat flat_mask(const cv::Mat& grey, const MonoParams& p) {
-  cv::Mat gx, gy;
-  cv::Sobel(grey, gx, CV_32F, 1, 0, 3, 1, 0, cv::BORDER_REPLICATE);
-  cv::Sobel(grey, gy, CV_32F, 0, 1, 3, 1, 0, cv::BORDER_REPLICATE);
-  cv::Mat g = cv::abs(gx) + cv::abs(gy);
-  const int side = 2 * p.flat_radius + 1;
-  cv::boxFilter(g, g, -1, {side, side}, {-1, -1}, true, cv::BORDER_REPLICATE);
-  return g < p.flat_max_gradient;
-}
-
-std::vector<SilhouetteFace> flat_faces(const cv::Mat& prev, const cv::Mat& cur,
-                                       const PinholeCamera& cam, const Eigen::Isometry3d& pose_prev,
-                                       const Eigen::Isometry3d& pose_cur, const MonoParams& p) {
-  std::vector<SilhouetteFace> out;
-  const cv::Mat cur_flat = flat_mask(cur, p), prev_flat = flat_mask(prev, p);
+// Appends the faces of CUR's flat mask (its parts of at least p.flat_min_area_px pixels whose
+// band sweep into PREV's flat mask finds a distinct depth).
+void faces_of_masks(const cv::Mat& prev_flat, const cv::Mat& cur_flat, const Motion& mo,
+                    const MonoParams& p, std::vector<SilhouetteFace>& out) {
+  const PinholeCamera& cam = mo.cam;
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(cur_flat, labels, stats, centroids, 8, CV_32S);
-  const Motion mo = motion(cam, pose_prev, pose_cur);
   for (int label = 1; label < n; ++label) {
     if (stats.at<int>(label, cv::CC_STAT_AREA) < p.flat_min_area_px) continue;
     const cv::Rect bbox(
@@ -196,6 +183,29 @@ std::vector<SilhouetteFace> flat_faces(const cv::Mat& prev, const cv::Mat& cur,
     for (const auto& r : rays_of(f.outline, cam)) f.outline_m.push_back(r * z);
     out.push_back(std::move(f));
   }
+}
+
+}  // namespace
+
+cv::Mat flat_mask(const cv::Mat& grey, int radius, const MonoParams& p) {
+  cv::Mat gx, gy;
+  cv::Sobel(grey, gx, CV_32F, 1, 0, 3, 1, 0, cv::BORDER_REPLICATE);
+  cv::Sobel(grey, gy, CV_32F, 0, 1, 3, 1, 0, cv::BORDER_REPLICATE);
+  cv::Mat g = cv::abs(gx) + cv::abs(gy);
+  const int side = 2 * radius + 1;
+  cv::boxFilter(g, g, -1, {side, side}, {-1, -1}, true, cv::BORDER_REPLICATE);
+  return g < p.flat_max_gradient;
+}
+
+std::vector<SilhouetteFace> flat_faces(const cv::Mat& prev, const cv::Mat& cur,
+                                       const PinholeCamera& cam, const Eigen::Isometry3d& pose_prev,
+                                       const Eigen::Isometry3d& pose_cur, const MonoParams& p) {
+  const Motion mo = motion(cam, pose_prev, pose_cur);
+  std::vector<SilhouetteFace> out;
+  faces_of_masks(flat_mask(prev, p.flat_radius, p), flat_mask(cur, p.flat_radius, p), mo, p, out);
+  if (p.thin_flat_radius > 0 && p.thin_flat_radius != p.flat_radius)
+    faces_of_masks(flat_mask(prev, p.thin_flat_radius, p), flat_mask(cur, p.thin_flat_radius, p),
+                   mo, p, out);
   return out;
 }
 

@@ -12,12 +12,12 @@
 namespace uav::mono {
 
 /// Flat mask of a grey image (CV_8UC1, 255 = flat): the mean of |Sobel_x| + |Sobel_y| (3x3,
-/// i.e. 8x the grey-level gradient) over a (2 flat_radius + 1)^2 box is below
-/// p.flat_max_gradient.
-cv::Mat flat_mask(const cv::Mat& grey, const MonoParams& p);
+/// i.e. 8x the grey-level gradient) over a (2 radius + 1)^2 box is below p.flat_max_gradient.
+cv::Mat flat_mask(const cv::Mat& grey, int radius, const MonoParams& p);
 
 /// The flat faces of CUR (8-connected parts of its flat mask of at least p.flat_min_area_px
-/// pixels) whose depth a plane sweep finds: for depths z (log-spaced 0.5-40 m, then finer
+/// pixels; the faces of the masks of p.flat_radius and p.thin_flat_radius together) whose
+/// depth a plane sweep finds: for depths z (log-spaced 0.5-40 m, then finer
 /// around the best), the pixels of a band of p.silhouette_band_px inside and outside the
 /// face's boundary are moved into PREV as points of the plane z = const of CUR's camera (a
 /// face seen nearly head-on), and the share of them whose flatness in PREV equals their

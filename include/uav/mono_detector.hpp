@@ -94,9 +94,12 @@ struct MonoParams {
   /// at pixel scale gives neither corners nor points inside, but its boundary against the
   /// background moves with its depth between the views.
   bool silhouettes = true;
-  /// Flat mask: mean gradient over (2 r + 1)^2 pixels (r = 2 keeps a flat core in a bar
-  /// 10-15 px wide, a far frame's post) ...
-  int flat_radius = 2;
+  /// Flat mask: mean gradient over (2 r + 1)^2 pixels ...
+  int flat_radius = 4;
+  /// ... and a second mask over (2 r + 1)^2 with this r (0: none), whose faces are added: r = 2
+  /// keeps a flat core in a bar 10-15 px wide (a far frame's post), r = 4 keeps a near smooth
+  /// face in one piece.
+  int thin_flat_radius = 2;
   float flat_max_gradient = 16;       ///< ... below this (|Sobel_x| + |Sobel_y|, 8x grey levels)
   int flat_min_area_px = 1600;        ///< smaller flat parts are no face
   int silhouette_band_px = 6;         ///< band inside and outside the boundary that is swept

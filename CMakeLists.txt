@@ -80,10 +80,14 @@ endif()
 
 # Install: headers, libraries, CLI and a CMake package config for find_package(uavision).
 include(CMakePackageConfigHelpers)
-install(DIRECTORY include/uav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# Each layer's host/<layer>/include/uav/ merges into one include/uav/.
+foreach(layer core io vision nav sim)
+  install(DIRECTORY host/${layer}/include/uav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endforeach()
 # The JSON Schemas of the CLI's outputs (contracts/, kept identical to ../shared/contracts).
 install(DIRECTORY contracts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/uavision/contracts)
-install(TARGETS uavision_core uavision EXPORT uavisionTargets
+install(TARGETS uavision_core uavision_io uavision_vision uavision_nav uavision_sim uavision
+  EXPORT uavisionTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <vector>
 
-#include "parallel.hpp"
+#include "util/parallel.hpp"
 #include "row_ops.hpp"
 
 namespace uav::fallback {
@@ -145,7 +145,7 @@ void band_masks(const cv::Mat& depth, const std::vector<float>& max_distances_m,
   const BandMaskShape s = band_mask_shape(p);
   // Bands are independent: one task each.
   const int n = int(max_distances_m.size());
-  parallel_bands(n, n, [&](int b0, int b1) {
+  util::parallel_bands(n, n, [&](int b0, int b1) {
     for (int b = b0; b < b1; ++b) {
       band_mask_erode(depth, max_distances_m[std::size_t(b)], s, masks[std::size_t(b)]);
       band_mask_dilate(masks[std::size_t(b)], s);

@@ -20,7 +20,7 @@ BandMaskShape band_mask_shape(const BandMaskParams& p);
 /// k^2 + 1 when no count reaches it.
 int band_mask_count_threshold(int k, int thr);
 
-/// Same contract and results as uav::band_masks (include/uav/band_mask.hpp), band by band
+/// Same contract and results as uav::band_masks (uav/band_mask.hpp), band by band
 /// through the kernel's stages (rows, erode, dilate) streamed over rows; `masks` holds one
 /// CV_8UC1 image of depth's size per band, allocated by the caller.
 void band_masks(const cv::Mat& depth, const std::vector<float>& max_distances_m,

@@ -4,7 +4,7 @@
 
 namespace uav::fallback {
 
-/// Same contract and arithmetic as uav::box_filter (see include/uav/box_filter.hpp);
+/// Same contract and arithmetic as uav::box_filter (see uav/box_filter.hpp);
 /// `dst` is allocated by the caller to src's size and type.
 void box_filter(const cv::Mat& src, cv::Mat& dst, int ksize);
 

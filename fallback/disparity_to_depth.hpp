@@ -4,7 +4,7 @@
 
 namespace uav::fallback {
 
-/// Same contract and arithmetic as uav::disparity_to_depth (include/uav/depth.hpp), given
+/// Same contract and arithmetic as uav::disparity_to_depth (uav/depth.hpp), given
 /// fb16 = 16 * (float)(f * B) and the invalid value; `depth` is allocated by the caller.
 void disparity_to_depth(const cv::Mat& disp16, cv::Mat& depth, float fb16, int invalid);
 

@@ -13,7 +13,7 @@ int border_index(int p, int n, Border b);
 /// `pad` (width + 2r floats) = src[border_index(x, width, b)] for x = -r .. width + r - 1.
 void pad_row(const float* src, int width, int r, Border b, float* pad);
 
-/// Rows stage of one row (see include/uav/gaussian.hpp), from its padded copy `pad`:
+/// Rows stage of one row (see uav/gaussian.hpp), from its padded copy `pad`:
 /// out[x] = wt[0] * pad[r+x] + sum_{i=1..r} wt[i] * (pad[r+x-i] + pad[r+x+i]).
 /// wt[0..r] is the centre-out half kernel.
 void gaussian_blur_rows(const float* pad, int width, const float* wt, int r, float* out);

@@ -2,7 +2,7 @@
 // query (stages in match_descriptors_simd.inc, per instruction set); threads over blocks.
 #include "match_descriptors.hpp"
 
-#include "parallel.hpp"
+#include "util/parallel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -115,7 +115,7 @@ void match_descriptors(const cv::Mat& query, const cv::Mat& train, std::vector<K
   };
   const int blocks = (job.nq + lanes - 1) / lanes;
   const double work = double(job.nq) * job.nt * job.dim;
-  const int threads = work < kThreadWork ? 1 : std::clamp(thread_budget(), 1, blocks);
+  const int threads = work < kThreadWork ? 1 : std::clamp(util::thread_budget(), 1, blocks);
   std::vector<std::thread> pool;
   for (int w = 1; w < threads; ++w) pool.emplace_back(run_blocks, w, threads);
   run_blocks(0, threads);

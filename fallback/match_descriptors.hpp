@@ -19,7 +19,7 @@ std::vector<cv::Vec4f> match_descriptors_lines(const EpipolarFilter& f);
 /// root is taken here, on the host, for both.
 KnnMatch knn_from_squared(int query, int best, int second, float best_d2, float second_d2);
 
-/// Same contract and arithmetic as uav::match_descriptors (see include/uav/match.hpp) for
+/// Same contract and arithmetic as uav::match_descriptors (see uav/match.hpp) for
 /// validated, non-empty `query` and `train`.
 void match_descriptors(const cv::Mat& query, const cv::Mat& train, std::vector<KnnMatch>& out,
                        const MatchParams& p);

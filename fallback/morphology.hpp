@@ -12,7 +12,7 @@ void morphology_erode(const cv::Mat& src, cv::Mat& dst, int a, int b);
 /// Maximum over the same window (morphology_dilate).
 void morphology_dilate(const cv::Mat& src, cv::Mat& dst, int a, int b);
 
-/// Same contract as uav::morphology (include/uav/morphology.hpp): the stages above with
+/// Same contract as uav::morphology (uav/morphology.hpp): the stages above with
 /// a = k / 2, b = k - 1 - a; open and close through a temporary image.
 void morphology(const cv::Mat& src, cv::Mat& dst, const MorphParams& p);
 

@@ -1,7 +1,7 @@
 // parallel_rows: contiguous row bands on std::threads (see parallel_rows.hpp).
 #include "parallel_rows.hpp"
 
-#include "parallel.hpp"
+#include "util/parallel.hpp"
 
 #include <algorithm>
 #include <thread>
@@ -14,7 +14,7 @@ constexpr double kWorkPerThread = 1e6;
 }
 
 void parallel_rows(int rows, double work, const std::function<void(int, int)>& fn) {
-  const int hw = thread_budget();
+  const int hw = util::thread_budget();
   const int n = std::clamp(int(work / kWorkPerThread), 1, std::min(hw, std::max(rows, 1)));
   if (n == 1) {
     fn(0, rows);

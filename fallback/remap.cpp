@@ -7,7 +7,7 @@
 #include <cstring>
 #include <vector>
 
-#include "parallel.hpp"
+#include "util/parallel.hpp"
 #include "row_clones.hpp"
 
 namespace uav::fallback {
@@ -82,7 +82,7 @@ UAV_ROW_CLONES void remap_rows(const cv::Mat& src, const cv::Mat& map_x, const c
 }  // namespace
 
 void remap_bilinear(const cv::Mat& src, const cv::Mat& map_x, const cv::Mat& map_y, cv::Mat& dst) {
-  parallel_bands(dst.rows, std::min(4 * parallel_threads(), dst.rows / 16),
+  util::parallel_bands(dst.rows, std::min(4 * util::parallel_threads(), dst.rows / 16),
                  [&](int y0, int y1) { remap_rows(src, map_x, map_y, dst, y0, y1); });
 }
 

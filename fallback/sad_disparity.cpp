@@ -9,7 +9,7 @@
 #include <numeric>
 #include <vector>
 
-#include "parallel.hpp"
+#include "util/parallel.hpp"
 #include "row_clones.hpp"
 #include "subpixel.hpp"
 
@@ -257,16 +257,16 @@ void sad_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity
   fl.create(left.size(), CV_8UC1);
   fr.create(left.size(), CV_8UC1);
   gl.create(left.size(), CV_8UC1);
-  const int threads = parallel_threads(), rows = left.rows;
+  const int threads = util::parallel_threads(), rows = left.rows;
   // The prefilter is cheap: below ~200k pixels a fork/join costs more than it saves.
   const int prefilter_bands = left.total() < 200000 ? 1 : std::min(threads, rows / 64);
-  parallel_bands(rows, prefilter_bands, [&](int y0, int y1) {
+  util::parallel_bands(rows, prefilter_bands, [&](int y0, int y1) {
     prefilter_rows(left, p.prefilter_cap, fl, &gl, y0, y1);
     prefilter_rows(right, p.prefilter_cap, fr, nullptr, y0, y1);
   });
   // Two bands per thread balance the load; each band restarts its column sums (block_size
   // rows), so bands stay at least 32 rows high.
-  parallel_bands(rows, std::min(2 * threads, rows / 32),
+  util::parallel_bands(rows, std::min(2 * threads, rows / 32),
                  [&](int y0, int y1) { sad_disparity_match(fl, fr, gl, p, disparity, y0, y1); });
 }
 

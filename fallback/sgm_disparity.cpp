@@ -13,7 +13,7 @@
 #include <functional>
 #include <mutex>
 
-#include "fallback/parallel.hpp"
+#include "util/parallel.hpp"
 #include "fallback/simd_clones.hpp"
 #include "fallback/subpixel.hpp"
 
@@ -479,9 +479,9 @@ void sgm_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity
   cl.resize(n);
   cr.resize(n);
   parked.resize(n * dp);
-  const int threads = thread_budget();
+  const int threads = util::thread_budget();
   const int census_bands = n < 100000 ? 1 : std::min(threads, h);
-  parallel_bands(h, census_bands, [&](int y0, int y1) {
+  util::parallel_bands(h, census_bands, [&](int y0, int y1) {
     sgm_disparity_census(left, p, cl.data(), y0, y1);
     sgm_disparity_census(right, p, cr.data(), y0, y1);
   });
@@ -495,12 +495,12 @@ void sgm_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity
     sums.resize(std::size_t(w) * dp);
     sgm_disparity_select(mine, other, w, p, sums.data(), raw.ptr<short>(y));
   });
-  parallel_bands(2, std::min(threads, 2), [&](int i0, int i1) {
+  util::parallel_bands(2, std::min(threads, 2), [&](int i0, int i1) {
     for (int i = i0; i < i1; ++i)
       sgm_disparity_aggregate(left, cl.data(), cr.data(), p, i == 0, meeting);
   });
   if (p.median)
-    parallel_bands(h, std::min(threads, h),
+    util::parallel_bands(h, std::min(threads, h),
                    [&](int y0, int y1) { sgm_disparity_median(raw, disparity, y0, y1); });
   // The volume of a large frame is not kept (1280x720 with 256 disparities: 0.47 GB).
   if (parked.size() * sizeof(u16) > (std::size_t(128) << 20)) std::vector<u16>().swap(parked);

@@ -13,7 +13,7 @@ struct U8Range {
 };
 U8Range threshold_u8_range(const ThresholdParams& p);
 
-/// Same contract and arithmetic as uav::threshold (see include/uav/threshold.hpp); `dst` is
+/// Same contract and arithmetic as uav::threshold (see uav/threshold.hpp); `dst` is
 /// allocated by the caller as CV_8UC1 of src's size.
 void threshold(const cv::Mat& src, cv::Mat& dst, const ThresholdParams& p);
 

@@ -7,7 +7,7 @@ target_sources(uav_test_support PRIVATE support/synthetic_depth.cpp)
 target_sources(uav_test_support PRIVATE support/synthetic_course.cpp)
 target_sources(uav_test_support PRIVATE support/opencv_mono_reference.cpp)
 target_include_directories(uav_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(uav_test_support PUBLIC uavision_core opencv_features2d opencv_calib3d)
+target_link_libraries(uav_test_support PUBLIC uavision_vision opencv_features2d opencv_calib3d)
 target_compile_definitions(uav_test_support PRIVATE UAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Core tests: runtime, kernels, ops (no file I/O, so they can be carried to a GPU machine).
@@ -30,7 +30,10 @@ add_executable(uav_core_tests
   test_sift.cpp
   test_mops.cpp
 )
-target_include_directories(uav_core_tests PRIVATE ${PROJECT_BINARY_DIR}/generated ${PROJECT_SOURCE_DIR})
+target_link_libraries(uav_core_tests PRIVATE uav_core_internal)
+# Keeps the binary's shared libraries to those it uses (no image codecs: it is carried to GPU
+# machines), although the features' tests link the vision layer.
+target_link_options(uav_core_tests PRIVATE LINKER:--as-needed)
 target_link_libraries(uav_core_tests PRIVATE uav_test_support GTest::gtest_main)
 target_link_libraries(uav_core_tests PRIVATE opencv_features2d)  # cv::BFMatcher reference
 target_compile_definitions(uav_core_tests PRIVATE UAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -82,8 +85,7 @@ add_executable(uav_tests
 )
 target_include_directories(uav_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/uavision)
 target_link_libraries(uav_tests PRIVATE CLI11::CLI11)
-target_include_directories(uav_tests PRIVATE ${PROJECT_SOURCE_DIR}/host)
-target_include_directories(uav_tests PRIVATE ${PROJECT_SOURCE_DIR})  # fallback/parallel.hpp
+target_link_libraries(uav_tests PRIVATE uav_vision_internal uav_nav_internal uav_sim_internal)
 target_link_libraries(uav_tests PRIVATE uav_test_support uavision GTest::gtest_main
   nlohmann_json::nlohmann_json)
 target_link_libraries(uav_tests PRIVATE octomap)
@@ -165,7 +167,7 @@ target_sources(uav_tests PRIVATE test_bad_input.cpp)
 if(UAV_SANITIZE MATCHES "thread")
   add_executable(uav_thread_tests support/cli_runner.cpp test_determinism.cpp
     test_mono_pipeline.cpp)
-  target_include_directories(uav_thread_tests PRIVATE ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR})
+  target_link_libraries(uav_thread_tests PRIVATE uav_vision_internal)
   target_link_libraries(uav_thread_tests PRIVATE uav_test_support uavision GTest::gtest_main
     nlohmann_json::nlohmann_json opencv_features2d opencv_calib3d)
   target_compile_definitions(uav_thread_tests PRIVATE
@@ -175,3 +177,9 @@ if(UAV_SANITIZE MATCHES "thread")
   add_dependencies(uav_thread_tests uavision_cli)
   gtest_discover_tests(uav_thread_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()
+# The include graph against the layers (docs/layers.md): seconds, no build needed.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Layering.IncludeGraph
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.py
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(Layering.IncludeGraph PROPERTIES TIMEOUT 60)

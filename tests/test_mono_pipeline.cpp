@@ -8,8 +8,8 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "fallback/parallel.hpp"
-#include "scheduler.hpp"
+#include "util/parallel.hpp"
+#include "util/scheduler.hpp"
 #include "support/opencv_mono_reference.hpp"
 #include "support/test_support.hpp"
 #include "uav/mono_detector.hpp"
@@ -203,34 +203,34 @@ TEST(MonoPipeline, SolidBoxIsClosedOrConvex) {
 // runs under half the thread budget (one thread on 2 cores), concurrent or sequential (the
 // same per-branch threads in both modes), and the budget is restored afterwards.
 TEST(MonoScheduler, ConcurrentBranchesSplitTheThreadBudget) {
-  const int full = fallback::thread_budget();
+  const int full = util::thread_budget();
   const int half = std::max(1, full / 2);
   int in_a = 0, in_b = 0;
-  run_branches([&] { in_a = fallback::thread_budget(); }, [&] { in_b = fallback::thread_budget(); },
+  run_branches([&] { in_a = util::thread_budget(); }, [&] { in_b = util::thread_budget(); },
                true);
   EXPECT_EQ(in_a, half);
   EXPECT_EQ(in_b, half);
-  EXPECT_EQ(fallback::thread_budget(), full);
-  run_branches([&] { in_a = fallback::thread_budget(); }, [&] { in_b = fallback::thread_budget(); },
+  EXPECT_EQ(util::thread_budget(), full);
+  run_branches([&] { in_a = util::thread_budget(); }, [&] { in_b = util::thread_budget(); },
                false);
   EXPECT_EQ(in_a, half);
   EXPECT_EQ(in_b, half);
-  EXPECT_EQ(fallback::thread_budget(), full);
+  EXPECT_EQ(util::thread_budget(), full);
 }
 
 TEST(MonoScheduler, ThreadBudgetNestsAndRestores) {
-  const int full = fallback::thread_budget();
+  const int full = util::thread_budget();
   {
-    fallback::ScopedThreadBudget one(1);
-    EXPECT_EQ(fallback::thread_budget(), 1);
-    EXPECT_EQ(fallback::parallel_threads(), 1);
+    util::ScopedThreadBudget one(1);
+    EXPECT_EQ(util::thread_budget(), 1);
+    EXPECT_EQ(util::parallel_threads(), 1);
     {
-      fallback::ScopedThreadBudget many(1000);
-      EXPECT_EQ(fallback::thread_budget(), full);
+      util::ScopedThreadBudget many(1000);
+      EXPECT_EQ(util::thread_budget(), full);
     }
-    EXPECT_EQ(fallback::thread_budget(), 1);
+    EXPECT_EQ(util::thread_budget(), 1);
   }
-  EXPECT_EQ(fallback::thread_budget(), full);
+  EXPECT_EQ(util::thread_budget(), full);
 }
 
 // Concurrent and sequential runs give the same points (the split changes no result).

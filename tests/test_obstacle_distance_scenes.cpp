@@ -10,6 +10,7 @@
 #include "uav/obstacle_distance.hpp"
 #include "uav/sad_disparity.hpp"
 #include "uav/stereo_detector.hpp"
+#include "uav/stereo_fan.hpp"
 #include "uav/synth.hpp"
 
 namespace uav {

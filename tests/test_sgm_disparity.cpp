@@ -6,7 +6,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "fallback/parallel.hpp"
+#include "util/parallel.hpp"
 #include "support/stereo_pair.hpp"
 #include "support/test_support.hpp"
 #include "uav/error.hpp"
@@ -203,7 +203,7 @@ TEST(SgmDisparity, ResultDoesNotDependOnThreads) {
   const cv::Mat many = run(fallback_runtime(), pair.left, pair.right, p);
   cv::Mat one;
   {
-    fallback::ScopedThreadBudget budget(1);
+    util::ScopedThreadBudget budget(1);
     one = run(fallback_runtime(), pair.left, pair.right, p);
   }
   EXPECT_EQ(testing::exact_mismatch(many, one), "");

@@ -24,6 +24,7 @@
 #include "uav/planner.hpp"
 #include "uav/poses.hpp"
 #include "uav/stereo_detector.hpp"
+#include "uav/stereo_fan.hpp"
 #include "uav/synth.hpp"
 
 namespace uav::cli {

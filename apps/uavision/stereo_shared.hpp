@@ -8,6 +8,7 @@
 #include "mavlink_options.hpp"
 #include "uav/calibration.hpp"
 #include "uav/stereo_detector.hpp"
+#include "uav/stereo_fan.hpp"
 
 namespace CLI {
 class App;

@@ -1,6 +1,6 @@
 // parallel_bands: a fixed pool of worker threads claiming bands of queued jobs under one
 // mutex; the caller works on its own job too, so nested or concurrent calls cannot deadlock.
-#include "parallel.hpp"
+#include "util/parallel.hpp"
 
 #include <algorithm>
 #include <condition_variable>
@@ -10,7 +10,7 @@
 #include <thread>
 #include <vector>
 
-namespace uav::fallback {
+namespace uav::util {
 
 namespace {
 
@@ -135,4 +135,4 @@ void parallel_bands(int rows, int bands, const std::function<void(int, int)>& fn
   pool().run(job);
 }
 
-}  // namespace uav::fallback
+}  // namespace uav::util

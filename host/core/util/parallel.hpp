@@ -1,8 +1,9 @@
-// parallel_bands: splits row loops of the CPU fallbacks over a persistent pool of std::threads.
+// util::parallel_bands: the library's thread pool; splits row loops (the CPU fallbacks, the
+// stereo bands) over a persistent pool of std::threads, within a per-thread budget.
 #pragma once
 #include <functional>
 
-namespace uav::fallback {
+namespace uav::util {
 
 /// Runs fn(y0, y1) over [0, rows) split into `bands` consecutive bands of near-equal height
 /// (bands is clamped to 1..rows), concurrently: the calling thread and the pool's workers
@@ -34,4 +35,4 @@ class ScopedThreadBudget {
   int previous_;
 };
 
-}  // namespace uav::fallback
+}  // namespace uav::util

@@ -7,14 +7,14 @@
 #include <thread>
 #include <vector>
 
-#include "fallback/parallel.hpp"
+#include "util/parallel.hpp"
 
-namespace uav::features {
+namespace uav::util {
 
-/// Threads the features code uses: fallback::thread_budget() (the hardware concurrency unless
+/// Threads the features code uses: thread_budget() (the hardware concurrency unless
 /// a ScopedThreadBudget caps it on this thread).
 inline int worker_count() {
-  return fallback::thread_budget();
+  return thread_budget();
 }
 
 /// Calls task(i) for every i in [0, n), on up to worker_count() threads (the caller's among
@@ -49,4 +49,4 @@ void parallel_tasks(int n, Task&& task) {
   if (error) std::rethrow_exception(error);
 }
 
-}  // namespace uav::features
+}  // namespace uav::util

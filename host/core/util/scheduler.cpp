@@ -1,11 +1,11 @@
 // run_branches: two branches on two threads, exceptions carried back to the caller.
-#include "scheduler.hpp"
+#include "util/scheduler.hpp"
 
 #include <algorithm>
 #include <exception>
 #include <thread>
 
-#include "fallback/parallel.hpp"
+#include "util/parallel.hpp"
 
 namespace uav {
 
@@ -13,9 +13,9 @@ void run_branches(const std::function<void()>& a, const std::function<void()>& b
   // Each branch gets its share of the cores, so the two do not oversubscribe the machine with
   // their inner threads (on 2 cores: one thread each). Sequential runs keep the same share, so
   // the two modes do the same work with the same per-branch threads and differ only in overlap.
-  const int share = std::max(1, fallback::thread_budget() / 2);
+  const int share = std::max(1, util::thread_budget() / 2);
   if (!concurrent) {
-    fallback::ScopedThreadBudget budget(share);
+    util::ScopedThreadBudget budget(share);
     a();
     b();
     return;
@@ -23,14 +23,14 @@ void run_branches(const std::function<void()>& a, const std::function<void()>& b
   std::exception_ptr ea, eb;
   std::thread t([&] {
     try {
-      fallback::ScopedThreadBudget budget(share);
+      util::ScopedThreadBudget budget(share);
       a();
     } catch (...) {
       ea = std::current_exception();
     }
   });
   try {
-    fallback::ScopedThreadBudget budget(share);
+    util::ScopedThreadBudget budget(share);
     b();
   } catch (...) {
     eb = std::current_exception();

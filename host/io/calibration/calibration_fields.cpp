@@ -1,5 +1,5 @@
 // Validated calibration fields: each check throws naming the file and the field.
-#include "io/calibration_fields.hpp"
+#include "calibration/calibration_fields.hpp"
 
 #include <cmath>
 #include <sstream>

@@ -4,7 +4,7 @@
 #include <Eigen/Geometry>
 #include <string>
 
-#include "io/field_reader.hpp"
+#include "calibration/field_reader.hpp"
 #include "uav/calibration.hpp"
 
 namespace uav::io_detail {

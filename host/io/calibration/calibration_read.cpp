@@ -2,7 +2,7 @@
 // (OpenCV K1 D1 K2 D2 R T, EuRoC sensor.yaml pair, rectified fx cx cy baseline) and validate.
 #include <Eigen/Geometry>
 
-#include "io/calibration_fields.hpp"
+#include "calibration/calibration_fields.hpp"
 #include "uav/calibration.hpp"
 
 namespace uav {

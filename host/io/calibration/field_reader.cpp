@@ -1,6 +1,6 @@
 // FieldReader: cv::FileStorage opened from memory (so a missing header can be added and parse
 // errors can name the file and line), with strict typed field accessors.
-#include "io/field_reader.hpp"
+#include "calibration/field_reader.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -10,7 +10,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "io/calibration_fields.hpp"
+#include "calibration/calibration_fields.hpp"
 #include "uav/error.hpp"
 #include "uav/image_io.hpp"
 

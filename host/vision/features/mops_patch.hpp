@@ -20,7 +20,7 @@ float mops_orientation(const cv::Mat& level, cv::Point2f p, double sigma_o);
 
 /// The 8 x 8 descriptor at p with orientation `theta` (radians) sampled bilinearly from
 /// `blurred` (CV_32F, border replicate) with spacing `spacing`, normalised to mean 0 and
-/// population sd 1 (see include/uav/mops.hpp). Returns false (out untouched beyond scratch)
+/// population sd 1 (see uav/mops.hpp). Returns false (out untouched beyond scratch)
 /// when the patch's sd is below `min_sd`.
 bool mops_descriptor(const cv::Mat& blurred, cv::Point2f p, float theta, float spacing,
                      float min_sd, float* out);

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <tuple>
 
-#include "features/parallel_tasks.hpp"
+#include "util/parallel_tasks.hpp"
 #include "features/sift_descriptor.hpp"
 #include "features/sift_extrema.hpp"
 #include "features/sift_gradients.hpp"
@@ -111,7 +111,7 @@ Features detect_sift(Runtime& rt, const cv::Mat& image, const SiftParams& p) {
   for (auto& g : grads) g.resize(s + 1);
   const std::vector<ScanTask> tasks = make_tasks(ss);
   std::vector<std::vector<SiftCandidate>> found(tasks.size());
-  features::parallel_tasks(int(tasks.size()), [&](int t) {
+  util::parallel_tasks(int(tasks.size()), [&](int t) {
     const ScanTask& k = tasks[t];
     if (k.gradients) {
       Gradients& g = grads[k.octave][k.layer];
@@ -128,7 +128,7 @@ Features detect_sift(Runtime& rt, const cv::Mat& image, const SiftParams& p) {
   const int n_cand = int(cands.size());
   const int n_chunks = (n_cand + kKeypointsPerTask - 1) / kKeypointsPerTask;
   std::vector<std::vector<Oriented>> oriented(n_chunks);
-  features::parallel_tasks(n_chunks, [&](int t) {
+  util::parallel_tasks(n_chunks, [&](int t) {
     float angles[features::kSiftOrientationBins];
     const int end = std::min(n_cand, (t + 1) * kKeypointsPerTask);
     for (int i = t * kKeypointsPerTask; i < end; ++i) {
@@ -173,7 +173,7 @@ Features detect_sift(Runtime& rt, const cv::Mat& image, const SiftParams& p) {
   std::stable_sort(order.begin(), order.end(),
                    [&](int a, int b) { return all[a].second.candidate < all[b].second.candidate; });
   const int d_chunks = (n + kKeypointsPerTask - 1) / kKeypointsPerTask;
-  features::parallel_tasks(d_chunks, [&](int t) {
+  util::parallel_tasks(d_chunks, [&](int t) {
     const int end = std::min(n, (t + 1) * kKeypointsPerTask);
     for (int r = t * kKeypointsPerTask; r < end; ++r) {
       const int i = order[r];

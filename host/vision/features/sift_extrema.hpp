@@ -1,5 +1,5 @@
 // SIFT scale-space extrema: 26-neighbour candidates, 3-D quadratic refinement, contrast and
-// edge tests (Lowe 2004, sections 3 and 4; the maths is in include/uav/sift.hpp).
+// edge tests (Lowe 2004, sections 3 and 4; the maths is in uav/sift.hpp).
 #pragma once
 #include <opencv2/core.hpp>
 #include <vector>

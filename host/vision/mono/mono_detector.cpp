@@ -9,7 +9,7 @@
 
 #include "mono/epipolar_refine.hpp"
 #include "mono/silhouettes.hpp"
-#include "scheduler.hpp"
+#include "util/scheduler.hpp"
 #include "uav/error.hpp"
 #include "uav/match.hpp"
 #include "uav/match_select.hpp"

@@ -7,7 +7,7 @@
 #include <iostream>
 #include <opencv2/imgproc.hpp>
 
-#include "fallback/parallel.hpp"
+#include "util/parallel.hpp"
 #include "stereo/band_obstacles.hpp"
 #include "stereo/feasible_region.hpp"
 #include "stereo/ground_plane.hpp"
@@ -343,7 +343,7 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms) {
   const int nb = int(bands.size());
   const cv::Mat surfaces = stereo::surface_labels(obstacle_depth);
   std::vector<Clock::time_point> obstacles_done(bands.size(), t);
-  fallback::parallel_bands(nb, nb, [&](int b0, int b1) {
+  util::parallel_bands(nb, nb, [&](int b0, int b1) {
     for (int b = b0; b < b1; ++b) {
       BandResult& band = r.bands[b];
       band.max_distance_m = bands[b];

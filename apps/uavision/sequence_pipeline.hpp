@@ -16,6 +16,7 @@
 #include "uav/mavlink_sink.hpp"
 #include "uav/next_waypoint.hpp"
 #include "uav/runtime.hpp"
+#include "uav/stereo_detector.hpp"
 
 namespace uav::cli {
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The layering check: reads every #include "..." of the tree and fails when a file reaches a
+"""The layering check: reads every #include "..." (and <uav/...>) of the tree and fails when a file reaches a
 header of a layer its own layer may not use, when a public header (host/<layer>/include/uav/)
 includes a private one, when two layers publish the same header name (the install merges them
 into one include/uav/), or when a file names a host/ path. Usage: check_layers.py SOURCE_DIR.
@@ -28,7 +28,8 @@ EXCEPTIONS = {}
 
 SOURCE_SUFFIXES = {".cpp", ".hpp", ".h", ".inc", ".cc"}
 SCANNED_DIRS = ["host", "fallback", "kernels", "apps", "tests", "bench", "fuzz", "examples"]
-INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.MULTILINE)
+# "..." includes, and <uav/...> ones (the public headers, as users write them).
+INCLUDE = re.compile(r'^\s*#\s*include\s+(?:"([^"]+)"|<(uav/[^>]+)>)', re.MULTILINE)
 
 
 def layer_of(root, path):
@@ -84,7 +85,7 @@ def main():
         rel_f = f.relative_to(root).as_posix()
         text = f.read_text(errors="replace")
         for m in INCLUDE.finditer(text):
-            name = m.group(1)
+            name = m.group(1) or m.group(2)
             line = text[: m.start()].count("\n") + 1
             where = f"{rel_f}:{line}: #include \"{name}\""
             if name.startswith("host/") or "/host/" in name:

@@ -8,8 +8,8 @@
 #include <cstring>
 #include <vector>
 
-#include "util/parallel.hpp"
 #include "row_ops.hpp"
+#include "util/parallel.hpp"
 
 namespace uav::fallback {
 

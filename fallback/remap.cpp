@@ -7,8 +7,8 @@
 #include <cstring>
 #include <vector>
 
-#include "util/parallel.hpp"
 #include "row_clones.hpp"
+#include "util/parallel.hpp"
 
 namespace uav::fallback {
 
@@ -83,7 +83,7 @@ UAV_ROW_CLONES void remap_rows(const cv::Mat& src, const cv::Mat& map_x, const c
 
 void remap_bilinear(const cv::Mat& src, const cv::Mat& map_x, const cv::Mat& map_y, cv::Mat& dst) {
   util::parallel_bands(dst.rows, std::min(4 * util::parallel_threads(), dst.rows / 16),
-                 [&](int y0, int y1) { remap_rows(src, map_x, map_y, dst, y0, y1); });
+                       [&](int y0, int y1) { remap_rows(src, map_x, map_y, dst, y0, y1); });
 }
 
 }  // namespace uav::fallback

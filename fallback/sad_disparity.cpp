@@ -9,9 +9,9 @@
 #include <numeric>
 #include <vector>
 
-#include "util/parallel.hpp"
 #include "row_clones.hpp"
 #include "subpixel.hpp"
+#include "util/parallel.hpp"
 
 namespace uav::fallback {
 
@@ -266,8 +266,9 @@ void sad_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity
   });
   // Two bands per thread balance the load; each band restarts its column sums (block_size
   // rows), so bands stay at least 32 rows high.
-  util::parallel_bands(rows, std::min(2 * threads, rows / 32),
-                 [&](int y0, int y1) { sad_disparity_match(fl, fr, gl, p, disparity, y0, y1); });
+  util::parallel_bands(rows, std::min(2 * threads, rows / 32), [&](int y0, int y1) {
+    sad_disparity_match(fl, fr, gl, p, disparity, y0, y1);
+  });
 }
 
 }  // namespace uav::fallback

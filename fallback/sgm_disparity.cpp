@@ -13,9 +13,9 @@
 #include <functional>
 #include <mutex>
 
-#include "util/parallel.hpp"
 #include "fallback/simd_clones.hpp"
 #include "fallback/subpixel.hpp"
+#include "util/parallel.hpp"
 
 // The vector helpers below are internal (inlined, anonymous namespace): no ABI crosses them.
 #pragma GCC diagnostic ignored "-Wpsabi"
@@ -501,7 +501,7 @@ void sgm_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity
   });
   if (p.median)
     util::parallel_bands(h, std::min(threads, h),
-                   [&](int y0, int y1) { sgm_disparity_median(raw, disparity, y0, y1); });
+                         [&](int y0, int y1) { sgm_disparity_median(raw, disparity, y0, y1); });
   // The volume of a large frame is not kept (1280x720 with 256 disparities: 0.47 GB).
   if (parked.size() * sizeof(u16) > (std::size_t(128) << 20)) std::vector<u16>().swap(parked);
 }

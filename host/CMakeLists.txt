@@ -11,11 +11,33 @@
 #   sim     uavision::sim     synthetic scenes and their renderer
 #   uavision::uavision        all of the above: what users link
 #
-# uav_<layer>_internal (build tree only, never installed) carries a layer's private include
-# folder and those of the layers below it: what a higher layer's sources (and the tests) may
-# reach of the lower layers' internals.
-
 set(UAV_GEN_DIR ${PROJECT_BINARY_DIR}/generated)
+
+# uav_add_layer(<layer> BELOW <lower layers...> SOURCES <files...>): the static library
+# uavision_<layer> (exported as uavision::<layer>) of the folder host/<layer>, with its public
+# headers in host/<layer>/include/, and uav_<layer>_internal (build tree only, never installed):
+# the layer's private include folder and those of the layers below it, what a higher layer's
+# sources (and the tests) may reach of the lower layers' internals. The layer links the
+# layers below it publicly and their internals privately.
+function(uav_add_layer layer)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "BELOW;SOURCES")
+  set(internal uav_${layer}_internal)
+  add_library(${internal} INTERFACE)
+  target_include_directories(${internal} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+  set(target uavision_${layer})
+  add_library(${target} ${arg_SOURCES})
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:${internal}>)
+  foreach(lower IN LISTS arg_BELOW)
+    target_link_libraries(${internal} INTERFACE uav_${lower}_internal)
+    target_link_libraries(${target} PUBLIC uavision_${lower})
+  endforeach()
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${layer})
+  add_library(uavision::${layer} ALIAS ${target})
+endfunction()
+
 
 add_subdirectory(core)
 add_subdirectory(io)

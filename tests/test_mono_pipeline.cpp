@@ -8,13 +8,13 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "util/parallel.hpp"
-#include "util/scheduler.hpp"
 #include "support/opencv_mono_reference.hpp"
 #include "support/test_support.hpp"
 #include "uav/mono_detector.hpp"
 #include "uav/poses.hpp"
 #include "uav/synth.hpp"
+#include "util/parallel.hpp"
+#include "util/scheduler.hpp"
 
 namespace uav {
 namespace {
@@ -206,13 +206,11 @@ TEST(MonoScheduler, ConcurrentBranchesSplitTheThreadBudget) {
   const int full = util::thread_budget();
   const int half = std::max(1, full / 2);
   int in_a = 0, in_b = 0;
-  run_branches([&] { in_a = util::thread_budget(); }, [&] { in_b = util::thread_budget(); },
-               true);
+  run_branches([&] { in_a = util::thread_budget(); }, [&] { in_b = util::thread_budget(); }, true);
   EXPECT_EQ(in_a, half);
   EXPECT_EQ(in_b, half);
   EXPECT_EQ(util::thread_budget(), full);
-  run_branches([&] { in_a = util::thread_budget(); }, [&] { in_b = util::thread_budget(); },
-               false);
+  run_branches([&] { in_a = util::thread_budget(); }, [&] { in_b = util::thread_budget(); }, false);
   EXPECT_EQ(in_a, half);
   EXPECT_EQ(in_b, half);
   EXPECT_EQ(util::thread_budget(), full);

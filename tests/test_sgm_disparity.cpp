@@ -6,11 +6,11 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "util/parallel.hpp"
 #include "support/stereo_pair.hpp"
 #include "support/test_support.hpp"
 #include "uav/error.hpp"
 #include "uav/sgm_disparity.hpp"
+#include "util/parallel.hpp"
 
 namespace uav {
 namespace {

@@ -59,22 +59,16 @@ set(UAV_CL_SOURCES
   cl/remap_cl.cpp
 )
 
-# fallback/ headers are included as "fallback/x.hpp", from the project root.
-add_library(uav_core_internal INTERFACE)
-target_include_directories(uav_core_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}
-  ${PROJECT_SOURCE_DIR} ${UAV_GEN_DIR})
-
-add_library(uavision_core
+# uav_core_internal also holds the project root (fallback/ headers are included as
+# "fallback/x.hpp") and the generated kernel sources.
+uav_add_layer(core SOURCES
   runtime.cpp
   version.cpp
   ${UAV_OPS_SOURCES}
   ${UAV_UTIL_SOURCES}
   ${UAV_FALLBACK_SOURCES}
 )
-target_include_directories(uavision_core PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(uavision_core PRIVATE $<BUILD_INTERFACE:uav_core_internal>)
+target_include_directories(uav_core_internal INTERFACE ${PROJECT_SOURCE_DIR} ${UAV_GEN_DIR})
 target_link_libraries(uavision_core PUBLIC opencv_core opencv_imgproc Eigen3::Eigen Threads::Threads)
 target_compile_definitions(uavision_core PRIVATE UAV_VERSION="${PROJECT_VERSION}")
 if(UAV_WITH_OPENCL)
@@ -83,5 +77,3 @@ if(UAV_WITH_OPENCL)
   target_compile_definitions(uavision_core PRIVATE UAV_HAVE_OPENCL=1)
   target_link_libraries(uavision_core PRIVATE OpenCL::OpenCL)
 endif()
-set_target_properties(uavision_core PROPERTIES EXPORT_NAME core)
-add_library(uavision::core ALIAS uavision_core)

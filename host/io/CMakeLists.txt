@@ -2,11 +2,7 @@
 # calibration files and rectification maps, trajectories (poses), and MAVLink (messages,
 # transports, the OBSTACLE_DISTANCE fan from a depth map). Above core only.
 
-add_library(uav_io_internal INTERFACE)
-target_include_directories(uav_io_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(uav_io_internal INTERFACE uav_core_internal)
-
-add_library(uavision_io
+uav_add_layer(io BELOW core SOURCES
   formats/image_io.cpp
   formats/pfm.cpp
   formats/ply.cpp
@@ -33,10 +29,4 @@ add_library(uavision_io
   mavlink/mavlink_connection.cpp
   mavlink/mavlink_pose.cpp
 )
-target_include_directories(uavision_io PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(uavision_io PRIVATE $<BUILD_INTERFACE:uav_io_internal>)
-target_link_libraries(uavision_io PUBLIC uavision_core opencv_imgcodecs opencv_calib3d)
-set_target_properties(uavision_io PROPERTIES EXPORT_NAME io)
-add_library(uavision::io ALIAS uavision_io)
+target_link_libraries(uavision_io PUBLIC opencv_imgcodecs opencv_calib3d)

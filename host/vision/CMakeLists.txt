@@ -2,10 +2,6 @@
 # monocular pipeline, and the writers of their results (result.json, pictures, PFM/PLY sets).
 # Above io (calibration, rectification, image formats) and core.
 
-add_library(uav_vision_internal INTERFACE)
-target_include_directories(uav_vision_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(uav_vision_internal INTERFACE uav_io_internal)
-
 set(UAV_FEATURES_SOURCES
   features/sift.cpp
   features/sift_extrema.cpp
@@ -48,12 +44,6 @@ set(UAV_MONO_SOURCES
   mono/mono_outputs.cpp
 )
 
-add_library(uavision_vision ${UAV_FEATURES_SOURCES} ${UAV_STEREO_SOURCES} ${UAV_MONO_SOURCES})
-target_include_directories(uavision_vision PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(uavision_vision PRIVATE $<BUILD_INTERFACE:uav_vision_internal>
-  nlohmann_json::nlohmann_json)
-target_link_libraries(uavision_vision PUBLIC uavision_io uavision_core)
-set_target_properties(uavision_vision PROPERTIES EXPORT_NAME vision)
-add_library(uavision::vision ALIAS uavision_vision)
+uav_add_layer(vision BELOW io core
+  SOURCES ${UAV_FEATURES_SOURCES} ${UAV_STEREO_SOURCES} ${UAV_MONO_SOURCES})
+target_link_libraries(uavision_vision PRIVATE nlohmann_json::nlohmann_json)

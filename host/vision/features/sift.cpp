@@ -5,7 +5,6 @@
 #include <cmath>
 #include <tuple>
 
-#include "util/parallel_tasks.hpp"
 #include "features/sift_descriptor.hpp"
 #include "features/sift_extrema.hpp"
 #include "features/sift_gradients.hpp"
@@ -13,6 +12,7 @@
 #include "features/workspace_pool.hpp"
 #include "ops/validate.hpp"
 #include "uav/pyramid.hpp"
+#include "util/parallel_tasks.hpp"
 
 namespace uav {
 

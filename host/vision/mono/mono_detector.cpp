@@ -9,10 +9,10 @@
 
 #include "mono/epipolar_refine.hpp"
 #include "mono/silhouettes.hpp"
-#include "util/scheduler.hpp"
 #include "uav/error.hpp"
 #include "uav/match.hpp"
 #include "uav/match_select.hpp"
+#include "util/scheduler.hpp"
 
 namespace uav {
 

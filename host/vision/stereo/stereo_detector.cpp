@@ -7,7 +7,6 @@
 #include <iostream>
 #include <opencv2/imgproc.hpp>
 
-#include "util/parallel.hpp"
 #include "stereo/band_obstacles.hpp"
 #include "stereo/feasible_region.hpp"
 #include "stereo/ground_plane.hpp"
@@ -20,6 +19,7 @@
 #include "uav/error.hpp"
 #include "uav/image_io.hpp"
 #include "uav/remap.hpp"
+#include "util/parallel.hpp"
 
 namespace uav {
 

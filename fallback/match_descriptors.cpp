@@ -85,7 +85,7 @@ KnnMatch knn_from_squared(int query, int best, int second, float best_d2, float 
 }
 
 void match_descriptors(const cv::Mat& query, const cv::Mat& train, std::vector<KnnMatch>& out,
-                       const MatchParams& p) {
+                       const MatchParams& p, bool simd_baseline) {
   const cv::Mat t = train.isContinuous() ? train : train.clone();
   std::vector<cv::Vec4f> lines;
   if (p.epipolar) lines = match_descriptors_lines(*p.epipolar);
@@ -100,8 +100,7 @@ void match_descriptors(const cv::Mat& query, const cv::Mat& train, std::vector<K
                    p.epipolar ? p.epipolar->max_distance_px : 0.0f,
                    out.data()};
 #ifdef UAV_MATCH_AVX2
-  const char* simd = std::getenv("UAV_MATCH_SIMD");  // "baseline": tests the SSE2 path
-  const bool wide = __builtin_cpu_supports("avx2") && !(simd && std::strcmp(simd, "baseline") == 0);
+  const bool wide = __builtin_cpu_supports("avx2") && !simd_baseline;
   const int lanes = wide ? avx2::kLanes : base::kLanes;
 #else
   const int lanes = base::kLanes;

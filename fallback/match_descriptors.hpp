@@ -20,8 +20,9 @@ std::vector<cv::Vec4f> match_descriptors_lines(const EpipolarFilter& f);
 KnnMatch knn_from_squared(int query, int best, int second, float best_d2, float second_d2);
 
 /// Same contract and arithmetic as uav::match_descriptors (see uav/match.hpp) for
-/// validated, non-empty `query` and `train`.
+/// validated, non-empty `query` and `train`. `simd_baseline`: the SSE2 path even where the CPU
+/// has AVX2 (UAV_MATCH_SIMD=baseline, read by the Runtime; same results).
 void match_descriptors(const cv::Mat& query, const cv::Mat& train, std::vector<KnnMatch>& out,
-                       const MatchParams& p);
+                       const MatchParams& p, bool simd_baseline);
 
 }  // namespace uav::fallback

@@ -8,6 +8,7 @@
 #include <opencv2/features2d.hpp>
 #include <sstream>
 
+#include "support/fresh_runtime.hpp"
 #include "support/match_scene.hpp"
 #include "support/test_support.hpp"
 #include "uav/error.hpp"
@@ -86,9 +87,10 @@ void expect_parity_grid(Runtime& cl, const std::vector<int>& counts) {
 TEST(MatchOpenCL, ParityVectorKernel) {
   UAV_OPENCL_RUNTIME_OR_SKIP(cl);
   EnvGuard g("UAV_MATCH_VARIANT", "vector");
-  expect_parity_grid(*cl, std::vector<int>(std::begin(kCounts), std::end(kCounts)));
-  EXPECT_GT(cl->stats().opencl_ops, 0u);
-  EXPECT_EQ(cl->stats().fallback_ops, 0u);
+  const auto vector = testing::fresh_runtime(Backend::OpenCL);  // reads UAV_MATCH_VARIANT
+  expect_parity_grid(*vector, std::vector<int>(std::begin(kCounts), std::end(kCounts)));
+  EXPECT_GT(vector->stats().opencl_ops, 0u);
+  EXPECT_EQ(vector->stats().fallback_ops, 0u);
 }
 
 // The GPU kernel (local-memory tiles), run on whatever device there is; smaller grid, since a
@@ -96,7 +98,8 @@ TEST(MatchOpenCL, ParityVectorKernel) {
 TEST(MatchOpenCL, ParityTiledKernel) {
   UAV_OPENCL_RUNTIME_OR_SKIP(cl);
   EnvGuard g("UAV_MATCH_VARIANT", "tiled");
-  expect_parity_grid(*cl, {0, 1, 7, 300});
+  const auto tiled = testing::fresh_runtime(Backend::OpenCL);  // reads UAV_MATCH_VARIANT
+  expect_parity_grid(*tiled, {0, 1, 7, 300});
 }
 
 TEST(MatchOpenCL, ParityDefaultKernelPaddedRows) {
@@ -323,10 +326,11 @@ TEST(MatchOpenCL, ParityEpipolar) {
     for (int n : {1, 7, 500}) {
       SCOPED_TRACE(std::string(variant) + " n=" + std::to_string(n));
       EnvGuard g("UAV_MATCH_VARIANT", variant);
+      const auto forced = testing::fresh_runtime(Backend::OpenCL);  // reads UAV_MATCH_VARIANT
       const EpipolarCase c = make_epipolar_case(n, n / 10, 100 + n);
       MatchParams p;
       p.epipolar = &c.filter;
-      EXPECT_EQ(knn_mismatch(run(*cl, c.q, c.t, p), run(fallback_runtime(), c.q, c.t, p)), "");
+      EXPECT_EQ(knn_mismatch(run(*forced, c.q, c.t, p), run(fallback_runtime(), c.q, c.t, p)), "");
     }
 }
 
@@ -339,14 +343,16 @@ TEST(MatchFallback, BaselineAndWideSimdAgreeExactly) {
                     t = random_mops_descriptors(n + 3, dim, 41);
       const std::vector<KnnMatch> wide = run(fallback_runtime(), q, t);
       EnvGuard g("UAV_MATCH_SIMD", "baseline");
-      EXPECT_EQ(knn_mismatch(run(fallback_runtime(), q, t), wide, 0.0f), "");
+      const auto baseline = testing::fresh_runtime(Backend::Fallback);  // reads UAV_MATCH_SIMD
+      EXPECT_EQ(knn_mismatch(run(*baseline, q, t), wide, 0.0f), "");
     }
   const EpipolarCase c = make_epipolar_case(300, 30, 8);
   MatchParams p;
   p.epipolar = &c.filter;
   const std::vector<KnnMatch> wide = run(fallback_runtime(), c.q, c.t, p);
   EnvGuard g("UAV_MATCH_SIMD", "baseline");
-  EXPECT_EQ(knn_mismatch(run(fallback_runtime(), c.q, c.t, p), wide, 0.0f), "");
+  const auto baseline = testing::fresh_runtime(Backend::Fallback);  // reads UAV_MATCH_SIMD
+  EXPECT_EQ(knn_mismatch(run(*baseline, c.q, c.t, p), wide, 0.0f), "");
 }
 
 TEST(MatchFallback, EmptyInputs) {

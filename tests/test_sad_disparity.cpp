@@ -6,6 +6,7 @@
 #include <opencv2/calib3d.hpp>
 #include <thread>
 
+#include "support/fresh_runtime.hpp"
 #include "support/stereo_pair.hpp"
 #include "support/test_support.hpp"
 #include "uav/error.hpp"
@@ -92,6 +93,7 @@ struct EnvGuard {
 TEST(SadDisparityOpenCL, ColumnsLayoutParity) {
   UAV_OPENCL_RUNTIME_OR_SKIP(cl);
   EnvGuard layout("UAV_SAD_LAYOUT", "columns");
+  const auto columns = testing::fresh_runtime(Backend::OpenCL);  // reads UAV_SAD_LAYOUT
   unsigned seed = 40;
   for (const GridSize& s : {GridSize{64, 48, true}, GridSize{333, 97, false}})
     for (int i : {2, 3}) {  // 16- and 32-bit costs, m < 0 and m > 0, D not a multiple of 16
@@ -99,7 +101,7 @@ TEST(SadDisparityOpenCL, ColumnsLayoutParity) {
       SCOPED_TRACE(s.name() + " " + describe(c.p));
       const int d0 = c.p.min_disparity;
       auto pair = stereo_pair(s, ++seed, {d0 + 2, d0 + c.p.num_disparities / 2, d0}, 4);
-      EXPECT_EQ(testing::exact_mismatch(run(*cl, pair.left, pair.right, c.p),
+      EXPECT_EQ(testing::exact_mismatch(run(*columns, pair.left, pair.right, c.p),
                                         run(fallback_runtime(), pair.left, pair.right, c.p)),
                 "");
     }

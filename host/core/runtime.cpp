@@ -144,7 +144,15 @@ Runtime::Runtime(RuntimeOptions o) : impl_(std::make_unique<Impl>()) {
   impl_->kernel_profile = parse_profile(o.opencl_profile);
   impl_->strict = o.strict;
   impl_->faults = o.faults;
-  impl_->sync = o.use_env && env_flag("UAV_CL_SYNC");
+  if (o.use_env) {
+    impl_->sync = env_flag("UAV_CL_SYNC");
+    const char* layout = env("UAV_SAD_LAYOUT");
+    impl_->sad_layout = layout ? layout : "";
+    const char* variant = env("UAV_MATCH_VARIANT");
+    impl_->match_variant = variant ? variant : "";
+    const char* simd = env("UAV_MATCH_SIMD");
+    impl_->match_simd_baseline = simd && std::string(simd) == "baseline";
+  }
 
   if (o.backend == Backend::Fallback) {
     impl_->reason = "fallback requested";

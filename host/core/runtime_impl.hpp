@@ -23,6 +23,11 @@ struct Runtime::Impl {
   std::string platform_name;
   std::string reason;
   FaultInjection faults;
+  /// The kernel and SIMD variants the environment forces (read once, when the Runtime is
+  /// made): UAV_SAD_LAYOUT ("bands", "columns"), UAV_MATCH_VARIANT ("tiled", "vector"),
+  /// UAV_MATCH_SIMD=baseline. Empty / false: each op's own choice.
+  std::string sad_layout, match_variant;
+  bool match_simd_baseline = false;
   /// "GPU" or "CPU" (UAV_OPENCL_PROFILE / RuntimeOptions::opencl_profile): the device type
   /// every kernel is configured for. Empty: the device's own type.
   std::string kernel_profile;

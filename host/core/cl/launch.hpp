@@ -53,6 +53,8 @@ class Launch {
   int vector_width() const { return device_type() == "CPU" ? 16 : 4; }
   cl::CommandQueue& queue() { return queue_; }
   const char* op() const { return op_; }
+  /// The Runtime this op runs on (its environment choices: Runtime::Impl).
+  const Runtime::Impl& runtime() const { return rt_; }
 
  private:
   Runtime::Impl& rt_;

@@ -1,8 +1,6 @@
 // OpenCL launcher of kernels/match_descriptors.cl: the local-memory tiled kernel on GPUs, the
 // packed-vector kernel (pack stage, then knn) on CPU devices; UAV_MATCH_VARIANT overrides.
 #include <climits>
-#include <cstdlib>
-#include <cstring>
 #include <string>
 
 #include "cl/launch.hpp"
@@ -18,11 +16,12 @@ constexpr int kTileBytes = 16384;  // tiled: local memory for train rows
 constexpr int kMaxTiledDim = 256;  // tiled: the query lives in private memory
 constexpr int kSteps = 8;          // vector: train rows per pass over d
 
-// "tiled" or "vector" from UAV_MATCH_VARIANT, else tiled on GPUs for D up to kMaxTiledDim.
+// "tiled" or "vector" from UAV_MATCH_VARIANT (read by the Runtime), else tiled on GPUs for D
+// up to kMaxTiledDim.
 bool use_tiled(const cl_detail::Launch& l, int dim) {
-  const char* env = std::getenv("UAV_MATCH_VARIANT");
-  if (env && std::strcmp(env, "tiled") == 0) return true;
-  if (env && std::strcmp(env, "vector") == 0) return false;
+  const std::string& forced = l.runtime().match_variant;
+  if (forced == "tiled") return true;
+  if (forced == "vector") return false;
   return l.device_type() == "GPU" && dim <= kMaxTiledDim;
 }
 

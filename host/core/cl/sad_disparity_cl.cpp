@@ -3,7 +3,6 @@
 // the columns layout (GPUs: one work-item per output column, column sums in local memory,
 // then the left-right check kernel). UAV_SAD_LAYOUT=bands|columns overrides the choice.
 #include <algorithm>
-#include <cstdlib>
 #include <string>
 
 #include "cl/launch.hpp"
@@ -32,8 +31,7 @@ bool use_columns(cl_detail::Launch& l, const SadParams& p, int r, std::size_t es
   const bool fits =
       columns_local_bytes(p, r, kColumnsGroup, esize) <= dev.getInfo<CL_DEVICE_LOCAL_MEM_SIZE>() &&
       std::size_t(kColumnsGroup) <= dev.getInfo<CL_DEVICE_MAX_WORK_GROUP_SIZE>();
-  const char* env = std::getenv("UAV_SAD_LAYOUT");
-  const std::string forced = env ? env : "";
+  const std::string& forced = l.runtime().sad_layout;
   if (forced == "bands") return false;
   if (forced == "columns") return fits;
   return fits && l.device_type() != "CPU";

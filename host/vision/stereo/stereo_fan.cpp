@@ -14,14 +14,22 @@ namespace uav {
 
 cv::Mat stereo_fan_depth(const StereoResult& r, const RectifiedStereo& rig) {
   if (r.depth.empty()) return r.depth;
-  // Speckles of the disparity (x16) that the depth implies.
+  // Speckles of the disparity (x16): the result's own where it carries one (pixels of invalid
+  // depth count as invalid), else the one the depth implies (a result made from depth).
+  const bool own = !r.disparity16.empty() && r.disparity16.type() == CV_16SC1 &&
+                   r.disparity16.size() == r.depth.size();
   const double fb16 = 16.0 * rig.fx * rig.baseline;
   cv::Mat d16(r.depth.size(), CV_16SC1);
   for (int v = 0; v < r.depth.rows; ++v) {
     const float* z = r.depth.ptr<float>(v);
+    const short* given = own ? r.disparity16.ptr<short>(v) : nullptr;
     short* d = d16.ptr<short>(v);
-    for (int u = 0; u < r.depth.cols; ++u)
-      d[u] = z[u] > 0 && std::isfinite(z[u]) ? cv::saturate_cast<short>(fb16 / z[u]) : short(-16);
+    for (int u = 0; u < r.depth.cols; ++u) {
+      if (!(z[u] > 0) || !std::isfinite(z[u]))
+        d[u] = -16;
+      else
+        d[u] = given ? given[u] : cv::saturate_cast<short>(fb16 / z[u]);
+    }
   }
   stereo::remove_speckles(d16, stereo::auto_speckle_px(r.depth.size()), -16);
   cv::Mat depth = r.depth.clone();

@@ -11,7 +11,8 @@ namespace uav {
 
 /// The depth map of a stereo result as the obstacle fan reads it: r.depth without the pixels
 /// the detector classified as ground (r.ground_mask) and without speckles - connected regions
-/// (4-neighbours whose disparities, f B / z, differ by at most 1 px) smaller than
+/// (4-neighbours whose disparities differ by at most 1 px: r.disparity16 where the result
+/// carries it, else f B / z) smaller than
 /// max(20, W H / 8000) pixels, the isolated mismatches block matching leaves that a sector's
 /// min_points rule alone cannot reject when a sector spans the whole image height.
 cv::Mat stereo_fan_depth(const StereoResult& r, const RectifiedStereo& rig);

@@ -5,11 +5,22 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "fallback/morphology.hpp"
 #include "stereo/components.hpp"
+#include "uav/morphology.hpp"
 
 namespace uav::stereo {
 
 namespace {
+
+// The closing that joins a segment's holes without depth: 7 x 7, a reach of 3 px (the margin
+// the segment and component boxes are grown by).
+const MorphParams kClose7 = [] {
+  MorphParams m;
+  m.op = MorphOp::Close;
+  m.ksize = 7;
+  return m;
+}();
 
 struct Part {
   cv::Mat mask;  // CV_8UC1 over roi
@@ -32,10 +43,10 @@ std::vector<float> depths_in(const Part& part, const cv::Mat& depth, float z_max
   std::vector<float> out;
   const cv::Rect& box = part.box;
   for (int y = box.y; y < box.y + box.height; ++y) {
-    const uchar* m = part.mask.ptr<uchar>(y - part.roi.y) - part.roi.x;
+    const uchar* m = part.mask.ptr<uchar>(y - part.roi.y);
     const float* z = depth.ptr<float>(y);
     for (int x = box.x; x < box.x + box.width; ++x)
-      if (m[x] && z[x] > 0 && z[x] < z_max) out.push_back(z[x]);
+      if (m[x - part.roi.x] && z[x] > 0 && z[x] < z_max) out.push_back(z[x]);
   }
   return out;
 }
@@ -185,23 +196,25 @@ int depth_segments(const cv::Mat& region, const cv::Mat& depth, const cv::Rect& 
   };
   auto near = [&](float a, float b) { return std::abs(a - b) <= step * std::min(a, b); };
   for (int y = box.y; y < box.y + box.height; ++y) {
-    const uchar* r = region.ptr<uchar>(y - ext.y) - ext.x;
+    // Rows of region and labels start at column ext.x: index them with x - ext.x.
+    const uchar* r = region.ptr<uchar>(y - ext.y);
     const float* z = depth.ptr<float>(y);
     const float* zu = y > box.y ? depth.ptr<float>(y - 1) : nullptr;
-    int* l = labels.ptr<int>(y - ext.y) - ext.x;
-    const int* lu = y > box.y ? labels.ptr<int>(y - 1 - ext.y) - ext.x : nullptr;
+    int* l = labels.ptr<int>(y - ext.y);
+    const int* lu = y > box.y ? labels.ptr<int>(y - 1 - ext.y) : nullptr;
     for (int x = box.x; x < box.x + box.width; ++x) {
-      if (!r[x] || !(z[x] > 0) || z[x] >= z_max) continue;
-      int a = (x > box.x && l[x - 1] && near(z[x], z[x - 1])) ? find(l[x - 1]) : 0;
-      int b = (lu && lu[x] && near(z[x], zu[x])) ? find(lu[x]) : 0;
+      const int i = x - ext.x;
+      if (!r[i] || !(z[x] > 0) || z[x] >= z_max) continue;
+      int a = (x > box.x && l[i - 1] && near(z[x], z[x - 1])) ? find(l[i - 1]) : 0;
+      int b = (lu && lu[i] && near(z[x], zu[x])) ? find(lu[i]) : 0;
       if (!a && !b) {
         parent.push_back(int(parent.size()));
-        l[x] = int(parent.size()) - 1;
+        l[i] = int(parent.size()) - 1;
       } else if (a && b && a != b) {
         parent[std::max(a, b)] = std::min(a, b);
-        l[x] = std::min(a, b);
+        l[i] = std::min(a, b);
       } else {
-        l[x] = a ? a : b;
+        l[i] = a ? a : b;
       }
     }
   }
@@ -211,9 +224,9 @@ int depth_segments(const cv::Mat& region, const cv::Mat& depth, const cv::Rect& 
   for (std::size_t i = 1; i < parent.size(); ++i)
     if (find(int(i)) == int(i)) remap[i] = ++n;
   for (int y = box.y; y < box.y + box.height; ++y) {
-    int* l = labels.ptr<int>(y - ext.y) - ext.x;
-    for (int x = box.x; x < box.x + box.width; ++x)
-      if (l[x]) l[x] = remap[find(l[x])];
+    int* l = labels.ptr<int>(y - ext.y);
+    for (int i = box.x - ext.x; i < box.x + box.width - ext.x; ++i)
+      if (l[i]) l[i] = remap[find(l[i])];
   }
   return n;
 }
@@ -244,8 +257,8 @@ std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& d
     region.setTo(0);
     for (int y = box.y; y < box.y + box.height; ++y) {
       const int* l = labels.ptr<int>(y);
-      uchar* r = region.ptr<uchar>(y - ext.y) - ext.x;
-      for (int x = box.x; x < box.x + box.width; ++x) r[x] = l[x] == i ? 255 : 0;
+      uchar* r = region.ptr<uchar>(y - ext.y);
+      for (int x = box.x; x < box.x + box.width; ++x) r[x - ext.x] = l[x] == i ? 255 : 0;
     }
     // Depth-continuous segments, then closed so that holes without depth join them. Areas
     // and boxes first, so that only segments big enough cost a mask.
@@ -253,11 +266,10 @@ std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& d
     std::vector<int> seg_area(nseg + 1, 0);
     std::vector<cv::Rect> seg_box(nseg + 1);
     for (int y = box.y; y < box.y + box.height; ++y) {
-      const int* l = seg.ptr<int>(y - ext.y) - ext.x;
+      const int* l = seg.ptr<int>(y - ext.y);
       for (int x = box.x; x < box.x + box.width; ++x)
-        if (l[x]) {
-          seg_box[l[x]] =
-              seg_area[l[x]]++ ? (seg_box[l[x]] | cv::Rect(x, y, 1, 1)) : cv::Rect(x, y, 1, 1);
+        if (const int s = l[x - ext.x]) {
+          seg_box[s] = seg_area[s]++ ? (seg_box[s] | cv::Rect(x, y, 1, 1)) : cv::Rect(x, y, 1, 1);
         }
     }
     for (int j = 1; j <= nseg; ++j) {
@@ -265,9 +277,11 @@ std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& d
       // Work inside the segment's box grown by the closing's reach.
       const cv::Rect roi = (seg_box[j] + cv::Size(6, 6) - cv::Point(3, 3)) & image;
       const cv::Rect at = roi - ext.tl();
-      cv::Mat local = (seg(at) == j);
-      cv::morphologyEx(local, local, cv::MORPH_CLOSE,
-                       cv::getStructuringElement(cv::MORPH_RECT, {7, 7}));
+      // Closing with the project's morphology, on the CPU twin: segment-sized images, where
+      // a device launch per segment would cost more than the work.
+      const cv::Mat segment = (seg(at) == j);
+      cv::Mat local(segment.size(), CV_8UC1);  // the twin writes into an allocated image
+      fallback::morphology(segment, local, kClose7);
       local &= region(at);
       Part part;
       part.mask = local;

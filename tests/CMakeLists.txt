@@ -102,10 +102,12 @@ gtest_discover_tests(uav_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The installed package: install this build into a scratch prefix, then configure, build and
 # run examples/ against it with find_package(uavision CONFIG REQUIRED).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME InstalledPackage.ExampleBuildsAndRuns
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
           -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_test
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/install_example.cmake)
+          -DLIB_DIR=${CMAKE_INSTALL_LIBDIR} -DPYTHON=${Python3_EXECUTABLE} -DNM=${CMAKE_NM}
+          -DOBJDUMP=${CMAKE_OBJDUMP} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_example.cmake)
 set_tests_properties(InstalledPackage.ExampleBuildsAndRuns PROPERTIES TIMEOUT 600)
 
 # MAVLink interoperability: frames written by uavision, decoded and checked by node-mavlink.
@@ -178,7 +180,6 @@ if(UAV_SANITIZE MATCHES "thread")
   gtest_discover_tests(uav_thread_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()
 # The include graph against the layers (docs/layers.md): seconds, no build needed.
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME Layering.IncludeGraph
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.py
           ${PROJECT_SOURCE_DIR})

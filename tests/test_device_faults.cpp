@@ -5,6 +5,7 @@
 #include <atomic>
 #include <thread>
 
+#include "runtime_impl.hpp"
 #include "support/test_support.hpp"
 #include "uav/box_filter.hpp"
 #include "uav/error.hpp"
@@ -16,13 +17,13 @@ struct Faulty {
   std::unique_ptr<Runtime> rt;
 };
 
-Faulty make(FaultInjection f, bool strict) {
+Faulty make(detail::FaultInjection f, bool strict) {
   RuntimeOptions o;
   o.backend = Backend::OpenCL;
   o.strict = strict;
-  o.faults = std::move(f);
   Faulty out;
   out.rt = std::make_unique<Runtime>(o);
+  detail::RuntimeAccess::impl(*out.rt).faults = std::move(f);
   return out;
 }
 
@@ -34,7 +35,7 @@ cv::Mat reference(const cv::Mat& src) {
 
 TEST(DeviceFaultsOpenCL, BuildFailureStrictThrowsWithBuildLog) {
   UAV_OPENCL_RUNTIME_OR_SKIP(cl);
-  auto f = make(FaultInjection{"-DIS_U8=(", false}, true);
+  auto f = make(detail::FaultInjection{"-DIS_U8=(", false}, true);
   cv::Mat src = testing::random_image({33, 17, false}, CV_8UC1, 1), dst;
   try {
     box_filter(*f.rt, src, dst, BoxFilterParams{5});
@@ -48,7 +49,7 @@ TEST(DeviceFaultsOpenCL, BuildFailureStrictThrowsWithBuildLog) {
 
 TEST(DeviceFaultsOpenCL, BuildFailureNonStrictFallsBackOnceWarned) {
   UAV_OPENCL_RUNTIME_OR_SKIP(cl);
-  auto f = make(FaultInjection{"-DIS_U8=(", false}, false);
+  auto f = make(detail::FaultInjection{"-DIS_U8=(", false}, false);
   std::vector<std::string> log;
   f.rt->set_log([&](const std::string& m) { log.push_back(m); });
   cv::Mat src = testing::random_image({33, 17, false}, CV_8UC1, 1), dst;
@@ -67,7 +68,7 @@ TEST(DeviceFaultsOpenCL, FailedBuildIsNotRetried) {
   UAV_OPENCL_RUNTIME_OR_SKIP(cl);
   // Options of this test only: the failure is remembered for the whole process.
   const std::string broken = "-DIS_U8=( -DUAV_FAULT_NOT_RETRIED=1";
-  auto f = make(FaultInjection{broken, false}, false);
+  auto f = make(detail::FaultInjection{broken, false}, false);
   int warnings = 0;
   f.rt->set_log([&](const std::string&) { ++warnings; });
   const cv::Mat src = testing::random_image({64, 48, false}, CV_8UC1, 3), ref = reference(src);
@@ -84,7 +85,7 @@ TEST(DeviceFaultsOpenCL, FailedBuildIsNotRetried) {
   EXPECT_EQ(s.queues_dropped, 0u);  // a build failure is no fault of the queue
   EXPECT_EQ(warnings, 1);
   // A strict runtime still reports the (remembered) failure with its build log, unbuilt.
-  auto strict = make(FaultInjection{broken, false}, true);
+  auto strict = make(detail::FaultInjection{broken, false}, true);
   try {
     box_filter(*strict.rt, src, dst, BoxFilterParams{5});
     FAIL() << "no exception";
@@ -102,12 +103,12 @@ TEST(DeviceFaultsOpenCL, FailedQueueIsNotReused) {
   UAV_OPENCL_RUNTIME_OR_SKIP(cl);
   const cv::Mat src = testing::random_image({40, 30, false}, CV_8UC1, 4);
   cv::Mat dst;
-  auto lenient = make(FaultInjection{"", true}, false);
+  auto lenient = make(detail::FaultInjection{"", true}, false);
   lenient.rt->set_log([](const std::string&) {});
   for (int i = 0; i < 3; ++i) box_filter(*lenient.rt, src, dst, BoxFilterParams{5});
   EXPECT_EQ(testing::exact_mismatch(dst, reference(src)), "");
   EXPECT_EQ(lenient.rt->stats().queues_dropped, 3u);
-  auto healthy = make(FaultInjection{}, true);
+  auto healthy = make(detail::FaultInjection{}, true);
   for (int i = 0; i < 3; ++i) box_filter(*healthy.rt, src, dst, BoxFilterParams{5});
   EXPECT_EQ(healthy.rt->stats().queues_dropped, 0u);
   EXPECT_EQ(healthy.rt->stats().opencl_ops, 3u);
@@ -116,7 +117,7 @@ TEST(DeviceFaultsOpenCL, FailedQueueIsNotReused) {
 TEST(DeviceFaultsOpenCL, EnqueueFailure) {
   UAV_OPENCL_RUNTIME_OR_SKIP(cl);
   cv::Mat src = testing::random_image({40, 30, false}, CV_8UC1, 2), dst;
-  auto strict = make(FaultInjection{"", true}, true);
+  auto strict = make(detail::FaultInjection{"", true}, true);
   try {
     box_filter(*strict.rt, src, dst, BoxFilterParams{5});
     FAIL() << "no exception";
@@ -124,7 +125,7 @@ TEST(DeviceFaultsOpenCL, EnqueueFailure) {
     EXPECT_EQ(e.code(), ErrorCode::OpenCL);
     EXPECT_NE(std::string(e.what()).find("CL_OUT_OF_RESOURCES"), std::string::npos);
   }
-  auto lenient = make(FaultInjection{"", true}, false);
+  auto lenient = make(detail::FaultInjection{"", true}, false);
   int warnings = 0;
   lenient.rt->set_log([&](const std::string&) { ++warnings; });
   box_filter(*lenient.rt, src, dst, BoxFilterParams{5});

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "kernel_sources.hpp"
+#include "runtime_impl.hpp"
 #include "support/test_support.hpp"
 #include "uav/box_filter.hpp"
 #include "uav/depth.hpp"
@@ -42,6 +43,31 @@ TEST(Runtime, EnvironmentSelectsFallbackButExplicitOptionWins) {
   no_env.auto_allows_cpu_opencl = true;
   Runtime ignoring(no_env);
   EXPECT_NE(ignoring.reason(), "fallback requested");
+}
+
+// The kernel and SIMD variants are read once, when a Runtime is made, and not with use_env off.
+TEST(Runtime, VariantsAreReadOnceWhenMade) {
+  RuntimeOptions o;
+  o.backend = Backend::Fallback;
+  Runtime before(o);
+  EnvGuard layout("UAV_SAD_LAYOUT", "columns");
+  EnvGuard variant("UAV_MATCH_VARIANT", "tiled");
+  EnvGuard simd("UAV_MATCH_SIMD", "baseline");
+  Runtime after(o);
+  o.use_env = false;
+  Runtime ignoring(o);
+  const Runtime::Impl& b = detail::RuntimeAccess::impl(before);
+  const Runtime::Impl& a = detail::RuntimeAccess::impl(after);
+  const Runtime::Impl& i = detail::RuntimeAccess::impl(ignoring);
+  EXPECT_EQ(b.sad_layout, "");
+  EXPECT_EQ(b.match_variant, "");
+  EXPECT_FALSE(b.match_simd_baseline);
+  EXPECT_EQ(a.sad_layout, "columns");
+  EXPECT_EQ(a.match_variant, "tiled");
+  EXPECT_TRUE(a.match_simd_baseline);
+  EXPECT_EQ(i.sad_layout, "");
+  EXPECT_EQ(i.match_variant, "");
+  EXPECT_FALSE(i.match_simd_baseline);
 }
 
 TEST(Runtime, BadOpenclProfileIsInvalidArgument) {
@@ -153,7 +179,7 @@ TEST(RuntimeOpenCL, DeviceFilterFindsTheDevice) {
 TEST(RuntimeOpenCL, StrictRefusesToFallBack) {
   UAV_OPENCL_RUNTIME_OR_SKIP(cl);
   try {
-    cl->note_fallback("some_op");
+    detail::note_fallback(*cl, "some_op");
     FAIL() << "no exception";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::Unsupported);

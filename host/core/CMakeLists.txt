@@ -74,6 +74,9 @@ target_compile_definitions(uavision_core PRIVATE UAV_VERSION="${PROJECT_VERSION}
 if(UAV_WITH_OPENCL)
   uav_embed_kernels(UAV_KERNEL_CPP ${UAV_GEN_DIR} ${UAV_KERNEL_FILES})
   target_sources(uavision_core PRIVATE ${UAV_CL_SOURCES} ${UAV_KERNEL_CPP})
-  target_compile_definitions(uavision_core PRIVATE UAV_HAVE_OPENCL=1)
+  # On the private include folders: runtime_impl.hpp and ops/dispatch.hpp read it, so every
+  # file that can include them (the layers above, the tests) sees the same Runtime::Impl.
+  target_compile_definitions(uav_core_internal INTERFACE UAV_HAVE_OPENCL=1)
+  target_link_libraries(uav_core_internal INTERFACE OpenCL::OpenCL)
   target_link_libraries(uavision_core PRIVATE OpenCL::OpenCL)
 endif()

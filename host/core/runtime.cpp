@@ -143,7 +143,6 @@ Runtime::Runtime(RuntimeOptions o) : impl_(std::make_unique<Impl>()) {
   }
   impl_->kernel_profile = parse_profile(o.opencl_profile);
   impl_->strict = o.strict;
-  impl_->faults = o.faults;
   if (o.use_env) {
     impl_->sync = env_flag("UAV_CL_SYNC");
     const char* layout = env("UAV_SAD_LAYOUT");
@@ -212,17 +211,6 @@ std::string Runtime::describe() const {
                                           : ", kernels configured for " + impl_->kernel_profile) +
            ")";
   return "fallback (CPU)";
-}
-
-void Runtime::note_fallback(const char* op, const std::string& why) {
-  if (impl_->backend == Backend::OpenCL && impl_->strict)
-    throw Error(ErrorCode::Unsupported, std::string(op) + ": strict OpenCL runtime refuses " +
-                                            "to fall back to the CPU (" + why + ")");
-  impl_->fallback_ops.fetch_add(1, std::memory_order_relaxed);
-}
-
-void Runtime::note_opencl(const char*) noexcept {
-  impl_->opencl_ops.fetch_add(1, std::memory_order_relaxed);
 }
 
 void Runtime::warn_once(const std::string& key, const std::string& message) {

@@ -1,4 +1,6 @@
-// Runtime::Impl - the state behind uav::Runtime (internal to the library).
+// Runtime::Impl - the state behind uav::Runtime, and what the operations (ops/, cl/) and the
+// tests reach of it: detail::RuntimeAccess, note_fallback / note_opencl, the fault hooks.
+// Internal to the library; the targets that may include it get UAV_HAVE_OPENCL with it.
 #pragma once
 #include <atomic>
 #include <functional>
@@ -7,6 +9,7 @@
 #include <set>
 #include <string>
 
+#include "uav/error.hpp"
 #include "uav/runtime.hpp"
 
 #ifdef UAV_HAVE_OPENCL
@@ -15,6 +18,16 @@
 
 namespace uav {
 
+namespace detail {
+
+/// Test hooks that make the OpenCL layer fail on purpose (tests/test_device_faults.cpp).
+struct FaultInjection {
+  std::string extra_build_options;  ///< appended to every program build (e.g. "-DBROKEN=(")
+  bool fail_enqueue = false;        ///< every kernel enqueue fails with CL_OUT_OF_RESOURCES
+};
+
+}  // namespace detail
+
 struct Runtime::Impl {
   Backend backend = Backend::Fallback;
   bool strict = false;
@@ -22,7 +35,7 @@ struct Runtime::Impl {
   std::string device_name = "CPU fallback";
   std::string platform_name;
   std::string reason;
-  FaultInjection faults;
+  detail::FaultInjection faults;
   /// The kernel and SIMD variants the environment forces (read once, when the Runtime is
   /// made): UAV_SAD_LAYOUT ("bands", "columns"), UAV_MATCH_VARIANT ("tiled", "vector"),
   /// UAV_MATCH_SIMD=baseline. Empty / false: each op's own choice.
@@ -49,5 +62,29 @@ struct Runtime::Impl {
   std::shared_ptr<cl_detail::DeviceContext> cl;
 #endif
 };
+
+namespace detail {
+
+struct RuntimeAccess {
+  static Runtime::Impl& impl(const Runtime& rt) noexcept { return *rt.impl_; }
+};
+
+/// An operation is about to run on the fallback. A strict OpenCL runtime throws
+/// Error{Unsupported} naming the operation instead.
+inline void note_fallback(Runtime& rt, const char* op,
+                          const std::string& why = "unsupported configuration") {
+  Runtime::Impl& s = RuntimeAccess::impl(rt);
+  if (s.backend == Backend::OpenCL && s.strict)
+    throw Error(ErrorCode::Unsupported, std::string(op) + ": strict OpenCL runtime refuses " +
+                                            "to fall back to the CPU (" + why + ")");
+  s.fallback_ops.fetch_add(1, std::memory_order_relaxed);
+}
+
+/// An operation ran on OpenCL.
+inline void note_opencl(Runtime& rt) noexcept {
+  RuntimeAccess::impl(rt).opencl_ops.fetch_add(1, std::memory_order_relaxed);
+}
+
+}  // namespace detail
 
 }  // namespace uav

@@ -13,8 +13,8 @@ void throw_cl_error(const char* op, const char* call, cl_int code) {
 }
 
 Launch::Launch(Runtime& rt, const char* op)
-    : rt_(rt.impl()),
-      ctx_(rt.impl().cl.get()),
+    : rt_(detail::RuntimeAccess::impl(rt)),
+      ctx_(rt_.cl.get()),
       queue_(ctx_->acquire_queue()),
       op_(op),
       exceptions_at_start_(std::uncaught_exceptions()) {}

@@ -2,6 +2,7 @@
 #pragma once
 #include <string>
 
+#include "runtime_impl.hpp"
 #include "uav/error.hpp"
 #include "uav/runtime.hpp"
 
@@ -17,15 +18,15 @@ void run_op(Runtime& rt, const char* op, ClFn&& cl_fn, FallbackFn&& fallback_fn)
   if (rt.use_opencl()) {
     try {
       if (cl_fn()) {
-        rt.note_opencl(op);
+        detail::note_opencl(rt);
         return;
       }
-      rt.note_fallback(op);
+      detail::note_fallback(rt, op);
     } catch (const Error& e) {
       if (e.code() != ErrorCode::OpenCL || rt.strict()) throw;
       rt.warn_once(std::string("opencl-failed:") + op,
                    std::string(e.what()) + "; running " + op + " on the CPU fallback instead");
-      rt.note_fallback(op, e.what());
+      detail::note_fallback(rt, op, e.what());
     }
     fallback_fn();
     return;
@@ -33,7 +34,7 @@ void run_op(Runtime& rt, const char* op, ClFn&& cl_fn, FallbackFn&& fallback_fn)
 #else
   (void)cl_fn;
 #endif
-  rt.note_fallback(op);
+  detail::note_fallback(rt, op);
   fallback_fn();
 }
 

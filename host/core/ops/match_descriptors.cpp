@@ -5,7 +5,6 @@
 #include "fallback/match_descriptors.hpp"
 #include "ops/dispatch.hpp"
 #include "ops/validate.hpp"
-#include "runtime_impl.hpp"
 #include "uav/error.hpp"
 #include "uav/match.hpp"
 #ifdef UAV_HAVE_OPENCL
@@ -66,7 +65,10 @@ void match_descriptors(Runtime& rt, const cv::Mat& query, const cv::Mat& train,
         return false;
 #endif
       },
-      [&] { fallback::match_descriptors(query, train, out, p, rt.impl().match_simd_baseline); });
+      [&] {
+        fallback::match_descriptors(query, train, out, p,
+                                    detail::RuntimeAccess::impl(rt).match_simd_baseline);
+      });
 }
 
 }  // namespace uav

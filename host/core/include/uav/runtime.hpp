@@ -8,6 +8,10 @@
 
 namespace uav {
 
+namespace detail {
+struct RuntimeAccess;  // the operations' access to a Runtime's state (internal)
+}  // namespace detail
+
 /// Which implementation the operations use.
 /// Auto: first OpenCL GPU/accelerator, else an OpenCL CPU device, else the CPU fallback.
 enum class Backend { Auto, OpenCL, Fallback };
@@ -16,12 +20,6 @@ enum class Backend { Auto, OpenCL, Fallback };
 const char* to_string(Backend b) noexcept;
 /// Parses "auto" | "opencl" | "fallback" (case-insensitive); throws Error{InvalidArgument}.
 Backend parse_backend(const std::string& text);
-
-/// Test hooks that make the OpenCL layer fail on purpose (see tests/test_device_faults.cpp).
-struct FaultInjection {
-  std::string extra_build_options;  ///< appended to every program build (e.g. "-DBROKEN=(")
-  bool fail_enqueue = false;        ///< every kernel enqueue fails with CL_OUT_OF_RESOURCES
-};
 
 /// How to construct a Runtime.
 struct RuntimeOptions {
@@ -32,9 +30,11 @@ struct RuntimeOptions {
   bool strict = false;
   /// Case-insensitive substring of the OpenCL device (or platform) name; empty = any.
   std::string device;
-  /// Read the environment: UAV_BACKEND=auto|opencl|fallback (used when `backend` is Auto),
-  /// UAV_OPENCL_DEVICE=<substring> (used when `device` is empty), UAV_CL_SYNC=1 (synchronous
-  /// launches) and UAV_AUTO_CPU_OPENCL=1. Explicit fields win over the environment.
+  /// Read the environment, once, when the Runtime is made: UAV_BACKEND=auto|opencl|fallback
+  /// (used when `backend` is Auto), UAV_OPENCL_DEVICE=<substring> (used when `device` is
+  /// empty), UAV_CL_SYNC=1 (synchronous launches), UAV_AUTO_CPU_OPENCL=1, UAV_OPENCL_PROFILE,
+  /// and the kernel and SIMD variants UAV_SAD_LAYOUT, UAV_MATCH_VARIANT, UAV_MATCH_SIMD (the
+  /// README's table). Explicit fields win over the environment.
   bool use_env = true;
   /// Let Auto pick an OpenCL CPU device (e.g. PoCL) when there is no GPU. Off by default:
   /// on a CPU-only machine the fallback is faster than PoCL (see bench/README.md).
@@ -47,7 +47,6 @@ struct RuntimeOptions {
   /// UAV_OPENCL_PROFILE=gpu|cpu sets it (read once, when the Runtime is made). Results are the
   /// same bit for bit either way; only speed differs.
   std::string opencl_profile;
-  FaultInjection faults;
 };
 
 /// One OpenCL device as the ICD loader reports it.
@@ -109,11 +108,6 @@ class Runtime {
   /// Why this backend was chosen (one line).
   std::string reason() const;
 
-  /// An operation is about to run on the fallback. A strict OpenCL runtime throws
-  /// Error{Unsupported} naming the operation instead.
-  void note_fallback(const char* op, const std::string& why = "unsupported configuration");
-  /// An operation ran on OpenCL.
-  void note_opencl(const char* op) noexcept;
   /// Prints `message` to the log once per distinct key (thread-safe).
   void warn_once(const std::string& key, const std::string& message);
   RuntimeStats stats() const noexcept;
@@ -121,11 +115,10 @@ class Runtime {
   /// Where notices and warnings go (default: stderr, prefixed "uavision: "). Thread-safe.
   void set_log(std::function<void(const std::string&)> sink);
 
-  struct Impl;
-  /// Internal (host/cl): the OpenCL state. Not part of the public API.
-  Impl& impl() const noexcept { return *impl_; }
+  struct Impl;  ///< the state behind it (internal to the library)
 
  private:
+  friend struct detail::RuntimeAccess;
   std::unique_ptr<Impl> impl_;
 };
 

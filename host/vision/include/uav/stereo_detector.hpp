@@ -71,10 +71,15 @@ struct StereoParams {
   /// Bit depth of 16-bit input pairs (8..16; 0 = the highest set bit of the pair): both views
   /// are scaled to 8 bits by 2^-(bits - 8) (image_io.hpp, to_gray8).
   int input_bits = 0;
-  StereoMatcher matcher = StereoMatcher::Sgm;   ///< see StereoMatcher
-  SiftParams sift{3, 1.6, 0.04, 10, false, 0};  ///< SIFT of the Sift / Hybrid matchers
-  float sift_ratio = 0.8f;                      ///< Lowe's ratio of the row-constrained matching
-  float sift_disc_min_radius_px = 3.0f;         ///< Sift matcher: smallest disc of a sparse point
+  StereoMatcher matcher = StereoMatcher::Sgm;  ///< see StereoMatcher
+  /// SIFT of the Sift / Hybrid matchers: SiftParams' defaults without the upsampling.
+  SiftParams sift = [] {
+    SiftParams s;
+    s.upsample = false;
+    return s;
+  }();
+  float sift_ratio = 0.8f;               ///< Lowe's ratio of the row-constrained matching
+  float sift_disc_min_radius_px = 3.0f;  ///< Sift matcher: smallest disc of a sparse point
   /// Sgm: each low-texture segment also gets the hybrid's plane from its row runs (see
   /// Hybrid), replacing SGM's values inside it; a segment without a plane keeps them.
   bool sgm_segment_fill = true;

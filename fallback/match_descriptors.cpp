@@ -2,7 +2,7 @@
 // query (stages in match_descriptors_simd.inc, per instruction set); threads over blocks.
 #include "match_descriptors.hpp"
 
-#include "parallel.hpp"
+#include "util/parallel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -85,7 +85,7 @@ KnnMatch knn_from_squared(int query, int best, int second, float best_d2, float 
 }
 
 void match_descriptors(const cv::Mat& query, const cv::Mat& train, std::vector<KnnMatch>& out,
-                       const MatchParams& p) {
+                       const MatchParams& p, bool simd_baseline) {
   const cv::Mat t = train.isContinuous() ? train : train.clone();
   std::vector<cv::Vec4f> lines;
   if (p.epipolar) lines = match_descriptors_lines(*p.epipolar);
@@ -100,8 +100,7 @@ void match_descriptors(const cv::Mat& query, const cv::Mat& train, std::vector<K
                    p.epipolar ? p.epipolar->max_distance_px : 0.0f,
                    out.data()};
 #ifdef UAV_MATCH_AVX2
-  const char* simd = std::getenv("UAV_MATCH_SIMD");  // "baseline": tests the SSE2 path
-  const bool wide = __builtin_cpu_supports("avx2") && !(simd && std::strcmp(simd, "baseline") == 0);
+  const bool wide = __builtin_cpu_supports("avx2") && !simd_baseline;
   const int lanes = wide ? avx2::kLanes : base::kLanes;
 #else
   const int lanes = base::kLanes;
@@ -115,7 +114,7 @@ void match_descriptors(const cv::Mat& query, const cv::Mat& train, std::vector<K
   };
   const int blocks = (job.nq + lanes - 1) / lanes;
   const double work = double(job.nq) * job.nt * job.dim;
-  const int threads = work < kThreadWork ? 1 : std::clamp(thread_budget(), 1, blocks);
+  const int threads = work < kThreadWork ? 1 : std::clamp(util::thread_budget(), 1, blocks);
   std::vector<std::thread> pool;
   for (int w = 1; w < threads; ++w) pool.emplace_back(run_blocks, w, threads);
   run_blocks(0, threads);

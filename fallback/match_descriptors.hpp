@@ -19,9 +19,10 @@ std::vector<cv::Vec4f> match_descriptors_lines(const EpipolarFilter& f);
 /// root is taken here, on the host, for both.
 KnnMatch knn_from_squared(int query, int best, int second, float best_d2, float second_d2);
 
-/// Same contract and arithmetic as uav::match_descriptors (see include/uav/match.hpp) for
-/// validated, non-empty `query` and `train`.
+/// Same contract and arithmetic as uav::match_descriptors (see uav/match.hpp) for
+/// validated, non-empty `query` and `train`. `simd_baseline`: the SSE2 path even where the CPU
+/// has AVX2 (UAV_MATCH_SIMD=baseline, read by the Runtime; same results).
 void match_descriptors(const cv::Mat& query, const cv::Mat& train, std::vector<KnnMatch>& out,
-                       const MatchParams& p);
+                       const MatchParams& p, bool simd_baseline);
 
 }  // namespace uav::fallback

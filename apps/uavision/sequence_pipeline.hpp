@@ -17,6 +17,7 @@
 #include "uav/next_waypoint.hpp"
 #include "uav/obstacle_distance.hpp"
 #include "uav/runtime.hpp"
+#include "uav/stereo_detector.hpp"
 
 namespace uav::cli {
 

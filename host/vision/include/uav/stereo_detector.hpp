@@ -1,0 +1,255 @@
+// uav::StereoObstacleDetector - the DJI Guidance stereo obstacle method, frame by frame.
+//
+// Rectify (Bouguet maps, remap kernel) -> SAD disparity -> depth -> ground plane (RANSAC) ->
+// per distance band: mask of valid depth closer than the band, mean filter + re-threshold,
+// erode/dilate, drop regions smaller than a metric area -> obstacles (split by depth layer,
+// fragments merged) -> feasible regions where the UAV (diameter + margin) fits -> 3-D points
+// and a height grid on the ground plane.
+//
+// Frames: pixels are in the *rectified* left image (documented in result.json as
+// "pixel_frame": "rectified_left"; for an already rectified rig that is the input image);
+// 3-D coordinates in the rectified left camera frame: x right, y down, z forward, metres.
+#pragma once
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "uav/calibration.hpp"
+#include "uav/ground_plane.hpp"
+#include "uav/runtime.hpp"
+#include "uav/sad_disparity.hpp"
+#include "uav/sgm_disparity.hpp"
+#include "uav/sift.hpp"
+
+namespace uav {
+
+/// Which matcher gives the disparity of a rectified pair (StereoObstacleDetector::detect).
+/// * Sgm: semi-global matching, census cost (sgm_disparity): dense also where texture is
+///   weak; the default.
+/// * Sad: dense SAD block matching (sad_disparity), the Guidance paper's method.
+/// * Sift: SIFT keypoints of both images matched along the same row (|dy| <= 1 px, ratio
+///   test, 0 < d <= num_disparities), disparity x_l - x_r (sub-pixel); the sparse points are
+///   grown into discs (radius max(sift_disc_min_radius_px, keypoint size / 2)) of their
+///   disparity so the band masks and the obstacle extraction group them.
+/// * Hybrid: SAD everywhere; each low-texture segment of the left image (connected pixels
+///   whose mean |dx| + |dy| over 5x5 is below hybrid_flat_threshold, cut apart at intensity
+///   steps between flat surfaces of different shade) gets one plane from its row runs
+///   matched to the right image's flat runs (their ends' offsets are the disparities of its
+///   vertical edges) and, with hybrid_sift_points, the SIFT points on and beside it,
+///   replacing SAD's holes and speckle inside it; a segment without a plane has its SAD
+///   speckle cleared (host/stereo/hybrid_fill.hpp). With hybrid_hole_fill, each remaining
+///   SAD hole (connected invalid region) is then filled from the SIFT points in and around it
+///   when they agree on one plane d = a x + b y + c (RANSAC + least squares, residual <= 1
+///   px), inside the hull of the agreeing points; the valid SAD pixels of the region's rim
+///   are support points too. With hybrid_texture_threshold > 0, low-texture pixels count as
+///   SAD failures as well. That fill is off by default: most remaining holes are occlusion
+///   strips beside nearer objects, which it filled with the nearer object's plane (on 20
+///   rendered low-texture scenes it made 2.7 % of the background read nearer than it is,
+///   against 0.8 % without, and lowered obstacle recall). On rendered scenes the SIFT points
+///   change nothing measurable (bench/README.md "Stereo matchers") and cost most of the
+///   hybrid's time: hybrid_sift_points = false skips SIFT.
+enum class StereoMatcher { Sad, Sift, Hybrid, Sgm };
+
+/// Everything the detector can be told. Defaults follow the Guidance paper where it gives
+/// numbers and work on real drone images otherwise.
+struct StereoParams {
+  /// Disparities searched by every matcher; 0 = from the rig: ceil(fx * baseline /
+  /// min_range_m) rounded up to a multiple of 16, capped at 256 and at half the image width
+  /// (a warning on stderr says when the cap raises the nearest measurable distance). The
+  /// detector writes the value into sad.num_disparities and sgm.num_disparities.
+  int num_disparities = 0;
+  double min_range_m = 0.5;  ///< nearest distance the disparity range must reach, metres
+  SadParams sad;             ///< block 9, prefilter, LR check
+  SgmParams sgm;             ///< census 9x7, 4 paths, P1 10, P2 120
+  /// SAD speckles: connected patches of the disparity (4-neighbours within 1 px) smaller than
+  /// this many pixels are invalidated before anything else reads the disparity. On rendered
+  /// flights they are isolated mismatches on far, faint texture that become phantom obstacles
+  /// close to the vehicle; on real images (EuRoC) much of the far field is such small islands
+  /// and the map loses it, so it is off by default. -1 = max(20, W H / 8000); 0 = off.
+  int speckle_max_px = 0;
+  /// Bit depth of 16-bit input pairs (8..16; 0 = the highest set bit of the pair): both views
+  /// are scaled to 8 bits by 2^-(bits - 8) (image_io.hpp, to_gray8).
+  int input_bits = 0;
+  StereoMatcher matcher = StereoMatcher::Sgm;  ///< see StereoMatcher
+  /// SIFT of the Sift / Hybrid matchers: SiftParams' defaults without the upsampling.
+  SiftParams sift = [] {
+    SiftParams s;
+    s.upsample = false;
+    return s;
+  }();
+  float sift_ratio = 0.8f;               ///< Lowe's ratio of the row-constrained matching
+  float sift_disc_min_radius_px = 3.0f;  ///< Sift matcher: smallest disc of a sparse point
+  /// Sgm: each low-texture segment also gets the hybrid's plane from its row runs (see
+  /// Hybrid), replacing SGM's values inside it; a segment without a plane keeps them.
+  bool sgm_segment_fill = true;
+  bool hybrid_sift_points = true;    ///< Hybrid: SIFT support points join the segment evidence
+  bool hybrid_hole_fill = false;     ///< Hybrid: SIFT-plane fill of the other holes
+  int hybrid_margin_px = 6;          ///< Hybrid: support points this far around a hole
+  int hybrid_texture_ksize = 9;      ///< Hybrid: window of the low-texture test (odd)
+  int hybrid_texture_threshold = 0;  ///< Hybrid: mean |dx|+|dy| below this also counts as a
+                                     ///< SAD failure (0 = off: only SAD holes are filled)
+  double hybrid_min_inlier_fraction = 0.4;  ///< Hybrid: share of support points on the plane
+  int hybrid_flat_threshold = 6;            ///< Hybrid: flat-segment test (0 = off)
+  std::vector<double> bands_m{2.0, 4.5};    ///< distance bands, ascending, metres
+  double min_obstacle_area_m2 = 0.08;       ///< regions smaller than this are dropped
+  int mean_ksize = 5;                       ///< mean filter of the band mask
+  int erode_ksize = 3;                      ///< erosion of the band mask
+  int dilate_ksize = 3;                     ///< dilation of the band mask
+  double uav_diameter_m = 0.6;              ///< vehicle size
+  double margin_m = 0.2;                    ///< safety margin around obstacles
+  bool remove_ground = true;                ///< fit the ground plane and drop it
+  double ground_tolerance_m = 0.12;         ///< points this close to the plane are ground
+  double depth_split_ratio = 0.15;          ///< depth gap (relative) that splits an obstacle
+  double grid_cell_m = 0.3;                 ///< height grid cell
+  double max_range_m = 20.0;                ///< points beyond are ignored in 3-D outputs
+  /// Mixed ("flying") pixels at depth edges: a pixel whose disparity differs from one of its
+  /// 4-neighbours' by more than this fraction of its own gives no 3-D point (its value is a
+  /// blend of the nearer and the farther surface: the streaks behind an obstacle's edge that
+  /// otherwise become phantom map cells). 0 = off. The depth image keeps it.
+  double flying_pixel_ratio = 0.1;
+  /// Mixed pixels of the matched disparity (SGM, SAD, hybrid): a strip at most half a matching
+  /// window wide between a jump to a nearer surface on one side and to a farther one on the
+  /// other, jumps of more than this fraction of its own disparity (host/stereo/
+  /// mixed_pixels.hpp), takes no part in the bands and obstacles: it lies at no surface's
+  /// depth and would become a thin obstacle beside the real one. The disparity, the depth and
+  /// the 3-D points keep it (the points have the flying-pixel test). 0 = off.
+  double mixed_pixel_ratio = 0.1;
+  /// Planar surfaces refit before the band masks: each depth-continuous surface whose
+  /// disparities one plane explains (within the matcher's noise) takes the plane's depths in
+  /// the bands and obstacles (host/stereo/surface_planes.hpp); `depth` and the 3-D points
+  /// keep the matched values.
+  bool refit_planes = true;
+};
+
+/// One detected obstacle (pixels in the rectified left image).
+struct StereoObstacle {
+  int id = 0;
+  cv::Rect bbox_px;
+  double area_px = 0;
+  double min_distance_m = 0;  ///< 2nd percentile of z over its pixels (robust minimum)
+  double median_distance_m = 0;
+  cv::Vec3d centroid_m;  ///< mean of its 3-D points, camera frame
+  cv::Vec2d size_m;      ///< metric width and height at the median distance
+  std::vector<cv::Point> contour;
+};
+
+/// A free region of one band: where the UAV centre can pass at that distance.
+struct FeasibleRegion {
+  cv::Rect bbox_px;
+  cv::Point2d center_px;    ///< the point farthest from any obstacle or the view's edge
+  cv::Vec2d direction_deg;  ///< azimuth (right +), elevation (up +) of center_px
+  cv::Vec2d size_m;         ///< metric size of the bbox at the band distance
+  double clearance_px = 0;  ///< distance of center_px to the nearest blocked pixel
+};
+
+/// Everything one band gives.
+struct BandResult {
+  double max_distance_m = 0;
+  double min_area_px = 0;
+  std::vector<StereoObstacle> obstacles;
+  std::vector<FeasibleRegion> feasible;
+  std::optional<cv::Vec2d> steer_deg;  ///< free direction closest to straight ahead
+  bool blocked = false;
+  cv::Mat mask;  ///< CV_8UC1 obstacle mask after cleaning (255 = obstacle)
+};
+
+/// One cell of the height grid: ground-plane coordinates (x across, z forward), metres.
+struct GridSummary {
+  double cell_m = 0.3;
+  cv::Vec2d origin_m;  ///< (x, z) of cell (0, 0)'s corner
+  cv::Size size;       ///< cells across (x) and forward (z)
+  cv::Mat height_m;    ///< CV_32FC1 robust height above ground per cell (NaN = no data)
+  cv::Mat risk;        ///< CV_32FC1 0..1 from height and distance
+  int occupied_cells = 0;
+};
+
+/// Per-stage wall-clock times of one frame, milliseconds.
+struct StereoTiming {
+  double rectify = 0, disparity = 0, sift = 0, ground = 0, obstacles = 0, feasible = 0,
+         reconstruct = 0, total = 0;
+};
+
+/// The disparity range a detector searches: min_disparity, num_disparities, and the nearest
+/// distance it reaches, fx * baseline / (min_disparity + num_disparities - 1), metres.
+struct DisparityRange {
+  int min_disparity = 0, num_disparities = 0;
+  double min_range_m = 0;
+};
+
+/// The whole result of one frame.
+struct StereoResult {
+  std::string matcher;  ///< "sgm", "sad", "sift", "hybrid"; "input" for given disparity/depth
+  DisparityRange disparity_range;
+  std::string backend;
+  cv::Size image_size;
+  StereoTiming timing;
+  double valid_fraction = 0;
+  int sift_points = 0;  ///< matched SIFT support points (Sift / Hybrid matchers)
+  std::optional<GroundPlane> ground;
+  /// How the ground was looked for (remove_ground): "pose" (normal within 20 degrees of the
+  /// up direction the pose gives, StereoObstacleDetector::set_expected_up) or "search" (within
+  /// 60 degrees of the camera's -y); empty when remove_ground is off.
+  std::string ground_source;
+  std::vector<BandResult> bands;
+  GridSummary grid;
+  cv::Mat rectified_left, rectified_right;  ///< CV_8UC1 (empty when disparity/depth given)
+  cv::Mat disparity16;                      ///< CV_16SC1 x16 (empty when depth given)
+  cv::Mat depth;                            ///< CV_32FC1 metres, 0 = invalid
+  cv::Mat ground_mask;                      ///< CV_8UC1 255 = ground
+  std::vector<cv::Point3f> points;          ///< 3-D points (subsampled), camera frame
+  std::vector<cv::Vec3b> point_colors;      ///< BGR, grey from the rectified left
+};
+
+/// Runs the stereo method on frames of one rig. Single-threaded object: use one per thread
+/// (all may share one Runtime).
+class StereoObstacleDetector {
+ public:
+  /// Validates params against the rig (bands ascending and > 0, UAV not wider than the view
+  /// at the nearest band, ...) and builds the rectification maps once. Throws
+  /// Error{InvalidArgument} naming the parameter.
+  StereoObstacleDetector(Runtime& rt, const StereoCalibration& calib, StereoParams params);
+
+  /// From an unrectified (or already rectified) grey or colour pair of the calibrated size.
+  StereoResult detect(const cv::Mat& left, const cv::Mat& right);
+  /// From a disparity image of the rectified left view (CV_16SC1 x16, or CV_16UC1 x16 as the
+  /// Guidance unit delivers; 0 or negative = invalid). `left` (optional) is for pictures.
+  StereoResult detect_from_disparity(const cv::Mat& disparity16, const cv::Mat& left = {});
+  /// From a depth image of the rectified left view (CV_32FC1 metres, 0 = invalid).
+  StereoResult detect_from_depth(const cv::Mat& depth, const cv::Mat& left = {});
+
+  const RectifiedStereo& rig() const { return rig_; }
+  /// The disparity range in use (also in every StereoResult).
+  DisparityRange disparity_range() const;
+  /// Disparity noise of the matcher in use, pixels: one standard deviation of the disparity
+  /// error, outliers beyond 2 px left out, taken at the high end of what uav_eval_sgm measures
+  /// for SGM (0.26-0.41 px on Middlebury 2001/2003 and rendered scenes, bench/README.md
+  /// "Semi-global matching"): 0.4 for sgm, sad and hybrid, 0.5 for sift.
+  double disparity_sigma_px() const;
+  /// Distance up to which a point's depth uncertainty sigma_z = z^2 sigma_d / (fx B) stays
+  /// within `max_sigma_m`: sqrt(max_sigma_m fx B / sigma_d), metres.
+  double max_map_range(double max_sigma_m) const;
+  const StereoParams& params() const { return params_; }
+
+  /// The world's up direction in the rectified left camera frame (any length), from the pose
+  /// of the frames detected next; nullopt: unknown. With it the ground fit accepts normals
+  /// within kPoseGroundToleranceDeg of it (the ground's own slope and the attitude's error),
+  /// so a camera pitched down far keeps ground removal and a wall is never taken for ground;
+  /// without it, normals within kSearchGroundTiltDeg of the camera's -y.
+  void set_expected_up(const std::optional<cv::Vec3d>& up_camera) { expected_up_ = up_camera; }
+  static constexpr double kPoseGroundToleranceDeg = 20;
+  static constexpr double kSearchGroundTiltDeg = 60;
+
+ private:
+  /// The bands, obstacles and 3-D outputs of r's depth; pixels of `not_obstacle` (CV_8UC1,
+  /// optional) take no part in the bands and obstacles.
+  void finish(StereoResult& r, double t_start_ms, const cv::Mat& not_obstacle = cv::Mat());
+
+  Runtime& rt_;
+  StereoCalibration calib_;
+  RectifiedStereo rig_;
+  StereoParams params_;
+  std::optional<cv::Vec3d> expected_up_;
+};
+
+}  // namespace uav

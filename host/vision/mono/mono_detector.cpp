@@ -1,0 +1,264 @@
+// MonoObstacleDetector: two branches (MOPS, SIFT) each detect -> match -> triangulate, run
+// concurrently by the scheduler, then merged.
+#include "uav/mono_detector.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "mono/epipolar_refine.hpp"
+#include "mono/silhouettes.hpp"
+#include "uav/error.hpp"
+#include "uav/match.hpp"
+#include "uav/match_select.hpp"
+#include "util/scheduler.hpp"
+
+namespace uav {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+cv::Mat grey(const cv::Mat& m, const char* name) {
+  if (m.empty()) throw Error(ErrorCode::InvalidArgument, std::string(name) + " frame is empty");
+  cv::Mat g = m;
+  if (g.depth() == CV_16U) g.convertTo(g, CV_8U, 1.0 / 256.0);
+  if (g.channels() == 3) cv::cvtColor(g, g, cv::COLOR_BGR2GRAY);
+  if (g.channels() == 4) cv::cvtColor(g, g, cv::COLOR_BGRA2GRAY);
+  if (g.type() != CV_8UC1)
+    throw Error(ErrorCode::InvalidArgument,
+                std::string(name) + " frame: unsupported type " + cv::typeToString(m.type()));
+  return g;
+}
+
+cv::Matx33d rotation(const Eigen::Isometry3d& T) {
+  cv::Matx33d R;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) R(r, c) = T.linear()(r, c);
+  return R;
+}
+
+cv::Vec3d translation(const Eigen::Isometry3d& T) {
+  return {T.translation().x(), T.translation().y(), T.translation().z()};
+}
+
+// Pixels of the undistorted camera Ku back to the distorted image of cam (cv::projectPoints of
+// their rays).
+void distort(const cv::Matx33d& Ku, const PinholeCamera& cam, std::vector<cv::Point2f>& px) {
+  if (px.empty()) return;
+  std::vector<cv::Point3d> rays;
+  for (const auto& p : px)
+    rays.emplace_back((p.x - Ku(0, 2)) / Ku(0, 0), (p.y - Ku(1, 2)) / Ku(1, 1), 1.0);
+  std::vector<cv::Point2d> out;
+  cv::projectPoints(rays, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), cv::Mat(cam.K), cam.D, out);
+  for (std::size_t i = 0; i < px.size(); ++i) px[i] = cv::Point2f(out[i]);
+}
+
+// Every pixel of a result found on undistorted frames, into the input frames.
+void distort_pixels(const cv::Matx33d& Ku, const PinholeCamera& cam, MonoResult& r) {
+  std::vector<cv::Point2f> px;
+  for (const auto& p : r.points) px.push_back(p.pixel);
+  distort(Ku, cam, px);
+  for (std::size_t i = 0; i < px.size(); ++i) r.points[i].pixel = px[i];
+  for (auto* matches : {&r.mops_matches, &r.sift_matches}) {
+    std::vector<cv::Point2f> a, b;
+    for (const auto& m : *matches) {
+      a.push_back(m.first);
+      b.push_back(m.second);
+    }
+    distort(Ku, cam, a);
+    distort(Ku, cam, b);
+    for (std::size_t i = 0; i < a.size(); ++i) (*matches)[i] = {a[i], b[i]};
+  }
+  for (auto& o : r.obstacles) {
+    distort(Ku, cam, o.outline);
+    o.bbox_px = cv::boundingRect(o.outline);
+  }
+}
+
+struct Branch {
+  Features prev, cur;
+  std::vector<Match> matches;
+  std::vector<std::pair<cv::Point2f, cv::Point2f>> pairs;  ///< refined positions, prev, cur
+  std::vector<MonoPoint> points;
+  BranchStats stats;
+};
+
+}  // namespace
+
+MonoObstacleDetector::MonoObstacleDetector(Runtime& rt, PinholeCamera camera, MonoParams params)
+    : rt_(rt), camera_(std::move(camera)), params_(std::move(params)) {
+  if (!(camera_.K(0, 0) > 0) || !(camera_.K(1, 1) > 0))
+    throw Error(ErrorCode::InvalidArgument, "camera: focal length must be positive");
+  if (params_.refine_radius < 1 || params_.refine_radius > 31)
+    throw Error(ErrorCode::InvalidArgument,
+                "refine_radius = " + std::to_string(params_.refine_radius) + " is outside 1..31");
+}
+
+MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& cur_in,
+                                        const Eigen::Isometry3d& pose_prev,
+                                        const Eigen::Isometry3d& pose_cur) {
+  const auto t0 = Clock::now();
+  cv::Mat prev = grey(prev_in, "PREV"), cur = grey(cur_in, "CUR");
+  if (prev.size() != cur.size())
+    throw Error(ErrorCode::InvalidArgument, "PREV and CUR frames differ in size");
+  // With distortion everything below works on undistorted frames whose camera, K_u, keeps
+  // only pixels the input sees (alpha 0: no border without image).
+  const bool distorted = !camera_.D.empty() && cv::countNonZero(camera_.D) > 0;
+  if (distorted && undistort_x_.size() != cur.size()) {
+    undistorted_K_ = cv::getOptimalNewCameraMatrix(camera_.K, camera_.D, cur.size(), 0.0);
+    cv::initUndistortRectifyMap(camera_.K, camera_.D, cv::noArray(), undistorted_K_, cur.size(),
+                                CV_32FC1, undistort_x_, undistort_y_);
+  }
+  const PinholeCamera cam{distorted ? undistorted_K_ : camera_.K, cv::Mat()};
+  if (distorted) {
+    cv::Mat up, uc;  // new images: prev and cur may share the caller's pixels
+    cv::remap(prev, up, undistort_x_, undistort_y_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    cv::remap(cur, uc, undistort_x_, undistort_y_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    prev = up;
+    cur = uc;
+  }
+  if (!pose_prev.matrix().allFinite() || !pose_cur.matrix().allFinite())
+    throw Error(ErrorCode::InvalidArgument, "poses must be finite");
+  if ((pose_prev.translation() - pose_cur.translation()).norm() < 1e-6)
+    throw Error(ErrorCode::InvalidArgument,
+                "PREV and CUR poses have the same camera centre: no baseline, so no depth");
+
+  MonoResult r;
+  r.backend = rt_.describe();
+  r.concurrent = params_.concurrent;
+  const cv::Matx33f F = fundamental_from_poses(cam.K, rotation(pose_prev), translation(pose_prev),
+                                               rotation(pose_cur), translation(pose_cur));
+  cv::Mat prev_f, cur_f;
+  if (params_.refine) {
+    prev.convertTo(prev_f, CV_32F);
+    cur.convertTo(cur_f, CV_32F);
+  }
+  mono::EpipolarRefineParams rp;
+  rp.radius = params_.refine_radius;
+  rp.search_px = params_.refine_search_px;
+  rp.min_zncc = params_.refine_min_zncc;
+  auto run = [&](Branch& b, bool mops, float ratio) {
+    const auto tb = Clock::now();
+    if (mops) {
+      b.prev = detect_mops(rt_, prev, params_.mops);
+      b.cur = detect_mops(rt_, cur, params_.mops);
+    } else {
+      b.prev = detect_sift(rt_, prev, params_.sift);
+      b.cur = detect_sift(rt_, cur, params_.sift);
+    }
+    b.stats.keypoints_prev = int(b.prev.keypoints.size());
+    b.stats.keypoints_cur = int(b.cur.keypoints.size());
+    if (b.prev.keypoints.empty() || b.cur.keypoints.empty()) {
+      b.stats.ms = ms_since(tb);
+      return;
+    }
+    // Candidates restricted to the epipolar band of the known motion (prev -> cur).
+    EpipolarFilter epi;
+    epi.F = F;
+    epi.max_distance_px = float(params_.epipolar_px);
+    for (auto& k : b.prev.keypoints) epi.query_points.emplace_back(k.x, k.y);
+    for (auto& k : b.cur.keypoints) epi.train_points.emplace_back(k.x, k.y);
+    MatchParams mp;
+    mp.epipolar = &epi;
+    std::vector<KnnMatch> fwd, bwd;
+    match_descriptors(rt_, b.prev.descriptors, b.cur.descriptors, fwd, mp);
+    b.matches = ratio_test(fwd, ratio);
+    if (params_.mutual) {
+      EpipolarFilter back;
+      back.F = F.t();
+      back.max_distance_px = epi.max_distance_px;
+      back.query_points = epi.train_points;
+      back.train_points = epi.query_points;
+      MatchParams bp;
+      bp.epipolar = &back;
+      match_descriptors(rt_, b.cur.descriptors, b.prev.descriptors, bwd, bp);
+      b.matches = mutual_check(b.matches, bwd);
+    }
+    std::vector<cv::Point2f> pa, pb;
+    for (auto& m : b.matches) {
+      pa.push_back(epi.query_points[m.query]);
+      pb.push_back(epi.train_points[m.train]);
+    }
+    if (params_.refine) {
+      // Local scale CUR / PREV from a first triangulation of the unrefined matches.
+      const auto rough =
+          triangulate_points(cam, pose_prev, pose_cur, pa, pb, params_.triangulation);
+      const Eigen::Isometry3d cur_to_prev = pose_prev.inverse() * pose_cur;
+      std::vector<float> scale(pa.size(), 1.0f);
+      for (std::size_t i = 0; i < pa.size(); ++i) {
+        const cv::Point3d& X = rough[i].point;
+        const double z_prev = (cur_to_prev * Eigen::Vector3d(X.x, X.y, X.z)).z();
+        if (X.z > 0 && z_prev > 0) scale[i] = float(std::clamp(z_prev / X.z, 0.5, 2.0));
+      }
+      const std::vector<bool> keep =
+          mono::refine_along_epipolar(prev_f, cur_f, F, pa, pb, scale, rp);
+      std::size_t n = 0;
+      for (std::size_t i = 0; i < keep.size(); ++i)
+        if (keep[i]) {
+          b.matches[n] = b.matches[i];
+          pa[n] = pa[i];
+          pb[n] = pb[i];
+          ++n;
+        }
+      b.matches.resize(n);
+      pa.resize(n);
+      pb.resize(n);
+    }
+    b.stats.matches = int(b.matches.size());
+    for (std::size_t i = 0; i < pa.size(); ++i) b.pairs.emplace_back(pa[i], pb[i]);
+    auto tri = triangulate_points(cam, pose_prev, pose_cur, pa, pb, params_.triangulation);
+    for (std::size_t i = 0; i < tri.size(); ++i)
+      if (tri[i].status == TriangulationStatus::Ok) b.points.push_back({pb[i], tri[i].point, mops});
+    b.stats.points = int(b.points.size());
+    b.stats.ms = ms_since(tb);
+  };
+  Branch mops, sift;
+  std::vector<SilhouetteFace> faces;
+  // The silhouettes need only the images and the poses: they go with the lighter SIFT branch
+  // (MOPS, with its larger budget, has about three times the matches to refine).
+  run_branches([&] { run(mops, true, params_.mops_ratio); },
+               [&] {
+                 run(sift, false, params_.sift_ratio);
+                 if (params_.silhouettes)
+                   faces = mono::flat_faces(prev, cur, cam, pose_prev, pose_cur, params_);
+               },
+               params_.concurrent);
+  r.mops = mops.stats;
+  r.sift = sift.stats;
+  r.mops_matches = mops.pairs;
+  r.sift_matches = sift.pairs;
+
+  const auto tm = Clock::now();
+  r.points = mops.points;
+  r.points.insert(r.points.end(), sift.points.begin(), sift.points.end());
+  r.obstacles = merge_obstacles(mops.points, sift.points, params_, faces);
+  for (MonoObstacle& o : r.obstacles) {
+    if (o.interior_points >= params_.interior_min_points) continue;
+    const auto ds = mono::interior_depth(prev, cur, cam, pose_prev, pose_cur,
+                                         interior_region(o, params_), params_);
+    if (!ds) continue;
+    o.interior_distance_m = ds->depth_m;
+    o.interior_from_sweep = true;
+    o.kind = kind_from_distances(o.outline_distance_m, ds->depth_m, params_);
+  }
+  r.merge_ms = ms_since(tm);
+  if (r.obstacles.empty()) {
+    if (mops.stats.keypoints_cur == 0 && sift.stats.keypoints_cur == 0)
+      r.note = "no features: the frames are blank or without texture";
+    else if (mops.stats.points + sift.stats.points == 0)
+      r.note = "too few matches survived the ratio, epipolar and triangulation checks";
+    else
+      r.note = "no cluster of outline points large enough for an obstacle";
+  }
+  if (distorted) distort_pixels(cam.K, camera_, r);
+  r.total_ms = ms_since(t0);
+  return r;
+}
+
+}  // namespace uav

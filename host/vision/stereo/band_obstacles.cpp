@@ -1,0 +1,380 @@
+// Band obstacles: components -> depth layers -> components per layer -> merge -> stats.
+#include "stereo/band_obstacles.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "fallback/morphology.hpp"
+#include "stereo/components.hpp"
+#include "uav/morphology.hpp"
+
+namespace uav::stereo {
+
+namespace {
+
+// The closing that joins a segment's holes without depth: 7 x 7, a reach of 3 px (the margin
+// the segment and component boxes are grown by).
+const MorphParams kClose7 = [] {
+  MorphParams m;
+  m.op = MorphOp::Close;
+  m.ksize = 7;
+  return m;
+}();
+
+struct Part {
+  cv::Mat mask;  // CV_8UC1 over roi
+  cv::Rect roi;  // where mask lies in the image
+  cv::Rect box;  // bounding box of the part's pixels (inside roi)
+  double median_z = 0;
+  int area = 0;
+  int surface = 0;  // the surface label most of its pixels carry (0 = none or unknown)
+};
+
+double percentile(std::vector<float>& v, double q) {
+  if (v.empty()) return 0;
+  const std::size_t k = std::min(v.size() - 1, std::size_t(q * (v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+// Depths of the part's pixels inside its box, in raster order.
+std::vector<float> depths_in(const Part& part, const cv::Mat& depth, float z_max) {
+  std::vector<float> out;
+  const cv::Rect& box = part.box;
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    const uchar* m = part.mask.ptr<uchar>(y - part.roi.y);
+    const float* z = depth.ptr<float>(y);
+    for (int x = box.x; x < box.x + box.width; ++x)
+      if (m[x - part.roi.x] && z[x] > 0 && z[x] < z_max) out.push_back(z[x]);
+  }
+  return out;
+}
+
+// The union of two parts' masks over the union of their rois.
+cv::Mat merged_mask(const Part& a, const Part& b, const cv::Rect& roi) {
+  cv::Mat m = cv::Mat::zeros(roi.size(), CV_8UC1);
+  a.mask.copyTo(m(a.roi - roi.tl()));
+  cv::Mat mb = m(b.roi - roi.tl());
+  mb |= b.mask;
+  return m;
+}
+
+// True when the space between two boxes (side by side or one above the other) is mostly
+// covered by something nearer than both: one obstacle seen on both sides of an occluder.
+bool occluded_between(const cv::Rect& a, const cv::Rect& b, const cv::Mat& depth, double z) {
+  cv::Rect gap;
+  const int y0 = std::max(a.y, b.y), y1 = std::min(a.y + a.height, b.y + b.height);
+  const int x0 = std::max(a.x, b.x), x1 = std::min(a.x + a.width, b.x + b.width);
+  if (y1 > y0) {
+    const cv::Rect& l = a.x < b.x ? a : b;
+    const cv::Rect& r = a.x < b.x ? b : a;
+    gap = cv::Rect(l.x + l.width, y0, r.x - (l.x + l.width), y1 - y0);
+  } else if (x1 > x0) {
+    const cv::Rect& t = a.y < b.y ? a : b;
+    const cv::Rect& u = a.y < b.y ? b : a;
+    gap = cv::Rect(x0, t.y + t.height, x1 - x0, u.y - (t.y + t.height));
+  } else {
+    return false;
+  }
+  if (gap.width <= 0 || gap.height <= 0) return false;
+  int nearer = 0, seen = 0;
+  for (int y = gap.y; y < gap.y + gap.height; y += 2) {
+    const float* row = depth.ptr<float>(y);
+    for (int x = gap.x; x < gap.x + gap.width; x += 2) {
+      ++seen;
+      if (row[x] > 0 && row[x] < z * 0.9) ++nearer;
+    }
+  }
+  return seen > 0 && nearer >= 0.6 * seen;
+}
+
+// Gap between two boxes in pixels (0 when they overlap or touch).
+int box_gap(const cv::Rect& a, const cv::Rect& b) {
+  const int gx = std::max({0, b.x - (a.x + a.width), a.x - (b.x + b.width)});
+  const int gy = std::max({0, b.y - (a.y + a.height), a.y - (b.y + b.height)});
+  return std::max(gx, gy);
+}
+
+// The surface label most of the part's labelled pixels carry, when it holds at least half.
+int majority_surface(const Part& part, const cv::Mat& surfaces) {
+  if (surfaces.empty()) return 0;
+  std::vector<std::pair<int, int>> counts;  // label, count (few labels per part)
+  int total = 0;
+  const cv::Rect& box = part.box;
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    const uchar* m = part.mask.ptr<uchar>(y - part.roi.y);
+    const int* l = surfaces.ptr<int>(y);
+    for (int x = box.x; x < box.x + box.width; ++x) {
+      if (!m[x - part.roi.x] || !l[x]) continue;
+      ++total;
+      auto it = std::find_if(counts.begin(), counts.end(),
+                             [&](const std::pair<int, int>& c) { return c.first == l[x]; });
+      if (it == counts.end())
+        counts.push_back({l[x], 1});
+      else
+        ++it->second;
+    }
+  }
+  if (counts.empty()) return 0;
+  const auto best = *std::max_element(
+      counts.begin(), counts.end(), [](const std::pair<int, int>& a, const std::pair<int, int>& b) {
+        return a.second < b.second;
+      });
+  return 2 * best.second >= total ? best.first : 0;
+}
+
+}  // namespace
+
+std::vector<std::pair<double, double>> depth_layers(std::vector<float> depths, double split_ratio) {
+  std::vector<std::pair<double, double>> layers;
+  if (depths.empty()) return layers;
+  std::sort(depths.begin(), depths.end());
+  const double lo = std::log(std::max(depths.front(), 1e-3f));
+  const double hi = std::log(std::max(depths.back(), 1e-3f));
+  constexpr double kBin = 0.02;  // 2 % of depth per bin
+  const int n = std::max(1, int((hi - lo) / kBin) + 1);
+  std::vector<double> hist(n, 0.0);
+  for (float z : depths) hist[std::min(n - 1, int((std::log(std::max(z, 1e-3f)) - lo) / kBin))]++;
+  // Smooth with [1 2 1] / 4 so single empty bins do not split.
+  std::vector<double> s(n);
+  for (int i = 0; i < n; ++i)
+    s[i] = (hist[std::max(i - 1, 0)] + 2 * hist[i] + hist[std::min(i + 1, n - 1)]) / 4.0;
+  const double peak = *std::max_element(s.begin(), s.end());
+  // Cut at valleys: a run of at least two bins (4 % of depth) below 5 % of the peak, with real
+  // mass (>= 3 % of the points) on both sides whose medians differ by more than split_ratio.
+  std::vector<int> cuts;
+  const double total = double(depths.size());
+  std::size_t left_begin = 0;  // first depth of the current layer (index into sorted depths)
+  for (int i = 0; i < n;) {
+    if (s[i] >= 0.05 * peak) {
+      ++i;
+      continue;
+    }
+    int j = i;
+    while (j < n && s[j] < 0.05 * peak) ++j;
+    const int c = (i + j) / 2;
+    const float edge = float(std::exp(lo + c * kBin));
+    const std::size_t split = std::lower_bound(depths.begin(), depths.end(), edge) - depths.begin();
+    const double left_mass = double(split - left_begin), right_mass = total - double(split);
+    if (j - i >= 2 && j < n && left_mass >= 0.03 * total && right_mass >= 0.03 * total) {
+      const double left_median = depths[left_begin + (split - left_begin) / 2];
+      const double right_median = depths[split + (depths.size() - split) / 2];
+      if (right_median > left_median * (1.0 + split_ratio)) {
+        cuts.push_back(c);
+        left_begin = split;
+      }
+    }
+    i = j;
+  }
+  double start = 0;
+  for (int c : cuts) {
+    const double edge = std::exp(lo + c * kBin);
+    layers.push_back({start, edge});
+    start = edge;
+  }
+  layers.push_back({start, std::numeric_limits<double>::infinity()});
+  return layers;
+}
+
+namespace {
+
+// Labels the pixels of `region` (inside `box`) with valid depth into depth-continuous
+// segments: 4-neighbours join when their depths differ by at most `step` (relative). A
+// surface that recedes smoothly stays one segment; a jump (an obstacle in front of another)
+// separates them. `region` and `labels` (CV_32SC1, zero outside `box`) cover `ext` of the
+// image, `depth` is the whole image. Returns the number of segments; labels are 1...
+int depth_segments(const cv::Mat& region, const cv::Mat& depth, const cv::Rect& box,
+                   const cv::Rect& ext, double step, float z_max, cv::Mat& labels,
+                   std::vector<int>& parent) {
+  labels.create(ext.size(), CV_32SC1);
+  labels.setTo(0);
+  parent.assign(1, 0);
+  auto find = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  auto near = [&](float a, float b) { return std::abs(a - b) <= step * std::min(a, b); };
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    // Rows of region and labels start at column ext.x: index them with x - ext.x.
+    const uchar* r = region.ptr<uchar>(y - ext.y);
+    const float* z = depth.ptr<float>(y);
+    const float* zu = y > box.y ? depth.ptr<float>(y - 1) : nullptr;
+    int* l = labels.ptr<int>(y - ext.y);
+    const int* lu = y > box.y ? labels.ptr<int>(y - 1 - ext.y) : nullptr;
+    for (int x = box.x; x < box.x + box.width; ++x) {
+      const int i = x - ext.x;
+      if (!r[i] || !(z[x] > 0) || z[x] >= z_max) continue;
+      int a = (x > box.x && l[i - 1] && near(z[x], z[x - 1])) ? find(l[i - 1]) : 0;
+      int b = (lu && lu[i] && near(z[x], zu[x])) ? find(lu[i]) : 0;
+      if (!a && !b) {
+        parent.push_back(int(parent.size()));
+        l[i] = int(parent.size()) - 1;
+      } else if (a && b && a != b) {
+        parent[std::max(a, b)] = std::min(a, b);
+        l[i] = std::min(a, b);
+      } else {
+        l[i] = a ? a : b;
+      }
+    }
+  }
+  thread_local std::vector<int> remap;
+  remap.assign(parent.size(), 0);
+  int n = 0;
+  for (std::size_t i = 1; i < parent.size(); ++i)
+    if (find(int(i)) == int(i)) remap[i] = ++n;
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    int* l = labels.ptr<int>(y - ext.y);
+    for (int i = box.x - ext.x; i < box.x + box.width - ext.x; ++i)
+      if (l[i]) l[i] = remap[find(l[i])];
+  }
+  return n;
+}
+
+}  // namespace
+
+std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& depth,
+                                           const cv::Mat& full_depth, const Pinhole& cam,
+                                           const BandObstacleParams& p, cv::Mat& kept,
+                                           const cv::Mat& surfaces) {
+  kept = cv::Mat::zeros(mask.size(), CV_8UC1);
+  // Scratch reused between frames (large buffers would otherwise cost page faults each call).
+  thread_local cv::Mat labels, region, seg;
+  thread_local std::vector<int> parent;
+  thread_local std::vector<Component> comps;
+  const int n = connected_components(mask, labels, comps);
+  const float z_max = float(p.band_m);
+  const cv::Rect image(0, 0, mask.cols, mask.rows);
+  // Layers may be smaller than the whole region, but not smaller than half the minimum.
+  const int min_part = std::max(1, int(p.min_area_px * 0.5));
+  std::vector<Part> parts;
+  for (int i = 1; i < n; ++i) {
+    if (comps[std::size_t(i)].area < p.min_area_px) continue;
+    const cv::Rect box = comps[std::size_t(i)].box;
+    // The component's pixels over its box grown by the closing's reach (zero outside box).
+    const cv::Rect ext = (box + cv::Size(6, 6) - cv::Point(3, 3)) & image;
+    region.create(ext.size(), CV_8UC1);
+    region.setTo(0);
+    for (int y = box.y; y < box.y + box.height; ++y) {
+      const int* l = labels.ptr<int>(y);
+      uchar* r = region.ptr<uchar>(y - ext.y);
+      for (int x = box.x; x < box.x + box.width; ++x) r[x - ext.x] = l[x] == i ? 255 : 0;
+    }
+    // Depth-continuous segments, then closed so that holes without depth join them. Areas
+    // and boxes first, so that only segments big enough cost a mask.
+    const int nseg = depth_segments(region, depth, box, ext, 0.04, z_max, seg, parent);
+    std::vector<int> seg_area(nseg + 1, 0);
+    std::vector<cv::Rect> seg_box(nseg + 1);
+    for (int y = box.y; y < box.y + box.height; ++y) {
+      const int* l = seg.ptr<int>(y - ext.y);
+      for (int x = box.x; x < box.x + box.width; ++x)
+        if (const int s = l[x - ext.x]) {
+          seg_box[s] = seg_area[s]++ ? (seg_box[s] | cv::Rect(x, y, 1, 1)) : cv::Rect(x, y, 1, 1);
+        }
+    }
+    for (int j = 1; j <= nseg; ++j) {
+      if (seg_area[j] < std::max(8, min_part / 4)) continue;
+      // Work inside the segment's box grown by the closing's reach.
+      const cv::Rect roi = (seg_box[j] + cv::Size(6, 6) - cv::Point(3, 3)) & image;
+      const cv::Rect at = roi - ext.tl();
+      // Closing with the project's morphology, on the CPU twin: segment-sized images, where
+      // a device launch per segment would cost more than the work.
+      const cv::Mat segment = (seg(at) == j);
+      cv::Mat local(segment.size(), CV_8UC1);  // the twin writes into an allocated image
+      fallback::morphology(segment, local, kClose7);
+      local &= region(at);
+      Part part;
+      part.mask = local;
+      part.roi = roi;
+      part.box = cv::boundingRect(local) + roi.tl();
+      auto zs = depths_in(part, depth, z_max);
+      if (zs.empty()) continue;
+      part.median_z = percentile(zs, 0.5);
+      part.area = cv::countNonZero(local);
+      part.surface = majority_surface(part, surfaces);
+      parts.push_back(std::move(part));
+    }
+  }
+  // Merge fragments of one layer: similar median depth and boxes within the metric gap.
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (std::size_t a = 0; a < parts.size() && !merged; ++a)
+      for (std::size_t b = a + 1; b < parts.size() && !merged; ++b) {
+        const double za = parts[a].median_z, zb = parts[b].median_z;
+        const double gap_px = cam.fx * p.merge_gap_m / std::min(za, zb);
+        const int gap = box_gap(parts[a].box, parts[b].box);
+        const bool one_surface = parts[a].surface && parts[a].surface == parts[b].surface &&
+                                 gap <= 3 * gap_px &&
+                                 std::max(za, zb) <= std::min(za, zb) * (1.0 + 2 * p.split_ratio);
+        if (!one_surface) {
+          if (std::max(za, zb) > std::min(za, zb) * (1.0 + p.split_ratio)) continue;
+          if (gap > gap_px &&
+              !occluded_between(parts[a].box, parts[b].box, full_depth, std::min(za, zb)))
+            continue;
+        }
+        const cv::Rect roi = parts[a].roi | parts[b].roi;
+        parts[a].mask = merged_mask(parts[a], parts[b], roi);
+        parts[a].roi = roi;
+        parts[a].box |= parts[b].box;
+        parts[a].area += parts[b].area;
+        auto zs = depths_in(parts[a], depth, z_max);
+        parts[a].median_z = percentile(zs, 0.5);
+        if (parts[a].surface != parts[b].surface)
+          parts[a].surface = majority_surface(parts[a], surfaces);
+        parts.erase(parts.begin() + b);
+        merged = true;
+      }
+  }
+  std::vector<StereoObstacle> out;
+  for (auto& part : parts) {
+    if (part.area < p.min_area_px) continue;
+    StereoObstacle o;
+    o.bbox_px = part.box;
+    o.area_px = part.area;
+    auto zs = depths_in(part, depth, z_max);
+    o.median_distance_m = percentile(zs, 0.5);
+    o.min_distance_m = percentile(zs, 0.02);
+    cv::Vec3d sum(0, 0, 0);
+    int count = 0;
+    for (int y = part.box.y; y < part.box.y + part.box.height; ++y) {
+      const uchar* m = part.mask.ptr<uchar>(y - part.roi.y) - part.roi.x;
+      const float* z = depth.ptr<float>(y);
+      for (int x = part.box.x; x < part.box.x + part.box.width; ++x)
+        if (m[x] && z[x] > 0 && z[x] < z_max) {
+          sum += cam.ray(x, y) * double(z[x]);
+          ++count;
+        }
+    }
+    o.centroid_m = count ? sum / double(count) : cv::Vec3d(0, 0, 0);
+    o.size_m = {part.box.width * o.median_distance_m / cam.fx,
+                part.box.height * o.median_distance_m / cam.fy};
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(part.mask(part.box - part.roi.tl()).clone(), contours, cv::RETR_EXTERNAL,
+                     cv::CHAIN_APPROX_SIMPLE, part.box.tl());
+    if (!contours.empty())
+      o.contour = *std::max_element(contours.begin(), contours.end(),
+                                    [](auto& a, auto& b) { return a.size() < b.size(); });
+    cv::Mat kept_roi = kept(part.roi);
+    kept_roi |= part.mask;
+    out.push_back(std::move(o));
+  }
+  // Deterministic order: nearest first, then left to right.
+  std::sort(out.begin(), out.end(), [](const StereoObstacle& a, const StereoObstacle& b) {
+    if (a.median_distance_m != b.median_distance_m)
+      return a.median_distance_m < b.median_distance_m;
+    return a.bbox_px.x < b.bbox_px.x;
+  });
+  for (std::size_t i = 0; i < out.size(); ++i) out[i].id = int(i) + 1;
+  return out;
+}
+
+cv::Mat surface_labels(const cv::Mat& depth, double step) {
+  const cv::Rect all(0, 0, depth.cols, depth.rows);
+  cv::Mat region = depth > 0, labels;
+  std::vector<int> parent;
+  depth_segments(region, depth, all, all, step, std::numeric_limits<float>::infinity(), labels,
+                 parent);
+  return labels;
+}
+
+}  // namespace uav::stereo

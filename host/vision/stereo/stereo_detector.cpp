@@ -1,0 +1,440 @@
+// StereoObstacleDetector: the per-frame stereo pipeline on the kernels.
+#include "uav/stereo_detector.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <opencv2/imgproc.hpp>
+
+#include "stereo/band_obstacles.hpp"
+#include "stereo/feasible_region.hpp"
+#include "stereo/ground_plane.hpp"
+#include "stereo/height_grid.hpp"
+#include "stereo/hybrid_fill.hpp"
+#include "stereo/mixed_pixels.hpp"
+#include "stereo/sift_stereo.hpp"
+#include "stereo/speckles.hpp"
+#include "stereo/surface_planes.hpp"
+#include "uav/band_mask.hpp"
+#include "uav/depth.hpp"
+#include "uav/error.hpp"
+#include "uav/image_io.hpp"
+#include "uav/remap.hpp"
+#include "util/parallel.hpp"
+
+namespace uav {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+[[noreturn]] void bad(const std::string& what) {
+  throw Error(ErrorCode::InvalidArgument, what);
+}
+
+stereo::Pinhole pinhole(const RectifiedStereo& r) {
+  return {r.fx, r.fy, r.cx, r.cy};
+}
+
+cv::Mat to_grey(const cv::Mat& m, const char* name, int bits) {
+  if (m.empty()) bad(std::string(name) + " image is empty");
+  if (m.depth() != CV_8U && m.depth() != CV_16U)
+    bad(std::string(name) + " image: unsupported depth " + cv::typeToString(m.type()));
+  if (m.channels() != 1 && m.channels() != 3 && m.channels() != 4)
+    bad(std::string(name) + " image: unsupported channel count");
+  return to_gray8(m, bits, std::string(name) + " image");
+}
+
+void validate(const StereoParams& p, const RectifiedStereo& rig) {
+  if (p.input_bits != 0 && (p.input_bits < 8 || p.input_bits > 16))
+    bad("input-bits: " + std::to_string(p.input_bits) + " is outside 8..16 (0 = automatic)");
+  if (p.bands_m.empty()) bad("bands: at least one distance band is needed");
+  for (std::size_t i = 0; i < p.bands_m.size(); ++i) {
+    if (!(p.bands_m[i] > 0) || !std::isfinite(p.bands_m[i]))
+      bad("bands: " + std::to_string(p.bands_m[i]) + " m is not a positive distance");
+    if (i && p.bands_m[i] <= p.bands_m[i - 1]) bad("bands: distances must be ascending");
+  }
+  if (!(p.uav_diameter_m > 0) || !std::isfinite(p.uav_diameter_m))
+    bad("uav-diameter: must be a positive number of metres");
+  if (!(p.margin_m >= 0) || !std::isfinite(p.margin_m)) bad("margin: must be >= 0 metres");
+  if (!(p.min_obstacle_area_m2 >= 0)) bad("min-area: must be >= 0 m^2");
+  if (!(p.grid_cell_m > 0)) bad("grid-cell: must be > 0 m");
+  if (!(p.flying_pixel_ratio >= 0) || !std::isfinite(p.flying_pixel_ratio))
+    bad("flying_pixel_ratio: must be >= 0");
+  if (!(p.mixed_pixel_ratio >= 0) || !std::isfinite(p.mixed_pixel_ratio))
+    bad("mixed_pixel_ratio: must be >= 0");
+  if (p.num_disparities < 0 || p.num_disparities > 256)
+    bad("num_disparities: " + std::to_string(p.num_disparities) +
+        " is outside 1..256 (0 = from the rig and min_range)");
+  if (p.num_disparities == 0 && !(p.min_range_m > 0 && std::isfinite(p.min_range_m)))
+    bad("min_range: must be a positive number of metres");
+  // A search wider than the image leaves no column with a full disparity range.
+  if (p.sad.num_disparities > 0 && p.sad.min_disparity + p.sad.num_disparities > rig.size.width)
+    bad("num_disparities: " + std::to_string(p.sad.num_disparities) + " disparities from " +
+        std::to_string(p.sad.min_disparity) + " reach past the " + std::to_string(rig.size.width) +
+        " px wide image");
+}
+
+// Bands where the UAV (with its margin) is wider than the view can never be free: they read
+// blocked. Said once, when the detector is built.
+void warn_bands_too_narrow(const StereoParams& p, const RectifiedStereo& rig) {
+  std::string bands;
+  double need_first = 0, band_first = 0;
+  for (double b : p.bands_m) {
+    const double need = 2.0 * stereo::clearance_px(pinhole(rig), p.uav_diameter_m, p.margin_m, b);
+    if (need < std::min(rig.size.width, rig.size.height)) continue;
+    if (bands.empty()) need_first = need, band_first = b;
+    bands += (bands.empty() ? "" : ", ") + std::to_string(b).substr(0, 4) + " m";
+  }
+  if (bands.empty()) return;
+  std::cerr << "warning: uav-diameter: a " << p.uav_diameter_m << " m UAV with " << p.margin_m
+            << " m margin needs " << int(need_first) << " px at " << band_first
+            << " m, more than the " << rig.size.width << "x" << rig.size.height
+            << " view: the band(s) at " << bands << " read blocked\n";
+}
+
+const char* matcher_name(StereoMatcher m) {
+  switch (m) {
+    case StereoMatcher::Sgm:
+      return "sgm";
+    case StereoMatcher::Sad:
+      return "sad";
+    case StereoMatcher::Sift:
+      return "sift";
+    case StereoMatcher::Hybrid:
+      return "hybrid";
+  }
+  return "sgm";
+}
+
+/// The disparities the rig needs to see min_range_m: ceil(fx B / M) up to a multiple of 16,
+/// capped at 256 and half the image width (in multiples of 16 where the width allows).
+int disparities_for_range(const RectifiedStereo& rig, double min_range_m) {
+  const double need = std::ceil(rig.fx * rig.baseline / min_range_m - 1e-9);
+  const int rounded = std::max(16, int(std::ceil(need / 16.0)) * 16);
+  const int half = rig.size.width / 2;
+  const int cap = std::min(256, half >= 16 ? half / 16 * 16 : std::max(1, half));
+  if (rounded > cap) {
+    std::cerr << "warning: min_range " << min_range_m << " m needs " << int(need)
+              << " disparities; capped at " << cap << ", the nearest measurable distance is "
+              << rig.fx * rig.baseline / std::max(1, cap - 1) << " m\n";
+    return cap;
+  }
+  return rounded;
+}
+
+}  // namespace
+
+StereoObstacleDetector::StereoObstacleDetector(Runtime& rt, const StereoCalibration& calib,
+                                               StereoParams params)
+    : rt_(rt), calib_(calib), rig_(make_rectification(calib)), params_(std::move(params)) {
+  if (rig_.size.width <= 0 || rig_.size.height <= 0)
+    bad(calib.source +
+        ": image size unknown (the calibration gives no image_width / image_height): take it "
+        "from the frames (with_image_size) before building the detector");
+  if (params_.num_disparities > 0 && params_.num_disparities <= 256) {
+    params_.sad.num_disparities = params_.num_disparities;
+  } else if (params_.num_disparities == 0 && params_.min_range_m > 0 &&
+             std::isfinite(params_.min_range_m)) {
+    params_.sad.num_disparities = disparities_for_range(rig_, params_.min_range_m);
+  }
+  params_.sgm.num_disparities = params_.sad.num_disparities;
+  params_.sgm.min_disparity = params_.sad.min_disparity;
+  validate(params_, rig_);
+  warn_bands_too_narrow(params_, rig_);
+}
+
+double StereoObstacleDetector::disparity_sigma_px() const {
+  return params_.matcher == StereoMatcher::Sift ? 0.5 : 0.4;
+}
+
+double StereoObstacleDetector::max_map_range(double max_sigma_m) const {
+  return std::sqrt(max_sigma_m * rig_.fx * rig_.baseline / disparity_sigma_px());
+}
+
+DisparityRange StereoObstacleDetector::disparity_range() const {
+  DisparityRange d;
+  d.min_disparity = params_.sad.min_disparity;
+  d.num_disparities = params_.sad.num_disparities;
+  const int dmax = d.min_disparity + d.num_disparities - 1;
+  d.min_range_m = dmax > 0 ? rig_.fx * rig_.baseline / dmax : 0.0;
+  return d;
+}
+
+StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Mat& right_in) {
+  const auto t0 = Clock::now();
+  // One bit depth for both views, so that they scale alike.
+  const int bits = params_.input_bits ? params_.input_bits : highest_set_bit(left_in, right_in);
+  cv::Mat left = to_grey(left_in, "left", bits), right = to_grey(right_in, "right", bits);
+  if (left.size() != right.size())
+    bad("left (" + std::to_string(left.cols) + "x" + std::to_string(left.rows) + ") and right (" +
+        std::to_string(right.cols) + "x" + std::to_string(right.rows) + ") differ in size");
+  if (left.size() != rig_.size)
+    bad("images are " + std::to_string(left.cols) + "x" + std::to_string(left.rows) +
+        " but the calibration is for " + std::to_string(rig_.size.width) + "x" +
+        std::to_string(rig_.size.height));
+  StereoResult r;
+  auto t = Clock::now();
+  if (rig_.map_left_x.empty()) {
+    r.rectified_left = left;
+    r.rectified_right = right;
+  } else {
+    remap_bilinear(rt_, left, rig_.map_left_x, rig_.map_left_y, r.rectified_left);
+    remap_bilinear(rt_, right, rig_.map_right_x, rig_.map_right_y, r.rectified_right);
+  }
+  r.timing.rectify = ms_since(t);
+  t = Clock::now();
+  const SadParams& sp = params_.sad;
+  cv::Mat mixed;  // mixed pixels at depth edges: kept out of the bands (not of the 3-D points)
+  if (params_.matcher == StereoMatcher::Sgm) {
+    sgm_disparity(rt_, r.rectified_left, r.rectified_right, r.disparity16, params_.sgm);
+    if (params_.sgm_segment_fill && params_.hybrid_flat_threshold > 0) {
+      stereo::SegmentFillParams fp;
+      fp.texture_threshold = params_.hybrid_flat_threshold;
+      fp.focal_px = rig_.fx;
+      fp.keep_unfilled = true;
+      fp.max_sad_smooth = 1.01;  // SGM is smooth everywhere: the plane decides
+      stereo::fill_low_texture_segments(rt_, r.disparity16, r.rectified_left, r.rectified_right, {},
+                                        sp.min_disparity, sp.num_disparities, fp);
+    }
+  } else if (params_.matcher != StereoMatcher::Sift) {
+    sad_disparity(rt_, r.rectified_left, r.rectified_right, r.disparity16, sp);
+  }
+  if (params_.matcher != StereoMatcher::Sift) {
+    const short invalid = short((sp.min_disparity - 1) * 16);
+    stereo::remove_speckles(
+        r.disparity16,
+        params_.speckle_max_px < 0 ? stereo::auto_speckle_px(rig_.size) : params_.speckle_max_px,
+        invalid);
+    // A strip beside an edge is as wide as about half the matching window.
+    const bool sgm = params_.matcher == StereoMatcher::Sgm;
+    const int reach_x = (sgm ? params_.sgm.census_width : sp.block_size) / 2 + 1;
+    const int reach_y = (sgm ? params_.sgm.census_height : sp.block_size) / 2 + 1;
+    mixed = stereo::mixed_pixel_mask(r.disparity16, params_.mixed_pixel_ratio, reach_x, reach_y,
+                                     invalid);
+  }
+  r.timing.disparity = ms_since(t);
+  if (params_.matcher == StereoMatcher::Sift || params_.matcher == StereoMatcher::Hybrid) {
+    const auto ts = Clock::now();
+    const bool need_sift = params_.matcher == StereoMatcher::Sift || params_.hybrid_sift_points ||
+                           params_.hybrid_hole_fill;
+    const auto pts = need_sift ? stereo::sift_support_points(
+                                     rt_, r.rectified_left, r.rectified_right, sp.min_disparity,
+                                     sp.num_disparities, params_.sift, params_.sift_ratio)
+                               : std::vector<stereo::SupportPoint>{};
+    r.sift_points = int(pts.size());
+    if (params_.matcher == StereoMatcher::Sift)
+      r.disparity16 = stereo::sparse_disparity16(pts, rig_.size, short((sp.min_disparity - 1) * 16),
+                                                 params_.sift_disc_min_radius_px);
+    else {
+      stereo::SegmentFillParams fp;
+      fp.texture_threshold = params_.hybrid_flat_threshold;
+      fp.focal_px = rig_.fx;
+      if (fp.texture_threshold > 0)
+        stereo::fill_low_texture_segments(rt_, r.disparity16, r.rectified_left, r.rectified_right,
+                                          pts, sp.min_disparity, sp.num_disparities, fp);
+      if (params_.hybrid_hole_fill)
+        stereo::fill_holes_from_support(
+            r.disparity16,
+            params_.hybrid_texture_threshold > 0
+                ? stereo::low_texture_mask(rt_, r.rectified_left, params_.hybrid_texture_ksize,
+                                           params_.hybrid_texture_threshold)
+                : cv::Mat(),
+            pts, sp.min_disparity, sp.num_disparities, params_.hybrid_margin_px, 1.0f,
+            params_.hybrid_min_inlier_fraction);
+    }
+    r.timing.sift = ms_since(ts);
+  }
+  t = Clock::now();
+  DepthParams dp;
+  dp.focal_px = float(rig_.fx);
+  dp.baseline_m = float(rig_.baseline);
+  dp.min_disparity = params_.sad.min_disparity;
+  disparity_to_depth(rt_, r.disparity16, r.depth, dp);
+  r.timing.disparity += ms_since(t);
+  finish(r, std::chrono::duration<double, std::milli>(t0.time_since_epoch()).count(), mixed);
+  return r;
+}
+
+StereoResult StereoObstacleDetector::detect_from_disparity(const cv::Mat& disparity16,
+                                                           const cv::Mat& left) {
+  const auto t0 = Clock::now();
+  if (disparity16.empty()) bad("disparity image is empty");
+  if (disparity16.size() != rig_.size)
+    bad("disparity image is " + std::to_string(disparity16.cols) + "x" +
+        std::to_string(disparity16.rows) + " but the calibration is for " +
+        std::to_string(rig_.size.width) + "x" + std::to_string(rig_.size.height));
+  StereoResult r;
+  r.matcher = "input";
+  if (disparity16.type() == CV_16UC1) {
+    // Guidance / PNG: unsigned x16, 0 = invalid.
+    disparity16.convertTo(r.disparity16, CV_16SC1);
+    r.disparity16.setTo(-16, disparity16 == 0);
+    r.disparity16.setTo(-16, disparity16 > 32767);
+  } else if (disparity16.type() == CV_16SC1) {
+    r.disparity16 = disparity16.clone();
+  } else {
+    bad("disparity image must be 16-bit (x16 fixed point), got " +
+        cv::typeToString(disparity16.type()));
+  }
+  if (!left.empty())
+    r.rectified_left =
+        to_grey(left, "left", params_.input_bits ? params_.input_bits : highest_set_bit(left));
+  auto t = Clock::now();
+  DepthParams dp;
+  dp.focal_px = float(rig_.fx);
+  dp.baseline_m = float(rig_.baseline);
+  dp.min_disparity = 0;
+  disparity_to_depth(rt_, r.disparity16, r.depth, dp);
+  r.timing.disparity = ms_since(t);
+  finish(r, std::chrono::duration<double, std::milli>(t0.time_since_epoch()).count());
+  return r;
+}
+
+StereoResult StereoObstacleDetector::detect_from_depth(const cv::Mat& depth, const cv::Mat& left) {
+  const auto t0 = Clock::now();
+  if (depth.empty()) bad("depth image is empty");
+  if (depth.type() != CV_32FC1) bad("depth image must be CV_32FC1 metres");
+  if (depth.size() != rig_.size)
+    bad("depth image is " + std::to_string(depth.cols) + "x" + std::to_string(depth.rows) +
+        " but the calibration is for " + std::to_string(rig_.size.width) + "x" +
+        std::to_string(rig_.size.height));
+  StereoResult r;
+  r.matcher = "input";
+  r.depth = depth.clone();
+  // Non-finite or negative depth is invalid.
+  r.depth.setTo(0, ~(r.depth == r.depth));
+  r.depth.setTo(0, r.depth < 0);
+  if (!left.empty())
+    r.rectified_left =
+        to_grey(left, "left", params_.input_bits ? params_.input_bits : highest_set_bit(left));
+  finish(r, std::chrono::duration<double, std::milli>(t0.time_since_epoch()).count());
+  return r;
+}
+
+void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
+                                    const cv::Mat& not_obstacle) {
+  const stereo::Pinhole cam = pinhole(rig_);
+  r.backend = rt_.describe();
+  r.image_size = rig_.size;
+  r.disparity_range = disparity_range();
+  if (r.matcher.empty()) r.matcher = matcher_name(params_.matcher);
+  r.valid_fraction = double(cv::countNonZero(r.depth > 0)) / double(r.depth.total());
+
+  // Ground: fit, then hide its pixels from the band masks.
+  auto t = Clock::now();
+  cv::Mat obstacle_depth = r.depth;
+  r.ground_mask = cv::Mat::zeros(r.depth.size(), CV_8UC1);
+  if (params_.remove_ground) {
+    stereo::GroundSearch search;
+    search.max_tilt_deg = kSearchGroundTiltDeg;
+    r.ground_source = "search";
+    if (expected_up_ && cv::norm(*expected_up_) > 1e-9) {
+      search.up = *expected_up_;
+      search.max_tilt_deg = kPoseGroundToleranceDeg;
+      r.ground_source = "pose";
+    }
+    r.ground = stereo::fit_ground_plane(r.depth, cam, params_.ground_tolerance_m, 4, search);
+    if (r.ground) {
+      r.ground_mask = stereo::ground_mask(r.depth, cam, *r.ground, params_.ground_tolerance_m);
+      stereo::reclaim_vertical_faces(r.depth, r.ground_mask);
+      obstacle_depth = r.depth.clone();
+      obstacle_depth.setTo(0, r.ground_mask);
+    }
+  }
+  r.timing.ground = ms_since(t);
+
+  // Bands: fused mask chain on the kernels, then obstacles per band.
+  t = Clock::now();
+  std::vector<float> bands(params_.bands_m.begin(), params_.bands_m.end());
+  std::vector<cv::Mat> masks;
+  BandMaskParams bp;
+  bp.mean_ksize = params_.mean_ksize;
+  bp.erode_ksize = params_.erode_ksize;
+  bp.dilate_ksize = params_.dilate_ksize;
+  if (!not_obstacle.empty() && cv::countNonZero(not_obstacle)) {
+    if (obstacle_depth.data == r.depth.data) obstacle_depth = r.depth.clone();
+    obstacle_depth.setTo(0, not_obstacle);
+  }
+  const cv::Mat surfaces = stereo::surface_labels(obstacle_depth);
+  if (params_.refit_planes) {
+    stereo::SurfacePlaneParams sp;
+    sp.focal_baseline = rig_.fx * rig_.baseline;
+    sp.sigma_px = disparity_sigma_px();
+    if (obstacle_depth.data == r.depth.data) obstacle_depth = r.depth.clone();
+    stereo::refit_surface_planes(
+        obstacle_depth, stereo::plane_segments(obstacle_depth, sp.focal_baseline, 0.25), sp);
+  }
+  band_masks(rt_, obstacle_depth, bands, masks, bp);
+  r.bands.resize(bands.size());
+  // Bands are independent: one task each (the pool's threads and this one), obstacles then
+  // feasible regions. Stage times split the wall time where the last band's obstacles ended.
+  const int nb = int(bands.size());
+  std::vector<Clock::time_point> obstacles_done(bands.size(), t);
+  util::parallel_bands(nb, nb, [&](int b0, int b1) {
+    for (int b = b0; b < b1; ++b) {
+      BandResult& band = r.bands[b];
+      band.max_distance_m = bands[b];
+      band.min_area_px = stereo::min_area_px_at(params_.min_obstacle_area_m2, cam, bands[b]);
+      stereo::BandObstacleParams op;
+      op.band_m = bands[b];
+      op.min_area_px = band.min_area_px;
+      op.split_ratio = params_.depth_split_ratio;
+      band.obstacles =
+          stereo::band_obstacles(masks[b], obstacle_depth, r.depth, cam, op, band.mask, surfaces);
+      obstacles_done[std::size_t(b)] = Clock::now();
+      const double need =
+          stereo::clearance_px(cam, params_.uav_diameter_m, params_.margin_m, band.max_distance_m);
+      band.feasible =
+          stereo::feasible_regions(band.mask, cam, need, band.max_distance_m, band.steer_deg);
+      band.blocked = !band.steer_deg.has_value();
+    }
+  });
+  const auto split = *std::max_element(obstacles_done.begin(), obstacles_done.end());
+  r.timing.obstacles = std::chrono::duration<double, std::milli>(split - t).count();
+  r.timing.feasible = ms_since(split);
+
+  // 3-D: points (every 2nd pixel) and the height grid.
+  t = Clock::now();
+  r.points.clear();
+  r.point_colors.clear();
+  r.points.reserve(std::size_t((r.depth.rows + 1) / 2) * ((r.depth.cols + 1) / 2));
+  r.point_colors.reserve(r.points.capacity());
+  // A flying pixel: its inverse depth (disparity) differs from a valid 4-neighbour's by more
+  // than flying_pixel_ratio of its own.
+  const float fly = static_cast<float>(params_.flying_pixel_ratio);
+  auto flying = [&](int u, int v, float zc) {
+    if (fly <= 0) return false;
+    const int du[4] = {1, -1, 0, 0}, dv[4] = {0, 0, 1, -1};
+    for (int k = 0; k < 4; ++k) {
+      const int x = u + du[k], y = v + dv[k];
+      if (x < 0 || y < 0 || x >= r.depth.cols || y >= r.depth.rows) continue;
+      const float zn = r.depth.at<float>(y, x);
+      if (zn > 0 && std::abs(zc / zn - 1.0f) > fly) return true;
+    }
+    return false;
+  };
+  for (int v = 0; v < r.depth.rows; v += 2) {
+    const float* z = r.depth.ptr<float>(v);
+    const uchar* g = r.rectified_left.empty() ? nullptr : r.rectified_left.ptr<uchar>(v);
+    for (int u = 0; u < r.depth.cols; u += 2) {
+      if (!(z[u] > 0) || z[u] > params_.max_range_m || flying(u, v, z[u])) continue;
+      const cv::Vec3d p = cam.ray(u, v) * double(z[u]);
+      r.points.emplace_back(float(p[0]), float(p[1]), float(p[2]));
+      const uchar c = g ? g[u] : 200;
+      r.point_colors.emplace_back(c, c, c);
+    }
+  }
+  r.grid = stereo::height_grid(r.points, r.ground, params_.grid_cell_m, params_.max_range_m);
+  r.timing.reconstruct = ms_since(t);
+  r.timing.total =
+      std::chrono::duration<double, std::milli>(Clock::now().time_since_epoch()).count() -
+      t_start_ms;
+}
+
+}  // namespace uav

@@ -17,7 +17,7 @@ const std::vector<float> kBands{2.0f, 4.5f};
 const bool registered = [] {
   register_op("band_mask", [](cv::Size size, Runtime* rt) -> Step {
     auto depth =
-        std::make_shared<cv::Mat>(testing::synthetic_depth({size.width, size.height, false}, 1));
+        std::make_shared<cv::Mat>(testkit::synthetic_depth({size.width, size.height, false}, 1));
     auto masks = std::make_shared<std::vector<cv::Mat>>();
     const BandMaskParams p;
     if (!rt) {

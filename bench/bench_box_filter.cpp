@@ -13,7 +13,7 @@ constexpr int kK = 5;
 
 const bool registered = [] {
   register_op("box_filter", [](cv::Size size, Runtime* rt) -> Step {
-    auto src = std::make_shared<cv::Mat>(testing::scene_image(size, 1));
+    auto src = std::make_shared<cv::Mat>(testkit::scene_image(size, 1));
     auto dst = std::make_shared<cv::Mat>();
     if (!rt)
       return [src, dst] {

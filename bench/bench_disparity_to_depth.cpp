@@ -14,7 +14,7 @@ const DepthParams kParams{435.0f, 0.11f, 0};
 
 const bool registered = [] {
   register_op("disparity_to_depth", [](cv::Size size, Runtime* rt) -> Step {
-    const cv::Mat z = testing::synthetic_depth({size.width, size.height, false}, 1);
+    const cv::Mat z = testkit::synthetic_depth({size.width, size.height, false}, 1);
     auto disp = std::make_shared<cv::Mat>(z.size(), CV_16SC1);
     for (int y = 0; y < z.rows; ++y)
       for (int x = 0; x < z.cols; ++x) {

@@ -18,7 +18,7 @@ constexpr double kK = 0.04;
 
 cv::Mat input(cv::Size size) {
   cv::Mat f;
-  testing::scene_image(size, 1).convertTo(f, CV_32F, 1.0 / 255);
+  testkit::scene_image(size, 1).convertTo(f, CV_32F, 1.0 / 255);
   return f;
 }
 

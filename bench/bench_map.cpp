@@ -28,7 +28,7 @@ struct Frame {
 /// (0.5 m per frame along its path, camera looking along the flight direction).
 const std::vector<Frame>& flight() {
   static const std::vector<Frame> frames = [] {
-    testing::Course course;
+    testkit::Course course;
     const double pillars[][3] = {{5, 0.3, 0.5},  {8, -1.2, 0.4},  {9, 1.4, 0.5},  {12, -0.2, 0.6},
                                  {15, 1.0, 0.4}, {17, -1.5, 0.5}, {20, 1.8, 0.5}, {23, -2, 0.4},
                                  {26, 2.5, 0.5}, {29, -1, 0.6}};
@@ -44,8 +44,8 @@ const std::vector<Frame>& flight() {
       Frame f;
       f.position = pos;
       f.goal = {pos[0] + 18, 0, 1.5};
-      f.pose = testing::look_pose(pos, yaw, 0.1);
-      f.points = testing::render_points(course, f.pose);
+      f.pose = testkit::look_pose(pos, yaw, 0.1);
+      f.points = testkit::render_points(course, f.pose);
       map.integrate(f.points, f.pose, 0.1 * k);
       const PlanResult r = planner.plan(map, f.position, f.goal);
       out.push_back(std::move(f));

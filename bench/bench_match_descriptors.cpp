@@ -22,8 +22,8 @@ int features_for(cv::Size size) {
 const bool registered = [] {
   register_op("match_descriptors", [](cv::Size size, Runtime* rt) -> Step {
     const int n = features_for(size);
-    auto q = std::make_shared<cv::Mat>(testing::random_sift_descriptors(n, kDim, 1));
-    auto t = std::make_shared<cv::Mat>(testing::random_sift_descriptors(n, kDim, 2));
+    auto q = std::make_shared<cv::Mat>(testkit::random_sift_descriptors(n, kDim, 1));
+    auto t = std::make_shared<cv::Mat>(testkit::random_sift_descriptors(n, kDim, 2));
     if (!rt) {
       auto out = std::make_shared<std::vector<std::vector<cv::DMatch>>>();
       auto matcher = cv::BFMatcher::create(cv::NORM_L2);
@@ -36,9 +36,9 @@ const bool registered = [] {
   register_op("match_descriptors_epipolar",
               [](cv::Size size, Runtime* rt) -> Step {
                 const int n = features_for(size);
-                const testing::TwoViewScene s = testing::make_two_view_scene(n, 3);
-                auto q = std::make_shared<cv::Mat>(testing::random_sift_descriptors(n, kDim, 1));
-                auto t = std::make_shared<cv::Mat>(testing::random_sift_descriptors(n, kDim, 2));
+                const testkit::TwoViewScene s = testkit::make_two_view_scene(n, 3);
+                auto q = std::make_shared<cv::Mat>(testkit::random_sift_descriptors(n, kDim, 1));
+                auto t = std::make_shared<cv::Mat>(testkit::random_sift_descriptors(n, kDim, 2));
                 auto f = std::make_shared<EpipolarFilter>();
                 f->F = fundamental_from_poses(s.K, s.R_a, s.t_a, s.R_b, s.t_b);
                 f->query_points = s.pa;

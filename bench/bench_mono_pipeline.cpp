@@ -34,8 +34,8 @@ const std::vector<Pair>& pairs(cv::Size size) {
     for (int i = 0; i < kPairs; ++i) {
       Pair p;
       p.scene = render_mono_scene(kFirstSeed + unsigned(i), size);
-      p.P_prev = testing::projection_matrix(p.scene.camera, p.scene.pose_prev);
-      p.P_cur = testing::projection_matrix(p.scene.camera, p.scene.pose_cur);
+      p.P_prev = testkit::projection_matrix(p.scene.camera, p.scene.pose_prev);
+      p.P_cur = testkit::projection_matrix(p.scene.camera, p.scene.pose_cur);
       v.push_back(std::move(p));
     }
   return v;
@@ -49,7 +49,7 @@ MakeStep make(bool upsample, bool concurrent) {
       auto sift = cv::SIFT::create();
       return [set, next, sift]() mutable {
         const Pair& f = (*set)[(*next)++ % set->size()];
-        const cv::Mat X = testing::opencv_sift_triangulate(
+        const cv::Mat X = testkit::opencv_sift_triangulate(
             *sift, f.scene.pair.prev.image, f.scene.pair.cur.image, f.P_prev, f.P_cur);
         benchmark::DoNotOptimize(X.data);
       };

@@ -11,7 +11,7 @@ namespace {
 const bool registered = [] {
   register_op("mops",
               [](cv::Size size, Runtime* rt) -> Step {
-                auto img = std::make_shared<cv::Mat>(testing::scene_image(size, 1));
+                auto img = std::make_shared<cv::Mat>(testkit::scene_image(size, 1));
                 return [img, rt] { benchmark::DoNotOptimize(detect_mops(*rt, *img)); };
               },
               {"opencl", "fallback"});

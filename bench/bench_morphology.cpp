@@ -13,7 +13,7 @@ constexpr int kK = 3;
 
 const bool registered = [] {
   register_op("morphology", [](cv::Size size, Runtime* rt) -> Step {
-    auto src = std::make_shared<cv::Mat>(testing::scene_image(size, 1) > 128);
+    auto src = std::make_shared<cv::Mat>(testkit::scene_image(size, 1) > 128);
     auto dst = std::make_shared<cv::Mat>();
     if (!rt) {
       const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(kK, kK));

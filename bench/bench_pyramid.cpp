@@ -60,13 +60,13 @@ void opencv_sift(const cv::Mat& src, ScaleSpace& s) {
 
 const bool registered = [] {
   register_op("sift_scale_space", [](cv::Size size, Runtime* rt) -> Step {
-    auto src = std::make_shared<cv::Mat>(testing::scene_image(size, 1));
+    auto src = std::make_shared<cv::Mat>(testkit::scene_image(size, 1));
     auto out = std::make_shared<ScaleSpace>();
     if (!rt) return [src, out] { opencv_sift(*src, *out); };
     return [src, out, rt] { sift_scale_space(*rt, *src, *out, SiftScaleSpaceParams{}); };
   });
   register_op("mops_pyramid", [](cv::Size size, Runtime* rt) -> Step {
-    auto src = std::make_shared<cv::Mat>(testing::scene_image(size, 1));
+    auto src = std::make_shared<cv::Mat>(testkit::scene_image(size, 1));
     auto out = std::make_shared<std::vector<cv::Mat>>(4);
     if (!rt)
       return [src, out] {

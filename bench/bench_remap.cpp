@@ -13,7 +13,7 @@ namespace {
 
 const bool registered = [] {
   register_op("remap", [](cv::Size size, Runtime* rt) -> Step {
-    auto src = std::make_shared<cv::Mat>(testing::scene_image(size, 1));
+    auto src = std::make_shared<cv::Mat>(testkit::scene_image(size, 1));
     auto mx = std::make_shared<cv::Mat>(), my = std::make_shared<cv::Mat>();
     const double f = 0.9 * size.width;
     const cv::Matx33d k(f, 0, size.width / 2.0, 0, f, size.height / 2.0, 0, 0, 1);

@@ -13,8 +13,8 @@ namespace {
 
 const bool registered = [] {
   register_op("sad_disparity", [](cv::Size size, Runtime* rt) -> Step {
-    auto pair = std::make_shared<testing::StereoPair>(
-        testing::stereo_pair({size.width, size.height, false}, 1, {8, 40, 20}, 3));
+    auto pair = std::make_shared<testkit::StereoPair>(
+        testkit::stereo_pair({size.width, size.height, false}, 1, {8, 40, 20}, 3));
     auto dst = std::make_shared<cv::Mat>();
     const SadParams p;  // the defaults are the parameters above
     if (!rt) {

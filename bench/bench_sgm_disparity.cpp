@@ -14,8 +14,8 @@ namespace {
 
 MakeStep make(int ndisp, int paths) {
   return [ndisp, paths](cv::Size size, Runtime* rt) -> Step {
-    auto pair = std::make_shared<testing::StereoPair>(
-        testing::stereo_pair({size.width, size.height, false}, 1, {8, 40, 20}, 3));
+    auto pair = std::make_shared<testkit::StereoPair>(
+        testkit::stereo_pair({size.width, size.height, false}, 1, {8, 40, 20}, 3));
     auto dst = std::make_shared<cv::Mat>();
     SgmParams p;
     p.num_disparities = ndisp;

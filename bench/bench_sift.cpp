@@ -14,7 +14,7 @@ namespace {
 
 const bool registered = [] {
   register_op("sift", [](cv::Size size, Runtime* rt) -> Step {
-    auto img = std::make_shared<cv::Mat>(testing::scene_image(size, 1));
+    auto img = std::make_shared<cv::Mat>(testkit::scene_image(size, 1));
     if (!rt) {
       auto sift = cv::SIFT::create();
       auto kp = std::make_shared<std::vector<cv::KeyPoint>>();
@@ -25,7 +25,7 @@ const bool registered = [] {
   });
   register_op("sift_noupsample",
               [](cv::Size size, Runtime* rt) -> Step {
-                auto img = std::make_shared<cv::Mat>(testing::scene_image(size, 1));
+                auto img = std::make_shared<cv::Mat>(testkit::scene_image(size, 1));
                 SiftParams p;
                 p.upsample = false;
                 return [img, rt, p] { benchmark::DoNotOptimize(detect_sift(*rt, *img, p)); };

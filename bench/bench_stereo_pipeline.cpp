@@ -66,7 +66,7 @@ const bool registered = [] {
                 const StereoCalibration calib = synth::rectified_calibration(f->cam);
                 const std::string backend = current_backend();
                 if (!rt) {
-                  const int ndisp = StereoObstacleDetector(testing::fallback_runtime(), calib, p)
+                  const int ndisp = StereoObstacleDetector(testkit::fallback_runtime(), calib, p)
                                         .disparity_range()
                                         .num_disparities;
                   cv::Ptr<cv::StereoMatcher> m;

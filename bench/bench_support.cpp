@@ -24,10 +24,10 @@ const std::vector<cv::Size>& standard_sizes() {
 Runtime* runtime_for(benchmark::State& state, const std::string& backend) {
   if (backend.rfind("fallback", 0) == 0) {
     state.SetLabel("CPU fallback");
-    return &testing::fallback_runtime();
+    return &testkit::fallback_runtime();
   }
   std::string why;
-  Runtime* rt = testing::opencl_runtime(&why);
+  Runtime* rt = testkit::opencl_runtime(&why);
   if (!rt) {
     state.SkipWithError(("no OpenCL device: " + why).c_str());
     return nullptr;

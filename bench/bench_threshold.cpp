@@ -11,7 +11,7 @@ namespace {
 
 const bool registered = [] {
   register_op("threshold", [](cv::Size size, Runtime* rt) -> Step {
-    auto src = std::make_shared<cv::Mat>(testing::scene_image(size, 1));
+    auto src = std::make_shared<cv::Mat>(testkit::scene_image(size, 1));
     auto dst = std::make_shared<cv::Mat>();
     if (!rt) return [src, dst] { cv::threshold(*src, *dst, 127.5, 255, cv::THRESH_BINARY); };
     ThresholdParams p;

@@ -25,13 +25,13 @@ int main(int argc, char** argv) {
               "length", "shortest", "ratio", "clear", "end");
   for (const int quality : {0, 70, 80, 90})
     for (const cv::Size size : {cv::Size(320, 240), cv::Size(640, 480)}) {
-      testing::CourseFlightOptions o;
+      testkit::CourseFlightOptions o;
       o.size = size;
       o.focal = 225.0 * size.width / 320;
       o.jpeg_quality = quality;
       int passed = 0, crossed = 0;
       for (int k = 0; k < count; ++k) {
-        const testing::CourseFlight f = testing::fly_gap_course(rt, first + unsigned(k), o);
+        const testkit::CourseFlight f = testkit::fly_gap_course(rt, first + unsigned(k), o);
         const std::string codec = quality ? "jpeg" + std::to_string(quality) : "png";
         std::printf("%-8s %-8s %5u %8s %7.2f %9.2f %8.3f %6.3f %s\n",
                     (std::to_string(size.width) + "x" + std::to_string(size.height)).c_str(),

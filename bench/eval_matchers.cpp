@@ -40,25 +40,25 @@ StereoParams params_of(const Variant& v) {
 }
 
 cv::Mat px_of(const cv::Mat& disparity16) {
-  return testing::disparity_px(disparity16);
+  return testkit::disparity_px(disparity16);
 }
 
 void middlebury_table(const std::string& data) {
   std::printf(
       "\n| pair | matcher | density | bad-1 | SIFT points | ms |\n|---|---|---|---|---|---|\n");
-  for (const auto& c : testing::middlebury_cases()) {
-    testing::MiddleburyPair pair;
-    if (!testing::load_middlebury(data, c, pair)) {
+  for (const auto& c : testkit::middlebury_cases()) {
+    testkit::MiddleburyPair pair;
+    if (!testkit::load_middlebury(data, c, pair)) {
       std::fprintf(stderr, "%s: missing under %s/middlebury\n", c.name, data.c_str());
       continue;
     }
     const auto cam = synth::SynthCamera::make(pair.left.size(), pair.left.cols, 0.1);
     for (const Variant& m : kMatchers) {
       StereoParams p = params_of(m);
-      p.sad = testing::middlebury_params(c);
+      p.sad = testkit::middlebury_params(c);
       p.uav_diameter_m = 0.1;
       p.margin_m = 0;
-      StereoObstacleDetector det(testing::fallback_runtime(), synth::rectified_calibration(cam), p);
+      StereoObstacleDetector det(testkit::fallback_runtime(), synth::rectified_calibration(cam), p);
       const StereoResult r = det.detect(pair.left, pair.right);
       const DisparityScore s = score_disparity(px_of(r.disparity16), pair.gt_px, c.num_disparities);
       std::printf("| %s | %s | %.1f%% | %.2f%% | %d | %.0f |\n", c.name, m.name, 100 * s.density,
@@ -68,16 +68,16 @@ void middlebury_table(const std::string& data) {
 }
 
 struct SceneStats {
-  testing::BandScore near, far;
+  testkit::BandScore near, far;
   double density = 0, bad1 = 0;
   int frames = 0;
 };
 
 SceneStats run_scenes(const Variant& m, int scenes, unsigned seed0, bool low_texture) {
-  StereoObstacleDetector det(testing::fallback_runtime(),
-                             synth::rectified_calibration(testing::scene_camera()), params_of(m));
+  StereoObstacleDetector det(testkit::fallback_runtime(),
+                             synth::rectified_calibration(testkit::scene_camera()), params_of(m));
   SceneStats out;
-  testing::for_each_scene(scenes, low_texture, seed0, [&](unsigned, const synth::SynthStereo& st) {
+  testkit::for_each_scene(scenes, low_texture, seed0, [&](unsigned, const synth::SynthStereo& st) {
     const StereoResult r = det.detect(st.left.image, st.right.image);
     const DisparityScore s = score_disparity(px_of(r.disparity16), st.disparity, 64);
     out.density += s.density;
@@ -85,8 +85,8 @@ SceneStats run_scenes(const Variant& m, int scenes, unsigned seed0, bool low_tex
     ++out.frames;
     for (std::size_t b = 0; b < r.bands.size(); ++b) {
       const auto truth =
-          testing::band_truth(st.left, r.bands[b].max_distance_m, r.bands[b].min_area_px);
-      (b == 0 ? out.near : out.far).add(testing::score_band(r.bands[b], truth));
+          testkit::band_truth(st.left, r.bands[b].max_distance_m, r.bands[b].min_area_px);
+      (b == 0 ? out.near : out.far).add(testkit::score_band(r.bands[b], truth));
     }
   });
   return out;
@@ -102,7 +102,7 @@ void scene_table(int scenes, unsigned seed0) {
   for (bool low : {false, true})
     for (const Variant& m : kMatchers) {
       const SceneStats s = run_scenes(m, scenes, seed0, low);
-      testing::BandScore all = s.near;
+      testkit::BandScore all = s.near;
       all.add(s.far);
       std::printf("| %s | %s | %.1f%% | %.2f%% | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |\n",
                   low ? "low-texture" : "textured", m.name, 100 * s.density / s.frames,
@@ -120,7 +120,7 @@ void timing_table(int runs) {
     const auto cam = synth::SynthCamera::make(size, 0.7 * size.width, 0.12);
     const auto st = synth::render_stereo(synth::random_scene(42), cam);
     for (const Variant& m : kMatchers) {
-      StereoObstacleDetector det(testing::fallback_runtime(), synth::rectified_calibration(cam),
+      StereoObstacleDetector det(testkit::fallback_runtime(), synth::rectified_calibration(cam),
                                  params_of(m));
       std::vector<double> total, sift;
       det.detect(st.left.image, st.right.image);
@@ -143,7 +143,7 @@ int main(int argc, char** argv) {
   const int scenes = argc > 1 ? std::max(1, std::atoi(argv[1])) : 8;
   const int runs = argc > 2 ? std::max(1, std::atoi(argv[2])) : 5;
   const unsigned seed0 = argc > 3 ? unsigned(std::max(0, std::atoi(argv[3]))) : 300u;
-  const std::string data = uav::testing::data_dir();
+  const std::string data = uav::testkit::data_dir();
   if (data.empty())
     std::fprintf(stderr, "no data directory (set UAV_DATA_DIR): Middlebury table skipped\n");
   else

@@ -18,27 +18,27 @@ int main(int argc, char** argv) {
   using namespace uav;
   using bench::median_ms;
   const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 10;
-  const std::string data = testing::data_dir();
+  const std::string data = testkit::data_dir();
   if (data.empty()) {
     std::fprintf(stderr, "no data directory (set UAV_DATA_DIR)\n");
     return 1;
   }
-  Runtime* cl = testing::opencl_runtime();
+  Runtime* cl = testkit::opencl_runtime();
   std::printf(
       "| pair | size | D | ours bad-1 | ours bad-2 | ours density | StereoBM bad-1 | "
       "StereoBM bad-2 | StereoBM density | ours fallback ms | ours OpenCL ms | StereoBM ms |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const auto& c : testing::middlebury_cases()) {
-    testing::MiddleburyPair pair;
-    if (!testing::load_middlebury(data, c, pair)) {
+  for (const auto& c : testkit::middlebury_cases()) {
+    testkit::MiddleburyPair pair;
+    if (!testkit::load_middlebury(data, c, pair)) {
       std::fprintf(stderr, "%s: missing under %s/middlebury\n", c.name, data.c_str());
       return 1;
     }
-    const SadParams p = testing::middlebury_params(c);
-    auto bm = testing::middlebury_stereobm(c);
+    const SadParams p = testkit::middlebury_params(c);
+    auto bm = testkit::middlebury_stereobm(c);
     cv::Mat ours, ours_cl, ref;
     std::vector<std::function<void()>> fns{
-        [&] { sad_disparity(testing::fallback_runtime(), pair.left, pair.right, ours, p); },
+        [&] { sad_disparity(testkit::fallback_runtime(), pair.left, pair.right, ours, p); },
         [&] { bm->compute(pair.left, pair.right, ref); }};
     if (cl) fns.push_back([&] { sad_disparity(*cl, pair.left, pair.right, ours_cl, p); });
     const std::vector<double> t = median_ms(runs, fns);
@@ -47,9 +47,9 @@ int main(int argc, char** argv) {
       return 1;
     }
     const DisparityScore a =
-        score_disparity(testing::disparity_px(ours), pair.gt_px, c.num_disparities);
+        score_disparity(testkit::disparity_px(ours), pair.gt_px, c.num_disparities);
     const DisparityScore b =
-        score_disparity(testing::disparity_px(ref), pair.gt_px, c.num_disparities);
+        score_disparity(testkit::disparity_px(ref), pair.gt_px, c.num_disparities);
     std::printf(
         "| %s | %dx%d | %d | %.2f%% | %.2f%% | %.1f%% | %.2f%% | %.2f%% | %.1f%% | %.2f | %s | "
         "%.2f |\n",
@@ -60,6 +60,6 @@ int main(int argc, char** argv) {
   std::printf(
       "\nblock %d, XSOBEL cap 31, bad-k: |d - gt| > k px over valid pixels with ground "
       "truth and x >= D; density: valid / pixels with ground truth and x >= D.\n",
-      testing::kMiddleburyBlock);
+      testkit::kMiddleburyBlock);
   return 0;
 }

@@ -200,13 +200,13 @@ void score(const bench::MonoScene& m, const MonoResult& r, Tally& t, bool verbos
 void time_pair(const bench::MonoScene& m, MonoObstacleDetector& conc, MonoObstacleDetector& seq,
                int runs, Tally& t) {
   auto sift = cv::SIFT::create();
-  const cv::Mat Pa = testing::projection_matrix(m.camera, m.pose_prev),
-                Pb = testing::projection_matrix(m.camera, m.pose_cur);
+  const cv::Mat Pa = testkit::projection_matrix(m.camera, m.pose_prev),
+                Pb = testkit::projection_matrix(m.camera, m.pose_cur);
   const cv::Mat &a = m.pair.prev.image, &b = m.pair.cur.image;
   const std::vector<double> ms =
       bench::median_ms(runs, {[&] { conc.detect(a, b, m.pose_prev, m.pose_cur); },
                               [&] { seq.detect(a, b, m.pose_prev, m.pose_cur); },
-                              [&] { testing::opencv_sift_triangulate(*sift, a, b, Pa, Pb); }});
+                              [&] { testkit::opencv_sift_triangulate(*sift, a, b, Pa, Pb); }});
   t.t_conc.push_back(ms[0]);
   t.t_seq.push_back(ms[1]);
   t.t_cv.push_back(ms[2]);
@@ -224,7 +224,7 @@ double share_within(std::vector<double> v, double limit) {
 
 int main(int argc, char** argv) {
   const Options opt = parse(argc, argv);
-  Runtime& rt = testing::fallback_runtime();
+  Runtime& rt = testkit::fallback_runtime();
   Tally t;
   for (int i = 0; i < opt.pairs; ++i) {
     const unsigned seed = opt.seed + unsigned(i);

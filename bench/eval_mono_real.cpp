@@ -90,8 +90,8 @@ std::vector<Eigen::Vector3d> opencv_points(cv::SIFT& sift, const PinholeCamera& 
                                            const cv::Mat& a, const cv::Mat& b,
                                            const Eigen::Isometry3d& pa,
                                            const Eigen::Isometry3d& pb) {
-  cv::Mat X = testing::opencv_sift_triangulate(sift, a, b, testing::projection_matrix(cam, pa),
-                                               testing::projection_matrix(cam, pb));
+  cv::Mat X = testkit::opencv_sift_triangulate(sift, a, b, testkit::projection_matrix(cam, pa),
+                                               testkit::projection_matrix(cam, pb));
   std::vector<Eigen::Vector3d> out;
   if (X.empty()) return out;
   X.convertTo(X, CV_64F);
@@ -114,7 +114,7 @@ bool kitti(const std::string& data) {
                  dir.c_str(), poses.size());
     return false;
   }
-  Runtime& rt = testing::fallback_runtime();
+  Runtime& rt = testkit::fallback_runtime();
   const cv::Mat f0 = read_image_gray(dir + "/image_0/000000.png");
   StereoObstacleDetector stereo(rt, kitti_rig(f0.size()), {});
   const cv::Mat depth = stereo.detect(f0, read_image_gray(dir + "/image_1/000000.png")).depth;
@@ -167,7 +167,7 @@ bool euroc(const std::string& data) {
   StereoCalibration calib =
       read_stereo_calibration(dir + "/sensorLeft.yaml", dir + "/sensorRight.yaml");
   const RectifiedStereo rect = make_rectification(calib);
-  Runtime& rt = testing::fallback_runtime();
+  Runtime& rt = testkit::fallback_runtime();
   StereoObstacleDetector stereo(rt, calib, {});
   const PinholeCamera cam{calib.left.K, calib.left.D};
   MonoObstacleDetector mono(rt, cam);
@@ -198,7 +198,7 @@ bool euroc(const std::string& data) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string data = argc > 1 ? std::string(argv[1]) : testing::data_dir();
+  const std::string data = argc > 1 ? std::string(argv[1]) : testkit::data_dir();
   std::printf(
       "| frames | pipeline | points with stereo depth | median mono / stereo | median "
       "deviation from it | within 10 %% of it |\n|---|---|---|---|---|---|\n");

@@ -114,7 +114,7 @@ struct SetResult {
   int width = 0;
   double baseline = 0;
   int num_disparities = 0;
-  std::array<testing::BandScore, kRows> rows;
+  std::array<testkit::BandScore, kRows> rows;
   std::array<int, bench::kLossCauses> causes{};  ///< GT-disparity losses the oracle found
   int false_boxes = 0;                           ///< GT-disparity boxes matching nothing
   int oracle_misses = 0;           ///< obstacles GT disparity finds and the oracle misses
@@ -144,7 +144,7 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
   out.baseline = baseline;
   const synth::SynthCamera rig = bench::scene_rig(width, baseline);
   const StereoCalibration calib = synth::rectified_calibration(rig);
-  Runtime& rt = testing::fallback_runtime();
+  Runtime& rt = testkit::fallback_runtime();
   StereoParams sgm_params = params_for(StereoMatcher::Sgm);
   sgm_params.sgm_segment_fill = opt.sgm_fill;
   StereoObstacleDetector sgm(rt, calib, sgm_params);
@@ -157,7 +157,7 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
         synth::render_stereo(scene, rig, bench::scene_render_options(seed));
     const std::array<StereoResult, 3> results = {
         sgm.detect(st.left.image, st.right.image), sad.detect(st.left.image, st.right.image),
-        sgm.detect_from_disparity(testing::truth_disparity16(st.disparity), st.left.image)};
+        sgm.detect_from_disparity(testkit::truth_disparity16(st.disparity), st.left.image)};
     const StereoResult& gt = results[kTruth];
     if (!opt.dump.empty()) {
       const std::string d = opt.dump + "/" + kind.name + "_" + std::to_string(width) + "_" +
@@ -169,14 +169,14 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
     }
     for (std::size_t b = 0; b < gt.bands.size(); ++b) {
       const double band_m = gt.bands[b].max_distance_m, min_area = gt.bands[b].min_area_px;
-      const auto truth = testing::band_truth(st.left, band_m, min_area);
+      const auto truth = testkit::band_truth(st.left, band_m, min_area);
       for (int row = 0; row < kTruth + 1; ++row)
         out.rows[std::size_t(row)].add(
-            testing::score_band(results[std::size_t(row)].bands[b], truth));
+            testkit::score_band(results[std::size_t(row)].bands[b], truth));
       const BandResult oracle = bench::depth_oracle_band(st.left, band_m, min_area);
-      out.rows[kOracle].add(testing::score_band(oracle, truth));
-      const std::vector<int> by_gt = testing::match_band(gt.bands[b], truth);
-      const std::vector<int> by_oracle = testing::match_band(oracle, truth);
+      out.rows[kOracle].add(testkit::score_band(oracle, truth));
+      const std::vector<int> by_gt = testkit::match_band(gt.bands[b], truth);
+      const std::vector<int> by_oracle = testkit::match_band(oracle, truth);
       for (std::size_t t = 0; t < truth.size(); ++t) {
         if (by_gt[t] >= 0 || by_oracle[t] < 0) continue;
         const bench::Loss loss = bench::diagnose_loss(scene, st.left, gt, b, truth, t);
@@ -194,7 +194,7 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
                  bench::diagnose_loss(scene, st.left, as_result, b, truth, t).text);
       }
       if (opt.diagnose_sgm) {
-        const std::vector<int> by_sgm = testing::match_band(results[0].bands[b], truth);
+        const std::vector<int> by_sgm = testkit::match_band(results[0].bands[b], truth);
         std::vector<bool> hit(results[0].bands[b].obstacles.size(), false);
         for (int d : by_sgm)
           if (d >= 0) hit[std::size_t(d)] = true;
@@ -223,13 +223,13 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
   return out;
 }
 
-std::string recall_precision(const testing::BandScore& s) {
+std::string recall_precision(const testkit::BandScore& s) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.2f / %.2f", s.recall(), s.precision());
   return buf;
 }
 
-std::string of_oracle(const testing::BandScore& s, const testing::BandScore& oracle) {
+std::string of_oracle(const testkit::BandScore& s, const testkit::BandScore& oracle) {
   char buf[16];
   if (oracle.recall() > 0)
     std::snprintf(buf, sizeof buf, "%.2f", s.recall() / oracle.recall());

@@ -77,7 +77,7 @@ void row(const char* name, const cv::Mat& l, const cv::Mat& r, const cv::Mat& gt
   auto ref = sgbm(ndisp, 4);
   cv::Mat ours, theirs;
   const auto t =
-      median_ms(runs, {[&] { sgm_disparity(testing::fallback_runtime(), l, r, ours, p); },
+      median_ms(runs, {[&] { sgm_disparity(testkit::fallback_runtime(), l, r, ours, p); },
                        [&] { ref->compute(l, r, theirs); }});
   const Score a = score(ours, gt), b = score(theirs, gt);
   std::printf(
@@ -128,7 +128,7 @@ int main(int argc, char** argv) {
       "StereoSGBM density | ratio | sgm ms | StereoSGBM ms |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|\n");
   Totals mb;
-  const std::string data = testing::data_dir();
+  const std::string data = testkit::data_dir();
   if (data.empty())
     std::fprintf(stderr, "no data directory (set UAV_DATA_DIR): Middlebury skipped\n");
   const struct {
@@ -139,8 +139,8 @@ int main(int argc, char** argv) {
                {"poster", 8, 32},   {"barn2", 8, 32}, {"teddy", 4, 64},    {"cones", 4, 64}};
   for (const auto& c : pairs) {
     if (data.empty()) break;
-    testing::MiddleburyPair pair;
-    if (!testing::load_middlebury(data, {c.name, c.scale, c.ndisp}, pair)) {
+    testkit::MiddleburyPair pair;
+    if (!testkit::load_middlebury(data, {c.name, c.scale, c.ndisp}, pair)) {
       std::fprintf(stderr, "%s: missing under %s/middlebury\n", c.name, data.c_str());
       return 1;
     }

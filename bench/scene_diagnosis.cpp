@@ -30,7 +30,7 @@ int touching_partner(const synth::SynthScene& scene, int id) {
   return -1;
 }
 
-std::string describe_obstacle(const synth::SynthScene& scene, const testing::BandTruth& t) {
+std::string describe_obstacle(const synth::SynthScene& scene, const testkit::BandTruth& t) {
   const synth::Obstacle& o = scene.obstacles[std::size_t(t.id)];
   char buf[200];
   int n = std::snprintf(buf, sizeof buf, "#%d %s%s %dx%d px at %.2f m", t.id, to_string(o.kind),
@@ -80,9 +80,9 @@ const char* to_string(LossCause c) {
 
 Loss diagnose_loss(const synth::SynthScene& scene, const synth::SynthView& view,
                    const StereoResult& r, std::size_t band,
-                   const std::vector<testing::BandTruth>& truths, std::size_t truth) {
+                   const std::vector<testkit::BandTruth>& truths, std::size_t truth) {
   const BandResult& b = r.bands[band];
-  const testing::BandTruth& t = truths[truth];
+  const testkit::BandTruth& t = truths[truth];
   Loss loss;
   char buf[320];
   int pieces = 0, biggest = -1;
@@ -105,7 +105,7 @@ Loss diagnose_loss(const synth::SynthScene& scene, const synth::SynthView& view,
     if (!others.empty() || box.area() > 2 * t.bbox.area()) {
       loss.cause = LossCause::Merged;
       std::snprintf(buf, sizeof buf, "%s: merged into a %dx%d box (IoU %.2f) with%s", what.c_str(),
-                    box.width, box.height, testing::iou(box, t.bbox),
+                    box.width, box.height, testkit::iou(box, t.bbox),
                     others.empty() ? " background" : others.c_str());
       loss.text = buf;
       return loss;
@@ -119,7 +119,7 @@ Loss diagnose_loss(const synth::SynthScene& scene, const synth::SynthView& view,
     loss.cause = LossCause::Partial;
     std::snprintf(buf, sizeof buf, "%s: only a %dx%d box at (%d,%d) covers %.0f %% (IoU %.2f)",
                   what.c_str(), box.width, box.height, box.x, box.y, 100 * best_cover,
-                  testing::iou(box, t.bbox));
+                  testkit::iou(box, t.bbox));
   } else {
     const double ground = share_in(view, t.id, b.max_distance_m, r.ground_mask);
     const double mask = share_in(view, t.id, b.max_distance_m, b.mask);

@@ -29,7 +29,7 @@ struct Loss {
 /// Mask. `scene` and `view` describe the obstacle (kind, hanging, touching neighbour).
 Loss diagnose_loss(const synth::SynthScene& scene, const synth::SynthView& view,
                    const StereoResult& r, std::size_t band,
-                   const std::vector<testing::BandTruth>& truths, std::size_t truth);
+                   const std::vector<testkit::BandTruth>& truths, std::size_t truth);
 
 /// What an unmatched detection of `band` covers: the share of its mask pixels on ground,
 /// on each obstacle, on the wall (labels of `view`), one line.

@@ -5,7 +5,7 @@
 #include "support/synthetic_course.hpp"
 #include "uav/global_map.hpp"
 
-namespace uav::testing {
+namespace uav::testkit {
 
 /// `views` frames from cameras on a circle of `radius` around `centre` at `height`, each
 /// looking at the centre (1 m above ground), integrated with stamps from `stamp` on; then the
@@ -41,4 +41,4 @@ inline OccupancyAudit audit(const GlobalMap& map, const Course& course, double d
   return a;
 }
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

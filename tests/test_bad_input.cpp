@@ -28,8 +28,8 @@ namespace uav {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::run_cli;
-using testing::write_text_file;
+using testkit::run_cli;
+using testkit::write_text_file;
 
 std::string read_bytes(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
@@ -71,7 +71,7 @@ class BadInput : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ =
-        testing::scratch_dir("bad_input_" + std::to_string(getpid()));  // ctest -j: one per process
+        testkit::scratch_dir("bad_input_" + std::to_string(getpid()));  // ctest -j: one per process
     ASSERT_EQ(run_cli("synth --seed 5 --size 160x120 --focal 112 --out " + dir_ + "/st").exit_code,
               0);
     ASSERT_EQ(
@@ -225,7 +225,7 @@ TEST_F(BadInput, CliCases) {
   int n = 0;
   for (const CliCase& k : cases) {
     SCOPED_TRACE(k.name);
-    std::string out = testing::scratch_dir("bad_input_out_" + std::to_string(n++));
+    std::string out = testkit::scratch_dir("bad_input_out_" + std::to_string(n++));
     if (k.name == "output under a file") out = d + "/a_file/out";
     if (k.name == "output directory not creatable") out = "/proc/uavision-out";
     const auto r = run_cli(k.args + " --out " + out, k.prefix);
@@ -278,7 +278,7 @@ int write_with_full_disk(const std::string& path, const std::string& bytes) {
 
 TEST_F(BadInput, ApiCases) {
   const std::string d = dir_;
-  Runtime& rt = testing::fallback_runtime();
+  Runtime& rt = testkit::fallback_runtime();
   const StereoCalibration calib = read_stereo_calibration(d + "/calib_ok.yaml");
   const cv::Mat left = read_image_gray(d + "/st/left.png");
   const cv::Mat right = read_image_gray(d + "/st/right.png");
@@ -313,7 +313,7 @@ TEST_F(BadInput, ApiCases) {
       {"colour image converted",
        [&] { EXPECT_EQ(read_image_gray(d + "/colour.png").type(), CV_8UC1); }, std::nullopt, ""},
       {"16-bit image scaled to 8 bits",
-       [&] { EXPECT_EQ(testing::exact_mismatch(read_image_gray(d + "/left16.png"), left), ""); },
+       [&] { EXPECT_EQ(testkit::exact_mismatch(read_image_gray(d + "/left16.png"), left), ""); },
        std::nullopt, ""},
       {"empty image to the detector",
        [&] { StereoObstacleDetector(rt, calib, {}).detect(cv::Mat(), right); },
@@ -402,7 +402,7 @@ TEST_F(BadInput, ApiCases) {
        ErrorCode::InvalidArgument, "x.png"},
       {"disk full: nothing left behind",
        [&] {
-         const std::string out = testing::scratch_dir("bad_input_full");
+         const std::string out = testkit::scratch_dir("bad_input_full");
          EXPECT_EQ(write_with_full_disk(out + "/result.json", std::string(4096, 'x')), 0);
        },
        std::nullopt, ""},
@@ -410,7 +410,7 @@ TEST_F(BadInput, ApiCases) {
   for (const ApiCase& k : cases) {
     SCOPED_TRACE(k.name);
     if (k.code)
-      testing::expect_error(k.call, *k.code, {k.needle});
+      testkit::expect_error(k.call, *k.code, {k.needle});
     else
       EXPECT_NO_THROW(k.call());
   }

@@ -16,9 +16,9 @@
 namespace uav {
 namespace {
 
-using testing::fallback_runtime;
-using testing::parity_sizes;
-using testing::synthetic_depth;
+using testkit::fallback_runtime;
+using testkit::parity_sizes;
+using testkit::synthetic_depth;
 
 const std::vector<float> kBands{2.0f, 4.5f};
 
@@ -91,7 +91,7 @@ TEST(BandMaskOpenCL, ParityExact) {
       auto a = run(*cl, depth, kBands, p), b = run(fallback_runtime(), depth, kBands, p);
       ASSERT_EQ(a.size(), kBands.size());
       for (std::size_t i = 0; i < a.size(); ++i)
-        EXPECT_EQ(testing::exact_mismatch(a[i], b[i]), "") << "band " << kBands[i];
+        EXPECT_EQ(testkit::exact_mismatch(a[i], b[i]), "") << "band " << kBands[i];
     }
   }
   EXPECT_EQ(cl->stats().fallback_ops, 0u);
@@ -105,7 +105,7 @@ TEST(BandMaskOpenCL, ManyBandsParity) {
   auto a = run(*cl, depth, bands, BandMaskParams{}), b = run(fallback_runtime(), depth, bands, {});
   ASSERT_EQ(a.size(), bands.size());
   for (std::size_t i = 0; i < a.size(); ++i)
-    EXPECT_EQ(testing::exact_mismatch(a[i], b[i]), "") << "band " << bands[i];
+    EXPECT_EQ(testkit::exact_mismatch(a[i], b[i]), "") << "band " << bands[i];
 }
 
 void expect_equals_op_sequence(Runtime& rt, const std::vector<BandMaskParams>& grid) {
@@ -115,7 +115,7 @@ void expect_equals_op_sequence(Runtime& rt, const std::vector<BandMaskParams>& g
       SCOPED_TRACE(s.name() + " " + describe(p));
       auto masks = run(rt, depth, kBands, p);
       for (std::size_t i = 0; i < kBands.size(); ++i)
-        EXPECT_EQ(testing::exact_mismatch(masks[i], op_sequence(rt, depth, kBands[i], p)), "")
+        EXPECT_EQ(testkit::exact_mismatch(masks[i], op_sequence(rt, depth, kBands[i], p)), "")
             << "band " << kBands[i];
     }
   }
@@ -149,7 +149,7 @@ TEST(BandMaskFallback, HandComputedBox) {
     }
   cv::Mat mask;
   band_mask(fallback_runtime(), depth, 2.0f, mask, BandMaskParams{});
-  EXPECT_EQ(testing::exact_mismatch(mask, expected), "");
+  EXPECT_EQ(testkit::exact_mismatch(mask, expected), "");
   auto masks = run(fallback_runtime(), depth, {1.0f, 10.0f}, BandMaskParams{});
   EXPECT_EQ(cv::countNonZero(masks[0]), 0);                   // nothing is closer than 1 m
   EXPECT_EQ(cv::countNonZero(masks[1]), int(depth.total()));  // the hole is filled
@@ -174,7 +174,7 @@ void expect_matches_opencv(Runtime& rt, const std::vector<BandMaskParams>& grid)
                   cv::getStructuringElement(cv::MORPH_RECT, {p.erode_ksize, p.erode_ksize}));
         cv::dilate(m3, ref,
                    cv::getStructuringElement(cv::MORPH_RECT, {p.dilate_ksize, p.dilate_ksize}));
-        EXPECT_EQ(testing::exact_mismatch(masks[i], ref), "") << "band " << kBands[i];
+        EXPECT_EQ(testkit::exact_mismatch(masks[i], ref), "") << "band " << kBands[i];
       }
     }
   }
@@ -253,8 +253,8 @@ void expect_reuses_outputs(Runtime& rt) {
   for (std::size_t i = 0; i < kBands.size(); ++i) {
     cv::Mat single;
     band_mask(rt, depth, kBands[i], single, BandMaskParams{});
-    EXPECT_EQ(testing::exact_mismatch(single, masks[i]), "");
-    EXPECT_EQ(testing::exact_mismatch(
+    EXPECT_EQ(testkit::exact_mismatch(single, masks[i]), "");
+    EXPECT_EQ(testkit::exact_mismatch(
                   single, op_sequence(fallback_runtime(), depth, kBands[i], BandMaskParams{})),
               "");
   }

@@ -10,9 +10,9 @@
 namespace uav {
 namespace {
 
-using testing::fallback_runtime;
-using testing::parity_sizes;
-using testing::random_image;
+using testkit::fallback_runtime;
+using testkit::parity_sizes;
+using testkit::random_image;
 
 const int kSizes[] = {1, 3, 5, 9, 15, 31};
 
@@ -28,7 +28,7 @@ TEST(BoxFilterOpenCL, ParityU8Exact) {
     for (int k : kSizes) {
       SCOPED_TRACE(s.name() + " k=" + std::to_string(k));
       cv::Mat src = random_image(s, CV_8UC1, 7 + k);
-      EXPECT_EQ(testing::exact_mismatch(run(*cl, src, k), run(fallback_runtime(), src, k)), "");
+      EXPECT_EQ(testkit::exact_mismatch(run(*cl, src, k), run(fallback_runtime(), src, k)), "");
     }
   EXPECT_GT(cl->stats().opencl_ops, 0u);
   EXPECT_EQ(cl->stats().fallback_ops, 0u);
@@ -41,7 +41,7 @@ TEST(BoxFilterOpenCL, ParityF32) {
       SCOPED_TRACE(s.name() + " k=" + std::to_string(k));
       cv::Mat src = random_image(s, CV_32FC1, 11 + k, -5, 20);
       // Same order of additions on both backends: in practice bit-exact; allow float class.
-      EXPECT_EQ(testing::float_mismatch(run(*cl, src, k), run(fallback_runtime(), src, k), 1e-5,
+      EXPECT_EQ(testkit::float_mismatch(run(*cl, src, k), run(fallback_runtime(), src, k), 1e-5,
                                         1e-5 * 25),
                 "");
     }
@@ -60,7 +60,7 @@ TEST(BoxFilterFallback, HandComputedDeltaConstantRamp) {
     }
   // Constant stays constant, borders included (replicate).
   cv::Mat c(9, 13, CV_8UC1, cv::Scalar(77));
-  EXPECT_EQ(testing::exact_mismatch(run(rt, c, 7), c), "");
+  EXPECT_EQ(testkit::exact_mismatch(run(rt, c, 7), c), "");
   // Ramp v = x: interior keeps v; at x = 0 with r = 1 the window is {0, 0, 1} -> 1/3.
   cv::Mat ramp(5, 10, CV_32FC1);
   for (int y = 0; y < 5; ++y)
@@ -84,11 +84,11 @@ void expect_matches_opencv(Runtime& rt) {
       cv::Mat u8 = random_image(s, CV_8UC1, 3 + k), ref;
       cv::boxFilter(u8, ref, -1, cv::Size(k, k), cv::Point(-1, -1), true,
                     cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
-      EXPECT_LE(testing::max_abs_diff(run(rt, u8, k), ref), 1.0);
+      EXPECT_LE(testkit::max_abs_diff(run(rt, u8, k), ref), 1.0);
       cv::Mat f = random_image(s, CV_32FC1, 5 + k, 0, 10);
       cv::boxFilter(f, ref, -1, cv::Size(k, k), cv::Point(-1, -1), true,
                     cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
-      EXPECT_EQ(testing::float_mismatch(run(rt, f, k), ref, 1e-5, 1e-5 * 10), "");
+      EXPECT_EQ(testkit::float_mismatch(run(rt, f, k), ref, 1e-5, 1e-5 * 10), "");
     }
 }
 

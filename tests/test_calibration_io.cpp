@@ -16,8 +16,8 @@
 namespace uav {
 namespace {
 
-using testing::expect_error;
-using testing::write_text_file;
+using testkit::expect_error;
+using testkit::write_text_file;
 
 std::string mat(int rows, int cols, const std::string& data, const std::string& dt = "d") {
   return "!!opencv-matrix\n   rows: " + std::to_string(rows) +
@@ -69,7 +69,7 @@ std::string replace(std::string s, const std::string& from, const std::string& t
 }
 
 TEST(CalibrationIo, ReadsOpenCvStereoYaml) {
-  const std::string dir = testing::scratch_dir("calib_opencv");
+  const std::string dir = testkit::scratch_dir("calib_opencv");
   const auto c = read_stereo_calibration(write_text_file(dir, "calib.yaml", opencv_yaml()));
   EXPECT_FALSE(c.rectified);
   EXPECT_DOUBLE_EQ(c.left.K(0, 0), 500);
@@ -85,7 +85,7 @@ TEST(CalibrationIo, ReadsOpenCvStereoYaml) {
 }
 
 TEST(CalibrationIo, AcceptsM1M2AndRowVectorsAndNoImageSize) {
-  const std::string dir = testing::scratch_dir("calib_alias");
+  const std::string dir = testkit::scratch_dir("calib_alias");
   const std::string text = replace(
       replace(opencv_yaml(
                   {{"image_width", ""}, {"image_height", ""}, {"T", mat(1, 3, "-0.2, 0., 0.")}}),
@@ -102,7 +102,7 @@ TEST(CalibrationIo, AcceptsM1M2AndRowVectorsAndNoImageSize) {
 }
 
 TEST(CalibrationIo, WriteReadRoundTripYamlAndXml) {
-  const std::string dir = testing::scratch_dir("calib_roundtrip");
+  const std::string dir = testkit::scratch_dir("calib_roundtrip");
   const auto c = read_stereo_calibration(write_text_file(dir, "in.yaml", opencv_yaml()));
   for (const char* name : {"out.yaml", "out.xml"}) {
     const std::string path = dir + "/" + name;
@@ -125,7 +125,7 @@ TEST(CalibrationIo, WriteReadRoundTripYamlAndXml) {
 }
 
 TEST(CalibrationIo, WriteReadRoundTripWithoutDistortion) {
-  const std::string dir = testing::scratch_dir("calib_nodist");
+  const std::string dir = testkit::scratch_dir("calib_nodist");
   auto c = read_stereo_calibration(write_text_file(dir, "in.yaml", opencv_yaml()));
   c.left.D = cv::Mat();
   c.right.D = cv::Mat();
@@ -140,7 +140,7 @@ TEST(CalibrationIo, WriteReadRoundTripWithoutDistortion) {
 }
 
 TEST(CalibrationIo, ReadsRectifiedForm) {
-  const std::string dir = testing::scratch_dir("calib_rect");
+  const std::string dir = testkit::scratch_dir("calib_rect");
   const auto c = read_stereo_calibration(
       write_text_file(dir, "r.yaml", "%YAML:1.0\nfx: 450\ncx: 319.5\ncy: 239.5\nbaseline: 0.12\n"));
   EXPECT_TRUE(c.rectified);
@@ -162,7 +162,7 @@ TEST(CalibrationIo, ReadsRectifiedForm) {
 }
 
 TEST(CalibrationIo, BadOpenCvFieldsNameFileAndField) {
-  const std::string dir = testing::scratch_dir("calib_bad");
+  const std::string dir = testkit::scratch_dir("calib_bad");
   struct Case {
     std::string name;
     std::map<std::string, std::string> edit;
@@ -210,7 +210,7 @@ TEST(CalibrationIo, BadOpenCvFieldsNameFileAndField) {
 }
 
 TEST(CalibrationIo, BadFilesAreIoErrorsWithLineNumbers) {
-  const std::string dir = testing::scratch_dir("calib_badfile");
+  const std::string dir = testkit::scratch_dir("calib_badfile");
   expect_error([&] { read_stereo_calibration(dir + "/none.yaml"); }, ErrorCode::Io,
                {"none.yaml", "no such file"});
   expect_error([&] { read_stereo_calibration(write_text_file(dir, "empty.yaml", "")); },
@@ -291,7 +291,7 @@ TEST(CalibrationEuroc, ReadsTheRealSensorYamlPair) {
 
 TEST(CalibrationEuroc, AcceptsHeaderlessAslAndRejectsBadModels) {
   UAV_DATA_OR_SKIP(d, kEurocMav);
-  const std::string dir = testing::scratch_dir("calib_euroc_bad");
+  const std::string dir = testkit::scratch_dir("calib_euroc_bad");
   const std::string cam0 = read_text(d + "/cam0/sensor.yaml");
   const std::string cam1 = read_text(d + "/cam1/sensor.yaml");
   const std::string right = write_text_file(dir, "cam1.yaml", cam1);
@@ -347,7 +347,7 @@ TEST(CalibrationEuroc, AcceptsHeaderlessAslAndRejectsBadModels) {
 }
 
 TEST(CalibrationIo, ReadsMonoIntrinsicsForms) {
-  const std::string dir = testing::scratch_dir("calib_mono");
+  const std::string dir = testkit::scratch_dir("calib_mono");
   const auto a = read_camera_intrinsics(
       write_text_file(dir, "a.yaml",
                       "%YAML:1.0\nK1: " + mat(3, 3, "400, 0, 300, 0, 410, 200, 0, 0, 1") +

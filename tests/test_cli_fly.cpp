@@ -15,7 +15,7 @@
 namespace uav::cli {
 namespace {
 
-using testing::run_cli;
+using testkit::run_cli;
 
 std::string write_course(const std::string& dir, const std::string& text) {
   const std::string path = dir + "/course.json";
@@ -27,7 +27,7 @@ const char* kCourse = R"({"boxes": [{"min": [5, -2, -2], "max": [5.5, 2, 0]}],
   "camera": {"width": 64, "height": 48, "hfov_deg": 90, "baseline_m": 0.1}})";
 
 TEST(CliFly, FlagsThatDoNotApplyAreUsageErrorsNamingThem) {
-  const std::string dir = testing::scratch_dir("fly_usage");
+  const std::string dir = testkit::scratch_dir("fly_usage");
   const std::string course = write_course(dir, kCourse);
   const std::string sim = "fly --out " + dir + "/o --sim " + course;
   struct Case {
@@ -52,7 +52,7 @@ TEST(CliFly, FlagsThatDoNotApplyAreUsageErrorsNamingThem) {
 }
 
 TEST(CliFly, MonoSequenceRefusesMavlink) {
-  const std::string dir = testing::scratch_dir("fly_mono_mavlink");
+  const std::string dir = testkit::scratch_dir("fly_mono_mavlink");
   const auto r = run_cli("sequence --camera mono --calib c.yaml --frames-dir " + dir +
                          " --poses p.txt --out " + dir + "/o --mavlink-file " + dir + "/f.bin");
   EXPECT_EQ(r.exit_code, 2) << r.output;
@@ -61,7 +61,7 @@ TEST(CliFly, MonoSequenceRefusesMavlink) {
 }
 
 TEST(CliFly, BadCourseFilesNameTheField) {
-  const std::string dir = testing::scratch_dir("fly_course");
+  const std::string dir = testkit::scratch_dir("fly_course");
   struct Case {
     std::string text, names;
   };
@@ -105,9 +105,9 @@ TEST(CliFly, LevelledFanFrameRemovesPitchButKeepsYaw) {
 }
 
 TEST(CliFly, WithoutAnAutopilotSendsHeartbeatsAndStopsByItself) {
-  const std::string dir = testing::scratch_dir("fly_no_autopilot");
+  const std::string dir = testkit::scratch_dir("fly_no_autopilot");
   const std::string course = write_course(dir, kCourse);
-  testing::UdpLoopback rx;
+  testkit::UdpLoopback rx;
   ASSERT_GE(rx.fd(), 0);
   const auto r =
       run_cli("fly --sim " + course + " --mavlink udp:127.0.0.1:" + std::to_string(rx.port()) +

@@ -9,7 +9,7 @@
 namespace uav {
 namespace {
 
-using testing::run_cli;
+using testkit::run_cli;
 
 TEST(CliOpenCL, InfoListsTheOpenCLDevice) {
   UAV_OPENCL_RUNTIME_OR_SKIP(cl);
@@ -37,7 +37,7 @@ TEST(Cli, UnknownSubcommandIsUsageError) {
 }
 
 TEST(Cli, BoxFilterWritesItsOutputs) {
-  const std::string out = testing::scratch_dir("cli_box");
+  const std::string out = testkit::scratch_dir("cli_box");
   auto r = run_cli("box-filter --size 64x48 --ksize 5 --repeat 2 --backend fallback --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* f : {"input.png", "box_filter.png", "result.json"})
@@ -45,7 +45,7 @@ TEST(Cli, BoxFilterWritesItsOutputs) {
 }
 
 TEST(Cli, BoxFilterBadArgumentsAreUsageErrors) {
-  const std::string out = testing::scratch_dir("cli_box_bad");
+  const std::string out = testkit::scratch_dir("cli_box_bad");
   auto even = run_cli("box-filter --ksize 4 --out " + out);
   EXPECT_EQ(even.exit_code, 2) << even.output;
   EXPECT_NE(even.output.find("ksize"), std::string::npos);
@@ -56,7 +56,7 @@ TEST(Cli, BoxFilterBadArgumentsAreUsageErrors) {
 }
 
 TEST(Cli, MissingInputImageIsRuntimeError) {
-  const std::string out = testing::scratch_dir("cli_box_missing");
+  const std::string out = testkit::scratch_dir("cli_box_missing");
   auto r = run_cli("box-filter --in /nonexistent/x.png --out " + out);
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("/nonexistent/x.png"), std::string::npos) << r.output;

@@ -20,17 +20,17 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using testing::run_cli;
+using testkit::run_cli;
 
-using testing::read_json;
-using testing::read_lines;
+using testkit::read_json;
+using testkit::read_lines;
 
 class CliSequence : public ::testing::Test {
  protected:
   // One scene per process: ctest -j runs the tests of this suite as concurrent processes, and
   // a shared directory would be wiped by one while another renders into it.
   static void SetUpTestSuite() {
-    scene_ = testing::scratch_dir("cli_sequence_scene_" + std::to_string(::getpid()));
+    scene_ = testkit::scratch_dir("cli_sequence_scene_" + std::to_string(::getpid()));
     auto r = run_cli("synth --sequence 12 --size 320x240 --focal 225 --out " + scene_);
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
@@ -50,7 +50,7 @@ std::string CliSequence::scene_;
 // A calibration without an image size ("fx cx cy baseline" only) takes the frames' size; the
 // flight then gives the same frames as with the full file.
 TEST_F(CliSequence, CalibrationWithoutImageSizeTakesTheFramesSize) {
-  const std::string out = testing::scratch_dir("cli_sequence_sizeless");
+  const std::string out = testkit::scratch_dir("cli_sequence_sizeless");
   std::ifstream in(scene_ + "/calib.yaml");
   std::ofstream calib(out + "/calib.yaml");
   for (std::string line; std::getline(in, line);)
@@ -68,7 +68,7 @@ TEST_F(CliSequence, CalibrationWithoutImageSizeTakesTheFramesSize) {
 }
 
 TEST_F(CliSequence, RenderedFlightWritesEveryOutputAndPlansAhead) {
-  const std::string out = testing::scratch_dir("cli_sequence_out");
+  const std::string out = testkit::scratch_dir("cli_sequence_out");
   // 6 m ahead, on the course's weaving path (x = 0.6 (1 - cos(2 pi z / 12))), at flight height.
   auto r = run_cli(args(scene_ + "/poses.txt") + " --goal 1.2,0,6 --out " + out +
                    " --mavlink-file " + out + "/fan.mavlink");
@@ -78,14 +78,14 @@ TEST_F(CliSequence, RenderedFlightWritesEveryOutputAndPlansAhead) {
     EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
   EXPECT_FALSE(fs::exists(out + "/.frames.jsonl.tmp"));
   std::string report;
-  EXPECT_TRUE(testing::contract_valid(out + "/path.json", "path.schema.json", report)) << report;
+  EXPECT_TRUE(testkit::contract_valid(out + "/path.json", "path.schema.json", report)) << report;
 
   const auto lines = read_lines(out + "/frames.jsonl");
   ASSERT_EQ(lines.size(), 12u);
   const std::string first = out + "/first_frame.json";
   std::ofstream(first) << lines.front().dump(2) << "\n";
   report.clear();
-  EXPECT_TRUE(testing::contract_valid(first, "stereo-result.schema.json", report)) << report;
+  EXPECT_TRUE(testkit::contract_valid(first, "stereo-result.schema.json", report)) << report;
   for (std::size_t i = 0; i < lines.size(); ++i) {
     const json& j = lines[i];
     EXPECT_EQ(j["frame"].get<int>(), int(i));
@@ -115,7 +115,7 @@ TEST_F(CliSequence, RenderedFlightWritesEveryOutputAndPlansAhead) {
 }
 
 TEST_F(CliSequence, NoGoalSaysSoInPathJson) {
-  const std::string out = testing::scratch_dir("cli_sequence_nogoal");
+  const std::string out = testkit::scratch_dir("cli_sequence_nogoal");
   auto r = run_cli(args(scene_ + "/poses.txt") + " --max-frames 3 --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const json path = read_json(out + "/path.json");
@@ -123,12 +123,12 @@ TEST_F(CliSequence, NoGoalSaysSoInPathJson) {
   EXPECT_EQ(path["reason"].get<std::string>(), "no --goal given");
   EXPECT_EQ(read_lines(out + "/frames.jsonl").size(), 3u);
   std::string report;
-  EXPECT_TRUE(testing::contract_valid(out + "/path.json", "path.schema.json", report)) << report;
+  EXPECT_TRUE(testkit::contract_valid(out + "/path.json", "path.schema.json", report)) << report;
 }
 
 // By index, frames beyond the last pose are outside the trajectory: skipped and counted.
 TEST_F(CliSequence, FewerPosesThanFramesByIndexAreSkippedAndCounted) {
-  const std::string dir = testing::scratch_dir("cli_sequence_short");
+  const std::string dir = testkit::scratch_dir("cli_sequence_short");
   std::ifstream in(scene_ + "/poses.txt");
   std::ofstream five(dir + "/poses5.txt");
   int rows = 0;
@@ -163,7 +163,7 @@ TEST_F(CliSequence, BadInputIsAClearErrorWithoutOutputs) {
       {args(poses) + " --poses-format xyz", 2, "--poses-format"},
   };
   for (const auto& k : cases) {
-    const std::string out = testing::scratch_dir("cli_sequence_bad") + "/out";
+    const std::string out = testkit::scratch_dir("cli_sequence_bad") + "/out";
     auto r = run_cli(k.args + " --out " + out);
     EXPECT_EQ(r.exit_code, k.code) << k.args << "\n" << r.output;
     EXPECT_NE(r.output.find(k.needle), std::string::npos) << k.args << "\n" << r.output;
@@ -179,7 +179,7 @@ TEST_F(CliSequence, BadInputIsAClearErrorWithoutOutputs) {
 TEST(CliSequenceEuroc, StandingVehicleMapStaysPut) {
   UAV_DATA_OR_SKIP(gt, "euroc_v1_01_easy/groundtruth/body_euroc.csv");
   UAV_DATA_OR_SKIP(mav, "euroc_v1_01_easy/clip/mav0");
-  const std::string out = testing::scratch_dir("cli_sequence_euroc");
+  const std::string out = testkit::scratch_dir("cli_sequence_euroc");
   auto r = run_cli("sequence --calib " + mav + "/cam0/sensor.yaml --calib-right " + mav +
                    "/cam1/sensor.yaml --left-dir " + mav + "/cam0/data --right-dir " + mav +
                    "/cam1/data --poses " + gt + " --backend fallback --out " + out);

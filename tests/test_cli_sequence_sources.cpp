@@ -24,10 +24,10 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using testing::run_cli;
+using testkit::run_cli;
 
-using testing::read_json;
-using testing::read_lines;
+using testkit::read_json;
+using testkit::read_lines;
 
 std::vector<fs::path> sorted_files(const std::string& dir) {
   std::vector<fs::path> out;
@@ -72,8 +72,8 @@ class CliSequenceSources : public ::testing::Test {
   // processes, and shared directories would be wiped by one while another renders into them.
   static void SetUpTestSuite() {
     const std::string pid = std::to_string(::getpid());
-    stereo_ = testing::scratch_dir("cli_seq_src_stereo_" + pid);
-    mono_ = testing::scratch_dir("cli_seq_src_mono_" + pid);
+    stereo_ = testkit::scratch_dir("cli_seq_src_stereo_" + pid);
+    mono_ = testkit::scratch_dir("cli_seq_src_mono_" + pid);
     const std::string common = " --sequence 12 --size 320x240 --focal 225 --out ";
     auto r = run_cli("synth" + common + stereo_);
     ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -99,7 +99,7 @@ std::string CliSequenceSources::stereo_, CliSequenceSources::mono_;
 // The monocular pipeline over consecutive frames feeds the map: what it marks tall stands on
 // the true obstacles, and the planner finds a path ahead.
 TEST_F(CliSequenceSources, MonoFlightMapsObstaclesAndPlans) {
-  const std::string out = testing::scratch_dir("cli_seq_src_mono_out");
+  const std::string out = testkit::scratch_dir("cli_seq_src_mono_out");
   auto r = run_cli("sequence --camera mono --calib " + mono_ + "/intrinsics.yaml --frames-dir " +
                    mono_ + "/frames" + posed(mono_) + " --goal 1.2,0,6 --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -107,7 +107,7 @@ TEST_F(CliSequenceSources, MonoFlightMapsObstaclesAndPlans) {
        {"frames.jsonl", "summary.json", "map.png", "map.ply", "map.bt", "path.json"})
     EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
   std::string report;
-  EXPECT_TRUE(testing::contract_valid(out + "/path.json", "path.schema.json", report)) << report;
+  EXPECT_TRUE(testkit::contract_valid(out + "/path.json", "path.schema.json", report)) << report;
   const json s = read_json(out + "/summary.json");
   EXPECT_EQ(s["camera"], "mono");
   EXPECT_EQ(s["processed"].get<int>(), 12);
@@ -121,7 +121,7 @@ TEST_F(CliSequenceSources, MonoFlightMapsObstaclesAndPlans) {
   const std::string second = out + "/second_frame.json";  // the first pair's result
   std::ofstream(second) << lines[1].dump(2) << "\n";
   report.clear();
-  EXPECT_TRUE(testing::contract_valid(second, "mono-result.schema.json", report)) << report;
+  EXPECT_TRUE(testkit::contract_valid(second, "mono-result.schema.json", report)) << report;
   int with_points = 0;
   for (std::size_t i = 1; i < lines.size(); ++i) {
     ASSERT_TRUE(lines[i].contains("sift")) << lines[i].dump();
@@ -152,7 +152,7 @@ TEST_F(CliSequenceSources, MonoFlightMapsObstaclesAndPlans) {
 }
 
 TEST_F(CliSequenceSources, MonoBadInputIsAUsageError) {
-  const std::string out = testing::scratch_dir("cli_seq_src_mono_bad") + "/out";
+  const std::string out = testkit::scratch_dir("cli_seq_src_mono_bad") + "/out";
   const std::string base = "sequence --camera mono --calib " + mono_ + "/intrinsics.yaml" +
                            posed(mono_) + " --out " + out;
   auto r = run_cli(base);  // no input
@@ -178,7 +178,7 @@ void write_video(const std::string& path, const std::vector<cv::Mat>& frames) {
 // Side-by-side stereo frames of a video: the halves are the pair, the frame times (0, 50 ms,
 // ...) plus the trajectory's start give the same poses as the frame names do.
 TEST_F(CliSequenceSources, SideBySideStereoVideoMatchesTheDirectoryRun) {
-  const std::string dir = testing::scratch_dir("cli_seq_src_video");
+  const std::string dir = testkit::scratch_dir("cli_seq_src_video");
   const auto lefts = sorted_files(stereo_ + "/left"), rights = sorted_files(stereo_ + "/right");
   std::vector<cv::Mat> frames;
   for (std::size_t i = 0; i < lefts.size(); ++i) {
@@ -216,7 +216,7 @@ TEST_F(CliSequenceSources, SideBySideStereoVideoMatchesTheDirectoryRun) {
 }
 
 TEST_F(CliSequenceSources, MonoVideoByIndexUsesWholeFrames) {
-  const std::string dir = testing::scratch_dir("cli_seq_src_mono_video");
+  const std::string dir = testkit::scratch_dir("cli_seq_src_mono_video");
   std::vector<cv::Mat> frames;
   for (const auto& f : sorted_files(mono_ + "/frames"))
     frames.push_back(read_image_gray(f.string()));
@@ -231,7 +231,7 @@ TEST_F(CliSequenceSources, MonoVideoByIndexUsesWholeFrames) {
 }
 
 TEST_F(CliSequenceSources, UnopenableVideoOrCameraIsAClearError) {
-  const std::string dir = testing::scratch_dir("cli_seq_src_bad_video");
+  const std::string dir = testkit::scratch_dir("cli_seq_src_bad_video");
   std::ofstream(dir + "/not_a_video.avi") << "this is text, not a video\n";
   struct Case {
     std::string input, needle;
@@ -253,7 +253,7 @@ TEST_F(CliSequenceSources, UnopenableVideoOrCameraIsAClearError) {
 
 // Frames arriving far faster than processing: the latest-wins queue drops and counts them.
 TEST_F(CliSequenceSources, RealtimeFasterThanProcessingDropsAndCountsFrames) {
-  const std::string out = testing::scratch_dir("cli_seq_src_rt_fast");
+  const std::string out = testkit::scratch_dir("cli_seq_src_rt_fast");
   auto r = run_cli(stereo_dirs() + " --realtime 1000 --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const json s = read_json(out + "/summary.json");
@@ -271,7 +271,7 @@ TEST_F(CliSequenceSources, RealtimeFasterThanProcessingDropsAndCountsFrames) {
 
 // A rate well below the processing rate (4 fps: 250 ms per frame) drops nothing.
 TEST_F(CliSequenceSources, RealtimeAtASlowRateDropsNothing) {
-  const std::string out = testing::scratch_dir("cli_seq_src_rt_slow");
+  const std::string out = testkit::scratch_dir("cli_seq_src_rt_slow");
   auto r = run_cli(stereo_dirs() + " --realtime 4 --queue 2 --max-frames 5 --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const json s = read_json(out + "/summary.json");

@@ -15,12 +15,12 @@ namespace uav {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::run_cli;
+using testkit::run_cli;
 
 class CliStereo : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    scene_ = testing::scratch_dir("cli_stereo_scene_" + std::to_string(getpid()));  // ctest -j
+    scene_ = testkit::scratch_dir("cli_stereo_scene_" + std::to_string(getpid()));  // ctest -j
     auto r = run_cli("synth --seed 105 --size 320x240 --focal 225 --out " + scene_);
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
@@ -29,7 +29,7 @@ class CliStereo : public ::testing::Test {
 std::string CliStereo::scene_;
 
 TEST_F(CliStereo, WritesEveryOutputAndFollowsTheContract) {
-  const std::string out = testing::scratch_dir("cli_stereo_out");
+  const std::string out = testkit::scratch_dir("cli_stereo_out");
   auto r = run_cli("stereo --calib " + scene_ + "/calib.yaml --left " + scene_ +
                    "/left.png --right " + scene_ + "/right.png --backend fallback --out " + out +
                    " --mavlink-file " + out + "/fan.mavlink");
@@ -39,20 +39,20 @@ TEST_F(CliStereo, WritesEveryOutputAndFollowsTheContract) {
                         "points.ply", "grid.png", "fan.mavlink"})
     EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
   std::string report;
-  EXPECT_TRUE(testing::contract_valid(out + "/result.json", "stereo-result.schema.json", report))
+  EXPECT_TRUE(testkit::contract_valid(out + "/result.json", "stereo-result.schema.json", report))
       << report;
 }
 
 // A UAV wider than the view at every band is not a usage error: each band reads blocked,
 // with one warning naming the size.
 TEST_F(CliStereo, UavWiderThanTheViewReadsBlocked) {
-  const std::string out = testing::scratch_dir("cli_stereo_wide_uav");
+  const std::string out = testkit::scratch_dir("cli_stereo_wide_uav");
   auto r =
       run_cli("stereo --calib " + scene_ + "/calib.yaml --left " + scene_ + "/left.png --right " +
               scene_ + "/right.png --uav-diameter 9 --backend " + "fallback --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("read blocked"), std::string::npos) << r.output;
-  const auto j = testing::read_json(out + "/result.json");
+  const auto j = testkit::read_json(out + "/result.json");
   ASSERT_FALSE(j["bands"].empty());
   for (const auto& b : j["bands"]) EXPECT_TRUE(b["blocked"].get<bool>()) << b.dump();
 }
@@ -60,7 +60,7 @@ TEST_F(CliStereo, UavWiderThanTheViewReadsBlocked) {
 // A calibration without an image size takes the frames'; one whose size differs from the
 // frames' is an error naming both.
 TEST_F(CliStereo, ImageSizeComesFromTheFramesWhenTheCalibrationHasNone) {
-  const std::string out = testing::scratch_dir("cli_stereo_sizeless");
+  const std::string out = testkit::scratch_dir("cli_stereo_sizeless");
   const cv::FileStorage in(scene_ + "/calib.yaml", cv::FileStorage::READ);
   const double fx = in["fx"], cx = in["cx"], cy = in["cy"], b = in["baseline"];
   ASSERT_GT(fx, 0);
@@ -82,13 +82,13 @@ TEST_F(CliStereo, ImageSizeComesFromTheFramesWhenTheCalibrationHasNone) {
 }
 
 TEST_F(CliStereo, DepthInputRunsTheRestOfThePipeline) {
-  const std::string out = testing::scratch_dir("cli_stereo_depth");
+  const std::string out = testkit::scratch_dir("cli_stereo_depth");
   auto r = run_cli("stereo --calib " + scene_ + "/calib.yaml --depth-in " + scene_ +
                    "/gt_depth.pfm --backend fallback --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("obstacle(s)"), std::string::npos);
   std::string report;
-  EXPECT_TRUE(testing::contract_valid(out + "/result.json", "stereo-result.schema.json", report))
+  EXPECT_TRUE(testkit::contract_valid(out + "/result.json", "stereo-result.schema.json", report))
       << report;
 }
 
@@ -115,7 +115,7 @@ TEST_F(CliStereo, BadInputIsAClearErrorWithoutPartialOutput) {
       {c + pair + " --mavlink udp:nohostport", 2, "udp"},
   };
   for (const auto& k : cases) {
-    const std::string out = testing::scratch_dir("cli_stereo_bad");
+    const std::string out = testkit::scratch_dir("cli_stereo_bad");
     auto r = run_cli("stereo" + k.args + " --backend fallback --out " + out);
     if (k.code == 0) continue;  // colour right image of the same size: converted, not refused
     EXPECT_EQ(r.exit_code, k.code) << k.args << "\n" << r.output;
@@ -125,10 +125,10 @@ TEST_F(CliStereo, BadInputIsAClearErrorWithoutPartialOutput) {
 }
 
 TEST(CliMono, RendersAPairAndFollowsTheContract) {
-  const std::string scene = testing::scratch_dir("cli_mono_scene");
+  const std::string scene = testkit::scratch_dir("cli_mono_scene");
   ASSERT_EQ(run_cli("synth --mono --seed 3 --size 320x240 --focal 225 --out " + scene).exit_code,
             0);
-  const std::string out = testing::scratch_dir("cli_mono_out");
+  const std::string out = testkit::scratch_dir("cli_mono_out");
   auto r =
       run_cli("mono --calib " + scene + "/intrinsics.yaml --frames " + scene + "/prev.png " +
               scene + "/cur.png --poses " + scene + "/poses.txt --backend fallback --out " + out);
@@ -136,14 +136,14 @@ TEST(CliMono, RendersAPairAndFollowsTheContract) {
   for (const char* f : {"result.json", "points.csv", "points.ply", "matches.png", "overlay.png"})
     EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
   std::string report;
-  EXPECT_TRUE(testing::contract_valid(out + "/result.json", "mono-result.schema.json", report))
+  EXPECT_TRUE(testkit::contract_valid(out + "/result.json", "mono-result.schema.json", report))
       << report;
   // Identical poses: no baseline, an error naming the cause, no result.
   const std::string same = scene + "/same.txt";
   FILE* f = fopen(same.c_str(), "w");
   fputs("1.0 0 0 0 0 0 0 1\n1.5 0 0 0 0 0 0 1\n", f);
   fclose(f);
-  const std::string out2 = testing::scratch_dir("cli_mono_same");
+  const std::string out2 = testkit::scratch_dir("cli_mono_same");
   auto bad = run_cli("mono --calib " + scene + "/intrinsics.yaml --frames " + scene + "/prev.png " +
                      scene + "/cur.png --poses " + same + " --backend fallback --out " + out2);
   EXPECT_NE(bad.exit_code, 0) << bad.output;

@@ -19,12 +19,12 @@ namespace uav {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::run_cli;
+using testkit::run_cli;
 
-using testing::read_json;
+using testkit::read_json;
 
 TEST(CliSynth, StereoOutputsAreReadableAndConsistent) {
-  const std::string out = testing::scratch_dir("cli_synth_stereo");
+  const std::string out = testkit::scratch_dir("cli_synth_stereo");
   auto r = run_cli("synth --out " + out + " --seed 5 --size 320x240 --focal 225 --baseline 0.1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* f : {"left.png", "right.png", "calib.yaml", "gt_disparity.pfm", "gt_depth.pfm",
@@ -68,7 +68,7 @@ TEST(CliSynth, StereoOutputsAreReadableAndConsistent) {
 }
 
 TEST(CliSynth, MonoWritesTheMovingCameraPair) {
-  const std::string out = testing::scratch_dir("cli_synth_mono");
+  const std::string out = testkit::scratch_dir("cli_synth_mono");
   auto r = run_cli("synth --mono --out " + out + " --seed 2 --size 320x240 --focal 225");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* f : {"prev.png", "cur.png", "poses.txt", "gt_depth_prev.pfm", "gt_depth_cur.pfm",
@@ -87,7 +87,7 @@ TEST(CliSynth, MonoWritesTheMovingCameraPair) {
 }
 
 TEST(CliSynth, SequenceFramesAreNamedByTimestamp) {
-  const std::string out = testing::scratch_dir("cli_synth_seq");
+  const std::string out = testkit::scratch_dir("cli_synth_seq");
   auto r = run_cli("synth --sequence 3 --out " + out + " --size 160x120 --focal 112");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto poses = read_tum_trajectory(out + "/poses.txt");
@@ -110,8 +110,8 @@ TEST(CliSynth, SequenceFramesAreNamedByTimestamp) {
 
 // --mono --sequence: the left camera alone, the same images as the stereo flight's left/.
 TEST(CliSynth, MonoSequenceRendersTheLeftFramesWithIntrinsics) {
-  const std::string stereo = testing::scratch_dir("cli_synth_seq_stereo");
-  const std::string mono = testing::scratch_dir("cli_synth_seq_mono");
+  const std::string stereo = testkit::scratch_dir("cli_synth_seq_stereo");
+  const std::string mono = testkit::scratch_dir("cli_synth_seq_mono");
   const std::string common = " --sequence 2 --size 160x120 --focal 112 --out ";
   ASSERT_EQ(run_cli("synth" + common + stereo).exit_code, 0);
   auto r = run_cli("synth --mono" + common + mono);
@@ -122,7 +122,7 @@ TEST(CliSynth, MonoSequenceRendersTheLeftFramesWithIntrinsics) {
   for (const auto& e : fs::directory_iterator(stereo + "/left")) {
     const std::string name = e.path().filename().string();
     ASSERT_TRUE(fs::exists(mono + "/frames/" + name)) << name;
-    EXPECT_EQ(testing::exact_mismatch(read_image_gray(mono + "/frames/" + name),
+    EXPECT_EQ(testkit::exact_mismatch(read_image_gray(mono + "/frames/" + name),
                                       read_image_gray(e.path().string())),
               "")
         << name;
@@ -130,7 +130,7 @@ TEST(CliSynth, MonoSequenceRendersTheLeftFramesWithIntrinsics) {
 }
 
 TEST(CliSynth, BadArgumentsAreUsageErrors) {
-  const std::string out = testing::scratch_dir("cli_synth_bad");
+  const std::string out = testkit::scratch_dir("cli_synth_bad");
   auto size = run_cli("synth --size 10x10 --out " + out);
   EXPECT_EQ(size.exit_code, 2) << size.output;
   EXPECT_NE(size.output.find("--size"), std::string::npos) << size.output;
@@ -140,7 +140,7 @@ TEST(CliSynth, BadArgumentsAreUsageErrors) {
 }
 
 TEST(CliEvalStereo, GroundTruthAgainstItselfIsPerfect) {
-  const std::string out = testing::scratch_dir("cli_eval");
+  const std::string out = testkit::scratch_dir("cli_eval");
   ASSERT_EQ(run_cli("synth --out " + out + " --seed 3 --size 320x240 --focal 225").exit_code, 0);
   const std::string gt = out + "/gt_disparity.pfm";
   auto r = run_cli("eval-stereo --disparity " + gt + " --gt " + gt);
@@ -175,7 +175,7 @@ TEST(CliEvalStereo, GroundTruthAgainstItselfIsPerfect) {
 }
 
 TEST(CliEvalStereo, ErrorsNameTheFiles) {
-  const std::string out = testing::scratch_dir("cli_eval_bad");
+  const std::string out = testkit::scratch_dir("cli_eval_bad");
   write_pfm(out + "/a.pfm", cv::Mat(4, 5, CV_32FC1, cv::Scalar(3)));
   write_pfm(out + "/b.pfm", cv::Mat(4, 6, CV_32FC1, cv::Scalar(3)));
   write_image(out + "/u8.png", cv::Mat(4, 5, CV_8UC1, cv::Scalar(24)));

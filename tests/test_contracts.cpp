@@ -40,7 +40,7 @@ TEST(Contracts, VendoredSchemasEqualSharedContracts) {
   const fs::path shared = fs::path(UAV_SOURCE_DIR) / ".." / "shared" / "contracts";
   if (!fs::is_directory(shared))
     GTEST_SKIP() << "no " << shared.string() << " to compare contracts/ with (fresh clone)";
-  const fs::path ours = testing::contracts_dir();
+  const fs::path ours = testkit::contracts_dir();
   const auto names = file_names(shared);
   ASSERT_FALSE(names.empty()) << shared.string() << " is empty";
   EXPECT_EQ(file_names(ours), names)
@@ -51,36 +51,36 @@ TEST(Contracts, VendoredSchemasEqualSharedContracts) {
 }
 
 TEST(Contracts, ValidatorAcceptsValidAndRejectsInvalidDocuments) {
-  const std::string dir = testing::scratch_dir("contracts_validator");
-  ASSERT_TRUE(fs::exists(testing::contracts_dir() + "/path.schema.json"));
+  const std::string dir = testkit::scratch_dir("contracts_validator");
+  ASSERT_TRUE(fs::exists(testkit::contracts_dir() + "/path.schema.json"));
   const std::string good =
       write_file(dir, "good.json", R"({"found": true, "waypoints": [[0, 0, 0], [1, 2, 3]]})");
   std::string report;
-  EXPECT_TRUE(testing::contract_valid(good, "path.schema.json", report)) << report;
+  EXPECT_TRUE(testkit::contract_valid(good, "path.schema.json", report)) << report;
   // Missing "found", and a waypoint of two numbers: invalid.
   const std::string bad = write_file(dir, "bad.json", R"({"waypoints": [[0, 0]]})");
-  EXPECT_FALSE(testing::contract_valid(bad, "path.schema.json", report));
+  EXPECT_FALSE(testkit::contract_valid(bad, "path.schema.json", report));
   EXPECT_NE(report.find("does not satisfy"), std::string::npos) << report;
 }
 
 TEST(Contracts, MissingSchemaOrDocumentFails) {
-  const std::string dir = testing::scratch_dir("contracts_missing");
+  const std::string dir = testkit::scratch_dir("contracts_missing");
   const std::string doc = write_file(dir, "doc.json", "{}");
   std::string report;
-  EXPECT_FALSE(testing::contract_valid(doc, "no-such.schema.json", report));
+  EXPECT_FALSE(testkit::contract_valid(doc, "no-such.schema.json", report));
   EXPECT_NE(report.find("no-such.schema.json not found"), std::string::npos) << report;
-  EXPECT_FALSE(testing::contract_valid(dir + "/absent.json", "path.schema.json", report));
+  EXPECT_FALSE(testkit::contract_valid(dir + "/absent.json", "path.schema.json", report));
   EXPECT_NE(report.find("absent.json not found"), std::string::npos) << report;
 }
 
 TEST(Contracts, ValidatorThatCannotRunFails) {
-  const std::string dir = testing::scratch_dir("contracts_no_python");
+  const std::string dir = testkit::scratch_dir("contracts_no_python");
   const std::string doc = write_file(dir, "doc.json", "{}");
   const char* old = std::getenv("PATH");
   const std::string saved = old ? old : "";
   ::setenv("PATH", dir.c_str(), 1);  // no python3 there
   std::string report;
-  const bool ok = testing::contract_valid(doc, "path.schema.json", report);
+  const bool ok = testkit::contract_valid(doc, "path.schema.json", report);
   ::setenv("PATH", saved.c_str(), 1);
   EXPECT_FALSE(ok);
   EXPECT_NE(report.find("validator not runnable"), std::string::npos) << report;

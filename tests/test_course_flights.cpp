@@ -13,8 +13,8 @@
 namespace uav {
 namespace {
 
-using testing::CourseFlight;
-using testing::CourseFlightOptions;
+using testkit::CourseFlight;
+using testkit::CourseFlightOptions;
 
 TEST(GapCourse, RowWithANarrowGapAPostBehindAndTheGoalPastIt) {
   synth::CourseOptions co;
@@ -24,7 +24,7 @@ TEST(GapCourse, RowWithANarrowGapAPostBehindAndTheGoalPastIt) {
   for (unsigned seed = 1; seed <= 20; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const synth::FlightSequence seq(seed, synth::SynthCamera::make({64, 48}, 45, 0.12), co);
-    const testing::Course c = testing::plane_course(seq.scene());
+    const testkit::Course c = testkit::plane_course(seq.scene());
     ASSERT_EQ(c.cylinders.size(), 1u);
     ASSERT_GE(c.boxes.size(), 6u);
     // The gap: the widest free run along the row's front line, |x| < 4.5.
@@ -32,19 +32,19 @@ TEST(GapCourse, RowWithANarrowGapAPostBehindAndTheGoalPastIt) {
     double best = 0, run = 0, gap_centre = 0;
     for (double x = -4.5; x <= 4.5; x += 0.005) {
       bool blocked = false;
-      for (const testing::Box& b : c.boxes) blocked |= x >= b.min.x && x <= b.max.x;
+      for (const testkit::Box& b : c.boxes) blocked |= x >= b.min.x && x <= b.max.x;
       run = blocked ? 0 : run + 0.005;
       if (run > best) {
         best = run;
         gap_centre = x - 0.5 * run;
       }
-      for (const testing::Box& b : c.boxes) EXPECT_NEAR(b.min.y, front, 1e-9);
+      for (const testkit::Box& b : c.boxes) EXPECT_NEAR(b.min.y, front, 1e-9);
     }
     EXPECT_GT(best, 1.5);
     EXPECT_LT(best, 2.0);
-    const testing::Cylinder& post = c.cylinders.front();
+    const testkit::Cylinder& post = c.cylinders.front();
     double row_back = 0;
-    for (const testing::Box& b : c.boxes) row_back = std::max(row_back, b.max.y);
+    for (const testkit::Box& b : c.boxes) row_back = std::max(row_back, b.max.y);
     EXPECT_GE(post.centre.y - post.radius - row_back, 1.0 - 1e-9);
     EXPECT_LE(std::abs(post.centre.x - gap_centre), 0.7 + 0.01);
     EXPECT_NEAR(seq.goal().z(), post.centre.y + post.radius + 1.5, 1e-9);
@@ -68,7 +68,7 @@ TEST(GapCourse, FlightsThroughTheGapOnNineOfTenUnseenCourses) {
   for (unsigned seed = 101; seed <= 110; ++seed) {
     CourseFlightOptions o;
     o.jpeg_quality = seed <= 105 ? 0 : 70 + 10 * int(seed % 3);  // 106..110: q 80, 90, 70, ...
-    const CourseFlight f = testing::fly_gap_course(testing::fallback_runtime(), seed, o);
+    const CourseFlight f = testkit::fly_gap_course(testkit::fallback_runtime(), seed, o);
     const std::string variant =
         o.jpeg_quality ? "320x240 jpeg q" + std::to_string(o.jpeg_quality) : "320x240 png";
     print(f, variant.c_str());

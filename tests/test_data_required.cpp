@@ -39,15 +39,15 @@ void needs_missing_data() {
 TEST(DataRequired, MissingPathIsNamed) {
   ScopedEnv dir("UAV_DATA_DIR", UAV_SOURCE_DIR);
   std::string why;
-  EXPECT_EQ(testing::data_path("no_such_data_set", &why), "");
+  EXPECT_EQ(testkit::data_path("no_such_data_set", &why), "");
   EXPECT_NE(why.find("no_such_data_set not found"), std::string::npos) << why;
-  EXPECT_EQ(testing::data_path("tests", &why), std::string(UAV_SOURCE_DIR) + "/tests");
+  EXPECT_EQ(testkit::data_path("tests", &why), std::string(UAV_SOURCE_DIR) + "/tests");
 }
 
 TEST(DataRequired, MissingDataDirIsNamed) {
   ScopedEnv dir("UAV_DATA_DIR", "/nonexistent/uav_data");
   std::string why;
-  EXPECT_EQ(testing::data_path("middlebury", &why), "");
+  EXPECT_EQ(testkit::data_path("middlebury", &why), "");
   EXPECT_NE(why.find("no data directory"), std::string::npos) << why;
 }
 

@@ -60,14 +60,14 @@ void stereo_detectors_share_runtime(Runtime& rt) {
   for (int t = 0; t < 3; ++t)
     for (std::size_t k = 0; k < got[t].size(); ++k) {
       const StereoSummary& e = expected[k % scenes.size()];
-      EXPECT_EQ(testing::exact_mismatch(got[t][k].disparity16, e.disparity16), "")
+      EXPECT_EQ(testkit::exact_mismatch(got[t][k].disparity16, e.disparity16), "")
           << "thread " << t << " run " << k;
       EXPECT_EQ(got[t][k].boxes, e.boxes) << "thread " << t << " run " << k;
     }
 }
 
 TEST(ConcurrencyFallback, StereoDetectorsOnOneRuntimeMatchOneThread) {
-  stereo_detectors_share_runtime(testing::fallback_runtime());
+  stereo_detectors_share_runtime(testkit::fallback_runtime());
 }
 
 TEST(ConcurrencyOpenCL, StereoDetectorsOnOneRuntimeMatchOneThread) {
@@ -86,13 +86,13 @@ TEST(DeterminismOpenCL, StereoIntegerResultsMatchFallback) {
     const StereoResult a = StereoObstacleDetector(*cl, synth::rectified_calibration(cam), {})
                                .detect(st.left.image, st.right.image);
     const StereoResult b =
-        StereoObstacleDetector(testing::fallback_runtime(), synth::rectified_calibration(cam), {})
+        StereoObstacleDetector(testkit::fallback_runtime(), synth::rectified_calibration(cam), {})
             .detect(st.left.image, st.right.image);
-    EXPECT_EQ(testing::exact_mismatch(a.rectified_left, b.rectified_left), "");
-    EXPECT_EQ(testing::exact_mismatch(a.disparity16, b.disparity16), "");
+    EXPECT_EQ(testkit::exact_mismatch(a.rectified_left, b.rectified_left), "");
+    EXPECT_EQ(testkit::exact_mismatch(a.disparity16, b.disparity16), "");
     ASSERT_EQ(a.bands.size(), b.bands.size());
     for (std::size_t i = 0; i < a.bands.size(); ++i) {
-      EXPECT_EQ(testing::exact_mismatch(a.bands[i].mask, b.bands[i].mask), "") << "band " << i;
+      EXPECT_EQ(testkit::exact_mismatch(a.bands[i].mask, b.bands[i].mask), "") << "band " << i;
       ASSERT_EQ(a.bands[i].obstacles.size(), b.bands[i].obstacles.size()) << "band " << i;
       for (std::size_t k = 0; k < a.bands[i].obstacles.size(); ++k)
         EXPECT_EQ(a.bands[i].obstacles[k].bbox_px, b.bands[i].obstacles[k].bbox_px);
@@ -110,7 +110,7 @@ TEST(ConcurrencyFallback, MonoDetectorsOnOneRuntimeMatchOneThread) {
   const auto pair = synth::render_mono_pair(synth::random_scene(3), cam, 3);
   const PinholeCamera pin{cv::Matx33d(cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1), cv::Mat()};
   const auto a = to_isometry(pair.prev_pose), b = to_isometry(pair.cur_pose);
-  Runtime& rt = testing::fallback_runtime();
+  Runtime& rt = testkit::fallback_runtime();
   const MonoResult expected =
       MonoObstacleDetector(rt, pin).detect(pair.prev.image, pair.cur.image, a, b);
   ASSERT_GT(expected.points.size(), 0u);
@@ -160,8 +160,8 @@ void cli_repeats(const std::string& name, const std::string& args,
                  const std::vector<std::string>& same_files) {
   std::string dirs[2];
   for (int run = 0; run < 2; ++run) {
-    dirs[run] = testing::scratch_dir(name + "_" + std::to_string(run));
-    const auto r = testing::run_cli(args + " --out " + dirs[run]);
+    dirs[run] = testkit::scratch_dir(name + "_" + std::to_string(run));
+    const auto r = testkit::run_cli(args + " --out " + dirs[run]);
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
   const json a = without_timings(read_json(dirs[0] + "/result.json"));
@@ -173,8 +173,8 @@ void cli_repeats(const std::string& name, const std::string& args,
 }
 
 TEST(DeterminismCli, StereoResultRepeatsRunAfterRun) {
-  const std::string scene = testing::scratch_dir("determinism_stereo_scene");
-  ASSERT_EQ(testing::run_cli("synth --seed 5 --size 320x240 --focal 225 --out " + scene).exit_code,
+  const std::string scene = testkit::scratch_dir("determinism_stereo_scene");
+  ASSERT_EQ(testkit::run_cli("synth --seed 5 --size 320x240 --focal 225 --out " + scene).exit_code,
             0);
   cli_repeats("determinism_stereo",
               "stereo --calib " + scene + "/calib.yaml --left " + scene + "/left.png --right " +
@@ -183,9 +183,9 @@ TEST(DeterminismCli, StereoResultRepeatsRunAfterRun) {
 }
 
 TEST(DeterminismCli, MonoResultRepeatsRunAfterRun) {
-  const std::string scene = testing::scratch_dir("determinism_mono_scene");
+  const std::string scene = testkit::scratch_dir("determinism_mono_scene");
   ASSERT_EQ(
-      testing::run_cli("synth --mono --seed 3 --size 320x240 --focal 225 --out " + scene).exit_code,
+      testkit::run_cli("synth --mono --seed 3 --size 320x240 --focal 225 --out " + scene).exit_code,
       0);
   cli_repeats("determinism_mono",
               "mono --calib " + scene + "/intrinsics.yaml --frames " + scene + "/prev.png " +

@@ -29,14 +29,14 @@ Faulty make(detail::FaultInjection f, bool strict) {
 
 cv::Mat reference(const cv::Mat& src) {
   cv::Mat dst;
-  box_filter(testing::fallback_runtime(), src, dst, BoxFilterParams{5});
+  box_filter(testkit::fallback_runtime(), src, dst, BoxFilterParams{5});
   return dst;
 }
 
 TEST(DeviceFaultsOpenCL, BuildFailureStrictThrowsWithBuildLog) {
   UAV_OPENCL_RUNTIME_OR_SKIP(cl);
   auto f = make(detail::FaultInjection{"-DIS_U8=(", false}, true);
-  cv::Mat src = testing::random_image({33, 17, false}, CV_8UC1, 1), dst;
+  cv::Mat src = testkit::random_image({33, 17, false}, CV_8UC1, 1), dst;
   try {
     box_filter(*f.rt, src, dst, BoxFilterParams{5});
     FAIL() << "no exception";
@@ -52,10 +52,10 @@ TEST(DeviceFaultsOpenCL, BuildFailureNonStrictFallsBackOnceWarned) {
   auto f = make(detail::FaultInjection{"-DIS_U8=(", false}, false);
   std::vector<std::string> log;
   f.rt->set_log([&](const std::string& m) { log.push_back(m); });
-  cv::Mat src = testing::random_image({33, 17, false}, CV_8UC1, 1), dst;
+  cv::Mat src = testkit::random_image({33, 17, false}, CV_8UC1, 1), dst;
   for (int i = 0; i < 3; ++i) {
     box_filter(*f.rt, src, dst, BoxFilterParams{5});
-    EXPECT_EQ(testing::exact_mismatch(dst, reference(src)), "");
+    EXPECT_EQ(testkit::exact_mismatch(dst, reference(src)), "");
   }
   ASSERT_EQ(log.size(), 1u);
   EXPECT_NE(log[0].find("box_filter"), std::string::npos);
@@ -71,11 +71,11 @@ TEST(DeviceFaultsOpenCL, FailedBuildIsNotRetried) {
   auto f = make(detail::FaultInjection{broken, false}, false);
   int warnings = 0;
   f.rt->set_log([&](const std::string&) { ++warnings; });
-  const cv::Mat src = testing::random_image({64, 48, false}, CV_8UC1, 3), ref = reference(src);
+  const cv::Mat src = testkit::random_image({64, 48, false}, CV_8UC1, 3), ref = reference(src);
   cv::Mat dst;
   for (int i = 0; i < 100; ++i) {
     box_filter(*f.rt, src, dst, BoxFilterParams{5});
-    ASSERT_EQ(testing::exact_mismatch(dst, ref), "") << "call " << i;
+    ASSERT_EQ(testkit::exact_mismatch(dst, ref), "") << "call " << i;
   }
   const RuntimeStats s = f.rt->stats();
   EXPECT_EQ(s.program_build_failures, 1u);
@@ -101,12 +101,12 @@ TEST(DeviceFaultsOpenCL, FailedBuildIsNotRetried) {
 // gives its queue back.
 TEST(DeviceFaultsOpenCL, FailedQueueIsNotReused) {
   UAV_OPENCL_RUNTIME_OR_SKIP(cl);
-  const cv::Mat src = testing::random_image({40, 30, false}, CV_8UC1, 4);
+  const cv::Mat src = testkit::random_image({40, 30, false}, CV_8UC1, 4);
   cv::Mat dst;
   auto lenient = make(detail::FaultInjection{"", true}, false);
   lenient.rt->set_log([](const std::string&) {});
   for (int i = 0; i < 3; ++i) box_filter(*lenient.rt, src, dst, BoxFilterParams{5});
-  EXPECT_EQ(testing::exact_mismatch(dst, reference(src)), "");
+  EXPECT_EQ(testkit::exact_mismatch(dst, reference(src)), "");
   EXPECT_EQ(lenient.rt->stats().queues_dropped, 3u);
   auto healthy = make(detail::FaultInjection{}, true);
   for (int i = 0; i < 3; ++i) box_filter(*healthy.rt, src, dst, BoxFilterParams{5});
@@ -116,7 +116,7 @@ TEST(DeviceFaultsOpenCL, FailedQueueIsNotReused) {
 
 TEST(DeviceFaultsOpenCL, EnqueueFailure) {
   UAV_OPENCL_RUNTIME_OR_SKIP(cl);
-  cv::Mat src = testing::random_image({40, 30, false}, CV_8UC1, 2), dst;
+  cv::Mat src = testkit::random_image({40, 30, false}, CV_8UC1, 2), dst;
   auto strict = make(detail::FaultInjection{"", true}, true);
   try {
     box_filter(*strict.rt, src, dst, BoxFilterParams{5});
@@ -130,14 +130,14 @@ TEST(DeviceFaultsOpenCL, EnqueueFailure) {
   lenient.rt->set_log([&](const std::string&) { ++warnings; });
   box_filter(*lenient.rt, src, dst, BoxFilterParams{5});
   box_filter(*lenient.rt, src, dst, BoxFilterParams{5});
-  EXPECT_EQ(testing::exact_mismatch(dst, reference(src)), "");
+  EXPECT_EQ(testkit::exact_mismatch(dst, reference(src)), "");
   EXPECT_EQ(warnings, 1);
 }
 
 void same_results_from_threads(Runtime& rt) {
   std::vector<cv::Mat> inputs, expected;
   for (unsigned i = 0; i < 8; ++i) {
-    inputs.push_back(testing::random_image({160 + int(i), 120, false}, CV_8UC1, 100 + i));
+    inputs.push_back(testkit::random_image({160 + int(i), 120, false}, CV_8UC1, 100 + i));
     expected.push_back(reference(inputs.back()));
   }
   std::atomic<int> failures{0};
@@ -161,7 +161,7 @@ TEST(ConcurrencyOpenCL, SharedRuntimeManyThreads) {
 }
 
 TEST(ConcurrencyFallback, SharedRuntimeManyThreads) {
-  same_results_from_threads(testing::fallback_runtime());
+  same_results_from_threads(testkit::fallback_runtime());
 }
 
 }  // namespace

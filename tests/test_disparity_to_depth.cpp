@@ -11,15 +11,15 @@
 namespace uav {
 namespace {
 
-using testing::fallback_runtime;
-using testing::parity_sizes;
+using testkit::fallback_runtime;
+using testkit::parity_sizes;
 
 const DepthParams kParams[] = {
     {700.0f, 0.12f, 0}, {435.2f, 0.11007f, 1}, {1.5f, 3.0f, 5}, {2000.0f, 0.05f, -3}};
 
 // Random x16 disparities over the whole int16 range's useful part (-64 .. 4000, i.e. up to
 // 250 px) with the invalid value of every parameter set, zeros and negatives sprinkled in.
-cv::Mat disparities(const testing::GridSize& s, unsigned seed) {
+cv::Mat disparities(const testkit::GridSize& s, unsigned seed) {
   cv::Mat full(s.height + (s.padded ? 6 : 0), s.width + (s.padded ? 13 : 0), CV_16SC1);
   cv::RNG rng(seed);
   rng.fill(full, cv::RNG::UNIFORM, -64, 4000);
@@ -48,7 +48,7 @@ TEST(DepthOpenCL, ParityExact) {
     cv::Mat d = disparities(s, 17);
     for (const auto& p : kParams) {
       SCOPED_TRACE(s.name() + " min_disparity=" + std::to_string(p.min_disparity));
-      EXPECT_EQ(testing::exact_mismatch(run(*cl, d, p), run(fallback_runtime(), d, p)), "");
+      EXPECT_EQ(testkit::exact_mismatch(run(*cl, d, p), run(fallback_runtime(), d, p)), "");
     }
   }
   EXPECT_EQ(cl->stats().fallback_ops, 0u);
@@ -64,7 +64,7 @@ TEST(DepthOpenCL, EveryDisparityExact) {
                                DepthParams{718.856f, 0.537166f, -5}, DepthParams{3.3f, 7.1f, 3}}) {
     SCOPED_TRACE(std::to_string(p.focal_px) + " px, " + std::to_string(p.baseline_m) + " m");
     const cv::Mat z = run(fallback_runtime(), d, p);
-    EXPECT_EQ(testing::exact_mismatch(run(*cl, d, p), z), "");
+    EXPECT_EQ(testkit::exact_mismatch(run(*cl, d, p), z), "");
     EXPECT_GT(cv::countNonZero(z), 32000);  // the valid half was compared, not zeros
   }
 }
@@ -102,7 +102,7 @@ void expect_matches_opencv(Runtime& rt) {
       valid = (d > 0) & (d != (p.min_disparity - 1) * 16);
       cv::Mat masked = cv::Mat::zeros(d.size(), CV_32FC1);
       ref.copyTo(masked, valid);
-      EXPECT_EQ(testing::float_mismatch(run(rt, d, p), masked, 1e-5, 1e-5 * max_depth(p)), "");
+      EXPECT_EQ(testkit::float_mismatch(run(rt, d, p), masked, 1e-5, 1e-5 * max_depth(p)), "");
     }
   }
 }

@@ -18,7 +18,7 @@ const cv::Matx33f kRowsF(0, 0, 0, 0, 0, -1, 0, 1, 0);
 // A textured scene and the same scene moved right by `shift` px (bilinear resampling).
 std::pair<cv::Mat, cv::Mat> shifted_pair(float shift) {
   cv::Mat a;
-  testing::scene_image({320, 240}, 4).convertTo(a, CV_32F);
+  testkit::scene_image({320, 240}, 4).convertTo(a, CV_32F);
   cv::GaussianBlur(a, a, {0, 0}, 1.0);
   cv::Mat b;
   const cv::Matx23f m(1, 0, shift, 0, 1, 0);
@@ -44,7 +44,7 @@ TEST(EpipolarRefine, RecoversSubPixelShiftOnTheLine) {
 // scale given, the windows match and the position is found on the row through the centre.
 TEST(EpipolarRefine, FollowsTheLocalScale) {
   cv::Mat a;
-  testing::scene_image({320, 240}, 4).convertTo(a, CV_32F);
+  testkit::scene_image({320, 240}, 4).convertTo(a, CV_32F);
   cv::GaussianBlur(a, a, {0, 0}, 1.0);
   cv::Mat b;
   const float k = 1.4f;

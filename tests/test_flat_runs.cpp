@@ -76,10 +76,10 @@ TEST(FlatRunsFallback, StepCutSeparatesTwoShadesTheFlatnessTestJoins) {
   grey.colRange(30, 60).setTo(128);
   FlatMaskParams p;
   p.step_threshold = 0;
-  const cv::Mat joined = flat_mask(testing::fallback_runtime(), grey, p);
+  const cv::Mat joined = flat_mask(testkit::fallback_runtime(), grey, p);
   EXPECT_EQ(cv::countNonZero(joined.row(20)), 60);
   p.step_threshold = 2;
-  const cv::Mat cut = flat_mask(testing::fallback_runtime(), grey, p);
+  const cv::Mat cut = flat_mask(testkit::fallback_runtime(), grey, p);
   EXPECT_EQ(cut.at<uchar>(20, 29), 0);
   EXPECT_EQ(cut.at<uchar>(20, 30), 0);
   EXPECT_EQ(cut.at<uchar>(20, 10), 255);

@@ -19,8 +19,8 @@
 namespace uav {
 namespace {
 
-using testing::expect_error;
-using testing::write_text_file;
+using testkit::expect_error;
+using testkit::write_text_file;
 
 std::string read_bytes(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
@@ -30,7 +30,7 @@ std::string read_bytes(const std::string& path) {
 }
 
 TEST(FormatsPfm, RoundTripKeepsEveryValue) {
-  const std::string dir = testing::scratch_dir("pfm_roundtrip");
+  const std::string dir = testkit::scratch_dir("pfm_roundtrip");
   cv::Mat m(7, 13, CV_32FC1);
   cv::RNG rng(3);
   rng.fill(m, cv::RNG::UNIFORM, -100.0, 100.0);
@@ -46,14 +46,14 @@ TEST(FormatsPfm, RoundTripKeepsEveryValue) {
   cv::Mat roi = big(cv::Rect(3, 2, 11, 9));
   roi.at<float>(0, 0) = 1.5f;
   write_pfm(dir + "/roi.pfm", roi);
-  EXPECT_EQ(testing::max_abs_diff(read_pfm(dir + "/roi.pfm"), roi), 0);
+  EXPECT_EQ(testkit::max_abs_diff(read_pfm(dir + "/roi.pfm"), roi), 0);
   cv::Mat u16(4, 5, CV_16UC1, cv::Scalar(300));
   write_pfm(dir + "/u16.pfm", u16);
   EXPECT_EQ(read_pfm(dir + "/u16.pfm").at<float>(3, 4), 300.0f);
 }
 
 TEST(FormatsPfm, LayoutIsMiddleburyBottomRowFirstLittleEndian) {
-  const std::string dir = testing::scratch_dir("pfm_layout");
+  const std::string dir = testkit::scratch_dir("pfm_layout");
   cv::Mat m = (cv::Mat_<float>(2, 3) << 1, 2, 3, 4, 5, 6);
   write_pfm(dir + "/m.pfm", m);
   const std::string b = read_bytes(dir + "/m.pfm");
@@ -71,11 +71,11 @@ TEST(FormatsPfm, LayoutIsMiddleburyBottomRowFirstLittleEndian) {
     be += std::string{char(c[3]), char(c[2]), char(c[1]), char(c[0])};
   }
   write_text_file(dir, "be.pfm", be);
-  EXPECT_EQ(testing::max_abs_diff(read_pfm(dir + "/be.pfm"), m), 0);
+  EXPECT_EQ(testkit::max_abs_diff(read_pfm(dir + "/be.pfm"), m), 0);
 }
 
 TEST(FormatsPfm, BadFilesNameTheFile) {
-  const std::string dir = testing::scratch_dir("pfm_bad");
+  const std::string dir = testkit::scratch_dir("pfm_bad");
   expect_error([&] { read_pfm(dir + "/none.pfm"); }, ErrorCode::Io, {"none.pfm", "no such file"});
   expect_error([&] { read_pfm(write_text_file(dir, "p6.pfm", "P6\n1 1\n255\nabc")); },
                ErrorCode::Io, {"p6.pfm", "not a PFM"});
@@ -96,7 +96,7 @@ TEST(FormatsPfm, BadFilesNameTheFile) {
 }
 
 TEST(FormatsPly, BinaryHeaderAndBody) {
-  const std::string dir = testing::scratch_dir("ply_binary");
+  const std::string dir = testkit::scratch_dir("ply_binary");
   const std::vector<cv::Point3f> pts{{1, 2, 3}, {-1.5f, 0.25f, 8}};
   const std::vector<cv::Vec3b> bgr{{10, 20, 30}, {1, 2, 3}};
   write_ply(dir + "/c.ply", pts, bgr);
@@ -118,7 +118,7 @@ TEST(FormatsPly, BinaryHeaderAndBody) {
 }
 
 TEST(FormatsPly, AsciiAndPointImage) {
-  const std::string dir = testing::scratch_dir("ply_ascii");
+  const std::string dir = testkit::scratch_dir("ply_ascii");
   write_ply(dir + "/a.ply", {{1, 2, 3}}, {}, false);
   EXPECT_EQ(read_bytes(dir + "/a.ply"),
             "ply\nformat ascii 1.0\ncomment written by uavision\nelement vertex 1\n"
@@ -138,7 +138,7 @@ TEST(FormatsPly, AsciiAndPointImage) {
 }
 
 TEST(FormatsDisparity, Png16RoundTripAndConventions) {
-  const std::string dir = testing::scratch_dir("disp16");
+  const std::string dir = testkit::scratch_dir("disp16");
   cv::Mat s16 = (cv::Mat_<short>(1, 4) << 16 * 20 + 3, -16, 0, 16 * 100);
   write_disparity16_png(dir + "/s.png", s16);
   const cv::Mat raw = read_image_raw(dir + "/s.png");
@@ -179,7 +179,7 @@ TEST(FormatsDisparity, MiddleburyGroundTruthReads) {
 }
 
 TEST(FormatsDepth, PfmMetresAndPngMillimetres) {
-  const std::string dir = testing::scratch_dir("depth");
+  const std::string dir = testkit::scratch_dir("depth");
   cv::Mat mm = (cv::Mat_<ushort>(1, 3) << 1500, 0, 65000);
   write_image(dir + "/d.png", mm);
   const cv::Mat m = read_depth_image(dir + "/d.png");
@@ -207,7 +207,7 @@ TEST(FormatsDisparity, ColorizeMarksInvalidBlack) {
   cv::Mat s16;
   d.convertTo(s16, CV_16S, 16);
   s16.at<short>(0, 3) = -16;
-  EXPECT_EQ(testing::max_abs_diff(colorize_disparity(s16), c), 0);
+  EXPECT_EQ(testkit::max_abs_diff(colorize_disparity(s16), c), 0);
 }
 
 TEST(DisparityFileEval, CountsBadPixelsAndDensity) {

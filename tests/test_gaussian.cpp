@@ -10,9 +10,9 @@
 namespace uav {
 namespace {
 
-using testing::fallback_runtime;
-using testing::parity_sizes;
-using testing::random_image;
+using testkit::fallback_runtime;
+using testkit::parity_sizes;
+using testkit::random_image;
 
 // Awkward parameters: tiny and large kernels, explicit and default sizes, both borders.
 const GaussianParams kParams[] = {
@@ -39,8 +39,8 @@ TEST(GaussianOpenCL, ParityF32) {
       cv::Mat src = random_image(s, CV_32FC1, 17, -5, 20);
       cv::Mat got = run(*cl, src, p), want = run(fallback_runtime(), src, p);
       // Exact in practice (checked first, cheaply); the float class is the contract.
-      if (!testing::exact_mismatch(got, want).empty()) {
-        EXPECT_EQ(testing::float_mismatch(got, want, 1e-5, 1e-5 * 25), "");
+      if (!testkit::exact_mismatch(got, want).empty()) {
+        EXPECT_EQ(testkit::float_mismatch(got, want, 1e-5, 1e-5 * 25), "");
       }
     }
   EXPECT_GT(cl->stats().opencl_ops, 0u);
@@ -69,7 +69,7 @@ TEST(GaussianFallback, HandComputedConstantDeltaRamp) {
     // Constant stays constant, borders included (the weights sum to 1 within float rounding).
     cv::Mat c(9, 23, CV_32FC1, cv::Scalar(3.25));
     cv::Mat dc = run(rt, c, {1.6, 0, b});
-    EXPECT_EQ(testing::float_mismatch(dc, c, 1e-6, 0), "");
+    EXPECT_EQ(testkit::float_mismatch(dc, c, 1e-6, 0), "");
     // A delta far from the borders gives the outer product of the kernel, exactly: only one
     // term of each sum is non-zero.
     const GaussianParams p{1.3, 11, b};
@@ -104,7 +104,7 @@ void expect_matches_opencv(Runtime& rt) {
       const int border =
           p.border == Border::Replicate ? cv::BORDER_REPLICATE : cv::BORDER_REFLECT_101;
       cv::GaussianBlur(src, ref, cv::Size(k, k), p.sigma, p.sigma, border | cv::BORDER_ISOLATED);
-      EXPECT_EQ(testing::float_mismatch(run(rt, src, p), ref, 1e-5, 1e-5 * 10), "");
+      EXPECT_EQ(testkit::float_mismatch(run(rt, src, p), ref, 1e-5, 1e-5 * 10), "");
     }
 }
 
@@ -125,7 +125,7 @@ TEST(GaussianFallback, ResultDoesNotDependOnThreads) {
   cv::Mat whole = run(fallback_runtime(), src, p);
   const int r = gaussian_ksize(p.sigma) / 2;
   cv::Mat top = run(fallback_runtime(), src.rowRange(0, 100 + r).clone(), p);
-  EXPECT_EQ(testing::exact_mismatch(whole.rowRange(0, 100), top.rowRange(0, 100)), "");
+  EXPECT_EQ(testkit::exact_mismatch(whole.rowRange(0, 100), top.rowRange(0, 100)), "");
 }
 
 TEST(GaussianFallback, RejectsBadInput) {

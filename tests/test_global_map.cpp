@@ -12,11 +12,11 @@
 namespace uav {
 namespace {
 
-using testing::Box;
-using testing::Course;
-using testing::Cylinder;
-using testing::look_pose;
-using testing::render_points;
+using testkit::Box;
+using testkit::Course;
+using testkit::Cylinder;
+using testkit::look_pose;
+using testkit::render_points;
 
 /// World points -> camera frame of `pose`.
 std::vector<cv::Vec3f> to_camera(const std::vector<cv::Vec3d>& world,
@@ -133,9 +133,9 @@ TEST(GlobalMapFusion, SurveyedPillarAndWallOccupyTheirFootprints) {
   course.boxes.push_back({{3, -2}, {3.3, 2}, 0, 1.8});
   GlobalMap map;
   double stamp = 0;
-  testing::survey(map, course, {1, 0}, 8, 12, stamp);
+  testkit::survey(map, course, {1, 0}, 8, 12, stamp);
   // Every occupied cell lies within half a cell diagonal of an obstacle footprint.
-  const testing::OccupancyAudit a = testing::audit(map, course, 0.3 * std::sqrt(0.5) + 1e-9);
+  const testkit::OccupancyAudit a = testkit::audit(map, course, 0.3 * std::sqrt(0.5) + 1e-9);
   EXPECT_GT(a.near, 30);
   EXPECT_EQ(a.far, 0);
   // The pillar's boundary is covered: the cell of every boundary point is occupied.
@@ -207,7 +207,7 @@ TEST(GlobalMapFusion, PillarThatMovesAwayFadesWithinAFewFrames) {
   EXPECT_GE(frames, 2);
   EXPECT_LE(frames, 10);
   // Nothing of the pillar is left, the wall stays.
-  const testing::OccupancyAudit a = testing::audit(map, without, 0.3);
+  const testkit::OccupancyAudit a = testkit::audit(map, without, 0.3);
   EXPECT_EQ(a.far, 0);
   EXPECT_GT(a.near, 20);
 }
@@ -269,7 +269,7 @@ TEST(GlobalMapFusion, FootprintClearingFreesOnlyTheVehicleDisc) {
   EXPECT_LT(map.occupied_cells(), occupied);
   // The other pillar keeps its cells, and cells whose centre is beyond the radius keep their
   // evidence.
-  const testing::OccupancyAudit a = testing::audit(map, course, 0.3);
+  const testkit::OccupancyAudit a = testkit::audit(map, course, 0.3);
   EXPECT_GT(a.near, 2);
   EXPECT_EQ(a.far, 0);
   for (int dj = -3; dj <= 3; ++dj)
@@ -307,7 +307,7 @@ TEST(GlobalMapWindow, RecenterKeepsTheOverlapAndDropsTheRest) {
   course.cylinders.push_back({{2, 0}, 0.5, 2.0});
   GlobalMap map;
   double stamp = 0;
-  testing::survey(map, course, {-5, 0}, 5, 12, stamp);
+  testkit::survey(map, course, {-5, 0}, 5, 12, stamp);
   const cv::Point west = map.cell_of({-11.55, 0}), east = map.cell_of({1.55, 0});
   ASSERT_TRUE(map.occupied(west));
   ASSERT_TRUE(map.occupied(east));
@@ -328,7 +328,7 @@ TEST(GlobalMapWindow, MemoryStaysFlatOverA2kmFlight) {
   course.cylinders.push_back({{6, 1.5}, 0.5, 2.0});
   course.cylinders.push_back({{9, -2}, 0.5, 2.5});
   course.boxes.push_back({{13, -6}, {13.3, 6}, 0, 2.5});
-  testing::RenderCamera cam;
+  testkit::RenderCamera cam;
   cam.step = 4;
   const Eigen::Isometry3d first = look_pose({0, 0, 1.5}, 0.0, 0.1);
   const auto pts = render_points(course, first, cam);  // the same view all along the flight

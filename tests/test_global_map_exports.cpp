@@ -16,14 +16,14 @@
 namespace uav {
 namespace {
 
-using testing::Course;
+using testkit::Course;
 
 GlobalMap surveyed_map(Course& course) {
   course.cylinders.push_back({{2, 1}, 0.5, 2.5});
   course.boxes.push_back({{-3, -3}, {-2.7, 3}, 0, 1.5});
   GlobalMap map;
   double stamp = 0;
-  testing::survey(map, course, {0, 0}, 7, 10, stamp);
+  testkit::survey(map, course, {0, 0}, 7, 10, stamp);
   return map;
 }
 
@@ -66,7 +66,7 @@ TEST(GlobalMapExport, PngShowsCellsTrackPathAndScale) {
 TEST(GlobalMapExport, PlyHoldsOneColouredPointPerCellTop) {
   Course course;
   const GlobalMap map = surveyed_map(course);
-  const std::string dir = testing::scratch_dir("global_map_ply");
+  const std::string dir = testkit::scratch_dir("global_map_ply");
   const std::string path = dir + "/map.ply";
   map.write_ply(path);
   std::ifstream f(path, std::ios::binary);
@@ -105,7 +105,7 @@ TEST(GlobalMapExport, PlyHoldsOneColouredPointPerCellTop) {
 TEST(GlobalMapExport, OctomapBinaryTreeReadsBack) {
   Course course;
   const GlobalMap map = surveyed_map(course);
-  const std::string path = testing::scratch_dir("global_map_bt") + "/map.bt";
+  const std::string path = testkit::scratch_dir("global_map_bt") + "/map.bt";
   map.write_octomap_bt(path);
   octomap::OcTree tree(0.1);
   ASSERT_TRUE(tree.readBinary(path));

@@ -13,9 +13,9 @@
 namespace uav {
 namespace {
 
-using testing::Course;
-using testing::look_pose;
-using testing::render_points;
+using testkit::Course;
+using testkit::look_pose;
+using testkit::render_points;
 
 constexpr double kSigmaD = 0.4;  // px, the SGM matcher's (StereoObstacleDetector)
 
@@ -138,7 +138,7 @@ TEST(GlobalMapSensor, StandingStillWithStereoNoiseConverges) {
     EXPECT_LE(std::abs(occ30 - occ10), 0.05 * occ10) << occ10 << " -> " << occ30;
     EXPECT_LE(std::abs(double(vox30) - double(vox10)), 0.05 * double(vox10))
         << vox10 << " -> " << vox30;
-    const testing::OccupancyAudit a = testing::audit(map, course, 0.45);
+    const testkit::OccupancyAudit a = testkit::audit(map, course, 0.45);
     EXPECT_LE(a.far, (outliers > 0 ? 0.15 : 0.05) * a.near)
         << a.near << " near, " << a.far << " far";
   }

@@ -10,9 +10,9 @@
 namespace uav {
 namespace {
 
-using testing::fallback_runtime;
-using testing::parity_sizes;
-using testing::random_image;
+using testkit::fallback_runtime;
+using testkit::parity_sizes;
+using testkit::random_image;
 
 HarrisParams make(HarrisMode mode, double sigma_d, double sigma_i, double k, int block) {
   HarrisParams p;
@@ -74,8 +74,8 @@ TEST(HarrisOpenCL, ParityAllModes) {
       cv::Mat src = random_image(s, CV_32FC1, 23, 0, 1);
       cv::Mat ref = run(fallback_runtime(), src, p), got = run(*cl, src, p);
       // Exact in practice (checked first, cheaply); the float class is the contract.
-      if (!testing::exact_mismatch(got, ref).empty()) {
-        EXPECT_EQ(testing::float_mismatch(got, ref, 1e-5, 1e-5 * range_of(ref)), "");
+      if (!testkit::exact_mismatch(got, ref).empty()) {
+        EXPECT_EQ(testkit::float_mismatch(got, ref, 1e-5, 1e-5 * range_of(ref)), "");
       }
     }
   EXPECT_EQ(cl->stats().fallback_ops, 0u);
@@ -181,12 +181,12 @@ void expect_matches_corner_harris(Runtime& rt) {
       cv::Mat src = random_image(s, CV_32FC1, 41, 0, 1), ref;
       cv::cornerHarris(src, ref, p.block_size, 3, p.k,
                        cv::BORDER_REFLECT_101 | cv::BORDER_ISOLATED);
-      EXPECT_EQ(testing::float_mismatch(run(rt, src, p), ref, 1e-4, 1e-4 * range_of(ref)), "");
+      EXPECT_EQ(testkit::float_mismatch(run(rt, src, p), ref, 1e-4, 1e-4 * range_of(ref)), "");
       if (s.width > 1000) continue;  // the scene at 631x479 is enough
       cv::Mat scene;
-      testing::scene_image({s.width, s.height}, 5).convertTo(scene, CV_32F, 1.0 / 255);
+      testkit::scene_image({s.width, s.height}, 5).convertTo(scene, CV_32F, 1.0 / 255);
       cv::cornerHarris(scene, ref, p.block_size, 3, p.k, cv::BORDER_REFLECT_101);
-      EXPECT_EQ(testing::float_mismatch(run(rt, scene, p), ref, 1e-4, 1e-4 * range_of(ref)), "");
+      EXPECT_EQ(testkit::float_mismatch(run(rt, scene, p), ref, 1e-4, 1e-4 * range_of(ref)), "");
     }
 }
 

@@ -57,7 +57,7 @@ double share_at(const cv::Mat& disparity16, const cv::Rect& area, int d) {
 }
 
 cv::Mat filled(const Pair& p, int step_threshold) {
-  Runtime& rt = testing::fallback_runtime();
+  Runtime& rt = testkit::fallback_runtime();
   cv::Mat d;
   SadParams sp;
   sad_disparity(rt, p.left, p.right, d, sp);

@@ -53,7 +53,7 @@ double max_of(const cv::Mat& m) {
 }
 
 TEST(InputBits, TwelveBitDataInSixteenBitFilesKeepsItsRange) {
-  const std::string d = testing::scratch_dir("input_bits");
+  const std::string d = testkit::scratch_dir("input_bits");
   const std::string f = write_png16(d + "/twelve.png", ramp16(4095), 0);
   const cv::Mat g = read_image_gray(f);
   ASSERT_EQ(g.type(), CV_8UC1);
@@ -64,7 +64,7 @@ TEST(InputBits, TwelveBitDataInSixteenBitFilesKeepsItsRange) {
 }
 
 TEST(InputBits, SignificantBitsChunkDecides) {
-  const std::string d = testing::scratch_dir("input_bits_sbit");
+  const std::string d = testkit::scratch_dir("input_bits_sbit");
   // 10-bit values in a file that says 12 significant bits: scaled as 12-bit (1023 / 16).
   const std::string f = write_png16(d + "/sbit12.png", ramp16(1023), 12);
   EXPECT_EQ(png_significant_bits(f), 12);
@@ -73,7 +73,7 @@ TEST(InputBits, SignificantBitsChunkDecides) {
 }
 
 TEST(InputBits, BothViewsOfAPairScaleAlike) {
-  const std::string d = testing::scratch_dir("input_bits_pair");
+  const std::string d = testkit::scratch_dir("input_bits_pair");
   const std::string l = write_png16(d + "/l.png", ramp16(4095), 0);
   const std::string r = write_png16(d + "/r.png", ramp16(2047), 0);  // a darker right view
   cv::Mat left, right;

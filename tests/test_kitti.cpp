@@ -47,7 +47,7 @@ TEST(Kitti, StreetFrameRoadIsGroundAndTheParkedCarIsOneObstacle) {
   const cv::Mat l = read_image_gray(left), r = read_image_gray(right);
   StereoParams p;
   p.bands_m = {2.0, 4.5, 9.0};
-  StereoObstacleDetector det(testing::fallback_runtime(), kitti_calibration(l.size()), p);
+  StereoObstacleDetector det(testkit::fallback_runtime(), kitti_calibration(l.size()), p);
   const StereoResult res = det.detect(l, r);
   ASSERT_TRUE(res.ground.has_value()) << "no ground plane on a street";
   // Seen from 6 m on (the lowest image row), the road plane 10 m ahead lies 1.2-2.0 m below
@@ -71,9 +71,9 @@ TEST(Kitti, StreetFrameRoadIsGroundAndTheParkedCarIsOneObstacle) {
   const cv::Rect car(750, 195, 235, 145);  // by hand: bumper to roof, rear to front wheel
   int on_car = 0;
   for (const auto& o : res.bands[2].obstacles) {
-    if (testing::iou(o.bbox_px, car) < 0.1) continue;
+    if (testkit::iou(o.bbox_px, car) < 0.1) continue;
     ++on_car;
-    EXPECT_GE(testing::iou(o.bbox_px, car), 0.4);
+    EXPECT_GE(testkit::iou(o.bbox_px, car), 0.4);
     EXPECT_GT(o.median_distance_m, 6.5);
     EXPECT_LT(o.median_distance_m, 8.5);
   }
@@ -101,14 +101,14 @@ std::string tum_from_kitti(const std::string& path, int n) {
 TEST(Kitti, SizelessRectifiedCalibrationTakesTheFramesSize) {
   UAV_DATA_OR_SKIP(left, "kitti_seq00/image_0/000000.png");
   UAV_DATA_OR_SKIP(right, "kitti_seq00/image_1/000000.png");
-  const std::string dir = testing::scratch_dir("kitti_sizeless");
+  const std::string dir = testkit::scratch_dir("kitti_sizeless");
   std::ofstream(dir + "/calib.yaml")
       << "%YAML:1.0\nfx: 718.856\ncx: 607.1928\ncy: 185.2157\nbaseline: 0.5372\n";
   const auto r =
-      testing::run_cli("stereo --calib " + dir + "/calib.yaml --left " + left + " --right " +
+      testkit::run_cli("stereo --calib " + dir + "/calib.yaml --left " + left + " --right " +
                        right + " --out " + dir + "/out --backend fallback");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto j = testing::read_json(dir + "/out/result.json");
+  const auto j = testkit::read_json(dir + "/out/result.json");
   EXPECT_EQ(j["image_size"][0], 1241);
   EXPECT_EQ(j["image_size"][1], 376);
 }
@@ -118,17 +118,17 @@ TEST(Kitti, MonoPointsAgreeWithStereoDepthUpToThePosesScale) {
   UAV_DATA_OR_SKIP(left1, "kitti_seq00/image_0/000001.png");
   UAV_DATA_OR_SKIP(right0, "kitti_seq00/image_1/000000.png");
   UAV_DATA_OR_SKIP(poses, "kitti_seq00/groundtruth/poses_frames0-5.txt");
-  const std::string dir = testing::scratch_dir("kitti_mono");
+  const std::string dir = testkit::scratch_dir("kitti_mono");
   std::ofstream(dir + "/poses.txt") << tum_from_kitti(poses, 2);
   std::ofstream(dir + "/intrinsics.yaml")
       << "%YAML:1.0\nfx: 718.856\nfy: 718.856\ncx: 607.1928\ncy: 185.2157\n"
          "image_width: 1241\nimage_height: 376\n";
   const auto r =
-      testing::run_cli("mono --calib " + dir + "/intrinsics.yaml --frames " + left0 + " " + left1 +
+      testkit::run_cli("mono --calib " + dir + "/intrinsics.yaml --frames " + left0 + " " + left1 +
                        " --poses " + dir + "/poses.txt --out " + dir + "/out --backend fallback");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const cv::Mat l = read_image_gray(left0);
-  StereoObstacleDetector det(testing::fallback_runtime(), kitti_calibration(l.size()), {});
+  StereoObstacleDetector det(testkit::fallback_runtime(), kitti_calibration(l.size()), {});
   const cv::Mat depth = det.detect(l, read_image_gray(right0)).depth;
   // Mono points are in frame 1's camera: move them into frame 0's with the pose of frame 1.
   std::ifstream pin(poses);

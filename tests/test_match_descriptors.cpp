@@ -18,9 +18,9 @@
 namespace uav {
 namespace {
 
-using testing::fallback_runtime;
-using testing::random_mops_descriptors;
-using testing::random_sift_descriptors;
+using testkit::fallback_runtime;
+using testkit::random_mops_descriptors;
+using testkit::random_sift_descriptors;
 
 const int kCounts[] = {0, 1, 7, 500, 2000};
 const int kDims[] = {64, 128, 3};
@@ -87,7 +87,7 @@ void expect_parity_grid(Runtime& cl, const std::vector<int>& counts) {
 TEST(MatchOpenCL, ParityVectorKernel) {
   UAV_OPENCL_RUNTIME_OR_SKIP(cl);
   EnvGuard g("UAV_MATCH_VARIANT", "vector");
-  const auto vector = testing::fresh_runtime(Backend::OpenCL);  // reads UAV_MATCH_VARIANT
+  const auto vector = testkit::fresh_runtime(Backend::OpenCL);  // reads UAV_MATCH_VARIANT
   expect_parity_grid(*vector, std::vector<int>(std::begin(kCounts), std::end(kCounts)));
   EXPECT_GT(vector->stats().opencl_ops, 0u);
   EXPECT_EQ(vector->stats().fallback_ops, 0u);
@@ -98,7 +98,7 @@ TEST(MatchOpenCL, ParityVectorKernel) {
 TEST(MatchOpenCL, ParityTiledKernel) {
   UAV_OPENCL_RUNTIME_OR_SKIP(cl);
   EnvGuard g("UAV_MATCH_VARIANT", "tiled");
-  const auto tiled = testing::fresh_runtime(Backend::OpenCL);  // reads UAV_MATCH_VARIANT
+  const auto tiled = testkit::fresh_runtime(Backend::OpenCL);  // reads UAV_MATCH_VARIANT
   expect_parity_grid(*tiled, {0, 1, 7, 300});
 }
 
@@ -231,7 +231,7 @@ TEST(MatchOpenCL, MatchesOpenCVBFMatcher) {
 // slightly noisy descriptor) plus decoys: an exact copy of a query's descriptor placed far
 // from its epipolar line, which wins without the filter.
 struct EpipolarCase {
-  testing::TwoViewScene scene;
+  testkit::TwoViewScene scene;
   cv::Mat q, t;
   std::vector<int> truth;  // train row of query i's point
   std::vector<int> decoy;  // train row of query i's decoy, -1 if none
@@ -240,7 +240,7 @@ struct EpipolarCase {
 
 EpipolarCase make_epipolar_case(int n, int decoys, unsigned seed) {
   EpipolarCase c;
-  c.scene = testing::make_two_view_scene(n, seed);
+  c.scene = testkit::make_two_view_scene(n, seed);
   c.q = random_sift_descriptors(n, 128, seed + 1);
   cv::Mat noise(n, 128, CV_32FC1);
   cv::RNG rng(seed + 2);
@@ -326,7 +326,7 @@ TEST(MatchOpenCL, ParityEpipolar) {
     for (int n : {1, 7, 500}) {
       SCOPED_TRACE(std::string(variant) + " n=" + std::to_string(n));
       EnvGuard g("UAV_MATCH_VARIANT", variant);
-      const auto forced = testing::fresh_runtime(Backend::OpenCL);  // reads UAV_MATCH_VARIANT
+      const auto forced = testkit::fresh_runtime(Backend::OpenCL);  // reads UAV_MATCH_VARIANT
       const EpipolarCase c = make_epipolar_case(n, n / 10, 100 + n);
       MatchParams p;
       p.epipolar = &c.filter;
@@ -343,7 +343,7 @@ TEST(MatchFallback, BaselineAndWideSimdAgreeExactly) {
                     t = random_mops_descriptors(n + 3, dim, 41);
       const std::vector<KnnMatch> wide = run(fallback_runtime(), q, t);
       EnvGuard g("UAV_MATCH_SIMD", "baseline");
-      const auto baseline = testing::fresh_runtime(Backend::Fallback);  // reads UAV_MATCH_SIMD
+      const auto baseline = testkit::fresh_runtime(Backend::Fallback);  // reads UAV_MATCH_SIMD
       EXPECT_EQ(knn_mismatch(run(*baseline, q, t), wide, 0.0f), "");
     }
   const EpipolarCase c = make_epipolar_case(300, 30, 8);
@@ -351,7 +351,7 @@ TEST(MatchFallback, BaselineAndWideSimdAgreeExactly) {
   p.epipolar = &c.filter;
   const std::vector<KnnMatch> wide = run(fallback_runtime(), c.q, c.t, p);
   EnvGuard g("UAV_MATCH_SIMD", "baseline");
-  const auto baseline = testing::fresh_runtime(Backend::Fallback);  // reads UAV_MATCH_SIMD
+  const auto baseline = testkit::fresh_runtime(Backend::Fallback);  // reads UAV_MATCH_SIMD
   EXPECT_EQ(knn_mismatch(run(*baseline, c.q, c.t, p), wide, 0.0f), "");
 }
 

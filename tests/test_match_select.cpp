@@ -85,7 +85,7 @@ TEST(MatchSelect, SampsonDistanceHandCases) {
 }
 
 TEST(MatchSelect, FundamentalFromPosesHoldsForProjectedPoints) {
-  const testing::TwoViewScene s = testing::make_two_view_scene(200, 5);
+  const testkit::TwoViewScene s = testkit::make_two_view_scene(200, 5);
   const cv::Matx33f F = fundamental_from_poses(s.K, s.R_a, s.t_a, s.R_b, s.t_b);
   EXPECT_NEAR(cv::norm(F), 1.0, 1e-6);
   double worst = 0;

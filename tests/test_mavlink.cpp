@@ -209,7 +209,7 @@ TEST(MavlinkLink, HeartbeatOncePerSecond) {
 }
 
 TEST(MavlinkFileSink, AppendsFramesAcrossSinks) {
-  const std::string dir = testing::scratch_dir("mavlink_file_sink");
+  const std::string dir = testkit::scratch_dir("mavlink_file_sink");
   const std::string path = dir + "/frames.bin";
   MavlinkLink link;
   const MavlinkFrame a = link.encode_heartbeat(), b = link.encode_obstacle_distance(sample_fan());
@@ -227,7 +227,7 @@ TEST(MavlinkFileSink, AppendsFramesAcrossSinks) {
 }
 
 TEST(MavlinkFileSink, UnwritablePathNamesTheFile) {
-  const std::string path = testing::scratch_dir("mavlink_file_bad") + "/no/such/dir/f.bin";
+  const std::string path = testkit::scratch_dir("mavlink_file_bad") + "/no/such/dir/f.bin";
   try {
     MavlinkFileSink sink(path);
     FAIL() << "no error";

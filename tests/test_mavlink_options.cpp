@@ -35,7 +35,7 @@ TEST(MavlinkOptions, DefaultsAreOffWithDocumentedValues) {
 }
 
 TEST(MavlinkOptions, AllFlagsParseAndMakeTheSinks) {
-  const std::string file = testing::scratch_dir("mavlink_options") + "/frames.bin";
+  const std::string file = testkit::scratch_dir("mavlink_options") + "/frames.bin";
   MavlinkOptions o;
   ASSERT_EQ(parse({"--mavlink", "udp:127.0.0.1:14580", "--mavlink-file", file,
                    "--mavlink-height-band", "0.5", "--mavlink-max-distance", "20",

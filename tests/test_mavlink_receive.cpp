@@ -270,7 +270,7 @@ TEST(MavlinkLinks, MissingSerialDeviceAndPortInUseAreClearErrors) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("not a serial device"), std::string::npos) << e.what();
   }
-  const testing::UdpLoopback taken;
+  const testkit::UdpLoopback taken;
   ASSERT_GE(taken.fd(), 0);
   const std::string spec = "udpin:127.0.0.1:" + std::to_string(taken.port());
   try {
@@ -286,7 +286,7 @@ TEST(MavlinkLinks, MissingSerialDeviceAndPortInUseAreClearErrors) {
 }
 
 TEST(MavlinkLinks, UdpSendsAndReadsTheAnswerUdpinAnswersTheLastSender) {
-  testing::UdpLoopback probe;  // a free port, released for the udpin link
+  testkit::UdpLoopback probe;  // a free port, released for the udpin link
   const int port = probe.port();
   probe.close();
   auto server = open_mavlink_transport("udpin:127.0.0.1:" + std::to_string(port));

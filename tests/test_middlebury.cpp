@@ -17,21 +17,21 @@ TEST(MiddleburyFallback, NoWorseThanStereoBM) {
   UAV_DATA_OR_SKIP(middlebury, "middlebury");
   const std::string data = std::filesystem::path(middlebury).parent_path().string();
   int scored = 0;
-  for (const auto& c : testing::middlebury_cases()) {
-    testing::MiddleburyPair pair;
-    if (!testing::load_middlebury(data, c, pair)) {
+  for (const auto& c : testkit::middlebury_cases()) {
+    testkit::MiddleburyPair pair;
+    if (!testkit::load_middlebury(data, c, pair)) {
       ADD_FAILURE() << "Middlebury pair " << c.name << " missing under " << data;
       continue;
     }
     SCOPED_TRACE(c.name);
     cv::Mat ours, ref;
-    sad_disparity(testing::fallback_runtime(), pair.left, pair.right, ours,
-                  testing::middlebury_params(c));
-    testing::middlebury_stereobm(c)->compute(pair.left, pair.right, ref);
+    sad_disparity(testkit::fallback_runtime(), pair.left, pair.right, ours,
+                  testkit::middlebury_params(c));
+    testkit::middlebury_stereobm(c)->compute(pair.left, pair.right, ref);
     const DisparityScore a =
-        score_disparity(testing::disparity_px(ours), pair.gt_px, c.num_disparities);
+        score_disparity(testkit::disparity_px(ours), pair.gt_px, c.num_disparities);
     const DisparityScore b =
-        score_disparity(testing::disparity_px(ref), pair.gt_px, c.num_disparities);
+        score_disparity(testkit::disparity_px(ref), pair.gt_px, c.num_disparities);
     EXPECT_GT(a.evaluated, 10000);
     EXPECT_EQ(a.evaluated, b.evaluated);
     EXPECT_LE(a.bad1, b.bad1) << "ours " << a.bad1 << " vs StereoBM " << b.bad1;

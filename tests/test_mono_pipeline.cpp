@@ -28,9 +28,9 @@ PinholeCamera pinhole(const synth::SynthCamera& c) {
 int opencv_points(const synth::SynthMonoPair& pair, const PinholeCamera& cam) {
   auto sift = cv::SIFT::create();
   const Eigen::Isometry3d wa = to_isometry(pair.prev_pose), wb = to_isometry(pair.cur_pose);
-  cv::Mat X = testing::opencv_sift_triangulate(*sift, pair.prev.image, pair.cur.image,
-                                               testing::projection_matrix(cam, wa),
-                                               testing::projection_matrix(cam, wb));
+  cv::Mat X = testkit::opencv_sift_triangulate(*sift, pair.prev.image, pair.cur.image,
+                                               testkit::projection_matrix(cam, wa),
+                                               testkit::projection_matrix(cam, wb));
   if (X.empty()) return 0;
   X.convertTo(X, CV_64F);
   int n = 0;
@@ -53,7 +53,7 @@ double truth_depth(const cv::Mat& depth, cv::Point2f px) {
 TEST(MonoPipeline, DepthMatchesGroundTruthOnRenderedPairs) {
   const synth::SynthCamera cam = synth::SynthCamera::make({640, 480}, 450, 0.12);
   const PinholeCamera pin = pinhole(cam);
-  MonoObstacleDetector det(testing::fallback_runtime(), pin);
+  MonoObstacleDetector det(testkit::fallback_runtime(), pin);
   for (unsigned seed : {3u, 11u, 29u}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const auto scene = synth::random_scene(seed);
@@ -106,7 +106,7 @@ TEST(MonoPipeline, DistortedCameraKeepsTheDepthAccuracy) {
   cv::remap(pair.prev.image, prev, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
   cv::remap(pair.cur.image, cur, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
   const cv::Mat cur_copy = cur.clone();
-  MonoObstacleDetector det(testing::fallback_runtime(), {pin.K, D});
+  MonoObstacleDetector det(testkit::fallback_runtime(), {pin.K, D});
   const MonoResult r =
       det.detect(prev, cur, to_isometry(pair.prev_pose), to_isometry(pair.cur_pose));
   EXPECT_EQ(cv::norm(cur, cur_copy, cv::NORM_INF), 0.0) << "the detector changed its input";
@@ -144,7 +144,7 @@ SceneResult run_one_obstacle(const synth::Obstacle& o) {
   cur.translation() = Eigen::Vector3d(0.4, 0, 0.1);
   const auto a = synth::render_view(scene, cam, prev), b = synth::render_view(scene, cam, cur);
   const auto truth = synth::obstacle_truth(scene, b);
-  MonoObstacleDetector det(testing::fallback_runtime(), pinhole(cam));
+  MonoObstacleDetector det(testkit::fallback_runtime(), pinhole(cam));
   SceneResult s;
   s.result = det.detect(a.image, b.image, prev, cur);
   double best_iou = 0;
@@ -237,8 +237,8 @@ TEST(MonoScheduler, ConcurrentEqualsSequential) {
   const auto pair = synth::render_mono_pair(synth::random_scene(3), cam, 3);
   MonoParams pc, ps;
   ps.concurrent = false;
-  MonoObstacleDetector dc(testing::fallback_runtime(), pinhole(cam), pc);
-  MonoObstacleDetector ds(testing::fallback_runtime(), pinhole(cam), ps);
+  MonoObstacleDetector dc(testkit::fallback_runtime(), pinhole(cam), pc);
+  MonoObstacleDetector ds(testkit::fallback_runtime(), pinhole(cam), ps);
   const auto a = to_isometry(pair.prev_pose), b = to_isometry(pair.cur_pose);
   const MonoResult rc = dc.detect(pair.prev.image, pair.cur.image, a, b);
   const MonoResult rs = ds.detect(pair.prev.image, pair.cur.image, a, b);

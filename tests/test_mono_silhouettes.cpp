@@ -33,7 +33,7 @@ Seen run(const synth::Obstacle& o, const MonoParams& p = {}) {
   const auto a = synth::render_view(scene, cam, prev, ro);
   ro.noise_seed = 2;
   const auto b = synth::render_view(scene, cam, cur, ro);
-  MonoObstacleDetector det(testing::fallback_runtime(),
+  MonoObstacleDetector det(testkit::fallback_runtime(),
                            {cv::Matx33d(cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1), cv::Mat()},
                            p);
   Seen s;

@@ -15,8 +15,8 @@
 namespace uav {
 namespace {
 
-using testing::compare_features;
-using testing::fallback_runtime;
+using testkit::compare_features;
+using testkit::fallback_runtime;
 
 // r_i by definition, O(n^2), then the same ordering rule as anms().
 std::vector<int> anms_brute_force(const std::vector<cv::Point2f>& pts, const std::vector<float>& f,
@@ -107,7 +107,7 @@ TEST(MopsFallback, AnmsRejectsBadInput) {
 }
 
 TEST(MopsFallback, DescriptorsAreBiasGainNormalised) {
-  const cv::Mat img = testing::scene_image({320, 240}, 2);
+  const cv::Mat img = testkit::scene_image({320, 240}, 2);
   const Features f = detect_mops(fallback_runtime(), img);
   ASSERT_GT(f.keypoints.size(), 100u);
   ASSERT_EQ(f.descriptors.rows, int(f.keypoints.size()));
@@ -121,7 +121,7 @@ TEST(MopsFallback, DescriptorsAreBiasGainNormalised) {
 }
 
 TEST(MopsFallback, LevelsSizesAndCounts) {
-  const cv::Mat img = testing::scene_image({640, 480}, 6);
+  const cv::Mat img = testkit::scene_image({640, 480}, 6);
   MopsParams p;
   p.keep_per_level = 120;
   const Features f = detect_mops(fallback_runtime(), img, p);
@@ -200,7 +200,7 @@ TEST(MopsFallback, SubPixelPositionsFollowASubPixelShift) {
 TEST(MopsFallback, Rotation90GivesRotatedFeatures) {
   // H - 1 divisible by 2^(levels - 1): the even-pixel subsampling commutes with the rotation,
   // so the pyramid of the rotated image is the rotated pyramid (up to float summation order).
-  const cv::Mat img = testing::scene_image({400, 321}, 11);
+  const cv::Mat img = testkit::scene_image({400, 321}, 11);
   cv::Mat rot;
   cv::rotate(img, rot, cv::ROTATE_90_CLOCKWISE);  // (x, y) -> (H - 1 - y, x)
   const Features a = detect_mops(fallback_runtime(), img);
@@ -279,11 +279,11 @@ void expect_backends_agree(const cv::Mat& img) {
 }
 
 TEST(MopsOpenCL, MatchesFallback) {
-  expect_backends_agree(testing::scene_image({320, 240}, 13));
+  expect_backends_agree(testkit::scene_image({320, 240}, 13));
 }
 
 TEST(MopsOpenCL, MatchesFallbackOnPaddedRoi) {
-  const cv::Mat big = testing::scene_image({300, 220}, 19);
+  const cv::Mat big = testkit::scene_image({300, 220}, 19);
   expect_backends_agree(big(cv::Rect(5, 3, 283, 211)));
 }
 

@@ -10,9 +10,9 @@
 namespace uav {
 namespace {
 
-using testing::fallback_runtime;
-using testing::parity_sizes;
-using testing::random_image;
+using testkit::fallback_runtime;
+using testkit::parity_sizes;
+using testkit::random_image;
 
 const int kSizes[] = {1, 2, 3, 4, 5, 8, 15};
 const MorphOp kOps[] = {MorphOp::Erode, MorphOp::Dilate, MorphOp::Open, MorphOp::Close};
@@ -29,7 +29,7 @@ std::string name(MorphOp op, int k) {
 }
 
 // Grey noise and a sparse binary mask (the stereo pipeline's case).
-std::vector<cv::Mat> inputs(const testing::GridSize& s, unsigned seed) {
+std::vector<cv::Mat> inputs(const testkit::GridSize& s, unsigned seed) {
   cv::Mat grey = random_image(s, CV_8UC1, seed);
   cv::Mat mask = random_image(s, CV_8UC1, seed + 1);
   cv::Mat binary = mask > 170;
@@ -44,7 +44,7 @@ TEST(MorphologyOpenCL, ParityExact) {
         for (int k : kSizes) {
           SCOPED_TRACE(s.name() + " " + name(op, k));
           EXPECT_EQ(
-              testing::exact_mismatch(run(*cl, src, op, k), run(fallback_runtime(), src, op, k)),
+              testkit::exact_mismatch(run(*cl, src, op, k), run(fallback_runtime(), src, op, k)),
               "");
         }
   EXPECT_EQ(cl->stats().fallback_ops, 0u);
@@ -84,7 +84,7 @@ TEST(MorphologyFallback, HandComputedDeltaHoleAndBorders) {
   EXPECT_EQ(c.at<uchar>(1, 1), 255);
   // k = 1 is the identity.
   cv::Mat g = random_image({13, 7, false}, CV_8UC1, 9);
-  for (MorphOp op : kOps) EXPECT_EQ(testing::exact_mismatch(run(rt, g, op, 1), g), "");
+  for (MorphOp op : kOps) EXPECT_EQ(testkit::exact_mismatch(run(rt, g, op, 1), g), "");
 }
 
 // OpenCV with the same rectangle, default anchor and border; the ROI is cloned so that OpenCV
@@ -103,7 +103,7 @@ void expect_matches_opencv(Runtime& rt) {
       for (MorphOp op : kOps)
         for (int k : kSizes) {
           SCOPED_TRACE(s.name() + " " + name(op, k));
-          EXPECT_EQ(testing::exact_mismatch(run(rt, src, op, k), opencv_morphology(src, op, k)),
+          EXPECT_EQ(testkit::exact_mismatch(run(rt, src, op, k), opencv_morphology(src, op, k)),
                     "");
         }
 }
@@ -127,7 +127,7 @@ TEST(MorphologyFallback, RoiIsIsolated) {
       cv::erode(src, ref, kernel, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT | cv::BORDER_ISOLATED);
     else
       cv::dilate(src, ref, kernel, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT | cv::BORDER_ISOLATED);
-    EXPECT_EQ(testing::exact_mismatch(run(fallback_runtime(), src, op, 5), ref), "") << name(op, 5);
+    EXPECT_EQ(testkit::exact_mismatch(run(fallback_runtime(), src, op, 5), ref), "") << name(op, 5);
   }
 }
 

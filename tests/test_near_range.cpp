@@ -36,7 +36,7 @@ synth::SynthStereo box_at(double z) {
 }
 
 TEST(NearRange, DisparityRangeFollowsTheRig) {
-  StereoObstacleDetector det(testing::fallback_runtime(), synth::rectified_calibration(wide_rig()),
+  StereoObstacleDetector det(testkit::fallback_runtime(), synth::rectified_calibration(wide_rig()),
                              StereoParams{});
   const DisparityRange r = det.disparity_range();
   // fx B = 83.1 px m: 167 disparities reach 0.5 m, rounded up to 176.
@@ -44,7 +44,7 @@ TEST(NearRange, DisparityRangeFollowsTheRig) {
   EXPECT_LE(r.min_range_m, 0.5);
   StereoParams fixed;
   fixed.num_disparities = 64;
-  EXPECT_NEAR(StereoObstacleDetector(testing::fallback_runtime(),
+  EXPECT_NEAR(StereoObstacleDetector(testkit::fallback_runtime(),
                                      synth::rectified_calibration(wide_rig()), fixed)
                   .disparity_range()
                   .min_range_m,
@@ -53,14 +53,14 @@ TEST(NearRange, DisparityRangeFollowsTheRig) {
 
 TEST(NearRange, ObstacleAtOneMetreIsFoundWithDefaults) {
   const synth::SynthStereo st = box_at(1.0);
-  StereoObstacleDetector det(testing::fallback_runtime(), synth::rectified_calibration(wide_rig()),
+  StereoObstacleDetector det(testkit::fallback_runtime(), synth::rectified_calibration(wide_rig()),
                              StereoParams{});
   const StereoResult r = det.detect(st.left.image, st.right.image);
   ASSERT_FALSE(r.bands.empty());
   const BandResult& near = r.bands.front();  // 2 m
-  const auto truth = testing::band_truth(st.left, near.max_distance_m, near.min_area_px);
+  const auto truth = testkit::band_truth(st.left, near.max_distance_m, near.min_area_px);
   ASSERT_EQ(truth.size(), 1u);
-  const testing::BandScore s = testing::score_band(near, truth);
+  const testkit::BandScore s = testkit::score_band(near, truth);
   EXPECT_EQ(s.found, 1) << s.describe();
   ASSERT_FALSE(near.obstacles.empty());
   // Its distance is measured, not clipped at the range's end (1.3 m for 64 disparities).

@@ -19,7 +19,7 @@ Eigen::Vector2d project(const Eigen::Isometry3d& pose, const cv::Vec3d& w) {
 
 class PlannerNextWaypoint : public ::testing::Test {
  protected:
-  Eigen::Isometry3d pose_ = testing::look_pose({0, 0, 1.5}, 0.0);  // looking along +x
+  Eigen::Isometry3d pose_ = testkit::look_pose({0, 0, 1.5}, 0.0);  // looking along +x
   std::vector<cv::Vec3d> path_{{0, 0, 1.5}, {10, 0, 1.5}};
 };
 
@@ -67,14 +67,14 @@ TEST_F(PlannerNextWaypoint, CarrotFollowsThePathFromTheNearestPoint) {
   const std::vector<cv::Vec3d> bent{{-5, 0, 1.5}, {1, 0, 1.5}, {1, 6, 1.5}};
   NextWaypointParams p;
   p.lookahead_m = 2.0;
-  const Eigen::Isometry3d pose = testing::look_at({0, 0.1, 1.5}, {1, 1, 1.5});
+  const Eigen::Isometry3d pose = testkit::look_at({0, 0.1, 1.5}, {1, 1, 1.5});
   const NextWaypoint w = next_waypoint(bent, pose, kK, {{{0, 0, 320, 240}, {160, 120}, 4.5}}, p);
   EXPECT_NEAR(cv::norm(w.carrot_world - cv::Vec3d(1, 1, 1.5)), 0, 1e-9);
   EXPECT_EQ(w.status, WaypointStatus::InFreeRegion);
 }
 
 TEST_F(PlannerNextWaypoint, BehindTheCameraOrNothingFree) {
-  const Eigen::Isometry3d back = testing::look_pose({0, 0, 1.5}, 3.14159265358979);
+  const Eigen::Isometry3d back = testkit::look_pose({0, 0, 1.5}, 3.14159265358979);
   EXPECT_EQ(next_waypoint(path_, back, kK, {{{0, 0, 320, 240}, {160, 120}, 4.5}}).status,
             WaypointStatus::OutOfView);
   const NextWaypoint none = next_waypoint(path_, pose_, kK, {});

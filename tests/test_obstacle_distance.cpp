@@ -12,8 +12,8 @@
 namespace uav {
 namespace {
 
-using testing::Pinhole;
-using testing::SyntheticScene;
+using testkit::Pinhole;
+using testkit::SyntheticScene;
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr std::uint16_t kClear = 1001;  // default max 10 m + 1 cm

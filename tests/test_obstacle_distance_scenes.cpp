@@ -40,13 +40,13 @@ bool agrees(std::uint16_t got, std::uint16_t truth, std::uint16_t max_cm) {
 }
 
 TEST(ObstacleDistanceScenes, PipelineFanAgreesWithTheTrueNearestObstacle) {
-  Runtime& rt = testing::fallback_runtime();
-  const synth::SynthCamera cam = testing::scene_camera();
+  Runtime& rt = testkit::fallback_runtime();
+  const synth::SynthCamera cam = testkit::scene_camera();
   StereoParams sp;
   StereoObstacleDetector det(rt, synth::rectified_calibration(cam), sp);
   int in_view = 0, agree = 0, obstacle_sectors = 0;
   std::ostringstream misses;
-  testing::for_each_scene(6, false, 300, [&](unsigned seed, const synth::SynthStereo& st) {
+  testkit::for_each_scene(6, false, 300, [&](unsigned seed, const synth::SynthStereo& st) {
     const StereoResult r = det.detect(st.left.image, st.right.image);
     // Default parameters, built in place (copying one trips GCC 12's -Wmaybe-uninitialized
     // on std::optional<GroundPlane> in the -O1 sanitizer build).

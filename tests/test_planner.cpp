@@ -15,7 +15,7 @@
 namespace uav {
 namespace {
 
-using testing::Course;
+using testkit::Course;
 
 /// Brute force: distance (cells) from each centre to the union of obstacle squares.
 cv::Mat brute_clearance(const cv::Mat& mask) {
@@ -78,7 +78,7 @@ TEST(PlannerClearance, PlannerFieldIsTheExactDistanceToOccupiedCells) {
   course.boxes.push_back({{-4, -1}, {-3.6, 4}, 0, 2.0});
   GlobalMap map;
   double stamp = 0;
-  testing::survey(map, course, {0, 1}, 7, 10, stamp);
+  testkit::survey(map, course, {0, 1}, 7, 10, stamp);
   PathPlanner planner;
   planner.plan(map, {0, -4, 1.5}, {0, 6, 1.5});
   const cv::Mat ref = brute_clearance(map.occupied_mask());
@@ -92,7 +92,7 @@ TEST(PlannerClearance, PlannerFieldIsTheExactDistanceToOccupiedCells) {
 GlobalMap open_field() {
   GlobalMap map;
   double stamp = 0;
-  testing::survey(map, Course{}, {0, 0}, 4, 12, stamp);
+  testkit::survey(map, Course{}, {0, 0}, 4, 12, stamp);
   return map;
 }
 
@@ -129,10 +129,10 @@ TEST(PlannerBasics, UnknownSpaceIsPassableAtAHigherCost) {
   // Known start and goal, unknown between: no path when unknown is not passable.
   GlobalMap two;
   double stamp = 0;
-  testing::RenderCamera near;
+  testkit::RenderCamera near;
   near.max_range_m = 3;
-  testing::survey(two, Course{}, {-8, 0}, 1.5, 8, stamp, near);
-  testing::survey(two, Course{}, {8, 0}, 1.5, 8, stamp, near);
+  testkit::survey(two, Course{}, {-8, 0}, 1.5, 8, stamp, near);
+  testkit::survey(two, Course{}, {8, 0}, 1.5, 8, stamp, near);
   two.recenter({0, 0, 0});
   const PlanResult u = plan_path(two, {-8, 0, 1.5}, {8, 0, 1.5}, p);
   EXPECT_FALSE(u.found);
@@ -149,7 +149,7 @@ class PlannerReasons : public ::testing::Test {
     course_.boxes.push_back({{6, -2}, {6.3, 2}, 0, 2.5});
     course_.boxes.push_back({{9.7, -2}, {10, 2}, 0, 2.5});
     double stamp = 0;
-    testing::survey(map_, course_, {4, 0}, 8, 16, stamp);
+    testkit::survey(map_, course_, {4, 0}, 8, 16, stamp);
   }
   PlanResult plan(cv::Vec3d s, cv::Vec3d g) { return plan_path(map_, s, g); }
   Course course_;

@@ -11,9 +11,9 @@
 namespace uav {
 namespace {
 
-using testing::Box;
-using testing::Course;
-using testing::Cylinder;
+using testkit::Box;
+using testkit::Course;
+using testkit::Cylinder;
 
 constexpr double kNeed = 0.5;  // default radius 0.3 + margin 0.2
 
@@ -43,11 +43,11 @@ TEST(PlannerCourse, AroundASinglePillar) {
   course.cylinders.push_back({{0, 0}, 0.5, 2.5});
   GlobalMap map;
   double stamp = 0;
-  testing::survey(map, course, {0, 0}, 7, 12, stamp);
+  testkit::survey(map, course, {0, 0}, 7, 12, stamp);
   const cv::Vec3d s(-7, 0.2, 1.5), g(7, -0.1, 1.5);
   const PlanResult r = plan_path(map, s, g);
   check_path(r, course, s, g,
-             testing::shortest_path_around_cylinders(course, {s[0], s[1]}, {g[0], g[1]}, kNeed));
+             testkit::shortest_path_around_cylinders(course, {s[0], s[1]}, {g[0], g[1]}, kNeed));
   EXPECT_GE(r.waypoints.size(), 3u);
 }
 
@@ -57,12 +57,12 @@ TEST(PlannerCourse, ThroughAGapInAWall) {
   course.boxes = {upper, lower};
   GlobalMap map;
   double stamp = 0;
-  testing::survey(map, course, {0, 0}, 4, 12, stamp);
-  testing::survey(map, course, {0, 0}, 9, 16, stamp);
+  testkit::survey(map, course, {0, 0}, 4, 12, stamp);
+  testkit::survey(map, course, {0, 0}, 9, 16, stamp);
   const cv::Vec3d s(-5, 3, 1.5), g(5, 3, 1.5);
   const PlanResult r = plan_path(map, s, g);
   check_path(r, course, s, g,
-             testing::shortest_path_around_convex(testing::inflated_box(upper, kNeed), {s[0], s[1]},
+             testkit::shortest_path_around_convex(testkit::inflated_box(upper, kNeed), {s[0], s[1]},
                                                   {g[0], g[1]}));
 }
 
@@ -72,14 +72,14 @@ TEST(PlannerCourse, AroundAWallWhoseGapIsTooNarrow) {
   course.boxes = {upper, lower};
   GlobalMap map;
   double stamp = 0;
-  testing::survey(map, course, {0, 0}, 4, 12, stamp);
-  testing::survey(map, course, {0, 0}, 9, 16, stamp);
+  testkit::survey(map, course, {0, 0}, 4, 12, stamp);
+  testkit::survey(map, course, {0, 0}, 9, 16, stamp);
   const cv::Vec3d s(-4, 2, 1.5), g(4, 2, 1.5);
-  std::vector<cv::Point2d> both = testing::inflated_box(upper, kNeed);
-  for (const cv::Point2d& p : testing::inflated_box(lower, kNeed)) both.push_back(p);
+  std::vector<cv::Point2d> both = testkit::inflated_box(upper, kNeed);
+  for (const cv::Point2d& p : testkit::inflated_box(lower, kNeed)) both.push_back(p);
   const PlanResult r = plan_path(map, s, g);
   check_path(r, course, s, g,
-             testing::shortest_path_around_convex(both, {s[0], s[1]}, {g[0], g[1]}));
+             testkit::shortest_path_around_convex(both, {s[0], s[1]}, {g[0], g[1]}));
 }
 
 TEST(PlannerCourse, SlalomThroughPillars) {
@@ -97,11 +97,11 @@ TEST(PlannerCourse, SlalomThroughPillars) {
     }
     GlobalMap map;
     double stamp = 0;
-    testing::survey(map, course, {0, 0}, 4, 12, stamp);
-    testing::survey(map, course, {0, 0}, 9, 16, stamp);
+    testkit::survey(map, course, {0, 0}, 4, 12, stamp);
+    testkit::survey(map, course, {0, 0}, 9, 16, stamp);
     const cv::Vec3d s(-9, rng.uniform(-1.0, 1.0), 1.5), g(9, rng.uniform(-1.0, 1.0), 1.5);
     const double ref =
-        testing::shortest_path_around_cylinders(course, {s[0], s[1]}, {g[0], g[1]}, kNeed);
+        testkit::shortest_path_around_cylinders(course, {s[0], s[1]}, {g[0], g[1]}, kNeed);
     check_path(plan_path(map, s, g), course, s, g, ref);
   }
 }
@@ -111,7 +111,7 @@ TEST(PlannerCourse, RiskWeightBuysClearanceWhereItIsCheap) {
   course.cylinders.push_back({{0, 0}, 0.5, 2.5});
   GlobalMap map;
   double stamp = 0;
-  testing::survey(map, course, {0, 0}, 7, 12, stamp);
+  testkit::survey(map, course, {0, 0}, 7, 12, stamp);
   const cv::Vec3d s(-6, 0.3, 1.5), g(6, 0.3, 1.5);
   PlannerParams tight;
   tight.risk_weight = 0;
@@ -140,8 +140,8 @@ TEST(PlannerCourse, ForwardFlightReplansEveryFrameAndArrives) {
   std::vector<cv::Vec3d> track{pos};
   int frames = 0;
   for (; frames < 120 && std::hypot(pos[0] - goal[0], pos[1] - goal[1]) > 0.3; ++frames) {
-    const Eigen::Isometry3d pose = testing::look_pose(pos, yaw, 0.1);
-    map.integrate(testing::render_points(course, pose), pose, frames * 0.1);
+    const Eigen::Isometry3d pose = testkit::look_pose(pos, yaw, 0.1);
+    map.integrate(testkit::render_points(course, pose), pose, frames * 0.1);
     const PlanResult r = planner.plan(map, pos, goal);
     ASSERT_TRUE(r.found) << "frame " << frames << ": " << r.reason;
     const cv::Vec3d next = r.waypoints[1];
@@ -157,7 +157,7 @@ TEST(PlannerCourse, ForwardFlightReplansEveryFrameAndArrives) {
   double flown = 0;
   for (std::size_t k = 1; k < track.size(); ++k) flown += cv::norm(track[k] - track[k - 1]);
   const double ref =
-      testing::shortest_path_around_cylinders(course, {0, 0}, {goal[0], goal[1]}, kNeed);
+      testkit::shortest_path_around_cylinders(course, {0, 0}, {goal[0], goal[1]}, kNeed);
   std::printf("[ flight ] %d frames, flown %.2f m, shortest %.2f m, clearance %.3f m\n", frames,
               flown, ref, d);
   EXPECT_LE(flown, 1.25 * ref);

@@ -14,15 +14,15 @@
 namespace uav {
 namespace {
 
-using testing::expect_error;
-using testing::write_text_file;
+using testkit::expect_error;
+using testkit::write_text_file;
 
 double angle_between(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
   return a.angularDistance(b);
 }
 
 TEST(PosesTum, ReadsCommentsBlankLinesAndNormalises) {
-  const std::string dir = testing::scratch_dir("tum_good");
+  const std::string dir = testkit::scratch_dir("tum_good");
   std::vector<std::string> warnings;
   const auto poses = read_tum_trajectory(write_text_file(dir, "t.txt",
                                                          "# timestamp tx ty tz qx qy qz qw\n"
@@ -44,7 +44,7 @@ TEST(PosesTum, ReadsCommentsBlankLinesAndNormalises) {
 }
 
 TEST(PosesTum, BadLinesNameFileAndLine) {
-  const std::string dir = testing::scratch_dir("tum_bad");
+  const std::string dir = testkit::scratch_dir("tum_bad");
   struct Case {
     std::string name, text;
     std::vector<std::string> parts;
@@ -69,7 +69,7 @@ TEST(PosesTum, BadLinesNameFileAndLine) {
 }
 
 TEST(PosesTum, WriteReadRoundTrip) {
-  const std::string dir = testing::scratch_dir("tum_write");
+  const std::string dir = testkit::scratch_dir("tum_write");
   std::vector<Pose> poses(3);
   for (int i = 0; i < 3; ++i) {
     poses[i].t = 1403715273.262143 + 0.05 * i;
@@ -178,7 +178,7 @@ TEST(PosesEuroc, TBSGivesTheDatasetCameraPoses) {
 }
 
 TEST(PosesEuroc, BadCsvLines) {
-  const std::string dir = testing::scratch_dir("euroc_bad");
+  const std::string dir = testkit::scratch_dir("euroc_bad");
   expect_error(
       [&] { read_euroc_groundtruth(write_text_file(dir, "a.csv", "#h\n1,0,0,0,1,0,0\n")); },
       ErrorCode::Io, {"a.csv:2", "8 columns"});

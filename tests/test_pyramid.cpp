@@ -13,9 +13,9 @@
 namespace uav {
 namespace {
 
-using testing::fallback_runtime;
-using testing::parity_sizes;
-using testing::random_image;
+using testkit::fallback_runtime;
+using testkit::parity_sizes;
+using testkit::random_image;
 
 SiftScaleSpaceParams sift(int intervals, double assumed, bool upsample, int octaves) {
   SiftScaleSpaceParams p;
@@ -28,8 +28,8 @@ SiftScaleSpaceParams sift(int intervals, double assumed, bool upsample, int octa
 
 // Exact first (cheap), the float tolerance only where that fails.
 std::string compare(const cv::Mat& a, const cv::Mat& b, double abs) {
-  if (testing::exact_mismatch(a, b).empty()) return "";
-  return testing::float_mismatch(a, b, 1e-5, abs);
+  if (testkit::exact_mismatch(a, b).empty()) return "";
+  return testkit::float_mismatch(a, b, 1e-5, abs);
 }
 
 std::string compare_space(const ScaleSpace& a, const ScaleSpace& b, double abs) {
@@ -110,7 +110,7 @@ TEST(PyramidOpenCL, MopsParity) {
         auto a = run(*cl, src, p), b = run(fallback_runtime(), src, p);
         ASSERT_EQ(a.size(), b.size());
         for (std::size_t l = 0; l < a.size(); ++l)
-          EXPECT_EQ(testing::float_mismatch(a[l], b[l], 1e-5, 1e-5), "") << "level " << l;
+          EXPECT_EQ(testkit::float_mismatch(a[l], b[l], 1e-5, 1e-5), "") << "level " << l;
       }
 }
 
@@ -130,7 +130,7 @@ TEST(PyramidFallback, SiftStructure) {
     ASSERT_EQ(s.dogs[o].size(), 5u);
     for (int i = 0; i < 5; ++i) {
       cv::Mat d = s.gaussians[o][i + 1] - s.gaussians[o][i];
-      EXPECT_EQ(testing::exact_mismatch(s.dogs[o][i], d), "");
+      EXPECT_EQ(testkit::exact_mismatch(s.dogs[o][i], d), "");
     }
     if (o > 0) {  // the next octave's base is G[s] of the previous one, every second pixel
       const cv::Mat& prev = s.gaussians[o - 1][3];
@@ -146,7 +146,7 @@ TEST(PyramidFallback, SiftStructure) {
   ScaleSpace c = run(rt, cv::Mat(40, 50, CV_8UC1, cv::Scalar(51)), SiftScaleSpaceParams{});
   for (const auto& oct : c.gaussians)
     for (const auto& g : oct)
-      EXPECT_EQ(testing::float_mismatch(g, cv::Mat(g.size(), CV_32FC1, cv::Scalar(0.2)), 1e-6, 0),
+      EXPECT_EQ(testkit::float_mismatch(g, cv::Mat(g.size(), CV_32FC1, cv::Scalar(0.2)), 1e-6, 0),
                 "");
   for (const auto& oct : c.dogs)
     for (const auto& d : oct) EXPECT_LE(cv::norm(d, cv::NORM_INF), 1e-6);
@@ -200,7 +200,7 @@ void expect_sift_matches_opencv(Runtime& rt) {
   for (const auto& p : {sift(3, 0.5, true, 0), sift(2, 0.0, false, 0)})
     for (cv::Size size : {cv::Size(64, 48), cv::Size(97, 61)}) {
       SCOPED_TRACE(std::to_string(size.width) + (p.upsample ? " upsampled" : ""));
-      cv::Mat src = testing::scene_image(size, 9);
+      cv::Mat src = testkit::scene_image(size, 9);
       EXPECT_EQ(compare_space(run(rt, src, p), opencv_chain(src, p), 1e-5), "");
     }
 }
@@ -258,13 +258,13 @@ TEST(PyramidOpenCL, DogOfBlobPeaksAtItsScale) {
 
 void expect_mops_is_blur_then_subsample(Runtime& rt) {
   for (cv::Size size : {cv::Size(640, 480), cv::Size(75, 41)}) {
-    cv::Mat src = testing::scene_image(size, 4);
+    cv::Mat src = testkit::scene_image(size, 4);
     const MopsPyramidParams p{1.0, 4, 8};
     auto levels = run(rt, src, p);
     cv::Mat f;
     src.convertTo(f, CV_32F, 1.0 / 255);
     ASSERT_GE(levels.size(), 3u);
-    EXPECT_EQ(testing::float_mismatch(levels[0], f, 1e-6, 0), "");
+    EXPECT_EQ(testkit::float_mismatch(levels[0], f, 1e-6, 0), "");
     for (std::size_t l = 1; l < levels.size(); ++l) {
       SCOPED_TRACE(std::to_string(size.width) + " level " + std::to_string(l));
       ASSERT_EQ(levels[l].size(),
@@ -274,8 +274,8 @@ void expect_mops_is_blur_then_subsample(Runtime& rt) {
       const int k = gaussian_ksize(p.sigma_p);
       cv::GaussianBlur(levels[l - 1], ref, cv::Size(k, k), p.sigma_p, p.sigma_p,
                        cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
-      EXPECT_EQ(testing::exact_mismatch(levels[l], decimated(ours)), "");
-      EXPECT_EQ(testing::float_mismatch(levels[l], decimated(ref), 1e-5, 1e-5), "");
+      EXPECT_EQ(testkit::exact_mismatch(levels[l], decimated(ours)), "");
+      EXPECT_EQ(testkit::float_mismatch(levels[l], decimated(ref), 1e-5, 1e-5), "");
     }
   }
 }
@@ -289,7 +289,7 @@ TEST(PyramidFallback, MopsIsBlurThenSubsample) {
   EXPECT_EQ(run(rt, c, MopsPyramidParams{}).size(), 4u);
   auto few = run(rt, c, MopsPyramidParams{1.0, 8, 100});
   ASSERT_EQ(few.size(), 3u);
-  EXPECT_EQ(testing::float_mismatch(few[2], cv::Mat(120, 160, CV_32FC1, cv::Scalar(0.3)), 1e-6, 0),
+  EXPECT_EQ(testkit::float_mismatch(few[2], cv::Mat(120, 160, CV_32FC1, cv::Scalar(0.3)), 1e-6, 0),
             "");
   EXPECT_EQ(run(rt, cv::Mat(10, 10, CV_8UC1, cv::Scalar(0)), MopsPyramidParams{}).size(), 1u);
 }

@@ -240,7 +240,7 @@ TEST(RectificationEuroc, KalibrCamchainMatchesTheSensorYamlPair) {
       read_stereo_calibration(mav + "/cam0/sensor.yaml", mav + "/cam1/sensor.yaml");
   const cv::Matx44d T =
       sensor_T_BS(mav + "/cam1/sensor.yaml").inv() * sensor_T_BS(mav + "/cam0/sensor.yaml");
-  const std::string path = testing::scratch_dir("kalibr") + "/camchain.yaml";
+  const std::string path = testkit::scratch_dir("kalibr") + "/camchain.yaml";
   write_camchain(path, {asl.left, asl.right}, "radtan", T);
   const StereoCalibration kalibr = read_stereo_calibration(path);
   EXPECT_EQ(kalibr.left.image_size, asl.left.image_size);
@@ -307,7 +307,7 @@ TEST(Rectification, EquidistantRigAlignsRowsAndKeepsDepth) {
   c.T = cv::Vec3d(-0.10, 0.001, -0.002);
   c.source = "fisheye rig";
   // Through the file formats: camchain with the equidistant model.
-  const std::string path = testing::scratch_dir("kalibr_equi") + "/camchain.yaml";
+  const std::string path = testkit::scratch_dir("kalibr_equi") + "/camchain.yaml";
   cv::Matx44d T = cv::Matx44d::eye();
   for (int y = 0; y < 3; ++y) {
     for (int x = 0; x < 3; ++x) T(y, x) = c.R(y, x);

@@ -13,10 +13,10 @@
 namespace uav {
 namespace {
 
-using testing::fallback_runtime;
-using testing::GridSize;
-using testing::parity_sizes;
-using testing::random_image;
+using testkit::fallback_runtime;
+using testkit::GridSize;
+using testkit::parity_sizes;
+using testkit::random_image;
 
 struct Maps {
   cv::Mat x, y;
@@ -73,7 +73,7 @@ TEST(RemapOpenCL, ParityExact) {
     for (const Maps& m :
          {rectification_maps(src.size()), random_maps(src.size(), src.size(), seed, true),
           random_maps(cv::Size(37, 11), src.size(), seed + 50, true)})
-      EXPECT_EQ(testing::exact_mismatch(run(*cl, src, m), run(fallback_runtime(), src, m)), "");
+      EXPECT_EQ(testkit::exact_mismatch(run(*cl, src, m), run(fallback_runtime(), src, m)), "");
   }
   EXPECT_GT(cl->stats().opencl_ops, 0u);
   EXPECT_EQ(cl->stats().fallback_ops, 0u);
@@ -90,7 +90,7 @@ TEST(RemapFallback, HandComputedCases) {
       id.x.at<float>(y, x) = float(x);
       id.y.at<float>(y, x) = float(y);
     }
-  EXPECT_EQ(testing::exact_mismatch(run(rt, src, id), src), "");  // identity
+  EXPECT_EQ(testkit::exact_mismatch(run(rt, src, id), src), "");  // identity
   // One output pixel per case: (map x, map y) -> expected value.
   struct One {
     float x, y;
@@ -124,7 +124,7 @@ void expect_matches_opencv(Runtime& rt) {
       cv::Mat ref;
       cv::remap(src, ref, m.x, m.y, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
       const cv::Mat ours = run(rt, src, m);
-      EXPECT_LE(testing::max_abs_diff(ours, ref), 1.0);
+      EXPECT_LE(testkit::max_abs_diff(ours, ref), 1.0);
       cv::Mat diff = ours != ref;
       EXPECT_LE(cv::countNonZero(diff), int(src.total() / 1000)) << "pixels off by one";
     }

@@ -117,27 +117,27 @@ TEST(RuntimeOpenCL, GpuProfileGivesTheFallbacksResults) {
   o.strict = true;
   o.opencl_profile = "gpu";
   Runtime gpu(o);
-  Runtime& fb = testing::fallback_runtime();
-  const testing::GridSize size{131, 67, true};
-  const cv::Mat left = testing::random_image(size, CV_8UC1, 7);
+  Runtime& fb = testkit::fallback_runtime();
+  const testkit::GridSize size{131, 67, true};
+  const cv::Mat left = testkit::random_image(size, CV_8UC1, 7);
   cv::Mat right = left.clone();
   left(cv::Rect(5, 0, size.width - 5, size.height))
       .copyTo(right(cv::Rect(0, 0, size.width - 5, size.height)));  // 5 px disparity
   cv::Mat a, b;
   box_filter(gpu, left, a, BoxFilterParams{7});
   box_filter(fb, left, b, BoxFilterParams{7});
-  EXPECT_EQ(testing::exact_mismatch(a, b), "");
+  EXPECT_EQ(testkit::exact_mismatch(a, b), "");
   SadParams sp;
   sp.num_disparities = 24;
   sp.block_size = 7;
   sad_disparity(gpu, left, right, a, sp);
   sad_disparity(fb, left, right, b, sp);
-  EXPECT_EQ(testing::exact_mismatch(a, b), "");
+  EXPECT_EQ(testkit::exact_mismatch(a, b), "");
   EXPECT_GT(cv::countNonZero(b == 5 * 16), 100);  // the shift was found: a real comparison
   cv::Mat za, zb;
   disparity_to_depth(gpu, b, za, DepthParams{700.0f, 0.12f, 0});
   disparity_to_depth(fb, b, zb, DepthParams{700.0f, 0.12f, 0});
-  EXPECT_EQ(testing::exact_mismatch(za, zb), "");
+  EXPECT_EQ(testkit::exact_mismatch(za, zb), "");
   EXPECT_EQ(gpu.stats().fallback_ops, 0u);
   EXPECT_EQ(gpu.stats().opencl_ops, 3u);
 }

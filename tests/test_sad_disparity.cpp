@@ -15,10 +15,10 @@
 namespace uav {
 namespace {
 
-using testing::fallback_runtime;
-using testing::GridSize;
-using testing::parity_sizes;
-using testing::stereo_pair;
+using testkit::fallback_runtime;
+using testkit::GridSize;
+using testkit::parity_sizes;
+using testkit::stereo_pair;
 
 cv::Mat run(Runtime& rt, const cv::Mat& l, const cv::Mat& r, const SadParams& p) {
   cv::Mat d;
@@ -74,7 +74,7 @@ TEST(SadDisparityOpenCL, ParityExact) {
       SCOPED_TRACE(s.name() + " " + describe(c.p));
       const int d0 = c.p.min_disparity;
       auto pair = stereo_pair(s, ++seed, {d0 + 3, d0 + c.p.num_disparities / 2, d0 + 1}, 4);
-      EXPECT_EQ(testing::exact_mismatch(run(*cl, pair.left, pair.right, c.p),
+      EXPECT_EQ(testkit::exact_mismatch(run(*cl, pair.left, pair.right, c.p),
                                         run(fallback_runtime(), pair.left, pair.right, c.p)),
                 "");
     }
@@ -93,7 +93,7 @@ struct EnvGuard {
 TEST(SadDisparityOpenCL, ColumnsLayoutParity) {
   UAV_OPENCL_RUNTIME_OR_SKIP(cl);
   EnvGuard layout("UAV_SAD_LAYOUT", "columns");
-  const auto columns = testing::fresh_runtime(Backend::OpenCL);  // reads UAV_SAD_LAYOUT
+  const auto columns = testkit::fresh_runtime(Backend::OpenCL);  // reads UAV_SAD_LAYOUT
   unsigned seed = 40;
   for (const GridSize& s : {GridSize{64, 48, true}, GridSize{333, 97, false}})
     for (int i : {2, 3}) {  // 16- and 32-bit costs, m < 0 and m > 0, D not a multiple of 16
@@ -101,7 +101,7 @@ TEST(SadDisparityOpenCL, ColumnsLayoutParity) {
       SCOPED_TRACE(s.name() + " " + describe(c.p));
       const int d0 = c.p.min_disparity;
       auto pair = stereo_pair(s, ++seed, {d0 + 2, d0 + c.p.num_disparities / 2, d0}, 4);
-      EXPECT_EQ(testing::exact_mismatch(run(*columns, pair.left, pair.right, c.p),
+      EXPECT_EQ(testkit::exact_mismatch(run(*columns, pair.left, pair.right, c.p),
                                         run(fallback_runtime(), pair.left, pair.right, c.p)),
                 "");
     }
@@ -113,8 +113,8 @@ TEST(SadDisparityOpenCL, ParityUnrelatedImages) {
   const GridSize s{203, 61, false};
   for (const auto& c : cases()) {
     SCOPED_TRACE(describe(c.p));
-    cv::Mat l = testing::random_image(s, CV_8UC1, 5), r = testing::random_image(s, CV_8UC1, 6);
-    EXPECT_EQ(testing::exact_mismatch(run(*cl, l, r, c.p), run(fallback_runtime(), l, r, c.p)), "");
+    cv::Mat l = testkit::random_image(s, CV_8UC1, 5), r = testkit::random_image(s, CV_8UC1, 6);
+    EXPECT_EQ(testkit::exact_mismatch(run(*cl, l, r, c.p), run(fallback_runtime(), l, r, c.p)), "");
   }
 }
 
@@ -228,7 +228,7 @@ TEST(SadDisparityFallback, LeftRightCheckInvalidatesOcclusions) {
 TEST(SadDisparityFallback, SubpixelFollowsFractionalShift) {
   // A smooth texture shifted by 2.5 px: the parabola vertex lies near 40 (x16).
   const int w = 200, h = 30;
-  cv::Mat big = testing::random_image({2 * w + 20, h, false}, CV_8UC1, 21);
+  cv::Mat big = testkit::random_image({2 * w + 20, h, false}, CV_8UC1, 21);
   cv::GaussianBlur(big, big, cv::Size(9, 9), 2.0);
   cv::Mat left, right;
   cv::resize(big(cv::Rect(0, 0, 2 * w, h)), left, cv::Size(w, h), 0, 0, cv::INTER_AREA);
@@ -289,7 +289,7 @@ TEST(SadDisparityFallback, ResultIndependentOfRowBands) {
   const cv::Mat whole = run(fallback_runtime(), pair.left, pair.right, p);
   const cv::Mat top =
       run(fallback_runtime(), pair.left.rowRange(0, 120), pair.right.rowRange(0, 120), p);
-  EXPECT_EQ(testing::exact_mismatch(top.rowRange(0, 115), whole.rowRange(0, 115)), "");
+  EXPECT_EQ(testkit::exact_mismatch(top.rowRange(0, 115), whole.rowRange(0, 115)), "");
 }
 
 TEST(SadDisparityFallback, ConcurrentCallsAgree) {
@@ -305,7 +305,7 @@ TEST(SadDisparityFallback, ConcurrentCallsAgree) {
       for (int i = 0; i < 5; ++i) got[t] = run(fallback_runtime(), pair.left, pair.right, p);
     });
   for (auto& t : threads) t.join();
-  for (const cv::Mat& g : got) EXPECT_EQ(testing::exact_mismatch(g, expected), "");
+  for (const cv::Mat& g : got) EXPECT_EQ(testkit::exact_mismatch(g, expected), "");
 }
 
 TEST(SadDisparityFallback, RejectsBadInput) {

@@ -15,10 +15,10 @@
 namespace uav {
 namespace {
 
-using testing::fallback_runtime;
-using testing::GridSize;
-using testing::parity_sizes;
-using testing::stereo_pair;
+using testkit::fallback_runtime;
+using testkit::GridSize;
+using testkit::parity_sizes;
+using testkit::stereo_pair;
 
 cv::Mat run(Runtime& rt, const cv::Mat& l, const cv::Mat& r, const SgmParams& p) {
   cv::Mat d;
@@ -87,7 +87,7 @@ TEST(SgmDisparityOpenCL, ParityExact) {
       SCOPED_TRACE(s.name() + " " + describe(c.p));
       const int d0 = c.p.min_disparity;
       auto pair = stereo_pair(s, ++seed, {d0 + 3, d0 + c.p.num_disparities / 2, d0 + 1}, 4);
-      EXPECT_EQ(testing::exact_mismatch(run(*cl, pair.left, pair.right, c.p),
+      EXPECT_EQ(testkit::exact_mismatch(run(*cl, pair.left, pair.right, c.p),
                                         run(fallback_runtime(), pair.left, pair.right, c.p)),
                 "");
     }
@@ -104,7 +104,7 @@ TEST(SgmDisparityOpenCL, ParityOnFlatImage) {
     p.paths = paths;
     p.num_disparities = 24;
     EXPECT_EQ(
-        testing::exact_mismatch(run(*cl, flat, flat, p), run(fallback_runtime(), flat, flat, p)),
+        testkit::exact_mismatch(run(*cl, flat, flat, p), run(fallback_runtime(), flat, flat, p)),
         "");
   }
 }
@@ -206,7 +206,7 @@ TEST(SgmDisparity, ResultDoesNotDependOnThreads) {
     util::ScopedThreadBudget budget(1);
     one = run(fallback_runtime(), pair.left, pair.right, p);
   }
-  EXPECT_EQ(testing::exact_mismatch(many, one), "");
+  EXPECT_EQ(testkit::exact_mismatch(many, one), "");
 }
 
 TEST(SgmDisparity, RejectsBadInput) {

@@ -14,8 +14,8 @@
 namespace uav {
 namespace {
 
-using testing::compare_features;
-using testing::fallback_runtime;
+using testkit::compare_features;
+using testkit::fallback_runtime;
 
 // Gaussian blobs of standard deviation sigma[i] centred at c[i] on a flat grey background.
 cv::Mat blobs(cv::Size size, const std::vector<cv::Point2f>& c, const std::vector<double>& sigma) {
@@ -57,7 +57,7 @@ TEST(SiftFallback, BlobGivesKeypointOfItsScale) {
 }
 
 TEST(SiftFallback, Rotation90GivesRotatedKeypointsAndDescriptors) {
-  const cv::Mat img = testing::scene_image({320, 241}, 5);
+  const cv::Mat img = testkit::scene_image({320, 241}, 5);
   cv::Mat rot;
   cv::rotate(img, rot, cv::ROTATE_90_CLOCKWISE);  // (x, y) -> (H - 1 - y, x)
   Runtime& rt = fallback_runtime();
@@ -92,7 +92,7 @@ TEST(SiftFallback, Rotation90GivesRotatedKeypointsAndDescriptors) {
 }
 
 TEST(SiftFallback, DeterministicSortedAndNormalised) {
-  const cv::Mat img = testing::scene_image({320, 240}, 9);
+  const cv::Mat img = testkit::scene_image({320, 240}, 9);
   const Features a = detect_sift(fallback_runtime(), img);
   const Features b = detect_sift(fallback_runtime(), img);
   ASSERT_GT(a.keypoints.size(), 100u);
@@ -100,7 +100,7 @@ TEST(SiftFallback, DeterministicSortedAndNormalised) {
   EXPECT_EQ(a.descriptors.rows, int(a.keypoints.size()));
   EXPECT_EQ(a.descriptors.cols, kSiftDescriptorSize);
   EXPECT_EQ(a.descriptors.type(), CV_32F);
-  EXPECT_EQ(testing::exact_mismatch(a.descriptors, b.descriptors), "");
+  EXPECT_EQ(testkit::exact_mismatch(a.descriptors, b.descriptors), "");
   for (std::size_t i = 0; i < a.keypoints.size(); ++i) {
     const Keypoint &u = a.keypoints[i], &v = b.keypoints[i];
     ASSERT_TRUE(u.x == v.x && u.y == v.y && u.size == v.size && u.angle == v.angle) << i;
@@ -121,7 +121,7 @@ TEST(SiftFallback, DeterministicSortedAndNormalised) {
 }
 
 TEST(SiftFallback, MaxFeaturesKeepsTheStrongest) {
-  const cv::Mat img = testing::scene_image({320, 240}, 3);
+  const cv::Mat img = testkit::scene_image({320, 240}, 3);
   const Features all = detect_sift(fallback_runtime(), img);
   SiftParams p;
   p.max_features = 50;
@@ -130,7 +130,7 @@ TEST(SiftFallback, MaxFeaturesKeepsTheStrongest) {
   ASSERT_GT(all.keypoints.size(), 50u);
   for (int i = 0; i < 50; ++i) {
     EXPECT_EQ(top.keypoints[i].response, all.keypoints[i].response);
-    EXPECT_EQ(testing::exact_mismatch(top.descriptors.row(i), all.descriptors.row(i)), "");
+    EXPECT_EQ(testkit::exact_mismatch(top.descriptors.row(i), all.descriptors.row(i)), "");
   }
 }
 
@@ -145,7 +145,7 @@ TEST(SiftFallback, BlankAndTinyImagesGiveNoFeatures) {
 
 TEST(SiftFallback, FindsOpenCVsKeypoints) {
   // Same method, independent code: most of cv::SIFT's strongest keypoints are ours too.
-  const cv::Mat img = testing::scene_image({400, 300}, 21);
+  const cv::Mat img = testkit::scene_image({400, 300}, 21);
   const Features ours = detect_sift(fallback_runtime(), img);
   std::vector<cv::KeyPoint> ref;
   cv::SIFT::create()->detect(img, ref);
@@ -155,7 +155,7 @@ TEST(SiftFallback, FindsOpenCVsKeypoints) {
     for (const Keypoint& k : ours.keypoints)
       if (std::hypot(k.x - r.pt.x, k.y - r.pt.y) < 0.1 * r.size + 0.5 &&
           std::fabs(k.size - r.size) < 0.1 * r.size &&
-          testing::angle_difference(k.angle, r.angle) < 10) {
+          testkit::angle_difference(k.angle, r.angle) < 10) {
         ++found;
         break;
       }
@@ -214,11 +214,11 @@ void expect_backends_agree(const cv::Mat& img) {
 }
 
 TEST(SiftOpenCL, MatchesFallback) {
-  expect_backends_agree(testing::scene_image({320, 240}, 13));
+  expect_backends_agree(testkit::scene_image({320, 240}, 13));
 }
 
 TEST(SiftOpenCL, MatchesFallbackOnPaddedRoi) {
-  const cv::Mat big = testing::scene_image({300, 220}, 17);
+  const cv::Mat big = testkit::scene_image({300, 220}, 17);
   expect_backends_agree(big(cv::Rect(7, 5, 271, 203)));
 }
 

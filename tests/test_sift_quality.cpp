@@ -68,8 +68,8 @@ Score score_opencv(const CvFeatures& a, const CvFeatures& b, const cv::Matx33d& 
 
 TEST(SiftQuality, OxfordAffineSetsAgainstOpenCV) {
   UAV_DATA_OR_SKIP(affine, "vgg_affine");
-  const std::string root = testing::data_dir();
-  Runtime& rt = testing::fallback_runtime();
+  const std::string root = testkit::data_dir();
+  Runtime& rt = testkit::fallback_runtime();
   const cv::Ptr<cv::SIFT> reference = cv::SIFT::create();
   std::printf(
       "| set | pair | ours correct / matches | ours precision | OpenCV correct / matches "

@@ -12,7 +12,7 @@
 namespace uav {
 namespace {
 
-using testing::BandScore;
+using testkit::BandScore;
 
 // Scores `scenes` random scenes (both bands together) for one matcher, with the 64-disparity
 // range these block-matching comparisons were made with (the rig's range, 112 here, widens
@@ -21,14 +21,14 @@ BandScore run_scenes(StereoMatcher m, int scenes, bool low_texture, unsigned see
   StereoParams p;
   p.matcher = m;
   p.num_disparities = 64;
-  StereoObstacleDetector det(testing::fallback_runtime(),
-                             synth::rectified_calibration(testing::scene_camera()), p);
+  StereoObstacleDetector det(testkit::fallback_runtime(),
+                             synth::rectified_calibration(testkit::scene_camera()), p);
   BandScore all;
-  testing::for_each_scene(scenes, low_texture, seed0, [&](unsigned, const synth::SynthStereo& st) {
+  testkit::for_each_scene(scenes, low_texture, seed0, [&](unsigned, const synth::SynthStereo& st) {
     const StereoResult r = det.detect(st.left.image, st.right.image);
     for (const auto& band : r.bands)
-      all.add(testing::score_band(
-          band, testing::band_truth(st.left, band.max_distance_m, band.min_area_px)));
+      all.add(testkit::score_band(
+          band, testkit::band_truth(st.left, band.max_distance_m, band.min_area_px)));
   });
   return all;
 }
@@ -77,8 +77,8 @@ TwoRuns low_texture_runs(const StereoParams& pa, const StereoParams& pb) {
   synth::SceneOptions so;
   so.low_texture_fraction = 1.0;
   TwoRuns r{synth::render_stereo(synth::random_scene(602, so), cam), {}, {}};
-  StereoObstacleDetector da(testing::fallback_runtime(), synth::rectified_calibration(cam), pa);
-  StereoObstacleDetector db(testing::fallback_runtime(), synth::rectified_calibration(cam), pb);
+  StereoObstacleDetector da(testkit::fallback_runtime(), synth::rectified_calibration(cam), pa);
+  StereoObstacleDetector db(testkit::fallback_runtime(), synth::rectified_calibration(cam), pb);
   r.a = da.detect(r.st.left.image, r.st.right.image);
   r.b = db.detect(r.st.left.image, r.st.right.image);
   return r;
@@ -101,7 +101,7 @@ TEST(StereoMatchersFallback, SiftGivesSparseRowConsistentDisparity) {
   const auto st = synth::render_stereo(synth::random_scene(11), cam);
   StereoParams p;
   p.matcher = StereoMatcher::Sift;
-  StereoObstacleDetector det(testing::fallback_runtime(), synth::rectified_calibration(cam), p);
+  StereoObstacleDetector det(testkit::fallback_runtime(), synth::rectified_calibration(cam), p);
   const StereoResult r = det.detect(st.left.image, st.right.image);
   ASSERT_GT(r.sift_points, 50);
   ASSERT_EQ(r.disparity16.type(), CV_16SC1);
@@ -123,7 +123,7 @@ TEST(StereoMatchersFallback, SgmMatcherIsTheDefaultAndRunsNoSift) {
   EXPECT_EQ(StereoParams{}.matcher, StereoMatcher::Sgm);
   const auto cam = synth::SynthCamera::make({320, 240}, 225, 0.12);
   const auto st = synth::render_stereo(synth::random_scene(3), cam);
-  StereoObstacleDetector det(testing::fallback_runtime(), synth::rectified_calibration(cam), {});
+  StereoObstacleDetector det(testkit::fallback_runtime(), synth::rectified_calibration(cam), {});
   const StereoResult r = det.detect(st.left.image, st.right.image);
   EXPECT_EQ(r.sift_points, 0);
   EXPECT_EQ(r.timing.sift, 0.0);

@@ -15,7 +15,7 @@
 namespace uav {
 namespace {
 
-using testing::BandScore;
+using testkit::BandScore;
 
 struct SceneRun {
   BandScore near, far;
@@ -26,24 +26,24 @@ struct SceneRun {
 // the true disparity (the ceiling a matcher can reach with this extraction).
 SceneRun run_scenes(Runtime& rt, int scenes, bool low_texture, unsigned seed0) {
   StereoParams p;
-  StereoObstacleDetector det(rt, synth::rectified_calibration(testing::scene_camera()), p);
+  StereoObstacleDetector det(rt, synth::rectified_calibration(testkit::scene_camera()), p);
   SceneRun run;
-  testing::for_each_scene(scenes, low_texture, seed0, [&](unsigned, const synth::SynthStereo& st) {
+  testkit::for_each_scene(scenes, low_texture, seed0, [&](unsigned, const synth::SynthStereo& st) {
     StereoResult r = det.detect(st.left.image, st.right.image);
     StereoResult c =
-        det.detect_from_disparity(testing::truth_disparity16(st.disparity), st.left.image);
+        det.detect_from_disparity(testkit::truth_disparity16(st.disparity), st.left.image);
     for (std::size_t b = 0; b < r.bands.size(); ++b) {
-      auto truth = testing::band_truth(st.left, r.bands[b].max_distance_m, r.bands[b].min_area_px);
-      BandScore s = testing::score_band(r.bands[b], truth);
+      auto truth = testkit::band_truth(st.left, r.bands[b].max_distance_m, r.bands[b].min_area_px);
+      BandScore s = testkit::score_band(r.bands[b], truth);
       (b == 0 ? run.near : run.far).add(s);
-      run.ceiling.add(testing::score_band(c.bands[b], truth));
+      run.ceiling.add(testkit::score_band(c.bands[b], truth));
     }
   });
   return run;
 }
 
 TEST(StereoPipelineFallback, TexturedScenesRecallPrecisionDistance) {
-  SceneRun run = run_scenes(testing::fallback_runtime(), 12, false, 100);
+  SceneRun run = run_scenes(testkit::fallback_runtime(), 12, false, 100);
   BandScore all = run.near;
   all.add(run.far);
   std::cout << "textured, band 2.0 m: " << run.near.describe() << "\n"
@@ -58,7 +58,7 @@ TEST(StereoPipelineFallback, TexturedScenesRecallPrecisionDistance) {
 }
 
 TEST(StereoPipelineFallback, LowTextureScenesRecallAgainstTrueDisparity) {
-  SceneRun run = run_scenes(testing::fallback_runtime(), 8, true, 200);
+  SceneRun run = run_scenes(testkit::fallback_runtime(), 8, true, 200);
   BandScore all = run.near;
   all.add(run.far);
   std::cout << "low texture: " << all.describe() << "\ntrue disparity: " << run.ceiling.describe()
@@ -75,10 +75,10 @@ TEST(StereoPipelineOpenCL, SameObstaclesAsFallback) {
   synth::SynthCamera cam = synth::SynthCamera::make({320, 240}, 225, 0.12);
   auto st = synth::render_stereo(synth::random_scene(7), cam);
   StereoObstacleDetector a(*cl, synth::rectified_calibration(cam), {});
-  StereoObstacleDetector b(testing::fallback_runtime(), synth::rectified_calibration(cam), {});
+  StereoObstacleDetector b(testkit::fallback_runtime(), synth::rectified_calibration(cam), {});
   StereoResult ra = a.detect(st.left.image, st.right.image);
   StereoResult rb = b.detect(st.left.image, st.right.image);
-  EXPECT_EQ(testing::exact_mismatch(ra.disparity16, rb.disparity16), "");
+  EXPECT_EQ(testkit::exact_mismatch(ra.disparity16, rb.disparity16), "");
   ASSERT_EQ(ra.bands.size(), rb.bands.size());
   for (std::size_t i = 0; i < ra.bands.size(); ++i) {
     ASSERT_EQ(ra.bands[i].obstacles.size(), rb.bands[i].obstacles.size());
@@ -93,7 +93,7 @@ TEST(StereoPipelineFallback, GroundIsNotAnObstacle) {
   scene.wall_z = 12;
   synth::SynthCamera cam = synth::SynthCamera::make({640, 480}, 450, 0.12);
   auto st = synth::render_stereo(scene, cam);
-  StereoObstacleDetector det(testing::fallback_runtime(), synth::rectified_calibration(cam), {});
+  StereoObstacleDetector det(testkit::fallback_runtime(), synth::rectified_calibration(cam), {});
   StereoResult r = det.detect(st.left.image, st.right.image);
   ASSERT_TRUE(r.ground.has_value());
   EXPECT_NEAR(r.ground->d, scene.ground_y, 0.1);
@@ -103,7 +103,7 @@ TEST(StereoPipelineFallback, GroundIsNotAnObstacle) {
   }
   StereoParams keep;
   keep.remove_ground = false;
-  StereoObstacleDetector det2(testing::fallback_runtime(), synth::rectified_calibration(cam), keep);
+  StereoObstacleDetector det2(testkit::fallback_runtime(), synth::rectified_calibration(cam), keep);
   EXPECT_GT(det2.detect(st.left.image, st.right.image).bands.back().obstacles.size(), 0u);
 }
 
@@ -120,7 +120,7 @@ TEST(StereoPipelineFallback, WallAheadBlocksAndFreeSideSteers) {
   scene.obstacles.push_back(box);
   synth::SynthCamera cam = synth::SynthCamera::make({640, 480}, 450, 0.12);
   auto st = synth::render_stereo(scene, cam);
-  StereoObstacleDetector det(testing::fallback_runtime(), synth::rectified_calibration(cam), {});
+  StereoObstacleDetector det(testkit::fallback_runtime(), synth::rectified_calibration(cam), {});
   StereoResult r = det.detect(st.left.image, st.right.image);
   ASSERT_EQ(r.bands[0].obstacles.size(), 1u);
   EXPECT_NEAR(r.bands[0].obstacles[0].median_distance_m, 1.5, 0.08);
@@ -134,7 +134,7 @@ TEST(StereoPipelineFallback, RejectsBadParameters) {
   auto calib = synth::rectified_calibration(cam);
   auto code = [&](StereoParams p) {
     try {
-      StereoObstacleDetector det(testing::fallback_runtime(), calib, p);
+      StereoObstacleDetector det(testkit::fallback_runtime(), calib, p);
     } catch (const Error& e) {
       return e.code();
     }
@@ -148,7 +148,7 @@ TEST(StereoPipelineFallback, RejectsBadParameters) {
   p = {};
   p.uav_diameter_m = 0;
   EXPECT_EQ(code(p), ErrorCode::InvalidArgument);
-  StereoObstacleDetector det(testing::fallback_runtime(), calib, {});
+  StereoObstacleDetector det(testkit::fallback_runtime(), calib, {});
   cv::Mat small(100, 100, CV_8UC1, cv::Scalar(0));
   EXPECT_THROW(det.detect(small, small), Error);
   cv::Mat ok(240, 320, CV_8UC1, cv::Scalar(0));
@@ -167,7 +167,7 @@ TEST(StereoPipelineEuRoC, RealDronePairIsPlausible) {
   std::sort(frames.begin(), frames.end());
   ASSERT_FALSE(frames.empty());
   auto calib = read_stereo_calibration(mav + "/cam0/sensor.yaml", mav + "/cam1/sensor.yaml");
-  StereoObstacleDetector det(testing::fallback_runtime(), calib, {});
+  StereoObstacleDetector det(testkit::fallback_runtime(), calib, {});
   const auto name = frames.front().filename().string();
   StereoResult r = det.detect(read_image_gray(mav + "/cam0/data/" + name),
                               read_image_gray(mav + "/cam1/data/" + name));

@@ -322,7 +322,7 @@ TEST(SynthSequence, LazyFlightPassesThroughTheFramesWithoutHittingAnything) {
   EXPECT_LT((to_isometry(f.pose).translation() - poses[120].p).norm(), 1e-9);
   EXPECT_EQ(f.stereo.left.image.size(), cv::Size(160, 120));
   EXPECT_GT(cv::countNonZero(f.stereo.disparity > 0), 160 * 120 / 2);
-  testing::expect_error([&] { seq.frame(200); }, ErrorCode::InvalidArgument, {"frame index 200"});
+  testkit::expect_error([&] { seq.frame(200); }, ErrorCode::InvalidArgument, {"frame index 200"});
 }
 
 TEST(SynthRender, StereoPair640x480RendersInUnderASecondOnOneCore) {
@@ -344,7 +344,7 @@ TEST(SynthRender, StereoPair640x480RendersInUnderASecondOnOneCore) {
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   std::cout << "[          ] 640x480 stereo pair with ground truth: " << cpu_ms
             << " ms CPU on one thread, " << wall_ms << " ms wall with all threads\n";
-  EXPECT_EQ(testing::max_abs_diff(s.left.image, p.left.image), 0);  // threads do not matter
+  EXPECT_EQ(testkit::max_abs_diff(s.left.image, p.left.image), 0);  // threads do not matter
   EXPECT_LT(cpu_ms, 1000.0);
 }
 
@@ -352,23 +352,23 @@ TEST(SynthRender, BadParametersAreInvalidArguments) {
   const SynthScene scene = random_scene(1);
   SynthCamera cam = SynthCamera::make({64, 48}, 50, 0.1);
   cam.fx = 0;
-  testing::expect_error([&] { render_view(scene, cam, cam.pose); }, ErrorCode::InvalidArgument,
+  testkit::expect_error([&] { render_view(scene, cam, cam.pose); }, ErrorCode::InvalidArgument,
                         {"focal"});
   cam = SynthCamera::make({64, 48}, 50, 0);
-  testing::expect_error([&] { render_stereo(scene, cam); }, ErrorCode::InvalidArgument,
+  testkit::expect_error([&] { render_stereo(scene, cam); }, ErrorCode::InvalidArgument,
                         {"baseline"});
   cam = SynthCamera::make({64, 48}, 50, 0.1);
   RenderOptions ro;
   ro.supersample = 9;
-  testing::expect_error([&] { render_view(scene, cam, cam.pose, ro); }, ErrorCode::InvalidArgument,
+  testkit::expect_error([&] { render_view(scene, cam, cam.pose, ro); }, ErrorCode::InvalidArgument,
                         {"supersample"});
   SceneOptions so;
   so.max_obstacles = 1;
-  testing::expect_error([&] { random_scene(1, so); }, ErrorCode::InvalidArgument,
+  testkit::expect_error([&] { random_scene(1, so); }, ErrorCode::InvalidArgument,
                         {"max_obstacles"});
   CourseOptions co;
   co.frames = 0;
-  testing::expect_error([&] { FlightSequence(1, cam, co); }, ErrorCode::InvalidArgument,
+  testkit::expect_error([&] { FlightSequence(1, cam, co); }, ErrorCode::InvalidArgument,
                         {"frames"});
 }
 

@@ -12,9 +12,9 @@
 namespace uav {
 namespace {
 
-using testing::fallback_runtime;
-using testing::parity_sizes;
-using testing::random_image;
+using testkit::fallback_runtime;
+using testkit::parity_sizes;
+using testkit::random_image;
 
 ThresholdParams make(ThresholdMode mode, float thresh, float lo = 0, float hi = 0,
                      std::uint8_t max_value = 255) {
@@ -64,7 +64,7 @@ const std::vector<ThresholdParams>& f32_params() {
 }
 
 // Uniform in [-2, 8) with exact levels, zeros, NaN and infinities sprinkled in.
-cv::Mat f32_input(const testing::GridSize& s, unsigned seed) {
+cv::Mat f32_input(const testkit::GridSize& s, unsigned seed) {
   cv::Mat m = random_image(s, CV_32FC1, seed, -2, 8);
   const float special[] = {0.0f,
                            2.0f,
@@ -92,7 +92,7 @@ TEST(ThresholdOpenCL, ParityU8Exact) {
     cv::Mat src = random_image(s, CV_8UC1, 21);
     for (const auto& p : u8_params()) {
       SCOPED_TRACE(s.name() + " " + describe(p));
-      EXPECT_EQ(testing::exact_mismatch(run(*cl, src, p), run(fallback_runtime(), src, p)), "");
+      EXPECT_EQ(testkit::exact_mismatch(run(*cl, src, p), run(fallback_runtime(), src, p)), "");
     }
   }
   EXPECT_EQ(cl->stats().fallback_ops, 0u);
@@ -104,7 +104,7 @@ TEST(ThresholdOpenCL, ParityF32Exact) {
     cv::Mat src = f32_input(s, 5);
     for (const auto& p : f32_params()) {
       SCOPED_TRACE(s.name() + " " + describe(p));
-      EXPECT_EQ(testing::exact_mismatch(run(*cl, src, p), run(fallback_runtime(), src, p)), "");
+      EXPECT_EQ(testkit::exact_mismatch(run(*cl, src, p), run(fallback_runtime(), src, p)), "");
     }
   }
 }
@@ -177,12 +177,12 @@ void expect_matches_opencv(Runtime& rt) {
     for (auto p : u8_params()) {
       if (p.mode == ThresholdMode::Band) p.lo = std::round(p.lo), p.hi = std::round(p.hi);
       SCOPED_TRACE(s.name() + " u8 " + describe(p));
-      EXPECT_EQ(testing::exact_mismatch(run(rt, u8, p), opencv_threshold(u8, p)), "");
+      EXPECT_EQ(testkit::exact_mismatch(run(rt, u8, p), opencv_threshold(u8, p)), "");
     }
     cv::Mat f = random_image(s, CV_32FC1, 6, -2, 8);  // finite: OpenCV's NaN rules vary by path
     for (const auto& p : f32_params()) {
       SCOPED_TRACE(s.name() + " f32 " + describe(p));
-      EXPECT_EQ(testing::exact_mismatch(run(rt, f, p), opencv_threshold(f, p)), "");
+      EXPECT_EQ(testkit::exact_mismatch(run(rt, f, p), opencv_threshold(f, p)), "");
     }
   }
 }

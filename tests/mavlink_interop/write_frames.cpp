@@ -15,8 +15,8 @@ namespace {
 
 using nlohmann::json;
 using uav::ObstacleDistance;
-using uav::testing::Pinhole;
-using uav::testing::SyntheticScene;
+using uav::testkit::Pinhole;
+using uav::testkit::SyntheticScene;
 
 json fields_of(const ObstacleDistance& od) {
   return {{"time_usec", std::to_string(od.time_usec)},

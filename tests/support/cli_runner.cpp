@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <string>
 
-namespace uav::testing {
+namespace uav::testkit {
 
 CliResult run_cli(const std::string& args, const std::string& env) {
   const std::string cmd =
@@ -104,4 +104,4 @@ bool contract_valid(const std::string& json_path, const std::string& schema, std
   return false;
 }
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

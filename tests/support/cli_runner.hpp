@@ -2,7 +2,7 @@
 #pragma once
 #include <string>
 
-namespace uav::testing {
+namespace uav::testkit {
 
 struct CliResult {
   int exit_code = -1;
@@ -26,4 +26,4 @@ std::string contracts_dir();
 /// never passes.
 bool contract_valid(const std::string& json_path, const std::string& schema, std::string& report);
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

@@ -11,7 +11,7 @@
 #include "uav/planner.hpp"
 #include "uav/stereo_detector.hpp"
 
-namespace uav::testing {
+namespace uav::testkit {
 
 namespace {
 
@@ -116,4 +116,4 @@ CourseFlight fly_gap_course(Runtime& rt, unsigned seed, const CourseFlightOption
   return out;
 }
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

@@ -11,7 +11,7 @@
 #include "uav/runtime.hpp"
 #include "uav/synth.hpp"
 
-namespace uav::testing {
+namespace uav::testkit {
 
 struct CourseFlightOptions {
   cv::Size size{320, 240};
@@ -49,4 +49,4 @@ Course plane_course(const synth::SynthScene& scene);
 /// Flies gap course `seed` closed loop (see the file comment).
 CourseFlight fly_gap_course(Runtime& rt, unsigned seed, const CourseFlightOptions& options = {});
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

@@ -9,7 +9,7 @@
 
 #include "uav/keypoint.hpp"
 
-namespace uav::testing {
+namespace uav::testkit {
 
 /// How two feature sets agree. Pairs: each keypoint of `a` with the nearest unpaired one of
 /// `b` in the same octave within the position tolerance and with an angle within
@@ -99,4 +99,4 @@ inline FeatureAgreement compare_features(const Features& a, const Features& b, d
                           [](float x, float y, float& mx, float& my) { mx = x, my = y; });
 }
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

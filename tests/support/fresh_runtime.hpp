@@ -5,7 +5,7 @@
 
 #include "uav/runtime.hpp"
 
-namespace uav::testing {
+namespace uav::testkit {
 
 /// A new strict runtime of `backend` (OpenCL: the default device), made now, so that it reads
 /// the environment as it is at this moment.
@@ -16,4 +16,4 @@ inline std::unique_ptr<Runtime> fresh_runtime(Backend backend) {
   return std::make_unique<Runtime>(o);
 }
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

@@ -9,7 +9,7 @@
 
 #include "uav/error.hpp"
 
-namespace uav::testing {
+namespace uav::testkit {
 
 /// Writes `text` to `dir`/`name` and returns the path.
 inline std::string write_text_file(const std::string& dir, const std::string& name,
@@ -33,4 +33,4 @@ void expect_error(F&& f, ErrorCode code, const std::vector<std::string>& parts) 
   }
 }
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

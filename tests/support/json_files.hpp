@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace uav::testing {
+namespace uav::testkit {
 
 /// The JSON document in `path` (throws nlohmann::json::parse_error when it is not JSON).
 inline nlohmann::json read_json(const std::string& path) {
@@ -21,4 +21,4 @@ inline std::vector<nlohmann::json> read_lines(const std::string& path) {
   return out;
 }
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

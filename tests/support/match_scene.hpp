@@ -6,7 +6,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-namespace uav::testing {
+namespace uav::testkit {
 
 /// n x dim CV_32FC1, rows uniform in [0, 1)^dim scaled to unit L2 norm (SIFT-like).
 inline cv::Mat random_sift_descriptors(int n, int dim, unsigned seed) {
@@ -77,4 +77,4 @@ inline TwoViewScene make_two_view_scene(int n, unsigned seed) {
   return s;
 }
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

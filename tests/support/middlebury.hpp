@@ -8,7 +8,7 @@
 #include "uav/image_io.hpp"
 #include "uav/sad_disparity.hpp"
 
-namespace uav::testing {
+namespace uav::testkit {
 
 /// One pair: its folder name, the ground-truth PNG scale and the disparity range searched
 /// (a multiple of 16 above the largest true disparity, as StereoBM needs).
@@ -83,4 +83,4 @@ inline cv::Mat disparity_px(const cv::Mat& disp16) {
   return px;
 }
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

@@ -4,7 +4,7 @@
 #include <opencv2/calib3d.hpp>
 #include <vector>
 
-namespace uav::testing {
+namespace uav::testkit {
 
 cv::Mat projection_matrix(const PinholeCamera& cam, const Eigen::Isometry3d& cam_to_world) {
   const Eigen::Matrix<double, 3, 4> P = cam_to_world.inverse().matrix().topRows<3>();
@@ -33,4 +33,4 @@ cv::Mat opencv_sift_triangulate(cv::SIFT& sift, const cv::Mat& prev, const cv::M
   return X;
 }
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

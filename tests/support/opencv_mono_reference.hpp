@@ -5,7 +5,7 @@
 
 #include "uav/triangulation.hpp"
 
-namespace uav::testing {
+namespace uav::testkit {
 
 /// 3x4 world -> pixel projection K [R | t] of a camera-to-world pose (cv::triangulatePoints).
 cv::Mat projection_matrix(const PinholeCamera& cam, const Eigen::Isometry3d& cam_to_world);
@@ -16,4 +16,4 @@ cv::Mat projection_matrix(const PinholeCamera& cam, const Eigen::Isometry3d& cam
 cv::Mat opencv_sift_triangulate(cv::SIFT& sift, const cv::Mat& prev, const cv::Mat& cur,
                                 const cv::Mat& P_prev, const cv::Mat& P_cur);
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

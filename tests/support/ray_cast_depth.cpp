@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-namespace uav::testing {
+namespace uav::testkit {
 
 SyntheticScene& SyntheticScene::plane(cv::Vec3d normal, double d) {
   planes_.push_back({normal, d});
@@ -45,4 +45,4 @@ cv::Mat SyntheticScene::render(const Pinhole& cam) const {
   return depth;
 }
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

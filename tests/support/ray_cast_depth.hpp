@@ -3,7 +3,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-namespace uav::testing {
+namespace uav::testkit {
 
 /// Pinhole intrinsics in pixels.
 struct Pinhole {
@@ -34,4 +34,4 @@ class SyntheticScene {
   std::vector<Pole> poles_;
 };
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

@@ -6,7 +6,7 @@
 
 #include "support/test_support.hpp"
 
-namespace uav::testing {
+namespace uav::testkit {
 
 /// Left and right views of one random textured plane per vertical strip.
 struct StereoPair {
@@ -47,4 +47,4 @@ inline StereoPair stereo_pair(const GridSize& s, unsigned seed, const std::vecto
   return {left, right};
 }
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

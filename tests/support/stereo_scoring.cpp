@@ -7,7 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
-namespace uav::testing {
+namespace uav::testkit {
 
 std::vector<BandTruth> band_truth(const synth::SynthView& left, double band_m, double min_area_px) {
   std::map<int, std::vector<cv::Point>> pixels;
@@ -131,4 +131,4 @@ cv::Mat truth_disparity16(const cv::Mat& disparity_px) {
   return d16;
 }
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

@@ -8,7 +8,7 @@
 #include "uav/stereo_detector.hpp"
 #include "uav/synth.hpp"
 
-namespace uav::testing {
+namespace uav::testkit {
 
 /// The true obstacle of one band: its pixels nearer than the band (from the rendered labels
 /// and depth), kept when their area reaches the band's minimum area.
@@ -61,4 +61,4 @@ synth::SynthCamera scene_camera();
 void for_each_scene(int scenes, bool low_texture, unsigned seed0,
                     const std::function<void(unsigned, const synth::SynthStereo&)>& visit);
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

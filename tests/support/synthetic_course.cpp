@@ -7,7 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <queue>
 
-namespace uav::testing {
+namespace uav::testkit {
 
 namespace {
 
@@ -241,4 +241,4 @@ std::vector<cv::Point2d> inflated_box(const Box& b, double r, int per_corner) {
   return out;
 }
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

@@ -5,7 +5,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-namespace uav::testing {
+namespace uav::testkit {
 
 /// Vertical cylinder standing on the ground (world z up, ground z = 0).
 struct Cylinder {
@@ -74,4 +74,4 @@ double shortest_path_around_convex(const std::vector<cv::Point2d>& polygon, cv::
 /// quarter circle.
 std::vector<cv::Point2d> inflated_box(const Box& b, double r, int per_corner = 64);
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

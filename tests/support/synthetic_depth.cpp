@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <opencv2/imgproc.hpp>
 
-namespace uav::testing {
+namespace uav::testkit {
 
 cv::Mat synthetic_depth(const GridSize& s, unsigned seed) {
   cv::RNG rng(seed);
@@ -37,4 +37,4 @@ cv::Mat synthetic_depth(const GridSize& s, unsigned seed) {
   return full(cv::Rect(5, 3, s.width, s.height));
 }
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

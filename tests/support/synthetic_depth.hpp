@@ -4,7 +4,7 @@
 
 #include "support/test_support.hpp"
 
-namespace uav::testing {
+namespace uav::testkit {
 
 /// CV_32FC1 depth-like scene, deterministic in `seed`: a far-to-near ramp (8 m at the top,
 /// 3 m at the bottom), boxes and discs at 1..8 m, 2 % depth noise, invalid (0) holes and
@@ -12,4 +12,4 @@ namespace uav::testing {
 /// inside a larger buffer when `s.padded`.
 cv::Mat synthetic_depth(const GridSize& s, unsigned seed);
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

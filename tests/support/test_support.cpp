@@ -10,7 +10,7 @@
 
 #include "uav/error.hpp"
 
-namespace uav::testing {
+namespace uav::testkit {
 
 Runtime* opencl_runtime(std::string* why) {
   static std::once_flag once;
@@ -144,9 +144,9 @@ std::string data_path(const std::string& rel, std::string* why) {
   return "";
 }
 
-}  // namespace uav::testing
+}  // namespace uav::testkit
 
-namespace uav::testing {
+namespace uav::testkit {
 bool opencl_required() {
   const char* v = std::getenv("UAV_REQUIRE_OPENCL");
   return v && std::string(v) == "1";
@@ -155,4 +155,4 @@ bool data_required() {
   const char* v = std::getenv("UAV_REQUIRE_DATA");
   return v && std::string(v) == "1";
 }
-}  // namespace uav::testing
+}  // namespace uav::testkit

@@ -7,7 +7,7 @@
 
 #include "uav/runtime.hpp"
 
-namespace uav::testing {
+namespace uav::testkit {
 
 /// A strict OpenCL runtime (never falls back), or nullptr with `why` set when this machine
 /// has no OpenCL device. One per process, shared (Runtime is thread-safe).
@@ -43,30 +43,30 @@ std::string data_dir();
 /// is missing.
 std::string data_path(const std::string& rel, std::string* why);
 
-}  // namespace uav::testing
+}  // namespace uav::testkit
 
 /// Declares `Runtime* var` = the strict OpenCL runtime, or skips the test saying why (fails
 /// instead when UAV_REQUIRE_OPENCL=1, as scripts/test.sh sets it where PoCL is installed).
 #define UAV_OPENCL_RUNTIME_OR_SKIP(var)                                                   \
   std::string var##_why;                                                                  \
-  ::uav::Runtime* var = ::uav::testing::opencl_runtime(&var##_why);                       \
+  ::uav::Runtime* var = ::uav::testkit::opencl_runtime(&var##_why);                       \
   if (!var) {                                                                             \
-    if (::uav::testing::opencl_required()) FAIL() << "OpenCL required but " << var##_why; \
+    if (::uav::testkit::opencl_required()) FAIL() << "OpenCL required but " << var##_why; \
     GTEST_SKIP() << "OpenCL test skipped: " << var##_why;                                 \
   }
 
-namespace uav::testing {
+namespace uav::testkit {
 /// UAV_REQUIRE_OPENCL=1 in the environment.
 bool opencl_required();
 /// UAV_REQUIRE_DATA=1 in the environment (scripts/test.sh sets it where the data dir exists).
 bool data_required();
-}  // namespace uav::testing
+}  // namespace uav::testkit
 
 /// The one way a test gives up for missing data: skips saying why, or fails instead when
 /// UAV_REQUIRE_DATA=1. `why` is anything streamable.
 #define UAV_DATA_SKIP(why)                                                                        \
   do {                                                                                            \
-    if (::uav::testing::data_required()) FAIL() << "data required (UAV_REQUIRE_DATA=1): " << why; \
+    if (::uav::testkit::data_required()) FAIL() << "data required (UAV_REQUIRE_DATA=1): " << why; \
     GTEST_SKIP() << "data test skipped: " << why;                                                 \
   } while (false)
 
@@ -74,5 +74,5 @@ bool data_required();
 /// the data dir or that path is missing.
 #define UAV_DATA_OR_SKIP(var, rel)                                    \
   std::string var##_why;                                              \
-  const std::string var = ::uav::testing::data_path(rel, &var##_why); \
+  const std::string var = ::uav::testkit::data_path(rel, &var##_why); \
   if (var.empty()) UAV_DATA_SKIP(var##_why)

@@ -5,7 +5,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
-namespace uav::testing {
+namespace uav::testkit {
 
 /// Owns a UDP socket bound to 127.0.0.1 on a port the kernel picks (fd() < 0 when it failed).
 class UdpLoopback {
@@ -38,4 +38,4 @@ class UdpLoopback {
   int fd_ = -1, port_ = 0;
 };
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

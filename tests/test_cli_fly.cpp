@@ -22,7 +22,7 @@
 namespace uav::cli {
 namespace {
 
-using testing::run_cli;
+using testkit::run_cli;
 
 std::string write_course(const std::string& dir, const std::string& text) {
   const std::string path = dir + "/course.json";
@@ -34,7 +34,7 @@ const char* kCourse = R"({"boxes": [{"min": [5, -2, -2], "max": [5.5, 2, 0]}],
   "camera": {"width": 64, "height": 48, "hfov_deg": 90, "baseline_m": 0.1}})";
 
 TEST(CliFly, FlagsThatDoNotApplyAreUsageErrorsNamingThem) {
-  const std::string dir = testing::scratch_dir("fly_usage");
+  const std::string dir = testkit::scratch_dir("fly_usage");
   const std::string course = write_course(dir, kCourse);
   const std::string sim = "fly --out " + dir + "/o --sim " + course;
   struct Case {
@@ -59,7 +59,7 @@ TEST(CliFly, FlagsThatDoNotApplyAreUsageErrorsNamingThem) {
 }
 
 TEST(CliFly, MonoSequenceRefusesMavlink) {
-  const std::string dir = testing::scratch_dir("fly_mono_mavlink");
+  const std::string dir = testkit::scratch_dir("fly_mono_mavlink");
   const auto r = run_cli("sequence --camera mono --calib c.yaml --frames-dir " + dir +
                          " --poses p.txt --out " + dir + "/o --mavlink-file " + dir + "/f.bin");
   EXPECT_EQ(r.exit_code, 2) << r.output;
@@ -68,7 +68,7 @@ TEST(CliFly, MonoSequenceRefusesMavlink) {
 }
 
 TEST(CliFly, BadCourseFilesNameTheField) {
-  const std::string dir = testing::scratch_dir("fly_course");
+  const std::string dir = testkit::scratch_dir("fly_course");
   struct Case {
     std::string text, names;
   };
@@ -132,7 +132,7 @@ TEST(CliFly, BoxAheadOfACameraMountedThirtyDegreesRightShowsAtPlusThirty) {
   scene.obstacles.push_back(box);
   const synth::SynthCamera cam = synth::SynthCamera::make(cv::Size(320, 240), 160, 0.12);
   const synth::SynthStereo st = synth::render_stereo(scene, cam);
-  StereoObstacleDetector det(testing::fallback_runtime(), synth::rectified_calibration(cam),
+  StereoObstacleDetector det(testkit::fallback_runtime(), synth::rectified_calibration(cam),
                              StereoParams{});
   const StereoResult r = det.detect(st.left.image, st.right.image);
   const double d = M_PI / 180;
@@ -142,12 +142,12 @@ TEST(CliFly, BoxAheadOfACameraMountedThirtyDegreesRightShowsAtPlusThirty) {
   orient_fan(p, body * camera_to_body_rotation(0, 0, 30), body, Eigen::Vector3d(0, 0, 1));
   const ObstacleDistance od = obstacle_distance_from_stereo(r, det.rig(), det.params(), p);
   // Read back from the wire (the parser, the payload offsets of common.xml).
-  const std::string file = testing::scratch_dir("fly_yawed_mount") + "/fan.bin";
+  const std::string file = testkit::scratch_dir("fly_yawed_mount") + "/fan.bin";
   {
     MavlinkFileSink sink(file);
     sink.write(MavlinkLink().encode_obstacle_distance(od));
   }
-  const std::vector<testing::FanMessage> sent = testing::read_fan_messages(file);
+  const std::vector<testkit::FanMessage> sent = testkit::read_fan_messages(file);
   ASSERT_EQ(sent.size(), 1u);
   const float offset = sent[0].angle_offset_deg, increment = sent[0].increment_deg;
   EXPECT_EQ(sent[0].frame, 12);  // MAV_FRAME_BODY_FRD
@@ -169,9 +169,9 @@ TEST(CliFly, BoxAheadOfACameraMountedThirtyDegreesRightShowsAtPlusThirty) {
 }
 
 TEST(CliFly, WithoutAnAutopilotSendsHeartbeatsAndStopsByItself) {
-  const std::string dir = testing::scratch_dir("fly_no_autopilot");
+  const std::string dir = testkit::scratch_dir("fly_no_autopilot");
   const std::string course = write_course(dir, kCourse);
-  testing::UdpLoopback rx;
+  testkit::UdpLoopback rx;
   ASSERT_GE(rx.fd(), 0);
   const auto r =
       run_cli("fly --sim " + course + " --mavlink udp:127.0.0.1:" + std::to_string(rx.port()) +
@@ -199,7 +199,7 @@ TEST(CliFly, WithoutAnAutopilotSendsHeartbeatsAndStopsByItself) {
 // Frames at 1.5 a second (under the 2 Hz floor) from directories, with a calibration that has
 // no image size (taken from the first frame): the status line and summary.json warn.
 TEST(CliFly, SlowFansAreWarnedOfAndASizelessCalibrationTakesTheFramesSize) {
-  const std::string dir = testing::scratch_dir("fly_slow_fans");
+  const std::string dir = testkit::scratch_dir("fly_slow_fans");
   auto r = run_cli("synth --seed 105 --size 160x120 --focal 112 --out " + dir + "/scene");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const cv::FileStorage in(dir + "/scene/calib.yaml", cv::FileStorage::READ);
@@ -213,7 +213,7 @@ TEST(CliFly, SlowFansAreWarnedOfAndASizelessCalibrationTakesTheFramesSize) {
       std::filesystem::copy_file(dir + "/scene/" + side + ".png",
                                  dir + "/" + side + "/" + std::to_string(i) + ".png");
   }
-  testing::UdpLoopback rx;
+  testkit::UdpLoopback rx;
   ASSERT_GE(rx.fd(), 0);
   r = run_cli("fly --calib " + dir + "/calib.yaml --left-dir " + dir + "/left --right-dir " + dir +
               "/right --realtime 1.5 --pose none --matcher sad --mavlink udp:127.0.0.1:" +

@@ -144,7 +144,7 @@ std::size_t far_band_obstacles(bool refit) {
   StereoParams p;
   p.refit_planes = refit;
   p.remove_ground = false;
-  StereoObstacleDetector det(testing::fallback_runtime(), calib, p);
+  StereoObstacleDetector det(testkit::fallback_runtime(), calib, p);
   const double fb = 224 * 0.06;
   const cv::Mat noise = smooth_noise({320, 240}, 0.3, 11);
   cv::Mat d16(240, 320, CV_16SC1, cv::Scalar(16));  // background 13 m
@@ -165,7 +165,7 @@ TEST(StereoDetectorCleanup, NegativeRatioIsRefused) {
       synth::rectified_calibration(synth::SynthCamera::make({320, 240}, 224, 0.06));
   StereoParams p;
   p.mixed_pixel_ratio = -0.1;
-  EXPECT_THROW(StereoObstacleDetector(testing::fallback_runtime(), calib, p), Error);
+  EXPECT_THROW(StereoObstacleDetector(testkit::fallback_runtime(), calib, p), Error);
 }
 
 }  // namespace

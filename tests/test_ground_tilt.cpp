@@ -49,7 +49,7 @@ double tilt_deg(const GroundPlane& g) {
 TEST(GroundTilt, CameraPitchedDown45DegreesKeepsItsGround) {
   const PitchedPair p = pitched_pair(45);
   StereoParams sp;
-  StereoObstacleDetector det(testing::fallback_runtime(), synth::rectified_calibration(p.camera),
+  StereoObstacleDetector det(testkit::fallback_runtime(), synth::rectified_calibration(p.camera),
                              sp);
   // Without a pose: the search (the old 35-degree limit rejected this ground).
   const StereoResult searched = det.detect(p.stereo.left.image, p.stereo.right.image);

@@ -10,7 +10,7 @@
 
 #include "uav/mavlink_receive.hpp"
 
-namespace uav::testing {
+namespace uav::testkit {
 
 /// The fields of one OBSTACLE_DISTANCE the tests look at (payload offsets of common.xml).
 struct FanMessage {
@@ -38,4 +38,4 @@ inline std::vector<FanMessage> read_fan_messages(const std::string& path) {
   return out;
 }
 
-}  // namespace uav::testing
+}  // namespace uav::testkit

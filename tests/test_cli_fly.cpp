@@ -17,6 +17,7 @@
 #include "uav/error.hpp"
 #include "uav/mavlink_sink.hpp"
 #include "uav/stereo_detector.hpp"
+#include "uav/stereo_fan.hpp"
 #include "uav/synth.hpp"
 
 namespace uav::cli {

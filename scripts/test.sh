@@ -24,8 +24,12 @@ if [ "${UAV_REQUIRE_OPENCL:-0}" = 1 ]; then
   python3 scripts/test_summary.py --profile device build/ctest-results.xml || rc=1
   # The GPU configuration of every kernel (vector width 4, aligned vectors, the columns layout,
   # the tiled matcher) on the same device (PoCL in CI): the OpenCL suites (suite names contain
-  # "OpenCL") again, still bit for bit against the fallback.
+  # "OpenCL") again, still bit for bit against the fallback. The closed-loop flights
+  # (SitlOpenCL.*) stay out: they ran on PoCL above, and their pass depends on the frame rate
+  # that PoCL reaches with kernels configured for a GPU while other tests share the cores
+  # (1.9 fans a second, 0.60 m from the wall, in one such run), not on the kernels' answers.
   (cd build && UAV_OPENCL_PROFILE=gpu ctest -j"$jobs" -R '^[A-Za-z0-9_]*OpenCL[A-Za-z0-9_]*\.' \
+    -E '^Sitl' \
     --output-on-failure --output-junit ctest-gpu-profile.xml) || rc=$?
   python3 scripts/test_summary.py --profile gpu build/ctest-gpu-profile.xml || rc=1
 else

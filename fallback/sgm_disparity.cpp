@@ -57,10 +57,13 @@ inline void store(u16* p, v16 v) {
 inline v16 vmin(v16 a, v16 b) {
   return a < b ? a : b;
 }
+/// The smallest lane: four shuffle-and-min steps (halves, quarters, pairs, neighbours).
 inline u16 hmin(v16 v) {
-  u16 m = v[0];
-  for (int i = 1; i < kLanes; ++i) m = std::min<u16>(m, v[i]);
-  return m;
+  v = vmin(v, __builtin_shuffle(v, v16{8, 9, 10, 11, 12, 13, 14, 15, 0, 1, 2, 3, 4, 5, 6, 7}));
+  v = vmin(v, __builtin_shuffle(v, v16{4, 5, 6, 7, 0, 1, 2, 3, 12, 13, 14, 15, 8, 9, 10, 11}));
+  v = vmin(v, __builtin_shuffle(v, v16{2, 3, 0, 1, 6, 7, 4, 5, 10, 11, 8, 9, 14, 15, 12, 13}));
+  v = vmin(v, __builtin_shuffle(v, v16{1, 0, 3, 2, 5, 4, 7, 6, 9, 8, 11, 10, 13, 12, 15, 14}));
+  return v[0];
 }
 
 int padded_lanes(int d) {
@@ -436,6 +439,9 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
   rmin.assign(std::size_t(width + dp), 0xffff);
   rlane.assign(rmin.size(), 0xffff);
   best.assign(std::size_t(width), -1);
+  thread_local std::vector<u16> pad_lanes;  // 0xffff in the lanes past D, 0 below
+  pad_lanes.assign(std::size_t(dp), 0);
+  std::fill(pad_lanes.begin() + d, pad_lanes.end(), u16(0xffff));
   for (int x = 0; x < width; ++x) {
     u16* s = sums + std::size_t(x) * dp;
     const std::size_t at = std::size_t(x) * dp;
@@ -446,29 +452,46 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
       continue;
     }
     // One pass: sums of the valid lanes (the others read 0xffff, above any sum), and per
-    // vector position the smallest sum with its first lane.
-    const v16 lo = v16{} + u16(lanes.lo), hi = v16{} + u16(lanes.hi);
+    // vector position the smallest sum with its first lane. Away from the image's ends every
+    // lane below D is valid and only the pad lanes need forcing.
     v16 vm = none, vi = none;
-    for (int j = 0; j < nv; ++j) {
-      const int o = j * kLanes;
-      const v16 idx = lane_idx + u16(o);
-      const v16 keep = v16((idx >= lo) & (idx <= hi));
-      const v16 v = ((load(fw + at + o) + load(bw + at + o)) & keep) | (none & ~keep);
-      store(s + o, v);
-      const v16 lt = v16(v < vm);
-      vm = (v & lt) | (vm & ~lt);
-      vi = (idx & lt) | (vi & ~lt);
+    if (lanes.lo == 0 && lanes.hi == d - 1) {
+      for (int j = 0; j < nv; ++j) {
+        const int o = j * kLanes;
+        const v16 v = (load(fw + at + o) + load(bw + at + o)) | load(pad_lanes.data() + o);
+        store(s + o, v);
+        const v16 lt = v16(v < vm);
+        vm = lt ? v : vm;
+        vi = lt ? lane_idx + u16(o) : vi;
+      }
+    } else {
+      const v16 lo = v16{} + u16(lanes.lo), hi = v16{} + u16(lanes.hi);
+      for (int j = 0; j < nv; ++j) {
+        const int o = j * kLanes;
+        const v16 idx = lane_idx + u16(o);
+        const v16 keep = v16((idx >= lo) & (idx <= hi));
+        const v16 v = keep ? load(fw + at + o) + load(bw + at + o) : none;
+        store(s + o, v);
+        const v16 lt = v16(v < vm);
+        vm = lt ? v : vm;
+        vi = lt ? idx : vi;
+      }
     }
     const u16 sb = hmin(vm);
-    const v16 hit = v16(vm == sb);
-    const int kb = hmin((vi & hit) | (none & ~hit));
+    const int kb = hmin(vm == sb ? vi : none);
     if (p.uniqueness_ratio > 0) {
+      // The smallest sum outside kb-1 .. kb+1 (masked in the vectors that hold them).
       v16 v2 = none;
       const v16 kbv = v16{} + u16(kb - 1);
       for (int j = 0; j < nv; ++j) {
-        const v16 idx = lane_idx + u16(j * kLanes);
-        const v16 far = v16((idx - kbv) > u16(2));  // not kb-1, kb, kb+1 (unsigned wrap)
-        v2 = vmin(v2, (load(s + j * kLanes) & far) | (none & ~far));
+        const int o = j * kLanes;
+        const v16 v = load(s + o);
+        if (o + kLanes < kb || o > kb + 1) {
+          v2 = vmin(v2, v);
+          continue;
+        }
+        const v16 far = v16((lane_idx + u16(o) - kbv) > u16(2));  // unsigned wrap below kb-1
+        v2 = vmin(v2, far ? v : none);
       }
       const int s2 = hmin(v2);
       if (s2 != 0xffff && 100 * s2 <= (100 + p.uniqueness_ratio) * sb) continue;

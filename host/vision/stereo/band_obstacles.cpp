@@ -7,6 +7,7 @@
 
 #include "fallback/morphology.hpp"
 #include "stereo/components.hpp"
+#include "stereo/depth_labels.hpp"
 #include "uav/morphology.hpp"
 
 namespace uav::stereo {
@@ -179,56 +180,14 @@ std::vector<std::pair<double, double>> depth_layers(std::vector<float> depths, d
 
 namespace {
 
-// Labels the pixels of `region` (inside `box`) with valid depth into depth-continuous
-// segments: 4-neighbours join when their depths differ by at most `step` (relative). A
-// surface that recedes smoothly stays one segment; a jump (an obstacle in front of another)
-// separates them. `region` and `labels` (CV_32SC1, zero outside `box`) cover `ext` of the
-// image, `depth` is the whole image. Returns the number of segments; labels are 1...
+// Depth-continuous segments of `region` inside `box`: 4-neighbours join when their depths
+// differ by at most `step` (relative). A surface that recedes smoothly stays one segment; a
+// jump (an obstacle in front of another) separates them.
 int depth_segments(const cv::Mat& region, const cv::Mat& depth, const cv::Rect& box,
                    const cv::Rect& ext, double step, float z_max, cv::Mat& labels,
                    std::vector<int>& parent) {
-  labels.create(ext.size(), CV_32SC1);
-  labels.setTo(0);
-  parent.assign(1, 0);
-  auto find = [&](int i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
   auto near = [&](float a, float b) { return std::abs(a - b) <= step * std::min(a, b); };
-  for (int y = box.y; y < box.y + box.height; ++y) {
-    // Rows of region and labels start at column ext.x: index them with x - ext.x.
-    const uchar* r = region.ptr<uchar>(y - ext.y);
-    const float* z = depth.ptr<float>(y);
-    const float* zu = y > box.y ? depth.ptr<float>(y - 1) : nullptr;
-    int* l = labels.ptr<int>(y - ext.y);
-    const int* lu = y > box.y ? labels.ptr<int>(y - 1 - ext.y) : nullptr;
-    for (int x = box.x; x < box.x + box.width; ++x) {
-      const int i = x - ext.x;
-      if (!r[i] || !(z[x] > 0) || z[x] >= z_max) continue;
-      int a = (x > box.x && l[i - 1] && near(z[x], z[x - 1])) ? find(l[i - 1]) : 0;
-      int b = (lu && lu[i] && near(z[x], zu[x])) ? find(lu[i]) : 0;
-      if (!a && !b) {
-        parent.push_back(int(parent.size()));
-        l[i] = int(parent.size()) - 1;
-      } else if (a && b && a != b) {
-        parent[std::max(a, b)] = std::min(a, b);
-        l[i] = std::min(a, b);
-      } else {
-        l[i] = a ? a : b;
-      }
-    }
-  }
-  thread_local std::vector<int> remap;
-  remap.assign(parent.size(), 0);
-  int n = 0;
-  for (std::size_t i = 1; i < parent.size(); ++i)
-    if (find(int(i)) == int(i)) remap[i] = ++n;
-  for (int y = box.y; y < box.y + box.height; ++y) {
-    int* l = labels.ptr<int>(y - ext.y);
-    for (int i = box.x - ext.x; i < box.x + box.width - ext.x; ++i)
-      if (l[i]) l[i] = remap[find(l[i])];
-  }
-  return n;
+  return label_depth_segments(region, depth, box, ext, z_max, near, labels, parent);
 }
 
 }  // namespace
@@ -370,9 +329,9 @@ std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& d
 
 cv::Mat surface_labels(const cv::Mat& depth, double step) {
   const cv::Rect all(0, 0, depth.cols, depth.rows);
-  cv::Mat region = depth > 0, labels;
+  cv::Mat labels;
   std::vector<int> parent;
-  depth_segments(region, depth, all, all, step, std::numeric_limits<float>::infinity(), labels,
+  depth_segments(cv::Mat(), depth, all, all, step, std::numeric_limits<float>::infinity(), labels,
                  parent);
   return labels;
 }

@@ -9,6 +9,7 @@
 
 #include "stereo/disparity_plane.hpp"
 #include "stereo/flat_runs.hpp"
+#include "util/parallel.hpp"
 
 namespace uav::stereo {
 
@@ -133,7 +134,11 @@ int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& 
   fm.threshold = p.texture_threshold;
   fm.edge_threshold = p.edge_threshold;
   fm.step_threshold = p.step_threshold;
-  const cv::Mat flat = flat_mask(rt, left, fm), right_flat = flat_mask(rt, right, fm);
+  cv::Mat flat, right_flat;  // the two views' masks, one task each
+  util::parallel_bands(2, 2, [&](int i0, int i1) {
+    for (int i = i0; i < i1; ++i)
+      (i == 0 ? flat : right_flat) = flat_mask(rt, i == 0 ? left : right, fm);
+  });
   const int min_px =
       p.min_segment_px > 0 ? p.min_segment_px : std::max(64, left.cols * left.rows / 1536);
   cv::Mat labels, stats, centroids;

@@ -361,14 +361,22 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
     if (obstacle_depth.data == r.depth.data) obstacle_depth = r.depth.clone();
     obstacle_depth.setTo(0, not_obstacle);
   }
-  const cv::Mat surfaces = stereo::surface_labels(obstacle_depth);
+  // The two labellings of the same depths are independent: one task each.
+  cv::Mat surfaces, planes;
+  stereo::SurfacePlaneParams sp;
+  sp.focal_baseline = rig_.fx * rig_.baseline;
+  sp.sigma_px = disparity_sigma_px();
+  util::parallel_bands(2, params_.refit_planes ? 2 : 1, [&](int i0, int i1) {
+    for (int i = i0; i < i1; ++i) {
+      if (i == 0)
+        surfaces = stereo::surface_labels(obstacle_depth);
+      else if (params_.refit_planes)
+        planes = stereo::plane_segments(obstacle_depth, sp.focal_baseline, 0.25);
+    }
+  });
   if (params_.refit_planes) {
-    stereo::SurfacePlaneParams sp;
-    sp.focal_baseline = rig_.fx * rig_.baseline;
-    sp.sigma_px = disparity_sigma_px();
     if (obstacle_depth.data == r.depth.data) obstacle_depth = r.depth.clone();
-    stereo::refit_surface_planes(
-        obstacle_depth, stereo::plane_segments(obstacle_depth, sp.focal_baseline, 0.25), sp);
+    stereo::refit_surface_planes(obstacle_depth, planes, sp);
   }
   band_masks(rt_, obstacle_depth, bands, masks, bp);
   r.bands.resize(bands.size());

@@ -3,28 +3,37 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
+
+#include "stereo/depth_labels.hpp"
 
 namespace uav::stereo {
 
 namespace {
 
-/// Normal equations of d = a x + b y + c over a set of pixels.
+/// Normal equations of d = a x + b y + c over a set of pixels, as plain moment sums (one
+/// multiply-add each per pixel).
 struct PlaneSums {
-  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d atb = Eigen::Vector3d::Zero();
-  double n = 0;
-  void add(double x, double y, double d) {
-    const Eigen::Vector3d a(x, y, 1);
-    ata += a * a.transpose();
-    atb += a * d;
+  double n = 0, su = 0, sv = 0, suu = 0, suv = 0, svv = 0, sd = 0, sud = 0, svd = 0;
+  void add(double u, double v, double d) {
     n += 1;
+    su += u;
+    sv += v;
+    suu += u * u;
+    suv += u * v;
+    svv += v * v;
+    sd += d;
+    sud += u * d;
+    svd += v * d;
   }
   bool solve(Eigen::Vector3d& plane) const {
     if (n < 3) return false;
+    Eigen::Matrix3d ata;
+    ata << suu, suv, su, suv, svv, sv, su, sv, n;
     const Eigen::LDLT<Eigen::Matrix3d> ldlt(ata);
     if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-12)) return false;
-    plane = ldlt.solve(atb);
+    plane = ldlt.solve(Eigen::Vector3d(sud, svd, sd));
     return plane.allFinite();
   }
 };
@@ -38,44 +47,13 @@ struct Fit {
 
 cv::Mat plane_segments(const cv::Mat& depth, double focal_baseline, double step_px) {
   CV_Assert(depth.type() == CV_32FC1);
-  cv::Mat labels(depth.size(), CV_32SC1, cv::Scalar(0));
-  std::vector<int> parent(1, 0);
-  auto find = [&](int i) {
-    while (parent[std::size_t(i)] != i)
-      i = parent[std::size_t(i)] = parent[std::size_t(parent[std::size_t(i)])];
-    return i;
-  };
   const float fb = float(focal_baseline), tol = float(step_px);
   auto near = [&](float za, float zb) { return std::abs(fb / za - fb / zb) <= tol; };
-  for (int y = 0; y < depth.rows; ++y) {
-    const float* z = depth.ptr<float>(y);
-    const float* zu = y > 0 ? depth.ptr<float>(y - 1) : nullptr;
-    int* l = labels.ptr<int>(y);
-    const int* lu = y > 0 ? labels.ptr<int>(y - 1) : nullptr;
-    for (int x = 0; x < depth.cols; ++x) {
-      if (!(z[x] > 0)) continue;
-      const int a = (x > 0 && l[x - 1] && near(z[x], z[x - 1])) ? find(l[x - 1]) : 0;
-      const int b = (lu && lu[x] && near(z[x], zu[x])) ? find(lu[x]) : 0;
-      if (!a && !b) {
-        parent.push_back(int(parent.size()));
-        l[x] = int(parent.size()) - 1;
-      } else if (a && b && a != b) {
-        parent[std::size_t(std::max(a, b))] = std::min(a, b);
-        l[x] = std::min(a, b);
-      } else {
-        l[x] = a ? a : b;
-      }
-    }
-  }
-  std::vector<int> remap(parent.size(), 0);
-  int n = 0;
-  for (std::size_t i = 1; i < parent.size(); ++i)
-    if (find(int(i)) == int(i)) remap[i] = ++n;
-  for (int y = 0; y < depth.rows; ++y) {
-    int* l = labels.ptr<int>(y);
-    for (int x = 0; x < depth.cols; ++x)
-      if (l[x]) l[x] = remap[std::size_t(find(l[x]))];
-  }
+  const cv::Rect all(0, 0, depth.cols, depth.rows);
+  cv::Mat labels;
+  std::vector<int> parent;
+  label_depth_segments(cv::Mat(), depth, all, all, std::numeric_limits<float>::infinity(), near,
+                       labels, parent);
   return labels;
 }
 
@@ -90,21 +68,33 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
   // Coordinates about the image centre, in units of the half width: a well-conditioned fit.
   const double cx = 0.5 * depth.cols, cy = 0.5 * depth.rows, s = 2.0 / depth.cols;
   const double fb = p.focal_baseline;
+  const double band = p.inlier_sigmas * p.sigma_px;
+  const double far_d = p.max_disparity_sigmas * p.sigma_px;
+  // A surface whose every disparity lies past far_d + band can replace no depth: it is left
+  // out of the later passes (near surfaces are most of a frame's pixels).
+  std::vector<char> wanted(count_n, 1);
   auto pass = [&](auto&& visit) {
     for (int y = 0; y < depth.rows; ++y) {
       const float* z = depth.ptr<float>(y);
       const int* l = labels.ptr<int>(y);
+      const double v = (y - cy) * s;
       for (int x = 0; x < depth.cols; ++x)
-        if (l[x] > 0 && z[x] > 0) visit(l[x], (x - cx) * s, (y - cy) * s, fb / z[x], x, y);
+        if (l[x] > 0 && wanted[std::size_t(l[x])] && z[x] > 0)
+          visit(l[x], (x - cx) * s, v, fb / z[x], x, y);
     }
   };
   std::vector<PlaneSums> all(count_n);
-  pass([&](int l, double u, double v, double d, int, int) { all[std::size_t(l)].add(u, v, d); });
+  std::vector<double> farthest(count_n, std::numeric_limits<double>::infinity());  // min d
+  pass([&](int l, double u, double v, double d, int, int) {
+    all[std::size_t(l)].add(u, v, d);
+    farthest[std::size_t(l)] = std::min(farthest[std::size_t(l)], d);
+  });
   std::vector<Fit> first(count_n);
-  for (int l = 1; l < n; ++l)
-    if (all[std::size_t(l)].n >= p.min_pixels)
-      first[std::size_t(l)].ok = all[std::size_t(l)].solve(first[std::size_t(l)].plane);
-  const double band = p.inlier_sigmas * p.sigma_px;
+  for (int l = 1; l < n; ++l) {
+    const std::size_t i = std::size_t(l);
+    wanted[i] = all[i].n >= p.min_pixels && farthest[i] <= far_d + band;
+    if (wanted[i]) wanted[i] = first[i].ok = all[i].solve(first[i].plane);
+  }
   auto residual = [](const Eigen::Vector3d& q, double u, double v, double d) {
     return d - (q[0] * u + q[1] * v + q[2]);
   };
@@ -119,6 +109,7 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
     const std::size_t i = std::size_t(l);
     if (first[i].ok && in[i].n >= p.min_inliers * all[i].n)
       second[i].ok = in[i].solve(second[i].plane);
+    wanted[i] = second[i].ok;
   }
   pass([&](int l, double u, double v, double d, int, int) {
     const Fit& f = second[std::size_t(l)];
@@ -138,8 +129,8 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
     accept[i] = true;
     ++refit;
   }
+  for (std::size_t i = 0; i < count_n; ++i) wanted[i] = accept[i];
   if (!refit) return 0;
-  const double far_d = p.max_disparity_sigmas * p.sigma_px;
   pass([&](int l, double u, double v, double d, int x, int y) {
     const Fit& f = second[std::size_t(l)];
     if (!accept[std::size_t(l)]) return;

@@ -34,7 +34,9 @@ cv::Mat plane_segments(const cv::Mat& depth, double focal_baseline, double step_
 /// to the disparities (least squares, then again over the inliers); where the plane explains
 /// the surface (shares and RMS as above), each inlier's depth becomes the plane's. A curved
 /// or folded surface (a cylinder, two faces of a box meeting at a corner) fails the test and
-/// keeps its depths. Returns the number of surfaces refit.
+/// keeps its depths. A surface whose disparities all lie past the max_disparity_sigmas limit
+/// (plus the inlier band) could change no depth and is not fitted. Returns the number of
+/// surfaces refit.
 int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePlaneParams& p);
 
 }  // namespace uav::stereo

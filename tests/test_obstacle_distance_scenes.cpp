@@ -80,5 +80,39 @@ TEST(ObstacleDistanceScenes, PipelineFanAgreesWithTheTrueNearestObstacle) {
   EXPECT_GE(rate, 0.9) << misses.str();
 }
 
+// The early fan (set_depth_ready, what `fly` sends): called once per detect, before the bands
+// exist, and the same fan as the finished result gives.
+TEST(ObstacleDistanceScenes, FanFromTheDepthReadyCallbackIsTheFinishedResultsFan) {
+  Runtime& rt = testkit::fallback_runtime();
+  const synth::SynthCamera cam = testkit::scene_camera();
+  StereoParams sp;
+  StereoObstacleDetector det(rt, synth::rectified_calibration(cam), sp);
+  int calls = 0;
+  ObstacleDistance early;
+  det.set_depth_ready([&](const StereoResult& partial) {
+    ++calls;
+    EXPECT_TRUE(partial.bands.empty());
+    EXPECT_TRUE(partial.points.empty());
+    EXPECT_FALSE(partial.depth.empty());
+    early =
+        obstacle_distance_from_stereo(partial, det.rig(), det.params(), ObstacleDistanceParams{});
+  });
+  const synth::SynthStereo st = synth::render_stereo(synth::random_scene(11), cam);
+  const StereoResult r = det.detect(st.left.image, st.right.image);
+  ASSERT_EQ(calls, 1);
+  ASSERT_FALSE(r.bands.empty());
+  const ObstacleDistance done =
+      obstacle_distance_from_stereo(r, det.rig(), det.params(), ObstacleDistanceParams{});
+  int known = 0;
+  for (int i = 0; i < ObstacleDistance::kElements; ++i) {
+    EXPECT_EQ(early.distances_cm[i], done.distances_cm[i]) << "sector " << i;
+    known += done.distances_cm[i] < done.max_distance_cm;
+  }
+  EXPECT_GT(known, 0);  // the scene has obstacles in range: the comparison is not all "far"
+  det.set_depth_ready(nullptr);
+  det.detect(st.left.image, st.right.image);
+  EXPECT_EQ(calls, 1);
+}
+
 }  // namespace
 }  // namespace uav

@@ -261,21 +261,28 @@ int run_fly(const FlyArgs& a) {
     det->set_expected_up(fresh
                              ? std::optional<cv::Vec3d>(up_in_camera(cam_to_world->linear(), down))
                              : std::nullopt);
+    // The fan goes out as soon as the depth and the ground are known; the bands, obstacles
+    // and 3-D points of the frame follow.
+    double latency_ms = 0;
+    ObstacleDistance od;
+    bool send = false;
+    det->set_depth_ready([&](const StereoResult& partial) {
+      ObstacleDistanceParams fan_params = a.mavlink.params();
+      if (cam_to_world) orient_fan(fan_params, cam_to_world->linear(), body_to_world, down);
+      od = obstacle_distance_from_stereo(partial, det->rig(), det->params(), fan_params);
+      const std::optional<std::uint64_t> remote = tracker.remote_usec(lf.capture_s);
+      od.time_usec = remote ? *remote : std::uint64_t(std::llround(lf.capture_s * 1e6));
+      const double send_time = steady_seconds();
+      send = send_time - lf.capture_s - lf.render_s <= kStaleFanS;
+      if (conn && send) {
+        conn->send_obstacle_distance(od);
+        ++fans_sent;
+      } else if (conn) {
+        ++fans_stale;
+      }
+      latency_ms = (send_time - lf.capture_s - lf.render_s) * 1e3;
+    });
     const StereoResult r = det->detect(f.left, f.right);
-    ObstacleDistanceParams fan_params = a.mavlink.params();
-    if (cam_to_world) orient_fan(fan_params, cam_to_world->linear(), body_to_world, down);
-    ObstacleDistance od = obstacle_distance_from_stereo(r, det->rig(), det->params(), fan_params);
-    const std::optional<std::uint64_t> remote = tracker.remote_usec(lf.capture_s);
-    od.time_usec = remote ? *remote : std::uint64_t(std::llround(lf.capture_s * 1e6));
-    const double send_time = steady_seconds();
-    const bool send = send_time - lf.capture_s - lf.render_s <= kStaleFanS;
-    if (conn && send) {
-      conn->send_obstacle_distance(od);
-      ++fans_sent;
-    } else if (conn) {
-      ++fans_stale;
-    }
-    const double latency_ms = (send_time - lf.capture_s - lf.render_s) * 1e3;
     stats.add("capture_to_send", latency_ms);
     if (lf.render_s > 0) stats.add("render", lf.render_s * 1e3);
     stats.add("detect", r.timing.total);

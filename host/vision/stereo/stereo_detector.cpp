@@ -348,6 +348,7 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
     }
   }
   r.timing.ground = ms_since(t);
+  if (depth_ready_) depth_ready_(r);
 
   // Bands: fused mask chain on the kernels, then obstacles per band.
   t = Clock::now();

@@ -10,9 +10,11 @@
 // "pixel_frame": "rectified_left"; for an already rectified rig that is the input image);
 // 3-D coordinates in the rectified left camera frame: x right, y down, z forward, metres.
 #pragma once
+#include <functional>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "uav/calibration.hpp"
@@ -240,6 +242,14 @@ class StereoObstacleDetector {
   static constexpr double kPoseGroundToleranceDeg = 20;
   static constexpr double kSearchGroundTiltDeg = 60;
 
+  /// Called by every detect call as soon as what the obstacle fan reads is known (disparity16,
+  /// depth, rectified images, ground and ground_mask), before the bands, obstacles, feasible
+  /// regions and 3-D points: a live loop sends its fan from here, a few milliseconds earlier.
+  /// The result is the one the call goes on to fill and return; the callback must not keep a
+  /// reference to it. An exception it throws ends the detect call. Empty: none.
+  using DepthReady = std::function<void(const StereoResult& partial)>;
+  void set_depth_ready(DepthReady fn) { depth_ready_ = std::move(fn); }
+
  private:
   /// The bands, obstacles and 3-D outputs of r's depth; pixels of `not_obstacle` (CV_8UC1,
   /// optional) take no part in the bands and obstacles.
@@ -250,6 +260,7 @@ class StereoObstacleDetector {
   RectifiedStereo rig_;
   StereoParams params_;
   std::optional<cv::Vec3d> expected_up_;
+  DepthReady depth_ready_;
 };
 
 }  // namespace uav

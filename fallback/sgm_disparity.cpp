@@ -9,6 +9,7 @@
 #include "fallback/sgm_disparity.hpp"
 
 #include <algorithm>
+#include <condition_variable>
 #include <cstring>
 #include <functional>
 #include <mutex>
@@ -232,32 +233,49 @@ struct LineRow {
 /// paths (1,0), (0,1) [, (1,1), (-1,1)]; backward: rows bottom-up, right to left, paths
 /// (-1,0), (0,-1) [, (-1,-1), (1,-1)]. Hands each row's sum of its paths' L (W x Dp) to
 /// `meeting`.
-/// Where the two halves meet: the half that finishes a row first parks its sums in the shared
-/// volume; the second adds its own and runs select on the row (so one volume, written and
-/// read once). Results do not depend on which half comes first.
+/// Where the two halves meet. The half that starts a row first claims the row's slot in the
+/// shared volume and writes its sums there; the other writes into its own row buffer and, at
+/// the row's end, runs select on both (waiting for the claimer if it is still on the row,
+/// which happens only where the halves pass each other). One volume, each sum written once;
+/// results do not depend on which half comes first.
 struct RowMeeting {
   std::vector<u16>* parked;  ///< H x W x Dp
-  std::vector<std::mutex> locks;
-  std::vector<char> done;
-  std::function<void(int y, const u16* mine, const u16* other)> select;
-  RowMeeting(std::vector<u16>* volume, int h,
-             std::function<void(int, const u16*, const u16*)> on_second)
+  std::size_t row_lanes;
+  std::mutex lock;
+  std::condition_variable finished;
+  std::vector<char> claimed, done;
+  std::function<void(int y, const u16* mine, u16* parked_row)> select;
+  RowMeeting(std::vector<u16>* volume, int h, std::size_t lanes,
+             std::function<void(int, const u16*, u16*)> on_second)
       : parked(volume),
-        locks(std::size_t(h)),
+        row_lanes(lanes),
+        claimed(std::size_t(h), 0),
         done(std::size_t(h), 0),
         select(std::move(on_second)) {}
-  void meet(int y, const u16* row, std::size_t row_lanes) {
-    u16* slot = parked->data() + std::size_t(y) * row_lanes;
-    {
-      std::lock_guard<std::mutex> lock(locks[std::size_t(y)]);
-      if (!done[std::size_t(y)]) {
-        std::copy(row, row + row_lanes, slot);
-        done[std::size_t(y)] = 1;
-        return;
-      }
-    }
-    select(y, row, slot);
+  /// Where this half writes row y: the volume's slot when it is the first to start the row,
+  /// else `own`.
+  u16* start(int y, u16* own) {
+    std::lock_guard<std::mutex> guard(lock);
+    if (claimed[std::size_t(y)]) return own;
+    claimed[std::size_t(y)] = 1;
+    return slot(y);
   }
+  void finish(int y, const u16* row) {
+    if (row == slot(y)) {
+      {
+        std::lock_guard<std::mutex> guard(lock);
+        done[std::size_t(y)] = 1;
+      }
+      finished.notify_all();
+      return;
+    }
+    {
+      std::unique_lock<std::mutex> guard(lock);
+      finished.wait(guard, [&] { return done[std::size_t(y)] != 0; });
+    }
+    select(y, row, slot(y));
+  }
+  u16* slot(int y) { return parked->data() + std::size_t(y) * row_lanes; }
 };
 
 UAV_SGM_CLONES void sgm_disparity_aggregate(const cv::Mat& left, const std::uint64_t* cl,
@@ -282,6 +300,7 @@ UAV_SGM_CLONES void sgm_disparity_aggregate(const cv::Mat& left, const std::uint
   int cur = 0;
   for (int yi = 0; yi < h; ++yi) {
     const int y = forward ? yi : h - 1 - yi;
+    u16* const sums_row = meeting.start(y, row_sums.data());
     const int yp = std::clamp(y - (forward ? 1 : -1), 0, h - 1);  // the previous row
     const std::uint8_t* img = left.ptr<std::uint8_t>(y);
     const std::uint8_t* imgp = left.ptr<std::uint8_t>(yp);
@@ -299,7 +318,7 @@ UAV_SGM_CLONES void sgm_disparity_aggregate(const cv::Mat& left, const std::uint
       const int x = forward ? xi : w - 1 - xi;
       const int xb = std::clamp(x - sx, 0, w - 1), xf = std::clamp(x + sx, 0, w - 1);
       const u16* c = cost.data() + std::size_t(x) * dp;
-      u16* s = row_sums.data() + std::size_t(x) * dp;
+      u16* s = sums_row + std::size_t(x) * dp;
       const int g = img[x];
       // The previous row of the first row, and the end slots, hold L = 0 (outside pixels).
       const u16* pv_vert = vert.lane0(prev, x);
@@ -335,7 +354,7 @@ UAV_SGM_CLONES void sgm_disparity_aggregate(const cv::Mat& left, const std::uint
       }
       lcur ^= 1;
     }
-    meeting.meet(y, row_sums.data(), row_sums.size());
+    meeting.finish(y, sums_row);
     cur ^= 1;
   }
 }
@@ -581,10 +600,9 @@ void sgm_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity
     raw.create(h, w, CV_16SC1);
   else
     raw = disparity;
-  RowMeeting meeting(&parked, h, [&](int y, const u16* mine, const u16* other) {
-    thread_local std::vector<u16> sums;
-    sums.resize(std::size_t(w) * dp);
-    sgm_disparity_select(mine, other, w, p, sums.data(), raw.ptr<short>(y));
+  RowMeeting meeting(&parked, h, std::size_t(w) * dp, [&](int y, const u16* mine, u16* parked_row) {
+    // The parked row takes the sums in place.
+    sgm_disparity_select(mine, parked_row, w, p, parked_row, raw.ptr<short>(y));
   });
   util::parallel_bands(2, std::min(threads, 2), [&](int i0, int i1) {
     for (int i = i0; i < i1; ++i)

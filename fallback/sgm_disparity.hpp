@@ -41,7 +41,7 @@ inline int sgm_p2_effective(const SgmParams& p, int a, int b) {
 
 /// Stages select and lr of one row from the two halves' sums fw and bw (W x Dp lanes, Dp =
 /// D rounded up to 16): steps 4-7 of the public header into `out` (W values x16); `sums`
-/// (W x Dp) is scratch.
+/// (W x Dp) is scratch and may be bw itself (each lane is read before it is written).
 void sgm_disparity_select(const std::uint16_t* fw, const std::uint16_t* bw, int width,
                           const SgmParams& p, std::uint16_t* sums, short* out);
 

@@ -235,6 +235,8 @@ int run_fly(const FlyArgs& a) {
       if (source->ended()) break;
       continue;
     }
+    // How long the frame was ready (captured, and rendered for --sim) before processing.
+    const double wait_ms = (steady_seconds() - lf.capture_s - lf.render_s) * 1e3;
     const SourceFrame& f = lf.frame;
     if (!det) build_detector(with_image_size(in.calib, f.left.size(), f.name));
     // The pose of the rectified left camera at the capture time.
@@ -319,6 +321,8 @@ int run_fly(const FlyArgs& a) {
            {"fan_sent", conn && send},
            {"nearest_m", near ? json(*near) : json(nullptr)},
            {"capture_to_send_ms", latency_ms},
+           {"wait_ms", wait_ms},
+           {"detect_ms", r.timing.total},
            {"render_ms", lf.render_s * 1e3},
            {"plan", plan}};
     if (cam_to_world) {

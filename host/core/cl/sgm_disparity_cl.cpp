@@ -1,8 +1,10 @@
 // OpenCL launcher of kernels/sgm_disparity.cl: census of both images, aggregation and select in
 // the layout of the device (rows: CPU devices, the twin's structure; lines: GPUs, one
 // work-item per path line), then the 3x3 median when asked for.
+#include <deque>
 #include <string>
 
+#include "cl/buffer_pool.hpp"
 #include "cl/launch.hpp"
 #include "cl/launchers.hpp"
 
@@ -11,25 +13,35 @@ namespace uav::cl_launch {
 namespace {
 
 using Sources = std::vector<const kernels::KernelSource*>;
+/// The op's device buffers, on loan from the pool until the op has downloaded its result
+/// (fresh buffers would fault in every page of the sum volumes each frame on a CPU device).
+using Leases = std::deque<cl_detail::PooledBuffer>;  // stable references as it grows
+
+const cl::Buffer& lease(Leases& leases, cl_detail::Launch& l, std::size_t bytes) {
+  leases.emplace_back(l, bytes);
+  return leases.back().get();
+}
 
 /// CPU devices: the twin's layout - two work-items (the halves of the paths) with their own
 /// sum volumes, then one work-item per row for select, right view and check.
-void aggregate_and_select_rows(cl_detail::Launch& l, const Sources& src, const std::string& opts,
-                               const SgmParams& p, int w, int h, int dp, cl::Buffer& il,
-                               cl::Buffer& codes_l, cl::Buffer& codes_r, cl::Buffer& raw) {
+void aggregate_and_select_rows(cl_detail::Launch& l, Leases& leases, const Sources& src,
+                               const std::string& opts, const SgmParams& p, int w, int h, int dp,
+                               const cl::Buffer& il, const cl::Buffer& codes_l,
+                               const cl::Buffer& codes_r, const cl::Buffer& raw) {
   const std::size_t n = std::size_t(w) * h, ds = std::size_t(dp) + 32;
   const std::size_t row_buf = 2 * std::size_t(w + 2) * ds;
   const std::size_t per_half =
       std::size_t(w) * dp + 2 * ds + 3 * row_buf + 3 * 2 * std::size_t(w + 2);
-  cl::Buffer fw = l.alloc(n * dp * sizeof(cl_ushort)), bw = l.alloc(n * dp * sizeof(cl_ushort));
-  cl::Buffer scratch = l.alloc(2 * per_half * sizeof(cl_ushort));
-  cl::Buffer revs = l.alloc(2 * std::size_t(w + dp) * sizeof(cl_ulong));
+  const cl::Buffer& fw = lease(leases, l, n * dp * sizeof(cl_ushort));
+  const cl::Buffer& bw = lease(leases, l, n * dp * sizeof(cl_ushort));
+  const cl::Buffer& scratch = lease(leases, l, 2 * per_half * sizeof(cl_ushort));
+  const cl::Buffer& revs = lease(leases, l, 2 * std::size_t(w + dp) * sizeof(cl_ulong));
   cl::Kernel ka = l.kernel(src, opts, "sgm_disparity_aggregate_rows");
   cl_detail::set_args(ka, codes_l, codes_r, il, w, h, p.paths, p.p1, p.p2, p.p2_edge, fw, bw,
                       scratch, revs);
   l.run(ka, cl::NDRange(2), cl::NDRange(1));
   const std::size_t per_row = std::size_t(w) * dp + 3 * std::size_t(w + dp);
-  cl::Buffer rows = l.alloc(std::size_t(h) * per_row * sizeof(cl_ushort));
+  const cl::Buffer& rows = lease(leases, l, std::size_t(h) * per_row * sizeof(cl_ushort));
   cl::Kernel ks = l.kernel(src, opts, "sgm_disparity_select_rows");
   cl_detail::set_args(ks, fw, bw, w, h, p.uniqueness_ratio, p.subpixel ? 1 : 0, p.lr_max_diff, rows,
                       raw);
@@ -38,12 +50,13 @@ void aggregate_and_select_rows(cl_detail::Launch& l, const Sources& src, const s
 
 /// Other devices: one work-item per line of each path direction (one launch per direction,
 /// each adding to one sum volume), then select, right view and check per pixel.
-void aggregate_and_select_lines(cl_detail::Launch& l, const Sources& src, const std::string& opts,
-                                const SgmParams& p, int w, int h, int dp, cl::Buffer& il,
-                                cl::Buffer& codes_l, cl::Buffer& codes_r, cl::Buffer& raw) {
+void aggregate_and_select_lines(cl_detail::Launch& l, Leases& leases, const Sources& src,
+                                const std::string& opts, const SgmParams& p, int w, int h, int dp,
+                                const cl::Buffer& il, const cl::Buffer& codes_l,
+                                const cl::Buffer& codes_r, const cl::Buffer& raw) {
   const std::size_t n = std::size_t(w) * h;
   const cl::NDRange image(cl_detail::round_up(w, 16), cl_detail::round_up(h, 4)), tile(16, 4);
-  cl::Buffer sums = l.alloc(n * dp * sizeof(cl_ushort));
+  const cl::Buffer& sums = lease(leases, l, n * dp * sizeof(cl_ushort));
   cl::Kernel ka = l.kernel(src, opts, "sgm_disparity_aggregate");
   static const int kDirs[8][2] = {{1, 0}, {-1, 0}, {0, 1},  {0, -1},
                                   {1, 1}, {-1, 1}, {1, -1}, {-1, -1}};
@@ -54,12 +67,12 @@ void aggregate_and_select_lines(cl_detail::Launch& l, const Sources& src, const 
                         i == 0 ? 1 : 0, sums);
     l.run(ka, cl::NDRange(cl_detail::round_up(lines, 8)), cl::NDRange(8));
   }
-  cl::Buffer best = l.alloc(n * sizeof(cl_int));
+  const cl::Buffer& best = lease(leases, l, n * sizeof(cl_int));
   cl::Kernel ks = l.kernel(src, opts, "sgm_disparity_select");
   cl_detail::set_args(ks, sums, w, h, p.uniqueness_ratio, p.subpixel ? 1 : 0, raw, best);
   l.run(ks, image, tile);
   if (p.lr_max_diff < 0) return;
-  cl::Buffer right_lane = l.alloc(n * sizeof(cl_int));
+  const cl::Buffer& right_lane = lease(leases, l, n * sizeof(cl_int));
   cl::Kernel kr = l.kernel(src, opts, "sgm_disparity_right");
   cl_detail::set_args(kr, sums, w, h, right_lane);
   l.run(kr, image, tile);
@@ -74,6 +87,7 @@ bool sgm_disparity(Runtime& rt, const cv::Mat& left, const cv::Mat& right, cv::M
                    const SgmParams& p) {
   return cl_detail::guarded("sgm_disparity", [&] {
     cl_detail::Launch l(rt, "sgm_disparity");
+    Leases leases;  // given back after the blocking download below
     const int vec = l.vector_width();
     const int w = left.cols, h = left.rows;
     const int dp = int(cl_detail::round_up(std::size_t(p.num_disparities), std::size_t(vec)));
@@ -84,8 +98,12 @@ bool sgm_disparity(Runtime& rt, const cv::Mat& left, const cv::Mat& right, cv::M
                              " -DMINDISP=" + std::to_string(p.min_disparity);
     const Sources src{&kernels::common, &kernels::sgm_disparity};
     const std::size_t n = std::size_t(w) * h;
-    cl::Buffer il = l.upload(left), ir = l.upload(right);
-    cl::Buffer cl_codes = l.alloc(n * sizeof(cl_ulong)), cr_codes = l.alloc(n * sizeof(cl_ulong));
+    leases.push_back(cl_detail::pooled_upload(l, left));
+    const cl::Buffer& il = leases.back().get();
+    leases.push_back(cl_detail::pooled_upload(l, right));
+    const cl::Buffer& ir = leases.back().get();
+    const cl::Buffer& cl_codes = lease(leases, l, n * sizeof(cl_ulong));
+    const cl::Buffer& cr_codes = lease(leases, l, n * sizeof(cl_ulong));
     cl::Kernel kc = l.kernel(src, opts, "sgm_disparity_census");
     const cl::NDRange image(cl_detail::round_up(w, 16), cl_detail::round_up(h, 4));
     cl_detail::set_args(kc, il, w, h, p.census_threshold, cl_codes);
@@ -93,16 +111,16 @@ bool sgm_disparity(Runtime& rt, const cv::Mat& left, const cv::Mat& right, cv::M
     cl_detail::set_args(kc, ir, w, h, p.census_threshold, cr_codes);
     l.run(kc, image, cl::NDRange(16, 4));
 
-    cl::Buffer raw = l.alloc(n * sizeof(cl_short));
+    const cl::Buffer& raw = lease(leases, l, n * sizeof(cl_short));
     if (vec == 16)
-      aggregate_and_select_rows(l, src, opts, p, w, h, dp, il, cl_codes, cr_codes, raw);
+      aggregate_and_select_rows(l, leases, src, opts, p, w, h, dp, il, cl_codes, cr_codes, raw);
     else
-      aggregate_and_select_lines(l, src, opts, p, w, h, dp, il, cl_codes, cr_codes, raw);
+      aggregate_and_select_lines(l, leases, src, opts, p, w, h, dp, il, cl_codes, cr_codes, raw);
     if (!p.median) {
       l.download(raw, disparity);
       return true;
     }
-    cl::Buffer out = l.alloc(n * sizeof(cl_short), CL_MEM_WRITE_ONLY);
+    const cl::Buffer& out = lease(leases, l, n * sizeof(cl_short));
     cl::Kernel km = l.kernel(src, opts, "sgm_disparity_median");
     cl_detail::set_args(km, raw, w, h, out);
     l.run(km, image, cl::NDRange(16, 4));

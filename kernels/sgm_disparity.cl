@@ -21,10 +21,7 @@
 #define DS (DP + 2 * VEC)
 
 /// Census code of pixel (x, y) (window CW x CH, replicate border, first offset highest).
-__kernel void sgm_disparity_census(__global const uchar* img, int w, int h, int t,
-                                   __global ulong* codes) {
-  const int x = get_global_id(0), y = get_global_id(1);
-  if (x >= w || y >= h) return;
+inline ulong census_at(__global const uchar* img, int w, int h, int t, int x, int y) {
   const int rw = (CW - 1) / 2, rh = (CH - 1) / 2;
   const int c = img[y * w + x];
   ulong code = 0;
@@ -35,7 +32,39 @@ __kernel void sgm_disparity_census(__global const uchar* img, int w, int h, int 
       code = (code << 1) | (ulong)((int)img[yy * w + border_replicate(x + i, w)] + t < c);
     }
   }
-  codes[y * w + x] = code;
+  return code;
+}
+
+__kernel void sgm_disparity_census(__global const uchar* img, int w, int h, int t,
+                                   __global ulong* codes) {
+  const int x = get_global_id(0), y = get_global_id(1);
+  if (x >= w || y >= h) return;
+  codes[y * w + x] = census_at(img, w, h, t, x, y);
+}
+
+/// CPU devices: 16 pixels of a row per work-item, with explicit vectors over x (PoCL turns the
+/// per-pixel kernel's clamped loads into gathers); the same codes. Pixels whose window leaves
+/// the row's ends take the per-pixel path.
+__kernel void sgm_disparity_census16(__global const uchar* img, int w, int h, int t,
+                                     __global ulong* codes) {
+  const int x0 = get_global_id(0) * 16, y = get_global_id(1);
+  if (x0 >= w || y >= h) return;
+  const int rw = (CW - 1) / 2, rh = (CH - 1) / 2;
+  if (x0 < rw || x0 + 16 + rw > w) {
+    for (int x = x0; x < min(x0 + 16, w); ++x) codes[y * w + x] = census_at(img, w, h, t, x, y);
+    return;
+  }
+  const short16 c = convert_short16(vload16(0, img + y * w + x0));
+  ulong16 code = (ulong16)(0);
+  for (int j = -rh; j <= rh; ++j) {
+    __global const uchar* row = img + border_replicate(y + j, h) * w + x0;
+    for (int i = -rw; i <= rw; ++i) {
+      if (j == 0 && i == 0) continue;
+      const short16 v = convert_short16(vload16(0, row + i)) + (short)t;
+      code = (code << 1) | convert_ulong16(-(v < c));  // relational true is -1: 1 / 0
+    }
+  }
+  vstore16(code, 0, codes + y * w + x0);
 }
 
 /// P2' of a step between grey levels a and b.

@@ -104,12 +104,16 @@ bool sgm_disparity(Runtime& rt, const cv::Mat& left, const cv::Mat& right, cv::M
     const cl::Buffer& ir = leases.back().get();
     const cl::Buffer& cl_codes = lease(leases, l, n * sizeof(cl_ulong));
     const cl::Buffer& cr_codes = lease(leases, l, n * sizeof(cl_ulong));
-    cl::Kernel kc = l.kernel(src, opts, "sgm_disparity_census");
+    // CPU devices: 16 pixels per work-item (explicit vectors); others: one pixel each.
+    const bool cpu = vec == 16;
+    cl::Kernel kc = l.kernel(src, opts, cpu ? "sgm_disparity_census16" : "sgm_disparity_census");
     const cl::NDRange image(cl_detail::round_up(w, 16), cl_detail::round_up(h, 4));
+    const cl::NDRange census_range = cpu ? cl::NDRange((w + 15) / 16, h) : image;
+    const cl::NDRange census_tile = cpu ? cl::NullRange : cl::NDRange(16, 4);
     cl_detail::set_args(kc, il, w, h, p.census_threshold, cl_codes);
-    l.run(kc, image, cl::NDRange(16, 4));
+    l.run(kc, census_range, census_tile);
     cl_detail::set_args(kc, ir, w, h, p.census_threshold, cr_codes);
-    l.run(kc, image, cl::NDRange(16, 4));
+    l.run(kc, census_range, census_tile);
 
     const cl::Buffer& raw = lease(leases, l, n * sizeof(cl_short));
     if (vec == 16)

@@ -285,6 +285,7 @@ int run_fly(const FlyArgs& a) {
       latency_ms = (send_time - lf.capture_s - lf.render_s) * 1e3;
     });
     const StereoResult r = det->detect(f.left, f.right);
+    const double detected_at = steady_seconds();
     stats.add("capture_to_send", latency_ms);
     if (lf.render_s > 0) stats.add("render", lf.render_s * 1e3);
     stats.add("detect", r.timing.total);
@@ -324,6 +325,7 @@ int run_fly(const FlyArgs& a) {
            {"wait_ms", wait_ms},
            {"detect_ms", r.timing.total},
            {"render_ms", lf.render_s * 1e3},
+           {"map_ms", (steady_seconds() - detected_at) * 1e3},
            {"plan", plan}};
     if (cam_to_world) {
       const Eigen::Vector3d p = cam_to_world->translation();

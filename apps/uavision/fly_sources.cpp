@@ -17,6 +17,9 @@ namespace uav::cli {
 namespace {
 
 constexpr double kSmoothing = 0.2;  // weight of a new sample in the period and render estimates
+/// Longest wait of the renderer for a pose that arrives after its turn (PX4 streams the
+/// attitude at 50 Hz, ArduPilot's default streams at 10 Hz).
+constexpr double kPoseWaitS = 0.12;
 /// Nice value of the render thread: it stands in for a camera, which costs the companion
 /// board nothing, so processing gets the cores first and the renderer the rest.
 constexpr int kRenderNice = 19;
@@ -87,6 +90,26 @@ class SimSource : public LiveSource {
     return !stop_;
   }
 
+  /// The pose the next frame is rendered from: the first one to arrive once it is this
+  /// frame's turn (the camera exposes when the pose is known, as a camera triggered with the
+  /// autopilot's pose stream would), or the newest after kPoseWaitS; nullopt while there is
+  /// none newer than `last_s`. Without the wait a frame's stamp would be the pose's, on
+  /// average half a pose period before the render began.
+  std::optional<VehiclePose> fresh_pose(double last_s) {
+    const double turn = steady_seconds();
+    for (;;) {
+      std::optional<VehiclePose> pose = poses_.latest();
+      const bool newer = pose && pose->local_s > last_s;
+      if (newer && (pose->local_s >= turn || steady_seconds() - turn >= kPoseWaitS)) return pose;
+      if (!newer && steady_seconds() - turn >= kPoseWaitS) return std::nullopt;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        if (changed_.wait_for(lock, std::chrono::milliseconds(1), [this] { return stop_; }))
+          return std::nullopt;
+      }
+    }
+  }
+
   void run() {
     lower_this_thread_priority(kRenderNice);
     double last_pose_s = -1;
@@ -97,8 +120,8 @@ class SimSource : public LiveSource {
           if (stop_) return;
         }
         if (!wait_for_turn()) return;
-        const std::optional<VehiclePose> pose = poses_.latest();
-        if (!pose || pose->local_s <= last_pose_s) {
+        const std::optional<VehiclePose> pose = fresh_pose(last_pose_s);
+        if (!pose) {
           std::this_thread::sleep_for(std::chrono::milliseconds(5));
           --index;
           continue;

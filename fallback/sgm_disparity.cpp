@@ -441,24 +441,46 @@ UAV_SGM_CLONES void sgm_disparity_census(const cv::Mat& img, const SgmParams& p,
   }
 }
 
+/// Sums as signed 16-bit lanes: every real sum is at most 32512 (8 paths of 64 + 4000), so
+/// the select's compares are single signed ones (AVX2 has no unsigned 16-bit compare); lanes
+/// out of play hold kNone, above every real sum.
+inline s16 loads(const u16* p) {
+  s16 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void stores(u16* p, s16 v) {
+  std::memcpy(p, &v, sizeof v);
+}
+inline short hmins(s16 v) {
+  auto m = [](s16 a, s16 b) { return a < b ? a : b; };
+  v = m(v, __builtin_shuffle(v, s16{8, 9, 10, 11, 12, 13, 14, 15, 0, 1, 2, 3, 4, 5, 6, 7}));
+  v = m(v, __builtin_shuffle(v, s16{4, 5, 6, 7, 0, 1, 2, 3, 12, 13, 14, 15, 8, 9, 10, 11}));
+  v = m(v, __builtin_shuffle(v, s16{2, 3, 0, 1, 6, 7, 4, 5, 10, 11, 8, 9, 14, 15, 12, 13}));
+  v = m(v, __builtin_shuffle(v, s16{1, 0, 3, 2, 5, 4, 7, 6, 9, 8, 11, 10, 13, 12, 15, 14}));
+  return v[0];
+}
+constexpr short kNone = 0x7fff;
+
 UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uint16_t* bw,
                                          int width, const SgmParams& p, std::uint16_t* sums,
                                          short* out) {
   const int d = p.num_disparities, dp = padded_lanes(d), nv = dp / kLanes;
   const short invalid = sgm_invalid(p);
-  v16 lane_idx;
-  for (int i = 0; i < kLanes; ++i) lane_idx[i] = u16(i);
-  const v16 none = v16{} + u16(0xffff);
+  s16 lane_idx;
+  for (int i = 0; i < kLanes; ++i) lane_idx[i] = short(i);
+  const s16 none = s16{} + kNone;
+  auto vmins = [](s16 a, s16 b) { return a < b ? a : b; };
   // Right view: rmin/rlane of right pixel xr at q0 - xr, q0 = W - 1 - m, so that the lanes
   // k..k+15 of one left pixel (right pixels xr descending) are ascending in memory; lanes
-  // that reach outside the image are invalid (0xffff) and never update.
+  // that reach outside the image are invalid (kNone) and never update.
   thread_local std::vector<u16> rmin, rlane;
   thread_local std::vector<int> best;
   const int q0 = width - 1 - p.min_disparity;
-  rmin.assign(std::size_t(width + dp), 0xffff);
-  rlane.assign(rmin.size(), 0xffff);
+  rmin.assign(std::size_t(width + dp), u16(kNone));
+  rlane.assign(rmin.size(), u16(kNone));
   best.assign(std::size_t(width), -1);
-  thread_local std::vector<u16> pad_lanes;  // 0xffff in the lanes past D, 0 below
+  thread_local std::vector<u16> pad_lanes;  // all ones in the lanes past D, 0 below
   pad_lanes.assign(std::size_t(dp), 0);
   std::fill(pad_lanes.begin() + d, pad_lanes.end(), u16(0xffff));
   for (int x = 0; x < width; ++x) {
@@ -467,59 +489,58 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
     const SgmLanes lanes = sgm_valid_lanes(x, width, p);
     out[x] = invalid;
     if (lanes.lo > lanes.hi) {
-      std::fill_n(s, dp, u16(0xffff));  // no valid lane: no right pixel takes part
+      std::fill_n(s, dp, u16(kNone));  // no valid lane: no right pixel takes part
       continue;
     }
-    // One pass: sums of the valid lanes (the others read 0xffff, above any sum), and per
-    // vector position the smallest sum with its first lane. Away from the image's ends every
-    // lane below D is valid and only the pad lanes need forcing.
-    v16 vm = none, vi = none;
+    // One pass: sums of the valid lanes (the others read kNone), and per vector position
+    // the smallest sum with its first lane. Away from the image's ends every lane below D is
+    // valid and only the pad lanes need forcing.
+    s16 vm = none, vi = none;
     if (lanes.lo == 0 && lanes.hi == d - 1) {
       for (int j = 0; j < nv; ++j) {
         const int o = j * kLanes;
-        const v16 v = (load(fw + at + o) + load(bw + at + o)) | load(pad_lanes.data() + o);
-        store(s + o, v);
-        const v16 lt = v16(v < vm);
+        const s16 v = loads(pad_lanes.data() + o) ? none : loads(fw + at + o) + loads(bw + at + o);
+        stores(s + o, v);
+        const s16 lt = v < vm;
         vm = lt ? v : vm;
-        vi = lt ? lane_idx + u16(o) : vi;
+        vi = lt ? lane_idx + short(o) : vi;
       }
     } else {
-      const v16 lo = v16{} + u16(lanes.lo), hi = v16{} + u16(lanes.hi);
+      const s16 lo = s16{} + short(lanes.lo), hi = s16{} + short(lanes.hi);
       for (int j = 0; j < nv; ++j) {
         const int o = j * kLanes;
-        const v16 idx = lane_idx + u16(o);
-        const v16 keep = v16((idx >= lo) & (idx <= hi));
-        const v16 v = keep ? load(fw + at + o) + load(bw + at + o) : none;
-        store(s + o, v);
-        const v16 lt = v16(v < vm);
+        const s16 idx = lane_idx + short(o);
+        const s16 keep = (idx >= lo) & (idx <= hi);
+        const s16 v = keep ? loads(fw + at + o) + loads(bw + at + o) : none;
+        stores(s + o, v);
+        const s16 lt = v < vm;
         vm = lt ? v : vm;
         vi = lt ? idx : vi;
       }
     }
-    const u16 sb = hmin(vm);
-    const int kb = hmin(vm == sb ? vi : none);
+    const short sb = hmins(vm);
+    const int kb = hmins(vm == sb ? vi : none);
     if (p.uniqueness_ratio > 0) {
       // The smallest sum outside kb-1 .. kb+1 (masked in the vectors that hold them).
-      v16 v2 = none;
-      const v16 kbv = v16{} + u16(kb - 1);
+      s16 v2 = none;
       for (int j = 0; j < nv; ++j) {
         const int o = j * kLanes;
-        const v16 v = load(s + o);
+        const s16 v = loads(s + o);
         if (o + kLanes < kb || o > kb + 1) {
-          v2 = vmin(v2, v);
+          v2 = vmins(v2, v);
           continue;
         }
-        const v16 far = v16((lane_idx + u16(o) - kbv) > u16(2));  // unsigned wrap below kb-1
-        v2 = vmin(v2, far ? v : none);
+        const s16 k = lane_idx + short(o);
+        v2 = vmins(v2, (k < short(kb - 1)) | (k > short(kb + 1)) ? v : none);
       }
-      const int s2 = hmin(v2);
-      if (s2 != 0xffff && 100 * s2 <= (100 + p.uniqueness_ratio) * sb) continue;
+      const int s2 = hmins(v2);
+      if (s2 != kNone && 100 * s2 <= (100 + p.uniqueness_ratio) * sb) continue;
     }
     best[std::size_t(x)] = kb;
     const int disp16 = (p.min_disparity + kb) * 16;
     out[x] = short(!p.subpixel || kb == lanes.lo || kb == lanes.hi
                        ? disp16
-                       : disp16 + subpixel_offset(s[kb - 1], sb, s[kb + 1]));
+                       : disp16 + subpixel_offset(s[kb - 1], u16(sb), s[kb + 1]));
   }
   if (p.lr_max_diff < 0) return;
   // Right view: lanes k..k+15 of pixel x are right pixels xr = x - m - k - i, at q0 - xr =
@@ -531,11 +552,11 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
       const u16* s = sums + std::size_t(x) * dp;
       for (int j = 0; j < nv; ++j) {
         const std::size_t q = std::size_t(width - 1 - x + j * kLanes);
-        const v16 v = load(s + j * kLanes), cur = load(&rmin[q]), curk = load(&rlane[q]);
-        const v16 idx = lane_idx + u16(j * kLanes);
-        const v16 better = v16(v < cur) | (v16(v == cur) & v16(idx < curk));
-        store(&rmin[q], (v & better) | (cur & ~better));
-        store(&rlane[q], (idx & better) | (curk & ~better));
+        const s16 v = loads(s + j * kLanes), cur = loads(&rmin[q]), curk = loads(&rlane[q]);
+        const s16 idx = lane_idx + short(j * kLanes);
+        const s16 better = (v < cur) | ((v == cur) & (idx < curk));
+        stores(&rmin[q], better ? v : cur);
+        stores(&rlane[q], better ? idx : curk);
       }
     }
   for (int x = 0; x < width; ++x) {

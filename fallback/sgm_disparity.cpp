@@ -1,4 +1,5 @@
-// sgm_disparity CPU fallback. Census codes of both images; then two aggregation passes, one
+// sgm_disparity CPU fallback. Census codes of both images and their distances (bytes, once,
+// over row bands); then two aggregation passes, one
 // over the paths that come from the left and the top (rows top-down, columns left to right),
 // one over the paths from the right and the bottom (rows bottom-up), concurrently on two
 // threads; the pass that finishes a row first parks its 16-bit sums in one volume, the
@@ -54,6 +55,13 @@ inline v16 load(const u16* p) {
 }
 inline void store(u16* p, v16 v) {
   std::memcpy(p, &v, sizeof v);
+}
+typedef std::uint8_t v8x16 __attribute__((vector_size(16)));
+/// 16 byte costs (each <= 64) as 16-bit lanes.
+inline v16 load_widen(const std::uint8_t* p) {
+  v8x16 b;
+  std::memcpy(&b, p, sizeof b);
+  return __builtin_convertvector(b, v16);
 }
 inline v16 vmin(v16 a, v16 b) {
   return a < b ? a : b;
@@ -159,10 +167,34 @@ void cost_row(const std::uint64_t* cl, const std::uint64_t* rev, int width, cons
   cost_row_plain(cl, rev, width, p, dp, out);
 }
 
+/// Stage cost of rows [y0, y1): C(x, y, k) as bytes (each <= 64), W x Dp per row, into
+/// `costs`; computed once and read by both halves of the paths.
+void cost_rows(const std::uint64_t* cl, const std::uint64_t* cr, int w, const SgmParams& p,
+               std::uint8_t* costs, int y0, int y1) {
+  const int dp = padded_lanes(p.num_disparities);
+  thread_local std::vector<u16> row;
+  thread_local std::vector<std::uint64_t> rev;
+  row.resize(std::size_t(w) * dp);
+  rev.resize(std::size_t(w + dp));
+  for (int y = y0; y < y1; ++y) {
+    const std::uint64_t* right_row = cr + std::size_t(y) * w;
+    for (int j = 0; j < w + dp; ++j) {
+      const int xr = w - 1 - p.min_disparity - j;
+      rev[std::size_t(j)] = xr >= 0 && xr < w ? right_row[xr] : 0;
+    }
+    cost_row(cl + std::size_t(y) * w, rev.data(), w, p, dp, row.data());
+    std::uint8_t* out = costs + std::size_t(y) * w * dp;
+    for (std::size_t i = 0; i < row.size(); i += kLanes) {
+      const v8x16 b = __builtin_convertvector(load(row.data() + i), v8x16);
+      std::memcpy(out + i, &b, sizeof b);
+    }
+  }
+}
+
 /// One pixel of NP paths: out[i] = L_i(p, .) from prev[i] = L_i(p - r_i, .) (lane 0; lanes -1
 /// and Dp readable, kBig) with minimum mprev[i]; sum = sum_i out[i]; mout[i] = min out[i].
 template <int NP>
-inline void pixel_paths(const u16* const* prev, const u16* mprev, const u16* cost, u16 p1,
+inline void pixel_paths(const u16* const* prev, const u16* mprev, const std::uint8_t* cost, u16 p1,
                         const u16* p2e, u16* const* out, u16* mout, u16* sum, int nv,
                         const u16* pad) {
   v16 mins[NP];
@@ -179,7 +211,7 @@ inline void pixel_paths(const u16* const* prev, const u16* mprev, const u16* cos
   }
   for (int j = 0; j < nv; ++j) {
     const int o = j * kLanes;
-    const v16 c = load(cost + o), padv = load(pad + o);
+    const v16 c = load_widen(cost + o), padv = load(pad + o);
     v16 s = v16{};
     for (int i = 0; i < NP; ++i) {
       const v16 next = load(prev[i] + o + kLanes);
@@ -278,14 +310,12 @@ struct RowMeeting {
   u16* slot(int y) { return parked->data() + std::size_t(y) * row_lanes; }
 };
 
-UAV_SGM_CLONES void sgm_disparity_aggregate(const cv::Mat& left, const std::uint64_t* cl,
-                                            const std::uint64_t* cr, const SgmParams& p,
-                                            bool forward, RowMeeting& meeting) {
+UAV_SGM_CLONES void sgm_disparity_aggregate(const cv::Mat& left, const std::uint8_t* costs,
+                                            const SgmParams& p, bool forward, RowMeeting& meeting) {
   const int w = left.cols, h = left.rows, dp = padded_lanes(p.num_disparities);
   const int nv = dp / kLanes, sx = forward ? 1 : -1;
   const bool diagonals = p.paths == 8;
-  std::vector<u16> cost(std::size_t(w) * dp), pad(dp, 0), row_sums(std::size_t(w) * dp);
-  std::vector<std::uint64_t> rev(std::size_t(w + dp));
+  std::vector<u16> pad(dp, 0), row_sums(std::size_t(w) * dp);
   std::fill(pad.begin() + p.num_disparities, pad.end(), kBig);
   PathRows vert, diag_a, diag_b;  // (0, sy), (sx, sy), (-sx, sy)
   const int d = p.num_disparities;
@@ -304,12 +334,7 @@ UAV_SGM_CLONES void sgm_disparity_aggregate(const cv::Mat& left, const std::uint
     const int yp = std::clamp(y - (forward ? 1 : -1), 0, h - 1);  // the previous row
     const std::uint8_t* img = left.ptr<std::uint8_t>(y);
     const std::uint8_t* imgp = left.ptr<std::uint8_t>(yp);
-    const std::uint64_t* right_row = cr + std::size_t(y) * w;
-    for (int j = 0; j < w + dp; ++j) {
-      const int xr = w - 1 - p.min_disparity - j;
-      rev[std::size_t(j)] = xr >= 0 && xr < w ? right_row[xr] : 0;
-    }
-    cost_row(cl + std::size_t(y) * w, rev.data(), w, p, dp, cost.data());
+    const std::uint8_t* cost = costs + std::size_t(y) * w * dp;
     const int prev = cur ^ 1;
     int lcur = 0;
     std::fill_n(line.lane0(1), d, u16(0));  // L of the pixel before the row: 0, so L = C
@@ -317,7 +342,7 @@ UAV_SGM_CLONES void sgm_disparity_aggregate(const cv::Mat& left, const std::uint
     for (int xi = 0; xi < w; ++xi) {
       const int x = forward ? xi : w - 1 - xi;
       const int xb = std::clamp(x - sx, 0, w - 1), xf = std::clamp(x + sx, 0, w - 1);
-      const u16* c = cost.data() + std::size_t(x) * dp;
+      const std::uint8_t* c = cost + std::size_t(x) * dp;
       u16* s = sums_row + std::size_t(x) * dp;
       const int g = img[x];
       // The previous row of the first row, and the end slots, hold L = 0 (outside pixels).
@@ -604,6 +629,7 @@ void sgm_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity
   // small frame's whole aggregation.
   thread_local std::vector<std::uint64_t> kept_cl, kept_cr;
   thread_local std::vector<u16> kept_parked;
+  thread_local std::vector<std::uint8_t> kept_costs;
   thread_local cv::Mat kept_raw;
   std::vector<std::uint64_t>&cl = kept_cl, &cr = kept_cr;
   std::vector<u16>& parked = kept_parked;
@@ -616,6 +642,12 @@ void sgm_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity
     sgm_disparity_census(left, p, cl.data(), y0, y1);
     sgm_disparity_census(right, p, cr.data(), y0, y1);
   });
+  // The census distances once, over row bands on every thread; both halves read them.
+  std::vector<std::uint8_t>& costs = kept_costs;
+  costs.resize(n * dp);
+  util::parallel_bands(h, std::min(threads, h), [&](int y0, int y1) {
+    cost_rows(cl.data(), cr.data(), w, p, costs.data(), y0, y1);
+  });
   cv::Mat& raw = kept_raw;
   if (p.median)
     raw.create(h, w, CV_16SC1);
@@ -626,14 +658,14 @@ void sgm_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity
     sgm_disparity_select(mine, parked_row, w, p, parked_row, raw.ptr<short>(y));
   });
   util::parallel_bands(2, std::min(threads, 2), [&](int i0, int i1) {
-    for (int i = i0; i < i1; ++i)
-      sgm_disparity_aggregate(left, cl.data(), cr.data(), p, i == 0, meeting);
+    for (int i = i0; i < i1; ++i) sgm_disparity_aggregate(left, costs.data(), p, i == 0, meeting);
   });
   if (p.median)
     util::parallel_bands(h, std::min(threads, h),
                          [&](int y0, int y1) { sgm_disparity_median(raw, disparity, y0, y1); });
   // The volume of a large frame is not kept (1280x720 with 256 disparities: 0.47 GB).
   if (parked.size() * sizeof(u16) > (std::size_t(128) << 20)) std::vector<u16>().swap(parked);
+  if (costs.size() > (std::size_t(128) << 20)) std::vector<std::uint8_t>().swap(costs);
 }
 
 }  // namespace uav::fallback

@@ -1,10 +1,9 @@
 // sgm_disparity CPU fallback. Census codes of both images and their distances (bytes, once,
-// over row bands); then two aggregation passes, one
-// over the paths that come from the left and the top (rows top-down, columns left to right),
-// one over the paths from the right and the bottom (rows bottom-up), concurrently on two
-// threads; the pass that finishes a row first parks its 16-bit sums in one volume, the
-// second adds its own and runs the select stage and the left-right check on that row; then
-// the 3x3 median.
+// over row bands); then two aggregation passes, one over the paths that come from the left
+// and the top (rows top-down, columns left to right), one over the paths from the right and
+// the bottom (rows bottom-up), concurrently on two threads; the pass that starts a row first
+// writes its 16-bit sums into one volume, the second adds its own and runs the select stage
+// and the left-right check on that row; then the 3x3 median.
 // Vectors run over 16 disparity lanes; lanes past D are held at kBig so that they never
 // become a minimum.
 #include "fallback/sgm_disparity.hpp"

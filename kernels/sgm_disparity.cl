@@ -250,6 +250,9 @@ typedef ushort8 __attribute__((aligned(2))) ushort8_u;
 typedef ulong8 __attribute__((aligned(8))) ulong8_u;
 #define LD16(p) (*(__global const ushort16_u*)(p))
 #define ST16(v, p) (*(__global ushort16_u*)(p) = (v))
+typedef uchar16 __attribute__((aligned(1))) uchar16_u;
+typedef uchar8 __attribute__((aligned(1))) uchar8_u;
+#define LD16B(p) (*(__global const uchar16_u*)(p))
 
 /// Lanes k-1 (down) and k+1 (up) of a vector from its neighbours (constant swizzles; PoCL
 /// calls a library function for shuffle2).
@@ -266,7 +269,7 @@ inline ushort hmin16(ushort16 v) {
 
 /// One path step of one pixel: out = L(p, .) from prev = L(p - r, .) (slot lane 0, sentinels
 /// around) with minimum mprev; adds to *acc (NV vectors); returns min out.
-inline ushort path_step(__global const ushort* prev, ushort mprev, __global const ushort* cost,
+inline ushort path_step(__global const ushort* prev, ushort mprev, __global const uchar* cost,
                         ushort p1, ushort p2e, __global ushort* out, __global ushort* acc,
                         int first_path) {
   ushort16 mins = (ushort16)(BIG);
@@ -279,7 +282,7 @@ inline ushort path_step(__global const ushort* prev, ushort mprev, __global cons
     const ushort16 t = min(min(here, b), min(e, bound));
     // Pad lanes (k >= D) hold cost 0, so l <= P2 < 0x8000 there and l | BIG = BIG.
     const ushort16 idx = LANE_IDX16 + (ushort16)((ushort)(j * 16));
-    const ushort16 l = (LD16((cost) + j * 16) + t - mv) |
+    const ushort16 l = (convert_ushort16(LD16B(cost + j * 16)) + t - mv) |
                        (as_ushort16(idx >= (ushort16)((ushort)DISP)) & (ushort16)(BIG));
     ST16(l, out + j * 16);
     mins = min(mins, l);
@@ -293,24 +296,51 @@ inline ushort path_step(__global const ushort* prev, ushort mprev, __global cons
 /// Slot of column x (-1..W) in a row buffer of (W + 2) slots of DS lanes, lane 0 at +16.
 #define SLOT(buf, b, x) ((buf) + ((size_t)(b) * (w + 2) + (size_t)((x) + 1)) * DS + 16)
 
-__kernel void sgm_disparity_aggregate_rows(__global const ulong* cl, __global const ulong* cr,
-                                           __global const uchar* img, int w, int h, int paths,
-                                           int p1, int p2, int p2_edge, __global ushort* sums_fw,
-                                           __global ushort* sums_bw, __global ushort* scratch,
-                                           __global ulong* revs) {
+/// CPU devices: the census distances of row y = get_global_id(0) as bytes (W x DP: lanes the
+/// right image cannot show INVALID_COST, pad lanes 0), computed once and read by both halves.
+/// `revs` holds a reversed right row per row.
+__kernel void sgm_disparity_cost_rows(__global const ulong* cl, __global const ulong* cr, int w,
+                                      int h, __global ulong* revs, __global uchar* costs) {
+  const int y = get_global_id(0);
+  if (y >= h) return;
+  __global ulong* rev = revs + (size_t)y * (w + DP);
+  __global uchar* cost = costs + (size_t)y * w * DP;
+  // The right row reversed, rev[j] = codeR(W - 1 - m - j) (0 outside): lane k of pixel x
+  // reads rev[W - 1 - x + k], ascending, eight lanes a vector.
+  for (int j = 0; j < w + DP; ++j) {
+    const int xr = w - 1 - MINDISP - j;
+    rev[j] = xr >= 0 && xr < w ? cr[y * w + xr] : 0;
+  }
+  for (int x = 0; x < w; ++x) {
+    const ulong8 c = (ulong8)(cl[y * w + x]);
+    const int lo = max(0, x - MINDISP - w + 1), hi = min(DISP - 1, x - MINDISP);
+    __global uchar* o = cost + (size_t)x * DP;
+    __global const ulong* r = rev + (w - 1 - x);
+    for (int j = 0; j < DP / 8; ++j) {
+      const ushort8 pc = convert_ushort8(popcount(c ^ *(__global const ulong8_u*)(r + j * 8)));
+      const ushort8 k = (ushort8)(0, 1, 2, 3, 4, 5, 6, 7) + (ushort8)((ushort)(j * 8));
+      const ushort8 valid =
+          as_ushort8((k >= (ushort8)((ushort)lo)) & (k <= (ushort8)((ushort)hi)));
+      const ushort8 pad = as_ushort8(k >= (ushort8)((ushort)DISP));
+      *(__global uchar8_u*)(o + j * 8) =
+          convert_uchar8(((pc & valid) | ((ushort8)(INVALID_COST) & ~valid)) & ~pad);
+    }
+  }
+}
+
+__kernel void sgm_disparity_aggregate_rows(__global const uchar* costs, __global const uchar* img,
+                                           int w, int h, int paths, int p1, int p2, int p2_edge,
+                                           __global ushort* sums_fw, __global ushort* sums_bw,
+                                           __global ushort* scratch) {
   const int part = get_global_id(0);
   if (part > 1) return;
   const int forward = part == 0, sx = forward ? 1 : -1, npath = paths == 8 ? 4 : 2;
   __global ushort* sums = forward ? sums_fw : sums_bw;
-  // Scratch of this half: cost row, line slots (2), then 2 row buffers per vertical path.
+  // Scratch of this half: line slots (2), then 2 row buffers per vertical path.
   const size_t row_buf = (size_t)2 * (w + 2) * DS;
-  __global ushort* base =
-      scratch + (size_t)part * ((size_t)w * DP + 2 * DS + 3 * row_buf + (size_t)3 * 2 * (w + 2));
-  __global ushort* cost = base;
-  __global ushort* line = cost + (size_t)w * DP;
+  __global ushort* line = scratch + (size_t)part * (2 * DS + 3 * row_buf + (size_t)3 * 2 * (w + 2));
   __global ushort* rows = line + 2 * DS;       // vert, diag a, diag b
   __global ushort* mins = rows + 3 * row_buf;  // [path][b][x + 1]
-  __global ulong* rev = revs + (size_t)part * (w + DP);
   for (size_t i = 0; i < 2 * DS; ++i) line[i] = BIG;
   for (int v = 0; v < 3; ++v)
     for (int b = 0; b < 2; ++b)
@@ -323,27 +353,7 @@ __kernel void sgm_disparity_aggregate_rows(__global const ulong* cl, __global co
   for (int yi = 0; yi < h; ++yi) {
     const int y = forward ? yi : h - 1 - yi;
     const int yp = clamp(y - (forward ? 1 : -1), 0, h - 1);
-    // The right row reversed, rev[j] = codeR(W - 1 - m - j) (0 outside): lane k of pixel x
-    // reads rev[W - 1 - x + k], ascending, eight lanes a vector.
-    for (int j = 0; j < w + DP; ++j) {
-      const int xr = w - 1 - MINDISP - j;
-      rev[j] = xr >= 0 && xr < w ? cr[y * w + xr] : 0;
-    }
-    for (int x = 0; x < w; ++x) {
-      const ulong8 c = (ulong8)(cl[y * w + x]);
-      const int lo = max(0, x - MINDISP - w + 1), hi = min(DISP - 1, x - MINDISP);
-      __global ushort* o = cost + (size_t)x * DP;
-      __global const ulong* r = rev + (w - 1 - x);
-      for (int j = 0; j < DP / 8; ++j) {
-        const ushort8 pc = convert_ushort8(popcount(c ^ *(__global const ulong8_u*)(r + j * 8)));
-        const ushort8 k = (ushort8)(0, 1, 2, 3, 4, 5, 6, 7) + (ushort8)((ushort)(j * 8));
-        const ushort8 valid =
-            as_ushort8((k >= (ushort8)((ushort)lo)) & (k <= (ushort8)((ushort)hi)));
-        const ushort8 pad = as_ushort8(k >= (ushort8)((ushort)DISP));
-        *(__global ushort8_u*)(o + j * 8) =
-            ((pc & valid) | ((ushort8)(INVALID_COST) & ~valid)) & ~pad;
-      }
-    }
+    __global const uchar* cost = costs + (size_t)y * w * DP;
     const int prev = cur ^ 1;
     for (int k = 0; k < DISP; ++k) line[DS + 16 + k] = 0;  // slot 1: L = 0 before the row
     ushort line_min = 0;
@@ -352,7 +362,7 @@ __kernel void sgm_disparity_aggregate_rows(__global const ulong* cl, __global co
       const int x = forward ? xi : w - 1 - xi;
       const int xb = clamp(x - sx, 0, w - 1), xf = clamp(x + sx, 0, w - 1);
       const int g = img[y * w + x];
-      __global const ushort* cx = cost + (size_t)x * DP;
+      __global const uchar* cx = cost + (size_t)x * DP;
       __global ushort* acc = sums + ((size_t)y * w + x) * DP;
       const int xs[3] = {x, x - sx, x + sx};  // previous columns of vert, diag a, diag b
       const int gs[3] = {img[yp * w + x], img[yp * w + xb], img[yp * w + xf]};

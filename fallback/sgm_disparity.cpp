@@ -4,8 +4,9 @@
 // the bottom (rows bottom-up), concurrently on two threads; the pass that starts a row first
 // writes its 16-bit sums into one volume, the second adds its own and runs the select stage
 // and the left-right check on that row; then the 3x3 median.
-// Vectors run over 16 disparity lanes; lanes past D are held at kBig so that they never
-// become a minimum.
+// Vectors run over 16 disparity lanes (the aggregation over 32 8-bit ones where every L fits
+// a byte: sgm_aggregate.cpp); lanes past D are held at a sentinel so that they never become
+// a minimum.
 #include "fallback/sgm_disparity.hpp"
 
 #include <algorithm>
@@ -13,70 +14,23 @@
 #include <cstring>
 #include <functional>
 #include <mutex>
+#include <type_traits>
 
 #if defined(__x86_64__)
 #include <immintrin.h>
 #endif
 
+#include "fallback/sgm_aggregate.hpp"
+#include "fallback/sgm_lanes.hpp"
 #include "fallback/simd_clones.hpp"
 #include "fallback/subpixel.hpp"
 #include "util/parallel.hpp"
-
-// The vector helpers below are internal (inlined, anonymous namespace): no ABI crosses them.
-#pragma GCC diagnostic ignored "-Wpsabi"
-
-// The hot stages as x86-64-v4 (AVX-512 with 16-bit lanes), x86-64-v3 (AVX2, POPCNT) and
-// baseline clones; integer only, so every clone gives the same result.
-#if defined(__x86_64__) && defined(UAV_SIMD_CLONES_ON)
-#define UAV_SGM_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define UAV_SGM_CLONES
-#endif
 
 namespace uav::fallback {
 
 namespace {
 
-using u16 = std::uint16_t;
-using u32 = std::uint32_t;
-constexpr int kLanes = 16;
-/// Lanes left out of a path step: above every real L (<= 64 + 4000) and S (<= 32512), and
-/// +P1 does not wrap.
-constexpr u16 kBig = 0x7fff;
-typedef u16 v16 __attribute__((vector_size(32)));
-typedef short s16 __attribute__((vector_size(32)));
-typedef u32 v32 __attribute__((vector_size(64)));
-
-inline v16 load(const u16* p) {
-  v16 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-inline void store(u16* p, v16 v) {
-  std::memcpy(p, &v, sizeof v);
-}
-typedef std::uint8_t v8x16 __attribute__((vector_size(16)));
-/// 16 byte costs (each <= 64) as 16-bit lanes.
-inline v16 load_widen(const std::uint8_t* p) {
-  v8x16 b;
-  std::memcpy(&b, p, sizeof b);
-  return __builtin_convertvector(b, v16);
-}
-inline v16 vmin(v16 a, v16 b) {
-  return a < b ? a : b;
-}
-/// The smallest lane: four shuffle-and-min steps (halves, quarters, pairs, neighbours).
-inline u16 hmin(v16 v) {
-  v = vmin(v, __builtin_shuffle(v, v16{8, 9, 10, 11, 12, 13, 14, 15, 0, 1, 2, 3, 4, 5, 6, 7}));
-  v = vmin(v, __builtin_shuffle(v, v16{4, 5, 6, 7, 0, 1, 2, 3, 12, 13, 14, 15, 8, 9, 10, 11}));
-  v = vmin(v, __builtin_shuffle(v, v16{2, 3, 0, 1, 6, 7, 4, 5, 10, 11, 8, 9, 14, 15, 12, 13}));
-  v = vmin(v, __builtin_shuffle(v, v16{1, 0, 3, 2, 5, 4, 7, 6, 9, 8, 11, 10, 13, 12, 15, 14}));
-  return v[0];
-}
-
-int padded_lanes(int d) {
-  return (d + kLanes - 1) / kLanes * kLanes;
-}
+using namespace sgm;
 
 /// Stage cost of one row: C(x, k) for all x, Dp lanes per pixel (lanes past D: 0). `rev`
 /// holds the right row's codes reversed, rev[j] = codeR(W - 1 - m - j) (0 outside the image),
@@ -187,199 +141,6 @@ void cost_rows(const std::uint64_t* cl, const std::uint64_t* cr, int w, const Sg
       const v8x16 b = __builtin_convertvector(load(row.data() + i), v8x16);
       std::memcpy(out + i, &b, sizeof b);
     }
-  }
-}
-
-/// One pixel of NP paths: out[i] = L_i(p, .) from prev[i] = L_i(p - r_i, .) (lane 0; lanes -1
-/// and Dp readable, kBig) with minimum mprev[i]; sum = sum_i out[i]; mout[i] = min out[i].
-template <int NP>
-inline void pixel_paths(const u16* const* prev, const u16* mprev, const std::uint8_t* cost, u16 p1,
-                        const u16* p2e, u16* const* out, u16* mout, u16* sum, int nv,
-                        const u16* pad) {
-  v16 mins[NP];
-  for (int i = 0; i < NP; ++i) mins[i] = v16{} + kBig;
-  // Lanes k-1 and k+1 come from whole-vector loads and two-vector shuffles: an unaligned
-  // reload of the slot the previous pixel has just stored (the horizontal path) would miss
-  // store forwarding.
-  const v16 down = {15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30};
-  const v16 up = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16};
-  v16 before[NP], here[NP];
-  for (int i = 0; i < NP; ++i) {
-    before[i] = load(prev[i] - kLanes);  // sentinels
-    here[i] = load(prev[i]);
-  }
-  for (int j = 0; j < nv; ++j) {
-    const int o = j * kLanes;
-    const v16 c = load_widen(cost + o), padv = load(pad + o);
-    v16 s = v16{};
-    for (int i = 0; i < NP; ++i) {
-      const v16 next = load(prev[i] + o + kLanes);
-      const v16 a = here[i], b = __builtin_shuffle(before[i], a, down) + p1,
-                e = __builtin_shuffle(a, next, up) + p1;
-      before[i] = a;
-      here[i] = next;
-      const v16 t = vmin(vmin(a, b), vmin(e, v16{} + u16(mprev[i] + p2e[i])));
-      const v16 l = ((c + t) - mprev[i]) | padv;
-      store(out[i] + o, l);
-      mins[i] = vmin(mins[i], l);
-      s += l;
-    }
-    store(sum + o, s);
-  }
-  for (int i = 0; i < NP; ++i) mout[i] = hmin(mins[i]);
-}
-
-/// Row buffers of one path: a slot of Ds lanes per column x = -1 .. W (the end slots stay
-/// zero: L of an outside pixel is 0, which makes the first step L = C), lane 0 at offset
-/// kLanes, kBig sentinels around.
-struct PathRows {
-  int width = 0, ds = 0;
-  std::vector<u16> buf[2];
-  std::vector<u16> mins[2];
-  void init(int w, int dp, int d) {
-    width = w;
-    ds = dp + 2 * kLanes;
-    for (int b = 0; b < 2; ++b) {
-      buf[b].assign(std::size_t(w + 2) * ds, kBig);
-      for (int x = -1; x <= w; ++x) std::fill_n(lane0(b, x), d, u16(0));
-      mins[b].assign(std::size_t(w + 2), 0);
-    }
-  }
-  u16* lane0(int b, int x) { return buf[b].data() + std::size_t(x + 1) * ds + kLanes; }
-  u16& min_of(int b, int x) { return mins[b][std::size_t(x + 1)]; }
-};
-
-/// The horizontal path of one row: two slots used in turn.
-struct LineRow {
-  std::vector<u16> buf;
-  int ds = 0;
-  void init(int dp) {
-    ds = dp + 2 * kLanes;
-    buf.assign(std::size_t(2) * ds, kBig);
-  }
-  u16* lane0(int b) { return buf.data() + std::size_t(b) * ds + kLanes; }
-};
-
-/// Stage aggregate, one half of the paths. forward: rows top-down, pixels left to right,
-/// paths (1,0), (0,1) [, (1,1), (-1,1)]; backward: rows bottom-up, right to left, paths
-/// (-1,0), (0,-1) [, (-1,-1), (1,-1)]. Hands each row's sum of its paths' L (W x Dp) to
-/// `meeting`.
-/// Where the two halves meet. The half that starts a row first claims the row's slot in the
-/// shared volume and writes its sums there; the other writes into its own row buffer and, at
-/// the row's end, runs select on both (waiting for the claimer if it is still on the row,
-/// which happens only where the halves pass each other). One volume, each sum written once;
-/// results do not depend on which half comes first.
-struct RowMeeting {
-  std::vector<u16>* parked;  ///< H x W x Dp
-  std::size_t row_lanes;
-  std::mutex lock;
-  std::condition_variable finished;
-  std::vector<char> claimed, done;
-  std::function<void(int y, const u16* mine, u16* parked_row)> select;
-  RowMeeting(std::vector<u16>* volume, int h, std::size_t lanes,
-             std::function<void(int, const u16*, u16*)> on_second)
-      : parked(volume),
-        row_lanes(lanes),
-        claimed(std::size_t(h), 0),
-        done(std::size_t(h), 0),
-        select(std::move(on_second)) {}
-  /// Where this half writes row y: the volume's slot when it is the first to start the row,
-  /// else `own`.
-  u16* start(int y, u16* own) {
-    std::lock_guard<std::mutex> guard(lock);
-    if (claimed[std::size_t(y)]) return own;
-    claimed[std::size_t(y)] = 1;
-    return slot(y);
-  }
-  void finish(int y, const u16* row) {
-    if (row == slot(y)) {
-      {
-        std::lock_guard<std::mutex> guard(lock);
-        done[std::size_t(y)] = 1;
-      }
-      finished.notify_all();
-      return;
-    }
-    {
-      std::unique_lock<std::mutex> guard(lock);
-      finished.wait(guard, [&] { return done[std::size_t(y)] != 0; });
-    }
-    select(y, row, slot(y));
-  }
-  u16* slot(int y) { return parked->data() + std::size_t(y) * row_lanes; }
-};
-
-UAV_SGM_CLONES void sgm_disparity_aggregate(const cv::Mat& left, const std::uint8_t* costs,
-                                            const SgmParams& p, bool forward, RowMeeting& meeting) {
-  const int w = left.cols, h = left.rows, dp = padded_lanes(p.num_disparities);
-  const int nv = dp / kLanes, sx = forward ? 1 : -1;
-  const bool diagonals = p.paths == 8;
-  std::vector<u16> pad(dp, 0), row_sums(std::size_t(w) * dp);
-  std::fill(pad.begin() + p.num_disparities, pad.end(), kBig);
-  PathRows vert, diag_a, diag_b;  // (0, sy), (sx, sy), (-sx, sy)
-  const int d = p.num_disparities;
-  vert.init(w, dp, d);
-  if (diagonals) {
-    diag_a.init(w, dp, d);
-    diag_b.init(w, dp, d);
-  }
-  LineRow line;
-  line.init(dp);
-  const u16 p1 = u16(p.p1);
-  int cur = 0;
-  for (int yi = 0; yi < h; ++yi) {
-    const int y = forward ? yi : h - 1 - yi;
-    u16* const sums_row = meeting.start(y, row_sums.data());
-    const int yp = std::clamp(y - (forward ? 1 : -1), 0, h - 1);  // the previous row
-    const std::uint8_t* img = left.ptr<std::uint8_t>(y);
-    const std::uint8_t* imgp = left.ptr<std::uint8_t>(yp);
-    const std::uint8_t* cost = costs + std::size_t(y) * w * dp;
-    const int prev = cur ^ 1;
-    int lcur = 0;
-    std::fill_n(line.lane0(1), d, u16(0));  // L of the pixel before the row: 0, so L = C
-    u16 line_min = 0;
-    for (int xi = 0; xi < w; ++xi) {
-      const int x = forward ? xi : w - 1 - xi;
-      const int xb = std::clamp(x - sx, 0, w - 1), xf = std::clamp(x + sx, 0, w - 1);
-      const std::uint8_t* c = cost + std::size_t(x) * dp;
-      u16* s = sums_row + std::size_t(x) * dp;
-      const int g = img[x];
-      // The previous row of the first row, and the end slots, hold L = 0 (outside pixels).
-      const u16* pv_vert = vert.lane0(prev, x);
-      const u16 m_vert = vert.min_of(prev, x);
-      if (!diagonals) {
-        const u16* pv[2] = {line.lane0(lcur ^ 1), pv_vert};
-        const u16 mp[2] = {line_min, m_vert};
-        const u16 p2e[2] = {u16(sgm_p2_effective(p, g, img[xb])),
-                            u16(sgm_p2_effective(p, g, imgp[x]))};
-        u16* out[2] = {line.lane0(lcur), vert.lane0(cur, x)};
-        u16 mo[2];
-        pixel_paths<2>(pv, mp, c, p1, p2e, out, mo, s, nv, pad.data());
-        line_min = mo[0];
-        vert.min_of(cur, x) = mo[1];
-      } else {
-        const int xa = x - sx, xc = x + sx;  // the diagonals' previous columns
-        const u16* pa = diag_a.lane0(prev, xa);
-        const u16* pb = diag_b.lane0(prev, xc);
-        const u16 ma = diag_a.min_of(prev, xa), mb = diag_b.min_of(prev, xc);
-        const u16* pv[4] = {line.lane0(lcur ^ 1), pv_vert, pa, pb};
-        const u16 mp[4] = {line_min, m_vert, ma, mb};
-        const u16 p2e[4] = {
-            u16(sgm_p2_effective(p, g, img[xb])), u16(sgm_p2_effective(p, g, imgp[x])),
-            u16(sgm_p2_effective(p, g, imgp[xb])), u16(sgm_p2_effective(p, g, imgp[xf]))};
-        u16* out[4] = {line.lane0(lcur), vert.lane0(cur, x), diag_a.lane0(cur, x),
-                       diag_b.lane0(cur, x)};
-        u16 mo[4];
-        pixel_paths<4>(pv, mp, c, p1, p2e, out, mo, s, nv, pad.data());
-        line_min = mo[0];
-        vert.min_of(cur, x) = mo[1];
-        diag_a.min_of(cur, x) = mo[2];
-        diag_b.min_of(cur, x) = mo[3];
-      }
-      lcur ^= 1;
-    }
-    meeting.finish(y, sums_row);
-    cur ^= 1;
   }
 }
 
@@ -643,7 +404,7 @@ void sgm_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity
   });
   // The census distances once, over row bands on every thread; both halves read them.
   std::vector<std::uint8_t>& costs = kept_costs;
-  costs.resize(n * dp);
+  costs.resize(n * dp + 32);  // 8-bit steps read 32 lanes: the last pixel's reach past Dp
   util::parallel_bands(h, std::min(threads, h), [&](int y0, int y1) {
     cost_rows(cl.data(), cr.data(), w, p, costs.data(), y0, y1);
   });
@@ -657,7 +418,7 @@ void sgm_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity
     sgm_disparity_select(mine, parked_row, w, p, parked_row, raw.ptr<short>(y));
   });
   util::parallel_bands(2, std::min(threads, 2), [&](int i0, int i1) {
-    for (int i = i0; i < i1; ++i) sgm_disparity_aggregate(left, costs.data(), p, i == 0, meeting);
+    for (int i = i0; i < i1; ++i) aggregate_half(left, costs.data(), p, i == 0, meeting);
   });
   if (p.median)
     util::parallel_bands(h, std::min(threads, h),

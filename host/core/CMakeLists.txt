@@ -14,6 +14,7 @@ set(UAV_FALLBACK_SOURCES
   ${PROJECT_SOURCE_DIR}/fallback/disparity_to_depth.cpp
   ${PROJECT_SOURCE_DIR}/fallback/band_mask.cpp
   ${PROJECT_SOURCE_DIR}/fallback/sad_disparity.cpp
+  ${PROJECT_SOURCE_DIR}/fallback/sgm_aggregate.cpp
   ${PROJECT_SOURCE_DIR}/fallback/sgm_disparity.cpp
   ${PROJECT_SOURCE_DIR}/fallback/remap.cpp
 )

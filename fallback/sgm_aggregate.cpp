@@ -1,0 +1,262 @@
+// Stage aggregate of the SGM fallback (sgm_aggregate.hpp): the path recurrence on 16 or 32
+// disparity lanes per vector.
+#include "fallback/sgm_aggregate.hpp"
+
+#include <algorithm>
+#include <type_traits>
+
+#include "fallback/sgm_disparity.hpp"
+#include "fallback/sgm_lanes.hpp"
+
+namespace uav::fallback::sgm {
+
+namespace {
+
+/// The lanes of one path step: 16-bit (any P1, P2) or, where every L fits a byte, 8-bit with
+/// twice the lanes per vector. Both give the same L, sums and minima (a lane's L is at most
+/// C + P2 <= 64 + P2, and the sentinel sits above it: see Lanes8).
+struct Lanes16 {
+  using T = u16;
+  using V = v16;
+  static constexpr int kN = kLanes;
+  static V down() { return V{15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30}; }
+  static V up() { return V{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16}; }
+  static T sentinel(int /*p1*/) { return kBig; }
+  static T clamp(int v) { return T(v); }  // mprev + P2 <= 8064: no clamp needed
+  static V load(const T* p) { return sgm::load(p); }
+  static V load_cost(const std::uint8_t* p) { return load_widen(p); }
+  static void store(T* p, V v) { sgm::store(p, v); }
+  static T hmin(V v) { return sgm::hmin(v); }
+  /// sum[0..16) += l.
+  static void add_sum(v16& s0, v16& /*s1*/, V l) { s0 += l; }
+};
+
+typedef std::uint8_t v8x32 __attribute__((vector_size(32)));
+
+/// 8-bit lanes, used when P1 + P2 + 64 <= 255: real L <= 64 + P2; the sentinel 255 - P1 is
+/// at least that (so it is never a minimum), and a sentinel + P1 does not wrap.
+struct Lanes8 {
+  using T = std::uint8_t;
+  using V = v8x32;
+  static constexpr int kN = 32;
+  static V down() {
+    return V{31, 32, 33, 34, 35, 36, 37, 38, 39, 40, 41, 42, 43, 44, 45, 46,
+             47, 48, 49, 50, 51, 52, 53, 54, 55, 56, 57, 58, 59, 60, 61, 62};
+  }
+  static V up() {
+    return V{1,  2,  3,  4,  5,  6,  7,  8,  9,  10, 11, 12, 13, 14, 15, 16,
+             17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31, 32};
+  }
+  static T sentinel(int p1) { return T(255 - p1); }
+  static T clamp(int v) { return T(std::min(v, 255)); }  // min with L <= 64 + P2 < 255: exact
+  static V load(const T* p) {
+    V v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  }
+  static void store(T* p, V v) { std::memcpy(p, &v, sizeof v); }
+  static V load_cost(const std::uint8_t* p) { return load(p); }
+  static T hmin(V v) {
+    auto m = [](V a, V b) { return a < b ? a : b; };
+    v = m(v,
+          __builtin_shuffle(v, V{16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31,
+                                 0,  1,  2,  3,  4,  5,  6,  7,  8,  9,  10, 11, 12, 13, 14, 15}));
+    v = m(v,
+          __builtin_shuffle(v, V{8,  9,  10, 11, 12, 13, 14, 15, 0,  1,  2,  3,  4,  5,  6,  7,
+                                 24, 25, 26, 27, 28, 29, 30, 31, 16, 17, 18, 19, 20, 21, 22, 23}));
+    v = m(v,
+          __builtin_shuffle(v, V{4,  5,  6,  7,  0,  1,  2,  3,  12, 13, 14, 15, 8,  9,  10, 11,
+                                 20, 21, 22, 23, 16, 17, 18, 19, 28, 29, 30, 31, 24, 25, 26, 27}));
+    v = m(v,
+          __builtin_shuffle(v, V{2,  3,  0,  1,  6,  7,  4,  5,  10, 11, 8,  9,  14, 15, 12, 13,
+                                 18, 19, 16, 17, 22, 23, 20, 21, 26, 27, 24, 25, 30, 31, 28, 29}));
+    v = m(v,
+          __builtin_shuffle(v, V{1,  0,  3,  2,  5,  4,  7,  6,  9,  8,  11, 10, 13, 12, 15, 14,
+                                 17, 16, 19, 18, 21, 20, 23, 22, 25, 24, 27, 26, 29, 28, 31, 30}));
+    return v[0];
+  }
+  /// sum[0..16) += l[0..16), sum[16..32) += l[16..32) (widened to 16 bits).
+  static void add_sum(v16& s0, v16& s1, V l) {
+    const v8x16 lo = {l[0], l[1], l[2],  l[3],  l[4],  l[5],  l[6],  l[7],
+                      l[8], l[9], l[10], l[11], l[12], l[13], l[14], l[15]};
+    const v8x16 hi = {l[16], l[17], l[18], l[19], l[20], l[21], l[22], l[23],
+                      l[24], l[25], l[26], l[27], l[28], l[29], l[30], l[31]};
+    s0 += __builtin_convertvector(lo, v16);
+    s1 += __builtin_convertvector(hi, v16);
+  }
+};
+
+/// One pixel of NP paths: out[i] = L_i(p, .) from prev[i] = L_i(p - r_i, .) (lane 0; lanes -1
+/// and Dp readable, sentinels) with minimum mprev[i]; sum = sum_i out[i] (16-bit, the first
+/// `sum_lanes` lanes); mout[i] = min out[i]. `pad` is all ones in the lanes past D, where L is
+/// forced to the sentinel.
+template <class K, int NP>
+inline void pixel_paths(const typename K::T* const* prev, const typename K::T* mprev,
+                        const std::uint8_t* cost, typename K::T p1, const int* p2e,
+                        typename K::T* const* out, typename K::T* mout, u16* sum, int nv,
+                        int sum_lanes, const typename K::T* pad, typename K::T sentinel) {
+  using V = typename K::V;
+  using T = typename K::T;
+  constexpr int kN = K::kN;
+  auto vmin = [](V a, V b) { return a < b ? a : b; };
+  V sent;
+  for (int k = 0; k < kN; ++k) sent[k] = sentinel;
+  V mins[NP];
+  for (int i = 0; i < NP; ++i) mins[i] = sent;
+  // Lanes k-1 and k+1 come from whole-vector loads and two-vector shuffles: an unaligned
+  // reload of the slot the previous pixel has just stored (the horizontal path) would miss
+  // store forwarding.
+  const V down = K::down(), up = K::up();
+  V before[NP], here[NP];
+  T cap[NP];
+  for (int i = 0; i < NP; ++i) {
+    before[i] = K::load(prev[i] - kN);  // sentinels
+    here[i] = K::load(prev[i]);
+    cap[i] = K::clamp(int(mprev[i]) + p2e[i]);
+  }
+  for (int j = 0; j < nv; ++j) {
+    const int o = j * kN;
+    const V c = K::load_cost(cost + o), padv = K::load(pad + o);
+    v16 s0 = {}, s1 = {};
+    for (int i = 0; i < NP; ++i) {
+      const V next = K::load(prev[i] + o + kN);
+      const V a = here[i], b = __builtin_shuffle(before[i], a, down) + p1,
+              e = __builtin_shuffle(a, next, up) + p1;
+      before[i] = a;
+      here[i] = next;
+      const V t = vmin(vmin(a, b), vmin(e, V{} + cap[i]));
+      const V l = padv ? sent : c + (t - mprev[i]);
+      K::store(out[i] + o, l);
+      mins[i] = vmin(mins[i], l);
+      K::add_sum(s0, s1, l);
+    }
+    store(sum + o, s0);
+    if (kN > kLanes && o + kLanes < sum_lanes) store(sum + o + kLanes, s1);
+  }
+  for (int i = 0; i < NP; ++i) mout[i] = K::hmin(mins[i]);
+}
+
+/// Row buffers of one path: a slot of Ds lanes per column x = -1 .. W (the end slots stay
+/// zero: L of an outside pixel is 0, which makes the first step L = C), lane 0 at offset
+/// K::kN, sentinels around.
+template <class T>
+struct PathRows {
+  int width = 0, ds = 0, off = 0;
+  std::vector<T> buf[2];
+  std::vector<T> mins[2];
+  void init(int w, int dp, int d, int n, T sentinel) {
+    width = w;
+    off = n;
+    ds = dp + 2 * n;
+    for (int b = 0; b < 2; ++b) {
+      buf[b].assign(std::size_t(w + 2) * ds, sentinel);
+      for (int x = -1; x <= w; ++x) std::fill_n(lane0(b, x), d, T(0));
+      mins[b].assign(std::size_t(w + 2), 0);
+    }
+  }
+  T* lane0(int b, int x) { return buf[b].data() + std::size_t(x + 1) * ds + off; }
+  T& min_of(int b, int x) { return mins[b][std::size_t(x + 1)]; }
+};
+
+/// The horizontal path of one row: two slots used in turn.
+template <class T>
+struct LineRow {
+  std::vector<T> buf;
+  int ds = 0, off = 0;
+  void init(int dp, int n, T sentinel) {
+    off = n;
+    ds = dp + 2 * n;
+    buf.assign(std::size_t(2) * ds, sentinel);
+  }
+  T* lane0(int b) { return buf.data() + std::size_t(b) * ds + off; }
+};
+
+template <class K>
+UAV_SGM_CLONES void aggregate(const cv::Mat& left, const std::uint8_t* costs, const SgmParams& p,
+                              bool forward, RowMeeting& meeting) {
+  using T = typename K::T;
+  constexpr int kN = K::kN;
+  const int w = left.cols, h = left.rows, dp = padded_lanes(p.num_disparities);
+  const int dk = (p.num_disparities + kN - 1) / kN * kN;  // lanes of a K step
+  const int nv = dk / kN, sx = forward ? 1 : -1;
+  const bool diagonals = p.paths == 8;
+  const T sentinel = K::sentinel(p.p1);
+  std::vector<u16> row_sums(std::size_t(w) * dp);
+  std::vector<T> pad(dk, 0);
+  std::fill(pad.begin() + p.num_disparities, pad.end(), T(~T(0)));
+  PathRows<T> vert, diag_a, diag_b;  // (0, sy), (sx, sy), (-sx, sy)
+  const int d = p.num_disparities;
+  vert.init(w, dk, d, kN, sentinel);
+  if (diagonals) {
+    diag_a.init(w, dk, d, kN, sentinel);
+    diag_b.init(w, dk, d, kN, sentinel);
+  }
+  LineRow<T> line;
+  line.init(dk, kN, sentinel);
+  const T p1 = T(p.p1);
+  int cur = 0;
+  for (int yi = 0; yi < h; ++yi) {
+    const int y = forward ? yi : h - 1 - yi;
+    u16* const sums_row = meeting.start(y, row_sums.data());
+    const int yp = std::clamp(y - (forward ? 1 : -1), 0, h - 1);  // the previous row
+    const std::uint8_t* img = left.ptr<std::uint8_t>(y);
+    const std::uint8_t* imgp = left.ptr<std::uint8_t>(yp);
+    const std::uint8_t* cost = costs + std::size_t(y) * w * dp;
+    const int prev = cur ^ 1;
+    int lcur = 0;
+    std::fill_n(line.lane0(1), d, T(0));  // L of the pixel before the row: 0, so L = C
+    T line_min = 0;
+    for (int xi = 0; xi < w; ++xi) {
+      const int x = forward ? xi : w - 1 - xi;
+      const int xb = std::clamp(x - sx, 0, w - 1), xf = std::clamp(x + sx, 0, w - 1);
+      const std::uint8_t* c = cost + std::size_t(x) * dp;
+      u16* s = sums_row + std::size_t(x) * dp;
+      const int g = img[x];
+      // The previous row of the first row, and the end slots, hold L = 0 (outside pixels).
+      const T* pv_vert = vert.lane0(prev, x);
+      const T m_vert = vert.min_of(prev, x);
+      if (!diagonals) {
+        const T* pv[2] = {line.lane0(lcur ^ 1), pv_vert};
+        const T mp[2] = {line_min, m_vert};
+        const int p2e[2] = {sgm_p2_effective(p, g, img[xb]), sgm_p2_effective(p, g, imgp[x])};
+        T* out[2] = {line.lane0(lcur), vert.lane0(cur, x)};
+        T mo[2];
+        pixel_paths<K, 2>(pv, mp, c, p1, p2e, out, mo, s, nv, dp, pad.data(), sentinel);
+        line_min = mo[0];
+        vert.min_of(cur, x) = mo[1];
+      } else {
+        const int xa = x - sx, xc = x + sx;  // the diagonals' previous columns
+        const T* pa = diag_a.lane0(prev, xa);
+        const T* pb = diag_b.lane0(prev, xc);
+        const T ma = diag_a.min_of(prev, xa), mb = diag_b.min_of(prev, xc);
+        const T* pv[4] = {line.lane0(lcur ^ 1), pv_vert, pa, pb};
+        const T mp[4] = {line_min, m_vert, ma, mb};
+        const int p2e[4] = {sgm_p2_effective(p, g, img[xb]), sgm_p2_effective(p, g, imgp[x]),
+                            sgm_p2_effective(p, g, imgp[xb]), sgm_p2_effective(p, g, imgp[xf])};
+        T* out[4] = {line.lane0(lcur), vert.lane0(cur, x), diag_a.lane0(cur, x),
+                     diag_b.lane0(cur, x)};
+        T mo[4];
+        pixel_paths<K, 4>(pv, mp, c, p1, p2e, out, mo, s, nv, dp, pad.data(), sentinel);
+        line_min = mo[0];
+        vert.min_of(cur, x) = mo[1];
+        diag_a.min_of(cur, x) = mo[2];
+        diag_b.min_of(cur, x) = mo[3];
+      }
+      lcur ^= 1;
+    }
+    meeting.finish(y, sums_row);
+    cur ^= 1;
+  }
+}
+
+}  // namespace
+
+void aggregate_half(const cv::Mat& left, const std::uint8_t* costs, const SgmParams& p,
+                    bool forward, RowMeeting& meeting) {
+  if (p.p1 + p.p2 + kSgmInvalidCost <= 255)  // every L fits a byte
+    aggregate<Lanes8>(left, costs, p, forward, meeting);
+  else
+    aggregate<Lanes16>(left, costs, p, forward, meeting);
+}
+
+}  // namespace uav::fallback::sgm

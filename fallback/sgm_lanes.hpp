@@ -1,0 +1,61 @@
+// The SGM fallback's 16-bit disparity lanes: vector types and helpers shared by its stages
+// (sgm_disparity.cpp, sgm_aggregate.cpp). Internal to the fallback.
+#pragma once
+#include <cstdint>
+#include <cstring>
+
+// The vector helpers below are internal to the fallback and inlined: no ABI crosses them.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+// The hot stages as x86-64-v4 (AVX-512 with 16-bit lanes), x86-64-v3 (AVX2, POPCNT) and
+// baseline clones; integer only, so every clone gives the same result.
+#if defined(__x86_64__) && defined(UAV_SIMD_CLONES_ON)
+#define UAV_SGM_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define UAV_SGM_CLONES
+#endif
+
+namespace uav::fallback::sgm {
+
+using u16 = std::uint16_t;
+using u32 = std::uint32_t;
+constexpr int kLanes = 16;
+/// Lanes left out of a path step: above every real L (<= 64 + 4000) and S (<= 32512), and
+/// +P1 does not wrap.
+constexpr u16 kBig = 0x7fff;
+typedef u16 v16 __attribute__((vector_size(32)));
+typedef short s16 __attribute__((vector_size(32)));
+typedef u32 v32 __attribute__((vector_size(64)));
+
+inline v16 load(const u16* p) {
+  v16 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store(u16* p, v16 v) {
+  std::memcpy(p, &v, sizeof v);
+}
+typedef std::uint8_t v8x16 __attribute__((vector_size(16)));
+/// 16 byte costs (each <= 64) as 16-bit lanes.
+inline v16 load_widen(const std::uint8_t* p) {
+  v8x16 b;
+  std::memcpy(&b, p, sizeof b);
+  return __builtin_convertvector(b, v16);
+}
+inline v16 vmin(v16 a, v16 b) {
+  return a < b ? a : b;
+}
+/// The smallest lane: four shuffle-and-min steps (halves, quarters, pairs, neighbours).
+inline u16 hmin(v16 v) {
+  v = vmin(v, __builtin_shuffle(v, v16{8, 9, 10, 11, 12, 13, 14, 15, 0, 1, 2, 3, 4, 5, 6, 7}));
+  v = vmin(v, __builtin_shuffle(v, v16{4, 5, 6, 7, 0, 1, 2, 3, 12, 13, 14, 15, 8, 9, 10, 11}));
+  v = vmin(v, __builtin_shuffle(v, v16{2, 3, 0, 1, 6, 7, 4, 5, 10, 11, 8, 9, 14, 15, 12, 13}));
+  v = vmin(v, __builtin_shuffle(v, v16{1, 0, 3, 2, 5, 4, 7, 6, 9, 8, 11, 10, 13, 12, 15, 14}));
+  return v[0];
+}
+
+inline int padded_lanes(int d) {
+  return (d + kLanes - 1) / kLanes * kLanes;
+}
+
+}  // namespace uav::fallback::sgm

@@ -237,14 +237,6 @@ inline s16 loads(const u16* p) {
 inline void stores(u16* p, s16 v) {
   std::memcpy(p, &v, sizeof v);
 }
-inline short hmins(s16 v) {
-  auto m = [](s16 a, s16 b) { return a < b ? a : b; };
-  v = m(v, __builtin_shuffle(v, s16{8, 9, 10, 11, 12, 13, 14, 15, 0, 1, 2, 3, 4, 5, 6, 7}));
-  v = m(v, __builtin_shuffle(v, s16{4, 5, 6, 7, 0, 1, 2, 3, 12, 13, 14, 15, 8, 9, 10, 11}));
-  v = m(v, __builtin_shuffle(v, s16{2, 3, 0, 1, 6, 7, 4, 5, 10, 11, 8, 9, 14, 15, 12, 13}));
-  v = m(v, __builtin_shuffle(v, s16{1, 0, 3, 2, 5, 4, 7, 6, 9, 8, 11, 10, 13, 12, 15, 14}));
-  return v[0];
-}
 constexpr short kNone = 0x7fff;
 
 UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uint16_t* bw,
@@ -303,8 +295,8 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
         vi = lt ? idx : vi;
       }
     }
-    const short sb = hmins(vm);
-    const int kb = hmins(vm == sb ? vi : none);
+    const short sb = hmin(vm);
+    const int kb = hmin(vm == sb ? vi : none);
     if (p.uniqueness_ratio > 0) {
       // The smallest sum outside kb-1 .. kb+1 (masked in the vectors that hold them).
       s16 v2 = none;
@@ -318,7 +310,7 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
         const s16 k = lane_idx + short(o);
         v2 = vmins(v2, (k < short(kb - 1)) | (k > short(kb + 1)) ? v : none);
       }
-      const int s2 = hmins(v2);
+      const int s2 = hmin(v2);
       if (s2 != kNone && 100 * s2 <= (100 + p.uniqueness_ratio) * sb) continue;
     }
     best[std::size_t(x)] = kb;

@@ -45,12 +45,15 @@ inline v16 load_widen(const std::uint8_t* p) {
 inline v16 vmin(v16 a, v16 b) {
   return a < b ? a : b;
 }
-/// The smallest lane: four shuffle-and-min steps (halves, quarters, pairs, neighbours).
-inline u16 hmin(v16 v) {
-  v = vmin(v, __builtin_shuffle(v, v16{8, 9, 10, 11, 12, 13, 14, 15, 0, 1, 2, 3, 4, 5, 6, 7}));
-  v = vmin(v, __builtin_shuffle(v, v16{4, 5, 6, 7, 0, 1, 2, 3, 12, 13, 14, 15, 8, 9, 10, 11}));
-  v = vmin(v, __builtin_shuffle(v, v16{2, 3, 0, 1, 6, 7, 4, 5, 10, 11, 8, 9, 14, 15, 12, 13}));
-  v = vmin(v, __builtin_shuffle(v, v16{1, 0, 3, 2, 5, 4, 7, 6, 9, 8, 11, 10, 13, 12, 15, 14}));
+/// The smallest lane of a 16-lane vector (v16 or s16): four shuffle-and-min steps (halves,
+/// quarters, pairs, neighbours).
+template <class V>
+inline auto hmin(V v) {
+  auto m = [](V a, V b) { return a < b ? a : b; };
+  v = m(v, __builtin_shuffle(v, V{8, 9, 10, 11, 12, 13, 14, 15, 0, 1, 2, 3, 4, 5, 6, 7}));
+  v = m(v, __builtin_shuffle(v, V{4, 5, 6, 7, 0, 1, 2, 3, 12, 13, 14, 15, 8, 9, 10, 11}));
+  v = m(v, __builtin_shuffle(v, V{2, 3, 0, 1, 6, 7, 4, 5, 10, 11, 8, 9, 14, 15, 12, 13}));
+  v = m(v, __builtin_shuffle(v, V{1, 0, 3, 2, 5, 4, 7, 6, 9, 8, 11, 10, 13, 12, 15, 14}));
   return v[0];
 }
 

@@ -226,17 +226,9 @@ UAV_SGM_CLONES void sgm_disparity_census(const cv::Mat& img, const SgmParams& p,
   }
 }
 
-/// Sums as signed 16-bit lanes: every real sum is at most 32512 (8 paths of 64 + 4000), so
-/// the select's compares are single signed ones (AVX2 has no unsigned 16-bit compare); lanes
-/// out of play hold kNone, above every real sum.
-inline s16 loads(const u16* p) {
-  s16 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-inline void stores(u16* p, s16 v) {
-  std::memcpy(p, &v, sizeof v);
-}
+/// The select reads sums as signed 16-bit lanes: every real sum is at most 32512 (8 paths of
+/// 64 + 4000), so its compares are single signed ones (AVX2 has no unsigned 16-bit compare);
+/// lanes out of play hold kNone, above every real sum.
 constexpr short kNone = 0x7fff;
 
 UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uint16_t* bw,
@@ -276,8 +268,10 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
     if (lanes.lo == 0 && lanes.hi == d - 1) {
       for (int j = 0; j < nv; ++j) {
         const int o = j * kLanes;
-        const s16 v = loads(pad_lanes.data() + o) ? none : loads(fw + at + o) + loads(bw + at + o);
-        stores(s + o, v);
+        const s16 v = load<s16>(pad_lanes.data() + o)
+                          ? none
+                          : load<s16>(fw + at + o) + load<s16>(bw + at + o);
+        store(s + o, v);
         const s16 lt = v < vm;
         vm = lt ? v : vm;
         vi = lt ? lane_idx + short(o) : vi;
@@ -288,8 +282,8 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
         const int o = j * kLanes;
         const s16 idx = lane_idx + short(o);
         const s16 keep = (idx >= lo) & (idx <= hi);
-        const s16 v = keep ? loads(fw + at + o) + loads(bw + at + o) : none;
-        stores(s + o, v);
+        const s16 v = keep ? load<s16>(fw + at + o) + load<s16>(bw + at + o) : none;
+        store(s + o, v);
         const s16 lt = v < vm;
         vm = lt ? v : vm;
         vi = lt ? idx : vi;
@@ -302,7 +296,7 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
       s16 v2 = none;
       for (int j = 0; j < nv; ++j) {
         const int o = j * kLanes;
-        const s16 v = loads(s + o);
+        const s16 v = load<s16>(s + o);
         if (o + kLanes < kb || o > kb + 1) {
           v2 = vmins(v2, v);
           continue;
@@ -329,11 +323,12 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
       const u16* s = sums + std::size_t(x) * dp;
       for (int j = 0; j < nv; ++j) {
         const std::size_t q = std::size_t(width - 1 - x + j * kLanes);
-        const s16 v = loads(s + j * kLanes), cur = loads(&rmin[q]), curk = loads(&rlane[q]);
+        const s16 v = load<s16>(s + j * kLanes), cur = load<s16>(&rmin[q]),
+                  curk = load<s16>(&rlane[q]);
         const s16 idx = lane_idx + short(j * kLanes);
         const s16 better = (v < cur) | ((v == cur) & (idx < curk));
-        stores(&rmin[q], better ? v : cur);
-        stores(&rlane[q], better ? idx : curk);
+        store(&rmin[q], better ? v : cur);
+        store(&rlane[q], better ? idx : curk);
       }
     }
   for (int x = 0; x < width; ++x) {

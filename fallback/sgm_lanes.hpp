@@ -27,12 +27,15 @@ typedef u16 v16 __attribute__((vector_size(32)));
 typedef short s16 __attribute__((vector_size(32)));
 typedef u32 v32 __attribute__((vector_size(64)));
 
-inline v16 load(const u16* p) {
-  v16 v;
+/// 16 lanes of 16 bits from / to memory (any alignment), as v16 or s16.
+template <class V = v16>
+inline V load(const u16* p) {
+  V v;
   std::memcpy(&v, p, sizeof v);
   return v;
 }
-inline void store(u16* p, v16 v) {
+template <class V>
+inline void store(u16* p, V v) {
   std::memcpy(p, &v, sizeof v);
 }
 typedef std::uint8_t v8x16 __attribute__((vector_size(16)));

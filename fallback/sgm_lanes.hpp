@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "fallback/simd_clones.hpp"  // UAV_SIMD_CLONES_ON, read below
+
 // The vector helpers below are internal to the fallback and inlined: no ABI crosses them.
 #pragma GCC diagnostic ignored "-Wpsabi"
 

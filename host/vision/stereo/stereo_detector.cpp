@@ -190,7 +190,9 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
   r.timing.rectify = ms_since(t);
   t = Clock::now();
   const SadParams& sp = params_.sad;
-  cv::Mat mixed;  // mixed pixels at depth edges: kept out of the bands (not of the 3-D points)
+  // Mixed pixels at depth edges, kept out of the bands (not of the 3-D points): computed in
+  // finish() beside the ground fit, after the depth-ready callback (the fan does not read them).
+  std::function<cv::Mat()> mixed;
   if (params_.matcher == StereoMatcher::Sgm) {
     sgm_disparity(rt_, r.rectified_left, r.rectified_right, r.disparity16, params_.sgm);
     if (params_.sgm_segment_fill && params_.hybrid_flat_threshold > 0) {
@@ -215,8 +217,12 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
     const bool sgm = params_.matcher == StereoMatcher::Sgm;
     const int reach_x = (sgm ? params_.sgm.census_width : sp.block_size) / 2 + 1;
     const int reach_y = (sgm ? params_.sgm.census_height : sp.block_size) / 2 + 1;
-    mixed = stereo::mixed_pixel_mask(r.disparity16, params_.mixed_pixel_ratio, reach_x, reach_y,
-                                     invalid);
+    // The matched disparity: the hybrid's fill below changes r.disparity16 in place.
+    const cv::Mat matched =
+        params_.matcher == StereoMatcher::Hybrid ? r.disparity16.clone() : r.disparity16;
+    mixed = [matched, ratio = params_.mixed_pixel_ratio, reach_x, reach_y, invalid] {
+      return stereo::mixed_pixel_mask(matched, ratio, reach_x, reach_y, invalid);
+    };
   }
   r.timing.disparity = ms_since(t);
   if (params_.matcher == StereoMatcher::Sift || params_.matcher == StereoMatcher::Hybrid) {
@@ -318,7 +324,7 @@ StereoResult StereoObstacleDetector::detect_from_depth(const cv::Mat& depth, con
 }
 
 void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
-                                    const cv::Mat& not_obstacle) {
+                                    const std::function<cv::Mat()>& not_obstacle_of) {
   const stereo::Pinhole cam = pinhole(rig_);
   r.backend = rt_.describe();
   r.image_size = rig_.size;
@@ -326,11 +332,13 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
   if (r.matcher.empty()) r.matcher = matcher_name(params_.matcher);
   r.valid_fraction = double(cv::countNonZero(r.depth > 0)) / double(r.depth.total());
 
-  // Ground: fit, then hide its pixels from the band masks.
+  // Ground: fit, then hide its pixels from the band masks; the mixed pixels meanwhile as a
+  // second task.
   auto t = Clock::now();
-  cv::Mat obstacle_depth = r.depth;
+  cv::Mat obstacle_depth = r.depth, not_obstacle;
   r.ground_mask = cv::Mat::zeros(r.depth.size(), CV_8UC1);
-  if (params_.remove_ground) {
+  auto fit_ground = [&] {
+    if (!params_.remove_ground) return;
     stereo::GroundSearch search;
     search.max_tilt_deg = kSearchGroundTiltDeg;
     r.ground_source = "search";
@@ -346,7 +354,15 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
       obstacle_depth = r.depth.clone();
       obstacle_depth.setTo(0, r.ground_mask);
     }
-  }
+  };
+  util::parallel_bands(2, not_obstacle_of ? 2 : 1, [&](int i0, int i1) {
+    for (int i = i0; i < i1; ++i) {
+      if (i == 0)
+        fit_ground();
+      else if (not_obstacle_of)
+        not_obstacle = not_obstacle_of();
+    }
+  });
   r.timing.ground = ms_since(t);
   if (depth_ready_) depth_ready_(r);
 

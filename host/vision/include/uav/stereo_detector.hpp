@@ -251,9 +251,10 @@ class StereoObstacleDetector {
   void set_depth_ready(DepthReady fn) { depth_ready_ = std::move(fn); }
 
  private:
-  /// The bands, obstacles and 3-D outputs of r's depth; pixels of `not_obstacle` (CV_8UC1,
-  /// optional) take no part in the bands and obstacles.
-  void finish(StereoResult& r, double t_start_ms, const cv::Mat& not_obstacle = cv::Mat());
+  /// The bands, obstacles and 3-D outputs of r's depth; pixels of the mask `not_obstacle_of`
+  /// makes (CV_8UC1, optional; run beside the ground fit) take no part in them.
+  void finish(StereoResult& r, double t_start_ms,
+              const std::function<cv::Mat()>& not_obstacle_of = {});
 
   Runtime& rt_;
   StereoCalibration calib_;

@@ -383,63 +383,74 @@ __kernel void sgm_disparity_aggregate_rows(__global const uchar* costs, __global
 }
 
 /// Select, right view and left-right check of row y (the twin's row order and rules).
+/// Sums as signed lanes in the select: every real sum is at most 32512 (8 paths of 64 + 4000),
+/// so compares are single signed ones; lanes out of play hold SNONE, above every real sum.
+#define SNONE 0x7fff
+typedef short16 __attribute__((aligned(2))) short16_u;
+#define LDS16(p) (*(__global const short16_u*)(p))
+#define STS16(v, p) (*(__global short16_u*)(p) = (v))
+
+inline short hmins16(short16 v) {
+  short8 a = min(v.lo, v.hi);
+  short4 b = min(a.lo, a.hi);
+  short2 c = min(b.lo, b.hi);
+  return min(c.x, c.y);
+}
+
 __kernel void sgm_disparity_select_rows(__global const ushort* fw, __global const ushort* bw, int w,
                                         int h, int uniqueness, int subpixel, int lr_max_diff,
                                         __global ushort* scratch, __global short* raw) {
   const int y = get_global_id(0);
   if (y >= h) return;
   // Row scratch: masked sums (W x DP), right minima and lanes (W + DP each), best (W).
-  __global ushort* s_row = scratch + (size_t)y * ((size_t)w * DP + 3 * (size_t)(w + DP));
-  __global ushort* rmin = s_row + (size_t)w * DP;
-  __global ushort* rlane = rmin + w + DP;
-  __global ushort* best = rlane + w + DP;
+  __global short* s_row = (__global short*)scratch + (size_t)y * ((size_t)w * DP + 3 * (size_t)(w + DP));
+  __global short* rmin = s_row + (size_t)w * DP;
+  __global short* rlane = rmin + w + DP;
+  __global short* best = rlane + w + DP;
   const short invalid = (short)((MINDISP - 1) * 16);
-  const ushort16 lane_idx = (ushort16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  const ushort16 none = (ushort16)(0xffff);
+  const short16 lane_idx = (short16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const short16 none = (short16)(SNONE);
   for (int i = 0; i < w + DP; ++i) {
-    rmin[i] = 0xffff;
-    rlane[i] = 0xffff;
+    rmin[i] = SNONE;
+    rlane[i] = SNONE;
   }
   for (int x = 0; x < w; ++x) {
     const size_t at = ((size_t)y * w + x) * DP;
-    __global ushort* s = s_row + (size_t)x * DP;
+    __global short* s = s_row + (size_t)x * DP;
     const int lo = max(0, x - MINDISP - w + 1), hi = min(DISP - 1, x - MINDISP);
     raw[y * w + x] = invalid;
-    best[x] = 0xffff;
+    best[x] = -1;
     if (lo > hi) {
-      for (int j = 0; j < NV; ++j) ST16(none, s + j * 16);
+      for (int j = 0; j < NV; ++j) STS16(none, s + j * 16);
       continue;
     }
-    ushort16 vm = none;
+    short16 vm = none;
     for (int j = 0; j < NV; ++j) {
-      const ushort16 idx = lane_idx + (ushort16)((ushort)(j * 16));
-      const ushort16 keep =
-          as_ushort16((idx >= (ushort16)((ushort)lo)) & (idx <= (ushort16)((ushort)hi)));
-      const ushort16 v =
-          ((LD16((fw + at) + j * 16) + LD16((bw + at) + j * 16)) & keep) | (none & ~keep);
-      ST16(v, s + j * 16);
+      const short16 idx = lane_idx + (short16)((short)(j * 16));
+      const short16 keep = (idx >= (short16)((short)lo)) & (idx <= (short16)((short)hi));
+      const short16 sum = as_short16(LD16((fw + at) + j * 16) + LD16((bw + at) + j * 16));
+      const short16 v = select(none, sum, keep);
+      STS16(v, s + j * 16);
       vm = min(vm, v);
     }
-    const ushort sb = hmin16(vm);
-    ushort16 vk = none;
+    const short sb = hmins16(vm);
+    short16 vk = none;
     for (int j = 0; j < NV; ++j) {
-      const ushort16 idx = lane_idx + (ushort16)((ushort)(j * 16));
-      const ushort16 hit = as_ushort16(LD16((s) + j * 16) == (ushort16)(sb));
-      vk = min(vk, (idx & hit) | (none & ~hit));
+      const short16 idx = lane_idx + (short16)((short)(j * 16));
+      vk = min(vk, select(none, idx, LDS16(s + j * 16) == (short16)(sb)));
     }
-    const int kb = hmin16(vk);
+    const int kb = hmins16(vk);
     if (uniqueness > 0) {
-      ushort16 v2 = none;
-      const ushort16 kbv = (ushort16)((ushort)(kb - 1));
+      short16 v2 = none;
       for (int j = 0; j < NV; ++j) {
-        const ushort16 idx = lane_idx + (ushort16)((ushort)(j * 16));
-        const ushort16 far = as_ushort16((ushort16)(idx - kbv) > (ushort16)(2));
-        v2 = min(v2, (LD16((s) + j * 16) & far) | (none & ~far));
+        const short16 idx = lane_idx + (short16)((short)(j * 16));
+        const short16 far = (idx < (short16)((short)(kb - 1))) | (idx > (short16)((short)(kb + 1)));
+        v2 = min(v2, select(none, LDS16(s + j * 16), far));
       }
-      const int s2 = hmin16(v2);
-      if (s2 != 0xffff && 100 * s2 <= (100 + uniqueness) * (int)sb) continue;
+      const int s2 = hmins16(v2);
+      if (s2 != SNONE && 100 * s2 <= (100 + uniqueness) * (int)sb) continue;
     }
-    best[x] = (ushort)kb;
+    best[x] = (short)kb;
     int d16 = (MINDISP + kb) * 16;
     if (subpixel && kb != lo && kb != hi) {
       const int cm = s[kb - 1], cp = s[kb + 1];
@@ -454,19 +465,19 @@ __kernel void sgm_disparity_select_rows(__global const ushort* fw, __global cons
   if (lr_max_diff < 0) return;
   for (int x0 = 0; x0 < 16; ++x0)
     for (int x = x0; x < w; x += 16) {
-      __global const ushort* s = s_row + (size_t)x * DP;
+      __global const short* s = s_row + (size_t)x * DP;
       for (int j = 0; j < NV; ++j) {
         const int q = w - 1 - x + j * 16;
-        const ushort16 v = LD16((s) + j * 16), c = LD16(rmin + q), ck = LD16(rlane + q);
-        const ushort16 idx = lane_idx + (ushort16)((ushort)(j * 16));
-        const ushort16 better = as_ushort16(v < c) | (as_ushort16(v == c) & as_ushort16(idx < ck));
-        ST16((v & better) | (c & ~better), rmin + q);
-        ST16((idx & better) | (ck & ~better), rlane + q);
+        const short16 v = LDS16(s + j * 16), c = LDS16(rmin + q), ck = LDS16(rlane + q);
+        const short16 idx = lane_idx + (short16)((short)(j * 16));
+        const short16 better = (v < c) | ((v == c) & (idx < ck));
+        STS16(select(c, v, better), rmin + q);
+        STS16(select(ck, idx, better), rlane + q);
       }
     }
   for (int x = 0; x < w; ++x) {
     const int kb = best[x];
-    if (kb == 0xffff) continue;
+    if (kb < 0) continue;
     const int xr = x - MINDISP - kb;
     if ((int)abs(kb - (int)rlane[w - 1 - MINDISP - xr]) > lr_max_diff) raw[y * w + x] = invalid;
   }

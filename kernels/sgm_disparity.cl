@@ -293,6 +293,41 @@ inline ushort path_step(__global const ushort* prev, ushort mprev, __global cons
   return hmin16(mins);
 }
 
+/// Two path steps of one pixel at once (the 4-path case: the line and the vertical of a
+/// half), vector by vector: their sum goes to acc in one store. Returns the minima in *m0, *m1.
+inline void path_steps2(__global const ushort* prev0, ushort mprev0, ushort p2e0,
+                        __global ushort* out0, __global const ushort* prev1, ushort mprev1,
+                        ushort p2e1, __global ushort* out1, __global const uchar* cost, ushort p1,
+                        __global ushort* acc, ushort* m0, ushort* m1) {
+  ushort16 mins0 = (ushort16)(BIG), mins1 = (ushort16)(BIG);
+  ushort16 before0 = LD16(prev0 - 16), here0 = LD16(prev0);
+  ushort16 before1 = LD16(prev1 - 16), here1 = LD16(prev1);
+  const ushort16 bound0 = (ushort16)((ushort)(mprev0 + p2e0)), mv0 = (ushort16)(mprev0);
+  const ushort16 bound1 = (ushort16)((ushort)(mprev1 + p2e1)), mv1 = (ushort16)(mprev1);
+  for (int j = 0; j < NV; ++j) {
+    const ushort16 idx = LANE_IDX16 + (ushort16)((ushort)(j * 16));
+    const ushort16 c = convert_ushort16(LD16B(cost + j * 16));
+    const ushort16 pad = as_ushort16(idx >= (ushort16)((ushort)DISP)) & (ushort16)(BIG);
+    const ushort16 next0 = LD16(prev0 + j * 16 + 16), next1 = LD16(prev1 + j * 16 + 16);
+    const ushort16 t0 = min(min(here0, SHIFT_DOWN(before0, here0) + (ushort16)(p1)),
+                            min(SHIFT_UP(here0, next0) + (ushort16)(p1), bound0));
+    const ushort16 t1 = min(min(here1, SHIFT_DOWN(before1, here1) + (ushort16)(p1)),
+                            min(SHIFT_UP(here1, next1) + (ushort16)(p1), bound1));
+    const ushort16 l0 = (c + t0 - mv0) | pad, l1 = (c + t1 - mv1) | pad;
+    ST16(l0, out0 + j * 16);
+    ST16(l1, out1 + j * 16);
+    ST16(l0 + l1, acc + j * 16);
+    mins0 = min(mins0, l0);
+    mins1 = min(mins1, l1);
+    before0 = here0;
+    here0 = next0;
+    before1 = here1;
+    here1 = next1;
+  }
+  *m0 = hmin16(mins0);
+  *m1 = hmin16(mins1);
+}
+
 /// Slot of column x (-1..W) in a row buffer of (W + 2) slots of DS lanes, lane 0 at +16.
 #define SLOT(buf, b, x) ((buf) + ((size_t)(b) * (w + 2) + (size_t)((x) + 1)) * DS + 16)
 
@@ -366,6 +401,19 @@ __kernel void sgm_disparity_aggregate_rows(__global const uchar* costs, __global
       __global ushort* acc = sums + ((size_t)y * w + x) * DP;
       const int xs[3] = {x, x - sx, x + sx};  // previous columns of vert, diag a, diag b
       const int gs[3] = {img[yp * w + x], img[yp * w + xb], img[yp * w + xf]};
+      if (npath == 2) {  // the line and the vertical in one pass over the lanes
+        __global ushort* mv = mins;
+        ushort m0, m1;
+        path_steps2(line + (size_t)(lcur ^ 1) * DS + 16, line_min,
+                    (ushort)p2_effective(p1, p2, p2_edge, g, img[y * w + xb]),
+                    line + (size_t)lcur * DS + 16, SLOT(rows, prev, x), mv[prev * (w + 2) + x + 1],
+                    (ushort)p2_effective(p1, p2, p2_edge, g, gs[0]), SLOT(rows, cur, x), cx,
+                    (ushort)p1, acc, &m0, &m1);
+        line_min = m0;
+        mv[cur * (w + 2) + x + 1] = m1;
+        lcur ^= 1;
+        continue;
+      }
       line_min = path_step(line + (size_t)(lcur ^ 1) * DS + 16, line_min, cx, (ushort)p1,
                            (ushort)p2_effective(p1, p2, p2_edge, g, img[y * w + xb]),
                            line + (size_t)lcur * DS + 16, acc, 1);

@@ -97,10 +97,13 @@ class SimSource : public LiveSource {
   /// average half a pose period before the render began.
   std::optional<VehiclePose> fresh_pose(double last_s) {
     const double turn = steady_seconds();
+    // A sample newer than the newest at the turn (by its own stamp: no clock mapping involved).
+    const std::optional<VehiclePose> at_turn = poses_.latest();
+    const double seen = at_turn ? at_turn->local_s : -1e300;
     for (;;) {
       std::optional<VehiclePose> pose = poses_.latest();
       const bool newer = pose && pose->local_s > last_s;
-      if (newer && (pose->local_s >= turn || steady_seconds() - turn >= kPoseWaitS)) return pose;
+      if (newer && (pose->local_s > seen || steady_seconds() - turn >= kPoseWaitS)) return pose;
       if (!newer && steady_seconds() - turn >= kPoseWaitS) return std::nullopt;
       {
         std::unique_lock<std::mutex> lock(mutex_);

@@ -64,6 +64,8 @@ add_executable(uav_tests
   ${PROJECT_SOURCE_DIR}/apps/uavision/mavlink_options.cpp
   test_calibration_io.cpp
   test_rectification.cpp
+  support/row_alignment.cpp
+  test_equidistant_pair.cpp
   test_formats.cpp
   test_poses.cpp
   test_synth.cpp

@@ -11,6 +11,8 @@
 
 #include "support/cli_runner.hpp"
 #include "support/io_fixtures.hpp"
+#include "support/kalibr_camchain.hpp"
+#include "support/row_alignment.hpp"
 #include "support/test_support.hpp"
 #include "uav/calibration.hpp"
 #include "uav/error.hpp"
@@ -115,52 +117,8 @@ TEST(Rectification, BouguetMapsAgreeWithStereoRectify) {
     }
 }
 
-// Median |dy| of left-right matches: corners of the left image matched into a band of the
-// right image by normalised cross-correlation, with a sub-pixel parabola fit in y.
-struct RowAlignment {
-  double median_abs_dy = 0;
-  std::size_t matches = 0;
-};
-
-RowAlignment row_alignment(const cv::Mat& left, const cv::Mat& right) {
-  constexpr int kHalf = 7, kMaxDisparity = 110, kDy = 12;
-  std::vector<cv::Point2f> corners;
-  cv::goodFeaturesToTrack(left, corners, 500, 0.01, 12);
-  std::vector<double> dys;
-  for (const cv::Point2f& c : corners) {
-    const int x = int(std::lround(c.x)), y = int(std::lround(c.y));
-    if (x - kHalf - kMaxDisparity < 0 || x + kHalf + 3 >= left.cols || y - kHalf - kDy < 0 ||
-        y + kHalf + kDy >= left.rows)
-      continue;
-    const cv::Mat tmpl = left(cv::Rect(x - kHalf, y - kHalf, 2 * kHalf + 1, 2 * kHalf + 1));
-    const cv::Rect band(x - kHalf - kMaxDisparity, y - kHalf - kDy,
-                        2 * kHalf + 1 + kMaxDisparity + 3, 2 * kHalf + 1 + 2 * kDy);
-    cv::Mat score;
-    cv::matchTemplate(right(band), tmpl, score, cv::TM_CCOEFF_NORMED);
-    double best = 0;
-    cv::Point at;
-    cv::minMaxLoc(score, nullptr, &best, nullptr, &at);
-    if (best < 0.9 || at.y == 0 || at.y == score.rows - 1) continue;
-    // Unique: no other peak (3+ px away) nearly as good.
-    cv::Mat others = score.clone();
-    cv::circle(others, at, 3, cv::Scalar(-1), cv::FILLED);
-    double second = 0;
-    cv::minMaxLoc(others, nullptr, &second);
-    if (second > 0.97 * best) continue;
-    const float a = score.at<float>(at.y - 1, at.x), b = score.at<float>(at.y, at.x),
-                cc = score.at<float>(at.y + 1, at.x);
-    const double denom = a - 2 * b + cc;
-    const double sub = denom < 0 ? 0.5 * (a - cc) / denom : 0.0;
-    dys.push_back(std::fabs(at.y + sub - kDy));
-  }
-  RowAlignment r;
-  r.matches = dys.size();
-  if (!dys.empty()) {
-    std::nth_element(dys.begin(), dys.begin() + dys.size() / 2, dys.end());
-    r.median_abs_dy = dys[dys.size() / 2];
-  }
-  return r;
-}
+using testkit::row_alignment;
+using testkit::RowAlignment;
 
 TEST(RectificationEuroc, FirstFrameRowsAlignWithinHalfPixel) {
   const std::string frame = "1403715273262142976.png";
@@ -193,27 +151,7 @@ TEST(RectificationEuroc, FirstFrameRowsAlignWithinHalfPixel) {
 namespace uav {
 namespace {
 
-// Writes a Kalibr camchain.yaml (no OpenCV header line, as Kalibr writes it).
-void write_camchain(const std::string& path, const std::array<CameraIntrinsics, 2>& cams,
-                    const std::string& model, const cv::Matx44d& T_cn_cnm1, bool with_T = true) {
-  std::ofstream f(path);
-  f.precision(17);
-  for (int i = 0; i < 2; ++i) {
-    const CameraIntrinsics& c = cams[std::size_t(i)];
-    f << "cam" << i << ":\n";
-    if (i == 1 && with_T) {
-      f << "  T_cn_cnm1:\n";
-      for (int y = 0; y < 4; ++y)
-        f << "  - [" << T_cn_cnm1(y, 0) << ", " << T_cn_cnm1(y, 1) << ", " << T_cn_cnm1(y, 2)
-          << ", " << T_cn_cnm1(y, 3) << "]\n";
-    }
-    f << "  camera_model: pinhole\n  distortion_coeffs: [";
-    for (int k = 0; k < 4; ++k) f << (k ? ", " : "") << c.D.at<double>(k);
-    f << "]\n  distortion_model: " << model << "\n  intrinsics: [" << c.K(0, 0) << ", " << c.K(1, 1)
-      << ", " << c.K(0, 2) << ", " << c.K(1, 2) << "]\n  resolution: [" << c.image_size.width
-      << ", " << c.image_size.height << "]\n  rostopic: /cam" << i << "/image_raw\n";
-  }
-}
+using testkit::write_camchain;
 
 // T_BS of an EuRoC sensor.yaml, read here with cv::FileStorage (not the library's reader).
 cv::Matx44d sensor_T_BS(const std::string& path) {

@@ -62,6 +62,7 @@ add_executable(uav_tests
   ${PROJECT_SOURCE_DIR}/apps/uavision/fly_course.cpp
   ${PROJECT_SOURCE_DIR}/apps/uavision/fan_orientation.cpp
   ${PROJECT_SOURCE_DIR}/apps/uavision/mavlink_options.cpp
+  ${PROJECT_SOURCE_DIR}/apps/uavision/frame_source.cpp
   test_calibration_io.cpp
   test_rectification.cpp
   support/row_alignment.cpp
@@ -154,7 +155,7 @@ set_tests_properties(Sitl.InstallNodeMavlink PROPERTIES SKIP_RETURN_CODE 77 TIME
 target_link_libraries(uav_core_tests PRIVATE opencv_calib3d)
 target_sources(uav_tests PRIVATE test_components.cpp)
 target_sources(uav_tests PRIVATE test_band_obstacles.cpp test_disparity_cleanup.cpp)
-target_sources(uav_tests PRIVATE test_input_bits.cpp)
+target_sources(uav_tests PRIVATE test_input_bits.cpp test_input_bits_sources.cpp)
 target_sources(uav_tests PRIVATE test_speckles.cpp)
 target_sources(uav_tests PRIVATE test_hybrid_fill.cpp)
 target_sources(uav_tests PRIVATE test_flat_runs.cpp)

@@ -63,11 +63,13 @@ int run_mono(const MonoArgs& a) {
 struct MatchArgs {
   std::string detector = "sift", a, b, out;
   float ratio = -1;
+  int input_bits = 0;
   BackendFlags flags;
 };
 
 int run_match(const MatchArgs& m) {
-  cv::Mat a = read_image_gray(m.a), b = read_image_gray(m.b);
+  cv::Mat a, b;
+  read_pair_gray(m.a, m.b, m.input_bits, a, b);
   auto rt = m.flags.make_runtime();
   ensure_output_dir(m.out);
   const bool sift = m.detector == "sift";
@@ -129,6 +131,10 @@ void add_mono(CLI::App& app, Action& action) {
   mc->add_option("--out", m->out, "output directory")->required();
   mc->add_option("--ratio", m->ratio, "ratio test (default 0.6 SIFT, 0.7 MOPS)")
       ->check(CLI::Range(0.05, 1.0));
+  mc->add_option("--input-bits", m->input_bits,
+                 "bit depth of 16-bit images, 8..16 (default: the PNG's sBIT chunk, else the "
+                 "highest set bit of the two images)")
+      ->check(CLI::Range(0, 16));
   m->flags.add_to(mc);
   mc->callback([&action, m] { action = [m] { return run_match(*m); }; });
 }

@@ -113,6 +113,7 @@ int run(const SequenceArgs& a) {
   PlanResult last_plan;
   FrameStats stats, end_to_end;
   std::size_t processed = 0, skipped = 0;
+  int input_bits = 0;  // the bit depth of the first processed frame
   const auto t0 = Clock::now();
   FrameFeed feed(*in.source, a);
   ArrivedFrame af;
@@ -180,6 +181,8 @@ int run(const SequenceArgs& a) {
     j["frame"] = f.index;
     j[in.mono ? "image" : "left"] = f.name;
     j["timestamp"] = stamp;
+    j["input_bits"] = f.bits;
+    if (processed == 0) input_bits = f.bits;
     j["pose"] = pose_json(fr.camera_to_world);
     j["plan"] = plan;
     j["map"] = {{"occupied_cells", map ? map->occupied_cells() : 0},
@@ -232,6 +235,7 @@ int run(const SequenceArgs& a) {
          {"latency_ms", latency},
          {"peak_rss_mb", peak_rss_mb()},
          {"backend", rt->describe()},
+         {"input_bits", input_bits},
          {"poses_frame", in.body ? "body" : "camera"},
          {"pose_frame", in.mono ? "camera to world (x right, y down, z forward)"
                                 : "rectified left camera to world (x right, y down, z forward)"},

@@ -146,15 +146,15 @@ std::unique_ptr<LiveSource> open_source(const FlyArgs& a, Inputs& in,
   if (in.course) return sim_source(*in.course, tracker);
   if (a.camera_index) {
     in.source_name = "camera " + std::to_string(*a.camera_index);
-    return feed_source(camera_source(*a.camera_index, true), 0);
+    return feed_source(camera_source(*a.camera_index, true, a.tuning.input_bits), 0);
   }
   if (!a.video.empty()) {
     in.source_name = "video " + a.video;
-    return feed_source(video_source(a.video, true), a.realtime_fps);
+    return feed_source(video_source(a.video, true, a.tuning.input_bits), a.realtime_fps);
   }
   in.source_name = "directories";
   return feed_source(directory_source(image_files(a.left_dir, "--left-dir"),
-                                      image_files(a.right_dir, "--right-dir")),
+                                      image_files(a.right_dir, "--right-dir"), a.tuning.input_bits),
                      a.realtime_fps);
 }
 
@@ -223,6 +223,7 @@ int run_fly(const FlyArgs& a) {
   std::optional<double> slowest_fan_hz;
   double window_latency_ms = 0;
   LiveFrame lf;
+  int input_bits = 0;  // the bit depth of the first frame (0: no frame)
   while (!g_stop_signal) {
     const double now0 = steady_seconds();
     if (a.duration_s > 0 && now0 - t0 >= a.duration_s) break;
@@ -237,6 +238,7 @@ int run_fly(const FlyArgs& a) {
     }
     const SourceFrame& f = lf.frame;
     if (!det) build_detector(with_image_size(in.calib, f.left.size(), f.name));
+    if (processed == 0) input_bits = f.bits;
     // The pose of the rectified left camera at the capture time.
     std::optional<Eigen::Isometry3d> cam_to_world;
     std::optional<double> pose_age_s;
@@ -313,6 +315,7 @@ int run_fly(const FlyArgs& a) {
            {"nearest_m", near ? json(*near) : json(nullptr)},
            {"capture_to_send_ms", latency_ms},
            {"render_ms", lf.render_s * 1e3},
+           {"input_bits", f.bits},
            {"plan", plan}};
     if (cam_to_world) {
       const Eigen::Vector3d p = cam_to_world->translation();
@@ -401,6 +404,7 @@ int run_fly(const FlyArgs& a) {
          {"rss_mb", rss_mb()},
          {"rss_after_1min_mb", rss_after_1min > 0 ? json(rss_after_1min) : json(nullptr)},
          {"backend", rt->describe()},
+         {"input_bits", input_bits},
          {"stopped_by", g_stop_signal == SIGINT    ? "SIGINT"
                         : g_stop_signal == SIGTERM ? "SIGTERM"
                                                    : "end"},

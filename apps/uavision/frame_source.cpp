@@ -18,8 +18,9 @@ namespace {
 
 class DirectorySource : public FrameSource {
  public:
-  DirectorySource(std::vector<fs::path> lefts, std::vector<fs::path> rights)
-      : lefts_(std::move(lefts)), rights_(std::move(rights)) {
+  DirectorySource(std::vector<fs::path> lefts, std::vector<fs::path> rights, int input_bits)
+      : lefts_(std::move(lefts)), rights_(std::move(rights)), input_bits_(input_bits) {
+    check_input_bits(input_bits_);
     if (!rights_.empty() && rights_.size() != lefts_.size())
       throw Error(ErrorCode::InvalidArgument, "stereo frames: " + std::to_string(lefts_.size()) +
                                                   " left images but " +
@@ -29,10 +30,11 @@ class DirectorySource : public FrameSource {
     if (next_ >= lefts_.size()) return false;
     f.index = next_;
     if (rights_.empty()) {
-      f.left = read_image_gray(lefts_[next_].string());
+      f.left = read_image_gray(lefts_[next_].string(), input_bits_, &f.bits);
       f.right = cv::Mat();
     } else {
-      read_pair_gray(lefts_[next_].string(), rights_[next_].string(), 0, f.left, f.right);
+      f.bits = read_pair_gray(lefts_[next_].string(), rights_[next_].string(), input_bits_, f.left,
+                              f.right);
     }
     f.time_s = name_seconds(lefts_[next_]);
     f.name = lefts_[next_].filename().string();
@@ -43,12 +45,15 @@ class DirectorySource : public FrameSource {
 
  private:
   std::vector<fs::path> lefts_, rights_;
+  int input_bits_;
   std::size_t next_ = 0;
 };
 
 /// Grey copy of a captured frame, split into halves for side-by-side stereo.
-void split_frame(const cv::Mat& frame, bool stereo, const std::string& what, SourceFrame& f) {
-  cv::Mat grey = to_gray8(frame, 0, what);
+void split_frame(const cv::Mat& frame, bool stereo, int input_bits, const std::string& what,
+                 SourceFrame& f) {
+  f.bits = input_bit_depth(input_bits, frame);
+  cv::Mat grey = to_gray8(frame, f.bits, what);
   if (grey.data == frame.data) grey = grey.clone();
   if (!stereo) {
     f.left = grey;
@@ -65,8 +70,14 @@ void split_frame(const cv::Mat& frame, bool stereo, const std::string& what, Sou
 
 class CaptureSource : public FrameSource {
  public:
-  CaptureSource(std::unique_ptr<cv::VideoCapture> cap, bool stereo, bool live, std::string what)
-      : cap_(std::move(cap)), stereo_(stereo), live_(live), what_(std::move(what)) {
+  CaptureSource(std::unique_ptr<cv::VideoCapture> cap, bool stereo, bool live, int input_bits,
+                std::string what)
+      : cap_(std::move(cap)),
+        stereo_(stereo),
+        live_(live),
+        input_bits_(input_bits),
+        what_(std::move(what)) {
+    check_input_bits(input_bits_);
     fps_ = cap_->get(cv::CAP_PROP_FPS);
     const double n = live_ ? 0.0 : cap_->get(cv::CAP_PROP_FRAME_COUNT);
     size_ = n > 0 && std::isfinite(n) ? std::size_t(n) : 0;
@@ -76,7 +87,7 @@ class CaptureSource : public FrameSource {
     if (!cap_->read(frame) || frame.empty()) return false;
     f.index = next_;
     f.name = "frame " + std::to_string(next_);
-    split_frame(frame, stereo_, what_, f);
+    split_frame(frame, stereo_, input_bits_, what_, f);
     f.live = live_;
     if (live_) {
       const auto now = std::chrono::steady_clock::now();
@@ -103,6 +114,7 @@ class CaptureSource : public FrameSource {
   }
   std::unique_ptr<cv::VideoCapture> cap_;
   bool stereo_, live_;
+  int input_bits_;
   std::string what_;
   double fps_ = 0, last_s_ = 0;
   bool position_ok_ = true;
@@ -121,18 +133,26 @@ std::optional<double> name_seconds(const fs::path& file) {
 }
 
 std::unique_ptr<FrameSource> directory_source(std::vector<fs::path> lefts,
-                                              std::vector<fs::path> rights) {
-  return std::make_unique<DirectorySource>(std::move(lefts), std::move(rights));
+                                              std::vector<fs::path> rights, int input_bits) {
+  return std::make_unique<DirectorySource>(std::move(lefts), std::move(rights), input_bits);
 }
 
-std::unique_ptr<FrameSource> video_source(const std::string& file, bool stereo) {
+std::unique_ptr<FrameSource> video_source(const std::string& file, bool stereo, int input_bits) {
   if (file.find('!') != std::string::npos) {  // a GStreamer pipeline: a live source
     auto cap = std::make_unique<cv::VideoCapture>(file, cv::CAP_GSTREAMER);
     if (!cap->isOpened())
       throw Error(ErrorCode::Io, "--video '" + file +
                                      "': cannot open the GStreamer pipeline (OpenCV without "
                                      "GStreamer, or the pipeline does not start)");
-    return std::make_unique<CaptureSource>(std::move(cap), stereo, true, "--video pipeline");
+    return std::make_unique<CaptureSource>(std::move(cap), stereo, true, input_bits,
+                                           "--video pipeline");
+  }
+  if (file.find('%') != std::string::npos) {  // a numbered image sequence
+    auto cap = std::make_unique<cv::VideoCapture>(file, cv::CAP_IMAGES);
+    if (!cap->isOpened())
+      throw Error(ErrorCode::Io, "--video " + file + ": no image file matches the pattern");
+    return std::make_unique<CaptureSource>(std::move(cap), stereo, false, input_bits,
+                                           "--video " + file);
   }
   std::error_code ec;
   if (!fs::is_regular_file(file, ec))
@@ -141,10 +161,11 @@ std::unique_ptr<FrameSource> video_source(const std::string& file, bool stereo) 
   if (!cap->isOpened())
     throw Error(ErrorCode::Io,
                 "--video " + file + ": cannot open (not a video, or no decoder for its codec)");
-  return std::make_unique<CaptureSource>(std::move(cap), stereo, false, "--video " + file);
+  return std::make_unique<CaptureSource>(std::move(cap), stereo, false, input_bits,
+                                         "--video " + file);
 }
 
-std::unique_ptr<FrameSource> camera_source(int index, bool stereo) {
+std::unique_ptr<FrameSource> camera_source(int index, bool stereo, int input_bits) {
   if (index < 0)
     throw Error(ErrorCode::InvalidArgument,
                 "--camera-index " + std::to_string(index) + ": must be >= 0");
@@ -152,7 +173,7 @@ std::unique_ptr<FrameSource> camera_source(int index, bool stereo) {
   if (!cap->isOpened())
     throw Error(ErrorCode::Io, "--camera-index " + std::to_string(index) + ": cannot open camera " +
                                    std::to_string(index) + " (no such device, or it is busy)");
-  return std::make_unique<CaptureSource>(std::move(cap), stereo, true,
+  return std::make_unique<CaptureSource>(std::move(cap), stereo, true, input_bits,
                                          "--camera-index " + std::to_string(index));
 }
 

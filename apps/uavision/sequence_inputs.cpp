@@ -56,12 +56,12 @@ std::vector<fs::path> first_n(std::vector<fs::path> files, int n) {
 void open_source(const SequenceArgs& a, SequenceInputs& in) {
   const bool stereo = !in.mono;
   if (!a.video.empty()) {
-    in.source = video_source(a.video, stereo);
+    in.source = video_source(a.video, stereo, a.tuning.input_bits);
     in.source_name = "video " + a.video;
     return;
   }
   if (a.camera_index) {
-    in.source = camera_source(*a.camera_index, stereo);
+    in.source = camera_source(*a.camera_index, stereo, a.tuning.input_bits);
     in.source_name = "camera " + std::to_string(*a.camera_index);
     return;
   }
@@ -79,7 +79,7 @@ void open_source(const SequenceArgs& a, SequenceInputs& in) {
       if (!name_seconds(f))
         usage(std::string(flag) + ": frame name '" + f.filename().string() +
               "' is not a timestamp in nanoseconds (use --poses-by-index)");
-  in.source = directory_source(std::move(lefts), std::move(rights));
+  in.source = directory_source(std::move(lefts), std::move(rights), a.tuning.input_bits);
   in.source_name = "directories";
 }
 

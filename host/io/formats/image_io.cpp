@@ -74,9 +74,6 @@ int png_significant_bits(const std::string& path) {
 }
 
 cv::Mat to_gray8(const cv::Mat& in, int input_bits, const std::string& what) {
-  if (input_bits != 0 && (input_bits < 8 || input_bits > 16))
-    throw Error(ErrorCode::InvalidArgument,
-                "input-bits: " + std::to_string(input_bits) + " is outside 8..16 (0 = automatic)");
   cv::Mat m = in;
   if (m.channels() == 3) cv::cvtColor(m, m, cv::COLOR_BGR2GRAY);
   if (m.channels() == 4) cv::cvtColor(m, m, cv::COLOR_BGRA2GRAY);
@@ -84,7 +81,7 @@ cv::Mat to_gray8(const cv::Mat& in, int input_bits, const std::string& what) {
     throw Error(ErrorCode::Io,
                 what + ": unsupported channel count " + std::to_string(m.channels()));
   if (m.depth() == CV_16U) {
-    const int bits = input_bits ? input_bits : highest_set_bit(m);
+    const int bits = input_bit_depth(input_bits, m);
     m.convertTo(m, CV_8U, 1.0 / double(1 << (bits - 8)));
   } else if (m.depth() == CV_32F || m.depth() == CV_64F) {
     double lo = 0, hi = 0;
@@ -109,30 +106,38 @@ int highest_set_bit(const cv::Mat& a, const cv::Mat& b) {
   return bits;
 }
 
-namespace {
-
-// The sBIT of a 16-bit PNG when it is a usable 16-bit depth (8..16), else 0.
-int significant_bits_16(const std::string& path, const cv::Mat& m) {
-  if (m.depth() != CV_16U) return 0;
-  const int bits = png_significant_bits(path);
-  return bits >= 8 && bits <= 16 ? bits : 0;
+void check_input_bits(int input_bits) {
+  if (input_bits != 0 && (input_bits < 8 || input_bits > 16))
+    throw Error(ErrorCode::InvalidArgument,
+                "input-bits: " + std::to_string(input_bits) + " is outside 8..16 (0 = automatic)");
 }
 
-}  // namespace
+int input_bit_depth(int input_bits, const cv::Mat& a, const cv::Mat& b,
+                    const std::string& png_path) {
+  check_input_bits(input_bits);
+  if (a.depth() != CV_16U && b.depth() != CV_16U) return 8;
+  if (input_bits > 0) return input_bits;
+  if (!png_path.empty()) {
+    const int sbit = png_significant_bits(png_path);
+    if (sbit >= 8 && sbit <= 16) return sbit;
+  }
+  return highest_set_bit(a, b);
+}
 
-void read_pair_gray(const std::string& left_path, const std::string& right_path, int input_bits,
-                    cv::Mat& left, cv::Mat& right) {
+int read_pair_gray(const std::string& left_path, const std::string& right_path, int input_bits,
+                   cv::Mat& left, cv::Mat& right) {
   const cv::Mat l = read_image_raw(left_path), r = read_image_raw(right_path);
-  int bits = input_bits;
-  if (bits == 0) bits = significant_bits_16(left_path, l);
-  if (bits == 0 && (l.depth() == CV_16U || r.depth() == CV_16U)) bits = highest_set_bit(l, r);
+  const int bits = input_bit_depth(input_bits, l, r, left_path);
   left = to_gray8(l, bits, left_path);
   right = to_gray8(r, bits, right_path);
+  return bits;
 }
 
-cv::Mat read_image_gray(const std::string& path, int input_bits) {
+cv::Mat read_image_gray(const std::string& path, int input_bits, int* bits_used) {
   const cv::Mat m = read_image_raw(path);
-  return to_gray8(m, input_bits ? input_bits : significant_bits_16(path, m), path);
+  const int bits = input_bit_depth(input_bits, m, cv::Mat(), path);
+  if (bits_used) *bits_used = bits;
+  return to_gray8(m, bits, path);
 }
 
 void write_image(const std::string& path, const cv::Mat& image, const std::vector<int>& params) {

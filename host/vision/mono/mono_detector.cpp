@@ -10,6 +10,7 @@
 #include "mono/epipolar_refine.hpp"
 #include "mono/silhouettes.hpp"
 #include "uav/error.hpp"
+#include "uav/image_io.hpp"
 #include "uav/match.hpp"
 #include "uav/match_select.hpp"
 #include "util/scheduler.hpp"
@@ -24,16 +25,13 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-cv::Mat grey(const cv::Mat& m, const char* name) {
+cv::Mat grey(const cv::Mat& m, const char* name, int bits) {
   if (m.empty()) throw Error(ErrorCode::InvalidArgument, std::string(name) + " frame is empty");
-  cv::Mat g = m;
-  if (g.depth() == CV_16U) g.convertTo(g, CV_8U, 1.0 / 256.0);
-  if (g.channels() == 3) cv::cvtColor(g, g, cv::COLOR_BGR2GRAY);
-  if (g.channels() == 4) cv::cvtColor(g, g, cv::COLOR_BGRA2GRAY);
-  if (g.type() != CV_8UC1)
+  if ((m.depth() != CV_8U && m.depth() != CV_16U) ||
+      (m.channels() != 1 && m.channels() != 3 && m.channels() != 4))
     throw Error(ErrorCode::InvalidArgument,
                 std::string(name) + " frame: unsupported type " + cv::typeToString(m.type()));
-  return g;
+  return to_gray8(m, bits, std::string(name) + " frame");
 }
 
 cv::Matx33d rotation(const Eigen::Isometry3d& T) {
@@ -95,6 +93,7 @@ MonoObstacleDetector::MonoObstacleDetector(Runtime& rt, PinholeCamera camera, Mo
     : rt_(rt), camera_(std::move(camera)), params_(std::move(params)) {
   if (!(camera_.K(0, 0) > 0) || !(camera_.K(1, 1) > 0))
     throw Error(ErrorCode::InvalidArgument, "camera: focal length must be positive");
+  check_input_bits(params_.input_bits);
   if (params_.refine_radius < 1 || params_.refine_radius > 31)
     throw Error(ErrorCode::InvalidArgument,
                 "refine_radius = " + std::to_string(params_.refine_radius) + " is outside 1..31");
@@ -104,7 +103,9 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
                                         const Eigen::Isometry3d& pose_prev,
                                         const Eigen::Isometry3d& pose_cur) {
   const auto t0 = Clock::now();
-  cv::Mat prev = grey(prev_in, "PREV"), cur = grey(cur_in, "CUR");
+  // One bit depth for both frames, so that they scale alike.
+  const int bits = input_bit_depth(params_.input_bits, prev_in, cur_in);
+  cv::Mat prev = grey(prev_in, "PREV", bits), cur = grey(cur_in, "CUR", bits);
   if (prev.size() != cur.size())
     throw Error(ErrorCode::InvalidArgument, "PREV and CUR frames differ in size");
   // With distortion everything below works on undistorted frames whose camera, K_u, keeps

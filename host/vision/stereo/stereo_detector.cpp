@@ -51,8 +51,7 @@ cv::Mat to_grey(const cv::Mat& m, const char* name, int bits) {
 }
 
 void validate(const StereoParams& p, const RectifiedStereo& rig) {
-  if (p.input_bits != 0 && (p.input_bits < 8 || p.input_bits > 16))
-    bad("input-bits: " + std::to_string(p.input_bits) + " is outside 8..16 (0 = automatic)");
+  check_input_bits(p.input_bits);
   if (p.bands_m.empty()) bad("bands: at least one distance band is needed");
   for (std::size_t i = 0; i < p.bands_m.size(); ++i) {
     if (!(p.bands_m[i] > 0) || !std::isfinite(p.bands_m[i]))
@@ -169,7 +168,7 @@ DisparityRange StereoObstacleDetector::disparity_range() const {
 StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Mat& right_in) {
   const auto t0 = Clock::now();
   // One bit depth for both views, so that they scale alike.
-  const int bits = params_.input_bits ? params_.input_bits : highest_set_bit(left_in, right_in);
+  const int bits = input_bit_depth(params_.input_bits, left_in, right_in);
   cv::Mat left = to_grey(left_in, "left", bits), right = to_grey(right_in, "right", bits);
   if (left.size() != right.size())
     bad("left (" + std::to_string(left.cols) + "x" + std::to_string(left.rows) + ") and right (" +
@@ -283,8 +282,7 @@ StereoResult StereoObstacleDetector::detect_from_disparity(const cv::Mat& dispar
         cv::typeToString(disparity16.type()));
   }
   if (!left.empty())
-    r.rectified_left =
-        to_grey(left, "left", params_.input_bits ? params_.input_bits : highest_set_bit(left));
+    r.rectified_left = to_grey(left, "left", input_bit_depth(params_.input_bits, left));
   auto t = Clock::now();
   DepthParams dp;
   dp.focal_px = float(rig_.fx);
@@ -311,8 +309,7 @@ StereoResult StereoObstacleDetector::detect_from_depth(const cv::Mat& depth, con
   r.depth.setTo(0, ~(r.depth == r.depth));
   r.depth.setTo(0, r.depth < 0);
   if (!left.empty())
-    r.rectified_left =
-        to_grey(left, "left", params_.input_bits ? params_.input_bits : highest_set_bit(left));
+    r.rectified_left = to_grey(left, "left", input_bit_depth(params_.input_bits, left));
   finish(r, std::chrono::duration<double, std::milli>(t0.time_since_epoch()).count());
   return r;
 }

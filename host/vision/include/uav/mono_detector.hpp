@@ -52,6 +52,9 @@ struct MonoParams {
   /// thin part straddles a background that moves between the views; the epipolar band and the
   /// refinement's correlation check reject the wrong ones.
   float mops_ratio = 0.8f;
+  /// Bit depth of 16-bit input frames (8..16; 0 = the highest set bit of the two frames): both
+  /// are scaled to 8 bits alike (image_io.hpp, input_bit_depth).
+  int input_bits = 0;
   float sift_ratio = 0.6f;   ///< ratio test for SIFT matches (the paper's 0.6)
   bool mutual = true;        ///< keep only mutual best matches
   double epipolar_px = 1.0;  ///< Sampson distance limit from the known motion

@@ -40,15 +40,17 @@ void opencv_pipeline(const Frame& f, const StereoParams& p, cv::Ptr<cv::StereoMa
   cv::Mat valid = depth > 0;
   cv::divide(f.cam.fx * f.cam.baseline, depth, depth);
   depth.setTo(0, ~valid);
-  for (double band : p.bands_m) {
+  for (double band : p.bands.distances_m) {
     cv::Mat closer = (depth > 0) & (depth < band);
-    cv::boxFilter(closer, mean, -1, cv::Size(p.mean_ksize, p.mean_ksize), cv::Point(-1, -1), true,
-                  cv::BORDER_REPLICATE);
+    cv::boxFilter(closer, mean, -1, cv::Size(p.bands.mean_ksize, p.bands.mean_ksize),
+                  cv::Point(-1, -1), true, cv::BORDER_REPLICATE);
     cv::threshold(mean, mask, 127, 255, cv::THRESH_BINARY);
-    cv::erode(mask, clean,
-              cv::getStructuringElement(cv::MORPH_RECT, {p.erode_ksize, p.erode_ksize}));
-    cv::dilate(clean, clean,
-               cv::getStructuringElement(cv::MORPH_RECT, {p.dilate_ksize, p.dilate_ksize}));
+    cv::erode(
+        mask, clean,
+        cv::getStructuringElement(cv::MORPH_RECT, {p.bands.erode_ksize, p.bands.erode_ksize}));
+    cv::dilate(
+        clean, clean,
+        cv::getStructuringElement(cv::MORPH_RECT, {p.bands.dilate_ksize, p.bands.dilate_ksize}));
     const int n = cv::connectedComponentsWithStats(clean, labels, stats, centroids);
     for (int i = 1; i < n; ++i) {
       std::vector<std::vector<cv::Point>> contours;
@@ -74,17 +76,17 @@ const bool registered = [] {
                     m = cv::StereoSGBM::create(0, ndisp, 5, 8 * 25, 32 * 25, 1, 0, 10, 0, 0,
                                                cv::StereoSGBM::MODE_SGBM);
                   } else {
-                    auto bm = cv::StereoBM::create(ndisp, p.sad.block_size);
+                    auto bm = cv::StereoBM::create(ndisp, p.matcher.sad.block_size);
                     bm->setPreFilterType(cv::StereoBM::PREFILTER_XSOBEL);
-                    bm->setPreFilterCap(p.sad.prefilter_cap);
-                    bm->setTextureThreshold(p.sad.texture_threshold);
-                    bm->setUniquenessRatio(p.sad.uniqueness_ratio);
+                    bm->setPreFilterCap(p.matcher.sad.prefilter_cap);
+                    bm->setTextureThreshold(p.matcher.sad.texture_threshold);
+                    bm->setUniquenessRatio(p.matcher.sad.uniqueness_ratio);
                     bm->setSpeckleWindowSize(0);
                     m = bm;
                   }
                   return [f, p, m]() mutable { opencv_pipeline(*f, p, m); };
                 }
-                if (backend == "fallback_sad") p.matcher = StereoMatcher::Sad;
+                if (backend == "fallback_sad") p.matcher.kind = StereoMatcher::Sad;
                 auto det = std::make_shared<StereoObstacleDetector>(*rt, calib, p);
                 return [f, det] { benchmark::DoNotOptimize(det->detect(f->left, f->right)); };
               },

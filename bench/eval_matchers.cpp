@@ -34,8 +34,8 @@ constexpr Variant kMatchers[] = {{"sad", StereoMatcher::Sad, true},
 
 StereoParams params_of(const Variant& v) {
   StereoParams p;
-  p.matcher = v.matcher;
-  p.hybrid_sift_points = v.sift_points;
+  p.matcher.kind = v.matcher;
+  p.matcher.hybrid.sift_points = v.sift_points;
   return p;
 }
 
@@ -55,9 +55,9 @@ void middlebury_table(const std::string& data) {
     const auto cam = synth::SynthCamera::make(pair.left.size(), pair.left.cols, 0.1);
     for (const Variant& m : kMatchers) {
       StereoParams p = params_of(m);
-      p.sad = testkit::middlebury_params(c);
-      p.uav_diameter_m = 0.1;
-      p.margin_m = 0;
+      p.matcher.sad = testkit::middlebury_params(c);
+      p.vehicle.diameter_m = 0.1;
+      p.vehicle.margin_m = 0;
       StereoObstacleDetector det(testkit::fallback_runtime(), synth::rectified_calibration(cam), p);
       const StereoResult r = det.detect(pair.left, pair.right);
       const DisparityScore s = score_disparity(px_of(r.disparity16), pair.gt_px, c.num_disparities);

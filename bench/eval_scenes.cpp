@@ -46,8 +46,8 @@ struct Options {
   bool sgm_fill = true;  ///< --sgm-fill 0: the sgm row without the segment fill
   SgmParams sgm;         ///< --sgm k=v,k=v: SgmParams of the sgm row (sgm_keys.hpp)
   bool sad = true;       ///< --sad 0: leave the sad row out (empty in the table)
-  double mixed = StereoParams{}.mixed_pixel_ratio;  ///< --mixed R: the sgm row's ratio
-  bool planes = StereoParams{}.refit_planes;        ///< --planes 0|1: the sgm row's refit
+  double mixed = StereoParams{}.bands.mixed_pixel_ratio;  ///< --mixed R: the sgm row's ratio
+  bool planes = StereoParams{}.bands.refit_planes;        ///< --planes 0|1: the sgm row's refit
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -141,7 +141,7 @@ struct SetResult {
 
 StereoParams params_for(StereoMatcher m) {
   StereoParams p;
-  p.matcher = m;
+  p.matcher.kind = m;
   return p;
 }
 
@@ -163,10 +163,10 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
   const StereoCalibration calib = synth::rectified_calibration(rig);
   Runtime& rt = testkit::fallback_runtime();
   StereoParams sgm_params = params_for(StereoMatcher::Sgm);
-  sgm_params.sgm_segment_fill = opt.sgm_fill;
-  sgm_params.sgm = opt.sgm;
-  sgm_params.mixed_pixel_ratio = opt.mixed;
-  sgm_params.refit_planes = opt.planes;
+  sgm_params.matcher.segment_fill = opt.sgm_fill;
+  sgm_params.matcher.sgm = opt.sgm;
+  sgm_params.bands.mixed_pixel_ratio = opt.mixed;
+  sgm_params.bands.refit_planes = opt.planes;
   StereoObstacleDetector sgm(rt, calib, sgm_params);
   StereoObstacleDetector sad(rt, calib, params_for(StereoMatcher::Sad));
   out.num_disparities = sgm.disparity_range().num_disparities;

@@ -44,8 +44,12 @@ int main(int argc, char** argv) {
     } else {
       render_pair(left, right, calib);
     }
-    uav::Runtime rt;  // Auto: a GPU if there is one, else the CPU fallback
-    uav::StereoObstacleDetector detector(rt, calib, uav::StereoParams{});
+    uav::Runtime rt;           // Auto: a GPU if there is one, else the CPU fallback
+    uav::StereoParams params;  // grouped by stage: matcher, bands, vehicle, ground, grid
+    params.matcher.kind = uav::StereoMatcher::Sgm;
+    params.bands.distances_m = {2.0, 4.5};
+    params.vehicle.diameter_m = 0.6;
+    uav::StereoObstacleDetector detector(rt, calib, params);
     const uav::StereoResult r = detector.detect(left, right);
     std::cout << "matcher " << r.matcher << " on " << r.backend << ", " << r.image_size.width << "x"
               << r.image_size.height << ", " << r.timing.total << " ms\n";

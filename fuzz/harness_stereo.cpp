@@ -25,10 +25,10 @@ void fuzz_stereo(const uint8_t* data, size_t size) {
   const int width = 24 + data[0] % 72;   // 24..95 px
   const int height = 16 + data[1] % 48;  // 16..63 px
   uav::StereoParams p;
-  p.sad.num_disparities = 1 + data[2] % 24;
-  p.sad.block_size = 3 + 2 * (data[3] % 4);  // 3, 5, 7, 9
-  p.uav_diameter_m = 0.1;
-  p.margin_m = 0.05;
+  p.matcher.sad.num_disparities = 1 + data[2] % 24;
+  p.matcher.sad.block_size = 3 + 2 * (data[3] % 4);  // 3, 5, 7, 9
+  p.vehicle.diameter_m = 0.1;
+  p.vehicle.margin_m = 0.05;
 
   uav::StereoCalibration calib;
   calib.rectified = true;

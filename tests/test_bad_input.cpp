@@ -373,23 +373,23 @@ TEST_F(BadInput, ApiCases) {
        },
        ErrorCode::InvalidArgument, "focal length"},
       // Parameters.
-      {"num_disparities 300", detector(params([](auto& p) { p.num_disparities = 300; })),
+      {"num_disparities 300", detector(params([](auto& p) { p.matcher.num_disparities = 300; })),
        ErrorCode::InvalidArgument, "num_disparities"},
       {"num_disparities wider than the image",
-       detector(params([](auto& p) { p.num_disparities = 200; })), ErrorCode::InvalidArgument,
-       "num_disparities"},
+       detector(params([](auto& p) { p.matcher.num_disparities = 200; })),
+       ErrorCode::InvalidArgument, "num_disparities"},
       {"even block size", detector(params([](auto& p) {
-         p.matcher = StereoMatcher::Sad;
-         p.sad.block_size = 8;
+         p.matcher.kind = StereoMatcher::Sad;
+         p.matcher.sad.block_size = 8;
        })),
        ErrorCode::InvalidArgument, "block_size"},
-      {"sgm P2 below P1", detector(params([](auto& p) { p.sgm.p2 = 5; })),
+      {"sgm P2 below P1", detector(params([](auto& p) { p.matcher.sgm.p2 = 5; })),
        ErrorCode::InvalidArgument, "p2"},
-      {"negative band", detector(params([](auto& p) { p.bands_m = {-1.0}; })),
+      {"negative band", detector(params([](auto& p) { p.bands.distances_m = {-1.0}; })),
        ErrorCode::InvalidArgument, "bands"},
-      {"no band", detector(params([](auto& p) { p.bands_m.clear(); })), ErrorCode::InvalidArgument,
-       "bands"},
-      {"NaN margin", detector(params([](auto& p) { p.margin_m = std::nan(""); })),
+      {"no band", detector(params([](auto& p) { p.bands.distances_m.clear(); })),
+       ErrorCode::InvalidArgument, "bands"},
+      {"NaN margin", detector(params([](auto& p) { p.vehicle.margin_m = std::nan(""); })),
        ErrorCode::InvalidArgument, "margin"},
       // Outputs.
       {"output directory under a file", [&] { ensure_output_dir(d + "/a_file/out"); },

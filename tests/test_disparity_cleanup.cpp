@@ -142,8 +142,8 @@ std::size_t far_band_obstacles(bool refit) {
   const StereoCalibration calib =
       synth::rectified_calibration(synth::SynthCamera::make({320, 240}, 224, 0.06));
   StereoParams p;
-  p.refit_planes = refit;
-  p.remove_ground = false;
+  p.bands.refit_planes = refit;
+  p.ground.remove = false;
   StereoObstacleDetector det(testkit::fallback_runtime(), calib, p);
   const double fb = 224 * 0.06;
   const cv::Mat noise = smooth_noise({320, 240}, 0.3, 11);
@@ -164,7 +164,7 @@ TEST(StereoDetectorCleanup, NegativeRatioIsRefused) {
   const StereoCalibration calib =
       synth::rectified_calibration(synth::SynthCamera::make({320, 240}, 224, 0.06));
   StereoParams p;
-  p.mixed_pixel_ratio = -0.1;
+  p.bands.mixed_pixel_ratio = -0.1;
   EXPECT_THROW(StereoObstacleDetector(testkit::fallback_runtime(), calib, p), Error);
 }
 

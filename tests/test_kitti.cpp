@@ -46,7 +46,7 @@ TEST(Kitti, StreetFrameRoadIsGroundAndTheParkedCarIsOneObstacle) {
   UAV_DATA_OR_SKIP(right, "kitti_seq00/image_1/000000.png");
   const cv::Mat l = read_image_gray(left), r = read_image_gray(right);
   StereoParams p;
-  p.bands_m = {2.0, 4.5, 9.0};
+  p.bands.distances_m = {2.0, 4.5, 9.0};
   StereoObstacleDetector det(testkit::fallback_runtime(), kitti_calibration(l.size()), p);
   const StereoResult res = det.detect(l, r);
   ASSERT_TRUE(res.ground.has_value()) << "no ground plane on a street";

@@ -43,7 +43,7 @@ TEST(NearRange, DisparityRangeFollowsTheRig) {
   EXPECT_EQ(r.num_disparities, 176);
   EXPECT_LE(r.min_range_m, 0.5);
   StereoParams fixed;
-  fixed.num_disparities = 64;
+  fixed.matcher.num_disparities = 64;
   EXPECT_NEAR(StereoObstacleDetector(testkit::fallback_runtime(),
                                      synth::rectified_calibration(wide_rig()), fixed)
                   .disparity_range()

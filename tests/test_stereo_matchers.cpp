@@ -19,8 +19,8 @@ using testkit::BandScore;
 // SAD's blind strip at the left border).
 BandScore run_scenes(StereoMatcher m, int scenes, bool low_texture, unsigned seed0) {
   StereoParams p;
-  p.matcher = m;
-  p.num_disparities = 64;
+  p.matcher.kind = m;
+  p.matcher.num_disparities = 64;
   StereoObstacleDetector det(testkit::fallback_runtime(),
                              synth::rectified_calibration(testkit::scene_camera()), p);
   BandScore all;
@@ -86,9 +86,9 @@ TwoRuns low_texture_runs(const StereoParams& pa, const StereoParams& pb) {
 
 TEST(StereoMatchersFallback, SegmentFillIsOffWithZeroThreshold) {
   StereoParams on;
-  on.matcher = StereoMatcher::Hybrid;
+  on.matcher.kind = StereoMatcher::Hybrid;
   StereoParams off = on;
-  off.hybrid_flat_threshold = 0;
+  off.matcher.hybrid.flat_threshold = 0;
   const TwoRuns runs = low_texture_runs(on, off);
   const synth::SynthStereo& st = runs.st;
   const StereoResult &a = runs.a, &b = runs.b;
@@ -100,7 +100,7 @@ TEST(StereoMatchersFallback, SiftGivesSparseRowConsistentDisparity) {
   const auto cam = synth::SynthCamera::make({640, 480}, 450, 0.12);
   const auto st = synth::render_stereo(synth::random_scene(11), cam);
   StereoParams p;
-  p.matcher = StereoMatcher::Sift;
+  p.matcher.kind = StereoMatcher::Sift;
   StereoObstacleDetector det(testkit::fallback_runtime(), synth::rectified_calibration(cam), p);
   const StereoResult r = det.detect(st.left.image, st.right.image);
   ASSERT_GT(r.sift_points, 50);
@@ -120,7 +120,7 @@ TEST(StereoMatchersFallback, SiftGivesSparseRowConsistentDisparity) {
 }
 
 TEST(StereoMatchersFallback, SgmMatcherIsTheDefaultAndRunsNoSift) {
-  EXPECT_EQ(StereoParams{}.matcher, StereoMatcher::Sgm);
+  EXPECT_EQ(StereoParams{}.matcher.kind, StereoMatcher::Sgm);
   const auto cam = synth::SynthCamera::make({320, 240}, 225, 0.12);
   const auto st = synth::render_stereo(synth::random_scene(3), cam);
   StereoObstacleDetector det(testkit::fallback_runtime(), synth::rectified_calibration(cam), {});
@@ -131,10 +131,10 @@ TEST(StereoMatchersFallback, SgmMatcherIsTheDefaultAndRunsNoSift) {
 
 TEST(StereoMatchersFallback, HybridWithoutSiftStillFillsLowTextureSegments) {
   StereoParams hyb;
-  hyb.matcher = StereoMatcher::Hybrid;
-  hyb.hybrid_sift_points = false;
+  hyb.matcher.kind = StereoMatcher::Hybrid;
+  hyb.matcher.hybrid.sift_points = false;
   StereoParams sad;
-  sad.matcher = StereoMatcher::Sad;
+  sad.matcher.kind = StereoMatcher::Sad;
   const TwoRuns runs = low_texture_runs(sad, hyb);
   const StereoResult &a = runs.a, &b = runs.b;
   EXPECT_EQ(b.sift_points, 0);
@@ -148,10 +148,10 @@ TEST(StereoMatchersFallback, HybridWithoutSiftStillFillsLowTextureSegments) {
 
 TEST(StereoMatchersFallback, SiftHoleFillIsOptInAndFillsHoles) {
   StereoParams plain;
-  plain.matcher = StereoMatcher::Hybrid;
+  plain.matcher.kind = StereoMatcher::Hybrid;
   StereoParams holes = plain;
-  holes.hybrid_hole_fill = true;
-  EXPECT_FALSE(StereoParams{}.hybrid_hole_fill);
+  holes.matcher.hybrid.hole_fill = true;
+  EXPECT_FALSE(StereoParams{}.matcher.hybrid.hole_fill);
   const TwoRuns runs = low_texture_runs(plain, holes);
   const StereoResult &a = runs.a, &b = runs.b;
   ASSERT_GT(b.sift_points, 0);

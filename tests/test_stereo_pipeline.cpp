@@ -102,7 +102,7 @@ TEST(StereoPipelineFallback, GroundIsNotAnObstacle) {
     EXPECT_FALSE(b.blocked);
   }
   StereoParams keep;
-  keep.remove_ground = false;
+  keep.ground.remove = false;
   StereoObstacleDetector det2(testkit::fallback_runtime(), synth::rectified_calibration(cam), keep);
   EXPECT_GT(det2.detect(st.left.image, st.right.image).bands.back().obstacles.size(), 0u);
 }
@@ -141,12 +141,12 @@ TEST(StereoPipelineFallback, RejectsBadParameters) {
     return ErrorCode::Io;
   };
   StereoParams p;
-  p.bands_m = {-1.0};
+  p.bands.distances_m = {-1.0};
   EXPECT_EQ(code(p), ErrorCode::InvalidArgument);
-  p.bands_m = {4.5, 2.0};
+  p.bands.distances_m = {4.5, 2.0};
   EXPECT_EQ(code(p), ErrorCode::InvalidArgument);
   p = {};
-  p.uav_diameter_m = 0;
+  p.vehicle.diameter_m = 0;
   EXPECT_EQ(code(p), ErrorCode::InvalidArgument);
   StereoObstacleDetector det(testkit::fallback_runtime(), calib, {});
   cv::Mat small(100, 100, CV_8UC1, cv::Scalar(0));

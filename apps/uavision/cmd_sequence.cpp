@@ -98,7 +98,7 @@ int run(const SequenceArgs& a) {
       in.mono ? make_mono_pipeline(*rt, a.calib, mp)
               : make_stereo_pipeline(*rt, a.calib, a.calib_right, sp, mav ? &a.mavlink : nullptr,
                                      in.up);
-  const PlannerParams pp = a.map.planner_params(sp.uav_diameter_m, sp.margin_m);
+  const PlannerParams pp = a.map.planner_params(sp.vehicle.diameter_m, sp.vehicle.margin_m);
   PathPlanner planner(pp);
 
   ensure_output_dir(a.out);

@@ -110,18 +110,21 @@ void check_args(const StereoArgs& a) {
   if (!a.left.empty() != !a.right.empty()) usage("--left and --right go together");
   if (!a.left_dir.empty() != !a.right_dir.empty()) usage("--left-dir and --right-dir go together");
   const StereoParams p = a.tuning.params();
-  for (std::size_t i = 0; i < p.bands_m.size(); ++i) {
-    if (!(p.bands_m[i] > 0))
-      usage("--bands: " + std::to_string(p.bands_m[i]) + " m is not a positive distance");
-    if (i && p.bands_m[i] <= p.bands_m[i - 1]) usage("--bands: distances must be ascending");
+  for (std::size_t i = 0; i < p.bands.distances_m.size(); ++i) {
+    if (!(p.bands.distances_m[i] > 0))
+      usage("--bands: " + std::to_string(p.bands.distances_m[i]) + " m is not a positive distance");
+    if (i && p.bands.distances_m[i] <= p.bands.distances_m[i - 1])
+      usage("--bands: distances must be ascending");
   }
-  if (!(p.uav_diameter_m > 0) || !std::isfinite(p.uav_diameter_m))
+  if (!(p.vehicle.diameter_m > 0) || !std::isfinite(p.vehicle.diameter_m))
     usage("--uav-diameter: must be a positive number of metres");
-  if (!(p.margin_m >= 0) || !std::isfinite(p.margin_m)) usage("--margin: must be >= 0 metres");
-  if (!(p.min_obstacle_area_m2 >= 0)) usage("--min-area: must be >= 0 m^2");
-  if (p.sad.block_size < 3 || p.sad.block_size > 31 || p.sad.block_size % 2 == 0)
+  if (!(p.vehicle.margin_m >= 0) || !std::isfinite(p.vehicle.margin_m))
+    usage("--margin: must be >= 0 metres");
+  if (!(p.bands.min_obstacle_area_m2 >= 0)) usage("--min-area: must be >= 0 m^2");
+  if (p.matcher.sad.block_size < 3 || p.matcher.sad.block_size > 31 ||
+      p.matcher.sad.block_size % 2 == 0)
     usage("--block-size: expected an odd integer in 3..31, got " +
-          std::to_string(p.sad.block_size));
+          std::to_string(p.matcher.sad.block_size));
 }
 
 int run(const StereoArgs& a) {

@@ -205,7 +205,7 @@ int run_fly(const FlyArgs& a) {
   const StopSignals signals;
   std::unique_ptr<LiveSource> source = open_source(a, in, tracker);
 
-  const PlannerParams pp = a.map.planner_params(sp.uav_diameter_m, sp.margin_m);
+  const PlannerParams pp = a.map.planner_params(sp.vehicle.diameter_m, sp.vehicle.margin_m);
   PathPlanner planner(pp);
   const cv::Vec3d up = in.pose_mode == "file" ? cv::normalize(parse_vec3("--up", a.up))
                                               : cv::Vec3d(0, 0, -1);  // NED: up = -D

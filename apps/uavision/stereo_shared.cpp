@@ -54,53 +54,53 @@ void StereoFlags::add_to(CLI::App* cmd) {
 StereoParams StereoFlags::params() const {
   auto usage = [](const std::string& what) { throw Error(ErrorCode::InvalidArgument, what); };
   StereoParams p;
-  p.bands_m = parse_double_list("--bands", bands);
-  p.uav_diameter_m = uav_diameter;
-  p.margin_m = margin;
-  p.min_obstacle_area_m2 = min_area;
-  p.remove_ground = !keep_ground;
+  p.bands.distances_m = parse_double_list("--bands", bands);
+  p.vehicle.diameter_m = uav_diameter;
+  p.vehicle.margin_m = margin;
+  p.bands.min_obstacle_area_m2 = min_area;
+  p.ground.remove = !keep_ground;
   if (!(min_range > 0) || !std::isfinite(min_range))
     usage("--min-range: expected a positive distance in metres");
-  p.min_range_m = min_range;
+  p.matcher.min_range_m = min_range;
   if (input_bits != 0 && (input_bits < 8 || input_bits > 16))
     usage("--input-bits: expected 8..16, got " + std::to_string(input_bits));
   p.input_bits = input_bits;
   if (num_disparities < 0 || num_disparities > 256)
     usage("--num-disparities: expected 1..256 (num_disparities), got " +
           std::to_string(num_disparities));
-  p.num_disparities = num_disparities;
-  p.sad.block_size = block_size;
-  p.sad.prefilter_cap = parse_int_or_off("--prefilter-cap", prefilter_cap, 0);
-  p.sad.texture_threshold = texture_threshold;
+  p.matcher.num_disparities = num_disparities;
+  p.matcher.sad.block_size = block_size;
+  p.matcher.sad.prefilter_cap = parse_int_or_off("--prefilter-cap", prefilter_cap, 0);
+  p.matcher.sad.texture_threshold = texture_threshold;
   if (!lr_check.empty()) {
     const int lr = parse_int_or_off("--lr-check", lr_check, -1);
-    p.sad.lr_max_diff = lr;
-    p.sgm.lr_max_diff = lr;
+    p.matcher.sad.lr_max_diff = lr;
+    p.matcher.sgm.lr_max_diff = lr;
   }
   if (uniqueness >= 0) {
-    p.sad.uniqueness_ratio = uniqueness;
-    p.sgm.uniqueness_ratio = uniqueness;
+    p.matcher.sad.uniqueness_ratio = uniqueness;
+    p.matcher.sgm.uniqueness_ratio = uniqueness;
   }
   if (sgm_paths != 4 && sgm_paths != 8)
     usage("--sgm-paths: expected 4 or 8, got " + std::to_string(sgm_paths));
-  p.sgm.paths = sgm_paths;
+  p.matcher.sgm.paths = sgm_paths;
   if (sgm_p1 < 1 || sgm_p1 > 4000) usage("--sgm-p1: expected 1..4000");
   if (sgm_p2 < sgm_p1 || sgm_p2 > 4000) usage("--sgm-p2: expected --sgm-p1..4000");
-  p.sgm.p1 = sgm_p1;
-  p.sgm.p2 = sgm_p2;
-  p.speckle_max_px = speckle == "auto" ? -1 : parse_int_or_off("--speckle-px", speckle, 0);
-  if (p.speckle_max_px < -1) usage("--speckle-px: expected N >= 0, auto or off");
+  p.matcher.sgm.p1 = sgm_p1;
+  p.matcher.sgm.p2 = sgm_p2;
+  p.matcher.speckle_max_px = speckle == "auto" ? -1 : parse_int_or_off("--speckle-px", speckle, 0);
+  if (p.matcher.speckle_max_px < -1) usage("--speckle-px: expected N >= 0, auto or off");
   if (matcher == "sgm")
-    p.matcher = StereoMatcher::Sgm;
+    p.matcher.kind = StereoMatcher::Sgm;
   else if (matcher == "sad")
-    p.matcher = StereoMatcher::Sad;
+    p.matcher.kind = StereoMatcher::Sad;
   else if (matcher == "sift")
-    p.matcher = StereoMatcher::Sift;
+    p.matcher.kind = StereoMatcher::Sift;
   else if (matcher == "hybrid")
-    p.matcher = StereoMatcher::Hybrid;
+    p.matcher.kind = StereoMatcher::Hybrid;
   else
     usage("--matcher: expected sgm, sad, sift or hybrid, got '" + matcher + "'");
-  p.hybrid_sift_points = !hybrid_no_sift;
+  p.matcher.hybrid.sift_points = !hybrid_no_sift;
   return p;
 }
 

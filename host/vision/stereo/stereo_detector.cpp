@@ -52,31 +52,35 @@ cv::Mat to_grey(const cv::Mat& m, const char* name, int bits) {
 
 void validate(const StereoParams& p, const RectifiedStereo& rig) {
   check_input_bits(p.input_bits);
-  if (p.bands_m.empty()) bad("bands: at least one distance band is needed");
-  for (std::size_t i = 0; i < p.bands_m.size(); ++i) {
-    if (!(p.bands_m[i] > 0) || !std::isfinite(p.bands_m[i]))
-      bad("bands: " + std::to_string(p.bands_m[i]) + " m is not a positive distance");
-    if (i && p.bands_m[i] <= p.bands_m[i - 1]) bad("bands: distances must be ascending");
+  if (p.bands.distances_m.empty()) bad("bands: at least one distance band is needed");
+  for (std::size_t i = 0; i < p.bands.distances_m.size(); ++i) {
+    if (!(p.bands.distances_m[i] > 0) || !std::isfinite(p.bands.distances_m[i]))
+      bad("bands: " + std::to_string(p.bands.distances_m[i]) + " m is not a positive distance");
+    if (i && p.bands.distances_m[i] <= p.bands.distances_m[i - 1])
+      bad("bands: distances must be ascending");
   }
-  if (!(p.uav_diameter_m > 0) || !std::isfinite(p.uav_diameter_m))
+  if (!(p.vehicle.diameter_m > 0) || !std::isfinite(p.vehicle.diameter_m))
     bad("uav-diameter: must be a positive number of metres");
-  if (!(p.margin_m >= 0) || !std::isfinite(p.margin_m)) bad("margin: must be >= 0 metres");
-  if (!(p.min_obstacle_area_m2 >= 0)) bad("min-area: must be >= 0 m^2");
-  if (!(p.grid_cell_m > 0)) bad("grid-cell: must be > 0 m");
-  if (!(p.flying_pixel_ratio >= 0) || !std::isfinite(p.flying_pixel_ratio))
+  if (!(p.vehicle.margin_m >= 0) || !std::isfinite(p.vehicle.margin_m))
+    bad("margin: must be >= 0 metres");
+  if (!(p.bands.min_obstacle_area_m2 >= 0)) bad("min-area: must be >= 0 m^2");
+  if (!(p.grid.cell_m > 0)) bad("grid-cell: must be > 0 m");
+  if (!(p.grid.flying_pixel_ratio >= 0) || !std::isfinite(p.grid.flying_pixel_ratio))
     bad("flying_pixel_ratio: must be >= 0");
-  if (!(p.mixed_pixel_ratio >= 0) || !std::isfinite(p.mixed_pixel_ratio))
+  if (!(p.bands.mixed_pixel_ratio >= 0) || !std::isfinite(p.bands.mixed_pixel_ratio))
     bad("mixed_pixel_ratio: must be >= 0");
-  if (p.num_disparities < 0 || p.num_disparities > 256)
-    bad("num_disparities: " + std::to_string(p.num_disparities) +
+  if (p.matcher.num_disparities < 0 || p.matcher.num_disparities > 256)
+    bad("num_disparities: " + std::to_string(p.matcher.num_disparities) +
         " is outside 1..256 (0 = from the rig and min_range)");
-  if (p.num_disparities == 0 && !(p.min_range_m > 0 && std::isfinite(p.min_range_m)))
+  if (p.matcher.num_disparities == 0 &&
+      !(p.matcher.min_range_m > 0 && std::isfinite(p.matcher.min_range_m)))
     bad("min_range: must be a positive number of metres");
   // A search wider than the image leaves no column with a full disparity range.
-  if (p.sad.num_disparities > 0 && p.sad.min_disparity + p.sad.num_disparities > rig.size.width)
-    bad("num_disparities: " + std::to_string(p.sad.num_disparities) + " disparities from " +
-        std::to_string(p.sad.min_disparity) + " reach past the " + std::to_string(rig.size.width) +
-        " px wide image");
+  if (p.matcher.sad.num_disparities > 0 &&
+      p.matcher.sad.min_disparity + p.matcher.sad.num_disparities > rig.size.width)
+    bad("num_disparities: " + std::to_string(p.matcher.sad.num_disparities) + " disparities from " +
+        std::to_string(p.matcher.sad.min_disparity) + " reach past the " +
+        std::to_string(rig.size.width) + " px wide image");
 }
 
 // Bands where the UAV (with its margin) is wider than the view can never be free: they read
@@ -84,16 +88,17 @@ void validate(const StereoParams& p, const RectifiedStereo& rig) {
 void warn_bands_too_narrow(const StereoParams& p, const RectifiedStereo& rig) {
   std::string bands;
   double need_first = 0, band_first = 0;
-  for (double b : p.bands_m) {
-    const double need = 2.0 * stereo::clearance_px(pinhole(rig), p.uav_diameter_m, p.margin_m, b);
+  for (double b : p.bands.distances_m) {
+    const double need =
+        2.0 * stereo::clearance_px(pinhole(rig), p.vehicle.diameter_m, p.vehicle.margin_m, b);
     if (need < std::min(rig.size.width, rig.size.height)) continue;
     if (bands.empty()) need_first = need, band_first = b;
     bands += (bands.empty() ? "" : ", ") + std::to_string(b).substr(0, 4) + " m";
   }
   if (bands.empty()) return;
-  std::cerr << "warning: uav-diameter: a " << p.uav_diameter_m << " m UAV with " << p.margin_m
-            << " m margin needs " << int(need_first) << " px at " << band_first
-            << " m, more than the " << rig.size.width << "x" << rig.size.height
+  std::cerr << "warning: uav-diameter: a " << p.vehicle.diameter_m << " m UAV with "
+            << p.vehicle.margin_m << " m margin needs " << int(need_first) << " px at "
+            << band_first << " m, more than the " << rig.size.width << "x" << rig.size.height
             << " view: the band(s) at " << bands << " read blocked\n";
 }
 
@@ -136,20 +141,20 @@ StereoObstacleDetector::StereoObstacleDetector(Runtime& rt, const StereoCalibrat
     bad(calib.source +
         ": image size unknown (the calibration gives no image_width / image_height): take it "
         "from the frames (with_image_size) before building the detector");
-  if (params_.num_disparities > 0 && params_.num_disparities <= 256) {
-    params_.sad.num_disparities = params_.num_disparities;
-  } else if (params_.num_disparities == 0 && params_.min_range_m > 0 &&
-             std::isfinite(params_.min_range_m)) {
-    params_.sad.num_disparities = disparities_for_range(rig_, params_.min_range_m);
+  if (params_.matcher.num_disparities > 0 && params_.matcher.num_disparities <= 256) {
+    params_.matcher.sad.num_disparities = params_.matcher.num_disparities;
+  } else if (params_.matcher.num_disparities == 0 && params_.matcher.min_range_m > 0 &&
+             std::isfinite(params_.matcher.min_range_m)) {
+    params_.matcher.sad.num_disparities = disparities_for_range(rig_, params_.matcher.min_range_m);
   }
-  params_.sgm.num_disparities = params_.sad.num_disparities;
-  params_.sgm.min_disparity = params_.sad.min_disparity;
+  params_.matcher.sgm.num_disparities = params_.matcher.sad.num_disparities;
+  params_.matcher.sgm.min_disparity = params_.matcher.sad.min_disparity;
   validate(params_, rig_);
   warn_bands_too_narrow(params_, rig_);
 }
 
 double StereoObstacleDetector::disparity_sigma_px() const {
-  return params_.matcher == StereoMatcher::Sift ? 0.5 : 0.4;
+  return params_.matcher.kind == StereoMatcher::Sift ? 0.5 : 0.4;
 }
 
 double StereoObstacleDetector::max_map_range(double max_sigma_m) const {
@@ -158,8 +163,8 @@ double StereoObstacleDetector::max_map_range(double max_sigma_m) const {
 
 DisparityRange StereoObstacleDetector::disparity_range() const {
   DisparityRange d;
-  d.min_disparity = params_.sad.min_disparity;
-  d.num_disparities = params_.sad.num_disparities;
+  d.min_disparity = params_.matcher.sad.min_disparity;
+  d.num_disparities = params_.matcher.sad.num_disparities;
   const int dmax = d.min_disparity + d.num_disparities - 1;
   d.min_range_m = dmax > 0 ? rig_.fx * rig_.baseline / dmax : 0.0;
   return d;
@@ -188,64 +193,67 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
   }
   r.timing.rectify = ms_since(t);
   t = Clock::now();
-  const SadParams& sp = params_.sad;
+  const SadParams& sp = params_.matcher.sad;
   cv::Mat mixed;  // mixed pixels at depth edges: kept out of the bands (not of the 3-D points)
-  if (params_.matcher == StereoMatcher::Sgm) {
-    sgm_disparity(rt_, r.rectified_left, r.rectified_right, r.disparity16, params_.sgm);
-    if (params_.sgm_segment_fill && params_.hybrid_flat_threshold > 0) {
+  if (params_.matcher.kind == StereoMatcher::Sgm) {
+    sgm_disparity(rt_, r.rectified_left, r.rectified_right, r.disparity16, params_.matcher.sgm);
+    if (params_.matcher.segment_fill && params_.matcher.hybrid.flat_threshold > 0) {
       stereo::SegmentFillParams fp;
-      fp.texture_threshold = params_.hybrid_flat_threshold;
+      fp.texture_threshold = params_.matcher.hybrid.flat_threshold;
       fp.focal_px = rig_.fx;
       fp.keep_unfilled = true;
       fp.max_sad_smooth = 1.01;  // SGM is smooth everywhere: the plane decides
       stereo::fill_low_texture_segments(rt_, r.disparity16, r.rectified_left, r.rectified_right, {},
                                         sp.min_disparity, sp.num_disparities, fp);
     }
-  } else if (params_.matcher != StereoMatcher::Sift) {
+  } else if (params_.matcher.kind != StereoMatcher::Sift) {
     sad_disparity(rt_, r.rectified_left, r.rectified_right, r.disparity16, sp);
   }
-  if (params_.matcher != StereoMatcher::Sift) {
+  if (params_.matcher.kind != StereoMatcher::Sift) {
     const short invalid = short((sp.min_disparity - 1) * 16);
-    stereo::remove_speckles(
-        r.disparity16,
-        params_.speckle_max_px < 0 ? stereo::auto_speckle_px(rig_.size) : params_.speckle_max_px,
-        invalid);
+    stereo::remove_speckles(r.disparity16,
+                            params_.matcher.speckle_max_px < 0 ? stereo::auto_speckle_px(rig_.size)
+                                                               : params_.matcher.speckle_max_px,
+                            invalid);
     // A strip beside an edge is as wide as about half the matching window.
-    const bool sgm = params_.matcher == StereoMatcher::Sgm;
-    const int reach_x = (sgm ? params_.sgm.census_width : sp.block_size) / 2 + 1;
-    const int reach_y = (sgm ? params_.sgm.census_height : sp.block_size) / 2 + 1;
-    mixed = stereo::mixed_pixel_mask(r.disparity16, params_.mixed_pixel_ratio, reach_x, reach_y,
-                                     invalid);
+    const bool sgm = params_.matcher.kind == StereoMatcher::Sgm;
+    const int reach_x = (sgm ? params_.matcher.sgm.census_width : sp.block_size) / 2 + 1;
+    const int reach_y = (sgm ? params_.matcher.sgm.census_height : sp.block_size) / 2 + 1;
+    mixed = stereo::mixed_pixel_mask(r.disparity16, params_.bands.mixed_pixel_ratio, reach_x,
+                                     reach_y, invalid);
   }
   r.timing.disparity = ms_since(t);
-  if (params_.matcher == StereoMatcher::Sift || params_.matcher == StereoMatcher::Hybrid) {
+  if (params_.matcher.kind == StereoMatcher::Sift ||
+      params_.matcher.kind == StereoMatcher::Hybrid) {
     const auto ts = Clock::now();
-    const bool need_sift = params_.matcher == StereoMatcher::Sift || params_.hybrid_sift_points ||
-                           params_.hybrid_hole_fill;
+    const bool need_sift = params_.matcher.kind == StereoMatcher::Sift ||
+                           params_.matcher.hybrid.sift_points || params_.matcher.hybrid.hole_fill;
     const auto pts = need_sift ? stereo::sift_support_points(
                                      rt_, r.rectified_left, r.rectified_right, sp.min_disparity,
-                                     sp.num_disparities, params_.sift, params_.sift_ratio)
+                                     sp.num_disparities, params_.matcher.sift.detector,
+                                     params_.matcher.sift.ratio)
                                : std::vector<stereo::SupportPoint>{};
     r.sift_points = int(pts.size());
-    if (params_.matcher == StereoMatcher::Sift)
+    if (params_.matcher.kind == StereoMatcher::Sift)
       r.disparity16 = stereo::sparse_disparity16(pts, rig_.size, short((sp.min_disparity - 1) * 16),
-                                                 params_.sift_disc_min_radius_px);
+                                                 params_.matcher.sift.disc_min_radius_px);
     else {
       stereo::SegmentFillParams fp;
-      fp.texture_threshold = params_.hybrid_flat_threshold;
+      fp.texture_threshold = params_.matcher.hybrid.flat_threshold;
       fp.focal_px = rig_.fx;
       if (fp.texture_threshold > 0)
         stereo::fill_low_texture_segments(rt_, r.disparity16, r.rectified_left, r.rectified_right,
                                           pts, sp.min_disparity, sp.num_disparities, fp);
-      if (params_.hybrid_hole_fill)
+      if (params_.matcher.hybrid.hole_fill)
         stereo::fill_holes_from_support(
             r.disparity16,
-            params_.hybrid_texture_threshold > 0
-                ? stereo::low_texture_mask(rt_, r.rectified_left, params_.hybrid_texture_ksize,
-                                           params_.hybrid_texture_threshold)
+            params_.matcher.hybrid.texture_threshold > 0
+                ? stereo::low_texture_mask(rt_, r.rectified_left,
+                                           params_.matcher.hybrid.texture_ksize,
+                                           params_.matcher.hybrid.texture_threshold)
                 : cv::Mat(),
-            pts, sp.min_disparity, sp.num_disparities, params_.hybrid_margin_px, 1.0f,
-            params_.hybrid_min_inlier_fraction);
+            pts, sp.min_disparity, sp.num_disparities, params_.matcher.hybrid.margin_px, 1.0f,
+            params_.matcher.hybrid.min_inlier_fraction);
     }
     r.timing.sift = ms_since(ts);
   }
@@ -253,7 +261,7 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
   DepthParams dp;
   dp.focal_px = float(rig_.fx);
   dp.baseline_m = float(rig_.baseline);
-  dp.min_disparity = params_.sad.min_disparity;
+  dp.min_disparity = params_.matcher.sad.min_disparity;
   disparity_to_depth(rt_, r.disparity16, r.depth, dp);
   r.timing.disparity += ms_since(t);
   finish(r, std::chrono::duration<double, std::milli>(t0.time_since_epoch()).count(), mixed);
@@ -320,14 +328,14 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
   r.backend = rt_.describe();
   r.image_size = rig_.size;
   r.disparity_range = disparity_range();
-  if (r.matcher.empty()) r.matcher = matcher_name(params_.matcher);
+  if (r.matcher.empty()) r.matcher = matcher_name(params_.matcher.kind);
   r.valid_fraction = double(cv::countNonZero(r.depth > 0)) / double(r.depth.total());
 
   // Ground: fit, then hide its pixels from the band masks.
   auto t = Clock::now();
   cv::Mat obstacle_depth = r.depth;
   r.ground_mask = cv::Mat::zeros(r.depth.size(), CV_8UC1);
-  if (params_.remove_ground) {
+  if (params_.ground.remove) {
     stereo::GroundSearch search;
     search.max_tilt_deg = kSearchGroundTiltDeg;
     r.ground_source = "search";
@@ -336,9 +344,9 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
       search.max_tilt_deg = kPoseGroundToleranceDeg;
       r.ground_source = "pose";
     }
-    r.ground = stereo::fit_ground_plane(r.depth, cam, params_.ground_tolerance_m, 4, search);
+    r.ground = stereo::fit_ground_plane(r.depth, cam, params_.ground.tolerance_m, 4, search);
     if (r.ground) {
-      r.ground_mask = stereo::ground_mask(r.depth, cam, *r.ground, params_.ground_tolerance_m);
+      r.ground_mask = stereo::ground_mask(r.depth, cam, *r.ground, params_.ground.tolerance_m);
       stereo::reclaim_vertical_faces(r.depth, r.ground_mask);
       obstacle_depth = r.depth.clone();
       obstacle_depth.setTo(0, r.ground_mask);
@@ -348,18 +356,18 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
 
   // Bands: fused mask chain on the kernels, then obstacles per band.
   t = Clock::now();
-  std::vector<float> bands(params_.bands_m.begin(), params_.bands_m.end());
+  std::vector<float> bands(params_.bands.distances_m.begin(), params_.bands.distances_m.end());
   std::vector<cv::Mat> masks;
   BandMaskParams bp;
-  bp.mean_ksize = params_.mean_ksize;
-  bp.erode_ksize = params_.erode_ksize;
-  bp.dilate_ksize = params_.dilate_ksize;
+  bp.mean_ksize = params_.bands.mean_ksize;
+  bp.erode_ksize = params_.bands.erode_ksize;
+  bp.dilate_ksize = params_.bands.dilate_ksize;
   if (!not_obstacle.empty() && cv::countNonZero(not_obstacle)) {
     if (obstacle_depth.data == r.depth.data) obstacle_depth = r.depth.clone();
     obstacle_depth.setTo(0, not_obstacle);
   }
   const cv::Mat surfaces = stereo::surface_labels(obstacle_depth);
-  if (params_.refit_planes) {
+  if (params_.bands.refit_planes) {
     stereo::SurfacePlaneParams sp;
     sp.focal_baseline = rig_.fx * rig_.baseline;
     sp.sigma_px = disparity_sigma_px();
@@ -377,16 +385,16 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
     for (int b = b0; b < b1; ++b) {
       BandResult& band = r.bands[b];
       band.max_distance_m = bands[b];
-      band.min_area_px = stereo::min_area_px_at(params_.min_obstacle_area_m2, cam, bands[b]);
+      band.min_area_px = stereo::min_area_px_at(params_.bands.min_obstacle_area_m2, cam, bands[b]);
       stereo::BandObstacleParams op;
       op.band_m = bands[b];
       op.min_area_px = band.min_area_px;
-      op.split_ratio = params_.depth_split_ratio;
+      op.split_ratio = params_.bands.depth_split_ratio;
       band.obstacles =
           stereo::band_obstacles(masks[b], obstacle_depth, r.depth, cam, op, band.mask, surfaces);
       obstacles_done[std::size_t(b)] = Clock::now();
-      const double need =
-          stereo::clearance_px(cam, params_.uav_diameter_m, params_.margin_m, band.max_distance_m);
+      const double need = stereo::clearance_px(cam, params_.vehicle.diameter_m,
+                                               params_.vehicle.margin_m, band.max_distance_m);
       band.feasible =
           stereo::feasible_regions(band.mask, cam, need, band.max_distance_m, band.steer_deg);
       band.blocked = !band.steer_deg.has_value();
@@ -404,7 +412,7 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
   r.point_colors.reserve(r.points.capacity());
   // A flying pixel: its inverse depth (disparity) differs from a valid 4-neighbour's by more
   // than flying_pixel_ratio of its own.
-  const float fly = static_cast<float>(params_.flying_pixel_ratio);
+  const float fly = static_cast<float>(params_.grid.flying_pixel_ratio);
   auto flying = [&](int u, int v, float zc) {
     if (fly <= 0) return false;
     const int du[4] = {1, -1, 0, 0}, dv[4] = {0, 0, 1, -1};
@@ -420,14 +428,14 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
     const float* z = r.depth.ptr<float>(v);
     const uchar* g = r.rectified_left.empty() ? nullptr : r.rectified_left.ptr<uchar>(v);
     for (int u = 0; u < r.depth.cols; u += 2) {
-      if (!(z[u] > 0) || z[u] > params_.max_range_m || flying(u, v, z[u])) continue;
+      if (!(z[u] > 0) || z[u] > params_.grid.max_range_m || flying(u, v, z[u])) continue;
       const cv::Vec3d p = cam.ray(u, v) * double(z[u]);
       r.points.emplace_back(float(p[0]), float(p[1]), float(p[2]));
       const uchar c = g ? g[u] : 200;
       r.point_colors.emplace_back(c, c, c);
     }
   }
-  r.grid = stereo::height_grid(r.points, r.ground, params_.grid_cell_m, params_.max_range_m);
+  r.grid = stereo::height_grid(r.points, r.ground, params_.grid.cell_m, params_.grid.max_range_m);
   r.timing.reconstruct = ms_since(t);
   r.timing.total =
       std::chrono::duration<double, std::milli>(Clock::now().time_since_epoch()).count() -

@@ -40,10 +40,11 @@ cv::Mat stereo_fan_depth(const StereoResult& r, const RectifiedStereo& rig) {
 }
 
 cv::Range stereo_view_columns(int w, const StereoParams& stereo) {
-  if (stereo.matcher != StereoMatcher::Sgm) return sad_valid_columns(w, stereo.sad);
+  if (stereo.matcher.kind != StereoMatcher::Sgm) return sad_valid_columns(w, stereo.matcher.sad);
   // Some disparity reaches x when 0 <= x - d <= W - 1 for a searched d.
-  const int m = stereo.sgm.min_disparity;
-  return cv::Range(std::clamp(m, 0, w), std::clamp(w + m + stereo.sgm.num_disparities - 1, 0, w));
+  const int m = stereo.matcher.sgm.min_disparity;
+  return cv::Range(std::clamp(m, 0, w),
+                   std::clamp(w + m + stereo.matcher.sgm.num_disparities - 1, 0, w));
 }
 
 ObstacleDistance obstacle_distance_from_stereo(const StereoResult& r, const RectifiedStereo& rig,

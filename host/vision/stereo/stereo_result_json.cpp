@@ -31,11 +31,11 @@ std::string stereo_result_json(const StereoResult& r, const StereoParams& p, int
                     {"feasible", r.timing.feasible}, {"reconstruct", r.timing.reconstruct},
                     {"total", r.timing.total}};
   const DisparityRange& dr = r.disparity_range;
-  const int ndisp = dr.num_disparities > 0 ? dr.num_disparities : p.sad.num_disparities;
-  j["disparity"] = {
-      {"num_disparities", ndisp},
-      {"block_size", p.matcher == StereoMatcher::Sgm ? p.sgm.census_width : p.sad.block_size},
-      {"valid_fraction", r.valid_fraction}};
+  const int ndisp = dr.num_disparities > 0 ? dr.num_disparities : p.matcher.sad.num_disparities;
+  j["disparity"] = {{"num_disparities", ndisp},
+                    {"block_size", p.matcher.kind == StereoMatcher::Sgm ? p.matcher.sgm.census_width
+                                                                        : p.matcher.sad.block_size},
+                    {"valid_fraction", r.valid_fraction}};
   if (!r.matcher.empty()) j["disparity"]["matcher"] = r.matcher;
   j["disparity_range"] = {{"min_disparity", dr.min_disparity},
                           {"num_disparities", ndisp},
@@ -54,7 +54,7 @@ std::string stereo_result_json(const StereoResult& r, const StereoParams& p, int
   else
     j["ground_plane"] = nullptr;
   j["ground_source"] = r.ground_source.empty() ? json(nullptr) : json(r.ground_source);
-  j["uav"] = {{"diameter_m", p.uav_diameter_m}, {"margin_m", p.margin_m}};
+  j["uav"] = {{"diameter_m", p.vehicle.diameter_m}, {"margin_m", p.vehicle.margin_m}};
   j["bands"] = json::array();
   for (const auto& b : r.bands) {
     json jb;

@@ -24,90 +24,93 @@
 
 namespace uav {
 
-/// Which matcher gives the disparity of a rectified pair (StereoObstacleDetector::detect).
+/// Which matcher gives the disparity of a rectified pair (StereoObstacleDetector::detect;
+/// MatcherParams::kind; the knobs named below are MatcherParams' fields).
 /// * Sgm: semi-global matching, census cost (sgm_disparity): dense also where texture is
 ///   weak; the default.
 /// * Sad: dense SAD block matching (sad_disparity), the Guidance paper's method.
 /// * Sift: SIFT keypoints of both images matched along the same row (|dy| <= 1 px, ratio
 ///   test, 0 < d <= num_disparities), disparity x_l - x_r (sub-pixel); the sparse points are
-///   grown into discs (radius max(sift_disc_min_radius_px, keypoint size / 2)) of their
+///   grown into discs (radius max(sift.disc_min_radius_px, keypoint size / 2)) of their
 ///   disparity so the band masks and the obstacle extraction group them.
 /// * Hybrid: SAD everywhere; each low-texture segment of the left image (connected pixels
-///   whose mean |dx| + |dy| over 5x5 is below hybrid_flat_threshold, cut apart at intensity
+///   whose mean |dx| + |dy| over 5x5 is below hybrid.flat_threshold, cut apart at intensity
 ///   steps between flat surfaces of different shade) gets one plane from its row runs
 ///   matched to the right image's flat runs (their ends' offsets are the disparities of its
-///   vertical edges) and, with hybrid_sift_points, the SIFT points on and beside it,
+///   vertical edges) and, with hybrid.sift_points, the SIFT points on and beside it,
 ///   replacing SAD's holes and speckle inside it; a segment without a plane has its SAD
-///   speckle cleared (host/stereo/hybrid_fill.hpp). With hybrid_hole_fill, each remaining
+///   speckle cleared (host/stereo/hybrid_fill.hpp). With hybrid.hole_fill, each remaining
 ///   SAD hole (connected invalid region) is then filled from the SIFT points in and around it
 ///   when they agree on one plane d = a x + b y + c (RANSAC + least squares, residual <= 1
 ///   px), inside the hull of the agreeing points; the valid SAD pixels of the region's rim
-///   are support points too. With hybrid_texture_threshold > 0, low-texture pixels count as
+///   are support points too. With hybrid.texture_threshold > 0, low-texture pixels count as
 ///   SAD failures as well. That fill is off by default: most remaining holes are occlusion
 ///   strips beside nearer objects, which it filled with the nearer object's plane (on 20
 ///   rendered low-texture scenes it made 2.7 % of the background read nearer than it is,
 ///   against 0.8 % without, and lowered obstacle recall). On rendered scenes the SIFT points
 ///   change nothing measurable (bench/README.md "Stereo matchers") and cost most of the
-///   hybrid's time: hybrid_sift_points = false skips SIFT.
+///   hybrid's time: hybrid.sift_points = false skips SIFT.
 enum class StereoMatcher { Sad, Sift, Hybrid, Sgm };
 
-/// Everything the detector can be told. Defaults follow the Guidance paper where it gives
-/// numbers and work on real drone images otherwise.
-struct StereoParams {
+/// The Sift matcher's SIFT, and the hybrid's SIFT support points.
+struct SiftMatchParams {
+  /// SiftParams' defaults without the upsampling.
+  SiftParams detector = [] {
+    SiftParams s;
+    s.upsample = false;
+    return s;
+  }();
+  float ratio = 0.8f;               ///< Lowe's ratio of the row-constrained matching
+  float disc_min_radius_px = 3.0f;  ///< Sift matcher: smallest disc of a sparse point
+};
+
+/// The Hybrid matcher's fill of SAD's holes (see StereoMatcher::Hybrid).
+struct HybridParams {
+  bool sift_points = true;           ///< SIFT support points join the segment evidence
+  bool hole_fill = false;            ///< SIFT-plane fill of the other holes
+  int margin_px = 6;                 ///< support points this far around a hole
+  int texture_ksize = 9;             ///< window of the low-texture test (odd)
+  int texture_threshold = 0;         ///< mean |dx|+|dy| below this also counts as a SAD failure
+                                     ///< (0 = off: only SAD holes are filled)
+  double min_inlier_fraction = 0.4;  ///< share of support points on the plane
+  /// Flat-segment test of the low-texture segments (0 = off); the Sgm matcher's segment_fill
+  /// uses it too.
+  int flat_threshold = 6;
+};
+
+/// The matcher stage: which matcher, the disparity range, each matcher's knobs, and what is
+/// cleaned from the matched disparity before anything else reads it.
+struct MatcherParams {
+  StereoMatcher kind = StereoMatcher::Sgm;  ///< see StereoMatcher
   /// Disparities searched by every matcher; 0 = from the rig: ceil(fx * baseline /
   /// min_range_m) rounded up to a multiple of 16, capped at 256 and at half the image width
   /// (a warning on stderr says when the cap raises the nearest measurable distance). The
   /// detector writes the value into sad.num_disparities and sgm.num_disparities.
   int num_disparities = 0;
   double min_range_m = 0.5;  ///< nearest distance the disparity range must reach, metres
-  SadParams sad;             ///< block 9, prefilter, LR check
-  SgmParams sgm;             ///< census 9x7, 4 paths, P1 10, P2 120
+  SadParams sad;             ///< Sad and Hybrid: block 9, prefilter, LR check
+  SgmParams sgm;             ///< Sgm: census 9x7, 4 paths, P1 10, P2 120
+  SiftMatchParams sift;      ///< Sift and Hybrid
+  HybridParams hybrid;       ///< Hybrid
+  /// Sgm: each low-texture segment also gets the hybrid's plane from its row runs (see
+  /// Hybrid), replacing SGM's values inside it; a segment without a plane keeps them.
+  bool segment_fill = true;
   /// SAD speckles: connected patches of the disparity (4-neighbours within 1 px) smaller than
   /// this many pixels are invalidated before anything else reads the disparity. On rendered
   /// flights they are isolated mismatches on far, faint texture that become phantom obstacles
   /// close to the vehicle; on real images (EuRoC) much of the far field is such small islands
   /// and the map loses it, so it is off by default. -1 = max(20, W H / 8000); 0 = off.
   int speckle_max_px = 0;
-  /// Bit depth of 16-bit input pairs (8..16; 0 = the highest set bit of the pair): both views
-  /// are scaled to 8 bits by 2^-(bits - 8) (image_io.hpp, to_gray8).
-  int input_bits = 0;
-  StereoMatcher matcher = StereoMatcher::Sgm;  ///< see StereoMatcher
-  /// SIFT of the Sift / Hybrid matchers: SiftParams' defaults without the upsampling.
-  SiftParams sift = [] {
-    SiftParams s;
-    s.upsample = false;
-    return s;
-  }();
-  float sift_ratio = 0.8f;               ///< Lowe's ratio of the row-constrained matching
-  float sift_disc_min_radius_px = 3.0f;  ///< Sift matcher: smallest disc of a sparse point
-  /// Sgm: each low-texture segment also gets the hybrid's plane from its row runs (see
-  /// Hybrid), replacing SGM's values inside it; a segment without a plane keeps them.
-  bool sgm_segment_fill = true;
-  bool hybrid_sift_points = true;    ///< Hybrid: SIFT support points join the segment evidence
-  bool hybrid_hole_fill = false;     ///< Hybrid: SIFT-plane fill of the other holes
-  int hybrid_margin_px = 6;          ///< Hybrid: support points this far around a hole
-  int hybrid_texture_ksize = 9;      ///< Hybrid: window of the low-texture test (odd)
-  int hybrid_texture_threshold = 0;  ///< Hybrid: mean |dx|+|dy| below this also counts as a
-                                     ///< SAD failure (0 = off: only SAD holes are filled)
-  double hybrid_min_inlier_fraction = 0.4;  ///< Hybrid: share of support points on the plane
-  int hybrid_flat_threshold = 6;            ///< Hybrid: flat-segment test (0 = off)
-  std::vector<double> bands_m{2.0, 4.5};    ///< distance bands, ascending, metres
-  double min_obstacle_area_m2 = 0.08;       ///< regions smaller than this are dropped
-  int mean_ksize = 5;                       ///< mean filter of the band mask
-  int erode_ksize = 3;                      ///< erosion of the band mask
-  int dilate_ksize = 3;                     ///< dilation of the band mask
-  double uav_diameter_m = 0.6;              ///< vehicle size
-  double margin_m = 0.2;                    ///< safety margin around obstacles
-  bool remove_ground = true;                ///< fit the ground plane and drop it
-  double ground_tolerance_m = 0.12;         ///< points this close to the plane are ground
-  double depth_split_ratio = 0.15;          ///< depth gap (relative) that splits an obstacle
-  double grid_cell_m = 0.3;                 ///< height grid cell
-  double max_range_m = 20.0;                ///< points beyond are ignored in 3-D outputs
-  /// Mixed ("flying") pixels at depth edges: a pixel whose disparity differs from one of its
-  /// 4-neighbours' by more than this fraction of its own gives no 3-D point (its value is a
-  /// blend of the nearer and the farther surface: the streaks behind an obstacle's edge that
-  /// otherwise become phantom map cells). 0 = off. The depth image keeps it.
-  double flying_pixel_ratio = 0.1;
+};
+
+/// The distance bands and the obstacle extraction in each.
+struct BandParams {
+  std::vector<double> distances_m{2.0, 4.5};  ///< distance bands, ascending, metres
+  double min_obstacle_area_m2 = 0.08;         ///< regions smaller than this are dropped
+  int mean_ksize = 5;                         ///< mean filter of the band mask
+  int erode_ksize = 3;                        ///< erosion of the band mask
+  int dilate_ksize = 3;                       ///< dilation of the band mask
+  double depth_split_ratio = 0.15;            ///< depth gap (relative) that splits an obstacle
   /// Mixed pixels of the matched disparity (SGM, SAD, hybrid): a strip at most half a matching
   /// window wide between a jump to a nearer surface on one side and to a farther one on the
   /// other, jumps of more than this fraction of its own disparity (host/stereo/
@@ -120,6 +123,42 @@ struct StereoParams {
   /// the bands and obstacles (host/stereo/surface_planes.hpp); `depth` and the 3-D points
   /// keep the matched values.
   bool refit_planes = true;
+};
+
+/// The vehicle that has to pass: the feasible regions and the blocked bands.
+struct VehicleParams {
+  double diameter_m = 0.6;  ///< vehicle size
+  double margin_m = 0.2;    ///< safety margin around obstacles
+};
+
+/// The ground plane fit (RANSAC) and its removal from the bands.
+struct GroundParams {
+  bool remove = true;         ///< fit the ground plane and drop it
+  double tolerance_m = 0.12;  ///< points this close to the plane are ground
+};
+
+/// The 3-D points and the height grid.
+struct GridParams {
+  double cell_m = 0.3;        ///< height grid cell
+  double max_range_m = 20.0;  ///< points beyond are ignored in 3-D outputs
+  /// Mixed ("flying") pixels at depth edges: a pixel whose disparity differs from one of its
+  /// 4-neighbours' by more than this fraction of its own gives no 3-D point (its value is a
+  /// blend of the nearer and the farther surface: the streaks behind an obstacle's edge that
+  /// otherwise become phantom map cells). 0 = off. The depth image keeps it.
+  double flying_pixel_ratio = 0.1;
+};
+
+/// Everything the detector can be told, grouped by stage. Defaults follow the Guidance paper
+/// where it gives numbers and work on real drone images otherwise.
+struct StereoParams {
+  /// Bit depth of 16-bit input pairs (8..16; 0 = the highest set bit of the pair): both views
+  /// are scaled to 8 bits alike (image_io.hpp, input_bit_depth).
+  int input_bits = 0;
+  MatcherParams matcher;  ///< disparity: matcher, range, knobs, speckles
+  BandParams bands;       ///< distance bands, mask cleaning, obstacles
+  VehicleParams vehicle;  ///< UAV size and margin
+  GroundParams ground;    ///< ground plane removal
+  GridParams grid;        ///< 3-D points and height grid
 };
 
 /// One detected obstacle (pixels in the rectified left image).
@@ -187,9 +226,9 @@ struct StereoResult {
   double valid_fraction = 0;
   int sift_points = 0;  ///< matched SIFT support points (Sift / Hybrid matchers)
   std::optional<GroundPlane> ground;
-  /// How the ground was looked for (remove_ground): "pose" (normal within 20 degrees of the
+  /// How the ground was looked for (ground.remove): "pose" (normal within 20 degrees of the
   /// up direction the pose gives, StereoObstacleDetector::set_expected_up) or "search" (within
-  /// 60 degrees of the camera's -y); empty when remove_ground is off.
+  /// 60 degrees of the camera's -y); empty when ground.remove is off.
   std::string ground_source;
   std::vector<BandResult> bands;
   GridSummary grid;

@@ -10,7 +10,12 @@
 namespace uav::bench {
 namespace {
 
-const DepthParams kParams{435.0f, 0.11f, 0};
+const DepthParams kParams = [] {
+  DepthParams p;
+  p.focal_px = 435.0f;
+  p.baseline_m = 0.11f;
+  return p;
+}();
 
 const bool registered = [] {
   register_op("disparity_to_depth", [](cv::Size size, Runtime* rt) -> Step {

@@ -19,7 +19,10 @@ const bool registered = [] {
       const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(kK, kK));
       return [src, dst, kernel] { cv::erode(*src, *dst, kernel); };
     }
-    return [src, dst, rt] { morphology(*rt, *src, *dst, MorphParams{MorphOp::Erode, kK}); };
+    MorphParams erode;
+    erode.op = MorphOp::Erode;
+    erode.ksize = kK;
+    return [src, dst, rt, erode] { morphology(*rt, *src, *dst, erode); };
   });
   return true;
 }();

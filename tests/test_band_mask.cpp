@@ -77,8 +77,13 @@ cv::Mat op_sequence(Runtime& rt, const cv::Mat& depth, float t, const BandMaskPa
   ThresholdParams keep;
   keep.thresh = float(p.mean_threshold) - 0.5f;
   threshold(rt, m1, m2, keep);
-  morphology(rt, m2, m3, MorphParams{MorphOp::Erode, p.erode_ksize});
-  morphology(rt, m3, mask, MorphParams{MorphOp::Dilate, p.dilate_ksize});
+  MorphParams erode, dilate;
+  erode.op = MorphOp::Erode;
+  erode.ksize = p.erode_ksize;
+  dilate.op = MorphOp::Dilate;
+  dilate.ksize = p.dilate_ksize;
+  morphology(rt, m2, m3, erode);
+  morphology(rt, m3, mask, dilate);
   return mask;
 }
 

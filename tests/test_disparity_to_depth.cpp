@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "support/test_support.hpp"
@@ -14,8 +15,18 @@ namespace {
 using testkit::fallback_runtime;
 using testkit::parity_sizes;
 
-const DepthParams kParams[] = {
-    {700.0f, 0.12f, 0}, {435.2f, 0.11007f, 1}, {1.5f, 3.0f, 5}, {2000.0f, 0.05f, -3}};
+// DepthParams set field by field (a change of the struct cannot shift a value into another
+// field).
+DepthParams rig(float focal_px, float baseline_m, int min_disparity) {
+  DepthParams p;
+  p.focal_px = focal_px;
+  p.baseline_m = baseline_m;
+  p.min_disparity = min_disparity;
+  return p;
+}
+
+const DepthParams kParams[] = {rig(700.0f, 0.12f, 0), rig(435.2f, 0.11007f, 1), rig(1.5f, 3.0f, 5),
+                               rig(2000.0f, 0.05f, -3)};
 
 // Random x16 disparities over the whole int16 range's useful part (-64 .. 4000, i.e. up to
 // 250 px) with the invalid value of every parameter set, zeros and negatives sprinkled in.
@@ -60,8 +71,8 @@ TEST(DepthOpenCL, EveryDisparityExact) {
   UAV_OPENCL_RUNTIME_OR_SKIP(cl);
   cv::Mat d(256, 256, CV_16SC1);
   for (int i = 0; i < 65536; ++i) d.at<short>(i / 256, i % 256) = short(i - 32768);
-  for (const DepthParams& p : {DepthParams{458.654f, 0.110074f, 0},
-                               DepthParams{718.856f, 0.537166f, -5}, DepthParams{3.3f, 7.1f, 3}}) {
+  for (const DepthParams& p :
+       {rig(458.654f, 0.110074f, 0), rig(718.856f, 0.537166f, -5), rig(3.3f, 7.1f, 3)}) {
     SCOPED_TRACE(std::to_string(p.focal_px) + " px, " + std::to_string(p.baseline_m) + " m");
     const cv::Mat z = run(fallback_runtime(), d, p);
     EXPECT_EQ(testkit::exact_mismatch(run(*cl, d, p), z), "");
@@ -73,7 +84,7 @@ TEST(DepthFallback, HandComputed) {
   Runtime& rt = fallback_runtime();
   // f B = 100 * 0.5 = 50 m px; d = 10 px (160) -> 5 m; 0.5 px (8) -> 100 m.
   cv::Mat d = (cv::Mat_<short>(1, 7) << 160, 8, 0, -16, -32, 1, 16 * 250);
-  cv::Mat z = run(rt, d, DepthParams{100.0f, 0.5f, -1});  // invalid value -32
+  cv::Mat z = run(rt, d, rig(100.0f, 0.5f, -1));  // invalid value -32
   EXPECT_FLOAT_EQ(z.at<float>(0, 0), 5.0f);
   EXPECT_FLOAT_EQ(z.at<float>(0, 1), 100.0f);
   EXPECT_EQ(z.at<float>(0, 2), 0.0f);
@@ -83,7 +94,7 @@ TEST(DepthFallback, HandComputed) {
   EXPECT_FLOAT_EQ(z.at<float>(0, 6), 0.2f);
   // min_disparity 5: invalid value 64 (4 px) is positive and still 0; 80 (5 px) -> 10 m.
   cv::Mat e = (cv::Mat_<short>(1, 3) << 64, 80, 63);
-  cv::Mat ze = run(rt, e, DepthParams{100.0f, 0.5f, 5});
+  cv::Mat ze = run(rt, e, rig(100.0f, 0.5f, 5));
   EXPECT_EQ(ze.at<float>(0, 0), 0.0f);
   EXPECT_FLOAT_EQ(ze.at<float>(0, 1), 10.0f);
   EXPECT_FLOAT_EQ(ze.at<float>(0, 2), 50.0f * 16.0f / 63.0f);
@@ -119,7 +130,12 @@ TEST(DepthOpenCL, MatchesOpenCV) {
 TEST(DepthFallback, RejectsBadInput) {
   Runtime& rt = fallback_runtime();
   cv::Mat ok(8, 8, CV_16SC1, cv::Scalar(160));
-  const DepthParams good{700.0f, 0.12f, 0};
+  const DepthParams good = rig(700.0f, 0.12f, 0);
+  const auto edited = [&](const std::function<void(DepthParams&)>& edit) {
+    DepthParams p = good;
+    edit(p);
+    return p;
+  };
   auto expect_rejected = [&](const cv::Mat& d, const DepthParams& p, const char* arg,
                              cv::Mat* out = nullptr) {
     cv::Mat z;
@@ -137,14 +153,15 @@ TEST(DepthFallback, RejectsBadInput) {
   expect_rejected(cv::Mat(), good, "disp16");
   expect_rejected(cv::Mat(8, 8, CV_16UC1), good, "disp16");
   expect_rejected(cv::Mat(8, 8, CV_32FC1), good, "disp16");
-  expect_rejected(ok, {0.0f, 0.12f, 0}, "focal_px");
-  expect_rejected(ok, {-5.0f, 0.12f, 0}, "focal_px");
-  expect_rejected(ok, {nan, 0.12f, 0}, "focal_px");
-  expect_rejected(ok, {700.0f, 0.0f, 0}, "baseline_m");
-  expect_rejected(ok, {700.0f, inf, 0}, "baseline_m");
-  expect_rejected(ok, {3e38f, 3e38f, 0}, "focal_px * baseline_m");
-  expect_rejected(ok, {700.0f, 0.12f, 3000}, "min_disparity");
-  expect_rejected(ok, {700.0f, 0.12f, -2048}, "min_disparity");
+  expect_rejected(ok, edited([](DepthParams& p) { p.focal_px = 0; }), "focal_px");
+  expect_rejected(ok, edited([](DepthParams& p) { p.focal_px = -5; }), "focal_px");
+  expect_rejected(ok, edited([&](DepthParams& p) { p.focal_px = nan; }), "focal_px");
+  expect_rejected(ok, edited([](DepthParams& p) { p.baseline_m = 0; }), "baseline_m");
+  expect_rejected(ok, edited([&](DepthParams& p) { p.baseline_m = inf; }), "baseline_m");
+  expect_rejected(ok, edited([](DepthParams& p) { p.focal_px = p.baseline_m = 3e38f; }),
+                  "focal_px * baseline_m");
+  expect_rejected(ok, edited([](DepthParams& p) { p.min_disparity = 3000; }), "min_disparity");
+  expect_rejected(ok, edited([](DepthParams& p) { p.min_disparity = -2048; }), "min_disparity");
   cv::Mat same = ok;
   expect_rejected(ok, good, "dst", &same);
 }

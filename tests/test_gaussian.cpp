@@ -68,11 +68,17 @@ TEST(GaussianFallback, HandComputedConstantDeltaRamp) {
   for (Border b : {Border::Replicate, Border::Reflect101}) {
     // Constant stays constant, borders included (the weights sum to 1 within float rounding).
     cv::Mat c(9, 23, CV_32FC1, cv::Scalar(3.25));
-    cv::Mat dc = run(rt, c, {1.6, 0, b});
+    GaussianParams cp;
+    cp.sigma = 1.6;
+    cp.border = b;
+    cv::Mat dc = run(rt, c, cp);
     EXPECT_EQ(testkit::float_mismatch(dc, c, 1e-6, 0), "");
     // A delta far from the borders gives the outer product of the kernel, exactly: only one
     // term of each sum is non-zero.
-    const GaussianParams p{1.3, 11, b};
+    GaussianParams p;
+    p.sigma = 1.3;
+    p.ksize = 11;
+    p.border = b;
     const std::vector<float> w = gaussian_kernel(p.sigma, p.ksize);
     cv::Mat delta = cv::Mat::zeros(21, 25, CV_32FC1);
     delta.at<float>(10, 12) = 1.0f;
@@ -88,10 +94,12 @@ TEST(GaussianFallback, HandComputedConstantDeltaRamp) {
   cv::Mat ramp(7, 40, CV_32FC1);
   for (int y = 0; y < ramp.rows; ++y)
     for (int x = 0; x < ramp.cols; ++x) ramp.at<float>(y, x) = float(x);
-  cv::Mat r = run(rt, ramp, {1.0, 0, Border::Replicate});
+  GaussianParams unit;  // sigma 1, ksize from sigma, border replicate
+  cv::Mat r = run(rt, ramp, unit);
   EXPECT_NEAR(r.at<float>(3, 20), 20.0f, 1e-4);
   EXPECT_GT(r.at<float>(3, 0), 0.1f);  // neighbours 0, 0, 0 | 0 1 2 ...: the mean is above 0
-  cv::Mat r101 = run(rt, ramp, {1.0, 0, Border::Reflect101});
+  unit.border = Border::Reflect101;
+  cv::Mat r101 = run(rt, ramp, unit);
   EXPECT_GT(r101.at<float>(3, 0), r.at<float>(3, 0));  // 2 1 | 0 1 2: larger still
 }
 
@@ -121,7 +129,8 @@ TEST(GaussianFallback, ResultDoesNotDependOnThreads) {
   // The fallback splits rows into bands by image height; the top rows of a shorter strip are
   // computed under another split and must be bit-identical.
   cv::Mat src = random_image({1280, 720, false}, CV_32FC1, 3, 0, 1);
-  const GaussianParams p{2.0, 0, Border::Replicate};
+  GaussianParams p;
+  p.sigma = 2.0;  // ksize from sigma, border replicate
   cv::Mat whole = run(fallback_runtime(), src, p);
   const int r = gaussian_ksize(p.sigma) / 2;
   cv::Mat top = run(fallback_runtime(), src.rowRange(0, 100 + r).clone(), p);

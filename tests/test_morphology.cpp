@@ -19,7 +19,10 @@ const MorphOp kOps[] = {MorphOp::Erode, MorphOp::Dilate, MorphOp::Open, MorphOp:
 
 cv::Mat run(Runtime& rt, const cv::Mat& src, MorphOp op, int k) {
   cv::Mat dst;
-  morphology(rt, src, dst, MorphParams{op, k});
+  MorphParams p;
+  p.op = op;
+  p.ksize = k;
+  morphology(rt, src, dst, p);
   return dst;
 }
 

@@ -259,7 +259,10 @@ TEST(PyramidOpenCL, DogOfBlobPeaksAtItsScale) {
 void expect_mops_is_blur_then_subsample(Runtime& rt) {
   for (cv::Size size : {cv::Size(640, 480), cv::Size(75, 41)}) {
     cv::Mat src = testkit::scene_image(size, 4);
-    const MopsPyramidParams p{1.0, 4, 8};
+    MopsPyramidParams p;
+    p.sigma_p = 1.0;
+    p.levels = 4;
+    p.min_size = 8;
     auto levels = run(rt, src, p);
     cv::Mat f;
     src.convertTo(f, CV_32F, 1.0 / 255);
@@ -287,7 +290,10 @@ TEST(PyramidFallback, MopsIsBlurThenSubsample) {
   // min_size 100 stops after 160x120; a constant stays constant.
   cv::Mat c(480, 640, CV_32FC1, cv::Scalar(0.3));
   EXPECT_EQ(run(rt, c, MopsPyramidParams{}).size(), 4u);
-  auto few = run(rt, c, MopsPyramidParams{1.0, 8, 100});
+  MopsPyramidParams deep;
+  deep.levels = 8;
+  deep.min_size = 100;
+  auto few = run(rt, c, deep);
   ASSERT_EQ(few.size(), 3u);
   EXPECT_EQ(testkit::float_mismatch(few[2], cv::Mat(120, 160, CV_32FC1, cv::Scalar(0.3)), 1e-6, 0),
             "");

@@ -135,8 +135,11 @@ TEST(RuntimeOpenCL, GpuProfileGivesTheFallbacksResults) {
   EXPECT_EQ(testkit::exact_mismatch(a, b), "");
   EXPECT_GT(cv::countNonZero(b == 5 * 16), 100);  // the shift was found: a real comparison
   cv::Mat za, zb;
-  disparity_to_depth(gpu, b, za, DepthParams{700.0f, 0.12f, 0});
-  disparity_to_depth(fb, b, zb, DepthParams{700.0f, 0.12f, 0});
+  DepthParams dp;
+  dp.focal_px = 700.0f;
+  dp.baseline_m = 0.12f;
+  disparity_to_depth(gpu, b, za, dp);
+  disparity_to_depth(fb, b, zb, dp);
   EXPECT_EQ(testkit::exact_mismatch(za, zb), "");
   EXPECT_EQ(gpu.stats().fallback_ops, 0u);
   EXPECT_EQ(gpu.stats().opencl_ops, 3u);

@@ -64,7 +64,8 @@ Features detect_mops(Runtime& rt, const cv::Mat& image, const MopsParams& p) {
   hp.sigma_i = p.sigma_i;
   const float grey2 = float(kGreyScale * kGreyScale);
   const double sigma_s = std::sqrt(5.0) * p.sigma_p;  // level l + 2's blur relative to level l
-  GaussianParams blur_s{sigma_s, 0, Border::Replicate};
+  GaussianParams blur_s;
+  blur_s.sigma = sigma_s;  // ksize from sigma, border replicate
 
   Features out;
   std::vector<float> rows;

@@ -1,12 +1,41 @@
-// refine_along_epipolar: ZNCC scan then Gauss-Newton along the epipolar line.
+// refine_along_epipolar: ZNCC scan then Gauss-Newton along the epipolar line. The windows are
+// sampled row by row (the vertical interpolation over the row's span, then the horizontal
+// taps) and reduced 4 lanes at a time.
 #include "mono/epipolar_refine.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace uav::mono {
 
 namespace {
+
+constexpr int kLanes = 4;  // SSE2 (the baseline of the build); wider vectors would change the ABI
+typedef float Lanes __attribute__((vector_size(kLanes * sizeof(float))));
+
+Lanes load(const float* p) {
+  Lanes v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+void store(float* p, Lanes v) {
+  std::memcpy(p, &v, sizeof v);
+}
+
+float lane_sum(Lanes v) {
+  float s = 0;
+  for (int l = 0; l < kLanes; ++l) s += v[l];
+  return s;
+}
+
+// sum a[i] b[i] over n, a multiple of kLanes.
+float dot(const float* a, const float* b, int n) {
+  Lanes acc{};
+  for (int i = 0; i < n; i += kLanes) acc += load(a + i) * load(b + i);
+  return lane_sum(acc);
+}
 
 // Integer cell and fraction of a bilinear sample at coordinate v on an axis of n pixels,
 // border replicate.
@@ -21,42 +50,51 @@ Tap tap(float v, int n) {
   return {i0, std::min(i0 + 1, n - 1), v - float(i0)};
 }
 
-// Zero-mean window of `m` centred at c, samples spaced `step` (the grid is separable, so the
-// taps are found once per column and per row); returns its sd (0 when flat).
-float window(const cv::Mat& m, cv::Point2f c, int r, float step, std::vector<float>& w) {
-  const int side = 2 * r + 1;
-  Tap xs[64], ys[64];
-  for (int k = 0; k < side; ++k) {
-    xs[k] = tap(c.x + step * float(k - r), m.cols);
-    ys[k] = tap(c.y + step * float(k - r), m.rows);
-  }
-  w.resize(std::size_t(side) * side);
-  double sum = 0, sum2 = 0;
-  for (int j = 0; j < side; ++j) {
-    const float* r0 = m.ptr<float>(ys[j].i0);
-    const float* r1 = m.ptr<float>(ys[j].i1);
-    const float fy = ys[j].f;
-    float* out = w.data() + std::size_t(j) * side;
-    for (int k = 0; k < side; ++k) {
-      const Tap& t = xs[k];
-      const float top = r0[t.i0] + t.f * (r0[t.i1] - r0[t.i0]);
-      const float bottom = r1[t.i0] + t.f * (r1[t.i1] - r1[t.i0]);
-      const float v = top + fy * (bottom - top);
-      out[k] = v;
-      sum += v;
-      sum2 += double(v) * v;
-    }
-  }
-  const double n = double(w.size()), mean = sum / n;
-  for (float& v : w) v -= float(mean);
-  return float(std::sqrt(std::max(0.0, sum2 / n - mean * mean)));
+int padded(int n) {
+  return (n + kLanes - 1) / kLanes * kLanes;
 }
 
-float zncc(const std::vector<float>& t, float sd_t, const std::vector<float>& w, float sd_w) {
+// Zero-mean window of `m` centred at c, samples spaced `step` (the grid is separable: the
+// column taps are found once, each row is interpolated vertically over the columns it spans,
+// then horizontally), written to w[0, side^2) with zeros up to the next multiple of kLanes;
+// returns its sd (0 when flat).
+float window(const cv::Mat& m, cv::Point2f c, int r, float step, std::vector<float>& w,
+             std::vector<float>& span) {
+  const int side = 2 * r + 1, n = side * side;
+  Tap xs[64];
+  for (int k = 0; k < side; ++k) xs[k] = tap(c.x + step * float(k - r), m.cols);
+  const int x_lo = xs[0].i0, width = xs[side - 1].i1 - x_lo + 1;  // taps ascend with k
+  span.resize(std::size_t(padded(width)));
+  w.assign(std::size_t(padded(n)), 0.0f);
+  for (int j = 0; j < side; ++j) {
+    const Tap ty = tap(c.y + step * float(j - r), m.rows);
+    const float* r0 = m.ptr<float>(ty.i0) + x_lo;
+    const float* r1 = m.ptr<float>(ty.i1) + x_lo;
+    const float fy = ty.f;
+    int x = 0;
+    for (; x + kLanes <= width; x += kLanes) {
+      const Lanes a = load(r0 + x);
+      store(span.data() + x, a + fy * (load(r1 + x) - a));
+    }
+    for (; x < width; ++x) span[x] = r0[x] + fy * (r1[x] - r0[x]);
+    float* out = w.data() + std::size_t(j) * side;
+    for (int k = 0; k < side; ++k) {
+      const float a = span[xs[k].i0 - x_lo], b = span[xs[k].i1 - x_lo];
+      out[k] = a + xs[k].f * (b - a);
+    }
+  }
+  const int np = padded(n);
+  Lanes acc{};
+  for (int i = 0; i < np; i += kLanes) acc += load(w.data() + i);
+  const float mean = lane_sum(acc) / float(n);
+  for (int i = 0; i < n; ++i) w[i] -= mean;
+  return std::sqrt(std::max(0.0f, dot(w.data(), w.data(), np) / float(n)));
+}
+
+float zncc(const std::vector<float>& t, float sd_t, const std::vector<float>& w, float sd_w,
+           int n) {
   if (sd_t <= 0 || sd_w <= 0) return -1;
-  double s = 0;
-  for (std::size_t i = 0; i < t.size(); ++i) s += double(t[i]) * w[i];
-  return float(s / (double(t.size()) * sd_t * sd_w));
+  return dot(t.data(), w.data(), int(t.size())) / (float(n) * sd_t * sd_w);
 }
 
 }  // namespace
@@ -67,8 +105,8 @@ std::vector<bool> refine_along_epipolar(const cv::Mat& prev, const cv::Mat& cur,
                                         const std::vector<float>& scale,
                                         const EpipolarRefineParams& p) {
   std::vector<bool> keep(a.size(), false);
-  std::vector<float> t, w, lo, hi;
-  const int r = p.radius;
+  std::vector<float> span, t, w, lo, hi;  // span: one window row's vertical interpolation
+  const int r = p.radius, n = (2 * r + 1) * (2 * r + 1), np = padded(n);
   for (std::size_t i = 0; i < a.size(); ++i) {
     const cv::Vec3f l = F * cv::Vec3f(a[i].x, a[i].y, 1.0f);
     const float norm = std::hypot(l[0], l[1]);
@@ -77,7 +115,7 @@ std::vector<bool> refine_along_epipolar(const cv::Mat& prev, const cv::Mat& cur,
     const float off = (l[0] * b[i].x + l[1] * b[i].y + l[2]) / norm;
     const cv::Point2f start = b[i] - cv::Point2f(l[0] / norm, l[1] / norm) * off;
     const float k = scale.empty() ? 1.0f : scale[i];
-    const float sd_t = window(prev, a[i], r, 1.0f, t);
+    const float sd_t = window(prev, a[i], r, 1.0f, t, span);
     if (sd_t < float(p.min_sd)) {
       b[i] = start;
       keep[i] = true;
@@ -88,35 +126,36 @@ std::vector<bool> refine_along_epipolar(const cv::Mat& prev, const cv::Mat& cur,
     const int steps = int(std::floor(p.search_px));
     for (int j = -steps; j <= steps; ++j) {
       const float s = float(j);
-      const float sd_w = window(cur, start + dir * s, r, k, w);
-      const float c = zncc(t, sd_t, w, sd_w);
+      const float sd_w = window(cur, start + dir * s, r, k, w, span);
+      const float c = zncc(t, sd_t, w, sd_w, n);
       if (c > best) best = c, best_s = s;
     }
     // Gauss-Newton on the gain-compensated residual along the line.
     float s = best_s;
     for (int it = 0; it < p.iterations; ++it) {
       const cv::Point2f q = start + dir * s;
-      const float sd_w = window(cur, q, r, k, w);
+      const float sd_w = window(cur, q, r, k, w, span);
       if (sd_w <= 0) break;
-      window(cur, q + dir * 0.5f, r, k, hi);
-      window(cur, q - dir * 0.5f, r, k, lo);
+      window(cur, q + dir * 0.5f, r, k, hi, span);
+      window(cur, q - dir * 0.5f, r, k, lo, span);
       const float gain = sd_w / sd_t;
-      double num = 0, den = 0;
-      for (std::size_t j = 0; j < t.size(); ++j) {
-        const double g = double(hi[j]) - lo[j];
-        const double e = double(w[j]) - gain * t[j];
+      Lanes num{}, den{};
+      for (int j = 0; j < np; j += kLanes) {
+        const Lanes g = load(hi.data() + j) - load(lo.data() + j);
+        const Lanes e = load(w.data() + j) - gain * load(t.data() + j);
         num += g * e;
         den += g * g;
       }
-      if (!(den > 0)) break;
-      const float step = float(std::clamp(-num / den, -1.0, 1.0));
+      const float dd = lane_sum(den);
+      if (!(dd > 0)) break;
+      const float step = std::clamp(-lane_sum(num) / dd, -1.0f, 1.0f);
       s += step;
       if (std::abs(step) < 0.01f) break;
     }
     if (std::abs(s) > float(p.search_px) + 0.5f) continue;
     const cv::Point2f q = start + dir * s;
-    const float sd_w = window(cur, q, r, k, w);
-    if (zncc(t, sd_t, w, sd_w) < float(p.min_zncc)) continue;
+    const float sd_w = window(cur, q, r, k, w, span);
+    if (zncc(t, sd_t, w, sd_w, n) < float(p.min_zncc)) continue;
     b[i] = q;
     keep[i] = true;
   }

@@ -1,5 +1,6 @@
 // match_descriptors (CPU): blocks of query rows packed d-major so that each SIMD lane is one
-// query (stages in match_descriptors_simd.inc, per instruction set); threads over blocks.
+// query (stages in match_descriptors_simd.inc, per instruction set); threads over blocks. With
+// the epipolar filter the queries are ordered along the pencil of their lines first.
 #include "match_descriptors.hpp"
 
 #include "util/parallel.hpp"
@@ -20,6 +21,7 @@ struct KnnJob {
   const float* train;  // continuous Nt x D
   int nq, nt, dim;
   const cv::Vec4f* lines;  // per query row; nullptr without the epipolar filter
+  const int* order;        // query row of each lane position (blocks take them in this order)
   const cv::Point2f* train_points;
   float max_d;
   KnnMatch* out;
@@ -48,6 +50,38 @@ constexpr int kSteps = 8;
 }  // namespace avx2
 #pragma GCC pop_options
 #endif
+
+// Query rows ordered along the pencil of their epipolar lines (all lines l = F x pass through
+// the epipole e, F^T e = 0): the key is the angle of l in a basis of the plane orthogonal to e,
+// so the lines of one block of lanes are neighbours and their bands overlap, and a train row
+// is a candidate of several lanes at once. Each lane's answer does not depend on its block.
+std::vector<int> pencil_order(const EpipolarFilter& f, const std::vector<cv::Vec4f>& lines) {
+  std::vector<int> order(lines.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = int(i);
+  const cv::Matx33d F(f.F);
+  cv::Vec3d e;
+  double best = 0;
+  for (int a = 0; a < 3; ++a) {
+    const int b = (a + 1) % 3;
+    const cv::Vec3d c =
+        cv::Vec3d(F(0, a), F(1, a), F(2, a)).cross(cv::Vec3d(F(0, b), F(1, b), F(2, b)));
+    if (cv::norm(c) > best) best = cv::norm(c), e = c;
+  }
+  if (!(best > 0)) return order;
+  e /= best;
+  // u1, u2: orthonormal, both orthogonal to e.
+  const cv::Vec3d seed = std::abs(e[0]) < 0.9 ? cv::Vec3d(1, 0, 0) : cv::Vec3d(0, 1, 0);
+  const cv::Vec3d u1 = cv::normalize(seed - e * seed.dot(e)), u2 = e.cross(u1);
+  std::vector<double> key(lines.size());
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const cv::Vec3d l(lines[i][0], lines[i][1], lines[i][2]);
+    double t = std::atan2(l.dot(u2), l.dot(u1));
+    if (t < 0) t += 3.141592653589793;  // l and -l are one line
+    key[i] = std::isfinite(t) ? t : -1.0;
+  }
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key[a] < key[b]; });
+  return order;
+}
 
 // Below this many multiply-adds (Nq * Nt * D) the search runs on the calling thread only.
 constexpr double kThreadWork = 4e6;
@@ -88,7 +122,12 @@ void match_descriptors(const cv::Mat& query, const cv::Mat& train, std::vector<K
                        const MatchParams& p, bool simd_baseline) {
   const cv::Mat t = train.isContinuous() ? train : train.clone();
   std::vector<cv::Vec4f> lines;
-  if (p.epipolar) lines = match_descriptors_lines(*p.epipolar);
+  std::vector<int> order(std::size_t(query.rows));
+  for (int i = 0; i < query.rows; ++i) order[i] = i;
+  if (p.epipolar) {
+    lines = match_descriptors_lines(*p.epipolar);
+    order = pencil_order(*p.epipolar, lines);
+  }
   out.assign(query.rows, KnnMatch{});
   const KnnJob job{&query,
                    t.ptr<float>(),
@@ -96,6 +135,7 @@ void match_descriptors(const cv::Mat& query, const cv::Mat& train, std::vector<K
                    t.rows,
                    query.cols,
                    p.epipolar ? lines.data() : nullptr,
+                   order.data(),
                    p.epipolar ? p.epipolar->train_points.data() : nullptr,
                    p.epipolar ? p.epipolar->max_distance_px : 0.0f,
                    out.data()};

@@ -18,16 +18,17 @@ struct Nearest2 {
   VecF best_d2, second_d2;
 };
 
-// Stage 1: query rows [b * kLanes, b * kLanes + kLanes) -> packed[d * kLanes + l], zeros past
-// the last row; the block's epipolar lines -> lines[c * kLanes + l] (a, b, c), the last line
-// repeated into the padding lanes.
+// Stage 1: query rows order[b * kLanes .. b * kLanes + kLanes) -> packed[d * kLanes + l],
+// zeros past the last row; the block's epipolar lines -> lines[c * kLanes + l] (a, b, c), the
+// last line repeated into the padding lanes.
 inline void match_descriptors_pack(const KnnJob& job, int b, float* packed, float* lines) {
   for (int l = 0; l < kLanes; ++l) {
     const int i = b * kLanes + l;
-    const float* row = i < job.nq ? job.query->ptr<float>(i) : nullptr;
+    const float* row = i < job.nq ? job.query->ptr<float>(job.order[i]) : nullptr;
     for (int d = 0; d < job.dim; ++d) packed[d * kLanes + l] = row ? row[d] : 0.0f;
     if (job.lines)
-      for (int c = 0; c < 3; ++c) lines[c * kLanes + l] = job.lines[i < job.nq ? i : job.nq - 1][c];
+      for (int c = 0; c < 3; ++c)
+        lines[c * kLanes + l] = job.lines[job.order[i < job.nq ? i : job.nq - 1]][c];
   }
 }
 
@@ -107,7 +108,7 @@ void knn_blocks(const KnnJob& job, int first, int stride, float* scratch) {
     Nearest2 s;
     match_descriptors_knn(job, packed, lines, s);
     for (int l = 0; l < kLanes && b * kLanes + l < job.nq; ++l) {
-      const int i = b * kLanes + l;
+      const int i = job.order[b * kLanes + l];
       job.out[i] = knn_from_squared(i, s.best[l], s.second[l], s.best_d2[l], s.second_d2[l]);
     }
   }

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <vector>
 
+#include "util/float_lanes.hpp"
+
 namespace uav::features {
 
 namespace {
@@ -42,31 +44,65 @@ float bilinear_replicate(const cv::Mat& img, float x, float y) {
   return top + fy * (bottom - top);
 }
 
+namespace {
+
+// w[i - i0] = exp(k (i - c)^2) for i = i0..i1, by the recurrence w(i + 1) = w(i) q(i),
+// q(i + 1) = q(i) exp(2 k): three exponentials per axis.
+void gauss_weights(int i0, int i1, double c, double k, float* w) {
+  const double d = i0 - c, q2 = std::exp(2 * k);
+  double v = std::exp(k * d * d), q = std::exp(k * (2 * d + 1));
+  for (int i = i0; i <= i1; ++i) {
+    w[i - i0] = float(v);
+    v *= q;
+    q *= q2;
+  }
+}
+
+}  // namespace
+
 float mops_orientation(const cv::Mat& level, cv::Point2f p, double sigma_o) {
   // grad (G_sigma_o * P) at p = sum_q G_sigma_o(p - q) grad P(q): the blurred gradient,
-  // evaluated only where it is needed. Window +-4 sigma (gaussian_ksize's reach).
+  // evaluated only where it is needed. Window +-4 sigma (gaussian_ksize's reach). A window
+  // with its central differences inside the level runs 4 columns at a time.
+  using util::FloatLanes;
+  using util::load_lanes;
   const int r = int(std::ceil(4 * sigma_o));
   const int xc = int(std::lround(p.x)), yc = int(std::lround(p.y));
   const int x0 = std::max(xc - r, 0), x1 = std::min(xc + r, level.cols - 1);
   const int y0 = std::max(yc - r, 0), y1 = std::min(yc + r, level.rows - 1);
   const double k = -1.0 / (2 * sigma_o * sigma_o);
-  std::vector<double> wx(std::size_t(x1 - x0 + 1));
-  for (int i = x0; i <= x1; ++i) wx[i - x0] = std::exp(k * (i - p.x) * (i - p.x));
+  const int nx = x1 - x0 + 1;
+  std::vector<float> weights(std::size_t(nx + y1 - y0 + 1));
+  float* wx = weights.data();
+  float* wy = wx + nx;
+  gauss_weights(x0, x1, p.x, k, wx);
+  gauss_weights(y0, y1, p.y, k, wy);
+  const bool inside = x0 >= 1 && x1 <= level.cols - 2 && y0 >= 1 && y1 <= level.rows - 2;
   double gx = 0, gy = 0;
   for (int j = y0; j <= y1; ++j) {
     const float* up = level.ptr<float>(std::max(j - 1, 0));
     const float* row = level.ptr<float>(j);
     const float* down = level.ptr<float>(std::min(j + 1, level.rows - 1));
-    double sx = 0, sy = 0;
-    for (int i = x0; i <= x1; ++i) {
+    float sx = 0, sy = 0;
+    int i = x0;
+    if (inside) {
+      FloatLanes vx{}, vy{};
+      for (; i + util::kFloatLanes <= x1 + 1; i += util::kFloatLanes) {
+        const FloatLanes w = load_lanes(wx + i - x0);
+        vx += w * (load_lanes(row + i + 1) - load_lanes(row + i - 1));
+        vy += w * (load_lanes(down + i) - load_lanes(up + i));
+      }
+      sx = util::lane_sum(vx);
+      sy = util::lane_sum(vy);
+    }
+    for (; i <= x1; ++i) {
       const float dx = row[std::min(i + 1, level.cols - 1)] - row[std::max(i - 1, 0)];
       const float dy = down[i] - up[i];
       sx += wx[i - x0] * dx;
       sy += wx[i - x0] * dy;
     }
-    const double wy = std::exp(k * (j - p.y) * (j - p.y));
-    gx += wy * sx;
-    gy += wy * sy;
+    gx += double(wy[j - y0]) * sx;
+    gy += double(wy[j - y0]) * sy;
   }
   if (gx == 0 && gy == 0) return 0;
   double t = std::atan2(gy, gx);

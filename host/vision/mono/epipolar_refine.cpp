@@ -1,41 +1,23 @@
 // refine_along_epipolar: ZNCC scan then Gauss-Newton along the epipolar line. The windows are
 // sampled row by row (the vertical interpolation over the row's span, then the horizontal
-// taps) and reduced 4 lanes at a time.
+// taps) and reduced 4 lanes at a time (util/float_lanes.hpp).
 #include "mono/epipolar_refine.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
+#include "util/float_lanes.hpp"
+
 namespace uav::mono {
 
 namespace {
 
-constexpr int kLanes = 4;  // SSE2 (the baseline of the build); wider vectors would change the ABI
-typedef float Lanes __attribute__((vector_size(kLanes * sizeof(float))));
-
-Lanes load(const float* p) {
-  Lanes v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-
-void store(float* p, Lanes v) {
-  std::memcpy(p, &v, sizeof v);
-}
-
-float lane_sum(Lanes v) {
-  float s = 0;
-  for (int l = 0; l < kLanes; ++l) s += v[l];
-  return s;
-}
-
-// sum a[i] b[i] over n, a multiple of kLanes.
-float dot(const float* a, const float* b, int n) {
-  Lanes acc{};
-  for (int i = 0; i < n; i += kLanes) acc += load(a + i) * load(b + i);
-  return lane_sum(acc);
-}
+using util::dot_lanes;
+using util::FloatLanes;
+using util::lane_sum;
+using util::load_lanes;
+constexpr int kLanes = util::kFloatLanes;
 
 // Integer cell and fraction of a bilinear sample at coordinate v on an axis of n pixels,
 // border replicate.
@@ -73,8 +55,8 @@ float window(const cv::Mat& m, cv::Point2f c, int r, float step, std::vector<flo
     const float fy = ty.f;
     int x = 0;
     for (; x + kLanes <= width; x += kLanes) {
-      const Lanes a = load(r0 + x);
-      store(span.data() + x, a + fy * (load(r1 + x) - a));
+      const FloatLanes a = load_lanes(r0 + x);
+      util::store_lanes(span.data() + x, a + fy * (load_lanes(r1 + x) - a));
     }
     for (; x < width; ++x) span[x] = r0[x] + fy * (r1[x] - r0[x]);
     float* out = w.data() + std::size_t(j) * side;
@@ -84,17 +66,17 @@ float window(const cv::Mat& m, cv::Point2f c, int r, float step, std::vector<flo
     }
   }
   const int np = padded(n);
-  Lanes acc{};
-  for (int i = 0; i < np; i += kLanes) acc += load(w.data() + i);
+  FloatLanes acc{};
+  for (int i = 0; i < np; i += kLanes) acc += load_lanes(w.data() + i);
   const float mean = lane_sum(acc) / float(n);
   for (int i = 0; i < n; ++i) w[i] -= mean;
-  return std::sqrt(std::max(0.0f, dot(w.data(), w.data(), np) / float(n)));
+  return std::sqrt(std::max(0.0f, dot_lanes(w.data(), w.data(), np) / float(n)));
 }
 
 float zncc(const std::vector<float>& t, float sd_t, const std::vector<float>& w, float sd_w,
            int n) {
   if (sd_t <= 0 || sd_w <= 0) return -1;
-  return dot(t.data(), w.data(), int(t.size())) / (float(n) * sd_t * sd_w);
+  return dot_lanes(t.data(), w.data(), int(t.size())) / (float(n) * sd_t * sd_w);
 }
 
 }  // namespace
@@ -139,10 +121,10 @@ std::vector<bool> refine_along_epipolar(const cv::Mat& prev, const cv::Mat& cur,
       window(cur, q + dir * 0.5f, r, k, hi, span);
       window(cur, q - dir * 0.5f, r, k, lo, span);
       const float gain = sd_w / sd_t;
-      Lanes num{}, den{};
+      FloatLanes num{}, den{};
       for (int j = 0; j < np; j += kLanes) {
-        const Lanes g = load(hi.data() + j) - load(lo.data() + j);
-        const Lanes e = load(w.data() + j) - gain * load(t.data() + j);
+        const FloatLanes g = load_lanes(hi.data() + j) - load_lanes(lo.data() + j);
+        const FloatLanes e = load_lanes(w.data() + j) - gain * load_lanes(t.data() + j);
         num += g * e;
         den += g * g;
       }

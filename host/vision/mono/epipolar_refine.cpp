@@ -18,6 +18,7 @@ using util::FloatLanes;
 using util::lane_sum;
 using util::load_lanes;
 constexpr int kLanes = util::kFloatLanes;
+constexpr float kGradientMove = 0.25f;  // px along the line
 
 // Integer cell and fraction of a bilinear sample at coordinate v on an axis of n pixels,
 // border replicate.
@@ -87,7 +88,7 @@ std::vector<bool> refine_along_epipolar(const cv::Mat& prev, const cv::Mat& cur,
                                         const std::vector<float>& scale,
                                         const EpipolarRefineParams& p) {
   std::vector<bool> keep(a.size(), false);
-  std::vector<float> span, t, w, lo, hi;  // span: one window row's vertical interpolation
+  std::vector<float> span, t, w, lo, hi, zn;  // span: one window row's vertical pass
   const int r = p.radius, n = (2 * r + 1) * (2 * r + 1), np = padded(n);
   for (std::size_t i = 0; i < a.size(); ++i) {
     const cv::Vec3f l = F * cv::Vec3f(a[i].x, a[i].y, 1.0f);
@@ -103,41 +104,70 @@ std::vector<bool> refine_along_epipolar(const cv::Mat& prev, const cv::Mat& cur,
       keep[i] = true;
       continue;
     }
-    // Scan.
-    float best = -2, best_s = 0;
+    // Scan: 1 px steps from the start towards higher correlation, to the nearest local
+    // maximum within +-search_px, then the vertex of the parabola through it and its
+    // neighbours.
     const int steps = int(std::floor(p.search_px));
-    for (int j = -steps; j <= steps; ++j) {
-      const float s = float(j);
-      const float sd_w = window(cur, start + dir * s, r, k, w, span);
-      const float c = zncc(t, sd_t, w, sd_w, n);
-      if (c > best) best = c, best_s = s;
+    zn.assign(std::size_t(2 * steps + 1), NAN);
+    auto score = [&](int j) {
+      const float sd = window(cur, start + dir * float(j), r, k, w, span);
+      return zn[std::size_t(j + steps)] = zncc(t, sd_t, w, sd, n);
+    };
+    float best = score(0);
+    int best_s = 0;
+    for (int side : {1, -1}) {
+      for (int j = side; std::abs(j) <= steps; j += side) {
+        const float c = score(j);
+        if (!(c > best)) break;
+        best = c, best_s = j;
+      }
+      if (best_s != 0) break;  // climbed this way: the other side is lower
     }
-    // Gauss-Newton on the gain-compensated residual along the line.
-    float s = best_s;
+    float s = float(best_s);
+    if (std::abs(best_s) < steps) {
+      const float cm = zn[std::size_t(best_s - 1 + steps)],
+                  cp = zn[std::size_t(best_s + 1 + steps)];
+      const float curv = cm - 2 * best + cp;
+      if (curv < 0) s += std::clamp(0.5f * (cm - cp) / curv, -0.5f, 0.5f);
+    }
+    // Gauss-Newton on the gain-compensated residual along the line; its gradient (central
+    // differences +-0.5 px along the line) is taken again only where s moved more than
+    // kGradientMove px from where it was last taken.
+    float s_grad = NAN, dd = 0, sd_w = 0, c_at = -1;
+    bool converged = false;
     for (int it = 0; it < p.iterations; ++it) {
       const cv::Point2f q = start + dir * s;
-      const float sd_w = window(cur, q, r, k, w, span);
-      if (sd_w <= 0) break;
-      window(cur, q + dir * 0.5f, r, k, hi, span);
-      window(cur, q - dir * 0.5f, r, k, lo, span);
-      const float gain = sd_w / sd_t;
-      FloatLanes num{}, den{};
-      for (int j = 0; j < np; j += kLanes) {
-        const FloatLanes g = load_lanes(hi.data() + j) - load_lanes(lo.data() + j);
-        const FloatLanes e = load_lanes(w.data() + j) - gain * load_lanes(t.data() + j);
-        num += g * e;
-        den += g * g;
+      if (!(std::abs(s - s_grad) <= kGradientMove)) {
+        window(cur, q + dir * 0.5f, r, k, hi, span);
+        window(cur, q - dir * 0.5f, r, k, lo, span);
+        FloatLanes den{};
+        for (int j = 0; j < np; j += kLanes) {
+          const FloatLanes g = load_lanes(hi.data() + j) - load_lanes(lo.data() + j);
+          util::store_lanes(hi.data() + j, g);
+          den += g * g;
+        }
+        dd = lane_sum(den);
+        s_grad = s;
       }
-      const float dd = lane_sum(den);
-      if (!(dd > 0)) break;
+      sd_w = window(cur, q, r, k, w, span);
+      if (sd_w <= 0 || !(dd > 0)) break;
+      c_at = zncc(t, sd_t, w, sd_w, n);
+      const float gain = sd_w / sd_t;
+      FloatLanes num{};
+      for (int j = 0; j < np; j += kLanes)
+        num += load_lanes(hi.data() + j) *
+               (load_lanes(w.data() + j) - gain * load_lanes(t.data() + j));
       const float step = std::clamp(-lane_sum(num) / dd, -1.0f, 1.0f);
       s += step;
-      if (std::abs(step) < 0.01f) break;
+      if (std::abs(step) < 0.01f) {
+        converged = true;  // c_at was taken within 0.01 px of s
+        break;
+      }
     }
     if (std::abs(s) > float(p.search_px) + 0.5f) continue;
     const cv::Point2f q = start + dir * s;
-    const float sd_w = window(cur, q, r, k, w, span);
-    if (zncc(t, sd_t, w, sd_w, n) < float(p.min_zncc)) continue;
+    if (!converged) c_at = zncc(t, sd_t, w, window(cur, q, r, k, w, span), n);
+    if (c_at < float(p.min_zncc)) continue;
     b[i] = q;
     keep[i] = true;
   }

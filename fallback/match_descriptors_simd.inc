@@ -53,10 +53,13 @@ inline VecI row_mask(const KnnJob& job, const float* lines, int j) {
   return (r <= job.max_d) & (r >= -job.max_d);
 }
 
+// Whether any lane of m is set: the lanes ORed as 64-bit words (no per-lane extraction).
 inline bool any_lane(VecI m) {
-  bool some = false;
-  for (int l = 0; l < kLanes; ++l) some = some || m[l] != 0;
-  return some;
+  std::uint64_t w[sizeof(VecI) / 8];
+  std::memcpy(w, &m, sizeof w);
+  std::uint64_t some = 0;
+  for (std::uint64_t v : w) some |= v;
+  return some != 0;
 }
 
 // Steps candidates, train rows rows[0..Steps): squared distances with d ascending

@@ -1,4 +1,4 @@
-// Linear two-view triangulation refined by Gauss-Newton on the reprojection error.
+// Linear two-view triangulation (inhomogeneous DLT) refined by Gauss-Newton on the reprojection error.
 #include "uav/triangulation.hpp"
 
 #include <Eigen/Dense>
@@ -51,10 +51,16 @@ Eigen::Vector3d dlt(const Mat34& Pa, const Mat34& Pb, const Eigen::Vector2d& a,
   A.row(1) = a.y() * Pa.row(2) - Pa.row(1);
   A.row(2) = b.x() * Pb.row(2) - Pb.row(0);
   A.row(3) = b.y() * Pb.row(2) - Pb.row(1);
-  Eigen::JacobiSVD<Eigen::Matrix4d> svd(A, Eigen::ComputeFullV);
-  Eigen::Vector4d X = svd.matrixV().col(3);
-  ok = std::abs(X.w()) > 1e-12;
-  return ok ? Eigen::Vector3d(X.head<3>() / X.w()) : Eigen::Vector3d::Zero();
+  // A (X, 1) = 0 in least squares: the 3 x 3 normal equations of the inhomogeneous form (the
+  // Gauss-Newton refinement that follows takes it to the reprojection optimum); a point at
+  // infinity makes them singular.
+  const Eigen::Matrix<double, 4, 3> A3 = A.leftCols<3>();
+  const Eigen::Matrix3d M = A3.transpose() * A3;
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(M);
+  const Eigen::Vector3d X = ldlt.solve(-A3.transpose() * A.col(3));
+  ok = ldlt.info() == Eigen::Success && ldlt.isPositive() && X.allFinite() &&
+       std::abs(ldlt.vectorD().minCoeff()) > 1e-12 * std::max(1.0, M.norm());
+  return ok ? X : Eigen::Vector3d::Zero();
 }
 
 // Gauss-Newton on the normalised reprojection residuals of both views.

@@ -15,11 +15,11 @@ constexpr double kMinDepth = 0.5, kMaxDepth = 40.0;
 constexpr int kCoarseSteps = 120, kFineSteps = 24;
 constexpr std::size_t kMaxSamples = 2500;
 
-// Boundary band samples of one face: CUR pixels, their rays (normalised, z = 1) and whether
-// they are flat in CUR.
+// Boundary band samples of one face: CUR pixels, their rays (normalised, z = 1) turned into
+// PREV's axes, and whether they are flat in CUR.
 struct Band {
   std::vector<cv::Point2f> px;
-  std::vector<cv::Point3d> ray;
+  std::vector<cv::Vec3d> ray;
   std::vector<bool> flat;
 };
 
@@ -30,6 +30,13 @@ std::vector<cv::Point3d> rays_of(const std::vector<cv::Point2f>& px, const Pinho
   cv::undistortPoints(px, norm, cv::Mat(cam.K), cam.D.empty() ? cv::noArray() : cam.D);
   for (const auto& n : norm) rays.emplace_back(n.x, n.y, 1.0);
   return rays;
+}
+
+// CUR rays (z = 1) turned into PREV's axes, R ray: a point at depth z is then z R ray + t.
+std::vector<cv::Vec3d> turned(const std::vector<cv::Point3d>& rays, const cv::Matx33d& R) {
+  std::vector<cv::Vec3d> out(rays.size());
+  for (std::size_t i = 0; i < rays.size(); ++i) out[i] = R * cv::Vec3d(rays[i].x, rays[i].y, 1.0);
+  return out;
 }
 
 // PREV <- CUR camera motion and the intrinsics.
@@ -52,7 +59,7 @@ Motion motion(const PinholeCamera& cam, const Eigen::Isometry3d& pose_prev,
 }
 
 Band boundary_band(const cv::Mat& labels, int label, const cv::Rect& bbox, const cv::Mat& flat,
-                   const PinholeCamera& cam, int band) {
+                   const Motion& mo, int band) {
   const cv::Rect roi =
       (bbox + cv::Size(2 * band + 2, 2 * band + 2) - cv::Point(band + 1, band + 1)) &
       cv::Rect(0, 0, labels.cols, labels.rows);
@@ -83,23 +90,26 @@ Band boundary_band(const cv::Mat& labels, int label, const cv::Rect& bbox, const
     b.px.resize(n);
     b.flat.resize(n);
   }
-  b.ray = rays_of(b.px, cam);
+  b.ray = turned(rays_of(b.px, mo.cam), mo.R);
   return b;
 }
 
-// The CUR rays (z = 1) placed at depth z, in PREV's pixels ((-1, -1) behind PREV's camera).
-void project_at_depth(const std::vector<cv::Point3d>& rays, double z, const cv::Matx33d& R,
-                      const cv::Vec3d& t, const PinholeCamera& cam, std::vector<cv::Point2f>& q) {
-  std::vector<cv::Point3d> X(rays.size());
+// The turned CUR rays placed at depth z, in PREV's pixels ((-1, -1) behind PREV's camera).
+void project_at_depth(const std::vector<cv::Vec3d>& turned_rays, double z, const cv::Vec3d& t,
+                      const PinholeCamera& cam, std::vector<cv::Point2f>& q,
+                      std::vector<cv::Point3d>& X) {
+  X.resize(turned_rays.size());
   for (std::size_t i = 0; i < X.size(); ++i) {
-    const cv::Vec3d p = R * (cv::Vec3d(rays[i].x, rays[i].y, 1.0) * z) + t;
+    const cv::Vec3d p = turned_rays[i] * z + t;
     X[i] = {p[0], p[1], p[2]};
   }
   q.resize(X.size());
   if (cam.D.empty()) {
-    for (std::size_t i = 0; i < X.size(); ++i)
-      q[i] = {float(cam.K(0, 0) * X[i].x / X[i].z + cam.K(0, 2)),
-              float(cam.K(1, 1) * X[i].y / X[i].z + cam.K(1, 2))};
+    const double fx = cam.K(0, 0), fy = cam.K(1, 1), cx = cam.K(0, 2), cy = cam.K(1, 2);
+    for (std::size_t i = 0; i < X.size(); ++i) {
+      const double iz = 1.0 / X[i].z;
+      q[i] = {float(fx * X[i].x * iz + cx), float(fy * X[i].y * iz + cy)};
+    }
   } else if (!X.empty()) {
     std::vector<cv::Point2d> qd;  // projectPoints gives the depth of its input points
     cv::projectPoints(X, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), cv::Mat(cam.K), cam.D, qd);
@@ -111,12 +121,12 @@ void project_at_depth(const std::vector<cv::Point3d>& rays, double z, const cv::
 
 // Share of the band's samples, placed at depth z in CUR, whose flatness in PREV equals theirs
 // in CUR (samples leaving PREV's image are not counted; -1 when fewer than half remain).
-double sweep_score(const Band& b, double z, const Motion& m, const cv::Mat& prev_flat) {
-  std::vector<cv::Point2f> q;
-  project_at_depth(b.ray, z, m.R, m.t, m.cam, q);
+double sweep_score(const Band& b, double z, const Motion& m, const cv::Mat& prev_flat,
+                   std::vector<cv::Point2f>& q, std::vector<cv::Point3d>& X) {
+  project_at_depth(b.ray, z, m.t, m.cam, q, X);
   int valid = 0, agree = 0;
   for (std::size_t i = 0; i < q.size(); ++i) {
-    const int x = int(std::lround(q[i].x)), y = int(std::lround(q[i].y));
+    const int x = int(std::floor(q[i].x + 0.5f)), y = int(std::floor(q[i].y + 0.5f));
     if (x < 0 || y < 0 || x >= prev_flat.cols || y >= prev_flat.rows) continue;
     ++valid;
     agree += (prev_flat.at<uchar>(y, x) != 0) == b.flat[i];
@@ -145,13 +155,15 @@ void faces_of_masks(const cv::Mat& prev_flat, const cv::Mat& cur_flat, const Mot
     const cv::Rect bbox(
         stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
         stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
-    const Band b = boundary_band(labels, label, bbox, cur_flat, cam, p.silhouette_band_px);
+    const Band b = boundary_band(labels, label, bbox, cur_flat, mo, p.silhouette_band_px);
     if (b.px.size() < 20) continue;
     std::vector<double> scores(kCoarseSteps);
+    std::vector<cv::Point2f> q;
+    std::vector<cv::Point3d> X;
     const double ratio = std::pow(kMaxDepth / kMinDepth, 1.0 / (kCoarseSteps - 1));
     int best = -1;
     for (int k = 0; k < kCoarseSteps; ++k) {
-      scores[k] = sweep_score(b, kMinDepth * std::pow(ratio, k), mo, prev_flat);
+      scores[k] = sweep_score(b, kMinDepth * std::pow(ratio, k), mo, prev_flat, q, X);
       if (best < 0 || scores[k] > scores[best]) best = k;
     }
     if (best <= 0 || best >= kCoarseSteps - 1 || scores[best] < p.silhouette_min_score) continue;
@@ -162,7 +174,7 @@ void faces_of_masks(const cv::Mat& prev_flat, const cv::Mat& cur_flat, const Mot
     double z = kMinDepth * std::pow(ratio, best), score = scores[best];
     for (int k = 0; k <= kFineSteps; ++k) {
       const double zk = kMinDepth * std::pow(ratio, best - 1 + 2.0 * k / kFineSteps);
-      const double s = sweep_score(b, zk, mo, prev_flat);
+      const double s = sweep_score(b, zk, mo, prev_flat, q, X);
       if (s > score) {
         score = s;
         z = zk;
@@ -237,13 +249,14 @@ std::optional<InteriorDepth> interior_depth(const cv::Mat& prev, const cv::Mat& 
   for (float v : c) var += (v - mean) * (v - mean);
   if (std::sqrt(var / double(c.size())) < p.interior_min_sd) return std::nullopt;  // flat
   const Motion mo = motion(cam, pose_prev, pose_cur);
-  const std::vector<cv::Point3d> rays = rays_of(px, cam);
+  const std::vector<cv::Vec3d> rays = turned(rays_of(px, cam), mo.R);
   const double ratio = std::pow(kMaxDepth / kMinDepth, 1.0 / (kCoarseSteps - 1));
   std::vector<double> scores(kCoarseSteps, -1.0);
   std::vector<cv::Point2f> q;
+  std::vector<cv::Point3d> X;
   int best = 0;
   for (int k = 0; k < kCoarseSteps; ++k) {
-    project_at_depth(rays, kMinDepth * std::pow(ratio, k), mo.R, mo.t, mo.cam, q);
+    project_at_depth(rays, kMinDepth * std::pow(ratio, k), mo.t, mo.cam, q, X);
     double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
     int n = 0;
     for (std::size_t i = 0; i < q.size(); ++i) {

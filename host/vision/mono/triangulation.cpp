@@ -1,4 +1,5 @@
-// Linear two-view triangulation (inhomogeneous DLT) refined by Gauss-Newton on the reprojection error.
+// Linear two-view triangulation (inhomogeneous DLT) refined by Gauss-Newton on the reprojection
+// error.
 #include "uav/triangulation.hpp"
 
 #include <Eigen/Dense>

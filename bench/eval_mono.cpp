@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -128,6 +129,7 @@ struct Tally {
   std::vector<double> mops_ms, sift_ms, merge_ms;  ///< per branch, the scored run
   std::vector<double> cpu_ms;                      ///< process CPU time of the scored run
   std::vector<double> t_conc, t_seq, t_cv, ratio_cv, ratio_seq;
+  std::vector<double> cpu_conc, cpu_cv;  ///< per pair, median process CPU time of the timed runs
 };
 
 double cpu_ms() {
@@ -220,10 +222,19 @@ void time_pair(const bench::MonoScene& m, MonoObstacleDetector& conc, MonoObstac
   const cv::Mat Pa = testkit::projection_matrix(m.camera, m.pose_prev),
                 Pb = testkit::projection_matrix(m.camera, m.pose_cur);
   const cv::Mat &a = m.pair.prev.image, &b = m.pair.cur.image;
-  const std::vector<double> ms =
-      bench::median_ms(runs, {[&] { conc.detect(a, b, m.pose_prev, m.pose_cur); },
-                              [&] { seq.detect(a, b, m.pose_prev, m.pose_cur); },
-                              [&] { testkit::opencv_sift_triangulate(*sift, a, b, Pa, Pb); }});
+  std::vector<double> cpu_ours, cpu_cv;  // process CPU time (all threads) of each call
+  auto timed = [](std::vector<double>& v, const std::function<void()>& f) {
+    const double c0 = cpu_ms();
+    f();
+    v.push_back(cpu_ms() - c0);
+  };
+  const std::vector<double> ms = bench::median_ms(
+      runs,
+      {[&] { timed(cpu_ours, [&] { conc.detect(a, b, m.pose_prev, m.pose_cur); }); },
+       [&] { seq.detect(a, b, m.pose_prev, m.pose_cur); },
+       [&] { timed(cpu_cv, [&] { testkit::opencv_sift_triangulate(*sift, a, b, Pa, Pb); }); }});
+  t.cpu_conc.push_back(median(cpu_ours));
+  t.cpu_cv.push_back(median(cpu_cv));
   t.t_conc.push_back(ms[0]);
   t.t_seq.push_back(ms[1]);
   t.t_cv.push_back(ms[2]);
@@ -300,5 +311,10 @@ int main(int argc, char** argv) {
         opt.runs, median(t.t_conc), median(t.t_seq), median(t.t_cv),
         median(t.t_conc) / median(t.t_cv), median(t.ratio_cv), median(t.t_conc) / median(t.t_seq),
         median(t.ratio_seq));
+  if (opt.runs > 0)
+    std::printf(
+        "CPU time per pair (all threads, median over pairs): ours %.1f ms, OpenCV pipeline "
+        "%.1f ms; ours / OpenCV %.2f\n",
+        median(t.cpu_conc), median(t.cpu_cv), median(t.cpu_conc) / median(t.cpu_cv));
   return 0;
 }

@@ -113,11 +113,29 @@ float mops_orientation(const cv::Mat& level, cv::Point2f p, double sigma_o) {
 bool mops_descriptor(const cv::Mat& blurred, cv::Point2f p, float theta, float spacing,
                      float min_sd, float* out) {
   const float c = std::cos(theta), s = std::sin(theta);
+  // Every sample lies within reach of p: a patch whose cells are all inside takes the
+  // bilinear taps without the border clamps (the same values).
+  const float reach = spacing * 3.5f * 1.4143f + 1;
+  const bool inside = p.x - reach >= 0 && p.y - reach >= 0 &&
+                      p.x + reach <= float(blurred.cols - 1) &&
+                      p.y + reach <= float(blurred.rows - 1);
   double sum = 0;
   for (int r = 0; r < kGrid; ++r)
     for (int col = 0; col < kGrid; ++col) {
       const float u = spacing * (float(col) - 3.5f), v = spacing * (float(r) - 3.5f);
-      const float v0 = bilinear_replicate(blurred, p.x + c * u - s * v, p.y + s * u + c * v);
+      const float x = p.x + c * u - s * v, y = p.y + s * u + c * v;
+      float v0;
+      if (inside) {
+        const int x0 = int(x), y0 = int(y);
+        const float fx = x - float(x0), fy = y - float(y0);
+        const float* r0 = blurred.ptr<float>(y0) + x0;
+        const float* r1 = blurred.ptr<float>(y0 + 1) + x0;
+        const float top = r0[0] + fx * (r0[1] - r0[0]);
+        const float bottom = r1[0] + fx * (r1[1] - r1[0]);
+        v0 = top + fy * (bottom - top);
+      } else {
+        v0 = bilinear_replicate(blurred, x, y);
+      }
       out[r * kGrid + col] = v0;
       sum += v0;
     }

@@ -3,7 +3,6 @@
 // class from DM vs DS.
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 
@@ -54,9 +53,10 @@ bool similar_depth(double za, double zb, double ratio) {
   return std::max(za, zb) <= std::min(za, zb) * (1.0 + ratio);
 }
 
-// Union-find over n items linked by `linked(i, j)`: each item's group label.
-std::vector<int> groups(std::size_t n,
-                        const std::function<bool(std::size_t, std::size_t)>& linked) {
+// Union-find over n items linked by `linked(i, j)` (inlined: it runs for every pair): each
+// item's group label.
+template <class Linked>
+std::vector<int> groups(std::size_t n, const Linked& linked) {
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int i) {

@@ -127,6 +127,7 @@ struct Tally {
   std::vector<double> rel;     ///< |z - z_true| / z_true of every point
   std::vector<double> dm_rel;  ///< |DM - median true depth| / that, silhouette outlines
   std::vector<double> mops_ms, sift_ms, merge_ms;  ///< per branch, the scored run
+  std::vector<double> mops_cpu, sift_cpu;          ///< the branch threads' CPU time, same run
   std::vector<double> cpu_ms;                      ///< process CPU time of the scored run
   std::vector<double> t_conc, t_seq, t_cv, ratio_cv, ratio_seq;
   std::vector<double> cpu_conc, cpu_cv;  ///< per pair, median process CPU time of the timed runs
@@ -278,6 +279,8 @@ int main(int argc, char** argv) {
     score(m, r, t, opt.verbose);
     t.mops_ms.push_back(r.mops.ms);
     t.sift_ms.push_back(r.sift.ms);
+    t.mops_cpu.push_back(r.mops.cpu_ms);
+    t.sift_cpu.push_back(r.sift.cpu_ms);
     t.merge_ms.push_back(r.merge_ms);
     if (!opt.dump.empty()) {
       const std::string dir = opt.dump + "/seed_" + std::to_string(seed);
@@ -299,9 +302,10 @@ int main(int argc, char** argv) {
   std::printf(
       "\nsilhouette outlines on true obstacles: %zu, DM against the true median depth: "
       "median error %.1f %%\nbranches (first run of each pair, median): MOPS %.1f ms, "
-      "SIFT %.1f ms, merge %.1f ms; CPU time (all threads) %.1f ms\n",
+      "SIFT %.1f ms, merge %.1f ms; CPU time (all threads) %.1f ms; branch threads' CPU time "
+      "MOPS %.1f ms, SIFT + silhouettes %.1f ms\n",
       t.dm_rel.size(), 100 * median(t.dm_rel), median(t.mops_ms), median(t.sift_ms),
-      median(t.merge_ms), median(t.cpu_ms));
+      median(t.merge_ms), median(t.cpu_ms), median(t.mops_cpu), median(t.sift_cpu));
   if (opt.runs > 0)
     std::printf(
         "\nwall time per pair (median over pairs of the median of %d runs, fallback): "

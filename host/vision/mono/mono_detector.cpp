@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -22,6 +23,12 @@ using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * double(ts.tv_sec) + 1e-6 * double(ts.tv_nsec);
 }
 
 cv::Mat grey(const cv::Mat& m, const char* name) {
@@ -219,16 +226,30 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
     b.stats.ms = ms_since(tb);
   };
   Branch mops, sift;
-  std::vector<SilhouetteFace> faces;
-  // The silhouettes need only the images and the poses: they go with the lighter SIFT branch
-  // (MOPS, with its larger budget, has about three times the matches to refine).
-  run_branches([&] { run(mops, true, params_.mops_ratio); },
-               [&] {
-                 run(sift, false, params_.sift_ratio);
-                 if (params_.silhouettes)
-                   faces = mono::flat_faces(prev, cur, cam, pose_prev, pose_cur, params_);
-               },
-               params_.concurrent);
+  std::vector<SilhouetteFace> faces, thin_faces;
+  // The silhouettes need only the images and the poses: the faces of the main flat mask go
+  // with the SIFT branch, those of the thin mask with MOPS (per-branch CPU times about equal).
+  const bool thin = params_.silhouettes && params_.thin_flat_radius > 0 &&
+                    params_.thin_flat_radius != params_.flat_radius;
+  run_branches(
+      [&] {
+        const double c0 = thread_cpu_ms();
+        run(mops, true, params_.mops_ratio);
+        if (thin)
+          thin_faces = mono::flat_faces_of_radius(prev, cur, cam, pose_prev, pose_cur,
+                                                  params_.thin_flat_radius, params_);
+        mops.stats.cpu_ms = thread_cpu_ms() - c0;
+      },
+      [&] {
+        const double c0 = thread_cpu_ms();
+        run(sift, false, params_.sift_ratio);
+        if (params_.silhouettes)
+          faces = mono::flat_faces_of_radius(prev, cur, cam, pose_prev, pose_cur,
+                                             params_.flat_radius, params_);
+        sift.stats.cpu_ms = thread_cpu_ms() - c0;
+      },
+      params_.concurrent);
+  faces.insert(faces.end(), thin_faces.begin(), thin_faces.end());
   r.mops = mops.stats;
   r.sift = sift.stats;
   r.mops_matches = mops.pairs;

@@ -17,7 +17,8 @@ json branch(const BranchStats& s) {
   return {{"keypoints", {s.keypoints_prev, s.keypoints_cur}},
           {"matches", s.matches},
           {"points", s.points},
-          {"time_ms", s.ms}};
+          {"time_ms", s.ms},
+          {"cpu_ms", s.cpu_ms}};
 }
 
 cv::Mat bgr(const cv::Mat& g) {

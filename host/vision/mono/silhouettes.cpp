@@ -209,15 +209,14 @@ cv::Mat flat_mask(const cv::Mat& grey, int radius, const MonoParams& p) {
   return g < p.flat_max_gradient;
 }
 
-std::vector<SilhouetteFace> flat_faces(const cv::Mat& prev, const cv::Mat& cur,
-                                       const PinholeCamera& cam, const Eigen::Isometry3d& pose_prev,
-                                       const Eigen::Isometry3d& pose_cur, const MonoParams& p) {
-  const Motion mo = motion(cam, pose_prev, pose_cur);
+std::vector<SilhouetteFace> flat_faces_of_radius(const cv::Mat& prev, const cv::Mat& cur,
+                                                 const PinholeCamera& cam,
+                                                 const Eigen::Isometry3d& pose_prev,
+                                                 const Eigen::Isometry3d& pose_cur, int radius,
+                                                 const MonoParams& p) {
   std::vector<SilhouetteFace> out;
-  faces_of_masks(flat_mask(prev, p.flat_radius, p), flat_mask(cur, p.flat_radius, p), mo, p, out);
-  if (p.thin_flat_radius > 0 && p.thin_flat_radius != p.flat_radius)
-    faces_of_masks(flat_mask(prev, p.thin_flat_radius, p), flat_mask(cur, p.thin_flat_radius, p),
-                   mo, p, out);
+  faces_of_masks(flat_mask(prev, radius, p), flat_mask(cur, radius, p),
+                 motion(cam, pose_prev, pose_cur), p, out);
   return out;
 }
 

@@ -16,7 +16,8 @@ namespace uav::mono {
 cv::Mat flat_mask(const cv::Mat& grey, int radius, const MonoParams& p);
 
 /// The flat faces of CUR (8-connected parts of its flat mask of at least p.flat_min_area_px
-/// pixels; the faces of the masks of p.flat_radius and p.thin_flat_radius together) whose
+/// pixels; the mask of mean-gradient radius `radius`: the detector takes the faces of
+/// p.flat_radius and those of p.thin_flat_radius, on its two branch threads) whose
 /// depth a plane sweep finds: for depths z (log-spaced 0.5-40 m, then finer
 /// around the best), the pixels of a band of p.silhouette_band_px inside and outside the
 /// face's boundary are moved into PREV as points of the plane z = const of CUR's camera (a
@@ -27,9 +28,11 @@ cv::Mat flat_mask(const cv::Mat& grey, int radius, const MonoParams& p);
 /// edge along the epipolar lines only, has no distinct best depth). Bands along the image
 /// border are not boundary and are left out. Outline: the convex hull of the face's outer
 /// contour (CUR pixels); its points at depth z (CUR camera frame).
-std::vector<SilhouetteFace> flat_faces(const cv::Mat& prev, const cv::Mat& cur,
-                                       const PinholeCamera& cam, const Eigen::Isometry3d& pose_prev,
-                                       const Eigen::Isometry3d& pose_cur, const MonoParams& p);
+std::vector<SilhouetteFace> flat_faces_of_radius(const cv::Mat& prev, const cv::Mat& cur,
+                                                 const PinholeCamera& cam,
+                                                 const Eigen::Isometry3d& pose_prev,
+                                                 const Eigen::Isometry3d& pose_cur, int radius,
+                                                 const MonoParams& p);
 
 /// The depth at which a CUR region best matches PREV, and how well.
 struct InteriorDepth {

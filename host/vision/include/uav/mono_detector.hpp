@@ -155,6 +155,9 @@ struct MonoObstacle {
 struct BranchStats {
   int keypoints_prev = 0, keypoints_cur = 0, matches = 0, points = 0;
   double ms = 0;
+  /// CPU time of the thread that ran the branch, ms (with the silhouettes of one flat mask
+  /// each): what balances the branches on a loaded machine, where wall time waits.
+  double cpu_ms = 0;
 };
 
 /// The whole result.

@@ -17,8 +17,7 @@ json branch(const BranchStats& s) {
   return {{"keypoints", {s.keypoints_prev, s.keypoints_cur}},
           {"matches", s.matches},
           {"points", s.points},
-          {"time_ms", s.ms},
-          {"cpu_ms", s.cpu_ms}};
+          {"time_ms", s.ms}};
 }
 
 cv::Mat bgr(const cv::Mat& g) {
@@ -62,8 +61,9 @@ std::string mono_result_json(const MonoResult& r, int indent) {
   json j;
   j["backend"] = r.backend;
   j["concurrent"] = r.concurrent;
-  j["timing_ms"] = {
-      {"mops", r.mops.ms}, {"sift", r.sift.ms}, {"merge", r.merge_ms}, {"total", r.total_ms}};
+  j["timing_ms"] = {{"mops", r.mops.ms},         {"sift", r.sift.ms},
+                    {"merge", r.merge_ms},       {"total", r.total_ms},
+                    {"mops_cpu", r.mops.cpu_ms}, {"sift_cpu", r.sift.cpu_ms}};
   j["mops"] = branch(r.mops);
   j["sift"] = branch(r.sift);
   j["frame"] = "cur";

@@ -19,12 +19,14 @@ struct EpipolarRefineParams {
 /// pixel there (z_prev / z_cur of the point for a surface facing the camera; empty = all 1):
 /// moves b[i] onto the epipolar line l = F (a, 1) (x_cur^T F x_prev = 0), then to the position
 /// s along the line where the CUR window (samples spaced scale[i]) best matches the PREV window
-/// around a[i]: a scan of ZNCC at 1 px steps over +-search_px, then Gauss-Newton on the
-/// zero-mean, gain-compensated SSD with the gradient along the line. Windows are bilinear
-/// samples (border replicate) of `prev` and `cur` (CV_32FC1 grey levels). Returns, per match,
-/// whether it is kept: false when the final ZNCC is below min_zncc or the refinement left the
-/// scan range. Matches whose PREV window is flat (sd < min_sd) keep their position (projected
-/// onto the line) and are kept.
+/// around a[i]: a ZNCC scan at 1 px steps from the start towards higher correlation, to the
+/// nearest local maximum within +-search_px, the vertex of the parabola through it and its
+/// neighbours, then Gauss-Newton on the zero-mean, gain-compensated SSD with the gradient
+/// along the line (central differences +-0.5 px, taken again after each move of over 0.25 px).
+/// Windows are bilinear samples (border replicate) of `prev` and `cur` (CV_32FC1 grey levels).
+/// Returns, per match, whether it is kept: false when the final ZNCC is below min_zncc or the
+/// refinement left the scan range. Matches whose PREV window is flat (sd < min_sd) keep their
+/// position (projected onto the line) and are kept.
 std::vector<bool> refine_along_epipolar(const cv::Mat& prev, const cv::Mat& cur,
                                         const cv::Matx33f& F, const std::vector<cv::Point2f>& a,
                                         std::vector<cv::Point2f>& b,

@@ -55,11 +55,11 @@ struct MonoParams {
   float sift_ratio = 0.6f;   ///< ratio test for SIFT matches (the paper's 0.6)
   bool mutual = true;        ///< keep only mutual best matches
   double epipolar_px = 1.0;  ///< Sampson distance limit from the known motion
-  /// Sub-pixel refinement of every match along its epipolar line in CUR (ZNCC scan over
-  /// +-refine_search_px, then Gauss-Newton on a (2 refine_radius + 1)^2 window of the full
-  /// resolution images, the CUR window scaled by the point's depth ratio z_prev / z_cur from a
-  /// first triangulation); matches whose window correlates below refine_min_zncc are dropped
-  /// (wrong matches, and corners made by an occluding edge over a background, whose windows
+  /// Sub-pixel refinement of every match along its epipolar line in CUR (ZNCC scan to the
+  /// nearest maximum within +-refine_search_px, then Gauss-Newton on a (2 refine_radius + 1)^2
+  /// window of the full resolution images, the CUR window scaled by the point's depth ratio z_prev
+  /// / z_cur from a first triangulation); matches whose window correlates below refine_min_zncc are
+  /// dropped (wrong matches, and corners made by an occluding edge over a background, whose windows
   /// differ between the views).
   bool refine = true;
   int refine_radius = 6;  ///< 1..31

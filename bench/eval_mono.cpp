@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -126,8 +127,10 @@ struct Tally {
   std::vector<double> rel;     ///< |z - z_true| / z_true of every point
   std::vector<double> dm_rel;  ///< |DM - median true depth| / that, silhouette outlines
   std::vector<double> mops_ms, sift_ms, merge_ms;  ///< per branch, the scored run
+  std::vector<double> mops_cpu, sift_cpu;          ///< the branch threads' CPU time, same run
   std::vector<double> cpu_ms;                      ///< process CPU time of the scored run
   std::vector<double> t_conc, t_seq, t_cv, ratio_cv, ratio_seq;
+  std::vector<double> cpu_conc, cpu_cv;  ///< per pair, median process CPU time of the timed runs
 };
 
 double cpu_ms() {
@@ -220,10 +223,19 @@ void time_pair(const bench::MonoScene& m, MonoObstacleDetector& conc, MonoObstac
   const cv::Mat Pa = testkit::projection_matrix(m.camera, m.pose_prev),
                 Pb = testkit::projection_matrix(m.camera, m.pose_cur);
   const cv::Mat &a = m.pair.prev.image, &b = m.pair.cur.image;
-  const std::vector<double> ms =
-      bench::median_ms(runs, {[&] { conc.detect(a, b, m.pose_prev, m.pose_cur); },
-                              [&] { seq.detect(a, b, m.pose_prev, m.pose_cur); },
-                              [&] { testkit::opencv_sift_triangulate(*sift, a, b, Pa, Pb); }});
+  std::vector<double> cpu_ours, cpu_cv;  // process CPU time (all threads) of each call
+  auto timed = [](std::vector<double>& v, const std::function<void()>& f) {
+    const double c0 = cpu_ms();
+    f();
+    v.push_back(cpu_ms() - c0);
+  };
+  const std::vector<double> ms = bench::median_ms(
+      runs,
+      {[&] { timed(cpu_ours, [&] { conc.detect(a, b, m.pose_prev, m.pose_cur); }); },
+       [&] { seq.detect(a, b, m.pose_prev, m.pose_cur); },
+       [&] { timed(cpu_cv, [&] { testkit::opencv_sift_triangulate(*sift, a, b, Pa, Pb); }); }});
+  t.cpu_conc.push_back(median(cpu_ours));
+  t.cpu_cv.push_back(median(cpu_cv));
   t.t_conc.push_back(ms[0]);
   t.t_seq.push_back(ms[1]);
   t.t_cv.push_back(ms[2]);
@@ -267,6 +279,8 @@ int main(int argc, char** argv) {
     score(m, r, t, opt.verbose);
     t.mops_ms.push_back(r.mops.ms);
     t.sift_ms.push_back(r.sift.ms);
+    t.mops_cpu.push_back(r.mops.cpu_ms);
+    t.sift_cpu.push_back(r.sift.cpu_ms);
     t.merge_ms.push_back(r.merge_ms);
     if (!opt.dump.empty()) {
       const std::string dir = opt.dump + "/seed_" + std::to_string(seed);
@@ -288,9 +302,10 @@ int main(int argc, char** argv) {
   std::printf(
       "\nsilhouette outlines on true obstacles: %zu, DM against the true median depth: "
       "median error %.1f %%\nbranches (first run of each pair, median): MOPS %.1f ms, "
-      "SIFT %.1f ms, merge %.1f ms; CPU time (all threads) %.1f ms\n",
+      "SIFT %.1f ms, merge %.1f ms; CPU time (all threads) %.1f ms; branch threads' CPU time "
+      "MOPS %.1f ms, SIFT + silhouettes %.1f ms\n",
       t.dm_rel.size(), 100 * median(t.dm_rel), median(t.mops_ms), median(t.sift_ms),
-      median(t.merge_ms), median(t.cpu_ms));
+      median(t.merge_ms), median(t.cpu_ms), median(t.mops_cpu), median(t.sift_cpu));
   if (opt.runs > 0)
     std::printf(
         "\nwall time per pair (median over pairs of the median of %d runs, fallback): "
@@ -300,5 +315,10 @@ int main(int argc, char** argv) {
         opt.runs, median(t.t_conc), median(t.t_seq), median(t.t_cv),
         median(t.t_conc) / median(t.t_cv), median(t.ratio_cv), median(t.t_conc) / median(t.t_seq),
         median(t.ratio_seq));
+  if (opt.runs > 0)
+    std::printf(
+        "CPU time per pair (all threads, median over pairs): ours %.1f ms, OpenCV pipeline "
+        "%.1f ms; ours / OpenCV %.2f\n",
+        median(t.cpu_conc), median(t.cpu_cv), median(t.cpu_conc) / median(t.cpu_cv));
   return 0;
 }

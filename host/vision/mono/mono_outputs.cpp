@@ -61,8 +61,9 @@ std::string mono_result_json(const MonoResult& r, int indent) {
   json j;
   j["backend"] = r.backend;
   j["concurrent"] = r.concurrent;
-  j["timing_ms"] = {
-      {"mops", r.mops.ms}, {"sift", r.sift.ms}, {"merge", r.merge_ms}, {"total", r.total_ms}};
+  j["timing_ms"] = {{"mops", r.mops.ms},         {"sift", r.sift.ms},
+                    {"merge", r.merge_ms},       {"total", r.total_ms},
+                    {"mops_cpu", r.mops.cpu_ms}, {"sift_cpu", r.sift.cpu_ms}};
   j["mops"] = branch(r.mops);
   j["sift"] = branch(r.sift);
   j["frame"] = "cur";

@@ -10,11 +10,8 @@
 #include "fallback/sgm_disparity.hpp"
 
 #include <algorithm>
-#include <condition_variable>
 #include <cstring>
 #include <functional>
-#include <mutex>
-#include <type_traits>
 
 #if defined(__x86_64__)
 #include <immintrin.h>

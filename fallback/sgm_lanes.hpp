@@ -20,14 +20,12 @@
 namespace uav::fallback::sgm {
 
 using u16 = std::uint16_t;
-using u32 = std::uint32_t;
 constexpr int kLanes = 16;
 /// Lanes left out of a path step: above every real L (<= 64 + 4000) and S (<= 32512), and
 /// +P1 does not wrap.
 constexpr u16 kBig = 0x7fff;
 typedef u16 v16 __attribute__((vector_size(32)));
 typedef short s16 __attribute__((vector_size(32)));
-typedef u32 v32 __attribute__((vector_size(64)));
 
 /// 16 lanes of 16 bits from / to memory (any alignment), as v16 or s16.
 template <class V = v16>

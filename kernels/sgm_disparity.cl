@@ -354,8 +354,7 @@ __kernel void sgm_disparity_cost_rows(__global const ulong* cl, __global const u
     for (int j = 0; j < DP / 8; ++j) {
       const ushort8 pc = convert_ushort8(popcount(c ^ *(__global const ulong8_u*)(r + j * 8)));
       const ushort8 k = (ushort8)(0, 1, 2, 3, 4, 5, 6, 7) + (ushort8)((ushort)(j * 8));
-      const ushort8 valid =
-          as_ushort8((k >= (ushort8)((ushort)lo)) & (k <= (ushort8)((ushort)hi)));
+      const ushort8 valid = as_ushort8((k >= (ushort8)((ushort)lo)) & (k <= (ushort8)((ushort)hi)));
       const ushort8 pad = as_ushort8(k >= (ushort8)((ushort)DISP));
       *(__global uchar8_u*)(o + j * 8) =
           convert_uchar8(((pc & valid) | ((ushort8)(INVALID_COST) & ~valid)) & ~pad);
@@ -451,7 +450,8 @@ __kernel void sgm_disparity_select_rows(__global const ushort* fw, __global cons
   const int y = get_global_id(0);
   if (y >= h) return;
   // Row scratch: masked sums (W x DP), right minima and lanes (W + DP each), best (W).
-  __global short* s_row = (__global short*)scratch + (size_t)y * ((size_t)w * DP + 3 * (size_t)(w + DP));
+  __global short* s_row =
+      (__global short*)scratch + (size_t)y * ((size_t)w * DP + 3 * (size_t)(w + DP));
   __global short* rmin = s_row + (size_t)w * DP;
   __global short* rlane = rmin + w + DP;
   __global short* best = rlane + w + DP;

@@ -287,6 +287,7 @@ int run_fly(const FlyArgs& a) {
       latency_ms = (send_time - lf.capture_s - lf.render_s) * 1e3;
     });
     const StereoResult r = det->detect(f.left, f.right);
+    det->set_depth_ready(nullptr);  // it refers to this frame's locals
     const double detected_at = steady_seconds();
     stats.add("capture_to_send", latency_ms);
     if (lf.render_s > 0) stats.add("render", lf.render_s * 1e3);

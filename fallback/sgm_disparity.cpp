@@ -381,7 +381,7 @@ void sgm_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity
   cr.resize(n);
   parked.resize(n * dp);
   const int threads = util::thread_budget();
-  const int census_bands = n < 100000 ? 1 : std::min(threads, h);
+  const int census_bands = n < 16384 ? 1 : std::min(threads, h);
   util::parallel_bands(h, census_bands, [&](int y0, int y1) {
     sgm_disparity_census(left, p, cl.data(), y0, y1);
     sgm_disparity_census(right, p, cr.data(), y0, y1);

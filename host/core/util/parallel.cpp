@@ -3,6 +3,8 @@
 #include "util/parallel.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <exception>
@@ -14,14 +16,32 @@ namespace uav::util {
 
 namespace {
 
+/// Polls `ready` for up to kSpin before the caller sleeps on a condition variable: a
+/// fork-join pipeline posts its next job, or finishes its last band, within microseconds,
+/// while waking a sleeping thread (a futex and, in a VM, an interrupt to an idle virtual CPU)
+/// can cost tens of them.
+constexpr auto kSpin = std::chrono::microseconds(40);
+
+template <class Ready>
+void spin_until(Ready ready) {
+  const auto end = std::chrono::steady_clock::now() + kSpin;
+  for (int i = 1;; ++i) {
+    if (ready()) return;
+    if (i % 64 == 0 && std::chrono::steady_clock::now() > end) return;
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+  }
+}
+
 // A job's fields are guarded by the pool mutex. A thread touches a job only while it holds
 // the mutex and finds the job queued, or while it runs a band it claimed: the caller waits
 // for every claimed band before it takes the job out of the queue.
 struct Job {
   const std::function<void(int, int)>* fn = nullptr;
   int rows = 0, bands = 0;
-  int next = 0;  // next band to claim
-  int done = 0;  // bands finished
+  int next = 0;               // next band to claim
+  std::atomic<int> done = 0;  // bands finished (written under the mutex, polled without it)
   std::exception_ptr error;
   std::condition_variable finished;
 };
@@ -47,8 +67,14 @@ class Pool {
   void run(Job& job) {
     std::unique_lock<std::mutex> lock(mutex_);
     queue_.push_back(&job);
+    posted_.fetch_add(1, std::memory_order_release);
     wake_.notify_all();
     while (job.next < job.bands) run_band(job, lock);
+    if (job.done != job.bands) {
+      lock.unlock();
+      spin_until([&] { return job.done.load(std::memory_order_acquire) == job.bands; });
+      lock.lock();
+    }
     job.finished.wait(lock, [&] { return job.done == job.bands; });
     queue_.erase(std::find(queue_.begin(), queue_.end(), &job));
     if (job.error) std::rethrow_exception(job.error);
@@ -75,6 +101,12 @@ class Pool {
     std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {
       Job* job = nullptr;
+      if (!stop_ && !claimable()) {
+        const unsigned seen = posted_.load(std::memory_order_relaxed);
+        lock.unlock();
+        spin_until([&] { return posted_.load(std::memory_order_acquire) != seen; });
+        lock.lock();
+      }
       wake_.wait(lock, [&] { return stop_ || (job = claimable()) != nullptr; });
       if (stop_) return;
       run_band(*job, lock);
@@ -90,6 +122,7 @@ class Pool {
 
   std::mutex mutex_;
   std::condition_variable wake_;
+  std::atomic<unsigned> posted_ = 0;  // jobs ever queued: what a spinning worker watches
   std::deque<Job*> queue_;
   bool stop_ = false;
   std::vector<std::thread> threads_;

@@ -25,13 +25,15 @@ void cut_at_steps(Runtime& rt, const cv::Mat& grey, int threshold, cv::Mat& flat
     const float* up = mean.ptr<float>(std::max(y - 1, 0));
     const float* down = mean.ptr<float>(std::min(y + 1, h - 1));
     uchar* f = flat.ptr<uchar>(y);
-    for (int x = 0; x < w; ++x) {
+    auto cut = [&](int x, int xl, int xr) {
       const float v = m[x];
-      const float across =
-          std::max(std::abs(m[std::max(x - 1, 0)] - v), std::abs(m[std::min(x + 1, w - 1)] - v));
+      const float across = std::max(std::abs(m[xl] - v), std::abs(m[xr] - v));
       const float along = std::max(std::abs(up[x] - v), std::abs(down[x] - v));
-      if (std::max(across, along) > t) f[x] = 0;
-    }
+      f[x] = std::max(across, along) > t ? uchar(0) : f[x];
+    };
+    cut(0, 0, std::min(1, w - 1));
+    for (int x = 1; x < w - 1; ++x) cut(x, x - 1, x + 1);  // the interior: no clamps, vectors
+    if (w > 1) cut(w - 1, w - 2, w - 1);
   }
 }
 

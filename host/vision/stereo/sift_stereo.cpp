@@ -144,11 +144,14 @@ cv::Mat low_texture_mask(Runtime& rt, const cv::Mat& grey, int ksize, int thresh
     const uchar* dn = grey.ptr<uchar>(std::min(y + 1, h - 1));
     const uchar* c = grey.ptr<uchar>(y);
     uchar* o = g.ptr<uchar>(y);
-    for (int x = 0; x < w; ++x) {
-      const int gx = std::abs(int(c[std::min(x + 1, w - 1)]) - int(c[std::max(x - 1, 0)]));
+    auto at = [&](int x, int xl, int xr) {
+      const int gx = std::abs(int(c[xr]) - int(c[xl]));
       const int gy = std::abs(int(dn[x]) - int(up[x]));
       o[x] = uchar(std::min(255, gx + gy));
-    }
+    };
+    at(0, 0, std::min(1, w - 1));
+    for (int x = 1; x < w - 1; ++x) at(x, x - 1, x + 1);  // the interior: no clamps, vectors
+    if (w > 1) at(w - 1, w - 2, w - 1);
   }
   cv::Mat mean;
   BoxFilterParams bp;

@@ -328,6 +328,41 @@ StereoResult StereoObstacleDetector::detect_from_depth(const cv::Mat& depth, con
   return r;
 }
 
+// 3-D: points (every 2nd pixel) and the height grid, from the depth and the ground plane.
+void StereoObstacleDetector::reconstruct(StereoResult& r) const {
+  const stereo::Pinhole cam = pinhole(rig_);
+  r.points.clear();
+  r.point_colors.clear();
+  r.points.reserve(std::size_t((r.depth.rows + 1) / 2) * ((r.depth.cols + 1) / 2));
+  r.point_colors.reserve(r.points.capacity());
+  // A flying pixel: its inverse depth (disparity) differs from a valid 4-neighbour's by more
+  // than flying_pixel_ratio of its own.
+  const float fly = static_cast<float>(params_.grid.flying_pixel_ratio);
+  auto flying = [&](int u, int v, float zc) {
+    if (fly <= 0) return false;
+    const int du[4] = {1, -1, 0, 0}, dv[4] = {0, 0, 1, -1};
+    for (int k = 0; k < 4; ++k) {
+      const int x = u + du[k], y = v + dv[k];
+      if (x < 0 || y < 0 || x >= r.depth.cols || y >= r.depth.rows) continue;
+      const float zn = r.depth.at<float>(y, x);
+      if (zn > 0 && std::abs(zc / zn - 1.0f) > fly) return true;
+    }
+    return false;
+  };
+  for (int v = 0; v < r.depth.rows; v += 2) {
+    const float* z = r.depth.ptr<float>(v);
+    const uchar* g = r.rectified_left.empty() ? nullptr : r.rectified_left.ptr<uchar>(v);
+    for (int u = 0; u < r.depth.cols; u += 2) {
+      if (!(z[u] > 0) || z[u] > params_.grid.max_range_m || flying(u, v, z[u])) continue;
+      const cv::Vec3d p = cam.ray(u, v) * double(z[u]);
+      r.points.emplace_back(float(p[0]), float(p[1]), float(p[2]));
+      const uchar c = g ? g[u] : 200;
+      r.point_colors.emplace_back(c, c, c);
+    }
+  }
+  r.grid = stereo::height_grid(r.points, r.ground, params_.grid.cell_m, params_.grid.max_range_m);
+}
+
 void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
                                     const std::function<cv::Mat()>& not_obstacle_of) {
   const stereo::Pinhole cam = pinhole(rig_);
@@ -383,24 +418,29 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
     if (obstacle_depth.data == r.depth.data) obstacle_depth = r.depth.clone();
     obstacle_depth.setTo(0, not_obstacle);
   }
-  // The two labellings of the same depths are independent: one task each.
-  cv::Mat surfaces, planes;
+  // Two tasks: the surfaces, then the 3-D points and height grid (they read the depth and the
+  // ground only); the planar surfaces and their refit, on a copy that replaces the obstacle
+  // depths once both are done (the surfaces are labelled on the depths before the refit).
+  cv::Mat surfaces, planes, refit_depth;
   stereo::SurfacePlaneParams sp;
   sp.focal_baseline = rig_.fx * rig_.baseline;
   sp.sigma_px = disparity_sigma_px();
   const bool refit = params_.bands.refit_planes;
-  util::parallel_bands(2, refit ? 2 : 1, [&](int i0, int i1) {
+  util::parallel_bands(2, 2, [&](int i0, int i1) {
     for (int i = i0; i < i1; ++i) {
-      if (i == 0)
+      if (i == 0) {
         surfaces = stereo::surface_labels(obstacle_depth);
-      else if (refit)
+        const auto tr = Clock::now();
+        reconstruct(r);
+        r.timing.reconstruct = ms_since(tr);
+      } else if (refit) {
         planes = stereo::plane_segments(obstacle_depth, sp.focal_baseline, 0.25);
+        refit_depth = obstacle_depth.clone();
+        stereo::refit_surface_planes(refit_depth, planes, sp);
+      }
     }
   });
-  if (refit) {
-    if (obstacle_depth.data == r.depth.data) obstacle_depth = r.depth.clone();
-    stereo::refit_surface_planes(obstacle_depth, planes, sp);
-  }
+  if (refit) obstacle_depth = refit_depth;
   band_masks(rt_, obstacle_depth, bands, masks, bp);
   r.bands.resize(bands.size());
   // Bands are independent: one task each (the pool's threads and this one), obstacles then
@@ -430,39 +470,6 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
   r.timing.obstacles = std::chrono::duration<double, std::milli>(split - t).count();
   r.timing.feasible = ms_since(split);
 
-  // 3-D: points (every 2nd pixel) and the height grid.
-  t = Clock::now();
-  r.points.clear();
-  r.point_colors.clear();
-  r.points.reserve(std::size_t((r.depth.rows + 1) / 2) * ((r.depth.cols + 1) / 2));
-  r.point_colors.reserve(r.points.capacity());
-  // A flying pixel: its inverse depth (disparity) differs from a valid 4-neighbour's by more
-  // than flying_pixel_ratio of its own.
-  const float fly = static_cast<float>(params_.grid.flying_pixel_ratio);
-  auto flying = [&](int u, int v, float zc) {
-    if (fly <= 0) return false;
-    const int du[4] = {1, -1, 0, 0}, dv[4] = {0, 0, 1, -1};
-    for (int k = 0; k < 4; ++k) {
-      const int x = u + du[k], y = v + dv[k];
-      if (x < 0 || y < 0 || x >= r.depth.cols || y >= r.depth.rows) continue;
-      const float zn = r.depth.at<float>(y, x);
-      if (zn > 0 && std::abs(zc / zn - 1.0f) > fly) return true;
-    }
-    return false;
-  };
-  for (int v = 0; v < r.depth.rows; v += 2) {
-    const float* z = r.depth.ptr<float>(v);
-    const uchar* g = r.rectified_left.empty() ? nullptr : r.rectified_left.ptr<uchar>(v);
-    for (int u = 0; u < r.depth.cols; u += 2) {
-      if (!(z[u] > 0) || z[u] > params_.grid.max_range_m || flying(u, v, z[u])) continue;
-      const cv::Vec3d p = cam.ray(u, v) * double(z[u]);
-      r.points.emplace_back(float(p[0]), float(p[1]), float(p[2]));
-      const uchar c = g ? g[u] : 200;
-      r.point_colors.emplace_back(c, c, c);
-    }
-  }
-  r.grid = stereo::height_grid(r.points, r.ground, params_.grid.cell_m, params_.grid.max_range_m);
-  r.timing.reconstruct = ms_since(t);
   r.timing.total =
       std::chrono::duration<double, std::milli>(Clock::now().time_since_epoch()).count() -
       t_start_ms;

@@ -48,12 +48,20 @@ struct Fit {
 cv::Mat plane_segments(const cv::Mat& depth, double focal_baseline, double step_px) {
   CV_Assert(depth.type() == CV_32FC1);
   const float fb = float(focal_baseline), tol = float(step_px);
-  auto near = [&](float za, float zb) { return std::abs(fb / za - fb / zb) <= tol; };
+  // Labelled on the disparities, each divided once (the join compares up to two neighbours).
+  thread_local cv::Mat disparity;
+  disparity.create(depth.size(), CV_32FC1);
+  for (int y = 0; y < depth.rows; ++y) {
+    const float* z = depth.ptr<float>(y);
+    float* d = disparity.ptr<float>(y);
+    for (int x = 0; x < depth.cols; ++x) d[x] = z[x] > 0 ? fb / z[x] : 0.0f;
+  }
+  auto near = [&](float da, float db) { return std::abs(da - db) <= tol; };
   const cv::Rect all(0, 0, depth.cols, depth.rows);
   cv::Mat labels;
   std::vector<int> parent;
-  label_depth_segments(cv::Mat(), depth, all, all, std::numeric_limits<float>::infinity(), near,
-                       labels, parent);
+  label_depth_segments(cv::Mat(), disparity, all, all, std::numeric_limits<float>::infinity(),
+                       near, labels, parent);
   return labels;
 }
 
@@ -73,26 +81,47 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
   // A surface whose every disparity lies past far_d + band can replace no depth: it is left
   // out of the later passes (near surfaces are most of a frame's pixels).
   std::vector<char> wanted(count_n, 1);
+  // The disparities, divided once for the passes below.
+  thread_local cv::Mat disparity;
+  disparity.create(depth.size(), CV_64FC1);
+  for (int y = 0; y < depth.rows; ++y) {
+    const float* z = depth.ptr<float>(y);
+    double* d = disparity.ptr<double>(y);
+    for (int x = 0; x < depth.cols; ++x) d[x] = z[x] > 0 ? fb / z[x] : 0.0;
+  }
   auto pass = [&](auto&& visit) {
     for (int y = 0; y < depth.rows; ++y) {
       const float* z = depth.ptr<float>(y);
+      const double* d = disparity.ptr<double>(y);
       const int* l = labels.ptr<int>(y);
       const double v = (y - cy) * s;
       for (int x = 0; x < depth.cols; ++x)
         if (l[x] > 0 && wanted[std::size_t(l[x])] && z[x] > 0)
-          visit(l[x], (x - cx) * s, v, fb / z[x], x, y);
+          visit(l[x], (x - cx) * s, v, d[x], x, y);
     }
   };
+  // Sizes and farthest depths first (no division: the smallest disparity is fb over the
+  // largest depth), then the moment sums of the surfaces that can change a depth only.
+  std::vector<int> pixels(count_n, 0);
+  std::vector<float> deepest(count_n, 0.0f);
+  for (int y = 0; y < depth.rows; ++y) {
+    const float* z = depth.ptr<float>(y);
+    const int* l = labels.ptr<int>(y);
+    for (int x = 0; x < depth.cols; ++x)
+      if (l[x] > 0 && z[x] > 0) {
+        ++pixels[std::size_t(l[x])];
+        deepest[std::size_t(l[x])] = std::max(deepest[std::size_t(l[x])], z[x]);
+      }
+  }
+  for (int l = 1; l < n; ++l) {
+    const std::size_t i = std::size_t(l);
+    wanted[i] = pixels[i] >= p.min_pixels && fb / double(deepest[i]) <= far_d + band;
+  }
   std::vector<PlaneSums> all(count_n);
-  std::vector<double> farthest(count_n, std::numeric_limits<double>::infinity());  // min d
-  pass([&](int l, double u, double v, double d, int, int) {
-    all[std::size_t(l)].add(u, v, d);
-    farthest[std::size_t(l)] = std::min(farthest[std::size_t(l)], d);
-  });
+  pass([&](int l, double u, double v, double d, int, int) { all[std::size_t(l)].add(u, v, d); });
   std::vector<Fit> first(count_n);
   for (int l = 1; l < n; ++l) {
     const std::size_t i = std::size_t(l);
-    wanted[i] = all[i].n >= p.min_pixels && farthest[i] <= far_d + band;
     if (wanted[i]) wanted[i] = first[i].ok = all[i].solve(first[i].plane);
   }
   auto residual = [](const Eigen::Vector3d& q, double u, double v, double d) {

@@ -205,7 +205,9 @@ struct GridSummary {
   int occupied_cells = 0;
 };
 
-/// Per-stage wall-clock times of one frame, milliseconds.
+/// Per-stage wall-clock times of one frame, milliseconds. The 3-D points and height grid
+/// (reconstruct) run beside the obstacles' surface labelling: their time is inside obstacles
+/// too, and the stages can add up to more than the total.
 struct StereoTiming {
   double rectify = 0, disparity = 0, sift = 0, ground = 0, obstacles = 0, feasible = 0,
          reconstruct = 0, total = 0;
@@ -294,6 +296,8 @@ class StereoObstacleDetector {
   /// makes (CV_8UC1, optional; run beside the ground fit) take no part in them.
   void finish(StereoResult& r, double t_start_ms,
               const std::function<cv::Mat()>& not_obstacle_of = {});
+  /// r's 3-D points and height grid (from its depth and ground plane).
+  void reconstruct(StereoResult& r) const;
 
   Runtime& rt_;
   StereoCalibration calib_;

@@ -87,38 +87,54 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
   for (int y = 0; y < depth.rows; ++y) {
     const float* z = depth.ptr<float>(y);
     double* d = disparity.ptr<double>(y);
-    for (int x = 0; x < depth.cols; ++x) d[x] = z[x] > 0 ? fb / z[x] : 0.0;
+    for (int x = 0; x < depth.cols; ++x) {
+      const double q = fb / double(z[x]);
+      d[x] = z[x] > 0 ? q : 0.0;
+    }
   }
-  auto pass = [&](auto&& visit) {
+  // Each pass visits the row runs of one wanted surface: a surface's sums stay in registers
+  // over a run, added pixel by pixel in raster order as a per-pixel loop would.
+  auto runs = [&](auto&& visit) {
     for (int y = 0; y < depth.rows; ++y) {
+      const int* l = labels.ptr<int>(y);
       const float* z = depth.ptr<float>(y);
       const double* d = disparity.ptr<double>(y);
-      const int* l = labels.ptr<int>(y);
       const double v = (y - cy) * s;
-      for (int x = 0; x < depth.cols; ++x)
-        if (l[x] > 0 && wanted[std::size_t(l[x])] && z[x] > 0)
-          visit(l[x], (x - cx) * s, v, d[x], x, y);
+      for (int x = 0; x < depth.cols;) {
+        const int lab = l[x];
+        int xe = x + 1;
+        while (xe < depth.cols && l[xe] == lab) ++xe;
+        if (lab > 0 && wanted[std::size_t(lab)]) visit(std::size_t(lab), y, v, x, xe, z, d);
+        x = xe;
+      }
     }
   };
   // Sizes and farthest depths first (no division: the smallest disparity is fb over the
   // largest depth), then the moment sums of the surfaces that can change a depth only.
   std::vector<int> pixels(count_n, 0);
   std::vector<float> deepest(count_n, 0.0f);
-  for (int y = 0; y < depth.rows; ++y) {
-    const float* z = depth.ptr<float>(y);
-    const int* l = labels.ptr<int>(y);
-    for (int x = 0; x < depth.cols; ++x)
-      if (l[x] > 0 && z[x] > 0) {
-        ++pixels[std::size_t(l[x])];
-        deepest[std::size_t(l[x])] = std::max(deepest[std::size_t(l[x])], z[x]);
+  runs([&](std::size_t i, int, double, int x0, int x1, const float* z, const double*) {
+    int c = 0;
+    float m = deepest[i];
+    for (int x = x0; x < x1; ++x)
+      if (z[x] > 0) {
+        ++c;
+        m = std::max(m, z[x]);
       }
-  }
+    pixels[i] += c;
+    deepest[i] = m;
+  });
   for (int l = 1; l < n; ++l) {
     const std::size_t i = std::size_t(l);
     wanted[i] = pixels[i] >= p.min_pixels && fb / double(deepest[i]) <= far_d + band;
   }
   std::vector<PlaneSums> all(count_n);
-  pass([&](int l, double u, double v, double d, int, int) { all[std::size_t(l)].add(u, v, d); });
+  runs([&](std::size_t i, int, double v, int x0, int x1, const float* z, const double* d) {
+    PlaneSums acc = all[i];
+    for (int x = x0; x < x1; ++x)
+      if (z[x] > 0) acc.add((x - cx) * s, v, d[x]);
+    all[i] = acc;
+  });
   std::vector<Fit> first(count_n);
   for (int l = 1; l < n; ++l) {
     const std::size_t i = std::size_t(l);
@@ -128,9 +144,14 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
     return d - (q[0] * u + q[1] * v + q[2]);
   };
   std::vector<PlaneSums> in(count_n);
-  pass([&](int l, double u, double v, double d, int, int) {
-    const Fit& f = first[std::size_t(l)];
-    if (f.ok && std::abs(residual(f.plane, u, v, d)) <= band) in[std::size_t(l)].add(u, v, d);
+  runs([&](std::size_t i, int, double v, int x0, int x1, const float* z, const double* d) {
+    const Eigen::Vector3d q = first[i].plane;
+    PlaneSums acc = in[i];
+    for (int x = x0; x < x1; ++x) {
+      const double u = (x - cx) * s;
+      if (z[x] > 0 && std::abs(residual(q, u, v, d[x])) <= band) acc.add(u, v, d[x]);
+    }
+    in[i] = acc;
   });
   std::vector<Fit> second(count_n);
   std::vector<double> sq(count_n, 0.0), count(count_n, 0.0);
@@ -140,14 +161,19 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
       second[i].ok = in[i].solve(second[i].plane);
     wanted[i] = second[i].ok;
   }
-  pass([&](int l, double u, double v, double d, int, int) {
-    const Fit& f = second[std::size_t(l)];
-    if (!f.ok) return;
-    const double r = residual(f.plane, u, v, d);
-    if (std::abs(r) <= band) {
-      sq[std::size_t(l)] += r * r;
-      count[std::size_t(l)] += 1;
+  runs([&](std::size_t i, int, double v, int x0, int x1, const float* z, const double* d) {
+    const Eigen::Vector3d q = second[i].plane;
+    double sqa = sq[i], ca = count[i];
+    for (int x = x0; x < x1; ++x) {
+      if (!(z[x] > 0)) continue;
+      const double r = residual(q, (x - cx) * s, v, d[x]);
+      if (std::abs(r) <= band) {
+        sqa += r * r;
+        ca += 1;
+      }
     }
+    sq[i] = sqa;
+    count[i] = ca;
   });
   int refit = 0;
   std::vector<bool> accept(count_n, false);
@@ -160,12 +186,15 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
   }
   for (std::size_t i = 0; i < count_n; ++i) wanted[i] = accept[i];
   if (!refit) return 0;
-  pass([&](int l, double u, double v, double d, int x, int y) {
-    const Fit& f = second[std::size_t(l)];
-    if (!accept[std::size_t(l)]) return;
-    const double plane_d = f.plane[0] * u + f.plane[1] * v + f.plane[2];
-    if (std::abs(d - plane_d) <= band && plane_d > 0 && plane_d <= far_d)
-      depth.at<float>(y, x) = float(fb / plane_d);
+  runs([&](std::size_t i, int y, double v, int x0, int x1, const float*, const double* d) {
+    const Eigen::Vector3d q = second[i].plane;
+    float* z = depth.ptr<float>(y);
+    for (int x = x0; x < x1; ++x) {
+      if (!(z[x] > 0)) continue;
+      const double plane_d = q[0] * ((x - cx) * s) + q[1] * v + q[2];
+      if (std::abs(d[x] - plane_d) <= band && plane_d > 0 && plane_d <= far_d)
+        z[x] = float(fb / plane_d);
+    }
   });
   return refit;
 }

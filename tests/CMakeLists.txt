@@ -153,7 +153,7 @@ set_tests_properties(Sitl.InstallNodeMavlink PROPERTIES SKIP_RETURN_CODE 77 TIME
   FIXTURES_SETUP node_mavlink)
 # StereoBM and initUndistortRectifyMap, the references of sad_disparity and remap.
 target_link_libraries(uav_core_tests PRIVATE opencv_calib3d)
-target_sources(uav_tests PRIVATE test_components.cpp)
+target_sources(uav_tests PRIVATE test_components.cpp test_distance_transform.cpp)
 target_sources(uav_tests PRIVATE test_band_obstacles.cpp test_disparity_cleanup.cpp)
 target_sources(uav_tests PRIVATE test_input_bits.cpp test_input_bits_sources.cpp)
 target_sources(uav_tests PRIVATE test_speckles.cpp)

@@ -22,6 +22,7 @@ set(UAV_STEREO_SOURCES
   stereo/band_obstacles.cpp
   stereo/components.cpp
   stereo/feasible_region.cpp
+  stereo/distance_transform.cpp
   stereo/height_grid.cpp
   stereo/stereo_detector.cpp
   stereo/stereo_eval.cpp

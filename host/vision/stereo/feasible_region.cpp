@@ -7,6 +7,7 @@
 
 #include <vector>
 #include "stereo/components.hpp"
+#include "stereo/distance_transform.hpp"
 
 namespace uav::stereo {
 
@@ -69,7 +70,7 @@ std::vector<FeasibleRegion> feasible_regions(const cv::Mat& obstacles, const Pin
       o[u] = any ? 0 : 255;
     }
   }
-  cv::distanceTransform(open, dist_half, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  distance_to_zero(open, dist_half);
   const cv::Mat dist = dist_half(cv::Rect(1, 1, hw, hh)) * 2.0 - 1.0;
   const cv::Mat free_half = dist > clearance;
   std::vector<FeasibleRegion> out;

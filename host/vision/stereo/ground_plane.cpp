@@ -73,13 +73,40 @@ std::optional<GroundPlane> fit_ground_plane(const cv::Mat& depth, const Pinhole&
     if (score) *score = sc;
     return count;
   };
+  // The same count and score for the hypotheses, without branches (a point's side of the
+  // plane is a coin toss for the predictor): per point its coordinates, tolerance and weights
+  // once, and a sum that adds 0 where the loop above adds nothing.
+  const std::size_t np = pts.size();
+  std::vector<double> px(np), py(np), pz(np), ptol(np), pin(np), pbelow(np);
+  for (std::size_t i = 0; i < np; ++i) {
+    px[i] = pts[i][0];
+    py[i] = pts[i][1];
+    pz[i] = pts[i][2];
+    ptol[i] = ground_tolerance_at(tolerance_m, pz[i]);
+    pin[i] = pz[i] * pz[i];
+    pbelow[i] = -(2 * pz[i] * pz[i]);
+  }
+  auto score_of = [&](const Plane& p, double& score) {
+    int count = 0;
+    double sc = 0;
+    const double n0 = p.n[0], n1 = p.n[1], n2 = p.n[2], d = p.d;
+    for (std::size_t i = 0; i < np; ++i) {
+      const double h = n0 * px[i] + n1 * py[i] + n2 * pz[i] + d;
+      const bool in = std::abs(h) <= ptol[i];
+      const bool below = h < -3 * ptol[i];
+      count += in;
+      sc += in ? pin[i] : (below ? pbelow[i] : 0.0);
+    }
+    score = sc;
+    return count;
+  };
   for (int it = 0; it < iterations; ++it) {
     const int n = int(pts.size());
     auto p =
         plane_through(pts[rng.uniform(0, n)], pts[rng.uniform(0, n)], pts[rng.uniform(0, n)], up);
     if (!p || !plausible_ground(*p, up, cos_max_tilt)) continue;
     double score = 0;
-    const int c = inliers_of(*p, nullptr, &score);
+    const int c = score_of(*p, score);
     if (score > best_score) {
       best_score = score;
       best_count = c;
@@ -113,6 +140,8 @@ std::optional<GroundPlane> fit_ground_plane(const cv::Mat& depth, const Pinhole&
 cv::Mat ground_mask(const cv::Mat& depth, const Pinhole& cam, const GroundPlane& g,
                     double tolerance_m) {
   cv::Mat mask(depth.size(), CV_8UC1, cv::Scalar(0));
+  std::vector<double> nx(std::size_t(depth.cols));  // normal[0] (u - cx) / fx per column
+  for (int u = 0; u < depth.cols; ++u) nx[std::size_t(u)] = g.normal[0] * (u - cam.cx) / cam.fx;
   for (int v = 0; v < depth.rows; ++v) {
     const float* row = depth.ptr<float>(v);
     uchar* out = mask.ptr<uchar>(v);
@@ -120,8 +149,7 @@ cv::Mat ground_mask(const cv::Mat& depth, const Pinhole& cam, const GroundPlane&
     for (int u = 0; u < depth.cols; ++u) {
       const double z = row[u];
       if (!(z > 0)) continue;
-      const double h =
-          g.normal[0] * (u - cam.cx) / cam.fx * z + g.normal[1] * yv * z + g.normal[2] * z + g.d;
+      const double h = nx[std::size_t(u)] * z + g.normal[1] * yv * z + g.normal[2] * z + g.d;
       if (h <= ground_tolerance_at(tolerance_m, z)) out[u] = 255;
     }
   }

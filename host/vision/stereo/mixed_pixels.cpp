@@ -1,6 +1,7 @@
 #include "stereo/mixed_pixels.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 #include <vector>
 
@@ -60,6 +61,7 @@ cv::Mat mixed_pixel_mask(const cv::Mat& in, double ratio, int reach_x, int reach
   // both sides: counts of such steps (prefix sums along rows, running sums down columns)
   // leave the walks to the few pixels near a depth edge.
   std::vector<int> row_steps(std::size_t(w) + 1);
+  std::vector<std::uint8_t> maybe(static_cast<std::size_t>(w));
   std::vector<int> col_steps(std::size_t(w) * std::size_t(h + 1), 0);  // [y][x]: steps above y
   for (int y = 0; y + 1 < h; ++y) {
     const short* a = in.ptr<short>(y);
@@ -86,12 +88,32 @@ cv::Mat mixed_pixel_mask(const cv::Mat& in, double ratio, int reach_x, int reach
       x1 = std::min(x1, w - 1);
       return x1 > x0 ? row_steps[std::size_t(x1)] - row_steps[std::size_t(x0)] : 0;
     };
+    // Which pixels may lie on a strip (bit 0 across the row, bit 1 down the column): without
+    // clamps (in vectors) where both reaches stay inside the image.
+    auto maybe_at = [&](int x) {
+      return (row_count(x - reach_x, x) > 0 && row_count(x, x + reach_x) > 0 ? 1 : 0) |
+             (col_count(x, y - reach_y, y) > 0 && col_count(x, y, y + reach_y) > 0 ? 2 : 0);
+    };
+    const int x_lo = std::min(reach_x, w), x_hi = std::max(x_lo, w - 1 - reach_x);
+    if (y >= reach_y && y + reach_y <= h - 1) {
+      const int* above = col_steps.data() + std::size_t(y - reach_y) * w;
+      const int* here = col_steps.data() + std::size_t(y) * w;
+      const int* below = col_steps.data() + std::size_t(y + reach_y) * w;
+      const int* rs = row_steps.data();
+      for (int x = x_lo; x < x_hi; ++x)
+        maybe[std::size_t(x)] =
+            std::uint8_t(((rs[x] - rs[x - reach_x] > 0) & (rs[x + reach_x] - rs[x] > 0)) |
+                         (((here[x] - above[x] > 0) & (below[x] - here[x] > 0)) << 1));
+    } else {
+      for (int x = x_lo; x < x_hi; ++x) maybe[std::size_t(x)] = std::uint8_t(maybe_at(x));
+    }
+    for (int x = 0; x < x_lo; ++x) maybe[std::size_t(x)] = std::uint8_t(maybe_at(x));
+    for (int x = x_hi; x < w; ++x) maybe[std::size_t(x)] = std::uint8_t(maybe_at(x));
     for (int x = 0; x < w; ++x) {
+      if (!maybe[std::size_t(x)]) continue;
       const int d = row[x];
       if (d <= invalid || d <= 0) continue;
-      const bool maybe_x = row_count(x - reach_x, x) > 0 && row_count(x, x + reach_x) > 0;
-      const bool maybe_y = col_count(x, y - reach_y, y) > 0 && col_count(x, y, y + reach_y) > 0;
-      if (!maybe_x && !maybe_y) continue;
+      const bool maybe_x = maybe[std::size_t(x)] & 1, maybe_y = maybe[std::size_t(x)] & 2;
       const float gap = std::max(r * float(d), float(kMinGap));
       const bool mixed =
           (maybe_x && on_strip(row, 1, x, reach_x, w, d, gap, invalid)) ||

@@ -28,9 +28,11 @@ cv::Mat random_mask(cv::RNG& rng, int kind, cv::Size size) {
 }
 
 void expect_same(const cv::Mat& mask, int n, const cv::Mat& labels,
-                 const std::vector<stereo::Component>& comps, const std::string& what) {
+                 const std::vector<stereo::Component>& comps, const std::string& what,
+                 int connectivity = 8) {
   cv::Mat ref, stats, centroids;
-  const int n_ref = cv::connectedComponentsWithStats(mask, ref, stats, centroids, 8, CV_32S);
+  const int n_ref =
+      cv::connectedComponentsWithStats(mask, ref, stats, centroids, connectivity, CV_32S);
   ASSERT_EQ(n, n_ref) << what;
   ASSERT_EQ(cv::countNonZero(labels != ref), 0) << what;
   for (int i = 1; i < n; ++i) {
@@ -39,6 +41,8 @@ void expect_same(const cv::Mat& mask, int n, const cv::Mat& labels,
     ASSERT_EQ(comps[std::size_t(i)].box, box) << what << " component " << i;
     ASSERT_EQ(comps[std::size_t(i)].area, stats.at<int>(i, cv::CC_STAT_AREA))
         << what << " component " << i;
+    ASSERT_EQ(comps[std::size_t(i)].centroid.x, centroids.at<double>(i, 0)) << what;
+    ASSERT_EQ(comps[std::size_t(i)].centroid.y, centroids.at<double>(i, 1)) << what;
   }
 }
 
@@ -58,6 +62,20 @@ TEST(StereoComponents, SameAsOpenCV) {
     std::vector<stereo::Component> comps;
     const int n = stereo::connected_components(m, labels, comps);
     expect_same(m, n, labels, comps, "mask " + std::to_string(t));
+  }
+}
+
+TEST(StereoComponents, FourConnectedSameAsOpenCV) {
+  cv::RNG rng(13);
+  for (int t = 0; t < 200; ++t) {
+    const bool big = t % 40 == 0;
+    const cv::Size size = big ? cv::Size(rng.uniform(300, 760), rng.uniform(200, 480))
+                              : cv::Size(rng.uniform(1, 120), rng.uniform(1, 90));
+    const cv::Mat m = random_mask(rng, t % 4, size);
+    cv::Mat labels;
+    std::vector<stereo::Component> comps;
+    const int n = stereo::connected_components4(m, labels, comps);
+    expect_same(m, n, labels, comps, "mask " + std::to_string(t), 4);
   }
 }
 

@@ -1,5 +1,6 @@
-// Connected components: foreground runs per row, union-find over runs that touch (8-connected),
-// components renumbered by their first 2x2 block, labels written run by run.
+// Connected components: foreground runs per row, union-find over runs that touch (8- or
+// 4-connected), components renumbered by their first 2x2 block (8) or pixel (4), labels written
+// run by run.
 #include "stereo/components.hpp"
 
 #include <algorithm>
@@ -48,7 +49,7 @@ int find_root(std::vector<int>& parent, int i) {
 }
 
 int components(const cv::Mat& mask, const std::vector<int>* xs, const std::vector<int>* ys,
-               cv::Mat& labels, std::vector<Component>& comps) {
+               bool four, cv::Mat& labels, std::vector<Component>& comps) {
   CV_Assert(mask.type() == CV_8UC1);
   const int w = mask.cols, h = mask.rows;
   thread_local std::vector<Run> runs;
@@ -63,14 +64,16 @@ int components(const cv::Mat& mask, const std::vector<int>* xs, const std::vecto
   const int nr = int(runs.size());
   parent.resize(std::size_t(nr));
   std::iota(parent.begin(), parent.end(), 0);
-  // Runs of consecutive rows touch when [x0, x1) and [p.x0 - 1, p.x1 + 1) overlap.
+  // Runs of consecutive rows touch when [x0, x1) and [p.x0 - 1, p.x1 + 1) overlap (8), or
+  // [p.x0, p.x1) (4).
+  const int reach = four ? 0 : 1;
   for (int y = 1; y < h; ++y) {
     int p = row_begin[std::size_t(y) - 1];
     const int pe = row_begin[std::size_t(y)];
     for (int i = row_begin[std::size_t(y)]; i < row_begin[std::size_t(y) + 1]; ++i) {
       const Run& r = runs[std::size_t(i)];
-      while (p < pe && runs[std::size_t(p)].x1 < r.x0) ++p;
-      for (int q = p; q < pe && runs[std::size_t(q)].x0 <= r.x1; ++q) {
+      while (p < pe && runs[std::size_t(p)].x1 + reach <= r.x0) ++p;
+      for (int q = p; q < pe && runs[std::size_t(q)].x0 < r.x1 + reach; ++q) {
         const int a = find_root(parent, i), b = find_root(parent, q);
         if (a != b) parent[std::size_t(std::max(a, b))] = std::min(a, b);
       }
@@ -79,14 +82,16 @@ int components(const cv::Mat& mask, const std::vector<int>* xs, const std::vecto
   // Pixel edges in the image numbered (identity unless scaled).
   auto ex = [&](int x) { return xs ? (*xs)[std::size_t(x)] : x; };
   auto ey = [&](int y) { return ys ? (*ys)[std::size_t(y)] : y; };
-  // Roots, their first block ((y / 2) * blocks per row + x / 2, smallest over their runs).
-  const long bw = (ex(w) + 1) / 2;
+  // Roots, their first block ((y / 2) * blocks per row + x / 2, smallest over their runs), or
+  // first pixel.
+  const long bw = four ? ex(w) : (ex(w) + 1) / 2;
+  const int cell = four ? 1 : 2;
   key.assign(std::size_t(nr), -1);
   order.clear();
   for (int i = 0; i < nr; ++i) {
     const int root = find_root(parent, i);
     const Run& r = runs[std::size_t(i)];
-    const int k = int((ey(r.y) / 2) * bw + ex(r.x0) / 2);
+    const int k = int((ey(r.y) / cell) * bw + ex(r.x0) / cell);
     if (key[std::size_t(root)] < 0) {
       order.push_back(root);
       key[std::size_t(root)] = k;
@@ -114,23 +119,31 @@ int components(const cv::Mat& mask, const std::vector<int>* xs, const std::vecto
       const cv::Rect run(ex(r.x0), ey(y), ex(r.x1) - ex(r.x0), ey(y + 1) - ey(y));
       s.box = s.area ? (s.box | run) : run;
       s.area += run.area();
+      // Sums of the run's x and y (pixel blocks: each column once per row of the block).
+      s.centroid.x += 0.5 * double(run.x + run.x + run.width - 1) * run.area();
+      s.centroid.y += 0.5 * double(run.y + run.y + run.height - 1) * run.area();
     }
     std::fill(l + x, l + w, 0);
   }
+  for (int c = 1; c <= n; ++c) comps[std::size_t(c)].centroid /= comps[std::size_t(c)].area;
   return n + 1;
 }
 
 }  // namespace
 
 int connected_components(const cv::Mat& mask, cv::Mat& labels, std::vector<Component>& comps) {
-  return components(mask, nullptr, nullptr, labels, comps);
+  return components(mask, nullptr, nullptr, false, labels, comps);
+}
+
+int connected_components4(const cv::Mat& mask, cv::Mat& labels, std::vector<Component>& comps) {
+  return components(mask, nullptr, nullptr, true, labels, comps);
 }
 
 int connected_components_scaled(const cv::Mat& mask, const std::vector<int>& xs,
                                 const std::vector<int>& ys, cv::Mat& labels,
                                 std::vector<Component>& comps) {
   CV_Assert(int(xs.size()) == mask.cols + 1 && int(ys.size()) == mask.rows + 1);
-  return components(mask, &xs, &ys, labels, comps);
+  return components(mask, &xs, &ys, false, labels, comps);
 }
 
 }  // namespace uav::stereo

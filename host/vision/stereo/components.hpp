@@ -1,4 +1,6 @@
-// 8-connected components of a binary mask by runs and union-find, numbered as OpenCV does.
+// 8- and 4-connected components of a binary mask by runs and union-find, numbered as OpenCV
+// does, on the calling thread (cv::connectedComponentsWithStats hands its stripes to OpenCV's
+// own thread pool).
 #pragma once
 #include <opencv2/core.hpp>
 #include <vector>
@@ -7,8 +9,9 @@ namespace uav::stereo {
 
 /// Size of one connected component.
 struct Component {
-  cv::Rect box;  ///< bounding box, pixels
-  int area = 0;  ///< pixel count
+  cv::Rect box;          ///< bounding box, pixels
+  int area = 0;          ///< pixel count
+  cv::Point2d centroid;  ///< mean x and y of its pixels
 };
 
 /// 8-connected components of `mask` (CV_8UC1, nonzero = foreground). `labels` receives
@@ -19,6 +22,10 @@ struct Component {
 /// Work is proportional to the number of foreground runs plus the image size; buffers passed
 /// in are reused.
 int connected_components(const cv::Mat& mask, cv::Mat& labels, std::vector<Component>& comps);
+
+/// The same with 4-connectivity; components are numbered in the raster order of their first
+/// pixel, as cv::connectedComponentsWithStats(..., 4, CV_32S) numbers them.
+int connected_components4(const cv::Mat& mask, cv::Mat& labels, std::vector<Component>& comps);
 
 /// The same for the larger image in which pixel (x, y) of `mask` stands for the block
 /// [xs[x], xs[x + 1]) x [ys[y], ys[y + 1]) (xs: mask.cols + 1 ascending edges from 0, ys:

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <opencv2/imgproc.hpp>
 
+#include "stereo/components.hpp"
 #include "stereo/disparity_plane.hpp"
 #include "stereo/flat_runs.hpp"
 #include "util/parallel.hpp"
@@ -141,14 +142,15 @@ int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& 
   });
   const int min_px =
       p.min_segment_px > 0 ? p.min_segment_px : std::max(64, left.cols * left.rows / 1536);
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(flat, labels, stats, centroids, 4, CV_32S);
+  cv::Mat labels;
+  std::vector<Component> comps;
+  const int n = connected_components4(flat, labels, comps);
   std::vector<Segment> seg(std::size_t(std::max(n, 1)));
-  auto wanted = [&](int lab) { return lab > 0 && stats.at<int>(lab, cv::CC_STAT_AREA) >= min_px; };
+  auto wanted = [&](int lab) { return lab > 0 && comps[std::size_t(lab)].area >= min_px; };
   for (int lab = 1; lab < n; ++lab) {
-    seg[lab].cx = centroids.at<double>(lab, 0);
-    seg[lab].cy = centroids.at<double>(lab, 1);
-    seg[lab].rows = stats.at<int>(lab, cv::CC_STAT_HEIGHT);
+    seg[lab].cx = comps[std::size_t(lab)].centroid.x;
+    seg[lab].cy = comps[std::size_t(lab)].centroid.y;
+    seg[lab].rows = comps[std::size_t(lab)].box.height;
   }
   const int w = disparity16.cols, h = disparity16.rows, e = p.edge_search_px;
   const short valid_min = short(min_disparity * 16);
@@ -224,9 +226,7 @@ int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& 
   int filled = 0;
   for (int lab = 1; lab < n; ++lab) {
     if (!wanted(lab)) continue;
-    const cv::Rect box(stats.at<int>(lab, cv::CC_STAT_LEFT), stats.at<int>(lab, cv::CC_STAT_TOP),
-                       stats.at<int>(lab, cv::CC_STAT_WIDTH),
-                       stats.at<int>(lab, cv::CC_STAT_HEIGHT));
+    const cv::Rect box = comps[std::size_t(lab)].box;
     Segment& s = seg[lab];
     s.ev.clear();
     for (const Evidence& q : s.all)

@@ -60,8 +60,8 @@ cv::Mat plane_segments(const cv::Mat& depth, double focal_baseline, double step_
   const cv::Rect all(0, 0, depth.cols, depth.rows);
   cv::Mat labels;
   std::vector<int> parent;
-  label_depth_segments(cv::Mat(), disparity, all, all, std::numeric_limits<float>::infinity(),
-                       near, labels, parent);
+  label_depth_segments(cv::Mat(), disparity, all, all, std::numeric_limits<float>::infinity(), near,
+                       labels, parent);
   return labels;
 }
 

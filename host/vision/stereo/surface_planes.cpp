@@ -54,7 +54,9 @@ cv::Mat plane_segments(const cv::Mat& depth, double focal_baseline, double step_
   for (int y = 0; y < depth.rows; ++y) {
     const float* z = depth.ptr<float>(y);
     float* d = disparity.ptr<float>(y);
-    for (int x = 0; x < depth.cols; ++x) d[x] = z[x] > 0 ? fb / z[x] : 0.0f;
+    // No branch (the loop runs in vectors): an invalid depth (0) becomes an infinite
+    // disparity, which the labelling leaves out as it left out the depth.
+    for (int x = 0; x < depth.cols; ++x) d[x] = fb / z[x];
   }
   auto near = [&](float da, float db) { return std::abs(da - db) <= tol; };
   const cv::Rect all(0, 0, depth.cols, depth.rows);
@@ -87,27 +89,32 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
   for (int y = 0; y < depth.rows; ++y) {
     const float* z = depth.ptr<float>(y);
     double* d = disparity.ptr<double>(y);
-    for (int x = 0; x < depth.cols; ++x) {
-      const double q = fb / double(z[x]);
-      d[x] = z[x] > 0 ? q : 0.0;
-    }
+    // Read only where z > 0 (no branch here: the loop runs in vectors).
+    for (int x = 0; x < depth.cols; ++x) d[x] = fb / double(z[x]);
   }
   // Each pass visits the row runs of one wanted surface: a surface's sums stay in registers
-  // over a run, added pixel by pixel in raster order as a per-pixel loop would.
-  auto runs = [&](auto&& visit) {
-    for (int y = 0; y < depth.rows; ++y) {
-      const int* l = labels.ptr<int>(y);
-      const float* z = depth.ptr<float>(y);
-      const double* d = disparity.ptr<double>(y);
-      const double v = (y - cy) * s;
-      for (int x = 0; x < depth.cols;) {
-        const int lab = l[x];
-        int xe = x + 1;
-        while (xe < depth.cols && l[xe] == lab) ++xe;
-        if (lab > 0 && wanted[std::size_t(lab)]) visit(std::size_t(lab), y, v, x, xe, z, d);
-        x = xe;
-      }
+  // over a run, added pixel by pixel in raster order as a per-pixel loop would. The runs are
+  // found once.
+  struct Run {
+    int y, x0, x1, label;
+  };
+  thread_local std::vector<Run> row_runs;
+  row_runs.clear();
+  for (int y = 0; y < depth.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    for (int x = 0; x < depth.cols;) {
+      const int lab = l[x];
+      int xe = x + 1;
+      while (xe < depth.cols && l[xe] == lab) ++xe;
+      if (lab > 0) row_runs.push_back({y, x, xe, lab});
+      x = xe;
     }
+  }
+  auto runs = [&](auto&& visit) {
+    for (const Run& r : row_runs)
+      if (wanted[std::size_t(r.label)])
+        visit(std::size_t(r.label), r.y, (r.y - cy) * s, r.x0, r.x1, depth.ptr<float>(r.y),
+              disparity.ptr<double>(r.y));
   };
   // Sizes and farthest depths first (no division: the smallest disparity is fb over the
   // largest depth), then the moment sums of the surfaces that can change a depth only.

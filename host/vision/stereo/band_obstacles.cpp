@@ -30,6 +30,7 @@ struct Part {
   double median_z = 0;
   int area = 0;
   int surface = 0;  // the surface label most of its pixels carry (0 = none or unknown)
+  std::vector<float> zs;  // depths of its pixels (any order: only percentiles are read)
 };
 
 double percentile(std::vector<float>& v, double q) {
@@ -102,6 +103,7 @@ int majority_surface(const Part& part, const cv::Mat& surfaces) {
   if (surfaces.empty()) return 0;
   std::vector<std::pair<int, int>> counts;  // label, count (few labels per part)
   int total = 0;
+  std::size_t last = 0;  // the entry of the previous pixel's label
   const cv::Rect& box = part.box;
   for (int y = box.y; y < box.y + box.height; ++y) {
     const uchar* m = part.mask.ptr<uchar>(y - part.roi.y);
@@ -109,12 +111,19 @@ int majority_surface(const Part& part, const cv::Mat& surfaces) {
     for (int x = box.x; x < box.x + box.width; ++x) {
       if (!m[x - part.roi.x] || !l[x]) continue;
       ++total;
+      if (last < counts.size() && counts[last].first == l[x]) {  // runs of one label
+        ++counts[last].second;
+        continue;
+      }
       auto it = std::find_if(counts.begin(), counts.end(),
                              [&](const std::pair<int, int>& c) { return c.first == l[x]; });
-      if (it == counts.end())
+      if (it == counts.end()) {
         counts.push_back({l[x], 1});
-      else
+        last = counts.size() - 1;
+      } else {
         ++it->second;
+        last = std::size_t(it - counts.begin());
+      }
     }
   }
   if (counts.empty()) return 0;
@@ -246,9 +255,9 @@ std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& d
       part.mask = local;
       part.roi = roi;
       part.box = cv::boundingRect(local) + roi.tl();
-      auto zs = depths_in(part, depth, z_max);
-      if (zs.empty()) continue;
-      part.median_z = percentile(zs, 0.5);
+      part.zs = depths_in(part, depth, z_max);
+      if (part.zs.empty()) continue;
+      part.median_z = percentile(part.zs, 0.5);
       part.area = cv::countNonZero(local);
       part.surface = majority_surface(part, surfaces);
       parts.push_back(std::move(part));
@@ -276,8 +285,8 @@ std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& d
         parts[a].roi = roi;
         parts[a].box |= parts[b].box;
         parts[a].area += parts[b].area;
-        auto zs = depths_in(parts[a], depth, z_max);
-        parts[a].median_z = percentile(zs, 0.5);
+        parts[a].zs = depths_in(parts[a], depth, z_max);
+        parts[a].median_z = percentile(parts[a].zs, 0.5);
         if (parts[a].surface != parts[b].surface)
           parts[a].surface = majority_surface(parts[a], surfaces);
         parts.erase(parts.begin() + b);
@@ -290,17 +299,23 @@ std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& d
     StereoObstacle o;
     o.bbox_px = part.box;
     o.area_px = part.area;
-    auto zs = depths_in(part, depth, z_max);
-    o.median_distance_m = percentile(zs, 0.5);
-    o.min_distance_m = percentile(zs, 0.02);
+    o.median_distance_m = percentile(part.zs, 0.5);
+    o.min_distance_m = percentile(part.zs, 0.02);
     cv::Vec3d sum(0, 0, 0);
     int count = 0;
+    // cam.ray(x, y) * z, its column and row factors divided once.
+    thread_local std::vector<double> ray_x;
+    ray_x.resize(std::size_t(part.box.width));
+    for (int i = 0; i < part.box.width; ++i)
+      ray_x[std::size_t(i)] = (part.box.x + i - cam.cx) / cam.fx;
     for (int y = part.box.y; y < part.box.y + part.box.height; ++y) {
       const uchar* m = part.mask.ptr<uchar>(y - part.roi.y) - part.roi.x;
       const float* z = depth.ptr<float>(y);
+      const double ray_y = (y - cam.cy) / cam.fy;
       for (int x = part.box.x; x < part.box.x + part.box.width; ++x)
         if (m[x] && z[x] > 0 && z[x] < z_max) {
-          sum += cam.ray(x, y) * double(z[x]);
+          const double zx = double(z[x]);
+          sum += cv::Vec3d(ray_x[std::size_t(x - part.box.x)] * zx, ray_y * zx, 1.0 * zx);
           ++count;
         }
     }

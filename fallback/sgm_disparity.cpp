@@ -259,9 +259,9 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
       continue;
     }
     // One pass: sums of the valid lanes (the others read kNone), and per vector position
-    // the smallest sum with its first lane. Away from the image's ends every lane below D is
-    // valid and only the pad lanes need forcing.
-    s16 vm = none, vi = none;
+    // the smallest sum with its first lane and the smallest of the others (vs). Away from the
+    // image's ends every lane below D is valid and only the pad lanes need forcing.
+    s16 vm = none, vi = none, vs = none;
     if (lanes.lo == 0 && lanes.hi == d - 1) {
       for (int j = 0; j < nv; ++j) {
         const int o = j * kLanes;
@@ -270,6 +270,7 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
                           : load<s16>(fw + at + o) + load<s16>(bw + at + o);
         store(s + o, v);
         const s16 lt = v < vm;
+        vs = lt ? vm : vmins(vs, v);
         vm = lt ? v : vm;
         vi = lt ? lane_idx + short(o) : vi;
       }
@@ -282,6 +283,7 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
         const s16 v = keep ? load<s16>(fw + at + o) + load<s16>(bw + at + o) : none;
         store(s + o, v);
         const s16 lt = v < vm;
+        vs = lt ? vm : vmins(vs, v);
         vm = lt ? v : vm;
         vi = lt ? idx : vi;
       }
@@ -289,18 +291,10 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
     const short sb = hmin(vm);
     const int kb = hmin(vm == sb ? vi : none);
     if (p.uniqueness_ratio > 0) {
-      // The smallest sum outside kb-1 .. kb+1 (masked in the vectors that hold them).
-      s16 v2 = none;
-      for (int j = 0; j < nv; ++j) {
-        const int o = j * kLanes;
-        const s16 v = load<s16>(s + o);
-        if (o + kLanes < kb || o > kb + 1) {
-          v2 = vmins(v2, v);
-          continue;
-        }
-        const s16 k = lane_idx + short(o);
-        v2 = vmins(v2, (k < short(kb - 1)) | (k > short(kb + 1)) ? v : none);
-      }
+      // The smallest sum outside kb-1 .. kb+1: per vector position at most one of those
+      // lanes, so its smallest other sum where its first smallest is one of them.
+      const s16 excluded = (vi >= short(kb - 1)) & (vi <= short(kb + 1));
+      const s16 v2 = excluded ? vs : vm;
       const int s2 = hmin(v2);
       if (s2 != kNone && 100 * s2 <= (100 + p.uniqueness_ratio) * sb) continue;
     }

@@ -29,6 +29,7 @@ struct Lanes16 {
   static T hmin(V v) { return sgm::hmin(v); }
   /// sum[0..16) += l.
   static void add_sum(v16& s0, v16& /*s1*/, V l) { s0 += l; }
+  static void sums_in_order(v16& /*s0*/, v16& /*s1*/) {}
 };
 
 typedef std::uint8_t v8x32 __attribute__((vector_size(32)));
@@ -75,14 +76,31 @@ struct Lanes8 {
                                  17, 16, 19, 18, 21, 20, 23, 22, 25, 24, 27, 26, 29, 28, 31, 30}));
     return v[0];
   }
-  /// sum[0..16) += l[0..16), sum[16..32) += l[16..32) (widened to 16 bits).
+  /// s0, s1 += l widened to 16 bits (in the order sums_in_order undoes).
   static void add_sum(v16& s0, v16& s1, V l) {
-    const v8x16 lo = {l[0], l[1], l[2],  l[3],  l[4],  l[5],  l[6],  l[7],
-                      l[8], l[9], l[10], l[11], l[12], l[13], l[14], l[15]};
-    const v8x16 hi = {l[16], l[17], l[18], l[19], l[20], l[21], l[22], l[23],
-                      l[24], l[25], l[26], l[27], l[28], l[29], l[30], l[31]};
-    s0 += __builtin_convertvector(lo, v16);
-    s1 += __builtin_convertvector(hi, v16);
+    // Widened by interleaving with zeros within each 128-bit half (one unpack each): s0 holds
+    // lanes 0..7 and 16..23, s1 8..15 and 24..31, until sums_in_order.
+    const V z = {};
+    const V a =
+        __builtin_shuffle(l, z, V{0,  32, 1,  32, 2,  32, 3,  32, 4,  32, 5,  32, 6,  32, 7,  32,
+                                  16, 32, 17, 32, 18, 32, 19, 32, 20, 32, 21, 32, 22, 32, 23, 32});
+    const V b =
+        __builtin_shuffle(l, z, V{8,  32, 9,  32, 10, 32, 11, 32, 12, 32, 13, 32, 14, 32, 15, 32,
+                                  24, 32, 25, 32, 26, 32, 27, 32, 28, 32, 29, 32, 30, 32, 31, 32});
+    v16 wa, wb;
+    std::memcpy(&wa, &a, sizeof wa);
+    std::memcpy(&wb, &b, sizeof wb);
+    s0 += wa;
+    s1 += wb;
+  }
+  /// Lanes 0..15 into s0 and 16..31 into s1 again.
+  static void sums_in_order(v16& s0, v16& s1) {
+    const v16 lo =
+        __builtin_shuffle(s0, s1, v16{0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23});
+    const v16 hi = __builtin_shuffle(
+        s0, s1, v16{8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31});
+    s0 = lo;
+    s1 = hi;
   }
 };
 
@@ -130,6 +148,7 @@ inline void pixel_paths(const typename K::T* const* prev, const typename K::T* m
       mins[i] = vmin(mins[i], l);
       K::add_sum(s0, s1, l);
     }
+    K::sums_in_order(s0, s1);
     store(sum + o, s0);
     if (kN > kLanes && o + kLanes < sum_lanes) store(sum + o + kLanes, s1);
   }

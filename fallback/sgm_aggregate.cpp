@@ -190,7 +190,7 @@ struct LineRow {
   T* lane0(int b) { return buf.data() + std::size_t(b) * ds + off; }
 };
 
-template <class K>
+template <class K, bool diagonals>
 UAV_SGM_CLONES void aggregate(const cv::Mat& left, const std::uint8_t* costs, const SgmParams& p,
                               bool forward, RowMeeting& meeting) {
   using T = typename K::T;
@@ -198,7 +198,6 @@ UAV_SGM_CLONES void aggregate(const cv::Mat& left, const std::uint8_t* costs, co
   const int w = left.cols, h = left.rows, dp = padded_lanes(p.num_disparities);
   const int dk = (p.num_disparities + kN - 1) / kN * kN;  // lanes of a K step
   const int nv = dk / kN, sx = forward ? 1 : -1;
-  const bool diagonals = p.paths == 8;
   const T sentinel = K::sentinel(p.p1);
   std::vector<u16> row_sums(std::size_t(w) * dp);
   std::vector<T> pad(dk, 0);
@@ -206,7 +205,7 @@ UAV_SGM_CLONES void aggregate(const cv::Mat& left, const std::uint8_t* costs, co
   PathRows<T> vert, diag_a, diag_b;  // (0, sy), (sx, sy), (-sx, sy)
   const int d = p.num_disparities;
   vert.init(w, dk, d, kN, sentinel);
-  if (diagonals) {
+  if constexpr (diagonals) {
     diag_a.init(w, dk, d, kN, sentinel);
     diag_b.init(w, dk, d, kN, sentinel);
   }
@@ -234,7 +233,7 @@ UAV_SGM_CLONES void aggregate(const cv::Mat& left, const std::uint8_t* costs, co
       // The previous row of the first row, and the end slots, hold L = 0 (outside pixels).
       const T* pv_vert = vert.lane0(prev, x);
       const T m_vert = vert.min_of(prev, x);
-      if (!diagonals) {
+      if constexpr (!diagonals) {
         const T* pv[2] = {line.lane0(lcur ^ 1), pv_vert};
         const T mp[2] = {line_min, m_vert};
         const int p2e[2] = {sgm_p2_effective(p, g, img[xb]), sgm_p2_effective(p, g, imgp[x])};
@@ -272,10 +271,12 @@ UAV_SGM_CLONES void aggregate(const cv::Mat& left, const std::uint8_t* costs, co
 
 void aggregate_half(const cv::Mat& left, const std::uint8_t* costs, const SgmParams& p,
                     bool forward, RowMeeting& meeting) {
-  if (p.p1 + p.p2 + kSgmInvalidCost <= 255)  // every L fits a byte
-    aggregate<Lanes8>(left, costs, p, forward, meeting);
+  const bool bytes = p.p1 + p.p2 + kSgmInvalidCost <= 255;  // every L fits a byte
+  if (p.paths == 8)
+    (bytes ? aggregate<Lanes8, true> : aggregate<Lanes16, true>)(left, costs, p, forward, meeting);
   else
-    aggregate<Lanes16>(left, costs, p, forward, meeting);
+    (bytes ? aggregate<Lanes8, false> : aggregate<Lanes16, false>)(left, costs, p, forward,
+                                                                   meeting);
 }
 
 }  // namespace uav::fallback::sgm

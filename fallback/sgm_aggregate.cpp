@@ -224,39 +224,51 @@ UAV_SGM_CLONES void aggregate(const cv::Mat& left, const std::uint8_t* costs, co
     int lcur = 0;
     std::fill_n(line.lane0(1), d, T(0));  // L of the pixel before the row: 0, so L = C
     T line_min = 0;
+    // The row's buffers, once per row (the compiler cannot keep the vectors' pointers in
+    // registers across the stores of a step).
+    const int ds = vert.ds;
+    const T* const vert_prev = vert.lane0(prev, 0);
+    T* const vert_cur = vert.lane0(cur, 0);
+    const T* const vmin_prev = &vert.min_of(prev, 0);
+    T* const vmin_cur = &vert.min_of(cur, 0);
+    T* const line_slot[2] = {line.lane0(0), line.lane0(1)};
+    const T* const padp = pad.data();
+    const bool edge_p2 = p.p2_edge > 0;
+    auto p2_at = [&](int a, int b) { return edge_p2 ? sgm_p2_effective(p, a, b) : p.p2; };
     for (int xi = 0; xi < w; ++xi) {
       const int x = forward ? xi : w - 1 - xi;
-      const int xb = std::clamp(x - sx, 0, w - 1), xf = std::clamp(x + sx, 0, w - 1);
+      const int xb = std::clamp(x - sx, 0, w - 1);
       const std::uint8_t* c = cost + std::size_t(x) * dp;
       u16* s = sums_row + std::size_t(x) * dp;
       const int g = img[x];
       // The previous row of the first row, and the end slots, hold L = 0 (outside pixels).
-      const T* pv_vert = vert.lane0(prev, x);
-      const T m_vert = vert.min_of(prev, x);
+      const T* pv_vert = vert_prev + std::ptrdiff_t(x) * ds;
+      const T m_vert = vmin_prev[x];
       if constexpr (!diagonals) {
-        const T* pv[2] = {line.lane0(lcur ^ 1), pv_vert};
+        const T* pv[2] = {line_slot[lcur ^ 1], pv_vert};
         const T mp[2] = {line_min, m_vert};
-        const int p2e[2] = {sgm_p2_effective(p, g, img[xb]), sgm_p2_effective(p, g, imgp[x])};
-        T* out[2] = {line.lane0(lcur), vert.lane0(cur, x)};
+        const int p2e[2] = {p2_at(g, img[xb]), p2_at(g, imgp[x])};
+        T* out[2] = {line_slot[lcur], vert_cur + std::ptrdiff_t(x) * ds};
         T mo[2];
-        pixel_paths<K, 2>(pv, mp, c, p1, p2e, out, mo, s, nv, dp, pad.data(), sentinel);
+        pixel_paths<K, 2>(pv, mp, c, p1, p2e, out, mo, s, nv, dp, padp, sentinel);
         line_min = mo[0];
-        vert.min_of(cur, x) = mo[1];
+        vmin_cur[x] = mo[1];
       } else {
+        const int xf = std::clamp(x + sx, 0, w - 1);
         const int xa = x - sx, xc = x + sx;  // the diagonals' previous columns
         const T* pa = diag_a.lane0(prev, xa);
         const T* pb = diag_b.lane0(prev, xc);
         const T ma = diag_a.min_of(prev, xa), mb = diag_b.min_of(prev, xc);
-        const T* pv[4] = {line.lane0(lcur ^ 1), pv_vert, pa, pb};
+        const T* pv[4] = {line_slot[lcur ^ 1], pv_vert, pa, pb};
         const T mp[4] = {line_min, m_vert, ma, mb};
-        const int p2e[4] = {sgm_p2_effective(p, g, img[xb]), sgm_p2_effective(p, g, imgp[x]),
-                            sgm_p2_effective(p, g, imgp[xb]), sgm_p2_effective(p, g, imgp[xf])};
-        T* out[4] = {line.lane0(lcur), vert.lane0(cur, x), diag_a.lane0(cur, x),
+        const int p2e[4] = {p2_at(g, img[xb]), p2_at(g, imgp[x]), p2_at(g, imgp[xb]),
+                            p2_at(g, imgp[xf])};
+        T* out[4] = {line_slot[lcur], vert_cur + std::ptrdiff_t(x) * ds, diag_a.lane0(cur, x),
                      diag_b.lane0(cur, x)};
         T mo[4];
-        pixel_paths<K, 4>(pv, mp, c, p1, p2e, out, mo, s, nv, dp, pad.data(), sentinel);
+        pixel_paths<K, 4>(pv, mp, c, p1, p2e, out, mo, s, nv, dp, padp, sentinel);
         line_min = mo[0];
-        vert.min_of(cur, x) = mo[1];
+        vmin_cur[x] = mo[1];
         diag_a.min_of(cur, x) = mo[2];
         diag_b.min_of(cur, x) = mo[3];
       }

@@ -9,7 +9,9 @@ namespace uav::util {
 /// (bands is clamped to 1..rows), concurrently: the calling thread and the pool's workers
 /// (hardware_concurrency - 1 of them, started on first use) take bands as they become free,
 /// and the call returns when all are done. Safe to call from many threads at once and from
-/// inside fn. An exception thrown by fn is rethrown here (the first one).
+/// inside fn. An exception thrown by fn is rethrown here (the first one). Idle workers, and a
+/// caller waiting for bands others run, poll for up to 40 us before they sleep: a pipeline of
+/// short parallel stages hands its next job over without a thread wake-up.
 void parallel_bands(int rows, int bands, const std::function<void(int y0, int y1)>& fn);
 
 /// Number of threads parallel_bands can use (workers + the caller), at least 1; 1 while a

@@ -9,6 +9,7 @@
 #include "stereo/components.hpp"
 #include "stereo/depth_labels.hpp"
 #include "uav/morphology.hpp"
+#include "util/parallel.hpp"
 
 namespace uav::stereo {
 
@@ -29,7 +30,7 @@ struct Part {
   cv::Rect box;  // bounding box of the part's pixels (inside roi)
   double median_z = 0;
   int area = 0;
-  int surface = 0;  // the surface label most of its pixels carry (0 = none or unknown)
+  int surface = 0;        // the surface label most of its pixels carry (0 = none or unknown)
   std::vector<float> zs;  // depths of its pixels (any order: only percentiles are read)
 };
 
@@ -199,70 +200,72 @@ int depth_segments(const cv::Mat& region, const cv::Mat& depth, const cv::Rect& 
   return label_depth_segments(region, depth, box, ext, z_max, near, labels, parent);
 }
 
-}  // namespace
-
-std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& depth,
-                                           const cv::Mat& full_depth, const Pinhole& cam,
-                                           const BandObstacleParams& p, cv::Mat& kept,
-                                           const cv::Mat& surfaces) {
-  kept = cv::Mat::zeros(mask.size(), CV_8UC1);
-  // Scratch reused between frames (large buffers would otherwise cost page faults each call).
-  thread_local cv::Mat labels, region, seg;
+// The parts of region i of `labels` (a component of the band mask with box `box`): its
+// depth-continuous segments, each closed so that holes without depth join it. Scratch is the
+// calling thread's.
+std::vector<Part> region_parts(const cv::Mat& labels, int i, const cv::Rect& box,
+                               const cv::Mat& depth, const BandObstacleParams& p,
+                               const cv::Mat& surfaces) {
+  thread_local cv::Mat region, seg;
   thread_local std::vector<int> parent;
-  thread_local std::vector<Component> comps;
-  const int n = connected_components(mask, labels, comps);
+  std::vector<Part> parts;
   const float z_max = float(p.band_m);
-  const cv::Rect image(0, 0, mask.cols, mask.rows);
+  const cv::Rect image(0, 0, labels.cols, labels.rows);
   // Layers may be smaller than the whole region, but not smaller than half the minimum.
   const int min_part = std::max(1, int(p.min_area_px * 0.5));
-  std::vector<Part> parts;
-  for (int i = 1; i < n; ++i) {
-    if (comps[std::size_t(i)].area < p.min_area_px) continue;
-    const cv::Rect box = comps[std::size_t(i)].box;
-    // The component's pixels over its box grown by the closing's reach (zero outside box).
-    const cv::Rect ext = (box + cv::Size(6, 6) - cv::Point(3, 3)) & image;
-    region.create(ext.size(), CV_8UC1);
-    region.setTo(0);
-    for (int y = box.y; y < box.y + box.height; ++y) {
-      const int* l = labels.ptr<int>(y);
-      uchar* r = region.ptr<uchar>(y - ext.y);
-      for (int x = box.x; x < box.x + box.width; ++x) r[x - ext.x] = l[x] == i ? 255 : 0;
-    }
-    // Depth-continuous segments, then closed so that holes without depth join them. Areas
-    // and boxes first, so that only segments big enough cost a mask.
-    const int nseg = depth_segments(region, depth, box, ext, 0.04, z_max, seg, parent);
-    std::vector<int> seg_area(nseg + 1, 0);
-    std::vector<cv::Rect> seg_box(nseg + 1);
-    for (int y = box.y; y < box.y + box.height; ++y) {
-      const int* l = seg.ptr<int>(y - ext.y);
-      for (int x = box.x; x < box.x + box.width; ++x)
-        if (const int s = l[x - ext.x]) {
-          seg_box[s] = seg_area[s]++ ? (seg_box[s] | cv::Rect(x, y, 1, 1)) : cv::Rect(x, y, 1, 1);
-        }
-    }
-    for (int j = 1; j <= nseg; ++j) {
-      if (seg_area[j] < std::max(8, min_part / 4)) continue;
-      // Work inside the segment's box grown by the closing's reach.
-      const cv::Rect roi = (seg_box[j] + cv::Size(6, 6) - cv::Point(3, 3)) & image;
-      const cv::Rect at = roi - ext.tl();
-      // Closing with the project's morphology, on the CPU twin: segment-sized images, where
-      // a device launch per segment would cost more than the work.
-      const cv::Mat segment = (seg(at) == j);
-      cv::Mat local(segment.size(), CV_8UC1);  // the twin writes into an allocated image
-      fallback::morphology(segment, local, kClose7);
-      local &= region(at);
-      Part part;
-      part.mask = local;
-      part.roi = roi;
-      part.box = cv::boundingRect(local) + roi.tl();
-      part.zs = depths_in(part, depth, z_max);
-      if (part.zs.empty()) continue;
-      part.median_z = percentile(part.zs, 0.5);
-      part.area = cv::countNonZero(local);
-      part.surface = majority_surface(part, surfaces);
-      parts.push_back(std::move(part));
-    }
+  // The component's pixels over its box grown by the closing's reach (zero outside box).
+  const cv::Rect ext = (box + cv::Size(6, 6) - cv::Point(3, 3)) & image;
+  region.create(ext.size(), CV_8UC1);
+  region.setTo(0);
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    const int* l = labels.ptr<int>(y);
+    uchar* r = region.ptr<uchar>(y - ext.y);
+    for (int x = box.x; x < box.x + box.width; ++x) r[x - ext.x] = l[x] == i ? 255 : 0;
   }
+  // Depth-continuous segments, then closed so that holes without depth join them. Areas
+  // and boxes first, so that only segments big enough cost a mask.
+  const int nseg = depth_segments(region, depth, box, ext, 0.04, z_max, seg, parent);
+  std::vector<int> seg_area(nseg + 1, 0);
+  std::vector<cv::Rect> seg_box(nseg + 1);
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    const int* l = seg.ptr<int>(y - ext.y);
+    for (int x = box.x; x < box.x + box.width; ++x)
+      if (const int s = l[x - ext.x]) {
+        seg_box[s] = seg_area[s]++ ? (seg_box[s] | cv::Rect(x, y, 1, 1)) : cv::Rect(x, y, 1, 1);
+      }
+  }
+  for (int j = 1; j <= nseg; ++j) {
+    if (seg_area[j] < std::max(8, min_part / 4)) continue;
+    // Work inside the segment's box grown by the closing's reach.
+    const cv::Rect roi = (seg_box[j] + cv::Size(6, 6) - cv::Point(3, 3)) & image;
+    const cv::Rect at = roi - ext.tl();
+    // Closing with the project's morphology, on the CPU twin: segment-sized images, where
+    // a device launch per segment would cost more than the work.
+    const cv::Mat segment = (seg(at) == j);
+    cv::Mat local(segment.size(), CV_8UC1);  // the twin writes into an allocated image
+    fallback::morphology(segment, local, kClose7);
+    local &= region(at);
+    Part part;
+    part.mask = local;
+    part.roi = roi;
+    part.box = cv::boundingRect(local) + roi.tl();
+    part.zs = depths_in(part, depth, z_max);
+    if (part.zs.empty()) continue;
+    part.median_z = percentile(part.zs, 0.5);
+    part.area = cv::countNonZero(local);
+    part.surface = majority_surface(part, surfaces);
+    parts.push_back(std::move(part));
+  }
+  return parts;
+}
+
+// One band's obstacles from its regions' parts (in region order): fragments merged, small
+// ones dropped, statistics and contours; `kept` receives their mask.
+std::vector<StereoObstacle> obstacles_of_parts(std::vector<Part> parts, const cv::Mat& depth,
+                                               const cv::Mat& full_depth, const Pinhole& cam,
+                                               const BandObstacleParams& p, cv::Mat& kept,
+                                               const cv::Mat& surfaces) {
+  const float z_max = float(p.band_m);
   // Merge fragments of one layer: similar median depth and boxes within the metric gap.
   for (bool merged = true; merged;) {
     merged = false;
@@ -340,6 +343,69 @@ std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& d
   });
   for (std::size_t i = 0; i < out.size(); ++i) out[i].id = int(i) + 1;
   return out;
+}
+
+}  // namespace
+
+std::vector<std::vector<StereoObstacle>> band_obstacles_of_bands(
+    const std::vector<cv::Mat>& masks, const std::vector<BandObstacleParams>& params,
+    const cv::Mat& depth, const cv::Mat& full_depth, const Pinhole& cam, std::vector<cv::Mat>& kept,
+    const cv::Mat& surfaces) {
+  CV_Assert(masks.size() == params.size());
+  const std::size_t nb = masks.size();
+  // Each band's regions (scratch reused between frames: no page faults), then one task per
+  // region over every band (a far band holds most of the work), then one per band.
+  // (Named by references: a lambda run on another thread would see that thread's own.)
+  thread_local std::vector<cv::Mat> labels_kept;
+  thread_local std::vector<std::vector<Component>> comps_kept;
+  std::vector<cv::Mat>& labels = labels_kept;
+  std::vector<std::vector<Component>>& comps = comps_kept;
+  labels.resize(nb);
+  comps.resize(nb);
+  struct Region {
+    std::size_t band;
+    int label;
+  };
+  std::vector<Region> regions;
+  kept.resize(nb);
+  for (std::size_t b = 0; b < nb; ++b) {
+    kept[b] = cv::Mat::zeros(masks[b].size(), CV_8UC1);
+    const int n = connected_components(masks[b], labels[b], comps[b]);
+    for (int i = 1; i < n; ++i)
+      if (comps[b][std::size_t(i)].area >= params[b].min_area_px) regions.push_back({b, i});
+  }
+  std::vector<std::vector<Part>> parts_of(regions.size());
+  util::parallel_bands(int(regions.size()), int(regions.size()), [&](int r0, int r1) {
+    for (int r = r0; r < r1; ++r) {
+      const Region& g = regions[std::size_t(r)];
+      parts_of[std::size_t(r)] =
+          region_parts(labels[g.band], g.label, comps[g.band][std::size_t(g.label)].box, depth,
+                       params[g.band], surfaces);
+    }
+  });
+  std::vector<std::vector<StereoObstacle>> out(nb);
+  util::parallel_bands(int(nb), int(nb), [&](int b0, int b1) {
+    for (int b = b0; b < b1; ++b) {
+      std::vector<Part> parts;
+      for (std::size_t r = 0; r < regions.size(); ++r)
+        if (regions[r].band == std::size_t(b))
+          for (Part& part : parts_of[r]) parts.push_back(std::move(part));
+      out[std::size_t(b)] =
+          obstacles_of_parts(std::move(parts), depth, full_depth, cam, params[std::size_t(b)],
+                             kept[std::size_t(b)], surfaces);
+    }
+  });
+  return out;
+}
+
+std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& depth,
+                                           const cv::Mat& full_depth, const Pinhole& cam,
+                                           const BandObstacleParams& p, cv::Mat& kept,
+                                           const cv::Mat& surfaces) {
+  std::vector<cv::Mat> kept_one;
+  auto out = band_obstacles_of_bands({mask}, {p}, depth, full_depth, cam, kept_one, surfaces);
+  kept = kept_one[0];
+  return std::move(out[0]);
 }
 
 cv::Mat surface_labels(const cv::Mat& depth, double step) {

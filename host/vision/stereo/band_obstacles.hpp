@@ -36,6 +36,15 @@ std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& d
                                            const BandObstacleParams& p, cv::Mat& kept,
                                            const cv::Mat& surfaces = cv::Mat());
 
+/// band_obstacles for several bands of the same depths at once: out[b] and kept[b] are what
+/// band_obstacles(masks[b], depth, full_depth, cam, params[b], kept[b], surfaces) gives. The
+/// bands' regions are spread over the thread pool together (a far band holds most of the
+/// work), then each band's parts are merged on its own.
+std::vector<std::vector<StereoObstacle>> band_obstacles_of_bands(
+    const std::vector<cv::Mat>& masks, const std::vector<BandObstacleParams>& params,
+    const cv::Mat& depth, const cv::Mat& full_depth, const Pinhole& cam, std::vector<cv::Mat>& kept,
+    const cv::Mat& surfaces = cv::Mat());
+
 /// Depth-continuous surfaces of a depth map (CV_32FC1 m, 0 = invalid, ground removed), at
 /// any distance: 4-neighbours join when their depths differ by at most `step` (relative).
 /// CV_32SC1 labels 1.., 0 where there is no depth.

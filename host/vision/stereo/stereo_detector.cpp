@@ -443,22 +443,30 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
   if (refit) obstacle_depth = refit_depth;
   band_masks(rt_, obstacle_depth, bands, masks, bp);
   r.bands.resize(bands.size());
-  // Bands are independent: one task each (the pool's threads and this one), obstacles then
-  // feasible regions. Stage times split the wall time where the last band's obstacles ended.
+  // Obstacles of every band at once (their regions spread over the pool), then the feasible
+  // regions, one task per band.
   const int nb = int(bands.size());
-  std::vector<Clock::time_point> obstacles_done(bands.size(), t);
+  std::vector<stereo::BandObstacleParams> ops(bands.size());
+  for (int b = 0; b < nb; ++b) {
+    BandResult& band = r.bands[std::size_t(b)];
+    band.max_distance_m = bands[std::size_t(b)];
+    band.min_area_px =
+        stereo::min_area_px_at(params_.bands.min_obstacle_area_m2, cam, bands[std::size_t(b)]);
+    stereo::BandObstacleParams& op = ops[std::size_t(b)];
+    op.band_m = bands[std::size_t(b)];
+    op.min_area_px = band.min_area_px;
+    op.split_ratio = params_.bands.depth_split_ratio;
+  }
+  std::vector<cv::Mat> kept;
+  auto obstacles =
+      stereo::band_obstacles_of_bands(masks, ops, obstacle_depth, r.depth, cam, kept, surfaces);
+  r.timing.obstacles = ms_since(t);
+  const auto split = Clock::now();
   util::parallel_bands(nb, nb, [&](int b0, int b1) {
     for (int b = b0; b < b1; ++b) {
-      BandResult& band = r.bands[b];
-      band.max_distance_m = bands[b];
-      band.min_area_px = stereo::min_area_px_at(params_.bands.min_obstacle_area_m2, cam, bands[b]);
-      stereo::BandObstacleParams op;
-      op.band_m = bands[b];
-      op.min_area_px = band.min_area_px;
-      op.split_ratio = params_.bands.depth_split_ratio;
-      band.obstacles =
-          stereo::band_obstacles(masks[b], obstacle_depth, r.depth, cam, op, band.mask, surfaces);
-      obstacles_done[std::size_t(b)] = Clock::now();
+      BandResult& band = r.bands[std::size_t(b)];
+      band.obstacles = std::move(obstacles[std::size_t(b)]);
+      band.mask = kept[std::size_t(b)];
       const double need = stereo::clearance_px(cam, params_.vehicle.diameter_m,
                                                params_.vehicle.margin_m, band.max_distance_m);
       band.feasible =
@@ -466,8 +474,6 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
       band.blocked = !band.steer_deg.has_value();
     }
   });
-  const auto split = *std::max_element(obstacles_done.begin(), obstacles_done.end());
-  r.timing.obstacles = std::chrono::duration<double, std::milli>(split - t).count();
   r.timing.feasible = ms_since(split);
 
   r.timing.total =

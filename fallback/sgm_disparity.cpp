@@ -262,8 +262,9 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
     // the smallest sum with its first lane and the smallest of the others (vs). Away from the
     // image's ends every lane below D is valid and only the pad lanes need forcing.
     s16 vm = none, vi = none, vs = none;
+    s16 idx = lane_idx;  // the lanes of vector j, stepped with it
     if (lanes.lo == 0 && lanes.hi == d - 1) {
-      for (int j = 0; j < nv; ++j) {
+      for (int j = 0; j < nv; ++j, idx += short(kLanes)) {
         const int o = j * kLanes;
         const s16 v = load<s16>(pad_lanes.data() + o)
                           ? none
@@ -272,13 +273,12 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
         const s16 lt = v < vm;
         vs = lt ? vm : vmins(vs, v);
         vm = lt ? v : vm;
-        vi = lt ? lane_idx + short(o) : vi;
+        vi = lt ? idx : vi;
       }
     } else {
       const s16 lo = s16{} + short(lanes.lo), hi = s16{} + short(lanes.hi);
-      for (int j = 0; j < nv; ++j) {
+      for (int j = 0; j < nv; ++j, idx += short(kLanes)) {
         const int o = j * kLanes;
-        const s16 idx = lane_idx + short(o);
         const s16 keep = (idx >= lo) & (idx <= hi);
         const s16 v = keep ? load<s16>(fw + at + o) + load<s16>(bw + at + o) : none;
         store(s + o, v);
@@ -312,11 +312,11 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
   for (int x0 = 0; x0 < kLanes; ++x0)
     for (int x = x0; x < width; x += kLanes) {
       const u16* s = sums + std::size_t(x) * dp;
-      for (int j = 0; j < nv; ++j) {
+      s16 idx = lane_idx;
+      for (int j = 0; j < nv; ++j, idx += short(kLanes)) {
         const std::size_t q = std::size_t(width - 1 - x + j * kLanes);
         const s16 v = load<s16>(s + j * kLanes), cur = load<s16>(&rmin[q]),
                   curk = load<s16>(&rlane[q]);
-        const s16 idx = lane_idx + short(j * kLanes);
         const s16 better = (v < cur) | ((v == cur) & (idx < curk));
         store(&rmin[q], better ? v : cur);
         store(&rlane[q], better ? idx : curk);

@@ -302,7 +302,7 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
     const int disp16 = (p.min_disparity + kb) * 16;
     out[x] = short(!p.subpixel || kb == lanes.lo || kb == lanes.hi
                        ? disp16
-                       : disp16 + subpixel_offset(s[kb - 1], u16(sb), s[kb + 1]));
+                       : disp16 + subpixel_offset_in<int>(s[kb - 1], sb, s[kb + 1]));
   }
   if (p.lr_max_diff < 0) return;
   // Right view: lanes k..k+15 of pixel x are right pixels xr = x - m - k - i, at q0 - xr =

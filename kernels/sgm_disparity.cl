@@ -472,30 +472,27 @@ __kernel void sgm_disparity_select_rows(__global const ushort* fw, __global cons
       for (int j = 0; j < NV; ++j) STS16(none, s + j * 16);
       continue;
     }
-    short16 vm = none;
+    // One pass (as the twin): per vector position the smallest sum (vm), its first lane (vi)
+    // and the smallest of the others (vs).
+    short16 vm = none, vi = none, vs = none;
     for (int j = 0; j < NV; ++j) {
       const short16 idx = lane_idx + (short16)((short)(j * 16));
       const short16 keep = (idx >= (short16)((short)lo)) & (idx <= (short16)((short)hi));
       const short16 sum = as_short16(LD16((fw + at) + j * 16) + LD16((bw + at) + j * 16));
       const short16 v = select(none, sum, keep);
       STS16(v, s + j * 16);
-      vm = min(vm, v);
+      const short16 lt = v < vm;
+      vs = select(min(vs, v), vm, lt);
+      vm = select(vm, v, lt);
+      vi = select(vi, idx, lt);
     }
     const short sb = hmins16(vm);
-    short16 vk = none;
-    for (int j = 0; j < NV; ++j) {
-      const short16 idx = lane_idx + (short16)((short)(j * 16));
-      vk = min(vk, select(none, idx, LDS16(s + j * 16) == (short16)(sb)));
-    }
-    const int kb = hmins16(vk);
+    const int kb = hmins16(select(none, vi, vm == (short16)(sb)));
     if (uniqueness > 0) {
-      short16 v2 = none;
-      for (int j = 0; j < NV; ++j) {
-        const short16 idx = lane_idx + (short16)((short)(j * 16));
-        const short16 far = (idx < (short16)((short)(kb - 1))) | (idx > (short16)((short)(kb + 1)));
-        v2 = min(v2, select(none, LDS16(s + j * 16), far));
-      }
-      const int s2 = hmins16(v2);
+      // The smallest sum outside kb-1 .. kb+1: at most one of those lanes per vector position.
+      const short16 excluded =
+          (vi >= (short16)((short)(kb - 1))) & (vi <= (short16)((short)(kb + 1)));
+      const int s2 = hmins16(select(vm, vs, excluded));
       if (s2 != SNONE && 100 * s2 <= (100 + uniqueness) * (int)sb) continue;
     }
     best[x] = (short)kb;

@@ -2,7 +2,9 @@
 #include "stereo/ground_plane.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace uav::stereo {
@@ -86,16 +88,29 @@ std::optional<GroundPlane> fit_ground_plane(const cv::Mat& depth, const Pinhole&
     pin[i] = pz[i] * pz[i];
     pbelow[i] = -(2 * pz[i] * pz[i]);
   }
-  auto score_of = [&](const Plane& p, double& score) {
+  // The most the points from i on can still add (all inliers): a hypothesis that cannot reach
+  // the best score stops early. The margin is far above the sums' rounding (relative 1e-13),
+  // so that no hypothesis that would have won is stopped.
+  std::vector<double> can_add(np + 1, 0.0);
+  for (std::size_t i = np; i-- > 0;) can_add[i] = can_add[i + 1] + pin[i];
+  constexpr std::size_t kBlock = 64;
+  auto score_of = [&](const Plane& p, double beat, double& score) {
     int count = 0;
     double sc = 0;
     const double n0 = p.n[0], n1 = p.n[1], n2 = p.n[2], d = p.d;
-    for (std::size_t i = 0; i < np; ++i) {
-      const double h = n0 * px[i] + n1 * py[i] + n2 * pz[i] + d;
-      const bool in = std::abs(h) <= ptol[i];
-      const bool below = h < -3 * ptol[i];
-      count += in;
-      sc += in ? pin[i] : (below ? pbelow[i] : 0.0);
+    const double margin = 1e-9 * (std::abs(beat) + can_add[0]);
+    for (std::size_t i0 = 0; i0 < np; i0 += kBlock) {
+      if (sc + can_add[i0] < beat - margin) {
+        score = -std::numeric_limits<double>::infinity();  // cannot win
+        return count;
+      }
+      for (std::size_t i = i0; i < std::min(np, i0 + kBlock); ++i) {
+        const double h = n0 * px[i] + n1 * py[i] + n2 * pz[i] + d;
+        const bool in = std::abs(h) <= ptol[i];
+        const bool below = h < -3 * ptol[i];
+        count += in;
+        sc += in ? pin[i] : (below ? pbelow[i] : 0.0);
+      }
     }
     score = sc;
     return count;
@@ -106,7 +121,7 @@ std::optional<GroundPlane> fit_ground_plane(const cv::Mat& depth, const Pinhole&
         plane_through(pts[rng.uniform(0, n)], pts[rng.uniform(0, n)], pts[rng.uniform(0, n)], up);
     if (!p || !plausible_ground(*p, up, cos_max_tilt)) continue;
     double score = 0;
-    const int c = score_of(*p, score);
+    const int c = score_of(*p, best_score, score);
     if (score > best_score) {
       best_score = score;
       best_count = c;

@@ -27,7 +27,10 @@ void spin_until(Ready ready) {
   const auto end = std::chrono::steady_clock::now() + kSpin;
   for (int i = 1;; ++i) {
     if (ready()) return;
-    if (i % 64 == 0 && std::chrono::steady_clock::now() > end) return;
+    if (i % 64 == 0) {
+      if (std::chrono::steady_clock::now() > end) return;
+      std::this_thread::yield();  // a thread that wants this core (a busy machine) gets it
+    }
 #if defined(__x86_64__) || defined(__i386__)
     __builtin_ia32_pause();
 #endif

@@ -186,6 +186,8 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
                             std::to_string(seed);
       std::filesystem::create_directories(d);
       write_stereo_outputs(d, results[0], sgm.params());
+      std::filesystem::create_directories(d + "/gt");  // the rendered disparity's result
+      write_stereo_outputs(d + "/gt", gt, sgm.params());
       write_image(d + "/left.png", st.left.image);
     }
     for (std::size_t b = 0; b < gt.bands.size(); ++b) {

@@ -2,10 +2,12 @@
 // and band masks over the truth's pixels.
 #include "scene_diagnosis.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <map>
+#include <vector>
 
 namespace uav::bench {
 
@@ -140,11 +142,14 @@ std::string describe_false_box(const synth::SynthView& view, const BandResult& b
   const cv::Rect box =
       band.obstacles[detection].bbox_px & cv::Rect(0, 0, view.labels.cols, view.labels.rows);
   std::map<int, int> count;
+  std::map<int, std::vector<float>> depths;  // true depths of each label's covered pixels
   int total = 0;
   for (int y = box.y; y < box.br().y; ++y)
     for (int x = box.x; x < box.br().x; ++x) {
       if (band.mask.empty() || band.mask.at<std::uint8_t>(y, x) == 0) continue;
-      ++count[view.labels.at<int>(y, x)];
+      const int label = view.labels.at<int>(y, x);
+      ++count[label];
+      depths[label].push_back(view.depth.at<float>(y, x));
       ++total;
     }
   char buf[96];
@@ -157,7 +162,10 @@ std::string describe_false_box(const synth::SynthView& view, const BandResult& b
                              : label == synth::kLabelWall ? "wall"
                              : label == synth::kLabelSky  ? "sky"
                                                           : "#" + std::to_string(label);
-    std::snprintf(buf, sizeof buf, " %s %.0f %%", name.c_str(), 100.0 * n / total);
+    std::vector<float>& z = depths[label];
+    std::nth_element(z.begin(), z.begin() + std::ptrdiff_t(z.size() / 2), z.end());
+    std::snprintf(buf, sizeof buf, " %s %.0f %% (true %.2f m)", name.c_str(), 100.0 * n / total,
+                  double(z[z.size() / 2]));
     out += buf;
   }
   return out;

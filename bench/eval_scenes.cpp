@@ -42,7 +42,7 @@ struct Options {
   std::vector<double> baselines{0.06, 0.20};
   int diagnose = 0;
   bool diagnose_sgm = false;  ///< --diagnose-sgm 1: notes name the sgm row's false boxes
-  std::string dump;      ///< --dump DIR: sgm result files per scene (overlay, disparity, ...), gt/
+  std::string dump;      ///< --dump DIR: each scene's sgm result files (overlay, disparity, ...)
   bool sgm_fill = true;  ///< --sgm-fill 0: the sgm row without the segment fill
   SgmParams sgm;         ///< --sgm k=v,k=v: SgmParams of the sgm row (sgm_keys.hpp)
   bool sad = true;       ///< --sad 0: leave the sad row out (empty in the table)

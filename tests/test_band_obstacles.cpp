@@ -1,8 +1,6 @@
-// stereo::surface_labels, band_obstacles' merging of fragments that lie on one surface and its
-// mask reaching past the band's edge.
+// stereo::surface_labels and band_obstacles' merging of fragments that lie on one surface.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 
 #include "stereo/band_obstacles.hpp"
@@ -19,15 +17,13 @@ cv::Mat columns_depth(int x0, int x1, F f) {
   return z;
 }
 
-// The obstacles of the 4.5 m band of depth map `z` (fx 600), with or without its surfaces;
-// the band mask reaches `reach_m` (0: the band's edge).
-std::vector<StereoObstacle> band_4_5m(const cv::Mat& z, bool surfaces, double reach_m = 0) {
+// The obstacles of the 4.5 m band of depth map `z` (fx 600), with or without its surfaces.
+std::vector<StereoObstacle> band_4_5m(const cv::Mat& z, bool surfaces) {
   stereo::BandObstacleParams p;
   p.band_m = 4.5;
-  p.reach_m = reach_m;
   p.min_area_px = 100;
   const stereo::Pinhole cam{600, 600, 100, 80};
-  cv::Mat band = (z > 0) & (z < std::max(p.band_m, reach_m)), kept;
+  cv::Mat band = (z > 0) & (z < p.band_m), kept;
   cv::Mat in_band = z.clone();
   in_band.setTo(0, ~band);
   return stereo::band_obstacles(band, in_band, z, cam, p, kept,
@@ -66,30 +62,6 @@ TEST(BandObstacles, FragmentsOfOneSurfaceCutByTheBandMerge) {
 TEST(BandObstacles, SameDepthOnTwoSurfacesStaysApart) {
   const cv::Mat z = columns_depth(40, 160, [](int x) { return x < 70 || x >= 130 ? 4.3 : 9.0; });
   EXPECT_EQ(band_4_5m(z, true).size(), 2u);
-}
-
-// A frame at 4.4 m whose top bar reads 4.6 m (matching noise at the band's edge: at 3 px of
-// disparity, 0.15 px). Cut at the edge, its posts are two obstacles 100 px apart; with the
-// mask reaching past the edge the bar joins them into one frame, reported at the posts' depth.
-TEST(BandObstacles, NoiseAtTheBandsEdgeDoesNotCutAnObstacle) {
-  cv::Mat z(160, 200, CV_32FC1, cv::Scalar(0));
-  z(cv::Rect(40, 30, 120, 12)).setTo(4.6);
-  z(cv::Rect(40, 42, 20, 100)).setTo(4.4);
-  z(cv::Rect(140, 42, 20, 100)).setTo(4.4);
-  ASSERT_EQ(band_4_5m(z, true).size(), 2u);
-  const auto frame = band_4_5m(z, true, 4.8);
-  ASSERT_EQ(frame.size(), 1u);
-  EXPECT_EQ(frame[0].bbox_px, cv::Rect(40, 30, 120, 112));
-  EXPECT_NEAR(frame[0].median_distance_m, 4.4, 1e-4);
-}
-
-// A face at 4.8 m, past the band, whose left quarter reads 4.45 m: cut at the edge, that
-// fringe is an obstacle of its own; with the mask reaching past the edge it is seen as part of
-// a face whose median lies past the band, and dropped.
-TEST(BandObstacles, NearFringeOfAFaceBeyondTheBandIsDropped) {
-  const cv::Mat z = columns_depth(40, 160, [](int x) { return x < 70 ? 4.45 : 4.8; });
-  ASSERT_EQ(band_4_5m(z, true).size(), 1u);
-  EXPECT_TRUE(band_4_5m(z, true, 4.9).empty());
 }
 
 }  // namespace

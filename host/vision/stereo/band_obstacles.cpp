@@ -202,7 +202,7 @@ std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& d
   thread_local std::vector<int> parent;
   thread_local std::vector<Component> comps;
   const int n = connected_components(mask, labels, comps);
-  const float z_max = float(std::max(p.band_m, p.reach_m));
+  const float z_max = float(p.band_m);
   const cv::Rect image(0, 0, mask.cols, mask.rows);
   // Layers may be smaller than the whole region, but not smaller than half the minimum.
   const int min_part = std::max(1, int(p.min_area_px * 0.5));
@@ -286,8 +286,7 @@ std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& d
   }
   std::vector<StereoObstacle> out;
   for (auto& part : parts) {
-    // A part whose median lies past the band is the near fringe of a farther surface.
-    if (part.area < p.min_area_px || part.median_z >= p.band_m) continue;
+    if (part.area < p.min_area_px) continue;
     StereoObstacle o;
     o.bbox_px = part.box;
     o.area_px = part.area;

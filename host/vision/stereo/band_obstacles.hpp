@@ -12,11 +12,6 @@ namespace uav::stereo {
 /// Settings of the obstacle extraction (from StereoParams).
 struct BandObstacleParams {
   double band_m = 2.0;
-  /// Depths up to this (>= band_m; 0 = band_m) count for a part's extent and statistics: the
-  /// band's edge widened by the matching noise, so that an obstacle just inside the band is
-  /// not cut into fragments where noise reads it just past the edge. A part whose median
-  /// depth lies past band_m is the near fringe of a farther surface and is dropped.
-  double reach_m = 0;
   double min_area_px = 300;
   double split_ratio = 0.15;  ///< depth modes farther apart than this (relative) split
   double merge_gap_m = 0.15;  ///< same-layer fragments closer than this (metric) merge
@@ -27,10 +22,10 @@ inline double min_area_px_at(double area_m2, const Pinhole& cam, double z_m) {
   return area_m2 * cam.fx * cam.fy / (z_m * z_m);
 }
 
-/// Obstacles in `mask` (CV_8UC1, 255 = obstacle: the band mask at reach_m) using `depth`
-/// (CV_32FC1 m, 0 = invalid, ground already removed), each with its median depth below band_m.
-/// `full_depth` is the whole depth map (any distance): parts of one obstacle separated by a nearer
-/// occluder are merged. `kept` receives the mask of the reported obstacles only.
+/// Obstacles in `mask` (CV_8UC1, 255 = obstacle) using `depth` (CV_32FC1 m, 0 = invalid,
+/// ground already removed). `full_depth` is the whole depth map (any distance): parts of one
+/// obstacle separated by a nearer occluder are merged. `kept` receives the mask of the
+/// reported obstacles only.
 ///
 /// `surfaces` (CV_32SC1, optional) labels the depth-continuous surfaces of the whole frame
 /// (surface_labels): two parts of one layer whose pixels lie mostly on the same surface are

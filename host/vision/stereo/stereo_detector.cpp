@@ -401,14 +401,7 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
     if (obstacle_depth.data == r.depth.data) obstacle_depth = r.depth.clone();
     stereo::refit_surface_planes(obstacle_depth, planes, sp);
   }
-  // Each band's mask reaches one depth sigma of the matcher past its edge (at most the split
-  // ratio), so that noise does not cut an obstacle near the edge (band_obstacles' reach_m).
-  std::vector<float> reach(bands.size());
-  for (std::size_t b = 0; b < bands.size(); ++b) {
-    const double z = bands[b], sigma = z * z * disparity_sigma_px() / (rig_.fx * rig_.baseline);
-    reach[b] = float(z + std::min(sigma, params_.bands.depth_split_ratio * z));
-  }
-  band_masks(rt_, obstacle_depth, reach, masks, bp);
+  band_masks(rt_, obstacle_depth, bands, masks, bp);
   r.bands.resize(bands.size());
   // Bands are independent: one task each (the pool's threads and this one), obstacles then
   // feasible regions. Stage times split the wall time where the last band's obstacles ended.
@@ -421,7 +414,6 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
       band.min_area_px = stereo::min_area_px_at(params_.bands.min_obstacle_area_m2, cam, bands[b]);
       stereo::BandObstacleParams op;
       op.band_m = bands[b];
-      op.reach_m = reach[b];
       op.min_area_px = band.min_area_px;
       op.split_ratio = params_.bands.depth_split_ratio;
       band.obstacles =

@@ -6,7 +6,7 @@
 // SIFT pipeline), interleaved per pair.
 // Usage: uav_eval_mono [--pairs N] [--seed S] [--runs R] [--verbose 1] [--flat G]
 //                      [--flat-radius R] [--thin-radius R] [--mops-keep a,b,..] [--sift-max N]
-//                      [--depth-ratio-pct P]
+//                      [--depth-ratio-pct P] [--ground-pct P]
 //                      [--dump DIR]
 #include <algorithm>
 #include <chrono>
@@ -40,6 +40,7 @@ struct Options {
   std::vector<int> mops_keep = MonoParams{}.mops.keep_by_level;  ///< --mops-keep a,b,..
   int sift_max = MonoParams{}.sift.max_features;                 ///< --sift-max N
   double depth_ratio = MonoParams{}.cluster_depth_ratio;         ///< --depth-ratio-pct P (percent)
+  double ground_ratio = MonoParams{}.ground_tolerance_ratio;     ///< --ground-pct P (percent)
   std::string dump;  ///< --dump DIR: each pair's `uavision mono` outputs in DIR/seed_S
 };
 
@@ -49,7 +50,7 @@ struct Options {
                "[--verbose 0|1] [--flat G] [--flat-radius R] [--thin-radius R] [--mops-keep "
                "a,b,..] [--sift-max N] "
                "[--depth-ratio-pct "
-               "P] [--dump DIR]\n",
+               "P] [--ground-pct P] [--dump DIR]\n",
                why.c_str());
   std::exit(2);
 }
@@ -88,6 +89,8 @@ Options parse(int argc, char** argv) {
       o.runs = int(v);
     else if (flag == "--depth-ratio-pct")
       o.depth_ratio = double(v) / 100;
+    else if (flag == "--ground-pct")
+      o.ground_ratio = double(v) / 100;
     else if (flag == "--sift-max")
       o.sift_max = int(v);
     else if (flag == "--flat")
@@ -159,8 +162,43 @@ const MonoObstacle* best_match(const MonoResult& r, const cv::Rect& box) {
   return best;
 }
 
+// Why an obstacle was missed or misclassified: the triangulated points inside its true box
+// (MOPS / SIFT), those within 10 % of its median depth, their horizontal spread against the
+// box's width, the result obstacles overlapping the box, and what the motion allows there
+// at best: the parallax at its visible centroid and the depth change per pixel of disparity.
+void diagnose_miss(const bench::MonoScene& m, const MonoResult& r, const synth::ObstacleTruth& o) {
+  int mops = 0, sift = 0, on_mops = 0, on_sift = 0;
+  float lo = 1e9f, hi = -1e9f;
+  for (const auto& p : r.points) {
+    if (!o.bbox.contains(cv::Point(int(p.pixel.x), int(p.pixel.y)))) continue;
+    (p.from_mops ? mops : sift)++;
+    if (std::abs(p.point.z - o.median_depth) > 0.1 * o.median_depth) continue;
+    (p.from_mops ? on_mops : on_sift)++;
+    lo = std::min(lo, p.pixel.x);
+    hi = std::max(hi, p.pixel.x);
+  }
+  std::printf(
+      "    in the true box: %d MOPS + %d SIFT points, at its depth %d + %d, x-spread %.0f "
+      "of %d px;",
+      mops, sift, on_mops, on_sift, on_mops + on_sift ? double(hi - lo) : 0.0, o.bbox.width);
+  for (const auto& ob : r.obstacles) {
+    const cv::Rect2d inter = ob.bbox_px & cv::Rect2d(o.bbox);
+    if (inter.area() <= 0) continue;
+    std::printf(" [obstacle %s %s DM %.2f box %dx%d at %d,%d, %d pts]", to_string(ob.kind),
+                ob.silhouette ? "silhouette" : "mops", ob.outline_distance_m, int(ob.bbox_px.width),
+                int(ob.bbox_px.height), int(ob.bbox_px.x), int(ob.bbox_px.y), ob.outline_points);
+  }
+  const Eigen::Vector3d X = o.visible_centroid;  // CUR camera frame
+  const Eigen::Vector3d c_prev = (m.pose_cur.inverse() * m.pose_prev).translation();
+  const double parallax = std::acos(X.normalized().dot((X - c_prev).normalized()));
+  const double f = m.camera.K(0, 0);
+  std::printf(" (truth at %d,%d); parallax %.2f deg, %.1f px: %.1f %% depth per px\n", o.bbox.x,
+              o.bbox.y, parallax * 180 / CV_PI, parallax * f, 100 / std::max(1e-9, parallax * f));
+}
+
 void score(const bench::MonoScene& m, const MonoResult& r, Tally& t, bool verbose) {
   const auto& truth = m.pair.cur_obstacles;
+  const cv::Mat& depth = m.pair.cur.depth;
   for (const auto& o : truth) {
     if (o.area_px < kMinArea) continue;
     const MonoObstacle* hit = best_match(r, o.bbox);
@@ -188,6 +226,9 @@ void score(const bench::MonoScene& m, const MonoResult& r, Tally& t, bool verbos
                     hit->interior_from_sweep ? ", sweep" : "", int(hit->bbox_px.width),
                     int(hit->bbox_px.height));
       std::printf("; truth box %dx%d\n", o.bbox.width, o.bbox.height);
+      if (!hit || !(hit->kind == ObstacleKind::Closed || hit->kind == ObstacleKind::Convex) ==
+                      solid(o.kind))
+        diagnose_miss(m, r, o);
     }
   }
   // Solid obstacles called open: an open result whose best-overlapping truth is solid.
@@ -205,10 +246,17 @@ void score(const bench::MonoScene& m, const MonoResult& r, Tally& t, bool verbos
     if (best && solid(best->kind)) {
       ++t.solid_open;
       if (verbose)
-        std::printf("  seed %u: a solid %s called open\n", m.seed, to_string(best->kind));
+        std::printf(
+            "  seed %u: a solid %s (%d px at %.1f m, truth box %dx%d at %d,%d) called open: %s DM "
+            "%.2f (%d points), DS %.2f (%d interior points%s), box %dx%d at %d,%d\n",
+            m.seed, synth::to_string(best->kind), best->area_px, best->median_depth,
+            best->bbox.width, best->bbox.height, best->bbox.x, best->bbox.y,
+            ob.silhouette ? "silhouette" : "mops", ob.outline_distance_m, ob.outline_points,
+            ob.interior_distance_m.value_or(0.0), ob.interior_points,
+            ob.interior_from_sweep ? ", sweep" : "", int(ob.bbox_px.width), int(ob.bbox_px.height),
+            int(ob.bbox_px.x), int(ob.bbox_px.y));
     }
   }
-  const cv::Mat& depth = m.pair.cur.depth;
   for (const auto& p : r.points) {
     const int x = int(std::lround(p.pixel.x)), y = int(std::lround(p.pixel.y));
     if (x < 0 || y < 0 || x >= depth.cols || y >= depth.rows) continue;
@@ -265,6 +313,7 @@ int main(int argc, char** argv) {
     pc.mops.keep_by_level = opt.mops_keep;
     pc.sift.max_features = opt.sift_max;
     pc.cluster_depth_ratio = opt.depth_ratio;
+    pc.ground_tolerance_ratio = opt.ground_ratio;
     MonoParams ps = pc;
     ps.concurrent = false;
     MonoObstacleDetector conc(rt, m.camera, pc), seq(rt, m.camera, ps);

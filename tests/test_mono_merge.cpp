@@ -71,5 +71,38 @@ TEST(MonoMerge, SilhouetteFaceWithoutInteriorPointsIsAClosedObstacle) {
   EXPECT_DOUBLE_EQ(out[0].outline_distance_m, 2.5);
 }
 
+// A far pole before a textured wall, on ground whose points carry depth errors along their rays
+// (+-4 %, as far ground points triangulate). The ground test is along each point's ray: the
+// pole's foot (5-20 cm above the ground at 8 m) stays in its outline, where a tolerance in
+// height growing with depth (0.05 m + 0.02 z: 21 cm at 8 m) took it for ground; the ground
+// beside the foot does not widen the outline; the wall does not tilt the plane.
+TEST(MonoMerge, FarPoleKeepsItsFootAndNoGround) {
+  std::vector<MonoPoint> mops, sift;
+  int k = 0;
+  auto noisy = [&](double x, double y, double z) {  // along the ray: x, y, z scale together
+    const double s = 1.0 + 0.04 * double((k++ * 7) % 9 - 4) / 4.0;
+    return at(x * s, y * s, z * s);
+  };
+  for (double z = 2; z <= 12; z += 0.2)
+    for (double x = -3; x <= 3; x += 0.3) mops.push_back(noisy(x, 1.2, z));
+  for (double x = -7; x <= 7; x += 0.2)
+    for (double y = -1; y <= 1.15; y += 0.05) mops.push_back(at(x, y, 14.7));
+  for (double y = -0.6; y <= 1.1201; y += 0.04) {
+    mops.push_back(at(0.0, y, 8.0));
+    mops.push_back(at(0.12, y, 8.0));
+  }
+  const auto out = merge_obstacles(mops, sift, MonoParams{});
+  const cv::Point2f pole = at(0.06, 0.3, 8.0).pixel;
+  const MonoObstacle* hit = nullptr;
+  for (const auto& o : out)
+    if (o.bbox_px.contains(pole) && std::abs(o.outline_distance_m - 8.0) < 0.5) hit = &o;
+  ASSERT_NE(hit, nullptr) << "the pole is not an obstacle";
+  // The pole spans u = 320..326.7 px; its outline may not reach over the ground beside it.
+  EXPECT_LE(hit->bbox_px.width, 12) << "outline spilled onto the ground: box " << hit->bbox_px;
+  // Its foot: y = 1.08 m at 8 m is v = 300.5.
+  EXPECT_GE(hit->bbox_px.br().y, at(0, 1.08, 8.0).pixel.y) << "the foot was taken for ground";
+  EXPECT_NE(hit->kind, ObstacleKind::Open);
+}
+
 }  // namespace
 }  // namespace uav

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 namespace uav::mono {
@@ -47,6 +48,18 @@ bool refit(const std::vector<const MonoPoint*>& pts, const std::vector<bool>& fl
 
 }  // namespace
 
+double ground_depth_residual(const cv::Point3d& x, const cv::Vec4d& g) {
+  if (!(x.z > 0)) return -std::numeric_limits<double>::infinity();
+  const double nr = (g[0] * x.x + g[1] * x.y) / x.z + g[2];  // n . ray, ray = x / z
+  if (nr >= 0) return -std::numeric_limits<double>::infinity();
+  return x.z + g[3] / nr;
+}
+
+bool near_ground(const cv::Point3d& x, const cv::Vec4d& g, const MonoParams& p) {
+  return std::abs(ground_depth_residual(x, g)) <=
+         p.ground_tolerance_m + p.ground_tolerance_ratio * x.z;
+}
+
 std::vector<bool> ground_points(const std::vector<const MonoPoint*>& pts, const MonoParams& p,
                                 cv::Vec4d* plane) {
   std::vector<bool> best(pts.size(), false);
@@ -57,7 +70,16 @@ std::vector<bool> ground_points(const std::vector<const MonoPoint*>& pts, const 
   std::mt19937 rng(12345);
   std::uniform_int_distribution<std::size_t> pick(0, pts.size() - 1);
   int best_count = 0;
+  cv::Vec4d best_plane(0, 0, 0, 0);
   std::vector<bool> in(pts.size());
+  auto inliers = [&](const cv::Vec4d& g) {
+    int count = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      in[i] = near_ground(pts[i]->point, g, p);
+      count += in[i];
+    }
+    return count;
+  };
   for (int it = 0; it < kIterations; ++it) {
     const cv::Vec3d a = vec(pts[pick(rng)]), b = vec(pts[pick(rng)]), c = vec(pts[pick(rng)]);
     cv::Vec3d n = (b - a).cross(c - a);
@@ -68,35 +90,29 @@ std::vector<bool> ground_points(const std::vector<const MonoPoint*>& pts, const 
     if (n.dot(up) < cos_tilt) continue;
     const double d = -n.dot(a);  // plane n.X + d = 0; the camera centre is at height d
     if (d <= 0) continue;        // the plane must lie below the camera
-    int count = 0;
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      const cv::Vec3d x = vec(pts[i]);
-      in[i] = std::abs(n.dot(x) + d) <= p.ground_tolerance_m + p.ground_tolerance_ratio * x[2];
-      count += in[i];
+    cv::Vec4d g(n[0], n[1], n[2], d);
+    int count = inliers(g);
+    if (count <= best_count) continue;
+    // A plane through three noisy points is tilted a little, and along the rays of far ground
+    // points a little tilt is a large depth difference: refit each new best to its inliers
+    // (least squares) while that keeps the tilt limit and does not lose inliers.
+    std::vector<bool> kept = in;
+    for (int round = 0; round < kRefits && count >= 3; ++round) {
+      cv::Vec4d fit;
+      if (!refit(pts, kept, up, cos_tilt, fit)) break;
+      const int refit_count = inliers(fit);
+      if (refit_count < count) break;
+      count = refit_count;
+      kept = in;
+      g = fit;
     }
     if (count > best_count) {
       best_count = count;
-      best = in;
-      if (plane) *plane = cv::Vec4d(n[0], n[1], n[2], d);
+      best = kept;
+      best_plane = g;
     }
   }
-  // The sampled plane passes through three noisy points: refit it to its inliers (least
-  // squares) while that keeps the tilt limit and does not lose inliers.
-  for (int round = 0; round < kRefits && best_count >= 3; ++round) {
-    cv::Vec4d fit;
-    if (!refit(pts, best, up, cos_tilt, fit)) break;
-    int count = 0;
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      const cv::Vec3d x = vec(pts[i]);
-      in[i] = std::abs(fit[0] * x[0] + fit[1] * x[1] + fit[2] * x[2] + fit[3]) <=
-              p.ground_tolerance_m + p.ground_tolerance_ratio * x[2];
-      count += in[i];
-    }
-    if (count < best_count) break;
-    best_count = count;
-    best = in;
-    if (plane) *plane = fit;
-  }
+  if (plane) *plane = best_plane;
   if (best_count < p.ground_min_points) {
     std::fill(best.begin(), best.end(), false);
     if (plane) *plane = cv::Vec4d(0, 0, 0, 0);

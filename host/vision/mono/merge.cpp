@@ -139,8 +139,8 @@ std::vector<int> join_parts(const std::vector<MonoPoint>& pts, const std::vector
 // The ground plane (n, d; zeros when none) and whether x lies on or below it.
 bool on_ground(const cv::Point3d& x, const cv::Vec4d& g, const MonoParams& p) {
   if (g[3] <= 0) return false;
-  return g[0] * x.x + g[1] * x.y + g[2] * x.z + g[3] <=
-         p.ground_tolerance_m + p.ground_tolerance_ratio * x.z;
+  return mono::ground_depth_residual(x, g) >=
+         -(p.ground_tolerance_m + p.ground_tolerance_ratio * x.z);
 }
 
 // An obstacle over `outline_px` whose distance comes from `pts` (the outline's 3-D points);
@@ -233,16 +233,20 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
   std::vector<const MonoPoint*> all;
   for (const auto& m : mops_in) all.push_back(&m);
   for (const auto& s : sift) all.push_back(&s);
+  // Points on or below it are ground (nothing stands below the ground).
   cv::Vec4d ground;
   const std::vector<bool> on_plane = mono::ground_points(all, p, &ground);
+  auto off_ground = [&](std::size_t i) {
+    return !on_plane[i] && !on_ground(all[i]->point, ground, p);
+  };
   std::vector<MonoPoint> mops;
   for (std::size_t i = 0; i < mops_in.size(); ++i)
-    if (!on_plane[i]) mops.push_back(mops_in[i]);
+    if (off_ground(i)) mops.push_back(mops_in[i]);
   // Interior evidence is off the ground too: ground seen through a frame's hole lies just
   // behind its sill, and ground an outline's hull spills over lies in front of the face.
   std::vector<const MonoPoint*> sift_off;
   for (std::size_t i = 0; i < sift.size(); ++i)
-    if (!on_plane[mops_in.size() + i]) sift_off.push_back(&sift[i]);
+    if (off_ground(mops_in.size() + i)) sift_off.push_back(&sift[i]);
 
   const std::vector<int> label = join_parts(
       mops, clusters(mops, p.cluster_px, p.cluster_depth_ratio, p.cluster_core_neighbours), p);

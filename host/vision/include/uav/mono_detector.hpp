@@ -89,8 +89,10 @@ struct MonoParams {
   bool remove_ground = true;
   cv::Vec3d up_camera{0, -1, 0};
   double ground_max_tilt_deg = 20;
-  double ground_tolerance_m = 0.05;      ///< inlier distance to the plane: this ...
-  double ground_tolerance_ratio = 0.02;  ///< ... plus this times the point's depth z
+  /// Inlier distance to the plane along the point's ray (its depth against where its ray meets
+  /// the plane): this ...
+  double ground_tolerance_m = 0.05;
+  double ground_tolerance_ratio = 0.06;  ///< ... plus this times the point's depth z
   int ground_min_points = 15;            ///< fewer inliers: no ground plane
   bool concurrent = true;                ///< run the MOPS and SIFT branches concurrently
   /// Outlines from silhouettes of flat faces (host/mono/silhouettes.hpp): a near face smooth

@@ -14,6 +14,10 @@ namespace {
 constexpr double kMinDepth = 0.5, kMaxDepth = 40.0;
 constexpr int kCoarseSteps = 120, kFineSteps = 24;
 constexpr std::size_t kMaxSamples = 2500;
+// The interior sweep's best depth beyond T1 of the outline's depth counts when it correlates
+// this much better than every depth within T1 of it (a weakly textured frame before a smooth
+// wall: 0.09-0.2 on seeds 7200-7219).
+constexpr double kOutlineMargin = 0.08;
 
 // Boundary band samples of one face: CUR pixels, their rays (normalised, z = 1) turned into
 // PREV's axes, and whether they are flat in CUR.
@@ -229,7 +233,7 @@ std::optional<InteriorDepth> interior_depth(const cv::Mat& prev, const cv::Mat& 
                                             const Eigen::Isometry3d& pose_prev,
                                             const Eigen::Isometry3d& pose_cur,
                                             const std::vector<cv::Point2f>& region,
-                                            const MonoParams& p) {
+                                            double outline_depth_m, const MonoParams& p) {
   const cv::Rect box = cv::boundingRect(region) & cv::Rect(1, 1, cur.cols - 2, cur.rows - 2);
   if (box.area() <= 0) return std::nullopt;
   const int step = std::max(2, int(std::sqrt(double(box.area()) / double(kMaxSamples))));
@@ -270,12 +274,26 @@ std::optional<InteriorDepth> interior_depth(const cv::Mat& prev, const cv::Mat& 
     if (va > 0 && vb > 0) scores[k] = (sab - sa * sb / n) / std::sqrt(va * vb);
     if (scores[k] > scores[best]) best = k;
   }
+  if (scores[best] < p.interior_min_zncc) return std::nullopt;
   std::vector<double> sorted = scores;
   std::nth_element(sorted.begin(), sorted.begin() + kCoarseSteps / 2, sorted.end());
-  if (scores[best] < p.interior_min_zncc ||
-      scores[best] - sorted[kCoarseSteps / 2] < p.silhouette_min_contrast)
+  const double best_z = kMinDepth * std::pow(ratio, best);
+  if (scores[best] - sorted[kCoarseSteps / 2] >= p.silhouette_min_contrast)
+    return InteriorDepth{best_z, scores[best]};
+  // A smooth background's correlation peaks broadly, and with log-spaced depths the median
+  // falls among the far ones: what the rule needs is only that the interior is not at the
+  // outline's depth, i.e. that the best depth lies beyond T1 of DM and correlates better
+  // than every depth within T1 of DM (which would call the face closed).
+  if (!(outline_depth_m > 0) || std::abs(best_z - outline_depth_m) <= p.t1_ratio * outline_depth_m)
     return std::nullopt;
-  return InteriorDepth{kMinDepth * std::pow(ratio, best), scores[best]};
+  double at_outline = -1;
+  for (int k = 0; k < kCoarseSteps; ++k) {
+    const double z = kMinDepth * std::pow(ratio, k);
+    if (std::abs(z - outline_depth_m) <= p.t1_ratio * outline_depth_m)
+      at_outline = std::max(at_outline, scores[k]);
+  }
+  if (at_outline < -0.5 || scores[best] - at_outline < kOutlineMargin) return std::nullopt;
+  return InteriorDepth{best_z, scores[best]};
 }
 
 }  // namespace uav::mono

@@ -45,7 +45,9 @@ struct InteriorDepth {
 /// at depths z (log-spaced 0.5-40 m) of CUR's camera, moved into PREV and sampled there
 /// (bilinear); the z of the highest zero-mean normalised correlation between the CUR and PREV
 /// grey levels is returned when that correlation is at least p.interior_min_zncc and exceeds
-/// the sweep's median by p.silhouette_min_contrast. None for a flat region (grey-level sd
+/// the sweep's median by p.silhouette_min_contrast, or (a smooth background, whose peak is
+/// broad) when it lies beyond p.t1_ratio of `outline_depth_m` (DM; 0: none) and exceeds the
+/// best correlation within p.t1_ratio of DM by 0.08. None for a flat region (grey-level sd
 /// below p.interior_min_sd), one leaving PREV at every depth, or no distinct best depth. A
 /// frame's hole shows what lies behind it: the best depth is the background's.
 std::optional<InteriorDepth> interior_depth(const cv::Mat& prev, const cv::Mat& cur,
@@ -53,6 +55,6 @@ std::optional<InteriorDepth> interior_depth(const cv::Mat& prev, const cv::Mat& 
                                             const Eigen::Isometry3d& pose_prev,
                                             const Eigen::Isometry3d& pose_cur,
                                             const std::vector<cv::Point2f>& region,
-                                            const MonoParams& p);
+                                            double outline_depth_m, const MonoParams& p);
 
 }  // namespace uav::mono

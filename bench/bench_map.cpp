@@ -3,8 +3,8 @@
 // GlobalMap with a 40 m window, then a plan 18 m ahead. map_update/... and map_plan/... time
 // the two halves. .../sensor_model: the same with the stereo sensor model (sigma_d 0.4 px,
 // f B = 54 px m as a 640x480 rig at f 450, B 0.12: points spread over their cells, dropped past
-// 4.5 m, 3 points for a hit: stereo_map_params). Counters: points per frame, per-frame p50 / p95 in
-// microseconds.
+// 4.5 m, 3 points and the hit area: stereo_map_params). Counters: points per frame, per-frame p50 /
+// p95 in microseconds.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -72,7 +72,8 @@ void report(benchmark::State& state, std::vector<double>& us, std::size_t points
 }
 
 GlobalMapParams map_params(bool sensor_model) {
-  return sensor_model ? stereo_map_params(0.4, 54) : GlobalMapParams{};
+  const testkit::RenderCamera cam;  // the points' spacing: every step-th pixel at fx
+  return sensor_model ? stereo_map_params(0.4, 54, cam.step / cam.fx) : GlobalMapParams{};
 }
 
 /// mode: 0 update + plan, 1 update only, 2 plan only (map filled by all frames first).

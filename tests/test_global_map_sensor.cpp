@@ -19,8 +19,10 @@ using testkit::render_points;
 
 constexpr double kSigmaD = 0.4;  // px, the SGM matcher's (StereoObstacleDetector)
 
-GlobalMapParams stereo_params(double focal_baseline) {
-  return stereo_map_params(kSigmaD, focal_baseline);
+/// The sensor model of a rig with f B = `focal_baseline` for points `spacing_rad` apart
+/// (face_points at 3 m: 0.02 / 3 rad; render_points: step / fx).
+GlobalMapParams stereo_params(double focal_baseline, double spacing_rad = 0.02 / 3) {
+  return stereo_map_params(kSigmaD, focal_baseline, spacing_rad);
 }
 
 /// Points of a flat face at forward distance x (camera looking along +x from (0, 0, 1.5)):
@@ -121,7 +123,7 @@ TEST(GlobalMapSensor, StandingStillWithStereoNoiseConverges) {
   const auto pts = render_points(course, pose);
   for (const double outliers : {0.0, 0.005}) {
     SCOPED_TRACE("mismatches " + std::to_string(outliers));
-    GlobalMap map(stereo_params(54));
+    GlobalMap map(stereo_params(54, testkit::RenderCamera().step / testkit::RenderCamera().fx));
     cv::RNG rng(11);
     int occ10 = 0;
     std::size_t vox10 = 0;

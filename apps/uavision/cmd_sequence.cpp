@@ -135,7 +135,8 @@ int run(const SequenceArgs& a) {
     auto tm = Clock::now();
     flight.observe_ground(start, fr.ground_below_m,
                           fr.depth_noise ? stereo_map_params(fr.depth_noise->disparity_sigma_px,
-                                                             fr.depth_noise->focal_baseline_px_m)
+                                                             fr.depth_noise->focal_baseline_px_m,
+                                                             fr.depth_noise->point_spacing_rad)
                                          : GlobalMapParams{});
     map = flight.map();
     if (map) {

@@ -25,6 +25,7 @@ namespace uav::cli {
 struct DepthNoise {
   double disparity_sigma_px = 0;   ///< the matcher's disparity sigma, pixels
   double focal_baseline_px_m = 0;  ///< f B of the rectified rig, pixel metres
+  double point_spacing_rad = 0;    ///< angle between neighbouring points, radians
 };
 
 /// What a pipeline made of one frame.

@@ -82,8 +82,8 @@ CourseFlight fly_gap_course(Runtime& rt, unsigned seed, const CourseFlightOption
     const StereoResult r = det.detect(left, right);
     if (r.ground) ground.add(pos.dot(up) - r.ground->d);
     if (!map && ground.value()) {
-      GlobalMapParams gp =
-          stereo_map_params(det.disparity_sigma_px(), det.rig().fx * det.rig().baseline);
+      GlobalMapParams gp = stereo_map_params(
+          det.disparity_sigma_px(), det.rig().fx * det.rig().baseline, det.point_spacing_rad());
       gp.up = up;
       gp.ground_height_m = *ground.value();
       map = std::make_unique<GlobalMap>(gp);

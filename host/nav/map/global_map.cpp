@@ -41,6 +41,9 @@ void validate(const GlobalMapParams& p) {
   if (!(p.min_point_height_m < p.flight_band_min_m) || !finite(p.min_point_height_m))
     bad("min_point_height_m must be < flight_band_min_m");
   if (p.min_hit_points < 1) bad("min_hit_points must be >= 1");
+  if (!(p.point_spacing_rad >= 0 && p.point_spacing_rad < 1))
+    bad("point_spacing_rad must be in [0, 1)");
+  if (!(p.min_hit_area_m2 >= 0) || !finite(p.min_hit_area_m2)) bad("min_hit_area_m2 must be >= 0");
   if (p.min_support_points < 1) bad("min_support_points must be >= 1");
   if (!(p.support_fraction >= 0 && p.support_fraction <= 1))
     bad("support_fraction must be in [0, 1]");
@@ -63,11 +66,13 @@ int mod(int a, int n) {
 
 }  // namespace
 
-GlobalMapParams stereo_map_params(double disparity_sigma_px, double focal_baseline_px_m) {
+GlobalMapParams stereo_map_params(double disparity_sigma_px, double focal_baseline_px_m,
+                                  double point_spacing_rad) {
   GlobalMapParams p;
   p.disparity_sigma_px = disparity_sigma_px;
   p.focal_baseline_px_m = focal_baseline_px_m;
   p.min_hit_points = 3;
+  p.point_spacing_rad = point_spacing_rad;
   return p;
 }
 
@@ -86,6 +91,10 @@ GlobalMap::GlobalMap(const GlobalMapParams& params) : params_(params) {
   if (params_.disparity_sigma_px > 0) {
     sigma_per_z2_ = params_.disparity_sigma_px / params_.focal_baseline_px_m;
     max_sigma_depth_ = std::sqrt(max_sigma_m_ / sigma_per_z2_);
+  }
+  if (params_.point_spacing_rad > 0) {
+    area_per_z2_ = params_.point_spacing_rad * params_.point_spacing_rad;
+    min_area_sixths_ = 6 * params_.min_hit_area_m2;
   }
   for (int b = 0; b < params_.hist_bins; ++b) {
     const double lo = bin_bottom(b), hi = bin_bottom(b + 1);

@@ -129,16 +129,24 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
                                       static_cast<int>(cell_u(cam_v + dv)));
     ++at.points;
     add_point(window_slot(at.col, at.row), bin_of(h0 + dh));
+    const double area = z * z * area_per_z2_;  // the point's pixel footprint, m^2
     if (rel == 0) {
-      if (in_band(h0 + dh)) at.band_sixths += 6;
+      if (in_band(h0 + dh)) {
+        at.band_sixths += 6;
+        at.band_area += 6 * area;
+      }
       continue;
     }
-    if (in_band(h0 + dh)) at.band_sixths += 4;
+    if (in_band(h0 + dh)) {
+      at.band_sixths += 4;
+      at.band_area += 4 * area;
+    }
     for (const double k : {1 - rel, 1 + rel}) {
       if (!in_band(h0 + k * dh)) continue;
       Bucket& b = bucket_at(static_cast<int>(cell_u(cam_u + k * du)),
                             static_cast<int>(cell_u(cam_v + k * dv)));
       ++b.band_sixths;
+      b.band_area += k * k * area;
     }
   }
   for (const Bucket& bk : buckets_) cast(bk, cam_u, cam_v, h0);

@@ -153,6 +153,10 @@ double StereoObstacleDetector::disparity_sigma_px() const {
   return params_.matcher == StereoMatcher::Sift ? 0.5 : 0.4;
 }
 
+double StereoObstacleDetector::point_spacing_rad() const {
+  return kPointStepPx / rig_.fx;
+}
+
 double StereoObstacleDetector::max_map_range(double max_sigma_m) const {
   return std::sqrt(max_sigma_m * rig_.fx * rig_.baseline / disparity_sigma_px());
 }
@@ -399,11 +403,13 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
   r.timing.obstacles = std::chrono::duration<double, std::milli>(split - t).count();
   r.timing.feasible = ms_since(split);
 
-  // 3-D: points (every 2nd pixel) and the height grid.
+  // 3-D: points (every kPointStepPx-th pixel) and the height grid.
   t = Clock::now();
   r.points.clear();
   r.point_colors.clear();
-  r.points.reserve(std::size_t((r.depth.rows + 1) / 2) * ((r.depth.cols + 1) / 2));
+  constexpr int step = kPointStepPx;
+  r.points.reserve(std::size_t((r.depth.rows + step - 1) / step) *
+                   ((r.depth.cols + step - 1) / step));
   r.point_colors.reserve(r.points.capacity());
   // A flying pixel: its inverse depth (disparity) differs from a valid 4-neighbour's by more
   // than flying_pixel_ratio of its own.
@@ -419,10 +425,10 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
     }
     return false;
   };
-  for (int v = 0; v < r.depth.rows; v += 2) {
+  for (int v = 0; v < r.depth.rows; v += step) {
     const float* z = r.depth.ptr<float>(v);
     const uchar* g = r.rectified_left.empty() ? nullptr : r.rectified_left.ptr<uchar>(v);
-    for (int u = 0; u < r.depth.cols; u += 2) {
+    for (int u = 0; u < r.depth.cols; u += step) {
       if (!(z[u] > 0) || z[u] > params_.max_range_m || flying(u, v, z[u])) continue;
       const cv::Vec3d p = cam.ray(u, v) * double(z[u]);
       r.points.emplace_back(float(p[0]), float(p[1]), float(p[2]));

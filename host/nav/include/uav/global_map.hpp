@@ -30,7 +30,16 @@
 //
 // Evidence per frame (each cell updated at most once per frame, hits first, as OctoMap does):
 //  * hit: the cell received a hit weight >= min_hit_points (points; a spread point gives its
-//    cells 2/3 and 1/6) with heights inside the band: L <- min(clamp_max, L + log_odds_hit);
+//    cells 2/3 and 1/6) with heights inside the band, and (when point_spacing_rad > 0) that
+//    weight stands for >= min_hit_area_m2 of surface: L <- min(clamp_max, L + log_odds_hit).
+//    The area rule makes the evidence a cell needs independent of the image resolution. A
+//    point seen at depth z stands for the patch (z point_spacing_rad)^2 facing the camera (its
+//    pixel footprint), so a face gives a cell the same area at any f and depth, while the number
+//    of points it gives grows with (f / z)^2. With a fixed count, the few points that disparity
+//    noise scatters beside or behind a face pass the rule where the points are dense (large
+//    images, near faces) and the cells around every face turn occupied or not with the noise
+//    (compressed frames gave 20 % more cells than lossless ones at 640x480; see bench/README.md);
+//    a node at depth k z counts (k z point_spacing_rad)^2 times its weight;
 //  * miss: otherwise, when a ray from the camera to a point crossed the cell inside the band.
 //    Rays are cast once per (end cell, run of consecutive height bins) with a 2-D
 //    Amanatides-Woo traversal in the plane; the heights the rays had over each crossed cell are
@@ -84,7 +93,13 @@ struct GlobalMapParams {
   /// Points lower than this above the ground (i.e. under its surface, where the ground would
   /// hide them) are mismatches: their rays clear, they add no counts (< flight_band_min_m).
   double min_point_height_m = -0.3;
-  int min_hit_points = 2;           ///< band points a cell needs in one frame for a hit
+  int min_hit_points = 2;  ///< band points a cell needs in one frame for a hit
+  /// Angle between neighbouring points of a frame, radians (the detector's point step / f); 0 =
+  /// no area rule (a cell's hit needs only min_hit_points).
+  double point_spacing_rad = 0;
+  /// Surface a cell's band points must stand for in one frame for a hit, m^2 (with a
+  /// point_spacing_rad; see the file comment).
+  double min_hit_area_m2 = 0.004;
   int min_support_points = 3;       ///< a bin is supported with this many points ...
   double support_fraction = 0.2;    ///< ... and (robust height) this fraction of the fullest bin
   double min_crossing_cells = 0.2;  ///< shorter ray crossings (in cells) do not clear
@@ -97,9 +112,11 @@ struct GlobalMapParams {
 };
 
 /// Parameters of a map fed by a stereo matcher: the sensor model with the matcher's sigma_d
-/// (pixels) and the rig's f B (pixel metres), and 3 band points per cell and frame for a hit
-/// (on the EuRoC standing clip, 2 let single-frame clusters of mismatches flicker in and out).
-GlobalMapParams stereo_map_params(double disparity_sigma_px, double focal_baseline_px_m);
+/// (pixels) and the rig's f B (pixel metres), 3 band points per cell and frame for a hit (on the
+/// EuRoC standing clip, 2 let single-frame clusters of mismatches flicker in and out), and the
+/// area rule with the points' angular spacing (radians: the detector's point step / f).
+GlobalMapParams stereo_map_params(double disparity_sigma_px, double focal_baseline_px_m,
+                                  double point_spacing_rad);
 
 /// World-frame 2.5-D occupancy and height map with a rolling window (see the file comment for
 /// the frames, the update rule and the bounds). Single-threaded object.
@@ -236,6 +253,7 @@ class GlobalMap {
   struct Bucket {
     int col = 0, row = 0;         // window cell
     int band_sixths = 0;          // hit weight inside the flight band, sixths of a point
+    double band_area = 0;         // hit weight x (z point_spacing_rad)^2, sixths of a m^2
     int rays = 0;                 // ray ends (nearer spread points, or clipped ends) in the cell
     int points = 0;               // points added to the histogram
     double sum_u = 0, sum_v = 0;  // sum of ray ends, window cell units
@@ -252,7 +270,9 @@ class GlobalMap {
   std::uint32_t supported_bins(std::size_t s, std::uint32_t mask) const;
   void add_point(std::size_t s, int bin);
   Bucket& bucket_at(int col, int row);
-  bool is_hit(const Bucket& b) const { return b.band_sixths >= 6 * params_.min_hit_points; }
+  bool is_hit(const Bucket& b) const {
+    return b.band_sixths >= 6 * params_.min_hit_points && b.band_area >= min_area_sixths_;
+  }
   void cast(const Bucket& bucket, double cam_u, double cam_v, double cam_h);
   void apply_evidence(double stamp_s);
   double bin_bottom(int bin) const { return params_.hist_min_m + bin * bin_m_; }
@@ -272,6 +292,8 @@ class GlobalMap {
   double sigma_per_z2_ = 0;      // sigma_d / (f B), 1 / metres
   double max_sigma_m_ = 0;       // resolved max_sigma_m
   double max_sigma_depth_ = std::numeric_limits<double>::infinity();
+  double area_per_z2_ = 0;      // point_spacing_rad^2
+  double min_area_sixths_ = 0;  // 6 min_hit_area_m2 with the area rule, else 0
 
   std::vector<std::uint16_t> hist_;  // n*n*bins
   std::vector<float> log_odds_;      // n*n

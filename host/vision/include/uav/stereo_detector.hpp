@@ -229,6 +229,10 @@ class StereoObstacleDetector {
   /// Distance up to which a point's depth uncertainty sigma_z = z^2 sigma_d / (fx B) stays
   /// within `max_sigma_m`: sqrt(max_sigma_m fx B / sigma_d), metres.
   double max_map_range(double max_sigma_m) const;
+  /// Angle between neighbouring 3-D points of StereoResult::points (every kPointStepPx-th pixel
+  /// in x and y): kPointStepPx / fx, radians (GlobalMapParams::point_spacing_rad).
+  double point_spacing_rad() const;
+  static constexpr int kPointStepPx = 2;
   const StereoParams& params() const { return params_; }
 
   /// The world's up direction in the rectified left camera frame (any length), from the pose

@@ -1,0 +1,219 @@
+// uav_eval_map_codecs: the same rendered flight (synth --sequence, the weave course) mapped from
+// lossless frames and from JPEG frames of several qualities: occupied cells at the end, and each
+// cell classified by its horizontal distance to the nearest true obstacle footprint or the back
+// wall (inside, < 0.3 m, 0.3-0.6 m, >= 0.6 m: phantoms). The pipeline is `uavision sequence`'s:
+// SGM detector, GlobalMap with stereo_map_params, ground from GroundHeightFilter, footprint
+// clearing.
+// Usage: uav_eval_map_codecs FIRST_SEED COUNT WxH FRAMES [Q ...] (Q: JPEG qualities, default 90
+// 70; the focal length is 450 px per 640 columns, baseline 0.12 m, as synth's defaults).
+// UAV_EVAL_MAP_VERBOSE=1 lists every cell that a codec adds to or drops from the lossless map.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
+#include <vector>
+
+#include "uav/global_map.hpp"
+#include "uav/ground_height.hpp"
+#include "uav/runtime.hpp"
+#include "uav/stereo_detector.hpp"
+#include "uav/synth.hpp"
+
+namespace {
+
+using namespace uav;
+
+struct Frame {
+  cv::Mat left, right;
+  Eigen::Isometry3d pose;
+};
+
+cv::Mat jpeg(const cv::Mat& img, int quality) {
+  if (quality <= 0) return img;
+  std::vector<uchar> bytes;
+  cv::imencode(".jpg", img, bytes, {cv::IMWRITE_JPEG_QUALITY, quality});
+  return cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
+}
+
+/// Horizontal (x, z) distance from a point to an obstacle's footprint (frames: their whole
+/// outer footprint), synth world.
+double footprint_distance(const synth::Obstacle& o, double x, double z) {
+  const double dx = x - o.base.x(), dz = z - o.base.z();
+  if (o.kind == synth::ObstacleKind::Pole) return std::max(0.0, std::hypot(dx, dz) - 0.5 * o.width);
+  const double lx = std::cos(o.yaw) * dx - std::sin(o.yaw) * dz;
+  const double lz = std::sin(o.yaw) * dx + std::cos(o.yaw) * dz;
+  return std::hypot(std::max(0.0, std::fabs(lx) - 0.5 * o.width),
+                    std::max(0.0, std::fabs(lz) - 0.5 * o.depth));
+}
+
+double truth_distance(const synth::SynthScene& s, double x, double z) {
+  double d = std::max(0.0, s.wall_z - z);
+  for (const synth::Obstacle& o : s.obstacles) d = std::min(d, footprint_distance(o, x, z));
+  return d;
+}
+
+struct MapRun {
+  std::vector<cv::Point> occupied;
+  int classes[4] = {0, 0, 0, 0};  // inside, < 0.3, 0.3-0.6, >= 0.6 m
+  std::vector<double> distance;
+};
+
+MapRun map_flight(Runtime& rt, const synth::FlightSequence& seq, const std::vector<Frame>& frames,
+                  int quality) {
+  StereoObstacleDetector det(rt, synth::rectified_calibration(seq.camera()), StereoParams{});
+  const cv::Vec3d up(0, -1, 0);
+  GroundHeightFilter ground;
+  std::unique_ptr<GlobalMap> map;
+  const double radius = 0.5 * StereoParams{}.uav_diameter_m;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const Frame& f = frames[k];
+    const StereoResult r = det.detect(jpeg(f.left, quality), jpeg(f.right, quality));
+    const Eigen::Vector3d c = f.pose.translation();
+    const cv::Vec3d cam(c.x(), c.y(), c.z());
+    if (r.ground) {
+      ground.add(cam.dot(up) - r.ground->d);
+      if (map) map->set_ground_height(*ground.value());
+    }
+    if (!map && ground.value()) {
+      GlobalMapParams gp = stereo_map_params(
+          det.disparity_sigma_px(), det.rig().fx * det.rig().baseline, det.point_spacing_rad());
+      gp.up = up;
+      if (const char* a = std::getenv("UAV_EVAL_MAP_AREA")) gp.min_hit_area_m2 = std::atof(a);
+      if (const char* a = std::getenv("UAV_EVAL_MAP_POINTS")) gp.min_hit_points = std::atoi(a);
+      gp.ground_height_m = *ground.value();
+      map = std::make_unique<GlobalMap>(gp);
+    }
+    if (!map) continue;
+    const std::vector<cv::Vec3f> pts(r.points.begin(), r.points.end());
+    const double stamp = 0.05 * double(k);
+    if (const char* wv = std::getenv("UAV_EVAL_MAP_WATCH")) {
+      int wx = 0, wy = 0;
+      std::sscanf(wv, "%d,%d", &wx, &wy);
+      const cv::Point wc(wx, wy);
+      int at = 0, near = 0, far = 0;
+      std::vector<double> zs;
+      for (const cv::Vec3f& p : pts) {
+        const double z = p[2];
+        if (z > map->max_sigma_depth()) continue;
+        const double rel = 1.7320508 * map->depth_sigma(z) / z;
+        for (int k = -1; k <= 1; ++k) {
+          const Eigen::Vector3d q = f.pose * (Eigen::Vector3d(p[0], p[1], p[2]) * (1 + k * rel));
+          const cv::Vec3d qw(q.x(), q.y(), q.z());
+          const double hh = map->height_above_ground(qw);
+          if (hh < 0.3 || hh > 3.0 || map->cell_of_world(qw) != wc) continue;
+          if (k == 0) {
+            ++at;
+            zs.push_back(z);
+          } else if (k < 0) {
+            ++near;
+          } else {
+            ++far;
+          }
+        }
+      }
+      std::sort(zs.begin(), zs.end());
+      const double before = map->log_odds(wc);
+      map->integrate(pts, f.pose, stamp);
+      if (at + near + far > 0 || map->log_odds(wc) != before)
+        std::printf(
+            "   frame %zu: L %.2f -> %.2f, at %d near %d far %d (weight %.2f), z %.2f..%.2f "
+            "cam (%.2f, %.2f)\n",
+            k, before, map->log_odds(wc), at, near, far, (4.0 * at + near + far) / 6,
+            zs.empty() ? 0 : zs.front(), zs.empty() ? 0 : zs.back(), c.x(), c.z());
+    } else {
+      map->integrate(pts, f.pose, stamp);
+    }
+    map->clear_footprint(cam, radius, stamp);
+  }
+  MapRun out;
+  if (!map) return out;
+  const cv::Point o = map->window_origin();
+  const int n = map->window_cells();
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < n; ++c) {
+      const cv::Point cell(o.x + c, o.y + r);
+      if (!map->occupied(cell)) continue;
+      const cv::Vec3d w = map->to_world(map->cell_center(cell), 1.0);
+      const double d = truth_distance(seq.scene(), w[0], w[2]);
+      out.occupied.push_back(cell);
+      out.distance.push_back(d);
+      ++out.classes[d <= 0 ? 0 : d < 0.3 ? 1 : d < 0.6 ? 2 : 3];
+    }
+  return out;
+}
+
+bool has(const std::vector<cv::Point>& v, cv::Point p) {
+  return std::find(v.begin(), v.end(), p) != v.end();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 5) {
+    std::fprintf(stderr, "usage: uav_eval_map_codecs FIRST_SEED COUNT WxH FRAMES [Q ...]\n");
+    return 2;
+  }
+  const unsigned first = unsigned(std::atoi(argv[1]));
+  const int count = std::atoi(argv[2]);
+  int w = 0, h = 0, frames_n = std::atoi(argv[4]);
+  if (std::sscanf(argv[3], "%dx%d", &w, &h) != 2 || w < 16 || h < 16 || count < 1 || frames_n < 2) {
+    std::fprintf(stderr, "uav_eval_map_codecs: bad COUNT, WxH or FRAMES\n");
+    return 2;
+  }
+  std::vector<int> qualities;
+  for (int i = 5; i < argc; ++i) qualities.push_back(std::atoi(argv[i]));
+  if (qualities.empty()) qualities = {90, 70};
+  const char* verbose_env = std::getenv("UAV_EVAL_MAP_VERBOSE");
+  const bool verbose = verbose_env && std::string(verbose_env) == "1";
+
+  RuntimeOptions ro;
+  ro.backend = Backend::Fallback;
+  Runtime rt(ro);
+  std::printf("%5s %8s %6s %9s %7s %7s %8s %s\n", "seed", "size", "codec", "occupied", "change",
+              "inside", "<0.3m", "0.3-0.6m+phantom");
+  for (int s = 0; s < count; ++s) {
+    const unsigned seed = first + unsigned(s);
+    synth::CourseOptions co;
+    co.frames = frames_n;
+    synth::RenderOptions render;
+    render.noise_sigma = 1.0;
+    render.noise_seed = seed;
+    const synth::SynthCamera cam = synth::SynthCamera::make({w, h}, 450.0 * w / 640, 0.12);
+    const synth::FlightSequence seq(seed, cam, co, render);
+    std::vector<Frame> frames;
+    for (int i = 0; i < seq.size(); ++i) {
+      const synth::SynthFrame f = seq.frame(i);
+      Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+      pose.linear() = f.pose.q.toRotationMatrix();
+      pose.translation() = f.pose.p;
+      frames.push_back({f.stereo.left.image, f.stereo.right.image, pose});
+    }
+    std::vector<int> codecs = {0};
+    codecs.insert(codecs.end(), qualities.begin(), qualities.end());
+    MapRun png;
+    for (const int q : codecs) {
+      const MapRun m = map_flight(rt, seq, frames, q);
+      if (q == 0) png = m;
+      const int n = int(m.occupied.size()), n0 = int(png.occupied.size());
+      const double change = n0 > 0 ? 100.0 * (n - n0) / n0 : 0.0;
+      std::printf("%5u %4dx%-3d %6s %9d %6.1f%% %7d %8d %4d+%-4d\n", seed, w, h,
+                  q ? ("q" + std::to_string(q)).c_str() : "png", n, change, m.classes[0],
+                  m.classes[1], m.classes[2], m.classes[3]);
+      if (verbose && q != 0) {
+        for (std::size_t i = 0; i < m.occupied.size(); ++i)
+          if (!has(png.occupied, m.occupied[i]))
+            std::printf("   + cell (%d, %d) %.2f m from the truth\n", m.occupied[i].x,
+                        m.occupied[i].y, m.distance[i]);
+        for (std::size_t i = 0; i < png.occupied.size(); ++i)
+          if (!has(m.occupied, png.occupied[i]))
+            std::printf("   - cell (%d, %d) %.2f m from the truth\n", png.occupied[i].x,
+                        png.occupied[i].y, png.distance[i]);
+      }
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}

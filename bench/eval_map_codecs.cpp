@@ -27,7 +27,7 @@ namespace {
 using namespace uav;
 
 struct Frame {
-  cv::Mat left, right;
+  cv::Mat left, right, depth, labels;
   Eigen::Isometry3d pose;
 };
 
@@ -67,22 +67,52 @@ MapRun map_flight(Runtime& rt, const synth::FlightSequence& seq, const std::vect
   const cv::Vec3d up(0, -1, 0);
   GroundHeightFilter ground;
   std::unique_ptr<GlobalMap> map;
+  std::vector<double> noise;         // robust disparity sigma on obstacles per frame, px
+  std::vector<double> outlier_rate;  // share of obstacle pixels off by > 1 px
+  std::vector<double> measured;      // StereoResult::disparity_noise_px
   const double radius = 0.5 * StereoParams{}.uav_diameter_m;
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const Frame& f = frames[k];
     const StereoResult r = det.detect(jpeg(f.left, quality), jpeg(f.right, quality));
+    if (std::isfinite(r.disparity_noise_px)) measured.push_back(r.disparity_noise_px);
+    if (std::getenv("UAV_EVAL_MAP_NOISE")) {
+      const double fb = det.rig().fx * det.rig().baseline;
+      std::vector<float> e;
+      int valid = 0, outliers = 0;
+      for (int y = 0; y < r.depth.rows; ++y)
+        for (int x = 0; x < r.depth.cols; ++x) {
+          const float ze = r.depth.at<float>(y, x), zt = f.depth.at<float>(y, x);
+          if (!(ze > 0) || !(zt > 0) || f.labels.at<int>(y, x) < 0) continue;
+          const float d = float(fb / ze - fb / zt);
+          ++valid;
+          outliers += std::fabs(d) > 1;
+          if (std::fabs(d) < 3) e.push_back(d);
+        }
+      if (!e.empty()) {
+        std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+        const float med = e[e.size() / 2];
+        for (float& v : e) v = std::fabs(v - med);
+        std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+        noise.push_back(1.4826 * e[e.size() / 2]);
+        outlier_rate.push_back(double(outliers) / valid);
+      }
+    }
     const Eigen::Vector3d c = f.pose.translation();
     const cv::Vec3d cam(c.x(), c.y(), c.z());
     if (r.ground) {
       ground.add(cam.dot(up) - r.ground->d);
       if (map) map->set_ground_height(*ground.value());
     }
+    if (map) map->set_disparity_sigma(det.frame_disparity_sigma_px(r));
     if (!map && ground.value()) {
-      GlobalMapParams gp = stereo_map_params(
-          det.disparity_sigma_px(), det.rig().fx * det.rig().baseline, det.point_spacing_rad());
+      GlobalMapParams gp =
+          stereo_map_params(det.frame_disparity_sigma_px(r), det.rig().fx * det.rig().baseline,
+                            det.point_spacing_rad());
       gp.up = up;
       if (const char* a = std::getenv("UAV_EVAL_MAP_AREA")) gp.min_hit_area_m2 = std::atof(a);
       if (const char* a = std::getenv("UAV_EVAL_MAP_POINTS")) gp.min_hit_points = std::atoi(a);
+      if (const char* a = std::getenv("UAV_EVAL_MAP_THRESHOLD"))
+        gp.occupied_threshold = std::atof(a);
       gp.ground_height_m = *ground.value();
       map = std::make_unique<GlobalMap>(gp);
     }
@@ -129,6 +159,18 @@ MapRun map_flight(Runtime& rt, const synth::FlightSequence& seq, const std::vect
     map->clear_footprint(cam, radius, stamp);
   }
   MapRun out;
+  if (!measured.empty()) {
+    std::sort(measured.begin(), measured.end());
+    std::printf("   measured disparity noise: median %.3f px, range %.3f .. %.3f\n",
+                measured[measured.size() / 2], measured.front(), measured.back());
+  }
+  if (!noise.empty()) {
+    std::sort(noise.begin(), noise.end());
+    std::printf("   disparity sigma on obstacles (MAD): median %.3f px, quartiles %.3f %.3f\n",
+                noise[noise.size() / 2], noise[noise.size() / 4], noise[noise.size() * 3 / 4]);
+    std::sort(outlier_rate.begin(), outlier_rate.end());
+    std::printf("   off by > 1 px: median %.4f\n", outlier_rate[outlier_rate.size() / 2]);
+  }
   if (!map) return out;
   const cv::Point o = map->window_origin();
   const int n = map->window_cells();
@@ -189,7 +231,8 @@ int main(int argc, char** argv) {
       Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
       pose.linear() = f.pose.q.toRotationMatrix();
       pose.translation() = f.pose.p;
-      frames.push_back({f.stereo.left.image, f.stereo.right.image, pose});
+      frames.push_back({f.stereo.left.image, f.stereo.right.image, f.stereo.left.depth,
+                        f.stereo.left.labels, pose});
     }
     std::vector<int> codecs = {0};
     codecs.insert(codecs.end(), qualities.begin(), qualities.end());

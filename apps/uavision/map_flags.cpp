@@ -38,6 +38,7 @@ PlannerParams MapFlags::planner_params(double uav_diameter_m, double margin_m) c
 
 void FlightMap::observe_ground(const cv::Vec3d& camera, std::optional<double> below_m,
                                const GlobalMapParams& base) {
+  if (map_ && base.disparity_sigma_px > 0) map_->set_disparity_sigma(base.disparity_sigma_px);
   if (!below_m) return;
   ground_.add(camera.dot(up_) - *below_m);
   if (map_) {

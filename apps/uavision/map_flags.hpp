@@ -39,7 +39,8 @@ class FlightMap {
   FlightMap(const MapFlags& flags, const cv::Vec3d& up) : flags_(flags), up_(up) {}
   /// One frame's ground: the camera at `camera` (world) measured the ground `below_m` under it
   /// (unset: no plane this frame). A map made now starts from `base` (stereo_map_params for
-  /// stereo points) with the flags applied.
+  /// stereo points, with the frame's disparity sigma) with the flags applied; a map made before
+  /// takes base's disparity sigma for this frame's points.
   void observe_ground(const cv::Vec3d& camera, std::optional<double> below_m,
                       const GlobalMapParams& base);
   GlobalMap* map() { return map_.get(); }

@@ -30,6 +30,7 @@ set(UAV_STEREO_SOURCES
   stereo/speckles.cpp
   stereo/mixed_pixels.cpp
   stereo/surface_planes.cpp
+  stereo/disparity_noise.cpp
   stereo/hybrid_fill.cpp
   stereo/flat_runs.cpp
   stereo/stereo_result_json.cpp

@@ -88,10 +88,7 @@ GlobalMap::GlobalMap(const GlobalMapParams& params) : params_(params) {
   bin_m_ = (params_.hist_max_m - params_.hist_min_m) / params_.hist_bins;
   inv_bin_m_ = 1.0 / bin_m_;
   max_sigma_m_ = std::isnan(params_.max_sigma_m) ? 0.5 * params_.cell_m : params_.max_sigma_m;
-  if (params_.disparity_sigma_px > 0) {
-    sigma_per_z2_ = params_.disparity_sigma_px / params_.focal_baseline_px_m;
-    max_sigma_depth_ = std::sqrt(max_sigma_m_ / sigma_per_z2_);
-  }
+  if (params_.disparity_sigma_px > 0) set_disparity_sigma(params_.disparity_sigma_px);
   if (params_.point_spacing_rad > 0) {
     area_per_z2_ = params_.point_spacing_rad * params_.point_spacing_rad;
     min_area_sixths_ = 6 * params_.min_hit_area_m2;
@@ -184,6 +181,17 @@ void GlobalMap::set_ground_height(double world_height_m) {
     throw Error(ErrorCode::InvalidArgument,
                 "GlobalMap::set_ground_height: world_height_m must be finite");
   params_.ground_height_m = world_height_m;
+}
+
+void GlobalMap::set_disparity_sigma(double px) {
+  if (!(params_.disparity_sigma_px > 0))
+    throw Error(ErrorCode::InvalidArgument,
+                "GlobalMap::set_disparity_sigma: the map was made without the sensor model");
+  if (!(px > 0) || !std::isfinite(px))
+    throw Error(ErrorCode::InvalidArgument, "GlobalMap::set_disparity_sigma: px must be > 0");
+  params_.disparity_sigma_px = px;
+  sigma_per_z2_ = px / params_.focal_baseline_px_m;
+  max_sigma_depth_ = std::sqrt(max_sigma_m_ / sigma_per_z2_);
 }
 
 void GlobalMap::recenter(const cv::Vec3d& world) {

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "stereo/band_obstacles.hpp"
+#include "stereo/disparity_noise.hpp"
 #include "stereo/feasible_region.hpp"
 #include "stereo/ground_plane.hpp"
 #include "stereo/height_grid.hpp"
@@ -153,6 +154,12 @@ double StereoObstacleDetector::disparity_sigma_px() const {
   return params_.matcher == StereoMatcher::Sift ? 0.5 : 0.4;
 }
 
+double StereoObstacleDetector::frame_disparity_sigma_px(const StereoResult& r) const {
+  const double measured = r.disparity_noise_px;
+  const double scale = std::isfinite(measured) ? std::max(1.0, measured / kReferenceNoisePx) : 1.0;
+  return disparity_sigma_px() * scale;
+}
+
 double StereoObstacleDetector::point_spacing_rad() const {
   return kPointStepPx / rig_.fx;
 }
@@ -260,6 +267,8 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
   dp.baseline_m = float(rig_.baseline);
   dp.min_disparity = params_.sad.min_disparity;
   disparity_to_depth(rt_, r.disparity16, r.depth, dp);
+  if (params_.matcher != StereoMatcher::Sift)
+    r.disparity_noise_px = stereo::disparity_noise_px(r.disparity16);
   r.timing.disparity += ms_since(t);
   finish(r, std::chrono::duration<double, std::milli>(t0.time_since_epoch()).count(), mixed);
   return r;

@@ -49,6 +49,12 @@
 //    A ray passing above a low box therefore does not erase it, while free space seen through
 //    an obstacle's heights makes it fade (moving things, noise). Crossings shorter than
 //    min_crossing_cells of a cell (grazed corners) are ignored.
+//  * the depth limit of the sensor model cuts a face just beyond it in two: the near tail of
+//    its noisy points lies in front of the limit, in the cell before the face, and would be a
+//    hit there. So a cell is a hit only where its band hit weight exceeds the band rays that
+//    the limit cut inside it from points measured up to sqrt(3) max_sigma_m beyond it (where
+//    the same face may lie): where most of the evidence says "farther", the cell is not
+//    occupied.
 //  * points farther than max_range_m are not hits; their rays clear space up to max_range_m.
 //  * points lower than min_point_height_m (under the ground's surface: mismatches, mostly of
 //    weak ground texture) are neither hits nor histogram counts; their rays clear.
@@ -99,7 +105,7 @@ struct GlobalMapParams {
   double point_spacing_rad = 0;
   /// Surface a cell's band points must stand for in one frame for a hit, m^2 (with a
   /// point_spacing_rad; see the file comment).
-  double min_hit_area_m2 = 0.004;
+  double min_hit_area_m2 = 0.002;
   int min_support_points = 3;       ///< a bin is supported with this many points ...
   double support_fraction = 0.2;    ///< ... and (robust height) this fraction of the fullest bin
   double min_crossing_cells = 0.2;  ///< shorter ray crossings (in cells) do not clear
@@ -147,6 +153,11 @@ class GlobalMap {
   /// Sets the ground's world height (p . up) for the frames to come and every query (see the
   /// file comment). Throws Error{InvalidArgument} when not finite.
   void set_ground_height(double world_height_m);
+  /// The disparity sigma of the frames to come, pixels (the sensor model's sigma_d, e.g. as
+  /// measured on each frame: StereoObstacleDetector::frame_disparity_sigma_px); moves
+  /// depth_sigma() and max_sigma_depth(). Throws Error{InvalidArgument} for px <= 0 or not
+  /// finite, or when the map was made without the sensor model (disparity_sigma_px = 0).
+  void set_disparity_sigma(double px);
   /// Depth sigma of a point at camera-frame depth z, metres (0 without the sensor model).
   double depth_sigma(double z) const { return z * z * sigma_per_z2_; }
   /// Depth beyond which points are not hits under the sensor model (+inf without it), metres.
@@ -254,6 +265,7 @@ class GlobalMap {
     int col = 0, row = 0;         // window cell
     int band_sixths = 0;          // hit weight inside the flight band, sixths of a point
     double band_area = 0;         // hit weight x (z point_spacing_rad)^2, sixths of a m^2
+    int beyond_sixths = 0;        // band rays cut at the max-sigma depth in the cell, sixths
     int rays = 0;                 // ray ends (nearer spread points, or clipped ends) in the cell
     int points = 0;               // points added to the histogram
     double sum_u = 0, sum_v = 0;  // sum of ray ends, window cell units
@@ -271,7 +283,8 @@ class GlobalMap {
   void add_point(std::size_t s, int bin);
   Bucket& bucket_at(int col, int row);
   bool is_hit(const Bucket& b) const {
-    return b.band_sixths >= 6 * params_.min_hit_points && b.band_area >= min_area_sixths_;
+    return b.band_sixths >= 6 * params_.min_hit_points && b.band_area >= min_area_sixths_ &&
+           b.band_sixths > b.beyond_sixths;
   }
   void cast(const Bucket& bucket, double cam_u, double cam_v, double cam_h);
   void apply_evidence(double stamp_s);

@@ -10,6 +10,7 @@
 // "pixel_frame": "rectified_left"; for an already rectified rig that is the input image);
 // 3-D coordinates in the rectified left camera frame: x right, y down, z forward, metres.
 #pragma once
+#include <limits>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
@@ -186,6 +187,10 @@ struct StereoResult {
   StereoTiming timing;
   double valid_fraction = 0;
   int sift_points = 0;  ///< matched SIFT support points (Sift / Hybrid matchers)
+  /// The frame's disparity noise measured on the matcher's output (second differences of
+  /// smooth row triplets, host/vision/stereo/disparity_noise.hpp), pixels; NaN when too few
+  /// qualify, for the sift matcher and for given disparity or depth.
+  double disparity_noise_px = std::numeric_limits<double>::quiet_NaN();
   std::optional<GroundPlane> ground;
   /// How the ground was looked for (remove_ground): "pose" (normal within 20 degrees of the
   /// up direction the pose gives, StereoObstacleDetector::set_expected_up) or "search" (within
@@ -232,6 +237,15 @@ class StereoObstacleDetector {
   /// Angle between neighbouring 3-D points of StereoResult::points (every kPointStepPx-th pixel
   /// in x and y): kPointStepPx / fx, radians (GlobalMapParams::point_spacing_rad).
   double point_spacing_rad() const;
+  /// The disparity sigma a map should give this frame's points, pixels: disparity_sigma_px(),
+  /// raised in proportion where the frame's measured noise (StereoResult::disparity_noise_px)
+  /// exceeds kReferenceNoisePx, what it measures on lossless rendered frames (0.07-0.08 px at
+  /// 320x240 and 640x480, 1 grey level of sensor noise). JPEG q70 frames measure about 1.6 x
+  /// that, as their error against the truth is 1.5 x (bench/README.md, issue 16), so their
+  /// points spread wider and the map trusts them to a shorter depth. disparity_sigma_px() when
+  /// nothing was measured.
+  double frame_disparity_sigma_px(const StereoResult& result) const;
+  static constexpr double kReferenceNoisePx = 0.08;
   static constexpr int kPointStepPx = 2;
   const StereoParams& params() const { return params_; }
 

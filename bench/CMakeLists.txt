@@ -62,4 +62,4 @@ target_link_libraries(uav_eval_mono_real PRIVATE uav_test_support uavision)
 # One rendered flight mapped from lossless and from JPEG frames: occupied cells by distance to
 # the true obstacles.
 add_executable(uav_eval_map_codecs eval_map_codecs.cpp)
-target_link_libraries(uav_eval_map_codecs PRIVATE uav_test_support uavision)
+target_link_libraries(uav_eval_map_codecs PRIVATE uav_test_support uavision opencv_videoio)

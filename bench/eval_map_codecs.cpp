@@ -5,7 +5,9 @@
 // SGM detector, GlobalMap with stereo_map_params, ground from GroundHeightFilter, footprint
 // clearing.
 // Usage: uav_eval_map_codecs FIRST_SEED COUNT WxH FRAMES [Q ...] (Q: JPEG qualities, default 90
-// 70; the focal length is 450 px per 640 columns, baseline 0.12 m, as synth's defaults).
+// 70; -1: the pairs side by side through an MJPG AVI written and read by OpenCV videoio, as
+// `uavision sequence --video` reads one; the focal length is 450 px per 640 columns, baseline
+// 0.12 m, as synth's defaults).
 // UAV_EVAL_MAP_VERBOSE=1 lists every cell that a codec adds to or drops from the lossless map.
 #include <algorithm>
 #include <cmath>
@@ -13,6 +15,9 @@
 #include <cstdlib>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -60,6 +65,34 @@ struct MapRun {
   int classes[4] = {0, 0, 0, 0};  // inside, < 0.3, 0.3-0.6, >= 0.6 m
   std::vector<double> distance;
 };
+
+/// The frames' pairs side by side through an MJPG AVI (FFmpeg's MJPEG encoder and decoder).
+std::vector<Frame> through_mjpeg(const std::vector<Frame>& frames) {
+  const std::string path = "/tmp/uav_eval_map_codecs.avi";
+  const cv::Size size(2 * frames.front().left.cols, frames.front().left.rows);
+  {
+    cv::VideoWriter w(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 20, size, false);
+    if (!w.isOpened()) throw std::runtime_error("cannot write MJPG to " + path);
+    for (const Frame& f : frames) {
+      cv::Mat both;
+      cv::hconcat(f.left, f.right, both);
+      w.write(both);
+    }
+  }
+  cv::VideoCapture cap(path);
+  std::vector<Frame> out = frames;
+  for (Frame& f : out) {
+    cv::Mat img, grey;
+    if (!cap.read(img)) throw std::runtime_error("short read of " + path);
+    if (img.channels() == 3)
+      cv::cvtColor(img, grey, cv::COLOR_BGR2GRAY);
+    else
+      grey = img;
+    f.left = grey(cv::Rect(0, 0, size.width / 2, size.height)).clone();
+    f.right = grey(cv::Rect(size.width / 2, 0, size.width / 2, size.height)).clone();
+  }
+  return out;
+}
 
 MapRun map_flight(Runtime& rt, const synth::FlightSequence& seq, const std::vector<Frame>& frames,
                   int quality) {
@@ -238,13 +271,16 @@ int main(int argc, char** argv) {
     codecs.insert(codecs.end(), qualities.begin(), qualities.end());
     MapRun png;
     for (const int q : codecs) {
-      const MapRun m = map_flight(rt, seq, frames, q);
+      const MapRun m =
+          q < 0 ? map_flight(rt, seq, through_mjpeg(frames), 0) : map_flight(rt, seq, frames, q);
       if (q == 0) png = m;
       const int n = int(m.occupied.size()), n0 = int(png.occupied.size());
       const double change = n0 > 0 ? 100.0 * (n - n0) / n0 : 0.0;
       std::printf("%5u %4dx%-3d %6s %9d %6.1f%% %7d %8d %4d+%-4d\n", seed, w, h,
-                  q ? ("q" + std::to_string(q)).c_str() : "png", n, change, m.classes[0],
-                  m.classes[1], m.classes[2], m.classes[3]);
+                  q < 0 ? "mjpeg"
+                  : q   ? ("q" + std::to_string(q)).c_str()
+                        : "png",
+                  n, change, m.classes[0], m.classes[1], m.classes[2], m.classes[3]);
       if (verbose && q != 0) {
         for (std::size_t i = 0; i < m.occupied.size(); ++i)
           if (!has(png.occupied, m.occupied[i]))

@@ -73,6 +73,7 @@ add_executable(uav_tests
   test_global_map.cpp
   test_global_map_exports.cpp
   test_global_map_sensor.cpp
+  test_map_evidence.cpp
   test_planner.cpp
   test_planner_course.cpp
   test_next_waypoint.cpp

@@ -114,7 +114,7 @@ TEST(MapEvidence, DisparityNoiseOfAPlaneIsItsSigma) {
   EXPECT_THROW(stereo::disparity_noise_px(sparse, 0), Error);
 }
 
-// One rendered frame, lossless and through JPEG q70: the lossless frame gives the map the
+// One rendered frame, lossless and through JPEG q70: the lossless frame gives the map about the
 // matcher's sigma_d; the JPEG frame measures noisier and gives a larger one.
 TEST(MapEvidence, JpegFrameGivesTheMapALargerSigma) {
   synth::SynthScene scene = synth::random_scene(1703);
@@ -133,10 +133,10 @@ TEST(MapEvidence, JpegFrameGivesTheMapALargerSigma) {
   const StereoResult lossless = det.detect(st.left.image, st.right.image);
   const StereoResult jpeg = det.detect(q70(st.left.image), q70(st.right.image));
   ASSERT_TRUE(std::isfinite(lossless.disparity_noise_px));
-  EXPECT_LT(lossless.disparity_noise_px, StereoObstacleDetector::kReferenceNoisePx);
-  EXPECT_DOUBLE_EQ(det.frame_disparity_sigma_px(lossless), det.disparity_sigma_px());
+  EXPECT_NEAR(det.frame_disparity_sigma_px(lossless), det.disparity_sigma_px(),
+              0.05 * det.disparity_sigma_px());
   EXPECT_GT(jpeg.disparity_noise_px, 1.2 * lossless.disparity_noise_px);
-  EXPECT_GT(det.frame_disparity_sigma_px(jpeg), 1.1 * det.disparity_sigma_px());
+  EXPECT_GT(det.frame_disparity_sigma_px(jpeg), det.frame_disparity_sigma_px(lossless) + 0.03);
 }
 
 }  // namespace

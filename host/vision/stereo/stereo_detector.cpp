@@ -155,9 +155,10 @@ double StereoObstacleDetector::disparity_sigma_px() const {
 }
 
 double StereoObstacleDetector::frame_disparity_sigma_px(const StereoResult& r) const {
-  const double measured = r.disparity_noise_px;
-  const double scale = std::isfinite(measured) ? std::max(1.0, measured / kReferenceNoisePx) : 1.0;
-  return disparity_sigma_px() * scale;
+  const double m = r.disparity_noise_px, s = disparity_sigma_px();
+  if (!std::isfinite(m)) return s;
+  const double extra = std::max(0.0, m * m - kReferenceNoisePx * kReferenceNoisePx);
+  return std::sqrt(s * s + kNoiseScale * kNoiseScale * extra);
 }
 
 double StereoObstacleDetector::point_spacing_rad() const {

@@ -237,15 +237,20 @@ class StereoObstacleDetector {
   /// Angle between neighbouring 3-D points of StereoResult::points (every kPointStepPx-th pixel
   /// in x and y): kPointStepPx / fx, radians (GlobalMapParams::point_spacing_rad).
   double point_spacing_rad() const;
-  /// The disparity sigma a map should give this frame's points, pixels: disparity_sigma_px(),
-  /// raised in proportion where the frame's measured noise (StereoResult::disparity_noise_px)
-  /// exceeds kReferenceNoisePx, what it measures on lossless rendered frames (0.07-0.08 px at
-  /// 320x240 and 640x480, 1 grey level of sensor noise). JPEG q70 frames measure about 1.6 x
-  /// that, as their error against the truth is 1.5 x (bench/README.md, issue 16), so their
-  /// points spread wider and the map trusts them to a shorter depth. disparity_sigma_px() when
-  /// nothing was measured.
+  /// The disparity sigma a map should give this frame's points, pixels. The noise the frame
+  /// measures beyond a lossless frame's (StereoResult::disparity_noise_px against
+  /// kReferenceNoisePx, what lossless rendered frames with 1 grey level of sensor noise measure
+  /// at 320x240 and 640x480) is extra noise (compression, a noisier sensor), independent of the
+  /// matcher's, so the two add in quadrature:
+  ///   sigma^2 = disparity_sigma_px()^2 + kNoiseScale^2 max(0, measured^2 - kReferenceNoisePx^2)
+  /// where kNoiseScale converts the measure into the error against the truth (on lossless
+  /// rendered frames 0.21 px of error, robust sigma, for 0.08 px measured). JPEG q70 frames
+  /// measure 0.12-0.14 px and get about 0.5 px (their error against the truth is 1.5 x the
+  /// lossless one's; bench/README.md, issue 16), so their points spread wider and the map
+  /// trusts them to a shorter depth. disparity_sigma_px() when nothing was measured.
   double frame_disparity_sigma_px(const StereoResult& result) const;
   static constexpr double kReferenceNoisePx = 0.08;
+  static constexpr double kNoiseScale = 2.6;
   static constexpr int kPointStepPx = 2;
   const StereoParams& params() const { return params_; }
 

@@ -94,6 +94,15 @@ std::vector<Frame> through_mjpeg(const std::vector<Frame>& frames) {
   return out;
 }
 
+/// The detector's frame sigma, or with UAV_EVAL_MAP_NOISE_SCALE the same rule with that scale.
+double frame_sigma(const StereoObstacleDetector& det, const StereoResult& r) {
+  const char* k = std::getenv("UAV_EVAL_MAP_NOISE_SCALE");
+  if (!k || !std::isfinite(r.disparity_noise_px)) return det.frame_disparity_sigma_px(r);
+  const double m = r.disparity_noise_px, ref = StereoObstacleDetector::kReferenceNoisePx;
+  const double scale = std::atof(k), s = det.disparity_sigma_px();
+  return std::sqrt(s * s + scale * scale * std::max(0.0, m * m - ref * ref));
+}
+
 MapRun map_flight(Runtime& rt, const synth::FlightSequence& seq, const std::vector<Frame>& frames,
                   int quality) {
   StereoObstacleDetector det(rt, synth::rectified_calibration(seq.camera()), StereoParams{});
@@ -136,10 +145,10 @@ MapRun map_flight(Runtime& rt, const synth::FlightSequence& seq, const std::vect
       ground.add(cam.dot(up) - r.ground->d);
       if (map) map->set_ground_height(*ground.value());
     }
-    if (map) map->set_disparity_sigma(det.frame_disparity_sigma_px(r));
+    if (map) map->set_disparity_sigma(frame_sigma(det, r));
     if (!map && ground.value()) {
       GlobalMapParams gp =
-          stereo_map_params(det.frame_disparity_sigma_px(r), det.rig().fx * det.rig().baseline,
+          stereo_map_params(frame_sigma(det, r), det.rig().fx * det.rig().baseline,
                             det.point_spacing_rad());
       gp.up = up;
       if (const char* a = std::getenv("UAV_EVAL_MAP_AREA")) gp.min_hit_area_m2 = std::atof(a);

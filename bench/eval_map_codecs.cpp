@@ -94,10 +94,13 @@ std::vector<Frame> through_mjpeg(const std::vector<Frame>& frames) {
   return out;
 }
 
-/// The detector's frame sigma, or with UAV_EVAL_MAP_NOISE_SCALE the same rule with that scale.
+/// The matcher's sigma_d (what `sequence` gives its map); with UAV_EVAL_MAP_NOISE_SCALE=K the
+/// frame's measured sigma (frame_disparity_sigma_px's rule with the scale K; "default": the
+/// detector's own).
 double frame_sigma(const StereoObstacleDetector& det, const StereoResult& r) {
   const char* k = std::getenv("UAV_EVAL_MAP_NOISE_SCALE");
-  if (!k || !std::isfinite(r.disparity_noise_px)) return det.frame_disparity_sigma_px(r);
+  if (!k || !std::isfinite(r.disparity_noise_px)) return det.disparity_sigma_px();
+  if (std::string(k) == "default") return det.frame_disparity_sigma_px(r);
   const double m = r.disparity_noise_px, ref = StereoObstacleDetector::kReferenceNoisePx;
   const double scale = std::atof(k), s = det.disparity_sigma_px();
   return std::sqrt(s * s + scale * scale * std::max(0.0, m * m - ref * ref));
@@ -147,9 +150,8 @@ MapRun map_flight(Runtime& rt, const synth::FlightSequence& seq, const std::vect
     }
     if (map) map->set_disparity_sigma(frame_sigma(det, r));
     if (!map && ground.value()) {
-      GlobalMapParams gp =
-          stereo_map_params(frame_sigma(det, r), det.rig().fx * det.rig().baseline,
-                            det.point_spacing_rad());
+      GlobalMapParams gp = stereo_map_params(frame_sigma(det, r), det.rig().fx * det.rig().baseline,
+                                             det.point_spacing_rad());
       gp.up = up;
       if (const char* a = std::getenv("UAV_EVAL_MAP_AREA")) gp.min_hit_area_m2 = std::atof(a);
       if (const char* a = std::getenv("UAV_EVAL_MAP_POINTS")) gp.min_hit_points = std::atoi(a);

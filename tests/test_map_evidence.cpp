@@ -35,7 +35,9 @@ std::vector<cv::Vec3f> noisy(const std::vector<cv::Vec3f>& pts, double fb, doubl
 }
 
 /// Occupied cells after a camera at (0, 0, 1.4) looked 10 frames at posts 1.5-2.8 m away
-/// through a rig of focal `fx` (B 0.12 m, every 2nd pixel), the area rule on or off.
+/// through a rig of focal `fx` (B 0.12 m, every 2nd pixel), the area rule on or off. The
+/// disparity noise scales with fx (0.4 px at fx 200), so that the depth noise in metres, and
+/// with it the sensor model's spread, is the same for every rig: only the density differs.
 int cells_seen_at(double fx, bool area_rule) {
   Course course;
   course.cylinders.push_back({{1.6, 0.5}, 0.15, 2.0});
@@ -48,12 +50,12 @@ int cells_seen_at(double fx, bool area_rule) {
   cam.cx = 0.5 * (cam.width - 1);
   cam.cy = 0.5 * (cam.height - 1);
   cam.max_range_m = 2.9;  // the rig with the shortest sigma limit sees to 2.95 m
-  const double fb = 0.12 * fx, spacing = cam.step / fx;
-  GlobalMap map(stereo_map_params(0.4, fb, area_rule ? spacing : 0.0));
+  const double fb = 0.12 * fx, spacing = cam.step / fx, sigma_d = 0.4 * fx / 200;
+  GlobalMap map(stereo_map_params(sigma_d, fb, area_rule ? spacing : 0.0));
   const Eigen::Isometry3d pose = look_pose({0, 0, 1.4}, 0.0, 0.1);
   const auto truth = render_points(course, pose, cam);
   cv::RNG rng(7);
-  for (int i = 0; i < 10; ++i) map.integrate(noisy(truth, fb, 0.4, 0.02, rng), pose, 0.05 * i);
+  for (int i = 0; i < 10; ++i) map.integrate(noisy(truth, fb, sigma_d, 0.02, rng), pose, 0.05 * i);
   return map.occupied_cells();
 }
 
@@ -99,7 +101,7 @@ cv::Mat noisy_plane(double sigma, double outliers, unsigned seed) {
 }
 
 TEST(MapEvidence, DisparityNoiseOfAPlaneIsItsSigma) {
-  for (const double sigma : {0.15, 0.3, 0.6}) {
+  for (const double sigma : {0.1, 0.2, 0.3}) {
     EXPECT_NEAR(stereo::disparity_noise_px(noisy_plane(sigma, 0, 3)), sigma, 0.1 * sigma);
     // Mismatches and a depth edge barely move it.
     cv::Mat d = noisy_plane(sigma, 0.03, 4);

@@ -288,7 +288,7 @@ int run_fly(const FlyArgs& a) {
       if (!flight) flight.emplace(a.map, up);
       flight->observe_ground(
           start, r.ground ? std::optional<double>(r.ground->d) : std::nullopt,
-          stereo_map_params(det->frame_disparity_sigma_px(r), det->rig().fx * det->rig().baseline,
+          stereo_map_params(det->disparity_sigma_px(), det->rig().fx * det->rig().baseline,
                             det->point_spacing_rad()));
       map = flight->map();
       if (map) {

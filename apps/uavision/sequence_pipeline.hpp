@@ -23,7 +23,7 @@ namespace uav::cli {
 
 /// The depth noise of a stereo pipeline's points (GlobalMap's sensor model).
 struct DepthNoise {
-  double disparity_sigma_px = 0;   ///< the frame's disparity sigma, pixels
+  double disparity_sigma_px = 0;   ///< the matcher's disparity sigma, pixels
   double focal_baseline_px_m = 0;  ///< f B of the rectified rig, pixel metres
   double point_spacing_rad = 0;    ///< angle between neighbouring points, radians
 };

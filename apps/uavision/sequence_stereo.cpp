@@ -52,7 +52,7 @@ class StereoPipeline : public SequencePipeline {
     const StereoResult r = det.detect(f.left, f.right);
     out.points.assign(r.points.begin(), r.points.end());
     if (r.ground) out.ground_below_m = r.ground->d;  // never assumed: unset without a plane
-    out.depth_noise = DepthNoise{det.frame_disparity_sigma_px(r), det.rig().fx * det.rig().baseline,
+    out.depth_noise = DepthNoise{det.disparity_sigma_px(), det.rig().fx * det.rig().baseline,
                                  det.point_spacing_rad()};
     out.free = free_regions(r);
     out.record = nlohmann::json::parse(stereo_result_json(r, params_, -1));

@@ -81,11 +81,9 @@ CourseFlight fly_gap_course(Runtime& rt, unsigned seed, const CourseFlightOption
         o.jpeg_quality > 0 ? jpeg_round_trip(st.right.image, o.jpeg_quality) : st.right.image;
     const StereoResult r = det.detect(left, right);
     if (r.ground) ground.add(pos.dot(up) - r.ground->d);
-    if (map) map->set_disparity_sigma(det.frame_disparity_sigma_px(r));
     if (!map && ground.value()) {
-      GlobalMapParams gp =
-          stereo_map_params(det.frame_disparity_sigma_px(r), det.rig().fx * det.rig().baseline,
-                            det.point_spacing_rad());
+      GlobalMapParams gp = stereo_map_params(
+          det.disparity_sigma_px(), det.rig().fx * det.rig().baseline, det.point_spacing_rad());
       gp.up = up;
       gp.ground_height_m = *ground.value();
       map = std::make_unique<GlobalMap>(gp);

@@ -15,7 +15,8 @@ namespace uav::stereo {
 /// keeps the three samples apart by more than the matcher's window, whose aggregation
 /// correlates neighbours' noise. Every `row_step`-th row is used. Curved surfaces add to s, so
 /// this is an upper estimate of the noise on smooth scenes; what it follows reliably is how
-/// noisy one frame is against another of the same rig (compression, sensor noise). NaN when
+/// noisy one frame is against another of the same rig (compression, sensor noise). Up to
+/// about 0.4 px of noise; beyond, the 1 px gate cuts the tails (0.6 px reads 0.42). NaN when
 /// fewer than `min_samples` triplets qualify.
 double disparity_noise_px(const cv::Mat& disparity16, int spacing_px = 8, int row_step = 2,
                           int min_samples = 500);

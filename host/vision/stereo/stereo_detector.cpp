@@ -154,6 +154,8 @@ double StereoObstacleDetector::disparity_sigma_px() const {
   return params_.matcher == StereoMatcher::Sift ? 0.5 : 0.4;
 }
 
+// Not given to the maps of `sequence` and `fly`: at 320x240 it cost the JPEG maps 14-29 % of
+// their cells on unseen flights and failed the MJPEG video test (bench/README.md, issue 16).
 double StereoObstacleDetector::frame_disparity_sigma_px(const StereoResult& r) const {
   const double m = r.disparity_noise_px, s = disparity_sigma_px();
   if (!std::isfinite(m)) return s;

@@ -1,71 +1,33 @@
-// sgm_disparity CPU fallback. Census codes of both images; then two aggregation passes, one
-// over the paths that come from the left and the top (rows top-down, columns left to right),
-// one over the paths from the right and the bottom (rows bottom-up), concurrently on two
-// threads; the pass that finishes a row first parks its 16-bit sums in one volume, the
-// second adds its own and runs the select stage and the left-right check on that row; then
-// the 3x3 median.
-// Vectors run over 16 disparity lanes; lanes past D are held at kBig so that they never
-// become a minimum.
+// sgm_disparity CPU fallback. Census codes of both images and their distances (bytes, once,
+// over row bands); then two aggregation passes, one over the paths that come from the left
+// and the top (rows top-down, columns left to right), one over the paths from the right and
+// the bottom (rows bottom-up), concurrently on two threads; the pass that starts a row first
+// writes its 16-bit sums into one volume, the second adds its own and runs the select stage
+// and the left-right check on that row; then the 3x3 median.
+// Vectors run over 16 disparity lanes (the aggregation over 32 8-bit ones where every L fits
+// a byte: sgm_aggregate.cpp); lanes past D are held at a sentinel so that they never become
+// a minimum.
 #include "fallback/sgm_disparity.hpp"
 
 #include <algorithm>
 #include <cstring>
 #include <functional>
-#include <mutex>
 
 #if defined(__x86_64__)
 #include <immintrin.h>
 #endif
 
+#include "fallback/sgm_aggregate.hpp"
+#include "fallback/sgm_lanes.hpp"
 #include "fallback/simd_clones.hpp"
 #include "fallback/subpixel.hpp"
 #include "util/parallel.hpp"
-
-// The vector helpers below are internal (inlined, anonymous namespace): no ABI crosses them.
-#pragma GCC diagnostic ignored "-Wpsabi"
-
-// The hot stages as x86-64-v4 (AVX-512 with 16-bit lanes), x86-64-v3 (AVX2, POPCNT) and
-// baseline clones; integer only, so every clone gives the same result.
-#if defined(__x86_64__) && defined(UAV_SIMD_CLONES_ON)
-#define UAV_SGM_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define UAV_SGM_CLONES
-#endif
 
 namespace uav::fallback {
 
 namespace {
 
-using u16 = std::uint16_t;
-using u32 = std::uint32_t;
-constexpr int kLanes = 16;
-/// Lanes left out of a path step: above every real L (<= 64 + 4000) and S (<= 32512), and
-/// +P1 does not wrap.
-constexpr u16 kBig = 0x7fff;
-typedef u16 v16 __attribute__((vector_size(32)));
-typedef short s16 __attribute__((vector_size(32)));
-typedef u32 v32 __attribute__((vector_size(64)));
-
-inline v16 load(const u16* p) {
-  v16 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-inline void store(u16* p, v16 v) {
-  std::memcpy(p, &v, sizeof v);
-}
-inline v16 vmin(v16 a, v16 b) {
-  return a < b ? a : b;
-}
-inline u16 hmin(v16 v) {
-  u16 m = v[0];
-  for (int i = 1; i < kLanes; ++i) m = std::min<u16>(m, v[i]);
-  return m;
-}
-
-int padded_lanes(int d) {
-  return (d + kLanes - 1) / kLanes * kLanes;
-}
+using namespace sgm;
 
 /// Stage cost of one row: C(x, k) for all x, Dp lanes per pixel (lanes past D: 0). `rev`
 /// holds the right row's codes reversed, rev[j] = codeR(W - 1 - m - j) (0 outside the image),
@@ -155,185 +117,27 @@ void cost_row(const std::uint64_t* cl, const std::uint64_t* rev, int width, cons
   cost_row_plain(cl, rev, width, p, dp, out);
 }
 
-/// One pixel of NP paths: out[i] = L_i(p, .) from prev[i] = L_i(p - r_i, .) (lane 0; lanes -1
-/// and Dp readable, kBig) with minimum mprev[i]; sum = sum_i out[i]; mout[i] = min out[i].
-template <int NP>
-inline void pixel_paths(const u16* const* prev, const u16* mprev, const u16* cost, u16 p1,
-                        const u16* p2e, u16* const* out, u16* mout, u16* sum, int nv,
-                        const u16* pad) {
-  v16 mins[NP];
-  for (int i = 0; i < NP; ++i) mins[i] = v16{} + kBig;
-  // Lanes k-1 and k+1 come from whole-vector loads and two-vector shuffles: an unaligned
-  // reload of the slot the previous pixel has just stored (the horizontal path) would miss
-  // store forwarding.
-  const v16 down = {15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30};
-  const v16 up = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16};
-  v16 before[NP], here[NP];
-  for (int i = 0; i < NP; ++i) {
-    before[i] = load(prev[i] - kLanes);  // sentinels
-    here[i] = load(prev[i]);
-  }
-  for (int j = 0; j < nv; ++j) {
-    const int o = j * kLanes;
-    const v16 c = load(cost + o), padv = load(pad + o);
-    v16 s = v16{};
-    for (int i = 0; i < NP; ++i) {
-      const v16 next = load(prev[i] + o + kLanes);
-      const v16 a = here[i], b = __builtin_shuffle(before[i], a, down) + p1,
-                e = __builtin_shuffle(a, next, up) + p1;
-      before[i] = a;
-      here[i] = next;
-      const v16 t = vmin(vmin(a, b), vmin(e, v16{} + u16(mprev[i] + p2e[i])));
-      const v16 l = ((c + t) - mprev[i]) | padv;
-      store(out[i] + o, l);
-      mins[i] = vmin(mins[i], l);
-      s += l;
-    }
-    store(sum + o, s);
-  }
-  for (int i = 0; i < NP; ++i) mout[i] = hmin(mins[i]);
-}
-
-/// Row buffers of one path: a slot of Ds lanes per column x = -1 .. W (the end slots stay
-/// zero: L of an outside pixel is 0, which makes the first step L = C), lane 0 at offset
-/// kLanes, kBig sentinels around.
-struct PathRows {
-  int width = 0, ds = 0;
-  std::vector<u16> buf[2];
-  std::vector<u16> mins[2];
-  void init(int w, int dp, int d) {
-    width = w;
-    ds = dp + 2 * kLanes;
-    for (int b = 0; b < 2; ++b) {
-      buf[b].assign(std::size_t(w + 2) * ds, kBig);
-      for (int x = -1; x <= w; ++x) std::fill_n(lane0(b, x), d, u16(0));
-      mins[b].assign(std::size_t(w + 2), 0);
-    }
-  }
-  u16* lane0(int b, int x) { return buf[b].data() + std::size_t(x + 1) * ds + kLanes; }
-  u16& min_of(int b, int x) { return mins[b][std::size_t(x + 1)]; }
-};
-
-/// The horizontal path of one row: two slots used in turn.
-struct LineRow {
-  std::vector<u16> buf;
-  int ds = 0;
-  void init(int dp) {
-    ds = dp + 2 * kLanes;
-    buf.assign(std::size_t(2) * ds, kBig);
-  }
-  u16* lane0(int b) { return buf.data() + std::size_t(b) * ds + kLanes; }
-};
-
-/// Stage aggregate, one half of the paths. forward: rows top-down, pixels left to right,
-/// paths (1,0), (0,1) [, (1,1), (-1,1)]; backward: rows bottom-up, right to left, paths
-/// (-1,0), (0,-1) [, (-1,-1), (1,-1)]. Hands each row's sum of its paths' L (W x Dp) to
-/// `meeting`.
-/// Where the two halves meet: the half that finishes a row first parks its sums in the shared
-/// volume; the second adds its own and runs select on the row (so one volume, written and
-/// read once). Results do not depend on which half comes first.
-struct RowMeeting {
-  std::vector<u16>* parked;  ///< H x W x Dp
-  std::vector<std::mutex> locks;
-  std::vector<char> done;
-  std::function<void(int y, const u16* mine, const u16* other)> select;
-  RowMeeting(std::vector<u16>* volume, int h,
-             std::function<void(int, const u16*, const u16*)> on_second)
-      : parked(volume),
-        locks(std::size_t(h)),
-        done(std::size_t(h), 0),
-        select(std::move(on_second)) {}
-  void meet(int y, const u16* row, std::size_t row_lanes) {
-    u16* slot = parked->data() + std::size_t(y) * row_lanes;
-    {
-      std::lock_guard<std::mutex> lock(locks[std::size_t(y)]);
-      if (!done[std::size_t(y)]) {
-        std::copy(row, row + row_lanes, slot);
-        done[std::size_t(y)] = 1;
-        return;
-      }
-    }
-    select(y, row, slot);
-  }
-};
-
-UAV_SGM_CLONES void sgm_disparity_aggregate(const cv::Mat& left, const std::uint64_t* cl,
-                                            const std::uint64_t* cr, const SgmParams& p,
-                                            bool forward, RowMeeting& meeting) {
-  const int w = left.cols, h = left.rows, dp = padded_lanes(p.num_disparities);
-  const int nv = dp / kLanes, sx = forward ? 1 : -1;
-  const bool diagonals = p.paths == 8;
-  std::vector<u16> cost(std::size_t(w) * dp), pad(dp, 0), row_sums(std::size_t(w) * dp);
-  std::vector<std::uint64_t> rev(std::size_t(w + dp));
-  std::fill(pad.begin() + p.num_disparities, pad.end(), kBig);
-  PathRows vert, diag_a, diag_b;  // (0, sy), (sx, sy), (-sx, sy)
-  const int d = p.num_disparities;
-  vert.init(w, dp, d);
-  if (diagonals) {
-    diag_a.init(w, dp, d);
-    diag_b.init(w, dp, d);
-  }
-  LineRow line;
-  line.init(dp);
-  const u16 p1 = u16(p.p1);
-  int cur = 0;
-  for (int yi = 0; yi < h; ++yi) {
-    const int y = forward ? yi : h - 1 - yi;
-    const int yp = std::clamp(y - (forward ? 1 : -1), 0, h - 1);  // the previous row
-    const std::uint8_t* img = left.ptr<std::uint8_t>(y);
-    const std::uint8_t* imgp = left.ptr<std::uint8_t>(yp);
+/// Stage cost of rows [y0, y1): C(x, y, k) as bytes (each <= 64), W x Dp per row, into
+/// `costs`; computed once and read by both halves of the paths.
+void cost_rows(const std::uint64_t* cl, const std::uint64_t* cr, int w, const SgmParams& p,
+               std::uint8_t* costs, int y0, int y1) {
+  const int dp = padded_lanes(p.num_disparities);
+  thread_local std::vector<u16> row;
+  thread_local std::vector<std::uint64_t> rev;
+  row.resize(std::size_t(w) * dp);
+  rev.resize(std::size_t(w + dp));
+  for (int y = y0; y < y1; ++y) {
     const std::uint64_t* right_row = cr + std::size_t(y) * w;
     for (int j = 0; j < w + dp; ++j) {
       const int xr = w - 1 - p.min_disparity - j;
       rev[std::size_t(j)] = xr >= 0 && xr < w ? right_row[xr] : 0;
     }
-    cost_row(cl + std::size_t(y) * w, rev.data(), w, p, dp, cost.data());
-    const int prev = cur ^ 1;
-    int lcur = 0;
-    std::fill_n(line.lane0(1), d, u16(0));  // L of the pixel before the row: 0, so L = C
-    u16 line_min = 0;
-    for (int xi = 0; xi < w; ++xi) {
-      const int x = forward ? xi : w - 1 - xi;
-      const int xb = std::clamp(x - sx, 0, w - 1), xf = std::clamp(x + sx, 0, w - 1);
-      const u16* c = cost.data() + std::size_t(x) * dp;
-      u16* s = row_sums.data() + std::size_t(x) * dp;
-      const int g = img[x];
-      // The previous row of the first row, and the end slots, hold L = 0 (outside pixels).
-      const u16* pv_vert = vert.lane0(prev, x);
-      const u16 m_vert = vert.min_of(prev, x);
-      if (!diagonals) {
-        const u16* pv[2] = {line.lane0(lcur ^ 1), pv_vert};
-        const u16 mp[2] = {line_min, m_vert};
-        const u16 p2e[2] = {u16(sgm_p2_effective(p, g, img[xb])),
-                            u16(sgm_p2_effective(p, g, imgp[x]))};
-        u16* out[2] = {line.lane0(lcur), vert.lane0(cur, x)};
-        u16 mo[2];
-        pixel_paths<2>(pv, mp, c, p1, p2e, out, mo, s, nv, pad.data());
-        line_min = mo[0];
-        vert.min_of(cur, x) = mo[1];
-      } else {
-        const int xa = x - sx, xc = x + sx;  // the diagonals' previous columns
-        const u16* pa = diag_a.lane0(prev, xa);
-        const u16* pb = diag_b.lane0(prev, xc);
-        const u16 ma = diag_a.min_of(prev, xa), mb = diag_b.min_of(prev, xc);
-        const u16* pv[4] = {line.lane0(lcur ^ 1), pv_vert, pa, pb};
-        const u16 mp[4] = {line_min, m_vert, ma, mb};
-        const u16 p2e[4] = {
-            u16(sgm_p2_effective(p, g, img[xb])), u16(sgm_p2_effective(p, g, imgp[x])),
-            u16(sgm_p2_effective(p, g, imgp[xb])), u16(sgm_p2_effective(p, g, imgp[xf]))};
-        u16* out[4] = {line.lane0(lcur), vert.lane0(cur, x), diag_a.lane0(cur, x),
-                       diag_b.lane0(cur, x)};
-        u16 mo[4];
-        pixel_paths<4>(pv, mp, c, p1, p2e, out, mo, s, nv, pad.data());
-        line_min = mo[0];
-        vert.min_of(cur, x) = mo[1];
-        diag_a.min_of(cur, x) = mo[2];
-        diag_b.min_of(cur, x) = mo[3];
-      }
-      lcur ^= 1;
+    cost_row(cl + std::size_t(y) * w, rev.data(), w, p, dp, row.data());
+    std::uint8_t* out = costs + std::size_t(y) * w * dp;
+    for (std::size_t i = 0; i < row.size(); i += kLanes) {
+      const v8x16 b = __builtin_convertvector(load(row.data() + i), v8x16);
+      std::memcpy(out + i, &b, sizeof b);
     }
-    meeting.meet(y, row_sums.data(), row_sums.size());
-    cur ^= 1;
   }
 }
 
@@ -419,65 +223,92 @@ UAV_SGM_CLONES void sgm_disparity_census(const cv::Mat& img, const SgmParams& p,
   }
 }
 
+/// The select reads sums as signed 16-bit lanes: every real sum is at most 32512 (8 paths of
+/// 64 + 4000), so its compares are single signed ones (AVX2 has no unsigned 16-bit compare);
+/// lanes out of play hold kNone, above every real sum.
+constexpr short kNone = 0x7fff;
+
 UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uint16_t* bw,
                                          int width, const SgmParams& p, std::uint16_t* sums,
                                          short* out) {
   const int d = p.num_disparities, dp = padded_lanes(d), nv = dp / kLanes;
   const short invalid = sgm_invalid(p);
-  v16 lane_idx;
-  for (int i = 0; i < kLanes; ++i) lane_idx[i] = u16(i);
-  const v16 none = v16{} + u16(0xffff);
+  s16 lane_idx;
+  for (int i = 0; i < kLanes; ++i) lane_idx[i] = short(i);
+  const s16 none = s16{} + kNone;
+  auto vmins = [](s16 a, s16 b) { return a < b ? a : b; };
   // Right view: rmin/rlane of right pixel xr at q0 - xr, q0 = W - 1 - m, so that the lanes
   // k..k+15 of one left pixel (right pixels xr descending) are ascending in memory; lanes
-  // that reach outside the image are invalid (0xffff) and never update.
+  // that reach outside the image are invalid (kNone) and never update.
   thread_local std::vector<u16> rmin, rlane;
   thread_local std::vector<int> best;
   const int q0 = width - 1 - p.min_disparity;
-  rmin.assign(std::size_t(width + dp), 0xffff);
-  rlane.assign(rmin.size(), 0xffff);
+  rmin.assign(std::size_t(width + dp), u16(kNone));
+  rlane.assign(rmin.size(), u16(kNone));
   best.assign(std::size_t(width), -1);
+  thread_local std::vector<u16> pad_lanes;  // all ones in the lanes past D, 0 below
+  pad_lanes.assign(std::size_t(dp), 0);
+  std::fill(pad_lanes.begin() + d, pad_lanes.end(), u16(0xffff));
   for (int x = 0; x < width; ++x) {
     u16* s = sums + std::size_t(x) * dp;
     const std::size_t at = std::size_t(x) * dp;
     const SgmLanes lanes = sgm_valid_lanes(x, width, p);
     out[x] = invalid;
     if (lanes.lo > lanes.hi) {
-      std::fill_n(s, dp, u16(0xffff));  // no valid lane: no right pixel takes part
+      std::fill_n(s, dp, u16(kNone));  // no valid lane: no right pixel takes part
       continue;
     }
-    // One pass: sums of the valid lanes (the others read 0xffff, above any sum), and per
-    // vector position the smallest sum with its first lane.
-    const v16 lo = v16{} + u16(lanes.lo), hi = v16{} + u16(lanes.hi);
-    v16 vm = none, vi = none;
-    for (int j = 0; j < nv; ++j) {
-      const int o = j * kLanes;
-      const v16 idx = lane_idx + u16(o);
-      const v16 keep = v16((idx >= lo) & (idx <= hi));
-      const v16 v = ((load(fw + at + o) + load(bw + at + o)) & keep) | (none & ~keep);
-      store(s + o, v);
-      const v16 lt = v16(v < vm);
-      vm = (v & lt) | (vm & ~lt);
-      vi = (idx & lt) | (vi & ~lt);
-    }
-    const u16 sb = hmin(vm);
-    const v16 hit = v16(vm == sb);
-    const int kb = hmin((vi & hit) | (none & ~hit));
-    if (p.uniqueness_ratio > 0) {
-      v16 v2 = none;
-      const v16 kbv = v16{} + u16(kb - 1);
+    // One pass: sums of the valid lanes (the others read kNone), and per vector position
+    // the smallest sum with its first lane. Away from the image's ends every lane below D is
+    // valid and only the pad lanes need forcing.
+    s16 vm = none, vi = none;
+    if (lanes.lo == 0 && lanes.hi == d - 1) {
       for (int j = 0; j < nv; ++j) {
-        const v16 idx = lane_idx + u16(j * kLanes);
-        const v16 far = v16((idx - kbv) > u16(2));  // not kb-1, kb, kb+1 (unsigned wrap)
-        v2 = vmin(v2, (load(s + j * kLanes) & far) | (none & ~far));
+        const int o = j * kLanes;
+        const s16 v = load<s16>(pad_lanes.data() + o)
+                          ? none
+                          : load<s16>(fw + at + o) + load<s16>(bw + at + o);
+        store(s + o, v);
+        const s16 lt = v < vm;
+        vm = lt ? v : vm;
+        vi = lt ? lane_idx + short(o) : vi;
+      }
+    } else {
+      const s16 lo = s16{} + short(lanes.lo), hi = s16{} + short(lanes.hi);
+      for (int j = 0; j < nv; ++j) {
+        const int o = j * kLanes;
+        const s16 idx = lane_idx + short(o);
+        const s16 keep = (idx >= lo) & (idx <= hi);
+        const s16 v = keep ? load<s16>(fw + at + o) + load<s16>(bw + at + o) : none;
+        store(s + o, v);
+        const s16 lt = v < vm;
+        vm = lt ? v : vm;
+        vi = lt ? idx : vi;
+      }
+    }
+    const short sb = hmin(vm);
+    const int kb = hmin(vm == sb ? vi : none);
+    if (p.uniqueness_ratio > 0) {
+      // The smallest sum outside kb-1 .. kb+1 (masked in the vectors that hold them).
+      s16 v2 = none;
+      for (int j = 0; j < nv; ++j) {
+        const int o = j * kLanes;
+        const s16 v = load<s16>(s + o);
+        if (o + kLanes < kb || o > kb + 1) {
+          v2 = vmins(v2, v);
+          continue;
+        }
+        const s16 k = lane_idx + short(o);
+        v2 = vmins(v2, (k < short(kb - 1)) | (k > short(kb + 1)) ? v : none);
       }
       const int s2 = hmin(v2);
-      if (s2 != 0xffff && 100 * s2 <= (100 + p.uniqueness_ratio) * sb) continue;
+      if (s2 != kNone && 100 * s2 <= (100 + p.uniqueness_ratio) * sb) continue;
     }
     best[std::size_t(x)] = kb;
     const int disp16 = (p.min_disparity + kb) * 16;
     out[x] = short(!p.subpixel || kb == lanes.lo || kb == lanes.hi
                        ? disp16
-                       : disp16 + subpixel_offset(s[kb - 1], sb, s[kb + 1]));
+                       : disp16 + subpixel_offset(s[kb - 1], u16(sb), s[kb + 1]));
   }
   if (p.lr_max_diff < 0) return;
   // Right view: lanes k..k+15 of pixel x are right pixels xr = x - m - k - i, at q0 - xr =
@@ -489,11 +320,12 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
       const u16* s = sums + std::size_t(x) * dp;
       for (int j = 0; j < nv; ++j) {
         const std::size_t q = std::size_t(width - 1 - x + j * kLanes);
-        const v16 v = load(s + j * kLanes), cur = load(&rmin[q]), curk = load(&rlane[q]);
-        const v16 idx = lane_idx + u16(j * kLanes);
-        const v16 better = v16(v < cur) | (v16(v == cur) & v16(idx < curk));
-        store(&rmin[q], (v & better) | (cur & ~better));
-        store(&rlane[q], (idx & better) | (curk & ~better));
+        const s16 v = load<s16>(s + j * kLanes), cur = load<s16>(&rmin[q]),
+                  curk = load<s16>(&rlane[q]);
+        const s16 idx = lane_idx + short(j * kLanes);
+        const s16 better = (v < cur) | ((v == cur) & (idx < curk));
+        store(&rmin[q], better ? v : cur);
+        store(&rlane[q], better ? idx : curk);
       }
     }
   for (int x = 0; x < width; ++x) {
@@ -541,6 +373,7 @@ void sgm_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity
   // small frame's whole aggregation.
   thread_local std::vector<std::uint64_t> kept_cl, kept_cr;
   thread_local std::vector<u16> kept_parked;
+  thread_local std::vector<std::uint8_t> kept_costs;
   thread_local cv::Mat kept_raw;
   std::vector<std::uint64_t>&cl = kept_cl, &cr = kept_cr;
   std::vector<u16>& parked = kept_parked;
@@ -553,25 +386,30 @@ void sgm_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity
     sgm_disparity_census(left, p, cl.data(), y0, y1);
     sgm_disparity_census(right, p, cr.data(), y0, y1);
   });
+  // The census distances once, over row bands on every thread; both halves read them.
+  std::vector<std::uint8_t>& costs = kept_costs;
+  costs.resize(n * dp + 32);  // 8-bit steps read 32 lanes: the last pixel's reach past Dp
+  util::parallel_bands(h, std::min(threads, h), [&](int y0, int y1) {
+    cost_rows(cl.data(), cr.data(), w, p, costs.data(), y0, y1);
+  });
   cv::Mat& raw = kept_raw;
   if (p.median)
     raw.create(h, w, CV_16SC1);
   else
     raw = disparity;
-  RowMeeting meeting(&parked, h, [&](int y, const u16* mine, const u16* other) {
-    thread_local std::vector<u16> sums;
-    sums.resize(std::size_t(w) * dp);
-    sgm_disparity_select(mine, other, w, p, sums.data(), raw.ptr<short>(y));
+  RowMeeting meeting(&parked, h, std::size_t(w) * dp, [&](int y, const u16* mine, u16* parked_row) {
+    // The parked row takes the sums in place.
+    sgm_disparity_select(mine, parked_row, w, p, parked_row, raw.ptr<short>(y));
   });
   util::parallel_bands(2, std::min(threads, 2), [&](int i0, int i1) {
-    for (int i = i0; i < i1; ++i)
-      sgm_disparity_aggregate(left, cl.data(), cr.data(), p, i == 0, meeting);
+    for (int i = i0; i < i1; ++i) aggregate_half(left, costs.data(), p, i == 0, meeting);
   });
   if (p.median)
     util::parallel_bands(h, std::min(threads, h),
                          [&](int y0, int y1) { sgm_disparity_median(raw, disparity, y0, y1); });
   // The volume of a large frame is not kept (1280x720 with 256 disparities: 0.47 GB).
   if (parked.size() * sizeof(u16) > (std::size_t(128) << 20)) std::vector<u16>().swap(parked);
+  if (costs.size() > (std::size_t(128) << 20)) std::vector<std::uint8_t>().swap(costs);
 }
 
 }  // namespace uav::fallback

@@ -21,10 +21,7 @@
 #define DS (DP + 2 * VEC)
 
 /// Census code of pixel (x, y) (window CW x CH, replicate border, first offset highest).
-__kernel void sgm_disparity_census(__global const uchar* img, int w, int h, int t,
-                                   __global ulong* codes) {
-  const int x = get_global_id(0), y = get_global_id(1);
-  if (x >= w || y >= h) return;
+inline ulong census_at(__global const uchar* img, int w, int h, int t, int x, int y) {
   const int rw = (CW - 1) / 2, rh = (CH - 1) / 2;
   const int c = img[y * w + x];
   ulong code = 0;
@@ -35,7 +32,39 @@ __kernel void sgm_disparity_census(__global const uchar* img, int w, int h, int 
       code = (code << 1) | (ulong)((int)img[yy * w + border_replicate(x + i, w)] + t < c);
     }
   }
-  codes[y * w + x] = code;
+  return code;
+}
+
+__kernel void sgm_disparity_census(__global const uchar* img, int w, int h, int t,
+                                   __global ulong* codes) {
+  const int x = get_global_id(0), y = get_global_id(1);
+  if (x >= w || y >= h) return;
+  codes[y * w + x] = census_at(img, w, h, t, x, y);
+}
+
+/// CPU devices: 16 pixels of a row per work-item, with explicit vectors over x (PoCL turns the
+/// per-pixel kernel's clamped loads into gathers); the same codes. Pixels whose window leaves
+/// the row's ends take the per-pixel path.
+__kernel void sgm_disparity_census16(__global const uchar* img, int w, int h, int t,
+                                     __global ulong* codes) {
+  const int x0 = get_global_id(0) * 16, y = get_global_id(1);
+  if (x0 >= w || y >= h) return;
+  const int rw = (CW - 1) / 2, rh = (CH - 1) / 2;
+  if (x0 < rw || x0 + 16 + rw > w) {
+    for (int x = x0; x < min(x0 + 16, w); ++x) codes[y * w + x] = census_at(img, w, h, t, x, y);
+    return;
+  }
+  const short16 c = convert_short16(vload16(0, img + y * w + x0));
+  ulong16 code = (ulong16)(0);
+  for (int j = -rh; j <= rh; ++j) {
+    __global const uchar* row = img + border_replicate(y + j, h) * w + x0;
+    for (int i = -rw; i <= rw; ++i) {
+      if (j == 0 && i == 0) continue;
+      const short16 v = convert_short16(vload16(0, row + i)) + (short)t;
+      code = (code << 1) | convert_ulong16(-(v < c));  // relational true is -1: 1 / 0
+    }
+  }
+  vstore16(code, 0, codes + y * w + x0);
 }
 
 /// P2' of a step between grey levels a and b.
@@ -221,6 +250,9 @@ typedef ushort8 __attribute__((aligned(2))) ushort8_u;
 typedef ulong8 __attribute__((aligned(8))) ulong8_u;
 #define LD16(p) (*(__global const ushort16_u*)(p))
 #define ST16(v, p) (*(__global ushort16_u*)(p) = (v))
+typedef uchar16 __attribute__((aligned(1))) uchar16_u;
+typedef uchar8 __attribute__((aligned(1))) uchar8_u;
+#define LD16B(p) (*(__global const uchar16_u*)(p))
 
 /// Lanes k-1 (down) and k+1 (up) of a vector from its neighbours (constant swizzles; PoCL
 /// calls a library function for shuffle2).
@@ -237,7 +269,7 @@ inline ushort hmin16(ushort16 v) {
 
 /// One path step of one pixel: out = L(p, .) from prev = L(p - r, .) (slot lane 0, sentinels
 /// around) with minimum mprev; adds to *acc (NV vectors); returns min out.
-inline ushort path_step(__global const ushort* prev, ushort mprev, __global const ushort* cost,
+inline ushort path_step(__global const ushort* prev, ushort mprev, __global const uchar* cost,
                         ushort p1, ushort p2e, __global ushort* out, __global ushort* acc,
                         int first_path) {
   ushort16 mins = (ushort16)(BIG);
@@ -250,7 +282,7 @@ inline ushort path_step(__global const ushort* prev, ushort mprev, __global cons
     const ushort16 t = min(min(here, b), min(e, bound));
     // Pad lanes (k >= D) hold cost 0, so l <= P2 < 0x8000 there and l | BIG = BIG.
     const ushort16 idx = LANE_IDX16 + (ushort16)((ushort)(j * 16));
-    const ushort16 l = (LD16((cost) + j * 16) + t - mv) |
+    const ushort16 l = (convert_ushort16(LD16B(cost + j * 16)) + t - mv) |
                        (as_ushort16(idx >= (ushort16)((ushort)DISP)) & (ushort16)(BIG));
     ST16(l, out + j * 16);
     mins = min(mins, l);
@@ -261,27 +293,88 @@ inline ushort path_step(__global const ushort* prev, ushort mprev, __global cons
   return hmin16(mins);
 }
 
+/// Two path steps of one pixel at once (the 4-path case: the line and the vertical of a
+/// half), vector by vector: their sum goes to acc in one store. Returns the minima in *m0, *m1.
+inline void path_steps2(__global const ushort* prev0, ushort mprev0, ushort p2e0,
+                        __global ushort* out0, __global const ushort* prev1, ushort mprev1,
+                        ushort p2e1, __global ushort* out1, __global const uchar* cost, ushort p1,
+                        __global ushort* acc, ushort* m0, ushort* m1) {
+  ushort16 mins0 = (ushort16)(BIG), mins1 = (ushort16)(BIG);
+  ushort16 before0 = LD16(prev0 - 16), here0 = LD16(prev0);
+  ushort16 before1 = LD16(prev1 - 16), here1 = LD16(prev1);
+  const ushort16 bound0 = (ushort16)((ushort)(mprev0 + p2e0)), mv0 = (ushort16)(mprev0);
+  const ushort16 bound1 = (ushort16)((ushort)(mprev1 + p2e1)), mv1 = (ushort16)(mprev1);
+  for (int j = 0; j < NV; ++j) {
+    const ushort16 idx = LANE_IDX16 + (ushort16)((ushort)(j * 16));
+    const ushort16 c = convert_ushort16(LD16B(cost + j * 16));
+    const ushort16 pad = as_ushort16(idx >= (ushort16)((ushort)DISP)) & (ushort16)(BIG);
+    const ushort16 next0 = LD16(prev0 + j * 16 + 16), next1 = LD16(prev1 + j * 16 + 16);
+    const ushort16 t0 = min(min(here0, SHIFT_DOWN(before0, here0) + (ushort16)(p1)),
+                            min(SHIFT_UP(here0, next0) + (ushort16)(p1), bound0));
+    const ushort16 t1 = min(min(here1, SHIFT_DOWN(before1, here1) + (ushort16)(p1)),
+                            min(SHIFT_UP(here1, next1) + (ushort16)(p1), bound1));
+    const ushort16 l0 = (c + t0 - mv0) | pad, l1 = (c + t1 - mv1) | pad;
+    ST16(l0, out0 + j * 16);
+    ST16(l1, out1 + j * 16);
+    ST16(l0 + l1, acc + j * 16);
+    mins0 = min(mins0, l0);
+    mins1 = min(mins1, l1);
+    before0 = here0;
+    here0 = next0;
+    before1 = here1;
+    here1 = next1;
+  }
+  *m0 = hmin16(mins0);
+  *m1 = hmin16(mins1);
+}
+
 /// Slot of column x (-1..W) in a row buffer of (W + 2) slots of DS lanes, lane 0 at +16.
 #define SLOT(buf, b, x) ((buf) + ((size_t)(b) * (w + 2) + (size_t)((x) + 1)) * DS + 16)
 
-__kernel void sgm_disparity_aggregate_rows(__global const ulong* cl, __global const ulong* cr,
-                                           __global const uchar* img, int w, int h, int paths,
-                                           int p1, int p2, int p2_edge, __global ushort* sums_fw,
-                                           __global ushort* sums_bw, __global ushort* scratch,
-                                           __global ulong* revs) {
+/// CPU devices: the census distances of row y = get_global_id(0) as bytes (W x DP: lanes the
+/// right image cannot show INVALID_COST, pad lanes 0), computed once and read by both halves.
+/// `revs` holds a reversed right row per row.
+__kernel void sgm_disparity_cost_rows(__global const ulong* cl, __global const ulong* cr, int w,
+                                      int h, __global ulong* revs, __global uchar* costs) {
+  const int y = get_global_id(0);
+  if (y >= h) return;
+  __global ulong* rev = revs + (size_t)y * (w + DP);
+  __global uchar* cost = costs + (size_t)y * w * DP;
+  // The right row reversed, rev[j] = codeR(W - 1 - m - j) (0 outside): lane k of pixel x
+  // reads rev[W - 1 - x + k], ascending, eight lanes a vector.
+  for (int j = 0; j < w + DP; ++j) {
+    const int xr = w - 1 - MINDISP - j;
+    rev[j] = xr >= 0 && xr < w ? cr[y * w + xr] : 0;
+  }
+  for (int x = 0; x < w; ++x) {
+    const ulong8 c = (ulong8)(cl[y * w + x]);
+    const int lo = max(0, x - MINDISP - w + 1), hi = min(DISP - 1, x - MINDISP);
+    __global uchar* o = cost + (size_t)x * DP;
+    __global const ulong* r = rev + (w - 1 - x);
+    for (int j = 0; j < DP / 8; ++j) {
+      const ushort8 pc = convert_ushort8(popcount(c ^ *(__global const ulong8_u*)(r + j * 8)));
+      const ushort8 k = (ushort8)(0, 1, 2, 3, 4, 5, 6, 7) + (ushort8)((ushort)(j * 8));
+      const ushort8 valid = as_ushort8((k >= (ushort8)((ushort)lo)) & (k <= (ushort8)((ushort)hi)));
+      const ushort8 pad = as_ushort8(k >= (ushort8)((ushort)DISP));
+      *(__global uchar8_u*)(o + j * 8) =
+          convert_uchar8(((pc & valid) | ((ushort8)(INVALID_COST) & ~valid)) & ~pad);
+    }
+  }
+}
+
+__kernel void sgm_disparity_aggregate_rows(__global const uchar* costs, __global const uchar* img,
+                                           int w, int h, int paths, int p1, int p2, int p2_edge,
+                                           __global ushort* sums_fw, __global ushort* sums_bw,
+                                           __global ushort* scratch) {
   const int part = get_global_id(0);
   if (part > 1) return;
   const int forward = part == 0, sx = forward ? 1 : -1, npath = paths == 8 ? 4 : 2;
   __global ushort* sums = forward ? sums_fw : sums_bw;
-  // Scratch of this half: cost row, line slots (2), then 2 row buffers per vertical path.
+  // Scratch of this half: line slots (2), then 2 row buffers per vertical path.
   const size_t row_buf = (size_t)2 * (w + 2) * DS;
-  __global ushort* base =
-      scratch + (size_t)part * ((size_t)w * DP + 2 * DS + 3 * row_buf + (size_t)3 * 2 * (w + 2));
-  __global ushort* cost = base;
-  __global ushort* line = cost + (size_t)w * DP;
+  __global ushort* line = scratch + (size_t)part * (2 * DS + 3 * row_buf + (size_t)3 * 2 * (w + 2));
   __global ushort* rows = line + 2 * DS;       // vert, diag a, diag b
   __global ushort* mins = rows + 3 * row_buf;  // [path][b][x + 1]
-  __global ulong* rev = revs + (size_t)part * (w + DP);
   for (size_t i = 0; i < 2 * DS; ++i) line[i] = BIG;
   for (int v = 0; v < 3; ++v)
     for (int b = 0; b < 2; ++b)
@@ -294,27 +387,7 @@ __kernel void sgm_disparity_aggregate_rows(__global const ulong* cl, __global co
   for (int yi = 0; yi < h; ++yi) {
     const int y = forward ? yi : h - 1 - yi;
     const int yp = clamp(y - (forward ? 1 : -1), 0, h - 1);
-    // The right row reversed, rev[j] = codeR(W - 1 - m - j) (0 outside): lane k of pixel x
-    // reads rev[W - 1 - x + k], ascending, eight lanes a vector.
-    for (int j = 0; j < w + DP; ++j) {
-      const int xr = w - 1 - MINDISP - j;
-      rev[j] = xr >= 0 && xr < w ? cr[y * w + xr] : 0;
-    }
-    for (int x = 0; x < w; ++x) {
-      const ulong8 c = (ulong8)(cl[y * w + x]);
-      const int lo = max(0, x - MINDISP - w + 1), hi = min(DISP - 1, x - MINDISP);
-      __global ushort* o = cost + (size_t)x * DP;
-      __global const ulong* r = rev + (w - 1 - x);
-      for (int j = 0; j < DP / 8; ++j) {
-        const ushort8 pc = convert_ushort8(popcount(c ^ *(__global const ulong8_u*)(r + j * 8)));
-        const ushort8 k = (ushort8)(0, 1, 2, 3, 4, 5, 6, 7) + (ushort8)((ushort)(j * 8));
-        const ushort8 valid =
-            as_ushort8((k >= (ushort8)((ushort)lo)) & (k <= (ushort8)((ushort)hi)));
-        const ushort8 pad = as_ushort8(k >= (ushort8)((ushort)DISP));
-        *(__global ushort8_u*)(o + j * 8) =
-            ((pc & valid) | ((ushort8)(INVALID_COST) & ~valid)) & ~pad;
-      }
-    }
+    __global const uchar* cost = costs + (size_t)y * w * DP;
     const int prev = cur ^ 1;
     for (int k = 0; k < DISP; ++k) line[DS + 16 + k] = 0;  // slot 1: L = 0 before the row
     ushort line_min = 0;
@@ -323,10 +396,23 @@ __kernel void sgm_disparity_aggregate_rows(__global const ulong* cl, __global co
       const int x = forward ? xi : w - 1 - xi;
       const int xb = clamp(x - sx, 0, w - 1), xf = clamp(x + sx, 0, w - 1);
       const int g = img[y * w + x];
-      __global const ushort* cx = cost + (size_t)x * DP;
+      __global const uchar* cx = cost + (size_t)x * DP;
       __global ushort* acc = sums + ((size_t)y * w + x) * DP;
       const int xs[3] = {x, x - sx, x + sx};  // previous columns of vert, diag a, diag b
       const int gs[3] = {img[yp * w + x], img[yp * w + xb], img[yp * w + xf]};
+      if (npath == 2) {  // the line and the vertical in one pass over the lanes
+        __global ushort* mv = mins;
+        ushort m0, m1;
+        path_steps2(line + (size_t)(lcur ^ 1) * DS + 16, line_min,
+                    (ushort)p2_effective(p1, p2, p2_edge, g, img[y * w + xb]),
+                    line + (size_t)lcur * DS + 16, SLOT(rows, prev, x), mv[prev * (w + 2) + x + 1],
+                    (ushort)p2_effective(p1, p2, p2_edge, g, gs[0]), SLOT(rows, cur, x), cx,
+                    (ushort)p1, acc, &m0, &m1);
+        line_min = m0;
+        mv[cur * (w + 2) + x + 1] = m1;
+        lcur ^= 1;
+        continue;
+      }
       line_min = path_step(line + (size_t)(lcur ^ 1) * DS + 16, line_min, cx, (ushort)p1,
                            (ushort)p2_effective(p1, p2, p2_edge, g, img[y * w + xb]),
                            line + (size_t)lcur * DS + 16, acc, 1);
@@ -344,63 +430,75 @@ __kernel void sgm_disparity_aggregate_rows(__global const ulong* cl, __global co
 }
 
 /// Select, right view and left-right check of row y (the twin's row order and rules).
+/// Sums as signed lanes in the select: every real sum is at most 32512 (8 paths of 64 + 4000),
+/// so compares are single signed ones; lanes out of play hold SNONE, above every real sum.
+#define SNONE 0x7fff
+typedef short16 __attribute__((aligned(2))) short16_u;
+#define LDS16(p) (*(__global const short16_u*)(p))
+#define STS16(v, p) (*(__global short16_u*)(p) = (v))
+
+inline short hmins16(short16 v) {
+  short8 a = min(v.lo, v.hi);
+  short4 b = min(a.lo, a.hi);
+  short2 c = min(b.lo, b.hi);
+  return min(c.x, c.y);
+}
+
 __kernel void sgm_disparity_select_rows(__global const ushort* fw, __global const ushort* bw, int w,
                                         int h, int uniqueness, int subpixel, int lr_max_diff,
                                         __global ushort* scratch, __global short* raw) {
   const int y = get_global_id(0);
   if (y >= h) return;
   // Row scratch: masked sums (W x DP), right minima and lanes (W + DP each), best (W).
-  __global ushort* s_row = scratch + (size_t)y * ((size_t)w * DP + 3 * (size_t)(w + DP));
-  __global ushort* rmin = s_row + (size_t)w * DP;
-  __global ushort* rlane = rmin + w + DP;
-  __global ushort* best = rlane + w + DP;
+  __global short* s_row =
+      (__global short*)scratch + (size_t)y * ((size_t)w * DP + 3 * (size_t)(w + DP));
+  __global short* rmin = s_row + (size_t)w * DP;
+  __global short* rlane = rmin + w + DP;
+  __global short* best = rlane + w + DP;
   const short invalid = (short)((MINDISP - 1) * 16);
-  const ushort16 lane_idx = (ushort16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  const ushort16 none = (ushort16)(0xffff);
+  const short16 lane_idx = (short16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const short16 none = (short16)(SNONE);
   for (int i = 0; i < w + DP; ++i) {
-    rmin[i] = 0xffff;
-    rlane[i] = 0xffff;
+    rmin[i] = SNONE;
+    rlane[i] = SNONE;
   }
   for (int x = 0; x < w; ++x) {
     const size_t at = ((size_t)y * w + x) * DP;
-    __global ushort* s = s_row + (size_t)x * DP;
+    __global short* s = s_row + (size_t)x * DP;
     const int lo = max(0, x - MINDISP - w + 1), hi = min(DISP - 1, x - MINDISP);
     raw[y * w + x] = invalid;
-    best[x] = 0xffff;
+    best[x] = -1;
     if (lo > hi) {
-      for (int j = 0; j < NV; ++j) ST16(none, s + j * 16);
+      for (int j = 0; j < NV; ++j) STS16(none, s + j * 16);
       continue;
     }
-    ushort16 vm = none;
+    short16 vm = none;
     for (int j = 0; j < NV; ++j) {
-      const ushort16 idx = lane_idx + (ushort16)((ushort)(j * 16));
-      const ushort16 keep =
-          as_ushort16((idx >= (ushort16)((ushort)lo)) & (idx <= (ushort16)((ushort)hi)));
-      const ushort16 v =
-          ((LD16((fw + at) + j * 16) + LD16((bw + at) + j * 16)) & keep) | (none & ~keep);
-      ST16(v, s + j * 16);
+      const short16 idx = lane_idx + (short16)((short)(j * 16));
+      const short16 keep = (idx >= (short16)((short)lo)) & (idx <= (short16)((short)hi));
+      const short16 sum = as_short16(LD16((fw + at) + j * 16) + LD16((bw + at) + j * 16));
+      const short16 v = select(none, sum, keep);
+      STS16(v, s + j * 16);
       vm = min(vm, v);
     }
-    const ushort sb = hmin16(vm);
-    ushort16 vk = none;
+    const short sb = hmins16(vm);
+    short16 vk = none;
     for (int j = 0; j < NV; ++j) {
-      const ushort16 idx = lane_idx + (ushort16)((ushort)(j * 16));
-      const ushort16 hit = as_ushort16(LD16((s) + j * 16) == (ushort16)(sb));
-      vk = min(vk, (idx & hit) | (none & ~hit));
+      const short16 idx = lane_idx + (short16)((short)(j * 16));
+      vk = min(vk, select(none, idx, LDS16(s + j * 16) == (short16)(sb)));
     }
-    const int kb = hmin16(vk);
+    const int kb = hmins16(vk);
     if (uniqueness > 0) {
-      ushort16 v2 = none;
-      const ushort16 kbv = (ushort16)((ushort)(kb - 1));
+      short16 v2 = none;
       for (int j = 0; j < NV; ++j) {
-        const ushort16 idx = lane_idx + (ushort16)((ushort)(j * 16));
-        const ushort16 far = as_ushort16((ushort16)(idx - kbv) > (ushort16)(2));
-        v2 = min(v2, (LD16((s) + j * 16) & far) | (none & ~far));
+        const short16 idx = lane_idx + (short16)((short)(j * 16));
+        const short16 far = (idx < (short16)((short)(kb - 1))) | (idx > (short16)((short)(kb + 1)));
+        v2 = min(v2, select(none, LDS16(s + j * 16), far));
       }
-      const int s2 = hmin16(v2);
-      if (s2 != 0xffff && 100 * s2 <= (100 + uniqueness) * (int)sb) continue;
+      const int s2 = hmins16(v2);
+      if (s2 != SNONE && 100 * s2 <= (100 + uniqueness) * (int)sb) continue;
     }
-    best[x] = (ushort)kb;
+    best[x] = (short)kb;
     int d16 = (MINDISP + kb) * 16;
     if (subpixel && kb != lo && kb != hi) {
       const int cm = s[kb - 1], cp = s[kb + 1];
@@ -415,19 +513,19 @@ __kernel void sgm_disparity_select_rows(__global const ushort* fw, __global cons
   if (lr_max_diff < 0) return;
   for (int x0 = 0; x0 < 16; ++x0)
     for (int x = x0; x < w; x += 16) {
-      __global const ushort* s = s_row + (size_t)x * DP;
+      __global const short* s = s_row + (size_t)x * DP;
       for (int j = 0; j < NV; ++j) {
         const int q = w - 1 - x + j * 16;
-        const ushort16 v = LD16((s) + j * 16), c = LD16(rmin + q), ck = LD16(rlane + q);
-        const ushort16 idx = lane_idx + (ushort16)((ushort)(j * 16));
-        const ushort16 better = as_ushort16(v < c) | (as_ushort16(v == c) & as_ushort16(idx < ck));
-        ST16((v & better) | (c & ~better), rmin + q);
-        ST16((idx & better) | (ck & ~better), rlane + q);
+        const short16 v = LDS16(s + j * 16), c = LDS16(rmin + q), ck = LDS16(rlane + q);
+        const short16 idx = lane_idx + (short16)((short)(j * 16));
+        const short16 better = (v < c) | ((v == c) & (idx < ck));
+        STS16(select(c, v, better), rmin + q);
+        STS16(select(ck, idx, better), rlane + q);
       }
     }
   for (int x = 0; x < w; ++x) {
     const int kb = best[x];
-    if (kb == 0xffff) continue;
+    if (kb < 0) continue;
     const int xr = x - MINDISP - kb;
     if ((int)abs(kb - (int)rlane[w - 1 - MINDISP - xr]) > lr_max_diff) raw[y * w + x] = invalid;
   }

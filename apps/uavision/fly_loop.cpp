@@ -146,15 +146,15 @@ std::unique_ptr<LiveSource> open_source(const FlyArgs& a, Inputs& in,
   if (in.course) return sim_source(*in.course, tracker);
   if (a.camera_index) {
     in.source_name = "camera " + std::to_string(*a.camera_index);
-    return feed_source(camera_source(*a.camera_index, true), 0);
+    return feed_source(camera_source(*a.camera_index, true, a.tuning.input_bits), 0);
   }
   if (!a.video.empty()) {
     in.source_name = "video " + a.video;
-    return feed_source(video_source(a.video, true), a.realtime_fps);
+    return feed_source(video_source(a.video, true, a.tuning.input_bits), a.realtime_fps);
   }
   in.source_name = "directories";
   return feed_source(directory_source(image_files(a.left_dir, "--left-dir"),
-                                      image_files(a.right_dir, "--right-dir")),
+                                      image_files(a.right_dir, "--right-dir"), a.tuning.input_bits),
                      a.realtime_fps);
 }
 
@@ -205,7 +205,7 @@ int run_fly(const FlyArgs& a) {
   const StopSignals signals;
   std::unique_ptr<LiveSource> source = open_source(a, in, tracker);
 
-  const PlannerParams pp = a.map.planner_params(sp.uav_diameter_m, sp.margin_m);
+  const PlannerParams pp = a.map.planner_params(sp.vehicle.diameter_m, sp.vehicle.margin_m);
   PathPlanner planner(pp);
   const cv::Vec3d up = in.pose_mode == "file" ? cv::normalize(parse_vec3("--up", a.up))
                                               : cv::Vec3d(0, 0, -1);  // NED: up = -D
@@ -223,6 +223,7 @@ int run_fly(const FlyArgs& a) {
   std::optional<double> slowest_fan_hz;
   double window_latency_ms = 0;
   LiveFrame lf;
+  int input_bits = 0;  // the bit depth of the first frame (0: no frame)
   while (!g_stop_signal) {
     const double now0 = steady_seconds();
     if (a.duration_s > 0 && now0 - t0 >= a.duration_s) break;
@@ -235,8 +236,11 @@ int run_fly(const FlyArgs& a) {
       if (source->ended()) break;
       continue;
     }
+    // How long the frame was ready (captured, and rendered for --sim) before processing.
+    const double wait_ms = (steady_seconds() - lf.capture_s - lf.render_s) * 1e3;
     const SourceFrame& f = lf.frame;
     if (!det) build_detector(with_image_size(in.calib, f.left.size(), f.name));
+    if (processed == 0) input_bits = f.bits;
     // The pose of the rectified left camera at the capture time.
     std::optional<Eigen::Isometry3d> cam_to_world;
     std::optional<double> pose_age_s;
@@ -261,21 +265,30 @@ int run_fly(const FlyArgs& a) {
     det->set_expected_up(fresh
                              ? std::optional<cv::Vec3d>(up_in_camera(cam_to_world->linear(), down))
                              : std::nullopt);
+    // The fan goes out as soon as the depth and the ground are known; the bands, obstacles
+    // and 3-D points of the frame follow.
+    double latency_ms = 0;
+    ObstacleDistance od;
+    bool send = false;
+    det->set_depth_ready([&](const StereoResult& partial) {
+      ObstacleDistanceParams fan_params = a.mavlink.params();
+      if (cam_to_world) orient_fan(fan_params, cam_to_world->linear(), body_to_world, down);
+      od = obstacle_distance_from_stereo(partial, det->rig(), det->params(), fan_params);
+      const std::optional<std::uint64_t> remote = tracker.remote_usec(lf.capture_s);
+      od.time_usec = remote ? *remote : std::uint64_t(std::llround(lf.capture_s * 1e6));
+      const double send_time = steady_seconds();
+      send = send_time - lf.capture_s - lf.render_s <= kStaleFanS;
+      if (conn && send) {
+        conn->send_obstacle_distance(od);
+        ++fans_sent;
+      } else if (conn) {
+        ++fans_stale;
+      }
+      latency_ms = (send_time - lf.capture_s - lf.render_s) * 1e3;
+    });
     const StereoResult r = det->detect(f.left, f.right);
-    ObstacleDistanceParams fan_params = a.mavlink.params();
-    if (cam_to_world) orient_fan(fan_params, cam_to_world->linear(), body_to_world, down);
-    ObstacleDistance od = obstacle_distance_from_stereo(r, det->rig(), det->params(), fan_params);
-    const std::optional<std::uint64_t> remote = tracker.remote_usec(lf.capture_s);
-    od.time_usec = remote ? *remote : std::uint64_t(std::llround(lf.capture_s * 1e6));
-    const double send_time = steady_seconds();
-    const bool send = send_time - lf.capture_s - lf.render_s <= kStaleFanS;
-    if (conn && send) {
-      conn->send_obstacle_distance(od);
-      ++fans_sent;
-    } else if (conn) {
-      ++fans_stale;
-    }
-    const double latency_ms = (send_time - lf.capture_s - lf.render_s) * 1e3;
+    det->set_depth_ready(nullptr);  // it refers to this frame's locals
+    const double detected_at = steady_seconds();
     stats.add("capture_to_send", latency_ms);
     if (lf.render_s > 0) stats.add("render", lf.render_s * 1e3);
     stats.add("detect", r.timing.total);
@@ -313,7 +326,11 @@ int run_fly(const FlyArgs& a) {
            {"fan_sent", conn && send},
            {"nearest_m", near ? json(*near) : json(nullptr)},
            {"capture_to_send_ms", latency_ms},
+           {"wait_ms", wait_ms},
+           {"detect_ms", r.timing.total},
            {"render_ms", lf.render_s * 1e3},
+           {"map_ms", (steady_seconds() - detected_at) * 1e3},
+           {"input_bits", f.bits},
            {"plan", plan}};
     if (cam_to_world) {
       const Eigen::Vector3d p = cam_to_world->translation();
@@ -402,6 +419,7 @@ int run_fly(const FlyArgs& a) {
          {"rss_mb", rss_mb()},
          {"rss_after_1min_mb", rss_after_1min > 0 ? json(rss_after_1min) : json(nullptr)},
          {"backend", rt->describe()},
+         {"input_bits", input_bits},
          {"stopped_by", g_stop_signal == SIGINT    ? "SIGINT"
                         : g_stop_signal == SIGTERM ? "SIGTERM"
                                                    : "end"},

@@ -1,12 +1,24 @@
-// refine_along_epipolar: ZNCC scan then Gauss-Newton along the epipolar line.
+// refine_along_epipolar: ZNCC scan then Gauss-Newton along the epipolar line. The windows are
+// sampled row by row (the vertical interpolation over the row's span, then the horizontal
+// taps) and reduced 4 lanes at a time (util/float_lanes.hpp).
 #include "mono/epipolar_refine.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+
+#include "util/float_lanes.hpp"
 
 namespace uav::mono {
 
 namespace {
+
+using util::dot_lanes;
+using util::FloatLanes;
+using util::lane_sum;
+using util::load_lanes;
+constexpr int kLanes = util::kFloatLanes;
+constexpr float kGradientMove = 0.25f;  // px along the line
 
 // Integer cell and fraction of a bilinear sample at coordinate v on an axis of n pixels,
 // border replicate.
@@ -21,42 +33,51 @@ Tap tap(float v, int n) {
   return {i0, std::min(i0 + 1, n - 1), v - float(i0)};
 }
 
-// Zero-mean window of `m` centred at c, samples spaced `step` (the grid is separable, so the
-// taps are found once per column and per row); returns its sd (0 when flat).
-float window(const cv::Mat& m, cv::Point2f c, int r, float step, std::vector<float>& w) {
-  const int side = 2 * r + 1;
-  Tap xs[64], ys[64];
-  for (int k = 0; k < side; ++k) {
-    xs[k] = tap(c.x + step * float(k - r), m.cols);
-    ys[k] = tap(c.y + step * float(k - r), m.rows);
-  }
-  w.resize(std::size_t(side) * side);
-  double sum = 0, sum2 = 0;
-  for (int j = 0; j < side; ++j) {
-    const float* r0 = m.ptr<float>(ys[j].i0);
-    const float* r1 = m.ptr<float>(ys[j].i1);
-    const float fy = ys[j].f;
-    float* out = w.data() + std::size_t(j) * side;
-    for (int k = 0; k < side; ++k) {
-      const Tap& t = xs[k];
-      const float top = r0[t.i0] + t.f * (r0[t.i1] - r0[t.i0]);
-      const float bottom = r1[t.i0] + t.f * (r1[t.i1] - r1[t.i0]);
-      const float v = top + fy * (bottom - top);
-      out[k] = v;
-      sum += v;
-      sum2 += double(v) * v;
-    }
-  }
-  const double n = double(w.size()), mean = sum / n;
-  for (float& v : w) v -= float(mean);
-  return float(std::sqrt(std::max(0.0, sum2 / n - mean * mean)));
+int padded(int n) {
+  return (n + kLanes - 1) / kLanes * kLanes;
 }
 
-float zncc(const std::vector<float>& t, float sd_t, const std::vector<float>& w, float sd_w) {
+// Zero-mean window of `m` centred at c, samples spaced `step` (the grid is separable: the
+// column taps are found once, each row is interpolated vertically over the columns it spans,
+// then horizontally), written to w[0, side^2) with zeros up to the next multiple of kLanes;
+// returns its sd (0 when flat).
+float window(const cv::Mat& m, cv::Point2f c, int r, float step, std::vector<float>& w,
+             std::vector<float>& span) {
+  const int side = 2 * r + 1, n = side * side;
+  Tap xs[64];
+  for (int k = 0; k < side; ++k) xs[k] = tap(c.x + step * float(k - r), m.cols);
+  const int x_lo = xs[0].i0, width = xs[side - 1].i1 - x_lo + 1;  // taps ascend with k
+  span.resize(std::size_t(padded(width)));
+  w.assign(std::size_t(padded(n)), 0.0f);
+  for (int j = 0; j < side; ++j) {
+    const Tap ty = tap(c.y + step * float(j - r), m.rows);
+    const float* r0 = m.ptr<float>(ty.i0) + x_lo;
+    const float* r1 = m.ptr<float>(ty.i1) + x_lo;
+    const float fy = ty.f;
+    int x = 0;
+    for (; x + kLanes <= width; x += kLanes) {
+      const FloatLanes a = load_lanes(r0 + x);
+      util::store_lanes(span.data() + x, a + fy * (load_lanes(r1 + x) - a));
+    }
+    for (; x < width; ++x) span[x] = r0[x] + fy * (r1[x] - r0[x]);
+    float* out = w.data() + std::size_t(j) * side;
+    for (int k = 0; k < side; ++k) {
+      const float a = span[xs[k].i0 - x_lo], b = span[xs[k].i1 - x_lo];
+      out[k] = a + xs[k].f * (b - a);
+    }
+  }
+  const int np = padded(n);
+  FloatLanes acc{};
+  for (int i = 0; i < np; i += kLanes) acc += load_lanes(w.data() + i);
+  const float mean = lane_sum(acc) / float(n);
+  for (int i = 0; i < n; ++i) w[i] -= mean;
+  return std::sqrt(std::max(0.0f, dot_lanes(w.data(), w.data(), np) / float(n)));
+}
+
+float zncc(const std::vector<float>& t, float sd_t, const std::vector<float>& w, float sd_w,
+           int n) {
   if (sd_t <= 0 || sd_w <= 0) return -1;
-  double s = 0;
-  for (std::size_t i = 0; i < t.size(); ++i) s += double(t[i]) * w[i];
-  return float(s / (double(t.size()) * sd_t * sd_w));
+  return dot_lanes(t.data(), w.data(), int(t.size())) / (float(n) * sd_t * sd_w);
 }
 
 }  // namespace
@@ -67,8 +88,8 @@ std::vector<bool> refine_along_epipolar(const cv::Mat& prev, const cv::Mat& cur,
                                         const std::vector<float>& scale,
                                         const EpipolarRefineParams& p) {
   std::vector<bool> keep(a.size(), false);
-  std::vector<float> t, w, lo, hi;
-  const int r = p.radius;
+  std::vector<float> span, t, w, lo, hi, zn;  // span: one window row's vertical pass
+  const int r = p.radius, n = (2 * r + 1) * (2 * r + 1), np = padded(n);
   for (std::size_t i = 0; i < a.size(); ++i) {
     const cv::Vec3f l = F * cv::Vec3f(a[i].x, a[i].y, 1.0f);
     const float norm = std::hypot(l[0], l[1]);
@@ -77,46 +98,76 @@ std::vector<bool> refine_along_epipolar(const cv::Mat& prev, const cv::Mat& cur,
     const float off = (l[0] * b[i].x + l[1] * b[i].y + l[2]) / norm;
     const cv::Point2f start = b[i] - cv::Point2f(l[0] / norm, l[1] / norm) * off;
     const float k = scale.empty() ? 1.0f : scale[i];
-    const float sd_t = window(prev, a[i], r, 1.0f, t);
+    const float sd_t = window(prev, a[i], r, 1.0f, t, span);
     if (sd_t < float(p.min_sd)) {
       b[i] = start;
       keep[i] = true;
       continue;
     }
-    // Scan.
-    float best = -2, best_s = 0;
+    // Scan: 1 px steps from the start towards higher correlation, to the nearest local
+    // maximum within +-search_px, then the vertex of the parabola through it and its
+    // neighbours.
     const int steps = int(std::floor(p.search_px));
-    for (int j = -steps; j <= steps; ++j) {
-      const float s = float(j);
-      const float sd_w = window(cur, start + dir * s, r, k, w);
-      const float c = zncc(t, sd_t, w, sd_w);
-      if (c > best) best = c, best_s = s;
+    zn.assign(std::size_t(2 * steps + 1), NAN);
+    auto score = [&](int j) {
+      const float sd = window(cur, start + dir * float(j), r, k, w, span);
+      return zn[std::size_t(j + steps)] = zncc(t, sd_t, w, sd, n);
+    };
+    float best = score(0);
+    int best_s = 0;
+    for (int side : {1, -1}) {
+      for (int j = side; std::abs(j) <= steps; j += side) {
+        const float c = score(j);
+        if (!(c > best)) break;
+        best = c, best_s = j;
+      }
+      if (best_s != 0) break;  // climbed this way: the other side is lower
     }
-    // Gauss-Newton on the gain-compensated residual along the line.
-    float s = best_s;
+    float s = float(best_s);
+    if (std::abs(best_s) < steps) {
+      const float cm = zn[std::size_t(best_s - 1 + steps)],
+                  cp = zn[std::size_t(best_s + 1 + steps)];
+      const float curv = cm - 2 * best + cp;
+      if (curv < 0) s += std::clamp(0.5f * (cm - cp) / curv, -0.5f, 0.5f);
+    }
+    // Gauss-Newton on the gain-compensated residual along the line; its gradient (central
+    // differences +-0.5 px along the line) is taken again only where s moved more than
+    // kGradientMove px from where it was last taken.
+    float s_grad = NAN, dd = 0, sd_w = 0, c_at = -1;
+    bool converged = false;
     for (int it = 0; it < p.iterations; ++it) {
       const cv::Point2f q = start + dir * s;
-      const float sd_w = window(cur, q, r, k, w);
-      if (sd_w <= 0) break;
-      window(cur, q + dir * 0.5f, r, k, hi);
-      window(cur, q - dir * 0.5f, r, k, lo);
-      const float gain = sd_w / sd_t;
-      double num = 0, den = 0;
-      for (std::size_t j = 0; j < t.size(); ++j) {
-        const double g = double(hi[j]) - lo[j];
-        const double e = double(w[j]) - gain * t[j];
-        num += g * e;
-        den += g * g;
+      if (!(std::abs(s - s_grad) <= kGradientMove)) {
+        window(cur, q + dir * 0.5f, r, k, hi, span);
+        window(cur, q - dir * 0.5f, r, k, lo, span);
+        FloatLanes den{};
+        for (int j = 0; j < np; j += kLanes) {
+          const FloatLanes g = load_lanes(hi.data() + j) - load_lanes(lo.data() + j);
+          util::store_lanes(hi.data() + j, g);
+          den += g * g;
+        }
+        dd = lane_sum(den);
+        s_grad = s;
       }
-      if (!(den > 0)) break;
-      const float step = float(std::clamp(-num / den, -1.0, 1.0));
+      sd_w = window(cur, q, r, k, w, span);
+      if (sd_w <= 0 || !(dd > 0)) break;
+      c_at = zncc(t, sd_t, w, sd_w, n);
+      const float gain = sd_w / sd_t;
+      FloatLanes num{};
+      for (int j = 0; j < np; j += kLanes)
+        num += load_lanes(hi.data() + j) *
+               (load_lanes(w.data() + j) - gain * load_lanes(t.data() + j));
+      const float step = std::clamp(-lane_sum(num) / dd, -1.0f, 1.0f);
       s += step;
-      if (std::abs(step) < 0.01f) break;
+      if (std::abs(step) < 0.01f) {
+        converged = true;  // c_at was taken within 0.01 px of s
+        break;
+      }
     }
     if (std::abs(s) > float(p.search_px) + 0.5f) continue;
     const cv::Point2f q = start + dir * s;
-    const float sd_w = window(cur, q, r, k, w);
-    if (zncc(t, sd_t, w, sd_w) < float(p.min_zncc)) continue;
+    if (!converged) c_at = zncc(t, sd_t, w, window(cur, q, r, k, w, span), n);
+    if (c_at < float(p.min_zncc)) continue;
     b[i] = q;
     keep[i] = true;
   }

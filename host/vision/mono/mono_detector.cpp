@@ -4,12 +4,14 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "mono/epipolar_refine.hpp"
 #include "mono/silhouettes.hpp"
 #include "uav/error.hpp"
+#include "uav/image_io.hpp"
 #include "uav/match.hpp"
 #include "uav/match_select.hpp"
 #include "util/scheduler.hpp"
@@ -24,16 +26,19 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-cv::Mat grey(const cv::Mat& m, const char* name) {
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * double(ts.tv_sec) + 1e-6 * double(ts.tv_nsec);
+}
+
+cv::Mat grey(const cv::Mat& m, const char* name, int bits) {
   if (m.empty()) throw Error(ErrorCode::InvalidArgument, std::string(name) + " frame is empty");
-  cv::Mat g = m;
-  if (g.depth() == CV_16U) g.convertTo(g, CV_8U, 1.0 / 256.0);
-  if (g.channels() == 3) cv::cvtColor(g, g, cv::COLOR_BGR2GRAY);
-  if (g.channels() == 4) cv::cvtColor(g, g, cv::COLOR_BGRA2GRAY);
-  if (g.type() != CV_8UC1)
+  if ((m.depth() != CV_8U && m.depth() != CV_16U) ||
+      (m.channels() != 1 && m.channels() != 3 && m.channels() != 4))
     throw Error(ErrorCode::InvalidArgument,
                 std::string(name) + " frame: unsupported type " + cv::typeToString(m.type()));
-  return g;
+  return to_gray8(m, bits, std::string(name) + " frame");
 }
 
 cv::Matx33d rotation(const Eigen::Isometry3d& T) {
@@ -95,6 +100,7 @@ MonoObstacleDetector::MonoObstacleDetector(Runtime& rt, PinholeCamera camera, Mo
     : rt_(rt), camera_(std::move(camera)), params_(std::move(params)) {
   if (!(camera_.K(0, 0) > 0) || !(camera_.K(1, 1) > 0))
     throw Error(ErrorCode::InvalidArgument, "camera: focal length must be positive");
+  check_input_bits(params_.input_bits);
   if (params_.refine_radius < 1 || params_.refine_radius > 31)
     throw Error(ErrorCode::InvalidArgument,
                 "refine_radius = " + std::to_string(params_.refine_radius) + " is outside 1..31");
@@ -104,7 +110,9 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
                                         const Eigen::Isometry3d& pose_prev,
                                         const Eigen::Isometry3d& pose_cur) {
   const auto t0 = Clock::now();
-  cv::Mat prev = grey(prev_in, "PREV"), cur = grey(cur_in, "CUR");
+  // One bit depth for both frames, so that they scale alike.
+  const int bits = input_bit_depth(params_.input_bits, prev_in, cur_in);
+  cv::Mat prev = grey(prev_in, "PREV", bits), cur = grey(cur_in, "CUR", bits);
   if (prev.size() != cur.size())
     throw Error(ErrorCode::InvalidArgument, "PREV and CUR frames differ in size");
   // With distortion everything below works on undistorted frames whose camera, K_u, keeps
@@ -219,16 +227,30 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
     b.stats.ms = ms_since(tb);
   };
   Branch mops, sift;
-  std::vector<SilhouetteFace> faces;
-  // The silhouettes need only the images and the poses: they go with the lighter SIFT branch
-  // (MOPS, with its larger budget, has about three times the matches to refine).
-  run_branches([&] { run(mops, true, params_.mops_ratio); },
-               [&] {
-                 run(sift, false, params_.sift_ratio);
-                 if (params_.silhouettes)
-                   faces = mono::flat_faces(prev, cur, cam, pose_prev, pose_cur, params_);
-               },
-               params_.concurrent);
+  std::vector<SilhouetteFace> faces, thin_faces;
+  // The silhouettes need only the images and the poses: the faces of the main flat mask go
+  // with the SIFT branch, those of the thin mask with MOPS (per-branch CPU times about equal).
+  const bool thin = params_.silhouettes && params_.thin_flat_radius > 0 &&
+                    params_.thin_flat_radius != params_.flat_radius;
+  run_branches(
+      [&] {
+        const double c0 = thread_cpu_ms();
+        run(mops, true, params_.mops_ratio);
+        if (thin)
+          thin_faces = mono::flat_faces_of_radius(prev, cur, cam, pose_prev, pose_cur,
+                                                  params_.thin_flat_radius, params_);
+        mops.stats.cpu_ms = thread_cpu_ms() - c0;
+      },
+      [&] {
+        const double c0 = thread_cpu_ms();
+        run(sift, false, params_.sift_ratio);
+        if (params_.silhouettes)
+          faces = mono::flat_faces_of_radius(prev, cur, cam, pose_prev, pose_cur,
+                                             params_.flat_radius, params_);
+        sift.stats.cpu_ms = thread_cpu_ms() - c0;
+      },
+      params_.concurrent);
+  faces.insert(faces.end(), thin_faces.begin(), thin_faces.end());
   r.mops = mops.stats;
   r.sift = sift.stats;
   r.mops_matches = mops.pairs;

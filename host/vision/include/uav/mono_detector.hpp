@@ -52,14 +52,17 @@ struct MonoParams {
   /// thin part straddles a background that moves between the views; the epipolar band and the
   /// refinement's correlation check reject the wrong ones.
   float mops_ratio = 0.8f;
+  /// Bit depth of 16-bit input frames (8..16; 0 = the highest set bit of the two frames): both
+  /// are scaled to 8 bits alike (image_io.hpp, input_bit_depth).
+  int input_bits = 0;
   float sift_ratio = 0.6f;   ///< ratio test for SIFT matches (the paper's 0.6)
   bool mutual = true;        ///< keep only mutual best matches
   double epipolar_px = 1.0;  ///< Sampson distance limit from the known motion
-  /// Sub-pixel refinement of every match along its epipolar line in CUR (ZNCC scan over
-  /// +-refine_search_px, then Gauss-Newton on a (2 refine_radius + 1)^2 window of the full
-  /// resolution images, the CUR window scaled by the point's depth ratio z_prev / z_cur from a
-  /// first triangulation); matches whose window correlates below refine_min_zncc are dropped
-  /// (wrong matches, and corners made by an occluding edge over a background, whose windows
+  /// Sub-pixel refinement of every match along its epipolar line in CUR (ZNCC scan to the
+  /// nearest maximum within +-refine_search_px, then Gauss-Newton on a (2 refine_radius + 1)^2
+  /// window of the full resolution images, the CUR window scaled by the point's depth ratio z_prev
+  /// / z_cur from a first triangulation); matches whose window correlates below refine_min_zncc are
+  /// dropped (wrong matches, and corners made by an occluding edge over a background, whose windows
   /// differ between the views).
   bool refine = true;
   int refine_radius = 6;  ///< 1..31
@@ -155,6 +158,9 @@ struct MonoObstacle {
 struct BranchStats {
   int keypoints_prev = 0, keypoints_cur = 0, matches = 0, points = 0;
   double ms = 0;
+  /// CPU time of the thread that ran the branch, ms (with the silhouettes of one flat mask
+  /// each): what balances the branches on a loaded machine, where wall time waits.
+  double cpu_ms = 0;
 };
 
 /// The whole result.

@@ -115,7 +115,7 @@ MapRun map_flight(Runtime& rt, const synth::FlightSequence& seq, const std::vect
   std::vector<double> noise;         // robust disparity sigma on obstacles per frame, px
   std::vector<double> outlier_rate;  // share of obstacle pixels off by > 1 px
   std::vector<double> measured;      // StereoResult::disparity_noise_px
-  const double radius = 0.5 * StereoParams{}.uav_diameter_m;
+  const double radius = 0.5 * StereoParams{}.vehicle.diameter_m;
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const Frame& f = frames[k];
     const StereoResult r = det.detect(jpeg(f.left, quality), jpeg(f.right, quality));

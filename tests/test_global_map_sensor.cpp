@@ -67,8 +67,9 @@ TEST(GlobalMapSensor, ModelIsValidated) {
 }
 
 // A face at 2.95 m with f B = 27 (320x240 at f 225, B 0.12): sigma_z = 0.13 m, so its points
-// may lie in the cell of 2.7 .. 3.0 m or in the one behind; both are hits, the ray stops before
-// them. Exact points hit only their own cell.
+// may lie in the cell of 2.7 .. 3.0 m or in the one behind; with the nodes' weight alone
+// (min_measured_share 0, the default) both are hits, the ray stops before them. Exact points hit
+// only their own cell.
 TEST(GlobalMapSensor, PointSpreadsOverTheCellsItMayFallIn) {
   const Eigen::Isometry3d pose = look_pose({0, 0, 1.5}, 0.0);
   const auto pts = face_points(2.95);
@@ -88,6 +89,32 @@ TEST(GlobalMapSensor, PointSpreadsOverTheCellsItMayFallIn) {
   EXPECT_LT(model.log_odds(before), 0);
   // Heights are counted once per point, in the cell of its measured position.
   EXPECT_EQ(model.histogram(own), exact.histogram(own));
+}
+
+// The same face with min_measured_share 0.5: the cell behind it, which only the far nodes of points
+// measured in front reach, is not a hit when the points are exact (a matcher better than its
+// sigma_d); with the modelled noise a third of the points are measured there and it is.
+TEST(GlobalMapSensor, NodesAloneDoNotMakeAHit) {
+  const Eigen::Isometry3d pose = look_pose({0, 0, 1.5}, 0.0);
+  const auto pts = face_points(2.95);
+  GlobalMapParams share = stereo_params(27);
+  share.min_measured_share = 0.5;
+  GlobalMap exact(share), noisy(share);
+  cv::RNG rng(5);
+  for (int i = 0; i < 3; ++i) {
+    exact.integrate(pts, pose, i);
+    noisy.integrate(stereo_noise(pts, 27, rng, 0.0), pose, i);
+  }
+  const cv::Point own = exact.cell_of({2.85, 0.0}), behind = exact.cell_of({3.15, 0.0}),
+                  before = exact.cell_of({2.55, 0.0});
+  EXPECT_TRUE(exact.occupied(own));
+  EXPECT_FALSE(exact.occupied(behind));
+  EXPECT_TRUE(noisy.occupied(own));
+  EXPECT_TRUE(noisy.occupied(behind));
+  EXPECT_FALSE(noisy.occupied(before));
+  GlobalMapParams bad = stereo_params(27);
+  bad.min_measured_share = 1.5;
+  EXPECT_THROW(GlobalMap{bad}, Error);
 }
 
 // f B = 27: sigma_z reaches half a cell (0.15 m) at 3.18 m. A wall at 6 m is not a hit; its

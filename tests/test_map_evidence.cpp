@@ -51,7 +51,9 @@ int cells_seen_at(double fx, bool area_rule) {
   cam.cy = 0.5 * (cam.height - 1);
   cam.max_range_m = 2.9;  // the rig with the shortest sigma limit sees to 2.95 m
   const double fb = 0.12 * fx, spacing = cam.step / fx, sigma_d = 0.4 * fx / 200;
-  GlobalMap map(stereo_map_params(sigma_d, fb, area_rule ? spacing : 0.0));
+  GlobalMapParams gp = stereo_map_params(sigma_d, fb, area_rule ? spacing : 0.0);
+  gp.min_hit_area_m2 = 0.002;  // the rule as measured in session 7 (off by default)
+  GlobalMap map(gp);
   const Eigen::Isometry3d pose = look_pose({0, 0, 1.4}, 0.0, 0.1);
   const auto truth = render_points(course, pose, cam);
   cv::RNG rng(7);

@@ -44,6 +44,8 @@ void validate(const GlobalMapParams& p) {
   if (!(p.point_spacing_rad >= 0 && p.point_spacing_rad < 1))
     bad("point_spacing_rad must be in [0, 1)");
   if (!(p.min_hit_area_m2 >= 0) || !finite(p.min_hit_area_m2)) bad("min_hit_area_m2 must be >= 0");
+  if (!(p.min_measured_share >= 0 && p.min_measured_share <= 1))
+    bad("min_measured_share must be in [0, 1]");
   if (p.min_support_points < 1) bad("min_support_points must be >= 1");
   if (!(p.support_fraction >= 0 && p.support_fraction <= 1))
     bad("support_fraction must be in [0, 1]");

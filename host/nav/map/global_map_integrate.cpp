@@ -93,7 +93,7 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
     // The point's nodes lie at scales 1 and 1 -+ rel of its ray (rel = sqrt(3) sigma_z / z).
     double rel = spread && z > 0 ? kSqrt3 * z * sigma_per_z2_ : 0.0;
     double s = 1.0;  // where the ray ends
-    bool is_point = true, beyond = false;
+    bool is_point = true;
     if (d2 > range2) {
       s = params_.max_range_m / std::sqrt(d2);
       is_point = false;
@@ -101,7 +101,6 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
     if (z > max_sigma_depth_) {
       s = std::min(s, max_sigma_depth_ / z);
       is_point = false;
-      beyond = z <= max_sigma_depth_ + kSqrt3 * max_sigma_m_;  // may be the same face
     }
     if (h0 + dh < params_.min_point_height_m) is_point = false;
     if (!is_point) rel = 0;
@@ -113,7 +112,6 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
     if (dv < 0) s_win = std::min(s_win, -cam_v / dv);
     if (s_win < s * (1 + rel)) {
       is_point = false;
-      beyond = false;
       rel = 0;
       s = std::min(s, s_win);
     }
@@ -124,7 +122,6 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
     end.sum_u += cell_u(cam_u + s_end * du);
     end.sum_v += cell_u(cam_v + s_end * dv);
     end.bins |= 1u << bin_of(h0 + s_end * dh);
-    if (beyond && in_band(h0 + s_end * dh)) end.beyond_sixths += 6;
     if (!is_point) continue;
     // An exact point's ray ends where it lies.
     Bucket& at = rel == 0 ? end
@@ -136,12 +133,14 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
     if (rel == 0) {
       if (in_band(h0 + dh)) {
         at.band_sixths += 6;
+        at.measured_sixths += 6;
         at.band_area += 6 * area;
       }
       continue;
     }
     if (in_band(h0 + dh)) {
       at.band_sixths += 4;
+      at.measured_sixths += 4;
       at.band_area += 4 * area;
     }
     for (const double k : {1 - rel, 1 + rel}) {

@@ -30,8 +30,9 @@
 //
 // Evidence per frame (each cell updated at most once per frame, hits first, as OctoMap does):
 //  * hit: the cell received a hit weight >= min_hit_points (points; a spread point gives its
-//    cells 2/3 and 1/6) with heights inside the band, and (when point_spacing_rad > 0) that
-//    weight stands for >= min_hit_area_m2 of surface: L <- min(clamp_max, L + log_odds_hit).
+//    cells 2/3 and 1/6) with heights inside the band, and (when point_spacing_rad > 0 and
+//    min_hit_area_m2 > 0) that weight stands for >= min_hit_area_m2 of surface:
+//    L <- min(clamp_max, L + log_odds_hit).
 //    The area rule makes the evidence a cell needs independent of the image resolution. A
 //    point seen at depth z stands for the patch (z point_spacing_rad)^2 facing the camera (its
 //    pixel footprint), so a face gives a cell the same area at any f and depth, while the number
@@ -49,12 +50,17 @@
 //    A ray passing above a low box therefore does not erase it, while free space seen through
 //    an obstacle's heights makes it fade (moving things, noise). Crossings shorter than
 //    min_crossing_cells of a cell (grazed corners) are ignored.
-//  * the depth limit of the sensor model cuts a face just beyond it in two: the near tail of
-//    its noisy points lies in front of the limit, in the cell before the face, and would be a
-//    hit there. So a cell is a hit only where its band hit weight exceeds the band rays that
-//    the limit cut inside it from points measured up to sqrt(3) max_sigma_m beyond it (where
-//    the same face may lie): where most of the evidence says "farther", the cell is not
-//    occupied.
+//  * a spread point's nodes say where its face may lie, not where it was measured. A dense face
+//    gives the cells before and behind it 1/6 of its points each, enough for min_hit_points
+//    wherever it has more than 6 min_hit_points of them, so every face would grow a cell towards
+//    the camera (a gap between two boxes narrowed by a cell on each side, blocked at random by
+//    the noise). So a hit can also be made to need (min_measured_share > 0) that share of the
+//    cell's band hit weight to come from points measured in the cell (their 2/3; exact points:
+//    all of it). Where the points'
+//    noise is the modelled sigma_z, a face within about sigma_z of a cell edge still puts that
+//    share of measured points across it; where the matcher does better than its documented
+//    sigma_d (SGM: 0.2 px robust against 0.4 px), the measured points, not the nodes' reach,
+//    say which cells the face is in.
 //  * points farther than max_range_m are not hits; their rays clear space up to max_range_m.
 //  * points lower than min_point_height_m (under the ground's surface: mismatches, mostly of
 //    weak ground texture) are neither hits nor histogram counts; their rays clear.
@@ -104,8 +110,14 @@ struct GlobalMapParams {
   /// no area rule (a cell's hit needs only min_hit_points).
   double point_spacing_rad = 0;
   /// Surface a cell's band points must stand for in one frame for a hit, m^2 (with a
-  /// point_spacing_rad; see the file comment).
-  double min_hit_area_m2 = 0.002;
+  /// point_spacing_rad; see the file comment). 0 = off: 0.002 brought JPEG and PNG maps closer
+  /// at 640x480 but cost a gap course at 320x240 (bench/README.md, issue 16).
+  double min_hit_area_m2 = 0;
+  /// Share of a cell's band hit weight that points measured in the cell must give for a hit, in
+  /// [0, 1] (the rest: the nodes of spread points measured elsewhere; see the file comment).
+  /// 0 = off: 0.5 flew all ten gap courses 101-110 but made the standing-still map flicker by
+  /// 6-8 % and halved the small flights' maps (bench/README.md, issue 16).
+  double min_measured_share = 0;
   int min_support_points = 3;       ///< a bin is supported with this many points ...
   double support_fraction = 0.2;    ///< ... and (robust height) this fraction of the fullest bin
   double min_crossing_cells = 0.2;  ///< shorter ray crossings (in cells) do not clear
@@ -120,7 +132,8 @@ struct GlobalMapParams {
 /// Parameters of a map fed by a stereo matcher: the sensor model with the matcher's sigma_d
 /// (pixels) and the rig's f B (pixel metres), 3 band points per cell and frame for a hit (on the
 /// EuRoC standing clip, 2 let single-frame clusters of mismatches flicker in and out), and the
-/// area rule with the points' angular spacing (radians: the detector's point step / f).
+/// points' angular spacing (radians: the detector's point step / f) for the area rule (off
+/// while min_hit_area_m2 = 0).
 GlobalMapParams stereo_map_params(double disparity_sigma_px, double focal_baseline_px_m,
                                   double point_spacing_rad);
 
@@ -265,7 +278,7 @@ class GlobalMap {
     int col = 0, row = 0;         // window cell
     int band_sixths = 0;          // hit weight inside the flight band, sixths of a point
     double band_area = 0;         // hit weight x (z point_spacing_rad)^2, sixths of a m^2
-    int beyond_sixths = 0;        // band rays cut at the max-sigma depth in the cell, sixths
+    int measured_sixths = 0;      // band hit weight of the points measured in the cell, sixths
     int rays = 0;                 // ray ends (nearer spread points, or clipped ends) in the cell
     int points = 0;               // points added to the histogram
     double sum_u = 0, sum_v = 0;  // sum of ray ends, window cell units
@@ -284,7 +297,7 @@ class GlobalMap {
   Bucket& bucket_at(int col, int row);
   bool is_hit(const Bucket& b) const {
     return b.band_sixths >= 6 * params_.min_hit_points && b.band_area >= min_area_sixths_ &&
-           b.band_sixths > b.beyond_sixths;
+           b.measured_sixths >= params_.min_measured_share * b.band_sixths;
   }
   void cast(const Bucket& bucket, double cam_u, double cam_v, double cam_h);
   void apply_evidence(double stamp_s);

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "stereo/band_obstacles.hpp"
+#include "stereo/disparity_noise.hpp"
 #include "stereo/feasible_region.hpp"
 #include "stereo/ground_plane.hpp"
 #include "stereo/height_grid.hpp"
@@ -157,6 +158,19 @@ double StereoObstacleDetector::disparity_sigma_px() const {
   return params_.matcher.kind == StereoMatcher::Sift ? 0.5 : 0.4;
 }
 
+// Not given to the maps of `sequence` and `fly`: at 320x240 it cost the JPEG maps 14-29 % of
+// their cells on unseen flights and failed the MJPEG video test (bench/README.md, issue 16).
+double StereoObstacleDetector::frame_disparity_sigma_px(const StereoResult& r) const {
+  const double m = r.disparity_noise_px, s = disparity_sigma_px();
+  if (!std::isfinite(m)) return s;
+  const double extra = std::max(0.0, m * m - kReferenceNoisePx * kReferenceNoisePx);
+  return std::sqrt(s * s + kNoiseScale * kNoiseScale * extra);
+}
+
+double StereoObstacleDetector::point_spacing_rad() const {
+  return kPointStepPx / rig_.fx;
+}
+
 double StereoObstacleDetector::max_map_range(double max_sigma_m) const {
   return std::sqrt(max_sigma_m * rig_.fx * rig_.baseline / disparity_sigma_px());
 }
@@ -224,7 +238,11 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
     // The matched disparity: the hybrid's fill below changes r.disparity16 in place.
     const cv::Mat matched =
         params_.matcher.kind == StereoMatcher::Hybrid ? r.disparity16.clone() : r.disparity16;
-    mixed = [matched, ratio = params_.bands.mixed_pixel_ratio, reach_x, reach_y, invalid] {
+    // The frame's disparity noise is measured in the same task, beside the ground fit (on the
+    // final disparity: the header shares r.disparity16's pixels, filled by then).
+    mixed = [matched, final = r.disparity16, &noise = r.disparity_noise_px,
+             ratio = params_.bands.mixed_pixel_ratio, reach_x, reach_y, invalid] {
+      noise = stereo::disparity_noise_px(final);
       return stereo::mixed_pixel_mask(matched, ratio, reach_x, reach_y, invalid);
     };
   }
@@ -328,12 +346,15 @@ StereoResult StereoObstacleDetector::detect_from_depth(const cv::Mat& depth, con
   return r;
 }
 
-// 3-D: points (every 2nd pixel) and the height grid, from the depth and the ground plane.
+// 3-D: points (every kPointStepPx-th pixel) and the height grid, from the depth and the ground
+// plane.
 void StereoObstacleDetector::reconstruct(StereoResult& r) const {
   const stereo::Pinhole cam = pinhole(rig_);
   r.points.clear();
   r.point_colors.clear();
-  r.points.reserve(std::size_t((r.depth.rows + 1) / 2) * ((r.depth.cols + 1) / 2));
+  constexpr int step = kPointStepPx;
+  r.points.reserve(std::size_t((r.depth.rows + step - 1) / step) *
+                   ((r.depth.cols + step - 1) / step));
   r.point_colors.reserve(r.points.capacity());
   // A flying pixel: its inverse depth (disparity) differs from a valid 4-neighbour's by more
   // than flying_pixel_ratio of its own.
@@ -349,10 +370,10 @@ void StereoObstacleDetector::reconstruct(StereoResult& r) const {
     }
     return false;
   };
-  for (int v = 0; v < r.depth.rows; v += 2) {
+  for (int v = 0; v < r.depth.rows; v += step) {
     const float* z = r.depth.ptr<float>(v);
     const uchar* g = r.rectified_left.empty() ? nullptr : r.rectified_left.ptr<uchar>(v);
-    for (int u = 0; u < r.depth.cols; u += 2) {
+    for (int u = 0; u < r.depth.cols; u += step) {
       if (!(z[u] > 0) || z[u] > params_.grid.max_range_m || flying(u, v, z[u])) continue;
       const cv::Vec3d p = cam.ray(u, v) * double(z[u]);
       r.points.emplace_back(float(p[0]), float(p[1]), float(p[2]));

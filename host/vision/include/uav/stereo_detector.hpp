@@ -11,6 +11,7 @@
 // 3-D coordinates in the rectified left camera frame: x right, y down, z forward, metres.
 #pragma once
 #include <functional>
+#include <limits>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
@@ -229,6 +230,10 @@ struct StereoResult {
   StereoTiming timing;
   double valid_fraction = 0;
   int sift_points = 0;  ///< matched SIFT support points (Sift / Hybrid matchers)
+  /// The frame's disparity noise measured on the matcher's output (second differences of
+  /// smooth row triplets, host/vision/stereo/disparity_noise.hpp), pixels; NaN when too few
+  /// qualify, for the sift matcher and for given disparity or depth.
+  double disparity_noise_px = std::numeric_limits<double>::quiet_NaN();
   std::optional<GroundPlane> ground;
   /// How the ground was looked for (ground.remove): "pose" (normal within 20 degrees of the
   /// up direction the pose gives, StereoObstacleDetector::set_expected_up) or "search" (within
@@ -272,6 +277,24 @@ class StereoObstacleDetector {
   /// Distance up to which a point's depth uncertainty sigma_z = z^2 sigma_d / (fx B) stays
   /// within `max_sigma_m`: sqrt(max_sigma_m fx B / sigma_d), metres.
   double max_map_range(double max_sigma_m) const;
+  /// Angle between neighbouring 3-D points of StereoResult::points (every kPointStepPx-th pixel
+  /// in x and y): kPointStepPx / fx, radians (GlobalMapParams::point_spacing_rad).
+  double point_spacing_rad() const;
+  /// The disparity sigma a map should give this frame's points, pixels. The noise the frame
+  /// measures beyond a lossless frame's (StereoResult::disparity_noise_px against
+  /// kReferenceNoisePx, what lossless rendered frames with 1 grey level of sensor noise measure
+  /// at 320x240 and 640x480) is extra noise (compression, a noisier sensor), independent of the
+  /// matcher's, so the two add in quadrature:
+  ///   sigma^2 = disparity_sigma_px()^2 + kNoiseScale^2 max(0, measured^2 - kReferenceNoisePx^2)
+  /// where kNoiseScale converts the measure into the error against the truth (on lossless
+  /// rendered frames 0.21 px of error, robust sigma, for 0.08 px measured). JPEG q70 frames
+  /// measure 0.12-0.14 px and get about 0.5 px (their error against the truth is 1.5 x the
+  /// lossless one's; bench/README.md, issue 16), so their points spread wider and the map
+  /// trusts them to a shorter depth. disparity_sigma_px() when nothing was measured.
+  double frame_disparity_sigma_px(const StereoResult& result) const;
+  static constexpr double kReferenceNoisePx = 0.08;
+  static constexpr double kNoiseScale = 2.6;
+  static constexpr int kPointStepPx = 2;
   const StereoParams& params() const { return params_; }
 
   /// The world's up direction in the rectified left camera frame (any length), from the pose

@@ -46,37 +46,34 @@ void expect_same(const cv::Mat& mask, int n, const cv::Mat& labels,
   }
 }
 
-TEST(StereoComponents, SameAsOpenCV) {
-  cv::RNG rng(7);
-  for (int t = 0; t < 400; ++t) {
+// Masks of every kind and awkward sizes (every 40th large, every 7th an ROI with foreground
+// around it), each labelled by `label` (8- or `connectivity`) and checked against OpenCV.
+template <class Label>
+void check_random_masks(unsigned seed, int count, int connectivity, Label label) {
+  cv::RNG rng(seed);
+  for (int t = 0; t < count; ++t) {
     const bool big = t % 40 == 0;
     const cv::Size size = big ? cv::Size(rng.uniform(300, 760), rng.uniform(200, 480))
                               : cv::Size(rng.uniform(1, 120), rng.uniform(1, 90));
     cv::Mat m = random_mask(rng, t % 4, size);
-    if (t % 7 == 0) {  // an ROI with foreground around it
+    if (t % 7 == 0) {
       cv::Mat outer(size.height + 4, size.width + 6, CV_8UC1, cv::Scalar(255));
       m.copyTo(outer(cv::Rect(3, 2, size.width, size.height)));
       m = outer(cv::Rect(3, 2, size.width, size.height));
     }
     cv::Mat labels;
     std::vector<stereo::Component> comps;
-    const int n = stereo::connected_components(m, labels, comps);
-    expect_same(m, n, labels, comps, "mask " + std::to_string(t));
+    const int n = label(m, labels, comps);
+    expect_same(m, n, labels, comps, "mask " + std::to_string(t), connectivity);
   }
 }
 
+TEST(StereoComponents, SameAsOpenCV) {
+  check_random_masks(7, 400, 8, stereo::connected_components);
+}
+
 TEST(StereoComponents, FourConnectedSameAsOpenCV) {
-  cv::RNG rng(13);
-  for (int t = 0; t < 200; ++t) {
-    const bool big = t % 40 == 0;
-    const cv::Size size = big ? cv::Size(rng.uniform(300, 760), rng.uniform(200, 480))
-                              : cv::Size(rng.uniform(1, 120), rng.uniform(1, 90));
-    const cv::Mat m = random_mask(rng, t % 4, size);
-    cv::Mat labels;
-    std::vector<stereo::Component> comps;
-    const int n = stereo::connected_components4(m, labels, comps);
-    expect_same(m, n, labels, comps, "mask " + std::to_string(t), 4);
-  }
+  check_random_masks(13, 200, 4, stereo::connected_components4);
 }
 
 TEST(StereoComponents, ScaledSameAsUpsampled) {

@@ -429,6 +429,157 @@ __kernel void sgm_disparity_aggregate_rows(__global const uchar* costs, __global
   }
 }
 
+// ---- 8-bit lanes (the twin's Lanes8), where every L fits a byte (P1 + P2 + 64 <= 255): 32
+// lanes a vector (ext_vector_type: OpenCL C's own vectors stop at 16), the same L as the
+// 16-bit kernel above. A lane's L is at most 64 + P2; the sentinel 255 - P1 sits above it and
+// does not wrap with + P1. Slots hold DK8 lanes (D rounded up to 32) with 32 sentinels on each
+// side; the costs are read 32 lanes at a time (the buffer has 32 spare bytes at its end).
+typedef uchar uchar32 __attribute__((ext_vector_type(32)));
+typedef ushort ushort32 __attribute__((ext_vector_type(32)));
+typedef uchar32 __attribute__((aligned(1))) uchar32_u;
+#define DK8 (((DISP) + 31) / 32 * 32)
+#define NV8 (DK8 / 32)
+#define DS8 (DK8 + 64)
+#define LANE_IDX32                                                                                \
+  (uchar32)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, \
+            24, 25, 26, 27, 28, 29, 30, 31)
+#define LD32B(p) (*(__global const uchar32_u*)(p))
+#define ST32B(v, p) (*(__global uchar32_u*)(p) = (v))
+#define LANES_DOWN                                                                                \
+  31, 32, 33, 34, 35, 36, 37, 38, 39, 40, 41, 42, 43, 44, 45, 46, 47, 48, 49, 50, 51, 52, 53, 54, \
+      55, 56, 57, 58, 59, 60, 61, 62
+#define LANES_UP                                                                                 \
+  1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, \
+      27, 28, 29, 30, 31, 32
+
+inline uchar32 min32(uchar32 a, uchar32 b) {
+  return a < b ? a : b;
+}
+
+inline uchar hmin32(uchar32 v) {
+  const uchar16 a = min(v.lo, v.hi);
+  const uchar8 b = min(a.lo, a.hi);
+  const uchar4 c = min(b.lo, b.hi);
+  const uchar2 d = min(c.lo, c.hi);
+  return min(d.x, d.y);
+}
+
+/// NP path steps of one pixel (the twin's pixel_paths on 8-bit lanes): out[i] = L_i(p, .) from
+/// prev[i] (lane 0 of its slot) with minimum mprev[i]; acc = the sum of the NP paths' L
+/// (16-bit, DP lanes); mout[i] = min out[i]. One function per NP, so that the path loops
+/// unroll and the vectors stay in registers.
+#define PATH_STEPS8(NP)                                                                          \
+  __attribute__((always_inline)) inline void path_steps8_##NP(                                   \
+      __global const uchar* const* prev, const uchar* mprev, const int* p2e,                     \
+      __global uchar* const* out, __global const uchar* cost, uchar p1, __global ushort* acc,    \
+      uchar* mout) {                                                                             \
+    const uchar sent = (uchar)(255 - p1);                                                        \
+    uchar32 mins[NP], before[NP], here[NP], cap[NP];                                             \
+    _Pragma("unroll") for (int i = 0; i < NP; ++i) {                                             \
+      mins[i] = (uchar32)(sent);                                                                 \
+      before[i] = LD32B(prev[i] - 32); /* sentinels */                                           \
+      here[i] = LD32B(prev[i]);                                                                  \
+      cap[i] = (uchar32)((uchar)min((int)mprev[i] + p2e[i], 255));                               \
+    }                                                                                            \
+    for (int j = 0; j < NV8; ++j) {                                                              \
+      const int o = j * 32;                                                                      \
+      const uchar32 c = LD32B(cost + o);                                                         \
+      /* Lanes o + k >= D: none but in the last vector. */                                       \
+      const int r = DISP - o;                                                                    \
+      const uchar32 pad =                                                                        \
+          r >= 32 ? (uchar32)(0) : __builtin_astype(LANE_IDX32 >= (uchar32)((uchar)r), uchar32); \
+      ushort32 s = (ushort32)(0);                                                                \
+      _Pragma("unroll") for (int i = 0; i < NP; ++i) {                                           \
+        const uchar32 a = here[i], next = LD32B(prev[i] + o + 32);                               \
+        const uchar32 b = __builtin_shufflevector(before[i], a, LANES_DOWN) + p1;                \
+        const uchar32 e = __builtin_shufflevector(a, next, LANES_UP) + p1;                       \
+        before[i] = a;                                                                           \
+        here[i] = next;                                                                          \
+        const uchar32 t = min32(min32(a, b), min32(e, cap[i]));                                  \
+        const uchar32 l = pad != (uchar32)(0) ? (uchar32)(sent) : c + (t - (uchar32)(mprev[i])); \
+        ST32B(l, out[i] + o);                                                                    \
+        mins[i] = min32(mins[i], l);                                                             \
+        s += __builtin_convertvector(l, ushort32);                                               \
+      }                                                                                          \
+      ST16(s.lo, acc + o);                                                                       \
+      if (o + 16 < DP) ST16(s.hi, acc + o + 16);                                                 \
+    }                                                                                            \
+    _Pragma("unroll") for (int i = 0; i < NP; ++i) mout[i] = hmin32(mins[i]);                    \
+  }
+PATH_STEPS8(2)
+PATH_STEPS8(4)
+
+/// Slot of column x (-1..W) in an 8-bit row buffer of (W + 2) slots, lane 0 at +32.
+#define SLOT8(buf, b, x) ((buf) + ((size_t)(b) * (w + 2) + (size_t)((x) + 1)) * DS8 + 32)
+
+/// aggregate_rows on 8-bit lanes (the launcher picks it where every L fits a byte): the same
+/// halves, paths and sums.
+__kernel void sgm_disparity_aggregate_rows8(__global const uchar* costs, __global const uchar* img,
+                                            int w, int h, int paths, int p1, int p2, int p2_edge,
+                                            __global ushort* sums_fw, __global ushort* sums_bw,
+                                            __global uchar* scratch) {
+  const int part = get_global_id(0);
+  if (part > 1) return;
+  const int forward = part == 0, sx = forward ? 1 : -1, npath = paths == 8 ? 4 : 2;
+  const uchar sent = (uchar)(255 - p1);
+  __global ushort* sums = forward ? sums_fw : sums_bw;
+  // Scratch of this half: line slots (2), 2 row buffers per non-line path, their minima.
+  const size_t row_buf = (size_t)2 * (w + 2) * DS8;
+  __global uchar* line = scratch + (size_t)part * (2 * DS8 + 3 * row_buf + (size_t)3 * 2 * (w + 2));
+  __global uchar* rows = line + 2 * DS8;      // vert, diag a, diag b
+  __global uchar* mins = rows + 3 * row_buf;  // [path][b][x + 1]
+  for (size_t i = 0; i < 2 * DS8; ++i) line[i] = sent;
+  for (int v = 0; v < npath - 1; ++v)
+    for (int b = 0; b < 2; ++b)
+      for (int x = -1; x <= w; ++x) {
+        __global uchar* s = SLOT8(rows + v * row_buf, b, x);
+        for (int k = -32; k < DK8 + 32; ++k) s[k] = (k >= 0 && k < DISP) ? 0 : sent;
+        mins[(v * 2 + b) * (w + 2) + x + 1] = 0;
+      }
+  int cur = 0;
+  for (int yi = 0; yi < h; ++yi) {
+    const int y = forward ? yi : h - 1 - yi;
+    const int yp = clamp(y - (forward ? 1 : -1), 0, h - 1);
+    __global const uchar* cost = costs + (size_t)y * w * DP;
+    const int prev = cur ^ 1;
+    for (int k = 0; k < DISP; ++k) line[DS8 + 32 + k] = 0;  // slot 1: L = 0 before the row
+    uchar line_min = 0;
+    int lcur = 0;
+    for (int xi = 0; xi < w; ++xi) {
+      const int x = forward ? xi : w - 1 - xi;
+      const int xb = clamp(x - sx, 0, w - 1), xf = clamp(x + sx, 0, w - 1);
+      const int g = img[y * w + x];
+      // Previous columns of vert, diag a, diag b.
+      const int xs[3] = {x, x - sx, x + sx};
+      const int gs[4] = {img[y * w + xb], img[yp * w + x], img[yp * w + xb], img[yp * w + xf]};
+      __global const uchar* pv[4];
+      __global uchar* out[4];
+      uchar mp[4], mo[4];
+      int p2e[4];
+      pv[0] = line + (size_t)(lcur ^ 1) * DS8 + 32;
+      out[0] = line + (size_t)lcur * DS8 + 32;
+      mp[0] = line_min;
+      for (int v = 0; v < npath - 1; ++v) {
+        __global uchar* rb = rows + v * row_buf;
+        pv[v + 1] = SLOT8(rb, prev, xs[v]);
+        out[v + 1] = SLOT8(rb, cur, x);
+        mp[v + 1] = mins[(v * 2 + prev) * (w + 2) + xs[v] + 1];
+      }
+      for (int v = 0; v < npath; ++v) p2e[v] = p2_effective(p1, p2, p2_edge, g, gs[v]);
+      __global ushort* acc = sums + ((size_t)y * w + x) * DP;
+      __global const uchar* cx = cost + (size_t)x * DP;
+      if (npath == 2)
+        path_steps8_2(pv, mp, p2e, out, cx, (uchar)p1, acc, mo);
+      else
+        path_steps8_4(pv, mp, p2e, out, cx, (uchar)p1, acc, mo);
+      line_min = mo[0];
+      for (int v = 0; v < npath - 1; ++v) mins[(v * 2 + cur) * (w + 2) + x + 1] = mo[v + 1];
+      lcur ^= 1;
+    }
+    cur ^= 1;
+  }
+}
+
 /// Select, right view and left-right check of row y (the twin's row order and rules).
 /// Sums as signed lanes in the select: every real sum is at most 32512 (8 paths of 64 + 4000),
 /// so compares are single signed ones; lanes out of play hold SNONE, above every real sum.

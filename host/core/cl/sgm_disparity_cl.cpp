@@ -31,16 +31,24 @@ void aggregate_and_select_rows(cl_detail::Launch& l, Leases& leases, const Sourc
   const std::size_t n = std::size_t(w) * h, ds = std::size_t(dp) + 32;
   const std::size_t row_buf = 2 * std::size_t(w + 2) * ds;
   const std::size_t per_half = 2 * ds + 3 * row_buf + 3 * 2 * std::size_t(w + 2);
-  // The distances once (one work-item per row), then the two halves.
-  const cl::Buffer& costs = lease(leases, l, n * dp);
+  // The distances once (one work-item per row), then the two halves. The 8-bit halves read
+  // 32 lanes at a time: up to 31 bytes past the last pixel's DP.
+  const cl::Buffer& costs = lease(leases, l, n * dp + 32);
   const cl::Buffer& revs = lease(leases, l, std::size_t(h) * (w + dp) * sizeof(cl_ulong));
   cl::Kernel kd = l.kernel(src, opts, "sgm_disparity_cost_rows");
   cl_detail::set_args(kd, codes_l, codes_r, w, h, revs, costs);
   l.run(kd, cl::NDRange(h), cl::NDRange(1));
   const cl::Buffer& fw = lease(leases, l, n * dp * sizeof(cl_ushort));
   const cl::Buffer& bw = lease(leases, l, n * dp * sizeof(cl_ushort));
-  const cl::Buffer& scratch = lease(leases, l, 2 * per_half * sizeof(cl_ushort));
-  cl::Kernel ka = l.kernel(src, opts, "sgm_disparity_aggregate_rows");
+  // 8-bit lanes where every L fits a byte (as the twin decides), else 16-bit ones.
+  const bool bytes = p.p1 + p.p2 + 64 <= 255;
+  const std::size_t dk8 = (std::size_t(p.num_disparities) + 31) / 32 * 32, ds8 = dk8 + 64;
+  const std::size_t per_half8 =
+      2 * ds8 + 3 * 2 * std::size_t(w + 2) * ds8 + 3 * 2 * std::size_t(w + 2);
+  const cl::Buffer& scratch =
+      lease(leases, l, bytes ? 2 * per_half8 : 2 * per_half * sizeof(cl_ushort));
+  cl::Kernel ka =
+      l.kernel(src, opts, bytes ? "sgm_disparity_aggregate_rows8" : "sgm_disparity_aggregate_rows");
   cl_detail::set_args(ka, costs, il, w, h, p.paths, p.p1, p.p2, p.p2_edge, fw, bw, scratch);
   l.run(ka, cl::NDRange(2), cl::NDRange(1));
   const std::size_t per_row = std::size_t(w) * dp + 3 * std::size_t(w + dp);

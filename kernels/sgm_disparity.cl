@@ -43,27 +43,38 @@ __kernel void sgm_disparity_census(__global const uchar* img, int w, int h, int 
 }
 
 /// CPU devices: 16 pixels of a row per work-item, with explicit vectors over x (PoCL turns the
-/// per-pixel kernel's clamped loads into gathers); the same codes. Pixels whose window leaves
-/// the row's ends take the per-pixel path.
+/// per-pixel kernel's clamped loads into gathers); the same codes. The bits are gathered in
+/// byte planes first (8 offsets a plane: q + t < c <=> q < c -sat t, a bit = min(c' -sat q, 1)),
+/// then shifted into the 64-bit codes, as the twin does. Pixels whose window leaves the row's
+/// ends take the per-pixel path.
 __kernel void sgm_disparity_census16(__global const uchar* img, int w, int h, int t,
                                      __global ulong* codes) {
   const int x0 = get_global_id(0) * 16, y = get_global_id(1);
   if (x0 >= w || y >= h) return;
-  const int rw = (CW - 1) / 2, rh = (CH - 1) / 2;
+  const int rw = (CW - 1) / 2, rh = (CH - 1) / 2, nbits = CW * CH - 1;
   if (x0 < rw || x0 + 16 + rw > w) {
     for (int x = x0; x < min(x0 + 16, w); ++x) codes[y * w + x] = census_at(img, w, h, t, x, y);
     return;
   }
-  const short16 c = convert_short16(vload16(0, img + y * w + x0));
+  const uchar16 lowered = sub_sat(vload16(0, img + y * w + x0), (uchar16)((uchar)t));
   ulong16 code = (ulong16)(0);
+  uchar16 plane = (uchar16)(0);
+  int in_plane = 0, done = 0;
   for (int j = -rh; j <= rh; ++j) {
     __global const uchar* row = img + border_replicate(y + j, h) * w + x0;
     for (int i = -rw; i <= rw; ++i) {
       if (j == 0 && i == 0) continue;
-      const short16 v = convert_short16(vload16(0, row + i)) + (short)t;
-      code = (code << 1) | convert_ulong16(-(v < c));  // relational true is -1: 1 / 0
+      const uchar16 q = vload16(0, row + i);
+      plane = (plane + plane) | min(sub_sat(lowered, q), (uchar16)(1));
+      if (++in_plane == 8) {
+        done += 8;
+        code |= convert_ulong16(plane) << (ulong)(nbits - done);
+        plane = (uchar16)(0);
+        in_plane = 0;
+      }
     }
   }
+  if (in_plane) code |= convert_ulong16(plane) << (ulong)(nbits - done - in_plane);
   vstore16(code, 0, codes + y * w + x0);
 }
 
@@ -205,6 +216,15 @@ inline void sort2(short* a, short* b) {
   *b = hi;
 }
 
+/// The exchange network of a 3x3 median: v[4] ends as the median of v[0..8].
+#define MEDIAN9_NETWORK(S)                                                                        \
+  S(1, 2)                                                                                         \
+  S(4, 5)                                                                                         \
+  S(7, 8)                                                                                         \
+  S(0, 1) S(3, 4) S(6, 7) S(1, 2) S(4, 5) S(7, 8) S(0, 3) S(5, 8) S(4, 7) S(3, 6) S(1, 4) S(2, 5) \
+      S(4, 7) S(4, 2) S(6, 4) S(4, 2)
+#define SORT2_AT(a, b) sort2(&v[a], &v[b]);
+
 /// 3x3 median (the twin's exchange network; border pixels copied).
 __kernel void sgm_disparity_median(__global const short* src, int w, int h, __global short* dst) {
   const int x = get_global_id(0), y = get_global_id(1);
@@ -216,25 +236,7 @@ __kernel void sgm_disparity_median(__global const short* src, int w, int h, __gl
   short v[9];
   for (int j = 0; j < 3; ++j)
     for (int i = 0; i < 3; ++i) v[j * 3 + i] = src[(y + j - 1) * w + x + i - 1];
-  sort2(&v[1], &v[2]);
-  sort2(&v[4], &v[5]);
-  sort2(&v[7], &v[8]);
-  sort2(&v[0], &v[1]);
-  sort2(&v[3], &v[4]);
-  sort2(&v[6], &v[7]);
-  sort2(&v[1], &v[2]);
-  sort2(&v[4], &v[5]);
-  sort2(&v[7], &v[8]);
-  sort2(&v[0], &v[3]);
-  sort2(&v[5], &v[8]);
-  sort2(&v[4], &v[7]);
-  sort2(&v[3], &v[6]);
-  sort2(&v[1], &v[4]);
-  sort2(&v[2], &v[5]);
-  sort2(&v[4], &v[7]);
-  sort2(&v[4], &v[2]);
-  sort2(&v[6], &v[4]);
-  sort2(&v[4], &v[2]);
+  MEDIAN9_NETWORK(SORT2_AT)
   dst[y * w + x] = v[4];
 }
 
@@ -246,12 +248,10 @@ __kernel void sgm_disparity_median(__global const short* src, int w, int h, __gl
 // Unaligned 16-lane accesses through an under-aligned vector type: PoCL splits vload16 /
 // vstore16 into single elements (as sad_disparity.cl notes).
 typedef ushort16 __attribute__((aligned(2))) ushort16_u;
-typedef ushort8 __attribute__((aligned(2))) ushort8_u;
-typedef ulong8 __attribute__((aligned(8))) ulong8_u;
+typedef ulong16 __attribute__((aligned(8))) ulong16_u;
 #define LD16(p) (*(__global const ushort16_u*)(p))
 #define ST16(v, p) (*(__global ushort16_u*)(p) = (v))
 typedef uchar16 __attribute__((aligned(1))) uchar16_u;
-typedef uchar8 __attribute__((aligned(1))) uchar8_u;
 #define LD16B(p) (*(__global const uchar16_u*)(p))
 
 /// Lanes k-1 (down) and k+1 (up) of a vector from its neighbours (constant swizzles; PoCL
@@ -347,17 +347,23 @@ __kernel void sgm_disparity_cost_rows(__global const ulong* cl, __global const u
     rev[j] = xr >= 0 && xr < w ? cr[y * w + xr] : 0;
   }
   for (int x = 0; x < w; ++x) {
-    const ulong8 c = (ulong8)(cl[y * w + x]);
+    const ulong16 c = (ulong16)(cl[y * w + x]);
     const int lo = max(0, x - MINDISP - w + 1), hi = min(DISP - 1, x - MINDISP);
     __global uchar* o = cost + (size_t)x * DP;
     __global const ulong* r = rev + (w - 1 - x);
-    for (int j = 0; j < DP / 8; ++j) {
-      const ushort8 pc = convert_ushort8(popcount(c ^ *(__global const ulong8_u*)(r + j * 8)));
-      const ushort8 k = (ushort8)(0, 1, 2, 3, 4, 5, 6, 7) + (ushort8)((ushort)(j * 8));
-      const ushort8 valid = as_ushort8((k >= (ushort8)((ushort)lo)) & (k <= (ushort8)((ushort)hi)));
-      const ushort8 pad = as_ushort8(k >= (ushort8)((ushort)DISP));
-      *(__global uchar8_u*)(o + j * 8) =
-          convert_uchar8(((pc & valid) | ((ushort8)(INVALID_COST) & ~valid)) & ~pad);
+    for (int j = 0; j < DP / 16; ++j) {
+      const int k0 = j * 16;
+      const uchar16 pc = convert_uchar16(popcount(c ^ *(__global const ulong16_u*)(r + k0)));
+      if (k0 >= lo && k0 + 15 <= hi) {  // every lane the right image shows (hi < D)
+        *(__global uchar16_u*)(o + k0) = pc;
+        continue;
+      }
+      const uchar16 k = (uchar16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+      const short16 ks = convert_short16(k) + (short16)((short)k0);
+      const uchar16 valid =
+          as_uchar16(convert_char16((ks >= (short16)((short)lo)) & (ks <= (short16)((short)hi))));
+      const uchar16 pad = as_uchar16(convert_char16(ks >= (short16)((short)DISP)));
+      *(__global uchar16_u*)(o + k0) = ((pc & valid) | ((uchar16)(INVALID_COST) & ~valid)) & ~pad;
     }
   }
 }
@@ -427,6 +433,38 @@ __kernel void sgm_disparity_aggregate_rows(__global const uchar* costs, __global
     }
     cur ^= 1;
   }
+}
+
+/// CPU devices: the 3x3 median of 16 pixels of a row per work-item, in vectors; pixels of the
+/// border and the row's last partial group through the per-pixel network.
+#define SORT2_V(a, b)                   \
+  {                                     \
+    const short16 lo = min(v[a], v[b]); \
+    v[b] = max(v[a], v[b]);             \
+    v[a] = lo;                          \
+  }
+__kernel void sgm_disparity_median16(__global const short* src, int w, int h, __global short* dst) {
+  const int x0 = get_global_id(0) * 16, y = get_global_id(1);
+  if (x0 >= w || y >= h) return;
+  if (y == 0 || y == h - 1 || x0 == 0 || x0 + 16 > w - 1) {
+    for (int x = x0; x < min(x0 + 16, w); ++x) {
+      if (x == 0 || y == 0 || x == w - 1 || y == h - 1) {
+        dst[y * w + x] = src[y * w + x];
+        continue;
+      }
+      short v[9];
+      for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i) v[j * 3 + i] = src[(y + j - 1) * w + x + i - 1];
+      MEDIAN9_NETWORK(SORT2_AT)
+      dst[y * w + x] = v[4];
+    }
+    return;
+  }
+  short16 v[9];
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) v[j * 3 + i] = vload16(0, src + (y + j - 1) * w + x0 + i - 1);
+  MEDIAN9_NETWORK(SORT2_V)
+  vstore16(v[4], 0, dst + y * w + x0);
 }
 
 // ---- 8-bit lanes (the twin's Lanes8), where every L fits a byte (P1 + P2 + 64 <= 255): 32

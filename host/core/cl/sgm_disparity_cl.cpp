@@ -115,7 +115,8 @@ bool sgm_disparity(Runtime& rt, const cv::Mat& left, const cv::Mat& right, cv::M
     const cl::Buffer& ir = leases.back().get();
     const cl::Buffer& cl_codes = lease(leases, l, n * sizeof(cl_ulong));
     const cl::Buffer& cr_codes = lease(leases, l, n * sizeof(cl_ulong));
-    // CPU devices: 16 pixels per work-item (explicit vectors); others: one pixel each.
+    // CPU devices: 16 pixels per work-item (explicit vectors) in the census and the median;
+    // others: one pixel each.
     const bool cpu = vec == 16;
     cl::Kernel kc = l.kernel(src, opts, cpu ? "sgm_disparity_census16" : "sgm_disparity_census");
     const cl::NDRange image(cl_detail::round_up(w, 16), cl_detail::round_up(h, 4));
@@ -136,9 +137,9 @@ bool sgm_disparity(Runtime& rt, const cv::Mat& left, const cv::Mat& right, cv::M
       return true;
     }
     const cl::Buffer& out = lease(leases, l, n * sizeof(cl_short));
-    cl::Kernel km = l.kernel(src, opts, "sgm_disparity_median");
+    cl::Kernel km = l.kernel(src, opts, cpu ? "sgm_disparity_median16" : "sgm_disparity_median");
     cl_detail::set_args(km, raw, w, h, out);
-    l.run(km, image, cl::NDRange(16, 4));
+    l.run(km, cpu ? census_range : image, cpu ? census_tile : cl::NDRange(16, 4));
     l.download(out, disparity);
     return true;
   });

@@ -221,8 +221,9 @@ inline void sort2(short* a, short* b) {
   S(1, 2)                                                                                         \
   S(4, 5)                                                                                         \
   S(7, 8)                                                                                         \
-  S(0, 1) S(3, 4) S(6, 7) S(1, 2) S(4, 5) S(7, 8) S(0, 3) S(5, 8) S(4, 7) S(3, 6) S(1, 4) S(2, 5) \
-      S(4, 7) S(4, 2) S(6, 4) S(4, 2)
+  S(0, 1)                                                                                         \
+  S(3, 4) S(6, 7) S(1, 2) S(4, 5) S(7, 8) S(0, 3) S(5, 8) S(4, 7) S(3, 6) S(1, 4) S(2, 5) S(4, 7) \
+      S(4, 2) S(6, 4) S(4, 2)
 #define SORT2_AT(a, b) sort2(&v[a], &v[b]);
 
 /// 3x3 median (the twin's exchange network; border pixels copied).
@@ -368,10 +369,121 @@ __kernel void sgm_disparity_cost_rows(__global const ulong* cl, __global const u
   }
 }
 
+/// Select, right view and left-right check of row y (the twin's row order and rules).
+/// Sums as signed lanes in the select: every real sum is at most 32512 (8 paths of 64 + 4000),
+/// so compares are single signed ones; lanes out of play hold SNONE, above every real sum.
+#define SNONE 0x7fff
+typedef short16 __attribute__((aligned(2))) short16_u;
+#define LDS16(p) (*(__global const short16_u*)(p))
+#define STS16(v, p) (*(__global short16_u*)(p) = (v))
+
+inline short hmins16(short16 v) {
+  short8 a = min(v.lo, v.hi);
+  short4 b = min(a.lo, a.hi);
+  short2 c = min(b.lo, b.hi);
+  return min(c.x, c.y);
+}
+
+/// The row scratch of select_row: masked sums (W x DP), right minima and lanes (W + DP each),
+/// best (W), in shorts.
+#define SELECT_ROW_SHORTS(w) ((size_t)(w)*DP + 3 * (size_t)((w) + DP))
+
+inline void select_row(__global const ushort* fw, __global const ushort* bw, int w, int uniqueness,
+                       int subpixel, int lr_max_diff, __global short* s_row, __global short* raw,
+                       int y) {
+  __global short* rmin = s_row + (size_t)w * DP;
+  __global short* rlane = rmin + w + DP;
+  __global short* best = rlane + w + DP;
+  const short invalid = (short)((MINDISP - 1) * 16);
+  const short16 lane_idx = (short16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const short16 none = (short16)(SNONE);
+  for (int i = 0; i < w + DP; ++i) {
+    rmin[i] = SNONE;
+    rlane[i] = SNONE;
+  }
+  for (int x = 0; x < w; ++x) {
+    const size_t at = ((size_t)y * w + x) * DP;
+    __global short* s = s_row + (size_t)x * DP;
+    const int lo = max(0, x - MINDISP - w + 1), hi = min(DISP - 1, x - MINDISP);
+    raw[y * w + x] = invalid;
+    best[x] = -1;
+    if (lo > hi) {
+      for (int j = 0; j < NV; ++j) STS16(none, s + j * 16);
+      continue;
+    }
+    // One pass (as the twin): per vector position the smallest sum (vm), its first lane (vi)
+    // and the smallest of the others (vs).
+    short16 vm = none, vi = none, vs = none;
+    for (int j = 0; j < NV; ++j) {
+      const short16 idx = lane_idx + (short16)((short)(j * 16));
+      const short16 keep = (idx >= (short16)((short)lo)) & (idx <= (short16)((short)hi));
+      const short16 sum = as_short16(LD16((fw + at) + j * 16) + LD16((bw + at) + j * 16));
+      const short16 v = select(none, sum, keep);
+      STS16(v, s + j * 16);
+      const short16 lt = v < vm;
+      vs = select(min(vs, v), vm, lt);
+      vm = select(vm, v, lt);
+      vi = select(vi, idx, lt);
+    }
+    const short sb = hmins16(vm);
+    const int kb = hmins16(select(none, vi, vm == (short16)(sb)));
+    if (uniqueness > 0) {
+      // The smallest sum outside kb-1 .. kb+1: at most one of those lanes per vector position.
+      const short16 excluded =
+          (vi >= (short16)((short)(kb - 1))) & (vi <= (short16)((short)(kb + 1)));
+      const int s2 = hmins16(select(vm, vs, excluded));
+      if (s2 != SNONE && 100 * s2 <= (100 + uniqueness) * (int)sb) continue;
+    }
+    best[x] = (short)kb;
+    int d16 = (MINDISP + kb) * 16;
+    if (subpixel && kb != lo && kb != hi) {
+      const int cm = s[kb - 1], cp = s[kb + 1];
+      const int n = 16 * (cm - cp), q = 2 * (cm + cp - 2 * (int)sb);
+      if (q > 0) {
+        const int a = (2 * (int)abs(n) + q) / (2 * q);
+        d16 += n < 0 ? -a : a;
+      }
+    }
+    raw[y * w + x] = (short)d16;
+  }
+  if (lr_max_diff < 0) return;
+  for (int x0 = 0; x0 < 16; ++x0)
+    for (int x = x0; x < w; x += 16) {
+      __global const short* s = s_row + (size_t)x * DP;
+      for (int j = 0; j < NV; ++j) {
+        const int q = w - 1 - x + j * 16;
+        const short16 v = LDS16(s + j * 16), c = LDS16(rmin + q), ck = LDS16(rlane + q);
+        const short16 idx = lane_idx + (short16)((short)(j * 16));
+        const short16 better = (v < c) | ((v == c) & (idx < ck));
+        STS16(select(c, v, better), rmin + q);
+        STS16(select(ck, idx, better), rlane + q);
+      }
+    }
+  for (int x = 0; x < w; ++x) {
+    const int kb = best[x];
+    if (kb < 0) continue;
+    const int xr = x - MINDISP - kb;
+    if ((int)abs(kb - (int)rlane[w - 1 - MINDISP - xr]) > lr_max_diff) raw[y * w + x] = invalid;
+  }
+}
+
+__kernel void sgm_disparity_select_rows(__global const ushort* fw, __global const ushort* bw, int w,
+                                        int h, int y0, int uniqueness, int subpixel,
+                                        int lr_max_diff, __global short* scratch,
+                                        __global short* raw) {
+  const int y = y0 + get_global_id(0);
+  if (y >= h) return;
+  select_row(fw, bw, w, uniqueness, subpixel, lr_max_diff,
+             scratch + (size_t)get_global_id(0) * SELECT_ROW_SHORTS(w), raw, y);
+}
+
 __kernel void sgm_disparity_aggregate_rows(__global const uchar* costs, __global const uchar* img,
                                            int w, int h, int paths, int p1, int p2, int p2_edge,
                                            __global ushort* sums_fw, __global ushort* sums_bw,
-                                           __global ushort* scratch) {
+                                           __global ushort* scratch, int step0, int step1,
+                                           int select, int uniqueness, int subpixel,
+                                           int lr_max_diff, __global short* sel_scratch,
+                                           __global short* raw) {
   const int part = get_global_id(0);
   if (part > 1) return;
   const int forward = part == 0, sx = forward ? 1 : -1, npath = paths == 8 ? 4 : 2;
@@ -381,16 +493,19 @@ __kernel void sgm_disparity_aggregate_rows(__global const uchar* costs, __global
   __global ushort* line = scratch + (size_t)part * (2 * DS + 3 * row_buf + (size_t)3 * 2 * (w + 2));
   __global ushort* rows = line + 2 * DS;       // vert, diag a, diag b
   __global ushort* mins = rows + 3 * row_buf;  // [path][b][x + 1]
-  for (size_t i = 0; i < 2 * DS; ++i) line[i] = BIG;
-  for (int v = 0; v < 3; ++v)
-    for (int b = 0; b < 2; ++b)
-      for (int x = -1; x <= w; ++x) {
-        __global ushort* s = SLOT(rows + v * row_buf, b, x);
-        for (int k = -16; k < DP + 16; ++k) s[k] = (k >= 0 && k < DISP) ? 0 : BIG;
-        mins[(v * 2 + b) * (w + 2) + x + 1] = 0;
-      }
-  int cur = 0;
-  for (int yi = 0; yi < h; ++yi) {
+  // The state (row buffers, minima) carries over from the launch of the earlier steps.
+  if (step0 == 0) {
+    for (size_t i = 0; i < 2 * DS; ++i) line[i] = BIG;
+    for (int v = 0; v < 3; ++v)
+      for (int b = 0; b < 2; ++b)
+        for (int x = -1; x <= w; ++x) {
+          __global ushort* s = SLOT(rows + v * row_buf, b, x);
+          for (int k = -16; k < DP + 16; ++k) s[k] = (k >= 0 && k < DISP) ? 0 : BIG;
+          mins[(v * 2 + b) * (w + 2) + x + 1] = 0;
+        }
+  }
+  for (int yi = step0; yi < step1; ++yi) {
+    const int cur = yi & 1;
     const int y = forward ? yi : h - 1 - yi;
     const int yp = clamp(y - (forward ? 1 : -1), 0, h - 1);
     __global const uchar* cost = costs + (size_t)y * w * DP;
@@ -431,7 +546,10 @@ __kernel void sgm_disparity_aggregate_rows(__global const uchar* costs, __global
       }
       lcur ^= 1;
     }
-    cur ^= 1;
+    // The other half has done this row in the earlier launch: select it while its sums are hot.
+    if (select)
+      select_row(sums_fw, sums_bw, w, uniqueness, subpixel, lr_max_diff,
+                 sel_scratch + (size_t)part * SELECT_ROW_SHORTS(w), raw, y);
   }
 }
 
@@ -555,7 +673,10 @@ PATH_STEPS8(4)
 __kernel void sgm_disparity_aggregate_rows8(__global const uchar* costs, __global const uchar* img,
                                             int w, int h, int paths, int p1, int p2, int p2_edge,
                                             __global ushort* sums_fw, __global ushort* sums_bw,
-                                            __global uchar* scratch) {
+                                            __global uchar* scratch, int step0, int step1,
+                                            int select, int uniqueness, int subpixel,
+                                            int lr_max_diff, __global short* sel_scratch,
+                                            __global short* raw) {
   const int part = get_global_id(0);
   if (part > 1) return;
   const int forward = part == 0, sx = forward ? 1 : -1, npath = paths == 8 ? 4 : 2;
@@ -566,16 +687,19 @@ __kernel void sgm_disparity_aggregate_rows8(__global const uchar* costs, __globa
   __global uchar* line = scratch + (size_t)part * (2 * DS8 + 3 * row_buf + (size_t)3 * 2 * (w + 2));
   __global uchar* rows = line + 2 * DS8;      // vert, diag a, diag b
   __global uchar* mins = rows + 3 * row_buf;  // [path][b][x + 1]
-  for (size_t i = 0; i < 2 * DS8; ++i) line[i] = sent;
-  for (int v = 0; v < npath - 1; ++v)
-    for (int b = 0; b < 2; ++b)
-      for (int x = -1; x <= w; ++x) {
-        __global uchar* s = SLOT8(rows + v * row_buf, b, x);
-        for (int k = -32; k < DK8 + 32; ++k) s[k] = (k >= 0 && k < DISP) ? 0 : sent;
-        mins[(v * 2 + b) * (w + 2) + x + 1] = 0;
-      }
-  int cur = 0;
-  for (int yi = 0; yi < h; ++yi) {
+  // The state (row buffers, minima) carries over from the launch of the earlier steps.
+  if (step0 == 0) {
+    for (size_t i = 0; i < 2 * DS8; ++i) line[i] = sent;
+    for (int v = 0; v < npath - 1; ++v)
+      for (int b = 0; b < 2; ++b)
+        for (int x = -1; x <= w; ++x) {
+          __global uchar* s = SLOT8(rows + v * row_buf, b, x);
+          for (int k = -32; k < DK8 + 32; ++k) s[k] = (k >= 0 && k < DISP) ? 0 : sent;
+          mins[(v * 2 + b) * (w + 2) + x + 1] = 0;
+        }
+  }
+  for (int yi = step0; yi < step1; ++yi) {
+    const int cur = yi & 1;
     const int y = forward ? yi : h - 1 - yi;
     const int yp = clamp(y - (forward ? 1 : -1), 0, h - 1);
     __global const uchar* cost = costs + (size_t)y * w * DP;
@@ -614,106 +738,11 @@ __kernel void sgm_disparity_aggregate_rows8(__global const uchar* costs, __globa
       for (int v = 0; v < npath - 1; ++v) mins[(v * 2 + cur) * (w + 2) + x + 1] = mo[v + 1];
       lcur ^= 1;
     }
-    cur ^= 1;
+    // The other half has done this row in the earlier launch: select it while its sums are hot.
+    if (select)
+      select_row(sums_fw, sums_bw, w, uniqueness, subpixel, lr_max_diff,
+                 sel_scratch + (size_t)part * SELECT_ROW_SHORTS(w), raw, y);
   }
 }
 
-/// Select, right view and left-right check of row y (the twin's row order and rules).
-/// Sums as signed lanes in the select: every real sum is at most 32512 (8 paths of 64 + 4000),
-/// so compares are single signed ones; lanes out of play hold SNONE, above every real sum.
-#define SNONE 0x7fff
-typedef short16 __attribute__((aligned(2))) short16_u;
-#define LDS16(p) (*(__global const short16_u*)(p))
-#define STS16(v, p) (*(__global short16_u*)(p) = (v))
-
-inline short hmins16(short16 v) {
-  short8 a = min(v.lo, v.hi);
-  short4 b = min(a.lo, a.hi);
-  short2 c = min(b.lo, b.hi);
-  return min(c.x, c.y);
-}
-
-__kernel void sgm_disparity_select_rows(__global const ushort* fw, __global const ushort* bw, int w,
-                                        int h, int uniqueness, int subpixel, int lr_max_diff,
-                                        __global ushort* scratch, __global short* raw) {
-  const int y = get_global_id(0);
-  if (y >= h) return;
-  // Row scratch: masked sums (W x DP), right minima and lanes (W + DP each), best (W).
-  __global short* s_row =
-      (__global short*)scratch + (size_t)y * ((size_t)w * DP + 3 * (size_t)(w + DP));
-  __global short* rmin = s_row + (size_t)w * DP;
-  __global short* rlane = rmin + w + DP;
-  __global short* best = rlane + w + DP;
-  const short invalid = (short)((MINDISP - 1) * 16);
-  const short16 lane_idx = (short16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  const short16 none = (short16)(SNONE);
-  for (int i = 0; i < w + DP; ++i) {
-    rmin[i] = SNONE;
-    rlane[i] = SNONE;
-  }
-  for (int x = 0; x < w; ++x) {
-    const size_t at = ((size_t)y * w + x) * DP;
-    __global short* s = s_row + (size_t)x * DP;
-    const int lo = max(0, x - MINDISP - w + 1), hi = min(DISP - 1, x - MINDISP);
-    raw[y * w + x] = invalid;
-    best[x] = -1;
-    if (lo > hi) {
-      for (int j = 0; j < NV; ++j) STS16(none, s + j * 16);
-      continue;
-    }
-    // One pass (as the twin): per vector position the smallest sum (vm), its first lane (vi)
-    // and the smallest of the others (vs).
-    short16 vm = none, vi = none, vs = none;
-    for (int j = 0; j < NV; ++j) {
-      const short16 idx = lane_idx + (short16)((short)(j * 16));
-      const short16 keep = (idx >= (short16)((short)lo)) & (idx <= (short16)((short)hi));
-      const short16 sum = as_short16(LD16((fw + at) + j * 16) + LD16((bw + at) + j * 16));
-      const short16 v = select(none, sum, keep);
-      STS16(v, s + j * 16);
-      const short16 lt = v < vm;
-      vs = select(min(vs, v), vm, lt);
-      vm = select(vm, v, lt);
-      vi = select(vi, idx, lt);
-    }
-    const short sb = hmins16(vm);
-    const int kb = hmins16(select(none, vi, vm == (short16)(sb)));
-    if (uniqueness > 0) {
-      // The smallest sum outside kb-1 .. kb+1: at most one of those lanes per vector position.
-      const short16 excluded =
-          (vi >= (short16)((short)(kb - 1))) & (vi <= (short16)((short)(kb + 1)));
-      const int s2 = hmins16(select(vm, vs, excluded));
-      if (s2 != SNONE && 100 * s2 <= (100 + uniqueness) * (int)sb) continue;
-    }
-    best[x] = (short)kb;
-    int d16 = (MINDISP + kb) * 16;
-    if (subpixel && kb != lo && kb != hi) {
-      const int cm = s[kb - 1], cp = s[kb + 1];
-      const int n = 16 * (cm - cp), q = 2 * (cm + cp - 2 * (int)sb);
-      if (q > 0) {
-        const int a = (2 * (int)abs(n) + q) / (2 * q);
-        d16 += n < 0 ? -a : a;
-      }
-    }
-    raw[y * w + x] = (short)d16;
-  }
-  if (lr_max_diff < 0) return;
-  for (int x0 = 0; x0 < 16; ++x0)
-    for (int x = x0; x < w; x += 16) {
-      __global const short* s = s_row + (size_t)x * DP;
-      for (int j = 0; j < NV; ++j) {
-        const int q = w - 1 - x + j * 16;
-        const short16 v = LDS16(s + j * 16), c = LDS16(rmin + q), ck = LDS16(rlane + q);
-        const short16 idx = lane_idx + (short16)((short)(j * 16));
-        const short16 better = (v < c) | ((v == c) & (idx < ck));
-        STS16(select(c, v, better), rmin + q);
-        STS16(select(ck, idx, better), rlane + q);
-      }
-    }
-  for (int x = 0; x < w; ++x) {
-    const int kb = best[x];
-    if (kb < 0) continue;
-    const int xr = x - MINDISP - kb;
-    if ((int)abs(kb - (int)rlane[w - 1 - MINDISP - xr]) > lr_max_diff) raw[y * w + x] = invalid;
-  }
-}
 #endif

@@ -23,7 +23,7 @@ const cl::Buffer& lease(Leases& leases, cl_detail::Launch& l, std::size_t bytes)
 }
 
 /// CPU devices: the twin's layout - two work-items (the halves of the paths) with their own
-/// sum volumes, then one work-item per row for select, right view and check.
+/// sum volumes, each selecting (select, right view and check) the rows of its second half.
 void aggregate_and_select_rows(cl_detail::Launch& l, Leases& leases, const Sources& src,
                                const std::string& opts, const SgmParams& p, int w, int h, int dp,
                                const cl::Buffer& il, const cl::Buffer& codes_l,
@@ -49,14 +49,23 @@ void aggregate_and_select_rows(cl_detail::Launch& l, Leases& leases, const Sourc
       lease(leases, l, bytes ? 2 * per_half8 : 2 * per_half * sizeof(cl_ushort));
   cl::Kernel ka =
       l.kernel(src, opts, bytes ? "sgm_disparity_aggregate_rows8" : "sgm_disparity_aggregate_rows");
-  cl_detail::set_args(ka, costs, il, w, h, p.paths, p.p1, p.p2, p.p2_edge, fw, bw, scratch);
-  l.run(ka, cl::NDRange(2), cl::NDRange(1));
+  // Two launches: the first half of the steps, then the second, where each half selects the
+  // rows it reaches after the other half has done them, while its own sums are in cache; the
+  // middle row of an odd height (done by both in the first launch) by itself.
   const std::size_t per_row = std::size_t(w) * dp + 3 * std::size_t(w + dp);
-  const cl::Buffer& rows = lease(leases, l, std::size_t(h) * per_row * sizeof(cl_ushort));
+  const cl::Buffer& rows = lease(leases, l, 2 * per_row * sizeof(cl_short));
+  const int mid = (h + 1) / 2, sub = p.subpixel ? 1 : 0;
+  for (int phase = 0; phase < 2; ++phase) {
+    cl_detail::set_args(ka, costs, il, w, h, p.paths, p.p1, p.p2, p.p2_edge, fw, bw, scratch,
+                        phase ? mid : 0, phase ? h : mid, phase, p.uniqueness_ratio, sub,
+                        p.lr_max_diff, rows, raw);
+    l.run(ka, cl::NDRange(2), cl::NDRange(1));
+  }
+  if (h % 2 == 0) return;
   cl::Kernel ks = l.kernel(src, opts, "sgm_disparity_select_rows");
-  cl_detail::set_args(ks, fw, bw, w, h, p.uniqueness_ratio, p.subpixel ? 1 : 0, p.lr_max_diff, rows,
+  cl_detail::set_args(ks, fw, bw, w, h, (h - 1) / 2, p.uniqueness_ratio, sub, p.lr_max_diff, rows,
                       raw);
-  l.run(ks, cl::NDRange(h), cl::NDRange(1));
+  l.run(ks, cl::NDRange(1), cl::NDRange(1));
 }
 
 /// Other devices: one work-item per line of each path direction (one launch per direction,

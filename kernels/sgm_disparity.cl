@@ -222,8 +222,9 @@ inline void sort2(short* a, short* b) {
   S(4, 5)                                                                                         \
   S(7, 8)                                                                                         \
   S(0, 1)                                                                                         \
-  S(3, 4) S(6, 7) S(1, 2) S(4, 5) S(7, 8) S(0, 3) S(5, 8) S(4, 7) S(3, 6) S(1, 4) S(2, 5) S(4, 7) \
-      S(4, 2) S(6, 4) S(4, 2)
+  S(3, 4)                                                                                         \
+  S(6, 7) S(1, 2) S(4, 5) S(7, 8) S(0, 3) S(5, 8) S(4, 7) S(3, 6) S(1, 4) S(2, 5) S(4, 7) S(4, 2) \
+      S(6, 4) S(4, 2)
 #define SORT2_AT(a, b) sort2(&v[a], &v[b]);
 
 /// 3x3 median (the twin's exchange network; border pixels copied).
@@ -332,6 +333,45 @@ inline void path_steps2(__global const ushort* prev0, ushort mprev0, ushort p2e0
 /// Slot of column x (-1..W) in a row buffer of (W + 2) slots of DS lanes, lane 0 at +16.
 #define SLOT(buf, b, x) ((buf) + ((size_t)(b) * (w + 2) + (size_t)((x) + 1)) * DS + 16)
 
+#if defined(__AVX2__)
+// PoCL lowers popcount(ulong16) to 128-bit steps; with AVX2 the nibble lookups (PSHUFB) and
+// byte sums (PSADBW) run on 256 bits, as in the twin (x86 builtins in GCC-style vectors).
+typedef char v32c __attribute__((vector_size(32)));
+typedef int v8i __attribute__((vector_size(32)));
+typedef long v4l __attribute__((vector_size(32)));
+typedef ulong v4ul __attribute__((vector_size(32)));
+typedef char v16c __attribute__((vector_size(16)));
+typedef v4l __attribute__((aligned(8))) v4l_u;
+typedef v16c __attribute__((aligned(1))) v16c_u;
+
+/// popcount(c ^ r[i]), i = 0..3, each in the low byte of its 64-bit lane.
+inline v4l distances4_avx2(v4l c, __global const ulong* r) {
+  const v32c lut = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4,
+                    0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+  const v32c zero = lut - lut, nibble = zero + (char)15;
+  const v4l v = c ^ *(__global const v4l_u*)r;
+  const v32c lo = __builtin_ia32_pshufb256(lut, (v32c)v & nibble);
+  const v32c hi = __builtin_ia32_pshufb256(lut, (v32c)((v4ul)v >> 4) & nibble);
+  return (v4l)__builtin_ia32_psadbw256(lo + hi, zero);
+}
+
+/// popcount(c ^ r[k]), k = 0..15, as 16 bytes in lane order: four groups of four 64-bit lanes
+/// shifted into one register (byte i of lane j: k = 4 i + j), their low words gathered, then
+/// the 4 x 4 bytes transposed.
+inline v16c distances16_avx2(ulong code, __global const ulong* r) {
+  const v4l c = (v4l)((v32c){0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+                             0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}) +
+                (long)code;
+  const v4l t = distances4_avx2(c, r) | (distances4_avx2(c, r + 4) << 8) |
+                (distances4_avx2(c, r + 8) << 16) | (distances4_avx2(c, r + 12) << 24);
+  const v8i g = __builtin_ia32_permvarsi256((v8i)t, (v8i){0, 2, 4, 6, 1, 3, 5, 7});
+  const v16c low = __builtin_shufflevector((v32c)g, (v32c)g, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11,
+                                           12, 13, 14, 15);
+  return __builtin_ia32_pshufb128(low,
+                                  (v16c){0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15});
+}
+#endif
+
 /// CPU devices: the census distances of row y = get_global_id(0) as bytes (W x DP: lanes the
 /// right image cannot show INVALID_COST, pad lanes 0), computed once and read by both halves.
 /// `revs` holds a reversed right row per row.
@@ -354,11 +394,16 @@ __kernel void sgm_disparity_cost_rows(__global const ulong* cl, __global const u
     __global const ulong* r = rev + (w - 1 - x);
     for (int j = 0; j < DP / 16; ++j) {
       const int k0 = j * 16;
-      const uchar16 pc = convert_uchar16(popcount(c ^ *(__global const ulong16_u*)(r + k0)));
       if (k0 >= lo && k0 + 15 <= hi) {  // every lane the right image shows (hi < D)
-        *(__global uchar16_u*)(o + k0) = pc;
+#if defined(__AVX2__)
+        *(__global v16c_u*)(o + k0) = distances16_avx2(cl[y * w + x], r + k0);
+#else
+        *(__global uchar16_u*)(o + k0) =
+            convert_uchar16(popcount(c ^ *(__global const ulong16_u*)(r + k0)));
+#endif
         continue;
       }
+      const uchar16 pc = convert_uchar16(popcount(c ^ *(__global const ulong16_u*)(r + k0)));
       const uchar16 k = (uchar16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
       const short16 ks = convert_short16(k) + (short16)((short)k0);
       const uchar16 valid =

@@ -279,6 +279,98 @@ UAV_SGM_CLONES void aggregate(const cv::Mat& left, const std::uint8_t* costs, co
   }
 }
 
+/// The 4-path half on 8-bit lanes with NV vectors of 32 lanes (D <= 32 NV; Pad: D < 32 NV):
+/// the same L as aggregate<Lanes8, false>, with the horizontal path's L kept in registers from
+/// one pixel to the next (no slot to store and reload) and the vertical path's slot pointers
+/// stepped along the row.
+template <int NV, bool Pad>
+UAV_SGM_CLONES void aggregate4_bytes(const cv::Mat& left, const std::uint8_t* costs,
+                                     const SgmParams& p, bool forward, RowMeeting& meeting) {
+  using K = Lanes8;
+  using T = K::T;
+  using V = K::V;
+  constexpr int kN = K::kN;
+  const int w = left.cols, h = left.rows, dp = padded_lanes(p.num_disparities);
+  const int d = p.num_disparities, sx = forward ? 1 : -1;
+  const T sentinel = K::sentinel(p.p1);
+  const V sent = V{} + sentinel, down = K::down(), up = K::up();
+  auto vmin = [](V a, V b) { return a < b ? a : b; };
+  std::vector<u16> row_sums(std::size_t(w) * dp);
+  V pad[NV], line0[NV];  // the lanes past D; L = 0 before the row (sentinels past D)
+  for (int j = 0; j < NV; ++j)
+    for (int k = 0; k < kN; ++k) {
+      const bool past = j * kN + k >= d;
+      pad[j][k] = past ? T(~T(0)) : T(0);
+      line0[j][k] = past ? sentinel : T(0);
+    }
+  PathRows<T> vert;
+  vert.init(w, NV * kN, d, kN, sentinel);
+  const V p1 = V{} + T(p.p1);
+  const bool edge_p2 = p.p2_edge > 0;
+  auto p2_at = [&](int a, int b) { return edge_p2 ? sgm_p2_effective(p, a, b) : p.p2; };
+  const std::ptrdiff_t ds = vert.ds, step = sx * ds, cstep = std::ptrdiff_t(sx) * dp;
+  int cur = 0;
+  for (int yi = 0; yi < h; ++yi) {
+    const int y = forward ? yi : h - 1 - yi;
+    u16* const sums_row = meeting.start(y, row_sums.data());
+    const int yp = std::clamp(y - (forward ? 1 : -1), 0, h - 1);
+    const std::uint8_t* img = left.ptr<std::uint8_t>(y);
+    const std::uint8_t* imgp = left.ptr<std::uint8_t>(yp);
+    const int prev = cur ^ 1, x0 = forward ? 0 : w - 1;
+    const T* pv = vert.lane0(prev, x0);
+    T* out = vert.lane0(cur, x0);
+    const T* mprev = &vert.min_of(prev, x0);
+    T* mcur = &vert.min_of(cur, x0);
+    const std::uint8_t* c = costs + (std::size_t(y) * w + x0) * dp;
+    u16* s = sums_row + std::size_t(x0) * dp;
+    V line[NV];
+    for (int j = 0; j < NV; ++j) line[j] = line0[j];
+    T line_min = 0;
+    for (int xi = 0; xi < w;
+         ++xi, pv += step, out += step, mprev += sx, mcur += sx, c += cstep, s += cstep) {
+      const int x = x0 + sx * xi, xb = std::clamp(x - sx, 0, w - 1), g = img[x];
+      const T m_vert = *mprev;
+      const V cap_l = V{} + K::clamp(int(line_min) + p2_at(g, img[xb]));
+      const V cap_v = V{} + K::clamp(int(m_vert) + p2_at(g, imgp[x]));
+      const V ml = V{} + line_min, mv = V{} + m_vert;
+      V min_l = sent, min_v = sent, before_v = K::load(pv - kN), here_v = K::load(pv);
+      V next_line[NV];
+      for (int j = 0; j < NV; ++j) {
+        const int o = j * kN;
+        const V cost = K::load_cost(c + o);
+        // The horizontal path from the registers (sentinels at both ends).
+        const V a = line[j], before = j > 0 ? line[j - 1] : sent,
+                after = j + 1 < NV ? line[j + 1] : sent;
+        const V tl = vmin(vmin(a, __builtin_shuffle(before, a, down) + p1),
+                          vmin(__builtin_shuffle(a, after, up) + p1, cap_l));
+        const V l0 = Pad ? (pad[j] ? sent : cost + (tl - ml)) : cost + (tl - ml);
+        next_line[j] = l0;
+        min_l = vmin(min_l, l0);
+        // The vertical path from the previous row's slot.
+        const V next_v = K::load(pv + o + kN);
+        const V tv = vmin(vmin(here_v, __builtin_shuffle(before_v, here_v, down) + p1),
+                          vmin(__builtin_shuffle(here_v, next_v, up) + p1, cap_v));
+        before_v = here_v;
+        here_v = next_v;
+        const V l1 = Pad ? (pad[j] ? sent : cost + (tv - mv)) : cost + (tv - mv);
+        K::store(out + o, l1);
+        min_v = vmin(min_v, l1);
+        v16 s0 = {}, s1 = {};
+        K::add_sum(s0, s1, l0);
+        K::add_sum(s0, s1, l1);
+        K::sums_in_order(s0, s1);
+        store(s + o, s0);
+        if (!Pad || o + kLanes < dp) store(s + o + kLanes, s1);
+      }
+      for (int j = 0; j < NV; ++j) line[j] = next_line[j];
+      line_min = K::hmin(min_l);
+      *mcur = K::hmin(min_v);
+    }
+    meeting.finish(y, sums_row);
+    cur ^= 1;
+  }
+}
+
 }  // namespace
 
 void aggregate_half(const cv::Mat& left, const std::uint8_t* costs, const SgmParams& p,
@@ -286,7 +378,16 @@ void aggregate_half(const cv::Mat& left, const std::uint8_t* costs, const SgmPar
   const bool bytes = p.p1 + p.p2 + kSgmInvalidCost <= 255;  // every L fits a byte
   if (p.paths == 8)
     (bytes ? aggregate<Lanes8, true> : aggregate<Lanes16, true>)(left, costs, p, forward, meeting);
-  else
+  else if (bytes && p.num_disparities <= 4 * Lanes8::kN) {
+    // The horizontal path in registers: 1 to 4 vectors of 32 lanes, pad lanes or none.
+    using Half = void (*)(const cv::Mat&, const std::uint8_t*, const SgmParams&, bool, RowMeeting&);
+    static constexpr Half kHalves[2][4] = {{aggregate4_bytes<1, false>, aggregate4_bytes<2, false>,
+                                            aggregate4_bytes<3, false>, aggregate4_bytes<4, false>},
+                                           {aggregate4_bytes<1, true>, aggregate4_bytes<2, true>,
+                                            aggregate4_bytes<3, true>, aggregate4_bytes<4, true>}};
+    const int nv = (p.num_disparities - 1) / Lanes8::kN;
+    kHalves[p.num_disparities % Lanes8::kN != 0][nv](left, costs, p, forward, meeting);
+  } else
     (bytes ? aggregate<Lanes8, false> : aggregate<Lanes16, false>)(left, costs, p, forward,
                                                                    meeting);
 }

@@ -29,35 +29,43 @@ namespace {
 
 using namespace sgm;
 
-/// Stage cost of one row: C(x, k) for all x, Dp lanes per pixel (lanes past D: 0). `rev`
+/// The lanes of pixel x that the right image cannot show take kSgmInvalidCost; pad lanes 0 (L
+/// of a pad lane is forced to the sentinel).
+inline void mark_lanes_out_of_view(int x, int width, const SgmParams& p, int dp, std::uint8_t* o) {
+  const int d = p.num_disparities;
+  const SgmLanes lanes = sgm_valid_lanes(x, width, p);
+  for (int k = 0; k < lanes.lo; ++k) o[k] = std::uint8_t(kSgmInvalidCost);
+  for (int k = std::max(0, lanes.hi + 1); k < d; ++k) o[k] = std::uint8_t(kSgmInvalidCost);
+  for (int k = d; k < dp; ++k) o[k] = 0;
+}
+
+/// Stage cost of one row: C(x, k) for all x, Dp lanes per pixel (bytes; lanes past D: 0). `rev`
 /// holds the right row's codes reversed, rev[j] = codeR(W - 1 - m - j) (0 outside the image),
 /// so that lane k of pixel x reads rev[W - 1 - x + k], ascending.
 __attribute__((always_inline)) inline void cost_row_body(const std::uint64_t* cl,
                                                          const std::uint64_t* rev, int width,
-                                                         const SgmParams& p, int dp, u16* out) {
+                                                         const SgmParams& p, int dp,
+                                                         std::uint8_t* out) {
   const int d = p.num_disparities;
   for (int x = 0; x < width; ++x) {
-    u16* o = out + std::size_t(x) * dp;
+    std::uint8_t* o = out + std::size_t(x) * dp;
     const std::uint64_t c = cl[x];
     const std::uint64_t* r = rev + (width - 1 - x);
-    for (int k = 0; k < d; ++k) o[k] = u16(__builtin_popcountll(c ^ r[k]));
-    const SgmLanes lanes = sgm_valid_lanes(x, width, p);
-    for (int k = 0; k < lanes.lo; ++k) o[k] = u16(kSgmInvalidCost);
-    for (int k = std::max(0, lanes.hi + 1); k < d; ++k) o[k] = u16(kSgmInvalidCost);
-    for (int k = d; k < dp; ++k) o[k] = 0;  // L of a pad lane is forced to kBig
+    for (int k = 0; k < d; ++k) o[k] = std::uint8_t(__builtin_popcountll(c ^ r[k]));
+    mark_lanes_out_of_view(x, width, p, dp, o);
   }
 }
 
 #if defined(__x86_64__) && defined(UAV_SIMD_CLONES_ON)
 __attribute__((target("arch=x86-64-v4,avx512vpopcntdq"))) void cost_row_vpopcnt(
     const std::uint64_t* cl, const std::uint64_t* rev, int width, const SgmParams& p, int dp,
-    u16* out) {
+    std::uint8_t* out) {
   cost_row_body(cl, rev, width, p, dp, out);
 }
 #endif
 
 UAV_SGM_CLONES void cost_row_plain(const std::uint64_t* cl, const std::uint64_t* rev, int width,
-                                   const SgmParams& p, int dp, u16* out) {
+                                   const SgmParams& p, int dp, std::uint8_t* out) {
   cost_row_body(cl, rev, width, p, dp, out);
 }
 
@@ -73,41 +81,41 @@ __attribute__((target("avx2"))) inline __m256i distances4(__m256i c, const std::
 }
 
 /// AVX2: population counts of 64-bit lanes by nibble lookup (PSHUFB) and byte sums (PSADBW),
-/// 16 lanes per step; the tail of D past a multiple of 16 as the plain body does it.
+/// 16 lanes per step, gathered into 16 bytes: four groups of four lanes shifted into one
+/// register (byte i of 64-bit lane j holds lane 4 i + j), their low words gathered, the 4 x 4
+/// bytes transposed. The tail of D past a multiple of 16 as the plain body does it.
 __attribute__((target("avx2"))) void cost_row_avx2(const std::uint64_t* cl,
                                                    const std::uint64_t* rev, int width,
-                                                   const SgmParams& p, int dp, u16* out) {
+                                                   const SgmParams& p, int dp, std::uint8_t* out) {
   const int d = p.num_disparities, full = d / kLanes * kLanes;
   const __m256i lut = _mm256_setr_epi8(0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4, 0, 1, 1, 2,
                                        1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4);
   const __m256i nibble = _mm256_set1_epi8(0x0f);
-  // After two 32-to-16-bit packs the 32-bit pairs of lanes stand in the order 0 2 4 6 1 3 5 7.
-  const __m256i order = _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7);
+  const __m256i low_words = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+  const __m128i transpose = _mm_setr_epi8(0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15);
   for (int x = 0; x < width; ++x) {
-    u16* o = out + std::size_t(x) * dp;
+    std::uint8_t* o = out + std::size_t(x) * dp;
     const std::uint64_t c = cl[x];
     const __m256i cv = _mm256_set1_epi64x(static_cast<long long>(c));
     const std::uint64_t* r = rev + (width - 1 - x);
     for (int k = 0; k < full; k += kLanes) {
-      const __m256i ab = _mm256_packus_epi32(distances4(cv, r + k, lut, nibble),
-                                             distances4(cv, r + k + 4, lut, nibble));
-      const __m256i cd = _mm256_packus_epi32(distances4(cv, r + k + 8, lut, nibble),
-                                             distances4(cv, r + k + 12, lut, nibble));
-      const __m256i sorted = _mm256_permutevar8x32_epi32(_mm256_packus_epi32(ab, cd), order);
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(o + k), sorted);
+      const __m256i t = _mm256_or_si256(
+          _mm256_or_si256(distances4(cv, r + k, lut, nibble),
+                          _mm256_slli_epi64(distances4(cv, r + k + 4, lut, nibble), 8)),
+          _mm256_or_si256(_mm256_slli_epi64(distances4(cv, r + k + 8, lut, nibble), 16),
+                          _mm256_slli_epi64(distances4(cv, r + k + 12, lut, nibble), 24)));
+      const __m128i g = _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(t, low_words));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(o + k), _mm_shuffle_epi8(g, transpose));
     }
-    for (int k = full; k < d; ++k) o[k] = u16(__builtin_popcountll(c ^ r[k]));
-    const SgmLanes lanes = sgm_valid_lanes(x, width, p);
-    for (int k = 0; k < lanes.lo; ++k) o[k] = u16(kSgmInvalidCost);
-    for (int k = std::max(0, lanes.hi + 1); k < d; ++k) o[k] = u16(kSgmInvalidCost);
-    for (int k = d; k < dp; ++k) o[k] = 0;  // L of a pad lane is forced to kBig
+    for (int k = full; k < d; ++k) o[k] = std::uint8_t(__builtin_popcountll(c ^ r[k]));
+    mark_lanes_out_of_view(x, width, p, dp, o);
   }
 }
 #endif
 
 /// The census distances: AVX-512 VPOPCNTDQ, else AVX2 nibble lookups, else POPCNT per lane.
 void cost_row(const std::uint64_t* cl, const std::uint64_t* rev, int width, const SgmParams& p,
-              int dp, u16* out) {
+              int dp, std::uint8_t* out) {
 #if defined(__x86_64__) && defined(UAV_SIMD_CLONES_ON)
   static const bool vpopcnt = __builtin_cpu_supports("avx512vpopcntdq");
   if (vpopcnt) return cost_row_vpopcnt(cl, rev, width, p, dp, out);
@@ -122,9 +130,7 @@ void cost_row(const std::uint64_t* cl, const std::uint64_t* rev, int width, cons
 void cost_rows(const std::uint64_t* cl, const std::uint64_t* cr, int w, const SgmParams& p,
                std::uint8_t* costs, int y0, int y1) {
   const int dp = padded_lanes(p.num_disparities);
-  thread_local std::vector<u16> row;
   thread_local std::vector<std::uint64_t> rev;
-  row.resize(std::size_t(w) * dp);
   rev.resize(std::size_t(w + dp));
   for (int y = y0; y < y1; ++y) {
     const std::uint64_t* right_row = cr + std::size_t(y) * w;
@@ -132,12 +138,7 @@ void cost_rows(const std::uint64_t* cl, const std::uint64_t* cr, int w, const Sg
       const int xr = w - 1 - p.min_disparity - j;
       rev[std::size_t(j)] = xr >= 0 && xr < w ? right_row[xr] : 0;
     }
-    cost_row(cl + std::size_t(y) * w, rev.data(), w, p, dp, row.data());
-    std::uint8_t* out = costs + std::size_t(y) * w * dp;
-    for (std::size_t i = 0; i < row.size(); i += kLanes) {
-      const v8x16 b = __builtin_convertvector(load(row.data() + i), v8x16);
-      std::memcpy(out + i, &b, sizeof b);
-    }
+    cost_row(cl + std::size_t(y) * w, rev.data(), w, p, dp, costs + std::size_t(y) * w * dp);
   }
 }
 

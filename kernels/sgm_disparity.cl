@@ -223,8 +223,9 @@ inline void sort2(short* a, short* b) {
   S(7, 8)                                                                                         \
   S(0, 1)                                                                                         \
   S(3, 4)                                                                                         \
-  S(6, 7) S(1, 2) S(4, 5) S(7, 8) S(0, 3) S(5, 8) S(4, 7) S(3, 6) S(1, 4) S(2, 5) S(4, 7) S(4, 2) \
-      S(6, 4) S(4, 2)
+  S(6, 7)                                                                                         \
+  S(1, 2) S(4, 5) S(7, 8) S(0, 3) S(5, 8) S(4, 7) S(3, 6) S(1, 4) S(2, 5) S(4, 7) S(4, 2) S(6, 4) \
+      S(4, 2)
 #define SORT2_AT(a, b) sort2(&v[a], &v[b]);
 
 /// 3x3 median (the twin's exchange network; border pixels copied).
@@ -713,6 +714,71 @@ PATH_STEPS8(4)
 /// Slot of column x (-1..W) in an 8-bit row buffer of (W + 2) slots, lane 0 at +32.
 #define SLOT8(buf, b, x) ((buf) + ((size_t)(b) * (w + 2) + (size_t)((x) + 1)) * DS8 + 32)
 
+/// One row of a 4-path half (the line and the vertical) on 8-bit lanes, with the line's L kept
+/// in registers from one pixel to the next (the twin's aggregate4_bytes): no line slot to store
+/// and reload. `vert` is the vertical path's row buffers, `vmins` their minima.
+__attribute__((always_inline)) inline void row_line_in_registers8(
+    int w, int forward, int y, int yp, int cur, __global const uchar* img,
+    __global const uchar* cost, __global uchar* vert, __global uchar* vmins, int p1, int p2,
+    int p2_edge, __global ushort* sums) {
+  const uchar sent = (uchar)(255 - p1);
+  const int sx = forward ? 1 : -1, prev = cur ^ 1;
+  uchar32 line[NV8], pad[NV8];
+#pragma unroll
+  for (int j = 0; j < NV8; ++j) {
+    const int r = DISP - j * 32;  // lanes j * 32 + k >= D: none but in the last vector
+    pad[j] = r >= 32 ? (uchar32)(0) : __builtin_astype(LANE_IDX32 >= (uchar32)((uchar)r), uchar32);
+    line[j] = pad[j] != (uchar32)(0) ? (uchar32)(sent) : (uchar32)(0);  // L = 0 before the row
+  }
+  uchar line_min = 0;
+  for (int xi = 0; xi < w; ++xi) {
+    const int x = forward ? xi : w - 1 - xi, xb = clamp(x - sx, 0, w - 1);
+    const int g = img[y * w + x];
+    const uchar m_vert = vmins[prev * (w + 2) + x + 1];
+    const uchar32 cap_l = (uchar32)((uchar)min(
+        (int)line_min + p2_effective(p1, p2, p2_edge, g, img[y * w + xb]), 255));
+    const uchar32 cap_v =
+        (uchar32)((uchar)min((int)m_vert + p2_effective(p1, p2, p2_edge, g, img[yp * w + x]), 255));
+    __global const uchar* pv = SLOT8(vert, prev, x);
+    __global uchar* out = SLOT8(vert, cur, x);
+    __global const uchar* c = cost + (size_t)x * DP;
+    __global ushort* acc = sums + ((size_t)y * w + x) * DP;
+    uchar32 before_v = LD32B(pv - 32), here_v = LD32B(pv);
+    uchar32 min_l = (uchar32)(sent), min_v = (uchar32)(sent), next_line[NV8];
+#pragma unroll
+    for (int j = 0; j < NV8; ++j) {
+      const int o = j * 32;
+      const uchar32 cst = LD32B(c + o);
+      const uchar32 a = line[j], before = j > 0 ? line[j > 0 ? j - 1 : 0] : (uchar32)(sent);
+      const uchar32 after = j + 1 < NV8 ? line[j + 1 < NV8 ? j + 1 : j] : (uchar32)(sent);
+      const uchar32 tl =
+          min32(min32(a, __builtin_shufflevector(before, a, LANES_DOWN) + (uchar)p1),
+                min32(__builtin_shufflevector(a, after, LANES_UP) + (uchar)p1, cap_l));
+      const uchar32 l0 =
+          pad[j] != (uchar32)(0) ? (uchar32)(sent) : cst + (tl - (uchar32)(line_min));
+      const uchar32 next_v = LD32B(pv + o + 32);
+      const uchar32 tv =
+          min32(min32(here_v, __builtin_shufflevector(before_v, here_v, LANES_DOWN) + (uchar)p1),
+                min32(__builtin_shufflevector(here_v, next_v, LANES_UP) + (uchar)p1, cap_v));
+      before_v = here_v;
+      here_v = next_v;
+      const uchar32 l1 = pad[j] != (uchar32)(0) ? (uchar32)(sent) : cst + (tv - (uchar32)(m_vert));
+      ST32B(l1, out + o);
+      min_l = min32(min_l, l0);
+      min_v = min32(min_v, l1);
+      next_line[j] = l0;
+      const ushort32 sum =
+          __builtin_convertvector(l0, ushort32) + __builtin_convertvector(l1, ushort32);
+      ST16(sum.lo, acc + o);
+      if (o + 16 < DP) ST16(sum.hi, acc + o + 16);
+    }
+#pragma unroll
+    for (int j = 0; j < NV8; ++j) line[j] = next_line[j];
+    line_min = hmin32(min_l);
+    vmins[cur * (w + 2) + x + 1] = hmin32(min_v);
+  }
+}
+
 /// aggregate_rows on 8-bit lanes (the launcher picks it where every L fits a byte): the same
 /// halves, paths and sums.
 __kernel void sgm_disparity_aggregate_rows8(__global const uchar* costs, __global const uchar* img,
@@ -749,6 +815,13 @@ __kernel void sgm_disparity_aggregate_rows8(__global const uchar* costs, __globa
     const int yp = clamp(y - (forward ? 1 : -1), 0, h - 1);
     __global const uchar* cost = costs + (size_t)y * w * DP;
     const int prev = cur ^ 1;
+    if (npath == 2) {
+      row_line_in_registers8(w, forward, y, yp, cur, img, cost, rows, mins, p1, p2, p2_edge, sums);
+      if (select)
+        select_row(sums_fw, sums_bw, w, uniqueness, subpixel, lr_max_diff,
+                   sel_scratch + (size_t)part * SELECT_ROW_SHORTS(w), raw, y);
+      continue;
+    }
     for (int k = 0; k < DISP; ++k) line[DS8 + 32 + k] = 0;  // slot 1: L = 0 before the row
     uchar line_min = 0;
     int lcur = 0;

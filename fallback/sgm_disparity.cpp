@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cstring>
 #include <functional>
+#include <type_traits>
 
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -229,6 +230,26 @@ UAV_SGM_CLONES void sgm_disparity_census(const cv::Mat& img, const SgmParams& p,
 /// lanes out of play hold kNone, above every real sum.
 constexpr short kNone = 0x7fff;
 
+/// min over the 16 positions of (vm << 16 | vi): the smallest sum in the high half, the
+/// smallest lane holding it in the low one.
+inline std::uint32_t smallest_sum_lane(s16 vm, s16 vi) {
+  typedef std::uint32_t v8u32 __attribute__((vector_size(32)));
+  // Interleaved within each 128-bit half (one unpack each): lane i low, its sum high.
+  const s16 lo =
+      __builtin_shuffle(vi, vm, s16{0, 16, 1, 17, 2, 18, 3, 19, 8, 24, 9, 25, 10, 26, 11, 27});
+  const s16 hi =
+      __builtin_shuffle(vi, vm, s16{4, 20, 5, 21, 6, 22, 7, 23, 12, 28, 13, 29, 14, 30, 15, 31});
+  v8u32 a, b;
+  std::memcpy(&a, &lo, sizeof a);
+  std::memcpy(&b, &hi, sizeof b);
+  auto m = [](v8u32 x, v8u32 y) { return x < y ? x : y; };
+  v8u32 k = m(a, b);
+  k = m(k, __builtin_shuffle(k, v8u32{4, 5, 6, 7, 0, 1, 2, 3}));
+  k = m(k, __builtin_shuffle(k, v8u32{2, 3, 0, 1, 6, 7, 4, 5}));
+  k = m(k, __builtin_shuffle(k, v8u32{1, 0, 3, 2, 5, 4, 7, 6}));
+  return k[0];
+}
+
 UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uint16_t* bw,
                                          int width, const SgmParams& p, std::uint16_t* sums,
                                          short* out) {
@@ -264,18 +285,24 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
     // image's ends every lane below D is valid and only the pad lanes need forcing.
     s16 vm = none, vi = none, vs = none;
     s16 idx = lane_idx;  // the lanes of vector j, stepped with it
-    if (lanes.lo == 0 && lanes.hi == d - 1) {
+    // Every lane valid: pad lanes (none where D is a multiple of 16) read kNone.
+    auto all_valid = [&](auto pad) {
       for (int j = 0; j < nv; ++j, idx += short(kLanes)) {
         const int o = j * kLanes;
-        const s16 v = load<s16>(pad_lanes.data() + o)
-                          ? none
-                          : load<s16>(fw + at + o) + load<s16>(bw + at + o);
+        const s16 sum = load<s16>(fw + at + o) + load<s16>(bw + at + o);
+        const s16 v = decltype(pad)::value ? (load<s16>(pad_lanes.data() + o) ? none : sum) : sum;
         store(s + o, v);
         const s16 lt = v < vm;
         vs = lt ? vm : vmins(vs, v);
         vm = lt ? v : vm;
         vi = lt ? idx : vi;
       }
+    };
+    if (lanes.lo == 0 && lanes.hi == d - 1) {
+      if (d == dp)
+        all_valid(std::false_type{});
+      else
+        all_valid(std::true_type{});
     } else {
       const s16 lo = s16{} + short(lanes.lo), hi = s16{} + short(lanes.hi);
       for (int j = 0; j < nv; ++j, idx += short(kLanes)) {
@@ -289,8 +316,11 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
         vi = lt ? idx : vi;
       }
     }
-    const short sb = hmin(vm);
-    const int kb = hmin(vm == sb ? vi : none);
+    // The smallest sum and, among its positions, the smallest lane: one reduction of 32-bit
+    // keys sum << 16 | lane (both are below 0x8000).
+    const std::uint32_t key = smallest_sum_lane(vm, vi);
+    const short sb = short(key >> 16);
+    const int kb = int(key & 0xffff);
     if (p.uniqueness_ratio > 0) {
       // The smallest sum outside kb-1 .. kb+1: per vector position at most one of those
       // lanes, so its smallest other sum where its first smallest is one of them.

@@ -217,30 +217,32 @@ inline void sort2(short* a, short* b) {
 }
 
 /// The exchange network of a 3x3 median: v[4] ends as the median of v[0..8].
-#define MEDIAN9_NETWORK(S)                                                                        \
-  S(1, 2)                                                                                         \
-  S(4, 5)                                                                                         \
-  S(7, 8)                                                                                         \
-  S(0, 1)                                                                                         \
-  S(3, 4)                                                                                         \
-  S(6, 7)                                                                                         \
-  S(1, 2) S(4, 5) S(7, 8) S(0, 3) S(5, 8) S(4, 7) S(3, 6) S(1, 4) S(2, 5) S(4, 7) S(4, 2) S(6, 4) \
-      S(4, 2)
+#define MEDIAN9_NETWORK(S) \
+  S(1, 2)                  \
+  S(4, 5)                  \
+  S(7, 8)                  \
+  S(0, 1)                  \
+  S(3, 4)                  \
+  S(6, 7)                  \
+  S(1, 2)                  \
+  S(4, 5) S(7, 8) S(0, 3) S(5, 8) S(4, 7) S(3, 6) S(1, 4) S(2, 5) S(4, 7) S(4, 2) S(6, 4) S(4, 2)
 #define SORT2_AT(a, b) sort2(&v[a], &v[b]);
 
-/// 3x3 median (the twin's exchange network; border pixels copied).
-__kernel void sgm_disparity_median(__global const short* src, int w, int h, __global short* dst) {
-  const int x = get_global_id(0), y = get_global_id(1);
-  if (x >= w || y >= h) return;
-  if (x == 0 || y == 0 || x == w - 1 || y == h - 1) {
-    dst[y * w + x] = src[y * w + x];
-    return;
-  }
+/// The 3x3 median at (x, y) (the twin's exchange network); border pixels are copied.
+inline short median_at(__global const short* src, int w, int h, int x, int y) {
+  if (x == 0 || y == 0 || x == w - 1 || y == h - 1) return src[y * w + x];
   short v[9];
   for (int j = 0; j < 3; ++j)
     for (int i = 0; i < 3; ++i) v[j * 3 + i] = src[(y + j - 1) * w + x + i - 1];
   MEDIAN9_NETWORK(SORT2_AT)
-  dst[y * w + x] = v[4];
+  return v[4];
+}
+
+/// 3x3 median, one pixel per work-item.
+__kernel void sgm_disparity_median(__global const short* src, int w, int h, __global short* dst) {
+  const int x = get_global_id(0), y = get_global_id(1);
+  if (x >= w || y >= h) return;
+  dst[y * w + x] = median_at(src, w, h, x, y);
 }
 
 #if VEC == 16
@@ -372,6 +374,43 @@ inline v16c distances16_avx2(ulong code, __global const ulong* r) {
                                   (v16c){0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15});
 }
 #endif
+
+/// The arguments of the row-layout aggregation kernels (scratch of 16- or 8-bit lanes): the
+/// costs, the left image, the parameters, the halves' sum volumes, the scratch, the steps of
+/// this launch, and select's arguments for the rows a half selects.
+#define AGGREGATE_ROWS_ARGS(SCRATCH_T)                                                             \
+  __global const uchar *costs, __global const uchar *img, int w, int h, int paths, int p1, int p2, \
+      int p2_edge, __global ushort *sums_fw, __global ushort *sums_bw,                             \
+      __global SCRATCH_T *scratch, int step0, int step1, int select, int uniqueness, int subpixel, \
+      int lr_max_diff, __global short *sel_scratch, __global short *raw
+/// Work-item 0 is the forward half, 1 the backward one.
+#define AGGREGATE_ROWS_HALF                                                         \
+  const int part = get_global_id(0);                                                \
+  if (part > 1) return;                                                             \
+  const int forward = part == 0, sx = forward ? 1 : -1, npath = paths == 8 ? 4 : 2; \
+  __global ushort* sums = forward ? sums_fw : sums_bw;
+
+/// Step yi of a half: its row y, the previous row yp, the row's costs, and which row buffers
+/// hold the current and the previous row.
+#define AGGREGATE_ROWS_ROW                                \
+  const int cur = yi & 1, prev = cur ^ 1;                 \
+  const int y = forward ? yi : h - 1 - yi;                \
+  const int yp = clamp(y - (forward ? 1 : -1), 0, h - 1); \
+  __global const uchar* cost = costs + (size_t)y * w * DP;
+
+/// The state of a half at its first step: line slots all sentinels, row buffers L = 0 in the
+/// lanes below D and sentinels around, minima 0. A later launch carries the state over.
+#define INIT_HALF_STATE(T, SLOTM, PAD, LANES, SLOT_LANES, SENT, NBUF)                              \
+  if (step0 == 0) {                                                                                \
+    for (size_t i = 0; i < 2 * (SLOT_LANES); ++i) line[i] = (SENT);                                \
+    for (int v = 0; v < (NBUF); ++v)                                                               \
+      for (int b = 0; b < 2; ++b)                                                                  \
+        for (int x = -1; x <= w; ++x) {                                                            \
+          __global T* s = SLOTM(rows + v * row_buf, b, x);                                         \
+          for (int k = -(PAD); k < (LANES) + (PAD); ++k) s[k] = (k >= 0 && k < DISP) ? 0 : (SENT); \
+          mins[(v * 2 + b) * (w + 2) + x + 1] = 0;                                                 \
+        }                                                                                          \
+  }
 
 /// CPU devices: the census distances of row y = get_global_id(0) as bytes (W x DP: lanes the
 /// right image cannot show INVALID_COST, pad lanes 0), computed once and read by both halves.
@@ -523,39 +562,16 @@ __kernel void sgm_disparity_select_rows(__global const ushort* fw, __global cons
              scratch + (size_t)get_global_id(0) * SELECT_ROW_SHORTS(w), raw, y);
 }
 
-__kernel void sgm_disparity_aggregate_rows(__global const uchar* costs, __global const uchar* img,
-                                           int w, int h, int paths, int p1, int p2, int p2_edge,
-                                           __global ushort* sums_fw, __global ushort* sums_bw,
-                                           __global ushort* scratch, int step0, int step1,
-                                           int select, int uniqueness, int subpixel,
-                                           int lr_max_diff, __global short* sel_scratch,
-                                           __global short* raw) {
-  const int part = get_global_id(0);
-  if (part > 1) return;
-  const int forward = part == 0, sx = forward ? 1 : -1, npath = paths == 8 ? 4 : 2;
-  __global ushort* sums = forward ? sums_fw : sums_bw;
+__kernel void sgm_disparity_aggregate_rows(AGGREGATE_ROWS_ARGS(ushort)) {
+  AGGREGATE_ROWS_HALF
   // Scratch of this half: line slots (2), then 2 row buffers per vertical path.
   const size_t row_buf = (size_t)2 * (w + 2) * DS;
   __global ushort* line = scratch + (size_t)part * (2 * DS + 3 * row_buf + (size_t)3 * 2 * (w + 2));
   __global ushort* rows = line + 2 * DS;       // vert, diag a, diag b
   __global ushort* mins = rows + 3 * row_buf;  // [path][b][x + 1]
-  // The state (row buffers, minima) carries over from the launch of the earlier steps.
-  if (step0 == 0) {
-    for (size_t i = 0; i < 2 * DS; ++i) line[i] = BIG;
-    for (int v = 0; v < 3; ++v)
-      for (int b = 0; b < 2; ++b)
-        for (int x = -1; x <= w; ++x) {
-          __global ushort* s = SLOT(rows + v * row_buf, b, x);
-          for (int k = -16; k < DP + 16; ++k) s[k] = (k >= 0 && k < DISP) ? 0 : BIG;
-          mins[(v * 2 + b) * (w + 2) + x + 1] = 0;
-        }
-  }
+  INIT_HALF_STATE(ushort, SLOT, 16, DP, DS, BIG, 3)
   for (int yi = step0; yi < step1; ++yi) {
-    const int cur = yi & 1;
-    const int y = forward ? yi : h - 1 - yi;
-    const int yp = clamp(y - (forward ? 1 : -1), 0, h - 1);
-    __global const uchar* cost = costs + (size_t)y * w * DP;
-    const int prev = cur ^ 1;
+    AGGREGATE_ROWS_ROW
     for (int k = 0; k < DISP; ++k) line[DS + 16 + k] = 0;  // slot 1: L = 0 before the row
     ushort line_min = 0;
     int lcur = 0;
@@ -611,17 +627,7 @@ __kernel void sgm_disparity_median16(__global const short* src, int w, int h, __
   const int x0 = get_global_id(0) * 16, y = get_global_id(1);
   if (x0 >= w || y >= h) return;
   if (y == 0 || y == h - 1 || x0 == 0 || x0 + 16 > w - 1) {
-    for (int x = x0; x < min(x0 + 16, w); ++x) {
-      if (x == 0 || y == 0 || x == w - 1 || y == h - 1) {
-        dst[y * w + x] = src[y * w + x];
-        continue;
-      }
-      short v[9];
-      for (int j = 0; j < 3; ++j)
-        for (int i = 0; i < 3; ++i) v[j * 3 + i] = src[(y + j - 1) * w + x + i - 1];
-      MEDIAN9_NETWORK(SORT2_AT)
-      dst[y * w + x] = v[4];
-    }
+    for (int x = x0; x < min(x0 + 16, w); ++x) dst[y * w + x] = median_at(src, w, h, x, y);
     return;
   }
   short16 v[9];
@@ -781,40 +787,17 @@ __attribute__((always_inline)) inline void row_line_in_registers8(
 
 /// aggregate_rows on 8-bit lanes (the launcher picks it where every L fits a byte): the same
 /// halves, paths and sums.
-__kernel void sgm_disparity_aggregate_rows8(__global const uchar* costs, __global const uchar* img,
-                                            int w, int h, int paths, int p1, int p2, int p2_edge,
-                                            __global ushort* sums_fw, __global ushort* sums_bw,
-                                            __global uchar* scratch, int step0, int step1,
-                                            int select, int uniqueness, int subpixel,
-                                            int lr_max_diff, __global short* sel_scratch,
-                                            __global short* raw) {
-  const int part = get_global_id(0);
-  if (part > 1) return;
-  const int forward = part == 0, sx = forward ? 1 : -1, npath = paths == 8 ? 4 : 2;
+__kernel void sgm_disparity_aggregate_rows8(AGGREGATE_ROWS_ARGS(uchar)) {
+  AGGREGATE_ROWS_HALF
   const uchar sent = (uchar)(255 - p1);
-  __global ushort* sums = forward ? sums_fw : sums_bw;
   // Scratch of this half: line slots (2), 2 row buffers per non-line path, their minima.
   const size_t row_buf = (size_t)2 * (w + 2) * DS8;
   __global uchar* line = scratch + (size_t)part * (2 * DS8 + 3 * row_buf + (size_t)3 * 2 * (w + 2));
   __global uchar* rows = line + 2 * DS8;      // vert, diag a, diag b
   __global uchar* mins = rows + 3 * row_buf;  // [path][b][x + 1]
-  // The state (row buffers, minima) carries over from the launch of the earlier steps.
-  if (step0 == 0) {
-    for (size_t i = 0; i < 2 * DS8; ++i) line[i] = sent;
-    for (int v = 0; v < npath - 1; ++v)
-      for (int b = 0; b < 2; ++b)
-        for (int x = -1; x <= w; ++x) {
-          __global uchar* s = SLOT8(rows + v * row_buf, b, x);
-          for (int k = -32; k < DK8 + 32; ++k) s[k] = (k >= 0 && k < DISP) ? 0 : sent;
-          mins[(v * 2 + b) * (w + 2) + x + 1] = 0;
-        }
-  }
+  INIT_HALF_STATE(uchar, SLOT8, 32, DK8, DS8, sent, npath - 1)
   for (int yi = step0; yi < step1; ++yi) {
-    const int cur = yi & 1;
-    const int y = forward ? yi : h - 1 - yi;
-    const int yp = clamp(y - (forward ? 1 : -1), 0, h - 1);
-    __global const uchar* cost = costs + (size_t)y * w * DP;
-    const int prev = cur ^ 1;
+    AGGREGATE_ROWS_ROW
     if (npath == 2) {
       row_line_in_registers8(w, forward, y, yp, cur, img, cost, rows, mins, p1, p2, p2_edge, sums);
       if (select)

@@ -181,6 +181,65 @@ T median9(T v[9]) {
 
 }  // namespace
 
+/// codes[x] = (plane 0 .. plane 7 of pixel x as the bytes of a 64-bit word, plane 0 the top
+/// one) >> shift: an 8 x 16 byte transpose per 16 pixels.
+inline void census_codes_from_planes(const std::uint8_t* planes, int w, int shift,
+                                     std::uint64_t* codes) {
+  typedef std::uint8_t v16u8 __attribute__((vector_size(16)));
+  typedef std::uint16_t v8u16 __attribute__((vector_size(16)));
+  typedef std::uint32_t v4u32 __attribute__((vector_size(16)));
+  typedef std::uint64_t v2u64 __attribute__((vector_size(16)));
+  auto bytes = [&](int g, int x) {
+    v16u8 v;
+    std::memcpy(&v, planes + std::size_t(g) * w + x, sizeof v);
+    return v;
+  };
+  int x = 0;
+  for (; x + 16 <= w; x += 16) {
+    // Level 1: pairs (plane 7 - 2i low, plane 6 - 2i high) of pixels 0-7 and 8-15.
+    v8u16 pair[4][2];
+    for (int i = 0; i < 4; ++i) {
+      const v16u8 lo = bytes(7 - 2 * i, x), hi = bytes(6 - 2 * i, x);
+      const v16u8 a =
+          __builtin_shuffle(lo, hi, v16u8{0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23});
+      const v16u8 b = __builtin_shuffle(
+          lo, hi, v16u8{8, 24, 9, 25, 10, 26, 11, 27, 12, 28, 13, 29, 14, 30, 15, 31});
+      std::memcpy(&pair[i][0], &a, sizeof a);
+      std::memcpy(&pair[i][1], &b, sizeof b);
+    }
+    for (int half = 0; half < 2; ++half) {
+      // Level 2: quads (planes 7..4 and 3..0) of pixels 4 at a time.
+      v4u32 quad[2][2];
+      for (int i = 0; i < 2; ++i) {
+        const v8u16 lo = pair[2 * i][half], hi = pair[2 * i + 1][half];
+        const v8u16 a = __builtin_shuffle(lo, hi, v8u16{0, 8, 1, 9, 2, 10, 3, 11});
+        const v8u16 b = __builtin_shuffle(lo, hi, v8u16{4, 12, 5, 13, 6, 14, 7, 15});
+        std::memcpy(&quad[i][0], &a, sizeof a);
+        std::memcpy(&quad[i][1], &b, sizeof b);
+      }
+      // Level 3: the eight planes of 2 pixels at a time.
+      for (int q = 0; q < 2; ++q) {
+        const v4u32 lo = quad[0][q], hi = quad[1][q];
+        const v4u32 a = __builtin_shuffle(lo, hi, v4u32{0, 4, 1, 5});
+        const v4u32 b = __builtin_shuffle(lo, hi, v4u32{2, 6, 3, 7});
+        v2u64 c0, c1;
+        std::memcpy(&c0, &a, sizeof a);
+        std::memcpy(&c1, &b, sizeof b);
+        c0 >>= shift;
+        c1 >>= shift;
+        std::uint64_t* o = codes + x + 8 * half + 4 * q;
+        std::memcpy(o, &c0, sizeof c0);
+        std::memcpy(o + 2, &c1, sizeof c1);
+      }
+    }
+  }
+  for (; x < w; ++x) {
+    std::uint64_t c = 0;
+    for (int g = 0; g < 8; ++g) c = (c << 8) | planes[std::size_t(g) * w + x];
+    codes[x] = c >> shift;
+  }
+}
+
 UAV_SGM_CLONES void sgm_disparity_census(const cv::Mat& img, const SgmParams& p,
                                          std::uint64_t* codes, int y0, int y1) {
   const int w = img.cols, h = img.rows, rw = (p.census_width - 1) / 2,
@@ -212,16 +271,20 @@ UAV_SGM_CLONES void sgm_disparity_census(const cv::Mat& img, const SgmParams& p,
           in_plane = 0;
         }
       }
-    // Then the 64-bit codes: the first offset's bit is the most significant used one.
+    // Then the 64-bit codes: the first offset's bit is the most significant used one. The
+    // planes' bytes side by side (plane 0 the top byte, unused planes 0), the last used plane
+    // shifted up to the top of its byte, all shifted down by 64 - nbits.
     std::uint64_t* out = codes + std::size_t(y) * w;
-    std::fill_n(out, w, std::uint64_t(0));
     const int nbits = p.census_width * p.census_height - 1;
-    for (int g = 0, done = 0; done < nbits; ++g) {
-      const int bits = std::min(8, nbits - done), shift = nbits - done - bits;
-      const std::uint8_t* b = planes.data() + std::size_t(g) * w;
-      for (int x = 0; x < w; ++x) out[x] |= std::uint64_t(b[x]) << shift;
-      done += bits;
+    if (nbits == 0) {
+      std::fill_n(out, w, std::uint64_t(0));
+      continue;
     }
+    if (const int spare = 8 * ((nbits + 7) / 8) - nbits) {
+      std::uint8_t* b = planes.data() + std::size_t((nbits - 1) / 8) * w;
+      for (int x = 0; x < w; ++x) b[x] = std::uint8_t(b[x] << spare);
+    }
+    census_codes_from_planes(planes.data(), w, 64 - nbits, out);
   }
 }
 

@@ -3,6 +3,7 @@
 #include "fallback/sgm_aggregate.hpp"
 
 #include <algorithm>
+#include <array>
 #include <type_traits>
 
 #include "fallback/sgm_disparity.hpp"
@@ -306,8 +307,10 @@ UAV_SGM_CLONES void aggregate4_bytes(const cv::Mat& left, const std::uint8_t* co
   PathRows<T> vert;
   vert.init(w, NV * kN, d, kN, sentinel);
   const V p1 = V{} + T(p.p1);
-  const bool edge_p2 = p.p2_edge > 0;
-  auto p2_at = [&](int a, int b) { return edge_p2 ? sgm_p2_effective(p, a, b) : p.p2; };
+  // P2' by grey-level step (one division per level, not per pixel).
+  std::array<int, 256> p2_by_step;
+  for (int i = 0; i < 256; ++i) p2_by_step[std::size_t(i)] = sgm_p2_effective(p, i, 0);
+  auto p2_at = [&](int a, int b) { return p2_by_step[std::size_t(a > b ? a - b : b - a)]; };
   const std::ptrdiff_t ds = vert.ds, step = sx * ds, cstep = std::ptrdiff_t(sx) * dp;
   int cur = 0;
   for (int yi = 0; yi < h; ++yi) {

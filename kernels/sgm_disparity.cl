@@ -388,7 +388,9 @@ inline v16c distances16_avx2(ulong code, __global const ulong* r) {
   const int part = get_global_id(0);                                                \
   if (part > 1) return;                                                             \
   const int forward = part == 0, sx = forward ? 1 : -1, npath = paths == 8 ? 4 : 2; \
-  __global ushort* sums = forward ? sums_fw : sums_bw;
+  __global ushort* sums = forward ? sums_fw : sums_bw;                              \
+  int p2t[256]; /* P2' by grey-level step: one division per level */                \
+  for (int i = 0; i < 256; ++i) p2t[i] = p2_effective(p1, p2, p2_edge, i, 0);
 
 /// Step yi of a half: its row y, the previous row yp, the row's costs, and which row buffers
 /// hold the current and the previous row.
@@ -587,24 +589,23 @@ __kernel void sgm_disparity_aggregate_rows(AGGREGATE_ROWS_ARGS(ushort)) {
         __global ushort* mv = mins;
         ushort m0, m1;
         path_steps2(line + (size_t)(lcur ^ 1) * DS + 16, line_min,
-                    (ushort)p2_effective(p1, p2, p2_edge, g, img[y * w + xb]),
-                    line + (size_t)lcur * DS + 16, SLOT(rows, prev, x), mv[prev * (w + 2) + x + 1],
-                    (ushort)p2_effective(p1, p2, p2_edge, g, gs[0]), SLOT(rows, cur, x), cx,
-                    (ushort)p1, acc, &m0, &m1);
+                    (ushort)p2t[abs(g - img[y * w + xb])], line + (size_t)lcur * DS + 16,
+                    SLOT(rows, prev, x), mv[prev * (w + 2) + x + 1], (ushort)p2t[abs(g - gs[0])],
+                    SLOT(rows, cur, x), cx, (ushort)p1, acc, &m0, &m1);
         line_min = m0;
         mv[cur * (w + 2) + x + 1] = m1;
         lcur ^= 1;
         continue;
       }
-      line_min = path_step(line + (size_t)(lcur ^ 1) * DS + 16, line_min, cx, (ushort)p1,
-                           (ushort)p2_effective(p1, p2, p2_edge, g, img[y * w + xb]),
-                           line + (size_t)lcur * DS + 16, acc, 1);
+      line_min =
+          path_step(line + (size_t)(lcur ^ 1) * DS + 16, line_min, cx, (ushort)p1,
+                    (ushort)p2t[abs(g - img[y * w + xb])], line + (size_t)lcur * DS + 16, acc, 1);
       for (int v = 0; v < npath - 1; ++v) {
         __global ushort* rb = rows + v * row_buf;
         __global ushort* mv = mins + (size_t)v * 2 * (w + 2);
         mv[cur * (w + 2) + x + 1] =
             path_step(SLOT(rb, prev, xs[v]), mv[prev * (w + 2) + xs[v] + 1], cx, (ushort)p1,
-                      (ushort)p2_effective(p1, p2, p2_edge, g, gs[v]), SLOT(rb, cur, x), acc, 0);
+                      (ushort)p2t[abs(g - gs[v])], SLOT(rb, cur, x), acc, 0);
       }
       lcur ^= 1;
     }
@@ -725,8 +726,8 @@ PATH_STEPS8(4)
 /// and reload. `vert` is the vertical path's row buffers, `vmins` their minima.
 __attribute__((always_inline)) inline void row_line_in_registers8(
     int w, int forward, int y, int yp, int cur, __global const uchar* img,
-    __global const uchar* cost, __global uchar* vert, __global uchar* vmins, int p1, int p2,
-    int p2_edge, __global ushort* sums) {
+    __global const uchar* cost, __global uchar* vert, __global uchar* vmins, int p1, const int* p2t,
+    __global ushort* sums) {
   const uchar sent = (uchar)(255 - p1);
   const int sx = forward ? 1 : -1, prev = cur ^ 1;
   uchar32 line[NV8], pad[NV8];
@@ -741,10 +742,8 @@ __attribute__((always_inline)) inline void row_line_in_registers8(
     const int x = forward ? xi : w - 1 - xi, xb = clamp(x - sx, 0, w - 1);
     const int g = img[y * w + x];
     const uchar m_vert = vmins[prev * (w + 2) + x + 1];
-    const uchar32 cap_l = (uchar32)((uchar)min(
-        (int)line_min + p2_effective(p1, p2, p2_edge, g, img[y * w + xb]), 255));
-    const uchar32 cap_v =
-        (uchar32)((uchar)min((int)m_vert + p2_effective(p1, p2, p2_edge, g, img[yp * w + x]), 255));
+    const uchar32 cap_l = (uchar32)((uchar)min((int)line_min + p2t[abs(g - img[y * w + xb])], 255));
+    const uchar32 cap_v = (uchar32)((uchar)min((int)m_vert + p2t[abs(g - img[yp * w + x])], 255));
     __global const uchar* pv = SLOT8(vert, prev, x);
     __global uchar* out = SLOT8(vert, cur, x);
     __global const uchar* c = cost + (size_t)x * DP;
@@ -799,7 +798,7 @@ __kernel void sgm_disparity_aggregate_rows8(AGGREGATE_ROWS_ARGS(uchar)) {
   for (int yi = step0; yi < step1; ++yi) {
     AGGREGATE_ROWS_ROW
     if (npath == 2) {
-      row_line_in_registers8(w, forward, y, yp, cur, img, cost, rows, mins, p1, p2, p2_edge, sums);
+      row_line_in_registers8(w, forward, y, yp, cur, img, cost, rows, mins, p1, p2t, sums);
       if (select)
         select_row(sums_fw, sums_bw, w, uniqueness, subpixel, lr_max_diff,
                    sel_scratch + (size_t)part * SELECT_ROW_SHORTS(w), raw, y);
@@ -828,7 +827,7 @@ __kernel void sgm_disparity_aggregate_rows8(AGGREGATE_ROWS_ARGS(uchar)) {
         out[v + 1] = SLOT8(rb, cur, x);
         mp[v + 1] = mins[(v * 2 + prev) * (w + 2) + xs[v] + 1];
       }
-      for (int v = 0; v < npath; ++v) p2e[v] = p2_effective(p1, p2, p2_edge, g, gs[v]);
+      for (int v = 0; v < npath; ++v) p2e[v] = p2t[abs(g - gs[v])];
       __global ushort* acc = sums + ((size_t)y * w + x) * DP;
       __global const uchar* cx = cost + (size_t)x * DP;
       if (npath == 2)

@@ -104,5 +104,59 @@ TEST(MonoMerge, FarPoleKeepsItsFootAndNoGround) {
   EXPECT_NE(hit->kind, ObstacleKind::Open);
 }
 
+// A wall 14.7 m away on the ground, seen beside a far pole and through a frame. The pole's
+// cluster also holds three points at its depth 30 px to its left (20 cm above the ground:
+// ground beside its foot with depth errors, off the plane), so its hull reaches over the wall:
+// those wall points are beside the pole, not seen through it (its points lie on one side of
+// them only), and it is not `open`. The frame's bars surround its hole: the wall points there
+// make it `open`, also where the frame is cut by the image's left border (its left post out
+// of view).
+TEST(MonoMerge, WallBesideAPoleIsNotSeenThroughIt) {
+  std::vector<MonoPoint> mops, sift;
+  for (double z = 2; z <= 14; z += 0.3)
+    for (double x = -3; x <= 3; x += 0.3) sift.push_back(at(x, 1.2, z, false));
+  for (double x = -7; x <= 7; x += 0.25)
+    for (double y = -1; y <= 1.15; y += 0.1) sift.push_back(at(x, y, 14.7, false));
+  for (double y = -1.0; y <= 1.1; y += 0.1) {
+    mops.push_back(at(0.0, y, 9.6));
+    mops.push_back(at(0.12, y, 9.6));
+  }
+  for (double x : {-0.66, -0.6, -0.54}) mops.push_back(at(x, 1.0, 9.7));
+  const cv::Size image(640, 480);
+  auto over = [&](const std::vector<MonoObstacle>& out, cv::Point2f q) {
+    const MonoObstacle* hit = nullptr;
+    for (const auto& o : out)
+      if (o.bbox_px.contains(q) && (!hit || o.bbox_px.area() < hit->bbox_px.area())) hit = &o;
+    return hit;
+  };
+  const auto out = merge_obstacles(mops, sift, MonoParams{}, {}, image);
+  const MonoObstacle* pole = over(out, at(0.06, 0.0, 9.6).pixel);
+  ASSERT_NE(pole, nullptr);
+  EXPECT_NEAR(pole->outline_distance_m, 9.6, 0.2);
+  ASSERT_LE(pole->bbox_px.x, at(-0.6, 1.0, 9.7).pixel.x) << "no spill to test: " << pole->bbox_px;
+  EXPECT_GT(pole->beside_points, 0);
+  EXPECT_NE(pole->kind, ObstacleKind::Open) << "DS " << pole->interior_distance_m.value_or(-1);
+
+  // A 2 x 2 m frame at 6 m with 0.15 m bars, once whole and once with its left post past the
+  // image's left border (u < 0: x < -4.29 m at 6 m).
+  for (double left : {-1.0, -4.6}) {
+    SCOPED_TRACE(left);
+    std::vector<MonoPoint> frame;
+    for (double t = 0; t <= 1.0001; t += 0.05) {
+      const double x = left + 2.0 * t, y = -0.8 + 2.0 * t;
+      for (double d : {0.0, 0.15})
+        for (const MonoPoint& m : {at(x, -0.8 + d, 6.0), at(x, 1.05 + d, 6.0),  // beam, sill
+                                   at(left + d, y, 6.0), at(left + 1.85 + d, y, 6.0)})  // posts
+          if (m.pixel.x >= 0) frame.push_back(m);
+    }
+    const auto f = merge_obstacles(frame, sift, MonoParams{}, {}, image);
+    const MonoObstacle* hit = over(f, at(left + 1.0, 0.2, 6.0).pixel);
+    ASSERT_NE(hit, nullptr);
+    EXPECT_NEAR(hit->outline_distance_m, 6.0, 0.1);
+    EXPECT_EQ(hit->beside_points, 0);
+    EXPECT_EQ(hit->kind, ObstacleKind::Open) << to_string(hit->kind);
+  }
+}
+
 }  // namespace
 }  // namespace uav

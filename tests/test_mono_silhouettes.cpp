@@ -4,9 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <opencv2/imgproc.hpp>
 
+#include "mono/silhouettes.hpp"
 #include "support/test_support.hpp"
+#include "uav/image_io.hpp"
 #include "uav/mono_detector.hpp"
+#include "uav/poses.hpp"
 #include "uav/synth.hpp"
 
 namespace uav {
@@ -51,7 +55,7 @@ Seen run(const synth::Obstacle& o, const MonoParams& p = {}) {
     std::cout << "obstacle " << ob.id << " " << to_string(ob.kind) << " DM "
               << ob.outline_distance_m << " DS " << ob.interior_distance_m.value_or(-1)
               << (ob.silhouette ? " silhouette" : " mops") << " interior " << ob.interior_points
-              << "\n";
+              << " beside " << ob.beside_points << " box " << ob.bbox_px << "\n";
   return s;
 }
 
@@ -85,6 +89,48 @@ TEST(MonoSilhouettes, NearWeakBoxIsReportedFromItsSilhouette) {
   off.silhouettes = false;
   const Seen without = run(weak_box(), off);
   EXPECT_LT(without.iou, 0.3) << "the sparse features alone found the weak box";
+}
+
+// A near weak box cut by the image's left and bottom borders and turned to show its side face
+// (the near box of the evaluation's pair 7517, alone before the wall): the edges of its front
+// and side faces lie at different depths, so the sweep of the whole band peaks twice, both
+// times below the score needed. The tiles of the band with a distinct depth of their own,
+// most of them at one depth, give the face its depth.
+TEST(MonoSilhouettes, BoxCutByTheBorderIsFoundFromThePartOfItsEdgeThatMoves) {
+  synth::SynthScene scene;
+  scene.seed = 7517;
+  scene.background_texture_scale = 1.28;
+  synth::Obstacle b;
+  b.kind = synth::ObstacleKind::Box;
+  b.width = 1.07;
+  b.height = 1.82;
+  b.depth = 0.97;
+  b.yaw = 0.086;
+  b.base = Eigen::Vector3d(-1.27, 1.2, 2.51);
+  b.textured = false;
+  b.albedo = 0.52;
+  b.texture_seed = 233028;
+  scene.obstacles.push_back(b);
+  const synth::SynthCamera cam = synth::SynthCamera::make({640, 480}, 448, 0.12);
+  synth::RenderOptions ro;
+  ro.noise_sigma = 1.5;
+  ro.noise_seed = 7517u * 2654435761u + 1u;
+  const synth::SynthMonoPair pair = synth::render_mono_pair(scene, cam, 7517, {}, ro);
+  const synth::ObstacleTruth truth = pair.cur_obstacles[0];
+  ASSERT_LE(truth.bbox.x, 0) << "the box is not cut by the border: " << truth.bbox;
+  const PinholeCamera pc{cv::Matx33d(cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1), cv::Mat()};
+  const MonoParams p;
+  const std::vector<SilhouetteFace> faces = mono::flat_faces_of_radius(
+      to_gray8(pair.prev.image, 8, "PREV"), to_gray8(pair.cur.image, 8, "CUR"), pc,
+      to_isometry(pair.prev_pose), to_isometry(pair.cur_pose), p.flat_radius, p);
+  const SilhouetteFace* hit = nullptr;
+  for (const auto& f : faces) {
+    const cv::Rect box = cv::boundingRect(f.outline) & truth.bbox;
+    if (box.area() >= 0.5 * truth.bbox.area()) hit = &f;
+  }
+  ASSERT_NE(hit, nullptr) << faces.size() << " faces, none over the box";
+  EXPECT_GE(hit->depth_m, 0.9 * truth.min_depth);
+  EXPECT_LE(hit->depth_m, 1.1 * truth.aabb_max.z());
 }
 
 synth::Obstacle frame(double width, double height, double z, bool textured) {

@@ -168,13 +168,74 @@ bool make_obstacle(const std::vector<cv::Point2f>& outline_px, const std::vector
   return true;
 }
 
-// Interior points (in interior_region) and the shape class from DM vs DS.
-void classify(MonoObstacle& o, const std::vector<const MonoPoint*>& candidates,
-              const MonoParams& p) {
+// Whether the outline's points surround q: seen from q, no angular gap between the directions
+// of its points with at least kDenseNeighbours others within kDenseRadiusPx exceeds
+// kMaxEnclosureGapDeg (a frame's bars all around its hole), or some lie within 45 degrees of
+// either horizontal direction (a frame's two posts, its beam or sill without points); the
+// directions of an image border the outline's box reaches count as covered (`image` empty: none
+// does). Background beside a pole, inside a hull that spilled past it over a few stray or ground
+// points at its depth, sees the pole on one side only.
+constexpr double kMaxEnclosureGapDeg = 135;
+constexpr float kDenseRadiusPx = 30;
+constexpr int kDenseNeighbours = 1;
+
+bool surrounded(cv::Point2f q, const std::vector<cv::Point2f>& outline, const cv::Rect2d& box,
+                cv::Size image) {
+  std::vector<double> deg;  // directions from q, image axes (0: right, 90: down)
+  for (const cv::Point2f& o : outline) {
+    int near = 0;
+    for (const cv::Point2f& n : outline) {
+      const cv::Point2f d = n - o;
+      near += d.dot(d) <= kDenseRadiusPx * kDenseRadiusPx;
+    }
+    if (o != q && near > kDenseNeighbours)
+      deg.push_back(std::atan2(o.y - q.y, o.x - q.x) * 180.0 / CV_PI);
+  }
+  if (image.width > 0) {
+    // A border the box reaches covers the quarter of directions towards it.
+    const bool borders[4] = {box.br().x >= image.width - 3, box.br().y >= image.height - 3,
+                             box.x <= 2, box.y <= 2};  // right, down, left, up
+    for (int k = 0; k < 4; ++k)
+      if (borders[k])
+        for (double a = -45; a <= 45; a += 15) deg.push_back(90.0 * k + a);
+  }
+  if (deg.empty()) return false;
+  for (double& a : deg) a = std::fmod(a + 360.0, 360.0);
+  std::sort(deg.begin(), deg.end());
+  double gap = deg.front() + 360.0 - deg.back();
+  bool left = false, right = false;  // within 45 degrees of either horizontal
+  for (std::size_t i = 0; i < deg.size(); ++i) {
+    if (i > 0) gap = std::max(gap, deg[i] - deg[i - 1]);
+    left = left || (deg[i] >= 135 && deg[i] <= 225);
+    right = right || deg[i] <= 45 || deg[i] >= 315;
+  }
+  return gap <= kMaxEnclosureGapDeg || (left && right);
+}
+
+// Interior points (in interior_region) and the shape class from DM vs DS. With the outline's
+// points (`outline`, a MOPS cluster), points beyond T2 behind DM count only when the outline
+// surrounds most of them: one sees background through a frame between its bars, while
+// background beside an obstacle is inside a hull only where it spilled over it (ground or
+// stray points at the obstacle's depth off to one side); then they are all beside_points, and
+// otherwise the few it does not surround are.
+void classify(MonoObstacle& o, const std::vector<const MonoPoint*>& candidates, const MonoParams& p,
+              const std::vector<cv::Point2f>* outline = nullptr, cv::Size image = {}) {
   const std::vector<cv::Point2f> inner = interior_region(o, p);
-  std::vector<double> zi;
-  for (const MonoPoint* s : candidates)
-    if (cv::pointPolygonTest(inner, s->pixel, false) >= 0) zi.push_back(s->point.z);
+  const double behind = o.outline_distance_m * (1.0 + p.t2_ratio);
+  std::vector<double> zi, through;
+  for (const MonoPoint* s : candidates) {
+    if (cv::pointPolygonTest(inner, s->pixel, false) < 0) continue;
+    if (!outline || s->point.z <= behind)
+      zi.push_back(s->point.z);
+    else if (surrounded(s->pixel, *outline, o.bbox_px, image))
+      through.push_back(s->point.z);
+    else
+      ++o.beside_points;
+  }
+  if (o.beside_points > int(through.size()))
+    o.beside_points += int(through.size());
+  else
+    zi.insert(zi.end(), through.begin(), through.end());
   o.interior_points = int(zi.size());
   if (zi.empty()) return;  // no evidence against a closed face
   o.interior_distance_m = median(zi);
@@ -228,7 +289,8 @@ bool overlapping(const MonoObstacle& a, const MonoObstacle& b, double depth_rati
 
 std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
                                           const std::vector<MonoPoint>& sift, const MonoParams& p,
-                                          const std::vector<SilhouetteFace>& faces) {
+                                          const std::vector<SilhouetteFace>& faces,
+                                          cv::Size image) {
   // The MOPS points off the ground plane (fitted to the MOPS and SIFT points together).
   std::vector<const MonoPoint*> all;
   for (const auto& m : mops_in) all.push_back(&m);
@@ -268,7 +330,7 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
     if (int(pts.size()) < p.min_outline_points) continue;
     MonoObstacle o;
     if (!make_obstacle(px, pts, o)) continue;
-    classify(o, others, p);
+    classify(o, others, p, &px, image);
     out.push_back(std::move(o));
   }
   std::vector<const MonoPoint*> points = sift_off;

@@ -259,14 +259,14 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
   const auto tm = Clock::now();
   r.points = mops.points;
   r.points.insert(r.points.end(), sift.points.begin(), sift.points.end());
-  r.obstacles = merge_obstacles(mops.points, sift.points, params_, faces);
+  r.obstacles = merge_obstacles(mops.points, sift.points, params_, faces, cur.size());
   // The sweep's region is the hull shrunk further (to 0.6): a frame's bars, seen at an angle
   // with their side faces, reach into the 0.7 hull and pull the correlation to the frame's
   // own depth.
   MonoParams sweep_params = params_;
   sweep_params.interior_shrink = std::min(params_.interior_shrink, 0.6);
   for (MonoObstacle& o : r.obstacles) {
-    if (o.interior_points >= params_.interior_min_points) continue;
+    if (o.interior_points >= params_.interior_min_points || o.beside_points > 0) continue;
     const auto ds =
         mono::interior_depth(prev, cur, cam, pose_prev, pose_cur, interior_region(o, sweep_params),
                              o.outline_distance_m, params_);

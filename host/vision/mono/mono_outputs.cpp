@@ -81,6 +81,7 @@ std::string mono_result_json(const MonoResult& r, int indent) {
          {"size_m", {o.size_m[0], o.size_m[1], o.size_m[2]}},
          {"outline_points", o.outline_points},
          {"interior_points", o.interior_points},
+         {"beside_points", o.beside_points},
          {"outline_from", o.silhouette ? "silhouette" : "mops"},
          {"interior_from", o.interior_from_sweep   ? "sweep"
                            : o.interior_distance_m ? "points"

@@ -18,13 +18,23 @@ constexpr std::size_t kMaxSamples = 2500;
 // this much better than every depth within T1 of it (a weakly textured frame before a smooth
 // wall: 0.09-0.2 on seeds 7200-7219).
 constexpr double kOutlineMargin = 0.08;
+// Pieces of a boundary band swept on their own: the band's samples in square tiles of this
+// side, and the fewest samples a tile needs to count.
+constexpr int kTilePx = 48;
+constexpr int kMinTileSamples = 30;
+// Without a distinct depth for the whole band, the tiles with one at a common depth (within
+// T1) carry the face when they hold this share of the band's samples.
+constexpr double kMinTileSupport = 0.3;
 
 // Boundary band samples of one face: CUR pixels, their rays (normalised, z = 1) turned into
-// PREV's axes, and whether they are flat in CUR.
+// PREV's axes, whether they are flat in CUR, and their tile (kTilePx squares of CUR, tiles
+// of them).
 struct Band {
   std::vector<cv::Point2f> px;
   std::vector<cv::Vec3d> ray;
   std::vector<bool> flat;
+  std::vector<int> tile;
+  int tiles = 0;
 };
 
 std::vector<cv::Point3d> rays_of(const std::vector<cv::Point2f>& px, const PinholeCamera& cam) {
@@ -94,6 +104,9 @@ Band boundary_band(const cv::Mat& labels, int label, const cv::Rect& bbox, const
     b.px.resize(n);
     b.flat.resize(n);
   }
+  const int tile_cols = (labels.cols + kTilePx - 1) / kTilePx;
+  b.tiles = tile_cols * ((labels.rows + kTilePx - 1) / kTilePx);
+  for (const auto& q : b.px) b.tile.push_back(int(q.y) / kTilePx * tile_cols + int(q.x) / kTilePx);
   b.ray = turned(rays_of(b.px, mo.cam), mo.R);
   return b;
 }
@@ -123,19 +136,89 @@ void project_at_depth(const std::vector<cv::Vec3d>& turned_rays, double z, const
     if (X[i].z < 0.05) q[i] = {-1, -1};
 }
 
+// Share of `agree` among `valid` of `n` samples, -1 when fewer than half of them are valid.
+double share(int agree, int valid, int n) {
+  return 2 * valid < n || valid == 0 ? -1.0 : double(agree) / valid;
+}
+
 // Share of the band's samples, placed at depth z in CUR, whose flatness in PREV equals theirs
-// in CUR (samples leaving PREV's image are not counted; -1 when fewer than half remain).
+// in CUR (samples leaving PREV's image are not counted; -1 when fewer than half remain). With
+// `by_tile`, adds each tile's agreeing and valid samples to (*by_tile)[2 tile], [2 tile + 1].
 double sweep_score(const Band& b, double z, const Motion& m, const cv::Mat& prev_flat,
-                   std::vector<cv::Point2f>& q, std::vector<cv::Point3d>& X) {
+                   std::vector<cv::Point2f>& q, std::vector<cv::Point3d>& X,
+                   std::vector<int>* by_tile = nullptr) {
   project_at_depth(b.ray, z, m.t, m.cam, q, X);
   int valid = 0, agree = 0;
   for (std::size_t i = 0; i < q.size(); ++i) {
     const int x = int(std::floor(q[i].x + 0.5f)), y = int(std::floor(q[i].y + 0.5f));
     if (x < 0 || y < 0 || x >= prev_flat.cols || y >= prev_flat.rows) continue;
+    const bool same = (prev_flat.at<uchar>(y, x) != 0) == b.flat[i];
     ++valid;
-    agree += (prev_flat.at<uchar>(y, x) != 0) == b.flat[i];
+    agree += same;
+    if (by_tile) {
+      (*by_tile)[2 * b.tile[i]] += same;
+      ++(*by_tile)[2 * b.tile[i] + 1];
+    }
   }
-  return 2 * valid < int(q.size()) ? -1.0 : double(agree) / valid;
+  return share(agree, valid, int(q.size()));
+}
+
+// The index of the best of `scores` when it is a distinct depth: not at either end of the
+// sweep, at least p.silhouette_min_score, and p.silhouette_min_contrast above the median
+// score; -1 otherwise.
+int distinct_best(const std::vector<double>& scores, const MonoParams& p) {
+  const int n = int(scores.size());
+  const int best = int(std::max_element(scores.begin(), scores.end()) - scores.begin());
+  if (best <= 0 || best >= n - 1 || scores[best] < p.silhouette_min_score) return -1;
+  std::vector<double> sorted = scores;
+  std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+  return scores[best] - sorted[n / 2] < p.silhouette_min_contrast ? -1 : best;
+}
+
+// A face's depth from the pieces of its boundary when the band as a whole has none (an edge
+// along the epipolar lines or between two flat parts fits every depth, and a slanted face's
+// edges lie at different depths: both dilute the band's peak). A tile speaks when its sweep
+// varies (best score p.silhouette_min_contrast / 2 above its median); the step that the most
+// samples of tiles with a distinct depth of their own (distinct_best) lie within p.t1_ratio of
+// is the face's, when they hold at least kMinTileSupport of the speaking tiles' samples and a
+// tenth of the band's; -1 otherwise. `agree_valid` holds each step's by_tile counts of
+// sweep_score.
+int tile_depth_step(const Band& b, const std::vector<std::vector<int>>& agree_valid, double ratio,
+                    const MonoParams& p) {
+  const int steps = int(agree_valid.size());
+  std::vector<int> size(b.tiles, 0);
+  for (int t : b.tile) ++size[t];
+  std::vector<int> distinct(steps, 0);  // samples of the distinct tiles, by their best step
+  int speaking = 0;
+  std::vector<double> scores(steps);
+  for (int t = 0; t < b.tiles; ++t) {
+    if (size[t] < kMinTileSamples) continue;
+    for (int k = 0; k < steps; ++k)
+      scores[k] = share(agree_valid[k][2 * t], agree_valid[k][2 * t + 1], size[t]);
+    std::vector<double> sorted = scores;
+    std::nth_element(sorted.begin(), sorted.begin() + steps / 2, sorted.end());
+    if (*std::max_element(scores.begin(), scores.end()) - sorted[steps / 2] <
+        0.5 * p.silhouette_min_contrast)
+      continue;
+    speaking += size[t];
+    const int best = distinct_best(scores, p);
+    if (best >= 0) distinct[best] += size[t];
+  }
+  // Steps within T1 of a centre c: |k - c| log(ratio) <= log(1 + t1).
+  const int span = int(std::log1p(p.t1_ratio) / std::log(ratio));
+  int best_step = -1, best_support = 0;
+  for (int c = 0; c < steps; ++c) {
+    int support = 0;
+    for (int k = std::max(0, c - span); k <= std::min(steps - 1, c + span); ++k)
+      support += distinct[k];
+    if (support > best_support) {
+      best_support = support;
+      best_step = c;
+    }
+  }
+  const bool enough = best_support >= kMinTileSupport * speaking &&
+                      10 * best_support >= int(b.px.size()) && best_support > 0;
+  return enough ? best_step : -1;
 }
 
 float bilinear(const cv::Mat& m, cv::Point2f q) {
@@ -162,19 +245,15 @@ void faces_of_masks(const cv::Mat& prev_flat, const cv::Mat& cur_flat, const Mot
     const Band b = boundary_band(labels, label, bbox, cur_flat, mo, p.silhouette_band_px);
     if (b.px.size() < 20) continue;
     std::vector<double> scores(kCoarseSteps);
+    std::vector<std::vector<int>> by_tile(kCoarseSteps, std::vector<int>(2 * b.tiles, 0));
     std::vector<cv::Point2f> q;
     std::vector<cv::Point3d> X;
     const double ratio = std::pow(kMaxDepth / kMinDepth, 1.0 / (kCoarseSteps - 1));
-    int best = -1;
-    for (int k = 0; k < kCoarseSteps; ++k) {
-      scores[k] = sweep_score(b, kMinDepth * std::pow(ratio, k), mo, prev_flat, q, X);
-      if (best < 0 || scores[k] > scores[best]) best = k;
-    }
-    if (best <= 0 || best >= kCoarseSteps - 1 || scores[best] < p.silhouette_min_score) continue;
-    std::vector<double> sorted = scores;
-    std::nth_element(sorted.begin(), sorted.begin() + kCoarseSteps / 2, sorted.end());
-    const double contrast = scores[best] - sorted[kCoarseSteps / 2];
-    if (contrast < p.silhouette_min_contrast) continue;
+    for (int k = 0; k < kCoarseSteps; ++k)
+      scores[k] = sweep_score(b, kMinDepth * std::pow(ratio, k), mo, prev_flat, q, X, &by_tile[k]);
+    int best = distinct_best(scores, p);
+    if (best < 0) best = tile_depth_step(b, by_tile, ratio, p);
+    if (best < 0) continue;
     double z = kMinDepth * std::pow(ratio, best), score = scores[best];
     for (int k = 0; k <= kFineSteps; ++k) {
       const double zk = kMinDepth * std::pow(ratio, best - 1 + 2.0 * k / kFineSteps);

@@ -25,7 +25,12 @@ cv::Mat flat_mask(const cv::Mat& grey, int radius, const MonoParams& p);
 /// flatness in CUR is its score. A face is kept when its best score is at least
 /// p.silhouette_min_score and exceeds the median score of the sweep by
 /// p.silhouette_min_contrast (a boundary whose position the motion does not change, e.g. an
-/// edge along the epipolar lines only, has no distinct best depth). Bands along the image
+/// edge along the epipolar lines only, has no distinct best depth). Without a distinct best
+/// depth for the whole band, the band's 48 px tiles are swept on their own: a face cut by the
+/// image border, or slanted, whose edges fit no single depth or along the epipolar lines
+/// every depth, takes the depth that most samples of tiles with a distinct depth of their own
+/// agree on within T1 (when they hold at least 30 % of the samples of the tiles whose sweep
+/// varies at all and a tenth of the band). Bands along the image
 /// border are not boundary and are left out. Outline: the convex hull of the face's outer
 /// contour (CUR pixels); its points at depth z (CUR camera frame).
 std::vector<SilhouetteFace> flat_faces_of_radius(const cv::Mat& prev, const cv::Mat& cur,

@@ -148,6 +148,12 @@ struct MonoObstacle {
   cv::Vec3d centroid_m;
   cv::Vec3d size_m;  ///< width, height, depth extent of its points
   int outline_points = 0, interior_points = 0;
+  /// Points inside the interior region, beyond T2 behind DM, taken for background beside the
+  /// obstacle that its hull spilled over, not seen through it (MOPS outlines only): those the
+  /// outline's points do not surround (an angular gap over 135 degrees seen from the point),
+  /// and all of them when those are the majority. They count for DS no more than they let
+  /// the photometric sweep run.
+  int beside_points = 0;
   /// The outline is the silhouette of flat faces (SilhouetteFace), DM their depth; else the
   /// hull of a cluster of MOPS points.
   bool silhouette = false;
@@ -219,10 +225,13 @@ std::vector<cv::Point2f> interior_region(const MonoObstacle& o, const MonoParams
 /// one silhouette outline; where a MOPS outline and a silhouette outline overlap at one depth
 /// keeps the larger. The interior of an outline is its hull shrunk by interior_shrink; its
 /// points are the SIFT points and the off-ground MOPS points of other clusters in it (DS:
-/// their median depth); the class is the paper's rule on DM vs DS, `closed` without interior
-/// points.
+/// their median depth), except, in a MOPS outline, points beyond T2 behind DM that its points
+/// do not surround (MonoObstacle::beside_points; the directions of a border of an `image` of
+/// that size which the outline reaches count as covered); the class is the paper's rule on DM
+/// vs DS, `closed` without interior points.
 std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops,
                                           const std::vector<MonoPoint>& sift, const MonoParams& p,
-                                          const std::vector<SilhouetteFace>& faces = {});
+                                          const std::vector<SilhouetteFace>& faces = {},
+                                          cv::Size image = {});
 
 }  // namespace uav

@@ -125,6 +125,9 @@ constexpr double kMinIou = 0.3;
 
 struct Tally {
   int solids = 0, solids_found = 0, solids_ok = 0;
+  /// The same over the solids whose parallax reaches TriangulationParams::min_parallax_deg: the
+  /// others the pair cannot range (no two-view depth: the ceiling).
+  int ranged = 0, ranged_found = 0, ranged_ok = 0;
   int frames = 0, frames_found = 0, frames_open = 0;
   int solid_open = 0;
   std::vector<double> rel;     ///< |z - z_true| / z_true of every point
@@ -162,6 +165,14 @@ const MonoObstacle* best_match(const MonoResult& r, const cv::Rect& box) {
   return best;
 }
 
+// The angle between the rays from PREV's and CUR's camera centres to the obstacle's visible
+// centroid, radians: what two views can range it with.
+double parallax_rad(const bench::MonoScene& m, const synth::ObstacleTruth& o) {
+  const Eigen::Vector3d X = o.visible_centroid;  // CUR camera frame
+  const Eigen::Vector3d c_prev = (m.pose_cur.inverse() * m.pose_prev).translation();
+  return std::acos(std::clamp(X.normalized().dot((X - c_prev).normalized()), -1.0, 1.0));
+}
+
 // Why an obstacle was missed or misclassified: the triangulated points inside its true box
 // (MOPS / SIFT), those within 10 % of its median depth, their horizontal spread against the
 // box's width, the result obstacles overlapping the box, and what the motion allows there
@@ -188,9 +199,7 @@ void diagnose_miss(const bench::MonoScene& m, const MonoResult& r, const synth::
                 ob.silhouette ? "silhouette" : "mops", ob.outline_distance_m, int(ob.bbox_px.width),
                 int(ob.bbox_px.height), int(ob.bbox_px.x), int(ob.bbox_px.y), ob.outline_points);
   }
-  const Eigen::Vector3d X = o.visible_centroid;  // CUR camera frame
-  const Eigen::Vector3d c_prev = (m.pose_cur.inverse() * m.pose_prev).translation();
-  const double parallax = std::acos(X.normalized().dot((X - c_prev).normalized()));
+  const double parallax = parallax_rad(m, o);
   const double f = m.camera.K(0, 0);
   std::printf(" (truth at %d,%d); parallax %.2f deg, %.1f px: %.1f %% depth per px\n", o.bbox.x,
               o.bbox.y, parallax * 180 / CV_PI, parallax * f, 100 / std::max(1e-9, parallax * f));
@@ -208,8 +217,14 @@ void score(const bench::MonoScene& m, const MonoResult& r, Tally& t, bool verbos
     if (solid(o.kind)) {
       ++t.solids;
       t.solids_found += hit != nullptr;
-      t.solids_ok +=
+      const bool ok =
           hit && (hit->kind == ObstacleKind::Closed || hit->kind == ObstacleKind::Convex);
+      t.solids_ok += ok;
+      if (parallax_rad(m, o) * 180 / CV_PI >= TriangulationParams{}.min_parallax_deg) {
+        ++t.ranged;
+        t.ranged_found += hit != nullptr;
+        t.ranged_ok += ok;
+      }
     } else {
       ++t.frames;
       t.frames_found += hit != nullptr;
@@ -348,6 +363,13 @@ int main(int argc, char** argv) {
               opt.pairs, opt.seed, opt.seed + unsigned(opt.pairs) - 1, t.solids_found, t.solids_ok,
               t.solids, t.frames_found, t.frames_open, t.frames, t.solid_open, t.rel.size(),
               100 * median(t.rel), 100 * share_within(t.rel, 0.10));
+  std::printf(
+      "\nsolids >= %d px with a parallax of at least %.1f deg (the others no two views can "
+      "range): reported %d, closed or convex %d of %d (%.0f %%); over all solids %d of %d "
+      "(%.0f %%)\n",
+      kMinArea, TriangulationParams{}.min_parallax_deg, t.ranged_found, t.ranged_ok, t.ranged,
+      t.ranged ? 100.0 * t.ranged_ok / t.ranged : 0.0, t.solids_ok, t.solids,
+      t.solids ? 100.0 * t.solids_ok / t.solids : 0.0);
   std::printf(
       "\nsilhouette outlines on true obstacles: %zu, DM against the true median depth: "
       "median error %.1f %%\nbranches (first run of each pair, median): MOPS %.1f ms, "

@@ -100,16 +100,13 @@ TEST(MonoSilhouettes, BoxCutByTheBorderIsFoundFromThePartOfItsEdgeThatMoves) {
   synth::SynthScene scene;
   scene.seed = 7517;
   scene.background_texture_scale = 1.28;
-  synth::Obstacle b;
-  b.kind = synth::ObstacleKind::Box;
+  synth::Obstacle b = weak_box();
   b.width = 1.07;
   b.height = 1.82;
   b.depth = 0.97;
   b.yaw = 0.086;
   b.base = Eigen::Vector3d(-1.27, 1.2, 2.51);
-  b.textured = false;
   b.albedo = 0.52;
-  b.texture_seed = 233028;
   scene.obstacles.push_back(b);
   const synth::SynthCamera cam = synth::SynthCamera::make({640, 480}, 448, 0.12);
   synth::RenderOptions ro;

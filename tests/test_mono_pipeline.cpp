@@ -3,10 +3,17 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <functional>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include "support/opencv_mono_reference.hpp"
 #include "support/test_support.hpp"
@@ -199,21 +206,66 @@ TEST(MonoPipeline, SolidBoxIsClosedOrConvex) {
   EXPECT_NEAR(s.obstacle()->outline_distance_m, 4.0, 0.4);
 }
 
-// The concurrency contract, checked without timing (robust on a loaded machine): each branch
-// runs under half the thread budget (one thread on 2 cores), concurrent or sequential (the
-// same per-branch threads in both modes), and the budget is restored afterwards.
+// The concurrency contract, checked without timing (robust on a loaded machine): while both
+// branches run each has half the thread budget (one thread on 2 cores), the branch left alone
+// gets the whole budget, sequential runs keep half throughout, and the budget is restored
+// afterwards.
 TEST(MonoScheduler, ConcurrentBranchesSplitTheThreadBudget) {
   const int full = util::thread_budget();
   const int half = std::max(1, full / 2);
-  int in_a = 0, in_b = 0;
-  run_branches([&] { in_a = util::thread_budget(); }, [&] { in_b = util::thread_budget(); }, true);
+  std::atomic<int> started{0};
+  std::atomic<bool> a_read{false};
+  int in_a = 0, in_b = 0, b_alone = 0;
+  auto both_started = [&] {
+    ++started;
+    while (started.load() < 2) std::this_thread::yield();
+  };
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  run_branches(
+      [&] {
+        both_started();
+        in_a = util::thread_budget();
+        a_read = true;
+      },
+      [&] {
+        both_started();
+        in_b = util::thread_budget();
+        while (!a_read.load()) std::this_thread::yield();
+        // a's runner leaves once a returns: its threads come to b.
+        while (util::thread_budget() != full && std::chrono::steady_clock::now() < give_up)
+          std::this_thread::yield();
+        b_alone = util::thread_budget();
+      },
+      true);
   EXPECT_EQ(in_a, half);
   EXPECT_EQ(in_b, half);
+  EXPECT_EQ(b_alone, full);
   EXPECT_EQ(util::thread_budget(), full);
   run_branches([&] { in_a = util::thread_budget(); }, [&] { in_b = util::thread_budget(); }, false);
   EXPECT_EQ(in_a, half);
   EXPECT_EQ(in_b, half);
   EXPECT_EQ(util::thread_budget(), full);
+}
+
+// Tasks are all run once, in order on each runner, and the first failing task's exception (in
+// the order given) comes back after all have ended.
+TEST(MonoScheduler, RunTasksRunsEachOnceAndRethrowsTheFirstError) {
+  for (const bool concurrent : {true, false}) {
+    std::vector<std::atomic<int>> runs(6);
+    std::vector<std::function<void()>> tasks;
+    for (int i = 0; i < 6; ++i)
+      tasks.push_back([&runs, i] {
+        ++runs[i];
+        if (i == 2 || i == 4) throw std::runtime_error("task " + std::to_string(i));
+      });
+    try {
+      run_tasks(tasks, concurrent);
+      ADD_FAILURE() << "no exception";
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "task 2");
+    }
+    for (int i = 0; i < 6; ++i) EXPECT_EQ(runs[i].load(), 1) << "task " << i;
+  }
 }
 
 TEST(MonoScheduler, ThreadBudgetNestsAndRestores) {

@@ -136,21 +136,31 @@ Pool& pool() {
   return p;
 }
 
-thread_local int t_budget = 0;  // 0: no cap
+thread_local int t_budget = 0;                              // 0: no cap
+thread_local const SharedThreadBudget* t_shared = nullptr;  // set: the cap is its share
 
 }  // namespace
 
 int thread_budget() {
   const int hw = std::max(1, int(std::thread::hardware_concurrency()));
-  return t_budget > 0 ? std::min(hw, t_budget) : hw;
+  const int cap = t_shared ? t_shared->share() : t_budget;
+  return cap > 0 ? std::min(hw, cap) : hw;
 }
 
-ScopedThreadBudget::ScopedThreadBudget(int threads) : previous_(t_budget) {
+ScopedThreadBudget::ScopedThreadBudget(int threads)
+    : previous_(t_budget), previous_shared_(t_shared) {
   t_budget = std::max(1, threads);
+  t_shared = nullptr;
+}
+
+ScopedThreadBudget::ScopedThreadBudget(const SharedThreadBudget& shared)
+    : previous_(t_budget), previous_shared_(t_shared) {
+  t_shared = &shared;
 }
 
 ScopedThreadBudget::~ScopedThreadBudget() {
   t_budget = previous_;
+  t_shared = previous_shared_;
 }
 
 int parallel_threads() {

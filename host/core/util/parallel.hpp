@@ -1,6 +1,8 @@
 // util::parallel_bands: the library's thread pool; splits row loops (the CPU fallbacks, the
 // stereo bands) over a persistent pool of std::threads, within a per-thread budget.
 #pragma once
+#include <algorithm>
+#include <atomic>
 #include <functional>
 
 namespace uav::util {
@@ -26,15 +28,37 @@ int thread_budget();
 /// Caps thread_budget() on the constructing thread for its lifetime (budgets of 0 or less mean
 /// 1). Used by pipelines running branches concurrently so each branch stays on its own core.
 /// Not copyable; restores the previous cap when destroyed.
+class SharedThreadBudget;
+
 class ScopedThreadBudget {
  public:
   explicit ScopedThreadBudget(int threads);
+  /// Caps thread_budget() at `shared`'s current share, read at each call (so it can grow while
+  /// this scope is active).
+  explicit ScopedThreadBudget(const SharedThreadBudget& shared);
   ~ScopedThreadBudget();
   ScopedThreadBudget(const ScopedThreadBudget&) = delete;
   ScopedThreadBudget& operator=(const ScopedThreadBudget&) = delete;
 
  private:
   int previous_;
+  const SharedThreadBudget* previous_shared_;
+};
+
+/// Threads shared by `runners` threads that work concurrently (the scheduler's task runners):
+/// each active runner may use total / active of them (at least 1), so when a runner has no work
+/// left and leaves, the CPU ops the others start afterwards use its threads too.
+class SharedThreadBudget {
+ public:
+  SharedThreadBudget(int total, int runners) : total_(std::max(1, total)), active_(runners) {}
+  /// Threads for one active runner: total / active, at least 1.
+  int share() const { return std::max(1, total_ / std::max(1, active_.load())); }
+  /// One runner is done.
+  void leave() { active_.fetch_sub(1); }
+
+ private:
+  int total_;
+  std::atomic<int> active_;
 };
 
 }  // namespace uav::util

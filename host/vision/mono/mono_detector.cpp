@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <functional>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -14,6 +15,7 @@
 #include "uav/image_io.hpp"
 #include "uav/match.hpp"
 #include "uav/match_select.hpp"
+#include "util/parallel_tasks.hpp"
 #include "util/scheduler.hpp"
 
 namespace uav {
@@ -228,28 +230,37 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
   };
   Branch mops, sift;
   std::vector<SilhouetteFace> faces, thin_faces;
-  // The silhouettes need only the images and the poses: the faces of the main flat mask go
-  // with the SIFT branch, those of the thin mask with MOPS (per-branch CPU times about equal).
+  // The silhouettes need only the images and the poses: four tasks, the longest first, claimed
+  // by two runners (the faces of the main flat mask count to the SIFT branch's CPU time, those
+  // of the thin mask to MOPS's).
   const bool thin = params_.silhouettes && params_.thin_flat_radius > 0 &&
                     params_.thin_flat_radius != params_.flat_radius;
-  run_branches(
-      [&] {
-        const double c0 = thread_cpu_ms();
-        run(mops, true, params_.mops_ratio);
-        if (thin)
-          thin_faces = mono::flat_faces_of_radius(prev, cur, cam, pose_prev, pose_cur,
-                                                  params_.thin_flat_radius, params_);
-        mops.stats.cpu_ms = thread_cpu_ms() - c0;
-      },
-      [&] {
-        const double c0 = thread_cpu_ms();
-        run(sift, false, params_.sift_ratio);
-        if (params_.silhouettes)
-          faces = mono::flat_faces_of_radius(prev, cur, cam, pose_prev, pose_cur,
-                                             params_.flat_radius, params_);
-        sift.stats.cpu_ms = thread_cpu_ms() - c0;
-      },
-      params_.concurrent);
+  double mops_cpu = 0, thin_cpu = 0, sift_cpu = 0, faces_cpu = 0;
+  auto timed = [](double& cpu, auto&& f) {
+    const double c0 = thread_cpu_ms();
+    f();
+    cpu = thread_cpu_ms() - c0;
+  };
+  std::vector<std::function<void()>> tasks = {
+      [&] { timed(mops_cpu, [&] { run(mops, true, params_.mops_ratio); }); },
+      [&] { timed(sift_cpu, [&] { run(sift, false, params_.sift_ratio); }); }};
+  if (params_.silhouettes)
+    tasks.push_back([&] {
+      timed(faces_cpu, [&] {
+        faces = mono::flat_faces_of_radius(prev, cur, cam, pose_prev, pose_cur, params_.flat_radius,
+                                           params_);
+      });
+    });
+  if (thin)
+    tasks.push_back([&] {
+      timed(thin_cpu, [&] {
+        thin_faces = mono::flat_faces_of_radius(prev, cur, cam, pose_prev, pose_cur,
+                                                params_.thin_flat_radius, params_);
+      });
+    });
+  run_tasks(tasks, params_.concurrent);
+  mops.stats.cpu_ms = mops_cpu + thin_cpu;
+  sift.stats.cpu_ms = sift_cpu + faces_cpu;
   faces.insert(faces.end(), thin_faces.begin(), thin_faces.end());
   r.mops = mops.stats;
   r.sift = sift.stats;
@@ -265,15 +276,22 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
   // own depth.
   MonoParams sweep_params = params_;
   sweep_params.interior_shrink = std::min(params_.interior_shrink, 0.6);
-  for (MonoObstacle& o : r.obstacles) {
-    if (o.interior_points >= params_.interior_min_points) continue;
-    const auto ds =
-        mono::interior_depth(prev, cur, cam, pose_prev, pose_cur, interior_region(o, sweep_params),
-                             o.outline_distance_m, params_);
-    if (!ds) continue;
-    o.interior_distance_m = ds->depth_m;
+  // The sweeps of different obstacles are independent: one task each, on all the threads.
+  std::vector<MonoObstacle*> swept;
+  for (MonoObstacle& o : r.obstacles)
+    if (o.interior_points < params_.interior_min_points) swept.push_back(&o);
+  std::vector<std::optional<mono::InteriorDepth>> sweeps(swept.size());
+  util::parallel_tasks(int(swept.size()), [&](int i) {
+    sweeps[i] = mono::interior_depth(prev, cur, cam, pose_prev, pose_cur,
+                                     interior_region(*swept[i], sweep_params),
+                                     swept[i]->outline_distance_m, params_);
+  });
+  for (std::size_t i = 0; i < swept.size(); ++i) {
+    if (!sweeps[i]) continue;
+    MonoObstacle& o = *swept[i];
+    o.interior_distance_m = sweeps[i]->depth_m;
     o.interior_from_sweep = true;
-    o.kind = kind_from_distances(o.outline_distance_m, ds->depth_m, params_);
+    o.kind = kind_from_distances(o.outline_distance_m, sweeps[i]->depth_m, params_);
   }
   r.merge_ms = ms_since(tm);
   if (r.obstacles.empty()) {

@@ -3,7 +3,6 @@
 #include "gaussian.hpp"
 
 #include <algorithm>
-#include <cstring>
 
 #include "parallel_rows.hpp"
 #include "row_ring.hpp"
@@ -24,67 +23,30 @@ void pad_row(const float* src, int width, int r, Border b, float* pad) {
   for (int x = width; x < width + r; ++x) pad[r + x] = src[border_index(x, width, b)];
 }
 
-namespace {
-
-// Eight floats (GCC vector extension; each target clone gives it its own registers: one ymm
-// with AVX2, two xmm on the baseline).
-typedef float Float8 __attribute__((vector_size(8 * sizeof(float))));
-constexpr int kBlockVectors = 4;  // accumulators kept in registers across the taps
-constexpr int kBlock = 8 * kBlockVectors;
-
-// By reference: a vector passed or returned by value would change the baseline clone's ABI.
-inline void load8(Float8& v, const float* p) {
-  std::memcpy(&v, p, sizeof v);
-}
-
-// out[x] = wt[0] tap(0)[x] + sum_{i=1..r} wt[i] (tap(-i)[x] + tap(i)[x]), summed in that order
-// per pixel (the kernel's order): kBlock columns at a time in registers, the rest one by one.
-template <class Tap>
-[[gnu::always_inline]] inline void blur_taps(const Tap& tap, int width, const float* wt, int r,
-                                             float* out) {
-  const float w0 = wt[0];
-  int x0 = 0;
-  for (; x0 + kBlock <= width; x0 += kBlock) {
-    Float8 acc[kBlockVectors];
-    const float* c = tap(0) + x0;
-    for (int v = 0; v < kBlockVectors; ++v) {
-      load8(acc[v], c + 8 * v);
-      acc[v] = w0 * acc[v];
-    }
-    for (int i = 1; i <= r; ++i) {
-      const float wi = wt[i];
-      const float* lo = tap(-i) + x0;
-      const float* hi = tap(i) + x0;
-      for (int v = 0; v < kBlockVectors; ++v) {
-        Float8 a, b;
-        load8(a, lo + 8 * v);
-        load8(b, hi + 8 * v);
-        acc[v] += wi * (a + b);
-      }
-    }
-    std::memcpy(out + x0, acc, sizeof acc);
-  }
-  const float* c = tap(0);
-  for (int x = x0; x < width; ++x) out[x] = w0 * c[x];
-  for (int i = 1; i <= r; ++i) {
-    const float wi = wt[i];
-    const float* lo = tap(-i);
-    const float* hi = tap(i);
-    for (int x = x0; x < width; ++x) out[x] += wi * (lo[x] + hi[x]);
-  }
-}
-
-}  // namespace
-
 UAV_SIMD_CLONES void gaussian_blur_rows(const float* pad, int width, const float* wt, int r,
                                         float* out) {
   const float* c = pad + r;
-  blur_taps([c](int i) { return c + i; }, width, wt, r, out);
+  const float w0 = wt[0];
+  for (int x = 0; x < width; ++x) out[x] = w0 * c[x];
+  for (int i = 1; i <= r; ++i) {
+    const float wi = wt[i];
+    const float* lo = c - i;
+    const float* hi = c + i;
+    for (int x = 0; x < width; ++x) out[x] += wi * (lo[x] + hi[x]);
+  }
 }
 
 UAV_SIMD_CLONES void gaussian_blur_cols(const float* const* rows, int width, const float* wt, int r,
                                         float* out) {
-  blur_taps([rows, r](int i) { return rows[r + i]; }, width, wt, r, out);
+  const float* c = rows[r];
+  const float w0 = wt[0];
+  for (int x = 0; x < width; ++x) out[x] = w0 * c[x];
+  for (int i = 1; i <= r; ++i) {
+    const float wi = wt[i];
+    const float* lo = rows[r - i];
+    const float* hi = rows[r + i];
+    for (int x = 0; x < width; ++x) out[x] += wi * (lo[x] + hi[x]);
+  }
 }
 
 namespace {

@@ -3,10 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <vector>
 
-#include "fallback/simd_clones.hpp"
 #include "util/float_lanes.hpp"
 
 namespace uav::features {
@@ -60,40 +58,12 @@ void gauss_weights(int i0, int i1, double c, double k, float* w) {
   }
 }
 
-// The 4-lane sums of mops_orientation's inner loop for two window rows at once (j in lanes
-// 0-3, j + 1 in lanes 4-7 of an 8-float vector: per row the same lanes and order as 4 at a
-// time), over columns x0 .. x0 + 4 n4 - 1. rows[0..3]: level rows j - 1 .. j + 2.
-// sums = {sx_j, sy_j, sx_j+1, sy_j+1}, each the lane_sum of its four lanes.
-UAV_SIMD_CLONES void row_pair_sums(const float* const* rows, int x0, const float* wx, int n4,
-                                   float* sums) {
-  typedef float Float8 __attribute__((vector_size(8 * sizeof(float))));
-  auto load2 = [](Float8& v, const float* lo, const float* hi) {
-    std::memcpy(&v, lo, 4 * sizeof(float));
-    std::memcpy(reinterpret_cast<float*>(&v) + 4, hi, 4 * sizeof(float));
-  };
-  Float8 vx{}, vy{}, w{}, a{}, b{};
-  for (int q = 0; q < n4; ++q) {
-    const int i = x0 + 4 * q;
-    load2(w, wx + 4 * q, wx + 4 * q);
-    load2(a, rows[1] + i + 1, rows[2] + i + 1);
-    load2(b, rows[1] + i - 1, rows[2] + i - 1);
-    vx += w * (a - b);
-    load2(a, rows[2] + i, rows[3] + i);
-    load2(b, rows[0] + i, rows[1] + i);
-    vy += w * (a - b);
-  }
-  sums[0] = (vx[0] + vx[1]) + (vx[2] + vx[3]);
-  sums[1] = (vy[0] + vy[1]) + (vy[2] + vy[3]);
-  sums[2] = (vx[4] + vx[5]) + (vx[6] + vx[7]);
-  sums[3] = (vy[4] + vy[5]) + (vy[6] + vy[7]);
-}
-
 }  // namespace
 
 float mops_orientation(const cv::Mat& level, cv::Point2f p, double sigma_o) {
   // grad (G_sigma_o * P) at p = sum_q G_sigma_o(p - q) grad P(q): the blurred gradient,
   // evaluated only where it is needed. Window +-4 sigma (gaussian_ksize's reach). A window
-  // with its central differences inside the level runs 4 columns at a time, two rows at once.
+  // with its central differences inside the level runs 4 columns at a time.
   using util::FloatLanes;
   using util::load_lanes;
   const int r = int(std::ceil(4 * sigma_o));
@@ -109,30 +79,7 @@ float mops_orientation(const cv::Mat& level, cv::Point2f p, double sigma_o) {
   gauss_weights(y0, y1, p.y, k, wy);
   const bool inside = x0 >= 1 && x1 <= level.cols - 2 && y0 >= 1 && y1 <= level.rows - 2;
   double gx = 0, gy = 0;
-  int j = y0;
-  if (inside) {
-    // Two rows at a time (the same sums as below, row by row), then the last odd row below.
-    const int n4 = nx / util::kFloatLanes;
-    for (; j + 1 <= y1; j += 2) {
-      const float* rows[4] = {level.ptr<float>(j - 1), level.ptr<float>(j), level.ptr<float>(j + 1),
-                              level.ptr<float>(j + 2)};
-      float sums[4];
-      row_pair_sums(rows, x0, wx, n4, sums);
-      for (int h = 0; h < 2; ++h) {
-        const float* up = rows[h];
-        const float* row = rows[h + 1];
-        const float* down = rows[h + 2];
-        float sx = sums[2 * h], sy = sums[2 * h + 1];
-        for (int i = x0 + util::kFloatLanes * n4; i <= x1; ++i) {
-          sx += wx[i - x0] * (row[i + 1] - row[i - 1]);
-          sy += wx[i - x0] * (down[i] - up[i]);
-        }
-        gx += double(wy[j + h - y0]) * sx;
-        gy += double(wy[j + h - y0]) * sy;
-      }
-    }
-  }
-  for (; j <= y1; ++j) {
+  for (int j = y0; j <= y1; ++j) {
     const float* up = level.ptr<float>(std::max(j - 1, 0));
     const float* row = level.ptr<float>(j);
     const float* down = level.ptr<float>(std::min(j + 1, level.rows - 1));

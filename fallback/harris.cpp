@@ -148,6 +148,14 @@ bool is_max(const cv::Mat& r, int x, int y, float threshold) {
   return true;
 }
 
+// is_max at column x of `row` at least 1 px inside the image (rows up and dn around it): the
+// same tie rule without the bounds tests.
+inline bool is_max_inside(const float* up, const float* row, const float* dn, int x) {
+  const float c = row[x];
+  return c >= up[x - 1] && c >= up[x] && c >= up[x + 1] && c >= row[x - 1] && c > row[x + 1] &&
+         c > dn[x - 1] && c > dn[x] && c > dn[x + 1];
+}
+
 }  // namespace
 
 void harris_response(const cv::Mat& src, cv::Mat& dst, const HarrisParams& p) {
@@ -176,11 +184,23 @@ void sort_corners(std::vector<Corner>& corners) {
 
 std::vector<Corner> harris_nms(const cv::Mat& response, float threshold) {
   std::vector<Corner> corners;
-  for (int y = 0; y < response.rows; ++y) {
+  const int w = response.cols, h = response.rows;
+  for (int y = 0; y < h; ++y) {
     const float* row = response.ptr<float>(y);
-    for (int x = 0; x < response.cols; ++x)
-      if (row[x] > threshold && is_max(response, x, y, threshold))
+    if (y == 0 || y == h - 1 || w < 3) {
+      for (int x = 0; x < w; ++x)
+        if (row[x] > threshold && is_max(response, x, y, threshold))
+          corners.push_back({float(x), float(y), row[x]});
+      continue;
+    }
+    const float* up = response.ptr<float>(y - 1);
+    const float* dn = response.ptr<float>(y + 1);
+    for (int x = 0; x < w; ++x) {
+      if (!(row[x] > threshold)) continue;
+      const bool inside = x > 0 && x < w - 1;
+      if (inside ? is_max_inside(up, row, dn, x) : is_max(response, x, y, threshold))
         corners.push_back({float(x), float(y), row[x]});
+    }
   }
   sort_corners(corners);
   return corners;

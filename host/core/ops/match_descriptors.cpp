@@ -21,11 +21,23 @@ constexpr const char* kOp = "match_descriptors";
   throw Error(ErrorCode::InvalidArgument, std::string(kOp) + ": " + what);
 }
 
+// Whether every value of the CV_32FC1 m is finite: v - v is 0 for finite v and NaN for NaN
+// and +-inf (an AND over the comparisons, which vectorises; cv::checkRange goes value by value).
+bool all_finite(const cv::Mat& m) {
+  for (int r = 0; r < m.rows; ++r) {
+    const float* p = m.ptr<float>(r);
+    int finite = 1;
+    for (int c = 0; c < m.cols; ++c) finite &= int(p[c] - p[c] == 0.0f);
+    if (!finite) return false;
+  }
+  return true;
+}
+
 // Type and finiteness of a non-empty descriptor matrix.
 void check_descriptors(const char* arg, const cv::Mat& m) {
   if (m.empty()) return;
   ops::require_image(kOp, arg, m, {CV_32FC1});
-  if (!cv::checkRange(m)) fail(std::string(arg) + " contains NaN or infinite values");
+  if (!all_finite(m)) fail(std::string(arg) + " contains NaN or infinite values");
 }
 
 void check_epipolar(const EpipolarFilter& f, int nq, int nt) {

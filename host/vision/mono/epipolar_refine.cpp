@@ -43,12 +43,27 @@ int padded(int n) {
 // returns its sd (0 when flat).
 float window(const cv::Mat& m, cv::Point2f c, int r, float step, std::vector<float>& w,
              std::vector<float>& span) {
-  const int side = 2 * r + 1, n = side * side;
-  Tap xs[64];
-  for (int k = 0; k < side; ++k) xs[k] = tap(c.x + step * float(k - r), m.cols);
-  const int x_lo = xs[0].i0, width = xs[side - 1].i1 - x_lo + 1;  // taps ascend with k
+  const int side = 2 * r + 1, n = side * side, np = padded(n);
+  // The column taps relative to the span's first column (taps ascend with k); `unit` when
+  // they are consecutive columns (then the horizontal pass reads the span in order).
+  int i0[64] = {}, i1[64] = {};
+  float fx[64];
+  bool unit = true;
+  for (int k = 0; k < side; ++k) {
+    const Tap t = tap(c.x + step * float(k - r), m.cols);
+    i0[k] = t.i0;
+    i1[k] = t.i1;
+    fx[k] = t.f;
+  }
+  const int x_lo = i0[0], width = i1[side - 1] - x_lo + 1;
+  for (int k = 0; k < side; ++k) {
+    i0[k] -= x_lo;
+    i1[k] -= x_lo;
+    unit = unit && i0[k] == k && i1[k] == k + 1;
+  }
   span.resize(std::size_t(padded(width)));
-  w.assign(std::size_t(padded(n)), 0.0f);
+  w.resize(std::size_t(np));
+  std::fill(w.begin() + n, w.end(), 0.0f);
   for (int j = 0; j < side; ++j) {
     const Tap ty = tap(c.y + step * float(j - r), m.rows);
     const float* r0 = m.ptr<float>(ty.i0) + x_lo;
@@ -61,12 +76,16 @@ float window(const cv::Mat& m, cv::Point2f c, int r, float step, std::vector<flo
     }
     for (; x < width; ++x) span[x] = r0[x] + fy * (r1[x] - r0[x]);
     float* out = w.data() + std::size_t(j) * side;
-    for (int k = 0; k < side; ++k) {
-      const float a = span[xs[k].i0 - x_lo], b = span[xs[k].i1 - x_lo];
-      out[k] = a + xs[k].f * (b - a);
+    const float* sp = span.data();
+    if (unit) {
+      for (int k = 0; k < side; ++k) out[k] = sp[k] + fx[k] * (sp[k + 1] - sp[k]);
+    } else {
+      for (int k = 0; k < side; ++k) {
+        const float a = sp[i0[k]], b = sp[i1[k]];
+        out[k] = a + fx[k] * (b - a);
+      }
     }
   }
-  const int np = padded(n);
   FloatLanes acc{};
   for (int i = 0; i < np; i += kLanes) acc += load_lanes(w.data() + i);
   const float mean = lane_sum(acc) / float(n);

@@ -144,7 +144,7 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
   r.concurrent = params_.concurrent;
   const cv::Matx33f F = fundamental_from_poses(cam.K, rotation(pose_prev), translation(pose_prev),
                                                rotation(pose_cur), translation(pose_cur));
-  cv::Mat prev_f, cur_f;
+  cv::Mat &prev_f = prev_f_, &cur_f = cur_f_;
   if (params_.refine) {
     prev.convertTo(prev_f, CV_32F);
     cur.convertTo(cur_f, CV_32F);

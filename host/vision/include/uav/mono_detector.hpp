@@ -201,6 +201,9 @@ class MonoObstacleDetector {
   /// With distortion: the undistorted camera and the remap maps of the last image size.
   cv::Matx33d undistorted_K_;
   cv::Mat undistort_x_, undistort_y_;
+  /// The float frames of the last call (the refinement's), kept so that the next call of the
+  /// same size reuses their memory instead of faulting in fresh pages.
+  cv::Mat prev_f_, cur_f_;
 };
 
 /// The paper's rule (equations 4-6): closed when |DM - DS| <= T1, convex (DS < DM) or concave

@@ -6,8 +6,8 @@
 // by cause and, with --diagnose N, listed.
 // Usage: uav_eval_scenes [--scenes N] [--seed S] [--sets a,b,..] [--sizes 320,640]
 //                        [--baselines 0.06,0.2] [--diagnose N]
-//                        [--diagnose-sgm 1] [--sgm-fill 0] [--sgm k=v,..] [--mixed R] [--planes
-//                        0|1] [--sad 0]
+//                        [--diagnose-sgm 1] [--sgm-fill 0] [--fill-agree PX] [--sgm k=v,..]
+//                        [--mixed R] [--planes 0|1] [--sad 0]
 //                        [--dump DIR]
 #include <array>
 #include <chrono>
@@ -44,8 +44,9 @@ struct Options {
   bool diagnose_sgm = false;  ///< --diagnose-sgm 1: notes name the sgm row's false boxes
   std::string dump;      ///< --dump DIR: each scene's sgm result files (overlay, disparity, ...)
   bool sgm_fill = true;  ///< --sgm-fill 0: the sgm row without the segment fill
-  SgmParams sgm;         ///< --sgm k=v,k=v: SgmParams of the sgm row (sgm_keys.hpp)
-  bool sad = true;       ///< --sad 0: leave the sad row out (empty in the table)
+  float fill_agree = MatcherParams{}.segment_fill_agree_px;  ///< --fill-agree PX
+  SgmParams sgm;    ///< --sgm k=v,k=v: SgmParams of the sgm row (sgm_keys.hpp)
+  bool sad = true;  ///< --sad 0: leave the sad row out (empty in the table)
   double mixed = StereoParams{}.bands.mixed_pixel_ratio;  ///< --mixed R: the sgm row's ratio
   bool planes = StereoParams{}.bands.refit_planes;        ///< --planes 0|1: the sgm row's refit
 };
@@ -95,6 +96,8 @@ Options parse(int argc, char** argv) {
     } else if (flag == "--sgm") {
       for (const auto& word : split(value))
         if (!bench::apply_sgm_word(o.sgm, word)) usage(("--sgm: unknown " + word).c_str());
+    } else if (flag == "--fill-agree") {
+      o.fill_agree = float(std::atof(value.c_str()));
     } else if (flag == "--planes") {
       o.planes = std::atoi(value.c_str()) != 0;
     } else if (flag == "--mixed") {
@@ -164,6 +167,7 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
   Runtime& rt = testkit::fallback_runtime();
   StereoParams sgm_params = params_for(StereoMatcher::Sgm);
   sgm_params.matcher.segment_fill = opt.sgm_fill;
+  sgm_params.matcher.segment_fill_agree_px = opt.fill_agree;
   sgm_params.matcher.sgm = opt.sgm;
   sgm_params.bands.mixed_pixel_ratio = opt.mixed;
   sgm_params.bands.refit_planes = opt.planes;

@@ -46,6 +46,7 @@ add_executable(uav_tests
   test_near_range.cpp
   test_kitti.cpp
   test_stereo_matchers.cpp
+  test_sgm_segment_fill.cpp
   test_cli_info.cpp
   test_cli_stereo.cpp
   test_contracts.cpp

@@ -1,5 +1,6 @@
 // sgm_disparity: OpenCL vs fallback parity, hand-made cases (fronto-parallel plane, step
-// edge, a textureless band that aggregation must fill, no blind strip at the left border),
+// edge, a textureless band that aggregation must fill, a flat face that keeps its own edges'
+// disparity, no blind strip at the left border),
 // cv::StereoSGBM as a reference, bad input.
 #include <gtest/gtest.h>
 
@@ -159,6 +160,35 @@ TEST(SgmDisparity, FillsTexturelessBand) {
                            pair.right(cv::Rect(0, 28, 160, 8)), SgmParams{}),
                        cv::Rect(16, 0, 144, 8), 12, 8),
             0.05);
+}
+
+// A flat square (grey 200, every census bit 0 inside) at 16 px in front of a textured plane
+// at 6 px: with P2 reduced across its intensity edges (the default p2_edge) the paths that
+// cross into it change disparity at the edge, so the face keeps the disparity its own edges
+// match; with a constant P2 (p2_edge 0) it takes the plane's from the paths that come from
+// it (on this pair 13-25 % of the face within 1 px of 16).
+TEST(SgmDisparity, FlatFaceKeepsItsOwnEdgesDisparity) {
+  const int w = 128, h = 96, side = 48, d_plane = 6, d_face = 16;
+  for (int seed : {3, 9}) {
+    cv::Mat texture(h, w, CV_8UC1);
+    cv::RNG rng(unsigned(seed));
+    rng.fill(texture, cv::RNG::UNIFORM, 0, 255);
+    cv::GaussianBlur(texture, texture, cv::Size(5, 5), 1.0);
+    cv::Mat left(h, w, CV_8UC1), right = texture.clone();
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        left.at<uchar>(y, x) = texture.at<uchar>(y, std::max(0, x - d_plane));
+    const cv::Rect face((w - side) / 2, (h - side) / 2, side, side);
+    left(face).setTo(200);
+    right(face - cv::Point(d_face, 0)).setTo(200);
+    SgmParams p;
+    p.num_disparities = 32;
+    const cv::Rect inside(face.x + 2, face.y + 2, side - 4, side - 4);
+    EXPECT_GT(share_near(run(fallback_runtime(), left, right, p), inside, d_face, 16), 0.97)
+        << seed;
+    p.p2_edge = 0;
+    EXPECT_LT(share_near(run(fallback_runtime(), left, right, p), inside, d_face, 16), 0.5) << seed;
+  }
 }
 
 // Columns left of the largest searched disparity are measured with the disparities that fit.

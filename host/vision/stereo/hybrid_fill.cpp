@@ -171,6 +171,12 @@ int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& 
   rm.intensity_tol = p.run_intensity_tol;
   rm.max_slant = p.max_slant;
   rm.focal_px = p.focal_px;
+  // A run end against the dense matcher's own disparity at that pixel (matched_agree_px).
+  auto agrees = [&](int y, int x, float d) {
+    if (p.matched_agree_px <= 0) return true;
+    const short v = disparity16.ptr<short>(y)[x];
+    return v < valid_min || std::abs(float(v) / 16.0f - d) <= p.matched_agree_px;
+  };
   std::vector<FlatRun> left_runs, right_runs;
   for (int y = 0; y < h; ++y) {
     const int* l = labels.ptr<int>(y);
@@ -180,9 +186,9 @@ int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& 
       const int lab = l[a.x0];
       RunMatch m;
       if (!wanted(lab) || !match_flat_run(a, right_runs, w, rm, m)) continue;
-      if (m.has_left)
+      if (m.has_left && agrees(y, a.x0, m.d_left))
         seg[lab].all.push_back({float(a.x0), float(y), m.d_left, kLeft, beyond(l, lab, a.x0, -1)});
-      if (m.has_right)
+      if (m.has_right && agrees(y, a.x1, m.d_right))
         seg[lab].all.push_back({float(a.x1), float(y), m.d_right, kRight, beyond(l, lab, a.x1, 1)});
     }
   }

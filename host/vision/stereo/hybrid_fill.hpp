@@ -25,7 +25,10 @@ struct SegmentFillParams {
   double max_sad_smooth = 0.6;       ///< segments with this share of smooth SAD are kept as is
   double max_slant = 1.5;      ///< |dd/dx|, |dd/dy| <= max_slant * d / focal_px (tan of the slant)
   bool keep_unfilled = false;  ///< a segment without a plane keeps its values (dense matchers)
-  double focal_px = 450;       ///< focal length of the rectified rig, pixels
+  /// Dense matchers: a run end's evidence counts only where the matched disparity at that
+  /// pixel is invalid or within this many pixels of it (0 = off; see below).
+  float matched_agree_px = 0.0f;
+  double focal_px = 450;  ///< focal length of the rectified rig, pixels
 };
 
 /// Fills the low-texture segments of a rectified pair's SAD disparity (CV_16SC1 x16, invalid
@@ -47,7 +50,12 @@ struct SegmentFillParams {
 /// flatness test erodes both views alike, so this needs no SAD at the silhouette, where SAD's
 /// window mixes the flat face with the occluded or occluding background beside it. SIFT
 /// support points on a segment or within edge_search_px beside it along their row count too.
-/// Horizontal edges give none (a horizontal shift does not move them).
+/// Horizontal edges give none (a horizontal shift does not move them). With
+/// matched_agree_px > 0 (a dense matcher's disparity, e.g. SGM's) a run end whose disparity
+/// differs from the matched one at that pixel by more than matched_agree_px is left out: a
+/// run end lies within a census window of its intensity edge, where the matcher has texture
+/// to match, and a run matched to the wrong right run (on a frame whose bars are smooth at
+/// pixel scale: planes at 1.7-3.4 m on a 2.6 m frame) disagrees with it there.
 ///
 /// One plane d = a x + b y + c is fitted to the evidence (RANSAC over constants and triples,
 /// |residual| <= max_residual_px, least-squares refit), its slopes bounded by

@@ -219,6 +219,7 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
       fp.focal_px = rig_.fx;
       fp.keep_unfilled = true;
       fp.max_sad_smooth = 1.01;  // SGM is smooth everywhere: the plane decides
+      fp.matched_agree_px = params_.matcher.segment_fill_agree_px;
       stereo::fill_low_texture_segments(rt_, r.disparity16, r.rectified_left, r.rectified_right, {},
                                         sp.min_disparity, sp.num_disparities, fp);
     }

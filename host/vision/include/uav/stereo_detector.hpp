@@ -92,12 +92,17 @@ struct MatcherParams {
   int num_disparities = 0;
   double min_range_m = 0.5;  ///< nearest distance the disparity range must reach, metres
   SadParams sad;             ///< Sad and Hybrid: block 9, prefilter, LR check
-  SgmParams sgm;             ///< Sgm: census 9x7, 4 paths, P1 10, P2 120
+  SgmParams sgm;             ///< Sgm: census 9x7, 4 paths, P1 10, P2 120, P2 edge 8
   SiftMatchParams sift;      ///< Sift and Hybrid
   HybridParams hybrid;       ///< Hybrid
   /// Sgm: each low-texture segment also gets the hybrid's plane from its row runs (see
   /// Hybrid), replacing SGM's values inside it; a segment without a plane keeps them.
   bool segment_fill = true;
+  /// Sgm's segment fill: a run end's evidence counts only where SGM's disparity at that pixel
+  /// is invalid or within this many pixels of it (0 = every run end counts), so that a plane
+  /// from mismatched runs does not overwrite SGM's answer on a face smooth at pixel scale
+  /// (stereo/hybrid_fill.hpp; bench/README.md "Session 9").
+  float segment_fill_agree_px = 1.0f;
   /// SAD speckles: connected patches of the disparity (4-neighbours within 1 px) smaller than
   /// this many pixels are invalidated before anything else reads the disparity. On rendered
   /// flights they are isolated mismatches on far, faint texture that become phantom obstacles

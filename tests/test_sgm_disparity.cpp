@@ -1,6 +1,6 @@
 // sgm_disparity: OpenCL vs fallback parity, hand-made cases (fronto-parallel plane, step
 // edge, a textureless band that aggregation must fill, a flat face that keeps its own edges'
-// disparity, no blind strip at the left border),
+// disparity with edge-aware P2, no blind strip at the left border),
 // cv::StereoSGBM as a reference, bad input.
 #include <gtest/gtest.h>
 
@@ -162,16 +162,17 @@ TEST(SgmDisparity, FillsTexturelessBand) {
             0.05);
 }
 
-// A flat square (grey 200, every census bit 0 inside) at 16 px in front of a textured plane
-// at 6 px: with P2 reduced across its intensity edges (the default p2_edge) the paths that
-// cross into it change disparity at the edge, so the face keeps the disparity its own edges
-// match; with a constant P2 (p2_edge 0) it takes the plane's from the paths that come from
-// it (on this pair 13-25 % of the face within 1 px of 16).
+// A flat square (grey 200, every census bit 0 inside) at 16 px in front of a blurred textured
+// plane at 6 px: with P2 reduced across intensity edges (p2_edge 8) the paths that cross into
+// it change disparity at its edges, so the face keeps the disparity its own edges match; with a
+// constant P2 (p2_edge 0, the default) it takes the plane's from the paths that come from it
+// (on this pair 13-25 % of the face within 1 px of 16). The default stays 0: on unblurred
+// noise P2' falls to P1 at every step and FillsTexturelessBand above fails.
 TEST(SgmDisparity, FlatFaceKeepsItsOwnEdgesDisparity) {
   const int w = 128, h = 96, side = 48, d_plane = 6, d_face = 16;
   for (int seed : {3, 9}) {
     cv::Mat texture(h, w, CV_8UC1);
-    cv::RNG rng(unsigned(seed));
+    cv::RNG rng{std::uint64_t(seed)};
     rng.fill(texture, cv::RNG::UNIFORM, 0, 255);
     cv::GaussianBlur(texture, texture, cv::Size(5, 5), 1.0);
     cv::Mat left(h, w, CV_8UC1), right = texture.clone();
@@ -183,6 +184,7 @@ TEST(SgmDisparity, FlatFaceKeepsItsOwnEdgesDisparity) {
     right(face - cv::Point(d_face, 0)).setTo(200);
     SgmParams p;
     p.num_disparities = 32;
+    p.p2_edge = 8;
     const cv::Rect inside(face.x + 2, face.y + 2, side - 4, side - 4);
     EXPECT_GT(share_near(run(fallback_runtime(), left, right, p), inside, d_face, 16), 0.97)
         << seed;

@@ -17,15 +17,10 @@ struct SgmParams {
   /// 0..255; t > 0 keeps image noise on flat surfaces out of the codes (they read 0 in both
   /// views and aggregation carries the disparity of their edges in).
   int census_threshold = 4;
-  int paths = 4;  ///< aggregation directions: 4 (rows, columns) or 8 (+ diagonals)
-  int p1 = 10;    ///< P1: penalty of a 1 px disparity change along a path, 1..4000
-  int p2 = 120;   ///< P2: penalty of a larger change, p1..4000
-  /// g: P2 reduced across intensity edges (step 3 below); 0 = off. 8: a textureless face
-  /// keeps the disparity its own edges bring in rather than a neighbour's, since a path pays
-  /// less to change disparity where the grey level steps (rendered low-texture obstacles:
-  /// false boxes 96 -> 74 at 320x240; Middlebury 2001/2003 bad-2 8.41 -> 7.97 %,
-  /// bench/README.md "Session 9").
-  int p2_edge = 8;
+  int paths = 4;    ///< aggregation directions: 4 (rows, columns) or 8 (+ diagonals)
+  int p1 = 10;      ///< P1: penalty of a 1 px disparity change along a path, 1..4000
+  int p2 = 120;     ///< P2: penalty of a larger change, p1..4000
+  int p2_edge = 0;  ///< g: P2 reduced across intensity edges (see below); 0 = off
   /// u: percent margin of the best sum, 0..100; 0 = no check. 5, with lr_max_diff 3: on the
   /// Middlebury 2001/2003 pairs and rendered scenes the densest setting whose bad-2 (empty
   /// counted as wrong) beats the stricter checks (bench/README.md, "Semi-global matching").

@@ -92,7 +92,7 @@ struct MatcherParams {
   int num_disparities = 0;
   double min_range_m = 0.5;  ///< nearest distance the disparity range must reach, metres
   SadParams sad;             ///< Sad and Hybrid: block 9, prefilter, LR check
-  SgmParams sgm;             ///< Sgm: census 9x7, 4 paths, P1 10, P2 120, P2 edge 8
+  SgmParams sgm;             ///< Sgm: census 9x7, 4 paths, P1 10, P2 120
   SiftMatchParams sift;      ///< Sift and Hybrid
   HybridParams hybrid;       ///< Hybrid
   /// Sgm: each low-texture segment also gets the hybrid's plane from its row runs (see

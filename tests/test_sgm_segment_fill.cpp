@@ -1,6 +1,6 @@
-// The SGM matcher's segment fill on a scene whose textures are smooth at pixel scale: run
-// ends that disagree with SGM's own disparity give no plane evidence, so the fill does not
-// overwrite SGM's answer on a frame's bars with a plane no surface has.
+// The SGM matcher's segment fill on a scene whose textures are smooth at pixel scale: with
+// segment_fill_agree_px, run ends that disagree with SGM's own disparity give no plane
+// evidence, so the fill does not overwrite SGM's answer on a frame's bars with a wrong plane.
 #include <gtest/gtest.h>
 
 #include "support/stereo_scoring.hpp"
@@ -28,7 +28,7 @@ int false_boxes(const StereoParams& p, const synth::SynthCamera& rig,
 // uav_eval_scenes' "smooth" set (textures stretched 8-32x, ground and wall 4x), seed 2018 at
 // 320x240 with a 6 cm baseline: a dark frame whose bars are flat at pixel scale. Every run
 // end counting (segment_fill_agree_px 0), the fill gives pieces of the bars planes at
-// 1.7-3.4 m (true 2.6 m): 4 false boxes; with the default two.
+// 1.7-3.4 m (true 2.6 m): 4 false boxes; with run ends within 1 px of SGM's disparity two.
 TEST(SgmSegmentFill, RunEndsAgreeingWithSgmKeepSmoothFacesRight) {
   synth::SceneOptions so;
   so.low_texture_fraction = 0;
@@ -42,6 +42,7 @@ TEST(SgmSegmentFill, RunEndsAgreeingWithSgmKeepSmoothFacesRight) {
   ro.noise_seed = seed * 2654435761u + 1u;
   const synth::SynthStereo st = synth::render_stereo(synth::random_scene(seed, so), rig, ro);
   StereoParams p;
+  p.matcher.segment_fill_agree_px = 1;
   EXPECT_LE(false_boxes(p, rig, st), 2);
   p.matcher.segment_fill_agree_px = 0;
   EXPECT_GE(false_boxes(p, rig, st), 3);

@@ -101,8 +101,10 @@ struct MatcherParams {
   /// Sgm's segment fill: a run end's evidence counts only where SGM's disparity at that pixel
   /// is invalid or within this many pixels of it (0 = every run end counts), so that a plane
   /// from mismatched runs does not overwrite SGM's answer on a face smooth at pixel scale
-  /// (stereo/hybrid_fill.hpp; bench/README.md "Session 9").
-  float segment_fill_agree_px = 1.0f;
+  /// (stereo/hybrid_fill.hpp). Off by default: 1 px removed 18 % of the false boxes on the
+  /// seeds it was tried on but cost up to 0.07 of recall on unseen ones (bench/README.md
+  /// "Session 9").
+  float segment_fill_agree_px = 0.0f;
   /// SAD speckles: connected patches of the disparity (4-neighbours within 1 px) smaller than
   /// this many pixels are invalidated before anything else reads the disparity. On rendered
   /// flights they are isolated mismatches on far, faint texture that become phantom obstacles

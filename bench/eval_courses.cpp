@@ -1,11 +1,14 @@
 // uav_eval_courses: closed-loop flights through rendered gap courses (tests/support/
 // course_flight.hpp) at 320x240 and 640x480, PNG and JPEG q70/80/90 frames, scored against the
 // true obstacles: arrival, clearance >= 0.35 m, <= 1.15 x the shortest path with that
-// clearance. Usage: uav_eval_courses [FIRST_SEED [COUNT]] (default 101 10: seeds the map and
-// planner were not tuned on).
+// clearance. Usage: uav_eval_courses [FIRST_SEED [COUNT [WIDTHS [Q ...]]]] (default 101 10
+// 320,640 0 70 80 90: seeds the map and planner were not tuned on; WIDTHS: image widths at 4:3,
+// comma-separated; Q: 0 = PNG, else the JPEG quality).
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "support/course_flight.hpp"
 #include "uav/runtime.hpp"
@@ -18,13 +21,33 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "uav_eval_courses: COUNT must be >= 1\n");
     return 2;
   }
+  std::vector<int> widths = {320, 640};
+  if (argc > 3) {
+    widths.clear();
+    std::stringstream list(argv[3]);
+    for (std::string w; std::getline(list, w, ',');) widths.push_back(std::atoi(w.c_str()));
+  }
+  std::vector<int> qualities = {0, 70, 80, 90};
+  if (argc > 4) qualities.clear();
+  for (int i = 4; i < argc; ++i) qualities.push_back(std::atoi(argv[i]));
+  for (const int w : widths)
+    if (w < 16 || w % 4 != 0) {
+      std::fprintf(stderr, "uav_eval_courses: WIDTHS must be multiples of 4, >= 16\n");
+      return 2;
+    }
+  for (const int q : qualities)
+    if (q < 0 || q > 100) {
+      std::fprintf(stderr, "uav_eval_courses: Q must be in 0..100\n");
+      return 2;
+    }
   RuntimeOptions ro;
   ro.backend = Backend::Fallback;
   Runtime rt(ro);
   std::printf("%-8s %-8s %5s %8s %7s %9s %8s %6s %s\n", "size", "frames", "seed", "arrived",
               "length", "shortest", "ratio", "clear", "end");
-  for (const int quality : {0, 70, 80, 90})
-    for (const cv::Size size : {cv::Size(320, 240), cv::Size(640, 480)}) {
+  for (const int quality : qualities)
+    for (const int width : widths) {
+      const cv::Size size(width, width * 3 / 4);
       testkit::CourseFlightOptions o;
       o.size = size;
       o.focal = 225.0 * size.width / 320;

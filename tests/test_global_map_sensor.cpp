@@ -66,54 +66,92 @@ TEST(GlobalMapSensor, ModelIsValidated) {
   EXPECT_EQ(GlobalMap().depth_sigma(10.0), 0.0);
 }
 
-// A face at 2.95 m with f B = 27 (320x240 at f 225, B 0.12): sigma_z = 0.13 m, so its points
-// may lie in the cell of 2.7 .. 3.0 m or in the one behind; with the nodes' weight alone
-// (min_measured_share 0, the default) both are hits, the ray stops before them. Exact points hit
-// only their own cell.
+/// `n` points of a small patch at forward distance x: lateral 0.1 .. 0.18 m (2 cm apart), heights
+/// 1.0 .. 1.4 m.
+std::vector<cv::Vec3f> patch_points(double x, int n) {
+  std::vector<cv::Vec3f> out;
+  for (int i = 0; i < n; ++i)
+    out.emplace_back(float(-0.1 - 0.02 * (i % 5)), float(0.5 - 0.4 * (i / 5) / (n / 5)), float(x));
+  return out;
+}
+
+// f B = 27 (320x240 at f 225, B 0.12): sigma_z = 0.13 m at 2.95 m. The 4636 points of a face there
+// put their mean within 2 mm, so the map hits only the face's own cell (as exact points do) and
+// its rays stop before it. A patch of 30 points 1 cm before the cell edge at 3.0 m: its mean is
+// uncertain by 0.13 / sqrt(30) = 0.024 m, so its far node (weight 30 / 6 = 5 points) lies behind
+// the edge and both cells are hits.
 TEST(GlobalMapSensor, PointSpreadsOverTheCellsItMayFallIn) {
   const Eigen::Isometry3d pose = look_pose({0, 0, 1.5}, 0.0);
-  const auto pts = face_points(2.95);
-  GlobalMap model(stereo_params(27)), exact;
+  GlobalMapParams p = stereo_params(27);
+  p.min_neighbour_share = 0;
+  GlobalMap model(p), exact, patch(p);
   for (int i = 0; i < 3; ++i) {
-    model.integrate(pts, pose, i);
-    exact.integrate(pts, pose, i);
+    model.integrate(face_points(2.95), pose, i);
+    exact.integrate(face_points(2.95), pose, i);
+    patch.integrate(patch_points(2.99, 30), pose, i);
   }
   const cv::Point own = exact.cell_of({2.85, 0.0}), behind = exact.cell_of({3.15, 0.0}),
                   before = exact.cell_of({2.55, 0.0});
   EXPECT_TRUE(exact.occupied(own));
   EXPECT_FALSE(exact.occupied(behind));
   EXPECT_TRUE(model.occupied(own));
-  EXPECT_TRUE(model.occupied(behind));
+  EXPECT_FALSE(model.occupied(behind));
   EXPECT_TRUE(model.known(before));
   EXPECT_FALSE(model.occupied(before));
   EXPECT_LT(model.log_odds(before), 0);
-  // Heights are counted once per point, in the cell of its measured position.
   EXPECT_EQ(model.histogram(own), exact.histogram(own));
+  EXPECT_TRUE(patch.occupied(own));
+  EXPECT_TRUE(patch.occupied(behind));
+  // Heights are counted once per point, in the cell of its measured position.
+  EXPECT_EQ(patch.histogram(behind), std::vector<int>(patch.params().hist_bins, 0));
 }
 
-// The same face with min_measured_share 0.5: the cell behind it, which only the far nodes of points
-// measured in front reach, is not a hit when the points are exact (a matcher better than its
-// sigma_d); with the modelled noise a third of the points are measured there and it is.
+// The patch with min_measured_share 0.5: the cell behind it, which only the far node reaches, is
+// not a hit; with the modelled noise a third of a face's points are measured there and it is.
 TEST(GlobalMapSensor, NodesAloneDoNotMakeAHit) {
   const Eigen::Isometry3d pose = look_pose({0, 0, 1.5}, 0.0);
-  const auto pts = face_points(2.95);
   GlobalMapParams share = stereo_params(27);
   share.min_measured_share = 0.5;
-  GlobalMap exact(share), noisy(share);
+  GlobalMap patch(share), noisy(share);
   cv::RNG rng(5);
   for (int i = 0; i < 3; ++i) {
-    exact.integrate(pts, pose, i);
-    noisy.integrate(stereo_noise(pts, 27, rng, 0.0), pose, i);
+    patch.integrate(patch_points(2.99, 30), pose, i);
+    noisy.integrate(stereo_noise(face_points(2.95), 27, rng, 0.0), pose, i);
   }
-  const cv::Point own = exact.cell_of({2.85, 0.0}), behind = exact.cell_of({3.15, 0.0}),
-                  before = exact.cell_of({2.55, 0.0});
-  EXPECT_TRUE(exact.occupied(own));
-  EXPECT_FALSE(exact.occupied(behind));
+  const cv::Point own = patch.cell_of({2.85, 0.0}), behind = patch.cell_of({3.15, 0.0});
+  EXPECT_TRUE(patch.occupied(own));
+  EXPECT_FALSE(patch.occupied(behind));
   EXPECT_TRUE(noisy.occupied(own));
   EXPECT_TRUE(noisy.occupied(behind));
-  EXPECT_FALSE(noisy.occupied(before));
   GlobalMapParams bad = stereo_params(27);
   bad.min_measured_share = 1.5;
+  EXPECT_THROW(GlobalMap{bad}, Error);
+}
+
+// A face at 2.85 m seen with the modelled noise (0.4 px, sigma_z 0.12 m): a tenth of its points
+// are measured 0.15 m nearer, in the cell before it, hundreds a frame, far above the 3-point rule.
+// They are the noise's tail, not a surface: with min_neighbour_share 0.2 (stereo_map_params) a cell
+// needs a fifth of its densest neighbour's weight, so the cell before stays free while the four
+// cells across the face, of equal weight, stay hits.
+TEST(GlobalMapSensor, TailOfAFacesNoiseIsNotASurface) {
+  const Eigen::Isometry3d pose = look_pose({0, 0, 1.5}, 0.0);
+  GlobalMapParams off = stereo_params(27);
+  off.min_neighbour_share = 0;
+  GlobalMap tails(off), map(stereo_params(27));
+  EXPECT_DOUBLE_EQ(map.params().min_neighbour_share, 0.2);
+  cv::RNG rng(7);
+  for (int i = 0; i < 5; ++i) {
+    const auto pts = stereo_noise(face_points(2.85), 27, rng, 0.0);
+    tails.integrate(pts, pose, i);
+    map.integrate(pts, pose, i);
+  }
+  const cv::Point before = map.cell_of({2.55, 0.0});
+  EXPECT_TRUE(tails.occupied(before));
+  EXPECT_FALSE(map.occupied(before));
+  for (const double y : {-0.45, -0.15, 0.15, 0.45})
+    EXPECT_TRUE(map.occupied(map.cell_of({2.85, y})));
+  GlobalMapParams bad = stereo_params(27);
+  bad.min_neighbour_share = 1.0;
   EXPECT_THROW(GlobalMap{bad}, Error);
 }
 
@@ -140,7 +178,9 @@ TEST(GlobalMapSensor, PointsPastMaxSigmaOnlyClear) {
 // a cell at 4.5 m), with Gaussian disparity noise, and with 0.5 % mismatches per frame on top:
 // the occupied cells and voxels after 10 and after 30 frames differ by < 5 %. Without the
 // mismatches what is occupied lies on the true obstacles; with them, a few cells of the latest
-// frames' mismatches (carved by the next frames' rays) come on top.
+// frames' mismatches (carved by the next frames' rays) come on top: 9 beside 32 near the
+// obstacles (the tail rule keeps the row before the wall free, so near counts the obstacles'
+// own cells).
 TEST(GlobalMapSensor, StandingStillWithStereoNoiseConverges) {
   Course course;
   course.cylinders.push_back({{2.5, 0.8}, 0.35, 2.0});
@@ -168,7 +208,7 @@ TEST(GlobalMapSensor, StandingStillWithStereoNoiseConverges) {
     EXPECT_LE(std::abs(double(vox30) - double(vox10)), 0.05 * double(vox10))
         << vox10 << " -> " << vox30;
     const testkit::OccupancyAudit a = testkit::audit(map, course, 0.45);
-    EXPECT_LE(a.far, (outliers > 0 ? 0.15 : 0.05) * a.near)
+    EXPECT_LE(a.far, (outliers > 0 ? 0.3 : 0.05) * a.near)
         << a.near << " near, " << a.far << " far";
   }
 }

@@ -46,6 +46,8 @@ void validate(const GlobalMapParams& p) {
   if (!(p.min_hit_area_m2 >= 0) || !finite(p.min_hit_area_m2)) bad("min_hit_area_m2 must be >= 0");
   if (!(p.min_measured_share >= 0 && p.min_measured_share <= 1))
     bad("min_measured_share must be in [0, 1]");
+  if (!(p.min_neighbour_share >= 0 && p.min_neighbour_share < 1))
+    bad("min_neighbour_share must be in [0, 1)");
   if (p.min_support_points < 1) bad("min_support_points must be >= 1");
   if (!(p.support_fraction >= 0 && p.support_fraction <= 1))
     bad("support_fraction must be in [0, 1]");
@@ -74,6 +76,7 @@ GlobalMapParams stereo_map_params(double disparity_sigma_px, double focal_baseli
   p.disparity_sigma_px = disparity_sigma_px;
   p.focal_baseline_px_m = focal_baseline_px_m;
   p.min_hit_points = 3;
+  p.min_neighbour_share = 0.2;
   p.point_spacing_rad = point_spacing_rad;
   return p;
 }

@@ -138,21 +138,58 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
       }
       continue;
     }
-    if (in_band(h0 + dh)) {
-      at.band_sixths += 4;
-      at.measured_sixths += 4;
-      at.band_area += 4 * area;
-    }
-    for (const double k : {1 - rel, 1 + rel}) {
-      if (!in_band(h0 + k * dh)) continue;
-      Bucket& b = bucket_at(static_cast<int>(cell_u(cam_u + k * du)),
-                            static_cast<int>(cell_u(cam_v + k * dv)));
-      ++b.band_sixths;
-      b.band_area += k * k * area;
-    }
+    if (!in_band(h0 + dh)) continue;
+    at.band_sixths += 4;
+    at.measured_sixths += 4;
+    at.band_area += 4 * area;
+    ++at.spread_n;
+    at.spread_du += du;
+    at.spread_dv += dv;
+    at.spread_dh += dh;
+    at.spread_z += z;
+    at.spread_z4 += z * z * z * z;
+    at.spread_area += area;
   }
+  spread_buckets(cam_u, cam_v, h0);
+  if (params_.min_neighbour_share > 0) mark_tails();
   for (const Bucket& bk : buckets_) cast(bk, cam_u, cam_v, h0);
   apply_evidence(stamp_s);
+}
+
+void GlobalMap::spread_buckets(double cam_u, double cam_v, double cam_h) {
+  const double hi_u = n_ - 1e-6;
+  auto cell_u = [&](double d) { return static_cast<int>(std::clamp(d, 0.0, hi_u)); };
+  const std::size_t measured = buckets_.size();  // node buckets added below hold no spread points
+  for (std::size_t i = 0; i < measured; ++i) {
+    const Bucket bk = buckets_[i];
+    if (bk.spread_n == 0) continue;
+    // The mean of n points is uncertain by sqrt(sum sigma_z^2) / n along the mean ray.
+    const double n = bk.spread_n, z = bk.spread_z / n;
+    const double rel = kSqrt3 * sigma_per_z2_ * std::sqrt(bk.spread_z4) / (n * z);
+    const double du = bk.spread_du / n, dv = bk.spread_dv / n, dh = bk.spread_dh / n;
+    for (const double k : {1 - rel, 1 + rel}) {
+      const double h = cam_h + k * dh;
+      if (h < params_.flight_band_min_m || h > params_.flight_band_max_m) continue;
+      Bucket& b = bucket_at(cell_u(cam_u + k * du), cell_u(cam_v + k * dv));
+      b.band_sixths += bk.spread_n;
+      b.band_area += k * k * bk.spread_area;
+    }
+  }
+}
+
+void GlobalMap::mark_tails() {
+  for (Bucket& bk : buckets_) {
+    if (bk.band_sixths == 0) continue;
+    int densest = 0;
+    for (int dr = -1; dr <= 1; ++dr)
+      for (int dc = -1; dc <= 1; ++dc) {
+        const int c = bk.col + dc, r = bk.row + dr;
+        if ((dc == 0 && dr == 0) || c < 0 || r < 0 || c >= n_ || r >= n_) continue;
+        const std::int32_t bi = bucket_of_[window_slot(c, r)];
+        if (bi >= 0) densest = std::max(densest, buckets_[bi].band_sixths);
+      }
+    bk.tail = bk.band_sixths < params_.min_neighbour_share * densest;
+  }
 }
 
 void GlobalMap::cast(const Bucket& bk, double cam_u, double cam_v, double cam_h) {

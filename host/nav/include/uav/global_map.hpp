@@ -21,16 +21,27 @@
 //   sigma_z = z^2 sigma_d / (f B)        (f B = focal_baseline_px_m, pixel metres).
 // Points with sigma_z > max_sigma_m are not hits and add nothing to the histograms; their rays
 // clear space up to the depth z_max = sqrt(max_sigma_m f B / sigma_d) where sigma_z reaches the
-// bound. Every other point is spread over the cells it may fall in along its ray, by the
-// three-point Gauss-Hermite rule for its Gaussian depth (exact for the moments up to the fifth):
-// hit weight 2/3 at its measured depth z and 1/6 at each of z -+ sqrt(3) sigma_z, each counted
-// in its own cell and at its own height. Its height-histogram count goes to the cell of its
-// measured position; its ray ends at the nearest node, z - sqrt(3) sigma_z, so free space is
-// carved only up to the cell before the first cell the point may lie in.
+// bound. Every other point keeps its weight in the cell of its measured position and its depth
+// uncertainty spreads the evidence along its ray, by the three-point Gauss-Hermite rule for a
+// Gaussian depth (exact for the moments up to the fifth): weight 2/3 at the measured depth z and
+// 1/6 at each of z -+ sqrt(3) sigma. The spread is of what the points of one cell and frame say
+// together, not of each point alone: the n band points measured in a cell are one estimate of the
+// surface there, their mean, uncertain along the mean ray by sqrt(sum sigma_z^2) / n (a single
+// point: its own sigma_z). Its two nodes get n / 6 each, in the cells they fall in. Spreading each
+// point alone would convolve the face with the noise twice (its measured points already scatter
+// by the matcher's real noise): every dense face, hundreds of points a frame, gave 1/6 of them to
+// the cell before it and, seen obliquely at a gap's edge, to the cell beside it in the gap, far
+// above the hit rule (gap courses went round the row; bench/README.md, issue 16). Now a patch of n
+// points reaches sqrt(3) sigma_z / sqrt(n) past its mean: a sparse one (far, few points) is spread
+// over the cells it may lie in, a dense one stays where it was measured. Each point's
+// height-histogram count goes to the cell of its measured position; its ray ends at its own near
+// node, z - sqrt(3) sigma_z, so free space is carved only up to the cell before the first cell the
+// point may lie in.
 //
 // Evidence per frame (each cell updated at most once per frame, hits first, as OctoMap does):
-//  * hit: the cell received a hit weight >= min_hit_points (points; a spread point gives its
-//    cells 2/3 and 1/6) with heights inside the band, and (when point_spacing_rad > 0 and
+//  * hit: the cell received a hit weight >= min_hit_points (points; under the sensor model its
+//    measured points give it 2/3 of their count and the nodes of cell means 1/6 of theirs) with
+//    heights inside the band, and (when point_spacing_rad > 0 and
 //    min_hit_area_m2 > 0) that weight stands for >= min_hit_area_m2 of surface:
 //    L <- min(clamp_max, L + log_odds_hit).
 //    The area rule makes the evidence a cell needs independent of the image resolution. A
@@ -41,6 +52,14 @@
 //    images, near faces) and the cells around every face turn occupied or not with the noise
 //    (compressed frames gave 20 % more cells than lossless ones at 640x480; see bench/README.md);
 //    a node at depth k z counts (k z point_spacing_rad)^2 times its weight;
+//  * tails (min_neighbour_share > 0; stereo_map_params: 0.2): a cell whose band hit weight is
+//    below that share of the densest of its 8 neighbours' in the same frame is not a hit. A
+//    face's measured points scatter by the matcher's noise; the few that land in the cells before,
+//    behind or beside it (2-10 % of a face's hundreds: still far above min_hit_points) are the
+//    noise's tail, not a surface. Two cells that share a face get comparable weights and both
+//    stay; an isolated obstacle (a post) is its own densest neighbour. What it costs: a face that
+//    enters a cell by less than the share of its neighbour's width (6 cm of a 0.3 m cell) leaves
+//    that cell free, within the planner's margin;
 //  * miss: otherwise, when a ray from the camera to a point crossed the cell inside the band.
 //    Rays are cast once per (end cell, run of consecutive height bins) with a 2-D
 //    Amanatides-Woo traversal in the plane; the heights the rays had over each crossed cell are
@@ -50,17 +69,11 @@
 //    A ray passing above a low box therefore does not erase it, while free space seen through
 //    an obstacle's heights makes it fade (moving things, noise). Crossings shorter than
 //    min_crossing_cells of a cell (grazed corners) are ignored.
-//  * a spread point's nodes say where its face may lie, not where it was measured. A dense face
-//    gives the cells before and behind it 1/6 of its points each, enough for min_hit_points
-//    wherever it has more than 6 min_hit_points of them, so every face would grow a cell towards
-//    the camera (a gap between two boxes narrowed by a cell on each side, blocked at random by
-//    the noise). So a hit can also be made to need (min_measured_share > 0) that share of the
-//    cell's band hit weight to come from points measured in the cell (their 2/3; exact points:
-//    all of it). Where the points'
-//    noise is the modelled sigma_z, a face within about sigma_z of a cell edge still puts that
-//    share of measured points across it; where the matcher does better than its documented
-//    sigma_d (SGM: 0.2 px robust against 0.4 px), the measured points, not the nodes' reach,
-//    say which cells the face is in.
+//  * a cell mean's nodes say where its surface may lie, not where it was measured. A hit can
+//    also be made to need (min_measured_share > 0) that share of the cell's band hit weight to
+//    come from points measured in the cell (their 2/3; exact points: all of it), so that nodes
+//    alone never make one (off by default: with the spread of cell means the nodes rarely reach
+//    the hit rule alone, and the share made standing-still maps flicker).
 //  * points farther than max_range_m are not hits; their rays clear space up to max_range_m.
 //  * points lower than min_point_height_m (under the ground's surface: mismatches, mostly of
 //    weak ground texture) are neither hits nor histogram counts; their rays clear.
@@ -114,10 +127,13 @@ struct GlobalMapParams {
   /// at 640x480 but cost a gap course at 320x240 (bench/README.md, issue 16).
   double min_hit_area_m2 = 0;
   /// Share of a cell's band hit weight that points measured in the cell must give for a hit, in
-  /// [0, 1] (the rest: the nodes of spread points measured elsewhere; see the file comment).
+  /// [0, 1] (the rest: the nodes of cell means measured elsewhere; see the file comment).
   /// 0 = off: 0.5 flew all ten gap courses 101-110 but made the standing-still map flicker by
   /// 6-8 % and halved the small flights' maps (bench/README.md, issue 16).
   double min_measured_share = 0;
+  /// Share of the band hit weight of the densest of its 8 neighbours (same frame) that a cell's
+  /// own must reach for a hit, in [0, 1) (see the file comment; 0 = off).
+  double min_neighbour_share = 0;
   int min_support_points = 3;       ///< a bin is supported with this many points ...
   double support_fraction = 0.2;    ///< ... and (robust height) this fraction of the fullest bin
   double min_crossing_cells = 0.2;  ///< shorter ray crossings (in cells) do not clear
@@ -131,9 +147,10 @@ struct GlobalMapParams {
 
 /// Parameters of a map fed by a stereo matcher: the sensor model with the matcher's sigma_d
 /// (pixels) and the rig's f B (pixel metres), 3 band points per cell and frame for a hit (on the
-/// EuRoC standing clip, 2 let single-frame clusters of mismatches flicker in and out), and the
-/// points' angular spacing (radians: the detector's point step / f) for the area rule (off
-/// while min_hit_area_m2 = 0).
+/// EuRoC standing clip, 2 let single-frame clusters of mismatches flicker in and out), the tail
+/// rule at min_neighbour_share 0.2 (gap courses 121-130: 10 of 10 at 320x240 and 640x480, against
+/// 9 and 7 without it; bench/README.md, issue 16), and the points' angular spacing (radians: the
+/// detector's point step / f) for the area rule (off while min_hit_area_m2 = 0).
 GlobalMapParams stereo_map_params(double disparity_sigma_px, double focal_baseline_px_m,
                                   double point_spacing_rad);
 
@@ -283,6 +300,12 @@ class GlobalMap {
     int points = 0;               // points added to the histogram
     double sum_u = 0, sum_v = 0;  // sum of ray ends, window cell units
     std::uint32_t bins = 0;       // height bins of the ray ends
+    // Band points measured in the cell under the sensor model: count, sums of their offsets
+    // from the camera (window cell units; height metres), depth z, z^4 and pixel footprint.
+    int spread_n = 0;
+    double spread_du = 0, spread_dv = 0, spread_dh = 0, spread_z = 0, spread_z4 = 0;
+    double spread_area = 0;
+    bool tail = false;  // weaker than min_neighbour_share of a neighbour's band weight
   };
   std::size_t slot(cv::Point cell) const;
   /// Ring slot of window cell (col, row).
@@ -296,9 +319,14 @@ class GlobalMap {
   void add_point(std::size_t s, int bin);
   Bucket& bucket_at(int col, int row);
   bool is_hit(const Bucket& b) const {
-    return b.band_sixths >= 6 * params_.min_hit_points && b.band_area >= min_area_sixths_ &&
+    return !b.tail && b.band_sixths >= 6 * params_.min_hit_points &&
+           b.band_area >= min_area_sixths_ &&
            b.measured_sixths >= params_.min_measured_share * b.band_sixths;
   }
+  /// Gives the nodes of each bucket's mean spread point their weight (see the file comment).
+  void spread_buckets(double cam_u, double cam_v, double cam_h);
+  /// Marks the buckets whose band weight is below min_neighbour_share of a neighbour's.
+  void mark_tails();
   void cast(const Bucket& bucket, double cam_u, double cam_v, double cam_h);
   void apply_evidence(double stamp_s);
   double bin_bottom(int bin) const { return params_.hist_min_m + bin * bin_m_; }

@@ -211,7 +211,7 @@ TEST_F(CliSequenceSources, SideBySideStereoVideoMatchesTheDirectoryRun) {
   // become obstacles: the occupied cells stay within 10 % of the PNG flight's.
   const int png = by_dirs.back()["map"]["occupied_cells"].get<int>();
   const int mjpeg = by_video.back()["map"]["occupied_cells"].get<int>();
-  EXPECT_GT(png, 10);
+  EXPECT_GT(png, 5);  // 7: the tail rule keeps the cells before the faces free (global_map.hpp)
   EXPECT_LE(std::abs(mjpeg - png), 0.10 * png) << "PNG " << png << ", MJPEG " << mjpeg;
 }
 

@@ -188,7 +188,9 @@ void GlobalMap::mark_tails() {
         const std::int32_t bi = bucket_of_[window_slot(c, r)];
         if (bi >= 0) densest = std::max(densest, buckets_[bi].band_sixths);
       }
-    bk.tail = bk.band_sixths < params_.min_neighbour_share * densest;
+    // Hysteresis: an occupied cell stays a hit down to half the share.
+    const bool occupied = log_odds_[window_slot(bk.col, bk.row)] > params_.occupied_threshold;
+    bk.tail = bk.band_sixths < (occupied ? 0.5 : 1.0) * params_.min_neighbour_share * densest;
   }
 }
 

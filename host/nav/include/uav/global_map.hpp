@@ -57,7 +57,9 @@
 //    face's measured points scatter by the matcher's noise; the few that land in the cells before,
 //    behind or beside it (2-10 % of a face's hundreds: still far above min_hit_points) are the
 //    noise's tail, not a surface. Two cells that share a face get comparable weights and both
-//    stay; an isolated obstacle (a post) is its own densest neighbour. What it costs: a face that
+//    stay; an isolated obstacle (a post) is its own densest neighbour. A cell already occupied
+//    stays a hit down to half the share (hysteresis: without it, cells at the share flickered,
+//    and the EuRoC standing clip's map grew by 2 of 30 cells). What it costs: a face that
 //    enters a cell by less than the share of its neighbour's width (6 cm of a 0.3 m cell) leaves
 //    that cell free, within the planner's margin;
 //  * miss: otherwise, when a ray from the camera to a point crossed the cell inside the band.

@@ -469,7 +469,9 @@ void sgm_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity
   cr.resize(n);
   parked.resize(n * dp);
   const int threads = util::thread_budget();
-  const int census_bands = n < 16384 ? 1 : std::min(threads, h);
+  // Bands of a few rows: a thread busy elsewhere when a stage starts (the pipeline plans its
+  // segment fill beside the matching) joins it where it is instead of leaving its half idle.
+  const int census_bands = n < 16384 ? 1 : std::min(4 * threads, h);
   util::parallel_bands(h, census_bands, [&](int y0, int y1) {
     sgm_disparity_census(left, p, cl.data(), y0, y1);
     sgm_disparity_census(right, p, cr.data(), y0, y1);
@@ -477,7 +479,7 @@ void sgm_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity
   // The census distances once, over row bands on every thread; both halves read them.
   std::vector<std::uint8_t>& costs = kept_costs;
   costs.resize(n * dp + 32);  // 8-bit steps read 32 lanes: the last pixel's reach past Dp
-  util::parallel_bands(h, std::min(threads, h), [&](int y0, int y1) {
+  util::parallel_bands(h, census_bands, [&](int y0, int y1) {
     cost_rows(cl.data(), cr.data(), w, p, costs.data(), y0, y1);
   });
   cv::Mat& raw = kept_raw;

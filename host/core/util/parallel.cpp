@@ -46,7 +46,6 @@ struct Job {
   int next = 0;               // next band to claim
   std::atomic<int> done = 0;  // bands finished (written under the mutex, polled without it)
   std::exception_ptr error;
-  std::condition_variable finished;
 };
 
 class Pool {
@@ -73,12 +72,23 @@ class Pool {
     posted_.fetch_add(1, std::memory_order_release);
     wake_.notify_all();
     while (job.next < job.bands) run_band(job, lock);
-    if (job.done != job.bands) {
+    // Until the bands others run are done, help with any other queued job: a band of this
+    // job may be waiting on a job it posted itself (a task that splits its own work), which
+    // this thread would otherwise leave to the rest of the pool.
+    while (job.done != job.bands) {
+      if (Job* other = claimable()) {
+        run_band(*other, lock);
+        continue;
+      }
+      const unsigned seen = posted_.load(std::memory_order_relaxed);
       lock.unlock();
-      spin_until([&] { return job.done.load(std::memory_order_acquire) == job.bands; });
+      spin_until([&] {
+        return job.done.load(std::memory_order_acquire) == job.bands ||
+               posted_.load(std::memory_order_acquire) != seen;
+      });
       lock.lock();
+      wake_.wait(lock, [&] { return job.done == job.bands || claimable() != nullptr; });
     }
-    job.finished.wait(lock, [&] { return job.done == job.bands; });
     queue_.erase(std::find(queue_.begin(), queue_.end(), &job));
     if (job.error) std::rethrow_exception(job.error);
   }
@@ -97,7 +107,8 @@ class Pool {
     }
     lock.lock();
     if (error && !job.error) job.error = error;
-    if (++job.done == job.bands) job.finished.notify_all();
+    // The job's caller may be waiting on wake_ (helping others meanwhile).
+    if (++job.done == job.bands) wake_.notify_all();
   }
 
   void work() {

@@ -34,7 +34,8 @@ int label_depth_segments(const cv::Mat& region, const cv::Mat& depth, const cv::
     for (int x = box.x; x < box.x + box.width; ++x) {
       const int i = x - ext.x;
       if ((r && !r[i]) || !(z[x] > 0) || z[x] >= z_max) continue;
-      const int a = (x > box.x && l[i - 1] && join(z[x], z[x - 1])) ? find(l[i - 1]) : 0;
+      // The left neighbour's label was set in the previous step, a root then and still.
+      const int a = (x > box.x && l[i - 1] && join(z[x], z[x - 1])) ? l[i - 1] : 0;
       const int b = (lu && lu[i] && join(z[x], zu[x])) ? find(lu[i]) : 0;
       if (!a && !b) {
         parent.push_back(int(parent.size()));
@@ -47,15 +48,19 @@ int label_depth_segments(const cv::Mat& region, const cv::Mat& depth, const cv::
       }
     }
   }
-  thread_local std::vector<int> remap;
-  remap.assign(parent.size(), 0);
+  // A parent is always a smaller label, so one ascending pass settles every label's final
+  // number: a root takes the next one, any other label its parent's (settled before it).
+  thread_local std::vector<int> final_label;
+  std::vector<int>& out = final_label;
+  out.assign(parent.size(), 0);
   int n = 0;
-  for (std::size_t i = 1; i < parent.size(); ++i)
-    if (find(int(i)) == int(i)) remap[i] = ++n;
+  for (std::size_t i = 1; i < parent.size(); ++i) {
+    const std::size_t up = std::size_t(parent[i]);
+    out[i] = up == i ? ++n : out[up];
+  }
   for (int y = box.y; y < box.y + box.height; ++y) {
     int* l = labels.ptr<int>(y - ext.y);
-    for (int i = box.x - ext.x; i < box.x + box.width - ext.x; ++i)
-      if (l[i]) l[i] = remap[std::size_t(find(l[i]))];
+    for (int i = box.x - ext.x; i < box.x + box.width - ext.x; ++i) l[i] = out[std::size_t(l[i])];
   }
   return n;
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
 
 #include "stereo/components.hpp"
 #include "stereo/disparity_plane.hpp"
@@ -127,9 +128,13 @@ cv::Mat sad_smooth(const cv::Mat& disparity16, short valid_min) {
 
 }  // namespace
 
-int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& left,
-                              const cv::Mat& right, const std::vector<SupportPoint>& pts,
-                              int min_disparity, int num_disparities, const SegmentFillParams& p) {
+SegmentFillPlan plan_low_texture_segments(Runtime& rt, const cv::Mat& left, const cv::Mat& right,
+                                          const std::vector<SupportPoint>& pts, int min_disparity,
+                                          int num_disparities, const SegmentFillParams& p,
+                                          const cv::Mat& matched) {
+  if (p.matched_agree_px > 0 && matched.empty())
+    throw std::invalid_argument(
+        "plan_low_texture_segments: matched_agree_px needs the matched disparity");
   FlatMaskParams fm;
   fm.ksize = p.texture_ksize;
   fm.threshold = p.texture_threshold;
@@ -152,7 +157,7 @@ int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& 
     seg[lab].cy = comps[std::size_t(lab)].centroid.y;
     seg[lab].rows = comps[std::size_t(lab)].box.height;
   }
-  const int w = disparity16.cols, h = disparity16.rows, e = p.edge_search_px;
+  const int w = left.cols, h = left.rows, e = p.edge_search_px;
   const short valid_min = short(min_disparity * 16);
   // The flat segment just beyond column x in direction step (within 2 e), 0 if none.
   auto beyond = [&](const int* l, int lab, int x, int step) {
@@ -174,7 +179,7 @@ int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& 
   // A run end against the dense matcher's own disparity at that pixel (matched_agree_px).
   auto agrees = [&](int y, int x, float d) {
     if (p.matched_agree_px <= 0) return true;
-    const short v = disparity16.ptr<short>(y)[x];
+    const short v = matched.ptr<short>(y)[x];
     return v < valid_min || std::abs(float(v) / 16.0f - d) <= p.matched_agree_px;
   };
   std::vector<FlatRun> left_runs, right_runs;
@@ -227,36 +232,59 @@ int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& 
   auto explains = [&](int lab, const Evidence& q) {
     return has_first[lab] && std::abs(first[lab].at(q.x, q.y) - q.d) <= p.max_residual_px;
   };
-  const double lo = min_disparity, hi = min_disparity + num_disparities;
-  const cv::Mat smooth_sad = sad_smooth(disparity16, valid_min);
-  int filled = 0;
+  SegmentFillPlan plan;
+  plan.min_disparity = min_disparity;
+  plan.num_disparities = num_disparities;
   for (int lab = 1; lab < n; ++lab) {
     if (!wanted(lab)) continue;
-    const cv::Rect box = comps[std::size_t(lab)].box;
     Segment& s = seg[lab];
     s.ev.clear();
     for (const Evidence& q : s.all)
       if (!q.other || explains(lab, q) || !explains(q.other, q)) s.ev.push_back(q);
-    Plane pl;
-    const bool ok = segment_plane(s, p, pl);
-    // Where SAD is mostly smooth already it is kept.
-    int area = 0, smooth = 0;
-    for (int y = box.y; y < box.y + box.height; ++y) {
-      const int* l = labels.ptr<int>(y);
-      const uchar* m = smooth_sad.ptr<uchar>(y);
-      for (int x = box.x; x < box.x + box.width; ++x) {
-        area += l[x] == lab;
-        smooth += l[x] == lab && m[x];
+    SegmentFillPlan::Segment planned;
+    planned.label = lab;
+    planned.box = comps[std::size_t(lab)].box;
+    planned.has_plane = segment_plane(s, p, planned.plane);
+    plan.segments.push_back(planned);
+  }
+  plan.labels = labels;
+  return plan;
+}
+
+int apply_low_texture_segments(const SegmentFillPlan& plan, cv::Mat& disparity16,
+                               const SegmentFillParams& p) {
+  const short valid_min = short(plan.min_disparity * 16);
+  const double lo = plan.min_disparity, hi = plan.min_disparity + plan.num_disparities;
+  // A segment is left to the matcher where this share of it is smooth: never when above 1.
+  const bool by_smoothness = p.max_sad_smooth <= 1.0;
+  const cv::Mat smooth_sad = by_smoothness ? sad_smooth(disparity16, valid_min) : cv::Mat();
+  int filled = 0;
+  for (const SegmentFillPlan::Segment& g : plan.segments) {
+    const int lab = g.label;
+    const cv::Rect box = g.box;
+    const bool ok = g.has_plane;
+    const Plane& pl = g.plane;
+    if (!ok && p.keep_unfilled) continue;
+    if (by_smoothness) {
+      // Where SAD is mostly smooth already it is kept.
+      int area = 0, smooth = 0;
+      for (int y = box.y; y < box.y + box.height; ++y) {
+        const int* l = plan.labels.ptr<int>(y);
+        const uchar* m = smooth_sad.ptr<uchar>(y);
+        for (int x = box.x; x < box.x + box.width; ++x) {
+          area += l[x] == lab;
+          smooth += l[x] == lab && m[x];
+        }
       }
+      if (smooth >= p.max_sad_smooth * area) continue;
     }
-    if (smooth >= p.max_sad_smooth * area || (!ok && p.keep_unfilled)) continue;
     for (int y = box.y; y < box.y + box.height; ++y) {
-      const int* l = labels.ptr<int>(y);
+      const int* l = plan.labels.ptr<int>(y);
       short* d = disparity16.ptr<short>(y);
       for (int x = box.x; x < box.x + box.width; ++x) {
         if (l[x] != lab) continue;
         if (!ok) {
-          if (!p.keep_unfilled) d[x] = short(valid_min - 16);
+          d[x] = short(valid_min - 16);
           continue;
         }
         filled += set_plane_disparity(d[x], pl, x, y, lo, hi);
@@ -264,6 +292,14 @@ int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& 
     }
   }
   return filled;
+}
+
+int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& left,
+                              const cv::Mat& right, const std::vector<SupportPoint>& pts,
+                              int min_disparity, int num_disparities, const SegmentFillParams& p) {
+  const SegmentFillPlan plan = plan_low_texture_segments(rt, left, right, pts, min_disparity,
+                                                         num_disparities, p, disparity16);
+  return apply_low_texture_segments(plan, disparity16, p);
 }
 
 }  // namespace uav::stereo

@@ -4,6 +4,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "stereo/disparity_plane.hpp"
 #include "stereo/sift_stereo.hpp"
 #include "uav/runtime.hpp"
 
@@ -74,5 +75,34 @@ struct SegmentFillParams {
 int fill_low_texture_segments(Runtime& rt, cv::Mat& disparity16, const cv::Mat& left,
                               const cv::Mat& right, const std::vector<SupportPoint>& pts,
                               int min_disparity, int num_disparities, const SegmentFillParams& p);
+
+/// What fill_low_texture_segments decides from the two views alone: the flat segments (labels
+/// of the left view, CV_32SC1) and, for each segment of at least min_segment_px, its box and
+/// its plane if one was accepted. Planning reads no disparity unless matched_agree_px > 0, so
+/// a pipeline can plan while its matcher runs.
+struct SegmentFillPlan {
+  struct Segment {
+    int label = 0;
+    cv::Rect box;
+    bool has_plane = false;
+    DisparityPlane plane;
+  };
+  cv::Mat labels;
+  std::vector<Segment> segments;  ///< in label order
+  int min_disparity = 0, num_disparities = 0;
+};
+
+/// The first half of fill_low_texture_segments: segments, evidence and planes. `matched` (the
+/// dense matcher's disparity, CV_16SC1 x16) is read only when p.matched_agree_px > 0 and must
+/// then be given (std::invalid_argument otherwise).
+SegmentFillPlan plan_low_texture_segments(Runtime& rt, const cv::Mat& left, const cv::Mat& right,
+                                          const std::vector<SupportPoint>& pts, int min_disparity,
+                                          int num_disparities, const SegmentFillParams& p,
+                                          const cv::Mat& matched = cv::Mat());
+
+/// The second half: the disparity of each planned segment, in place (see above); returns the
+/// number of pixels filled. plan_low_texture_segments + this = fill_low_texture_segments.
+int apply_low_texture_segments(const SegmentFillPlan& plan, cv::Mat& disparity16,
+                               const SegmentFillParams& p);
 
 }  // namespace uav::stereo

@@ -212,17 +212,32 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
   // finish() beside the ground fit, after the depth-ready callback (the fan does not read them).
   std::function<cv::Mat()> mixed;
   if (params_.matcher.kind == StereoMatcher::Sgm) {
-    sgm_disparity(rt_, r.rectified_left, r.rectified_right, r.disparity16, params_.matcher.sgm);
-    if (params_.matcher.segment_fill && params_.matcher.hybrid.flat_threshold > 0) {
-      stereo::SegmentFillParams fp;
-      fp.texture_threshold = params_.matcher.hybrid.flat_threshold;
-      fp.focal_px = rig_.fx;
-      fp.keep_unfilled = true;
-      fp.max_sad_smooth = 1.01;  // SGM is smooth everywhere: the plane decides
-      fp.matched_agree_px = params_.matcher.segment_fill_agree_px;
-      stereo::fill_low_texture_segments(rt_, r.disparity16, r.rectified_left, r.rectified_right, {},
-                                        sp.min_disparity, sp.num_disparities, fp);
+    const bool fill = params_.matcher.segment_fill && params_.matcher.hybrid.flat_threshold > 0;
+    stereo::SegmentFillParams fp;
+    fp.texture_threshold = params_.matcher.hybrid.flat_threshold;
+    fp.focal_px = rig_.fx;
+    fp.keep_unfilled = true;
+    fp.max_sad_smooth = 1.01;  // SGM is smooth everywhere: the plane decides
+    fp.matched_agree_px = params_.matcher.segment_fill_agree_px;
+    stereo::SegmentFillPlan plan;
+    auto plan_fill = [&](const cv::Mat& matched) {
+      plan = stereo::plan_low_texture_segments(rt_, r.rectified_left, r.rectified_right, {},
+                                               sp.min_disparity, sp.num_disparities, fp, matched);
+    };
+    auto match = [&] {
+      sgm_disparity(rt_, r.rectified_left, r.rectified_right, r.disparity16, params_.matcher.sgm);
+    };
+    if (fill && fp.matched_agree_px <= 0) {
+      // The fill's segments and planes come from the two views alone: planned by one thread
+      // while the matching starts on the other (which the planning thread then joins).
+      util::parallel_bands(2, 2, [&](int i0, int i1) {
+        for (int i = i0; i < i1; ++i) i == 0 ? match() : plan_fill(cv::Mat());
+      });
+    } else {
+      match();
+      if (fill) plan_fill(r.disparity16);
     }
+    if (fill) stereo::apply_low_texture_segments(plan, r.disparity16, fp);
   } else if (params_.matcher.kind != StereoMatcher::Sift) {
     sad_disparity(rt_, r.rectified_left, r.rectified_right, r.disparity16, sp);
   }

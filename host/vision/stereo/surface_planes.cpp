@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "stereo/depth_labels.hpp"
+#include "util/parallel.hpp"
 
 namespace uav::stereo {
 
@@ -80,130 +81,151 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
   const double fb = p.focal_baseline;
   const double band = p.inlier_sigmas * p.sigma_px;
   const double far_d = p.max_disparity_sigmas * p.sigma_px;
-  // A surface whose every disparity lies past far_d + band can replace no depth: it is left
-  // out of the later passes (near surfaces are most of a frame's pixels).
-  std::vector<char> wanted(count_n, 1);
-  // The disparities, divided once for the passes below.
-  thread_local cv::Mat disparity;
-  disparity.create(depth.size(), CV_64FC1);
-  for (int y = 0; y < depth.rows; ++y) {
-    const float* z = depth.ptr<float>(y);
-    double* d = disparity.ptr<double>(y);
-    // Read only where z > 0 (no branch here: the loop runs in vectors).
-    for (int x = 0; x < depth.cols; ++x) d[x] = fb / double(z[x]);
-  }
-  // Each pass visits the row runs of one wanted surface: a surface's sums stay in registers
-  // over a run, added pixel by pixel in raster order as a per-pixel loop would. The runs are
-  // found once.
+  // The disparities, divided once for the passes below, and the row runs of the surfaces,
+  // over two row bands. (Scratch of this thread, named by references: the bands and tasks
+  // below run on other threads too.)
   struct Run {
     int y, x0, x1, label;
   };
-  thread_local std::vector<Run> row_runs;
+  thread_local cv::Mat disparity_kept;
+  thread_local std::vector<Run> row_runs_kept, lower_runs_kept;
+  cv::Mat& disparity = disparity_kept;
+  std::vector<Run>& row_runs = row_runs_kept;
+  std::vector<Run>& lower_runs = lower_runs_kept;
+  disparity.create(depth.size(), CV_64FC1);
   row_runs.clear();
-  for (int y = 0; y < depth.rows; ++y) {
-    const int* l = labels.ptr<int>(y);
-    for (int x = 0; x < depth.cols;) {
-      const int lab = l[x];
-      int xe = x + 1;
-      while (xe < depth.cols && l[xe] == lab) ++xe;
-      if (lab > 0) row_runs.push_back({y, x, xe, lab});
-      x = xe;
+  lower_runs.clear();
+  util::parallel_bands(depth.rows, 2, [&](int y0, int y1) {
+    std::vector<Run>& out = y0 == 0 ? row_runs : lower_runs;
+    for (int y = y0; y < y1; ++y) {
+      const float* z = depth.ptr<float>(y);
+      double* d = disparity.ptr<double>(y);
+      // Read only where z > 0 (no branch here: the loop runs in vectors).
+      for (int x = 0; x < depth.cols; ++x) d[x] = fb / double(z[x]);
+      const int* l = labels.ptr<int>(y);
+      for (int x = 0; x < depth.cols;) {
+        const int lab = l[x];
+        int xe = x + 1;
+        while (xe < depth.cols && l[xe] == lab) ++xe;
+        if (lab > 0) out.push_back({y, x, xe, lab});
+        x = xe;
+      }
     }
-  }
-  auto runs = [&](auto&& visit) {
-    for (const Run& r : row_runs)
-      if (wanted[std::size_t(r.label)])
-        visit(std::size_t(r.label), r.y, (r.y - cy) * s, r.x0, r.x1, depth.ptr<float>(r.y),
-              disparity.ptr<double>(r.y));
-  };
+  });
+  row_runs.insert(row_runs.end(), lower_runs.begin(), lower_runs.end());
+  // Each pass visits the row runs of one wanted surface: a surface's sums stay in registers
+  // over a run, added pixel by pixel in raster order as a per-pixel loop would.
   // Sizes and farthest depths first (no division: the smallest disparity is fb over the
   // largest depth), then the moment sums of the surfaces that can change a depth only.
   std::vector<int> pixels(count_n, 0);
   std::vector<float> deepest(count_n, 0.0f);
-  runs([&](std::size_t i, int, double, int x0, int x1, const float* z, const double*) {
+  for (const Run& r : row_runs) {
+    const float* z = depth.ptr<float>(r.y);
     int c = 0;
-    float m = deepest[i];
-    for (int x = x0; x < x1; ++x)
+    float m = deepest[std::size_t(r.label)];
+    for (int x = r.x0; x < r.x1; ++x)
       if (z[x] > 0) {
         ++c;
         m = std::max(m, z[x]);
       }
-    pixels[i] += c;
-    deepest[i] = m;
-  });
+    pixels[std::size_t(r.label)] += c;
+    deepest[std::size_t(r.label)] = m;
+  }
+  // A surface whose every disparity lies past far_d + band can replace no depth: it is left
+  // out of the later passes (near surfaces are most of a frame's pixels).
+  std::vector<char> wanted(count_n, 0);
+  long wanted_px = 0;
   for (int l = 1; l < n; ++l) {
     const std::size_t i = std::size_t(l);
     wanted[i] = pixels[i] >= p.min_pixels && fb / double(deepest[i]) <= far_d + band;
+    if (wanted[i]) wanted_px += pixels[i];
   }
-  std::vector<PlaneSums> all(count_n);
-  runs([&](std::size_t i, int, double v, int x0, int x1, const float* z, const double* d) {
-    PlaneSums acc = all[i];
-    for (int x = x0; x < x1; ++x)
-      if (z[x] > 0) acc.add((x - cx) * s, v, d[x]);
-    all[i] = acc;
-  });
-  std::vector<Fit> first(count_n);
-  for (int l = 1; l < n; ++l) {
-    const std::size_t i = std::size_t(l);
-    if (wanted[i]) wanted[i] = first[i].ok = all[i].solve(first[i].plane);
+  // Every decision below is a surface's own: two tasks take the wanted surfaces of about half
+  // their pixels each (labels in order), with the same sums in the same order as one would.
+  std::vector<char> task_of(count_n, 0);
+  for (std::size_t i = 1, acc = 0; i < count_n; ++i) {
+    task_of[i] = char(2 * long(acc) >= wanted_px);
+    if (wanted[i]) acc += std::size_t(pixels[i]);
   }
-  auto residual = [](const Eigen::Vector3d& q, double u, double v, double d) {
-    return d - (q[0] * u + q[1] * v + q[2]);
-  };
-  std::vector<PlaneSums> in(count_n);
-  runs([&](std::size_t i, int, double v, int x0, int x1, const float* z, const double* d) {
-    const Eigen::Vector3d q = first[i].plane;
-    PlaneSums acc = in[i];
-    for (int x = x0; x < x1; ++x) {
-      const double u = (x - cx) * s;
-      if (z[x] > 0 && std::abs(residual(q, u, v, d[x])) <= band) acc.add(u, v, d[x]);
-    }
-    in[i] = acc;
-  });
-  std::vector<Fit> second(count_n);
+  std::vector<PlaneSums> all(count_n), in(count_n);
+  std::vector<Fit> first(count_n), second(count_n);
   std::vector<double> sq(count_n, 0.0), count(count_n, 0.0);
-  for (int l = 1; l < n; ++l) {
-    const std::size_t i = std::size_t(l);
-    if (first[i].ok && in[i].n >= p.min_inliers * all[i].n)
-      second[i].ok = in[i].solve(second[i].plane);
-    wanted[i] = second[i].ok;
-  }
-  runs([&](std::size_t i, int, double v, int x0, int x1, const float* z, const double* d) {
-    const Eigen::Vector3d q = second[i].plane;
-    double sqa = sq[i], ca = count[i];
-    for (int x = x0; x < x1; ++x) {
-      if (!(z[x] > 0)) continue;
-      const double r = residual(q, (x - cx) * s, v, d[x]);
-      if (std::abs(r) <= band) {
-        sqa += r * r;
-        ca += 1;
+  int refit[2] = {0, 0};
+  auto refit_task = [&](int task) {
+    auto runs = [&](auto&& visit) {
+      for (const Run& r : row_runs)
+        if (task_of[std::size_t(r.label)] == task && wanted[std::size_t(r.label)])
+          visit(std::size_t(r.label), r.y, (r.y - cy) * s, r.x0, r.x1, depth.ptr<float>(r.y),
+                disparity.ptr<double>(r.y));
+    };
+    auto mine = [&](int l) { return task_of[std::size_t(l)] == task; };
+    runs([&](std::size_t i, int, double v, int x0, int x1, const float* z, const double* d) {
+      PlaneSums acc = all[i];
+      for (int x = x0; x < x1; ++x)
+        if (z[x] > 0) acc.add((x - cx) * s, v, d[x]);
+      all[i] = acc;
+    });
+    for (int l = 1; l < n; ++l) {
+      const std::size_t i = std::size_t(l);
+      if (mine(l) && wanted[i]) wanted[i] = first[i].ok = all[i].solve(first[i].plane);
+    }
+    auto residual = [](const Eigen::Vector3d& q, double u, double v, double d) {
+      return d - (q[0] * u + q[1] * v + q[2]);
+    };
+    runs([&](std::size_t i, int, double v, int x0, int x1, const float* z, const double* d) {
+      const Eigen::Vector3d q = first[i].plane;
+      PlaneSums acc = in[i];
+      for (int x = x0; x < x1; ++x) {
+        const double u = (x - cx) * s;
+        if (z[x] > 0 && std::abs(residual(q, u, v, d[x])) <= band) acc.add(u, v, d[x]);
       }
+      in[i] = acc;
+    });
+    for (int l = 1; l < n; ++l) {
+      if (!mine(l)) continue;
+      const std::size_t i = std::size_t(l);
+      if (first[i].ok && in[i].n >= p.min_inliers * all[i].n)
+        second[i].ok = in[i].solve(second[i].plane);
+      wanted[i] = second[i].ok;
     }
-    sq[i] = sqa;
-    count[i] = ca;
-  });
-  int refit = 0;
-  std::vector<bool> accept(count_n, false);
-  for (int l = 1; l < n; ++l) {
-    const std::size_t i = std::size_t(l);
-    if (!second[i].ok || count[i] < p.min_inliers * all[i].n) continue;
-    if (std::sqrt(sq[i] / count[i]) > p.max_rms_sigmas * p.sigma_px) continue;
-    accept[i] = true;
-    ++refit;
-  }
-  for (std::size_t i = 0; i < count_n; ++i) wanted[i] = accept[i];
-  if (!refit) return 0;
-  runs([&](std::size_t i, int y, double v, int x0, int x1, const float*, const double* d) {
-    const Eigen::Vector3d q = second[i].plane;
-    float* z = depth.ptr<float>(y);
-    for (int x = x0; x < x1; ++x) {
-      if (!(z[x] > 0)) continue;
-      const double plane_d = q[0] * ((x - cx) * s) + q[1] * v + q[2];
-      if (std::abs(d[x] - plane_d) <= band && plane_d > 0 && plane_d <= far_d)
-        z[x] = float(fb / plane_d);
+    runs([&](std::size_t i, int, double v, int x0, int x1, const float* z, const double* d) {
+      const Eigen::Vector3d q = second[i].plane;
+      double sqa = sq[i], ca = count[i];
+      for (int x = x0; x < x1; ++x) {
+        if (!(z[x] > 0)) continue;
+        const double r = residual(q, (x - cx) * s, v, d[x]);
+        if (std::abs(r) <= band) {
+          sqa += r * r;
+          ca += 1;
+        }
+      }
+      sq[i] = sqa;
+      count[i] = ca;
+    });
+    for (int l = 1; l < n; ++l) {
+      if (!mine(l)) continue;
+      const std::size_t i = std::size_t(l);
+      const bool accept = second[i].ok && count[i] >= p.min_inliers * all[i].n &&
+                          std::sqrt(sq[i] / count[i]) <= p.max_rms_sigmas * p.sigma_px;
+      wanted[i] = accept;
+      refit[task] += accept;
     }
+    if (!refit[task]) return;
+    runs([&](std::size_t i, int y, double v, int x0, int x1, const float*, const double* d) {
+      const Eigen::Vector3d q = second[i].plane;
+      float* z = depth.ptr<float>(y);
+      for (int x = x0; x < x1; ++x) {
+        if (!(z[x] > 0)) continue;
+        const double plane_d = q[0] * ((x - cx) * s) + q[1] * v + q[2];
+        if (std::abs(d[x] - plane_d) <= band && plane_d > 0 && plane_d <= far_d)
+          z[x] = float(fb / plane_d);
+      }
+    });
+  };
+  util::parallel_bands(2, 2, [&](int t0, int t1) {
+    for (int t = t0; t < t1; ++t) refit_task(t);
   });
-  return refit;
+  return refit[0] + refit[1];
 }
 
 }  // namespace uav::stereo

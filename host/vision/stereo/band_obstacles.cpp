@@ -296,10 +296,10 @@ std::vector<StereoObstacle> obstacles_of_parts(std::vector<Part> parts, const cv
         merged = true;
       }
   }
-  std::vector<StereoObstacle> out;
-  for (auto& part : parts) {
-    if (part.area < p.min_area_px) continue;
-    StereoObstacle o;
+  // Each kept part's statistics and contour on its own (a far band's few large parts are most
+  // of its work), then their masks into `kept` and the obstacles in part order.
+  std::vector<StereoObstacle> found(parts.size());
+  auto describe = [&](Part& part, StereoObstacle& o) {
     o.bbox_px = part.box;
     o.area_px = part.area;
     o.median_distance_m = percentile(part.zs, 0.5);
@@ -331,9 +331,18 @@ std::vector<StereoObstacle> obstacles_of_parts(std::vector<Part> parts, const cv
     if (!contours.empty())
       o.contour = *std::max_element(contours.begin(), contours.end(),
                                     [](auto& a, auto& b) { return a.size() < b.size(); });
-    cv::Mat kept_roi = kept(part.roi);
-    kept_roi |= part.mask;
-    out.push_back(std::move(o));
+  };
+  util::parallel_bands(int(parts.size()), int(parts.size()), [&](int i0, int i1) {
+    for (int i = i0; i < i1; ++i)
+      if (parts[std::size_t(i)].area >= p.min_area_px)
+        describe(parts[std::size_t(i)], found[std::size_t(i)]);
+  });
+  std::vector<StereoObstacle> out;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (parts[i].area < p.min_area_px) continue;
+    cv::Mat kept_roi = kept(parts[i].roi);
+    kept_roi |= parts[i].mask;
+    out.push_back(std::move(found[i]));
   }
   // Deterministic order: nearest first, then left to right.
   std::sort(out.begin(), out.end(), [](const StereoObstacle& a, const StereoObstacle& b) {
@@ -350,7 +359,8 @@ std::vector<StereoObstacle> obstacles_of_parts(std::vector<Part> parts, const cv
 std::vector<std::vector<StereoObstacle>> band_obstacles_of_bands(
     const std::vector<cv::Mat>& masks, const std::vector<BandObstacleParams>& params,
     const cv::Mat& depth, const cv::Mat& full_depth, const Pinhole& cam, std::vector<cv::Mat>& kept,
-    const cv::Mat& surfaces) {
+    const cv::Mat& surfaces,
+    const std::function<void(int, std::vector<StereoObstacle>&, const cv::Mat&)>& then) {
   CV_Assert(masks.size() == params.size());
   const std::size_t nb = masks.size();
   // Each band's regions (scratch reused between frames: no page faults), then one task per
@@ -393,6 +403,7 @@ std::vector<std::vector<StereoObstacle>> band_obstacles_of_bands(
       out[std::size_t(b)] =
           obstacles_of_parts(std::move(parts), depth, full_depth, cam, params[std::size_t(b)],
                              kept[std::size_t(b)], surfaces);
+      if (then) then(b, out[std::size_t(b)], kept[std::size_t(b)]);
     }
   });
   return out;

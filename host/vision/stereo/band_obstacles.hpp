@@ -1,6 +1,7 @@
 // Obstacles of one distance band: regions of the cleaned band mask, split by depth layer,
 // fragments of one layer merged, small regions dropped.
 #pragma once
+#include <functional>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -39,11 +40,14 @@ std::vector<StereoObstacle> band_obstacles(const cv::Mat& mask, const cv::Mat& d
 /// band_obstacles for several bands of the same depths at once: out[b] and kept[b] are what
 /// band_obstacles(masks[b], depth, full_depth, cam, params[b], kept[b], surfaces) gives. The
 /// bands' regions are spread over the thread pool together (a far band holds most of the
-/// work), then each band's parts are merged on its own.
+/// work), then each band's parts are merged on its own, one task per band; `then(b, out[b],
+/// kept[b])`, when given, runs in band b's task as soon as they are ready (a band's next
+/// stage starts without waiting for the others; it may move the obstacles out).
 std::vector<std::vector<StereoObstacle>> band_obstacles_of_bands(
     const std::vector<cv::Mat>& masks, const std::vector<BandObstacleParams>& params,
     const cv::Mat& depth, const cv::Mat& full_depth, const Pinhole& cam, std::vector<cv::Mat>& kept,
-    const cv::Mat& surfaces = cv::Mat());
+    const cv::Mat& surfaces = cv::Mat(),
+    const std::function<void(int, std::vector<StereoObstacle>&, const cv::Mat&)>& then = {});
 
 /// Depth-continuous surfaces of a depth map (CV_32FC1 m, 0 = invalid, ground removed), at
 /// any distance: 4-neighbours join when their depths differ by at most `step` (relative).

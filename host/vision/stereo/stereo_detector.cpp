@@ -480,8 +480,8 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
   if (refit) obstacle_depth = refit_depth;
   band_masks(rt_, obstacle_depth, bands, masks, bp);
   r.bands.resize(bands.size());
-  // Obstacles of every band at once (their regions spread over the pool), then the feasible
-  // regions, one task per band.
+  // Obstacles of every band at once (their regions spread over the pool), then each band's
+  // merge and feasible regions in one task per band.
   const int nb = int(bands.size());
   std::vector<stereo::BandObstacleParams> ops(bands.size());
   for (int b = 0; b < nb; ++b) {
@@ -494,24 +494,26 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
     op.min_area_px = band.min_area_px;
     op.split_ratio = params_.bands.depth_split_ratio;
   }
+  // Each band's feasible regions in its own task, as soon as its obstacles are ready.
   std::vector<cv::Mat> kept;
-  auto obstacles =
-      stereo::band_obstacles_of_bands(masks, ops, obstacle_depth, r.depth, cam, kept, surfaces);
-  r.timing.obstacles = ms_since(t);
-  const auto split = Clock::now();
-  util::parallel_bands(nb, nb, [&](int b0, int b1) {
-    for (int b = b0; b < b1; ++b) {
-      BandResult& band = r.bands[std::size_t(b)];
-      band.obstacles = std::move(obstacles[std::size_t(b)]);
-      band.mask = kept[std::size_t(b)];
-      const double need = stereo::clearance_px(cam, params_.vehicle.diameter_m,
-                                               params_.vehicle.margin_m, band.max_distance_m);
-      band.feasible =
-          stereo::feasible_regions(band.mask, cam, need, band.max_distance_m, band.steer_deg);
-      band.blocked = !band.steer_deg.has_value();
-    }
-  });
-  r.timing.feasible = ms_since(split);
+  std::vector<double> feasible_ms(bands.size(), 0.0);
+  stereo::band_obstacles_of_bands(
+      masks, ops, obstacle_depth, r.depth, cam, kept, surfaces,
+      [&](int b, std::vector<StereoObstacle>& obstacles, const cv::Mat& mask) {
+        const auto tf = Clock::now();
+        BandResult& band = r.bands[std::size_t(b)];
+        band.obstacles = std::move(obstacles);
+        band.mask = mask;
+        const double need = stereo::clearance_px(cam, params_.vehicle.diameter_m,
+                                                 params_.vehicle.margin_m, band.max_distance_m);
+        band.feasible =
+            stereo::feasible_regions(band.mask, cam, need, band.max_distance_m, band.steer_deg);
+        band.blocked = !band.steer_deg.has_value();
+        feasible_ms[std::size_t(b)] = ms_since(tf);
+      });
+  // The feasible regions' share: the longest band's.
+  for (double ms : feasible_ms) r.timing.feasible = std::max(r.timing.feasible, ms);
+  r.timing.obstacles = ms_since(t) - r.timing.feasible;
 
   r.timing.total =
       std::chrono::duration<double, std::milli>(Clock::now().time_since_epoch()).count() -

@@ -13,6 +13,7 @@ target_compile_definitions(uav_test_support PRIVATE UAV_SOURCE_DIR="${PROJECT_SO
 # Core tests: runtime, kernels, ops (no file I/O, so they can be carried to a GPU machine).
 add_executable(uav_core_tests
   test_runtime.cpp
+  test_parallel.cpp
   test_device_faults.cpp
   test_box_filter.cpp
   test_match_descriptors.cpp

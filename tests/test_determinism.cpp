@@ -15,6 +15,7 @@
 #include "uav/poses.hpp"
 #include "uav/stereo_detector.hpp"
 #include "uav/synth.hpp"
+#include "util/parallel.hpp"
 
 namespace uav {
 namespace {
@@ -68,6 +69,35 @@ void stereo_detectors_share_runtime(Runtime& rt) {
 
 TEST(ConcurrencyFallback, StereoDetectorsOnOneRuntimeMatchOneThread) {
   stereo_detectors_share_runtime(testkit::fallback_runtime());
+}
+
+// One detector on every thread of the pool and on one thread only (the fill planned beside the
+// matching, the refit's two tasks, each band's merge, parts and feasible regions in its own
+// task): every output is the same.
+TEST(ConcurrencyFallback, StereoDetectorOnThePoolMatchesOneThread) {
+  const synth::SynthCamera cam = synth::SynthCamera::make({320, 240}, 225, 0.12);
+  for (unsigned seed : {7u, 105u}) {
+    const auto s = synth::render_stereo(synth::random_scene(seed), cam);
+    StereoObstacleDetector det(testkit::fallback_runtime(), synth::rectified_calibration(cam), {});
+    const StereoResult pool = det.detect(s.left.image, s.right.image);
+    StereoResult one;
+    {
+      util::ScopedThreadBudget budget(1);
+      one = det.detect(s.left.image, s.right.image);
+    }
+    EXPECT_EQ(testkit::exact_mismatch(pool.depth, one.depth), "") << "seed " << seed;
+    EXPECT_EQ(summarise(pool).boxes, summarise(one).boxes) << "seed " << seed;
+    ASSERT_EQ(pool.bands.size(), one.bands.size());
+    for (std::size_t b = 0; b < pool.bands.size(); ++b) {
+      EXPECT_EQ(testkit::exact_mismatch(pool.bands[b].mask, one.bands[b].mask), "");
+      EXPECT_EQ(pool.bands[b].feasible.size(), one.bands[b].feasible.size());
+      EXPECT_EQ(pool.bands[b].steer_deg.has_value(), one.bands[b].steer_deg.has_value());
+      for (std::size_t i = 0; i < pool.bands[b].obstacles.size(); ++i)
+        EXPECT_EQ(pool.bands[b].obstacles[i].median_distance_m,
+                  one.bands[b].obstacles[i].median_distance_m);
+    }
+    EXPECT_EQ(pool.points.size(), one.points.size()) << "seed " << seed;
+  }
 }
 
 TEST(ConcurrencyOpenCL, StereoDetectorsOnOneRuntimeMatchOneThread) {

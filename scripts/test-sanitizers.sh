@@ -61,7 +61,7 @@ if [ "$run_tsan" = 1 ]; then
   # ignore_noninstrumented_modules=1: accesses made inside uninstrumented libraries (OpenCV,
   # TBB, PoCL, GDAL) are not checked; see tests/tsan.supp for the false reports they give.
   export TSAN_OPTIONS="suppressions=$(pwd)/tests/tsan.supp:halt_on_error=1:second_deadlock_stack=1:ignore_noninstrumented_modules=1"
-  tsan_tests='Concurrency|ConcurrentCallsAgree|ResultDoesNotDependOnThreads|DeviceFaults|^MonoScheduler|^Determinism'
+  tsan_tests='Concurrency|ConcurrentCallsAgree|ResultDoesNotDependOnThreads|DeviceFaults|^MonoScheduler|^Determinism|^ParallelBands'
   start=$(date +%s)
   build build-tsan thread uav_core_tests uav_thread_tests
   built=$(date +%s)

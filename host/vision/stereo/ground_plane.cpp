@@ -7,6 +7,8 @@
 #include <limits>
 #include <vector>
 
+#include "util/parallel.hpp"
+
 namespace uav::stereo {
 
 namespace {
@@ -157,38 +159,43 @@ cv::Mat ground_mask(const cv::Mat& depth, const Pinhole& cam, const GroundPlane&
   cv::Mat mask(depth.size(), CV_8UC1, cv::Scalar(0));
   std::vector<double> nx(std::size_t(depth.cols));  // normal[0] (u - cx) / fx per column
   for (int u = 0; u < depth.cols; ++u) nx[std::size_t(u)] = g.normal[0] * (u - cam.cx) / cam.fx;
-  for (int v = 0; v < depth.rows; ++v) {
-    const float* row = depth.ptr<float>(v);
-    uchar* out = mask.ptr<uchar>(v);
-    const double yv = (v - cam.cy) / cam.fy;
-    for (int u = 0; u < depth.cols; ++u) {
-      const double z = row[u];
-      if (!(z > 0)) continue;
-      const double h = nx[std::size_t(u)] * z + g.normal[1] * yv * z + g.normal[2] * z + g.d;
-      if (h <= ground_tolerance_at(tolerance_m, z)) out[u] = 255;
+  util::parallel_bands(depth.rows, 2, [&](int v0, int v1) {
+    for (int v = v0; v < v1; ++v) {
+      const float* row = depth.ptr<float>(v);
+      uchar* out = mask.ptr<uchar>(v);
+      const double yv = (v - cam.cy) / cam.fy;
+      for (int u = 0; u < depth.cols; ++u) {
+        const double z = row[u];
+        if (!(z > 0)) continue;
+        const double h = nx[std::size_t(u)] * z + g.normal[1] * yv * z + g.normal[2] * z + g.d;
+        if (h <= ground_tolerance_at(tolerance_m, z)) out[u] = 255;
+      }
     }
-  }
+  });
   return mask;
 }
 
 void reclaim_vertical_faces(const cv::Mat& depth, cv::Mat& mask, double rel_tol) {
-  // Per column: depth of the nearest non-ground pixel above (0 = none or chain broken).
+  // Per column: depth of the nearest non-ground pixel above (0 = none or chain broken). The
+  // columns are independent: two halves of them at once.
   std::vector<float> face(std::size_t(depth.cols), 0.0f);
-  for (int v = 0; v < depth.rows; ++v) {
-    const float* z = depth.ptr<float>(v);
-    uchar* m = mask.ptr<uchar>(v);
-    for (int u = 0; u < depth.cols; ++u) {
-      if (!(z[u] > 0)) continue;
-      float& f = face[std::size_t(u)];
-      if (!m[u]) {
-        f = z[u];
-      } else if (f > 0 && std::abs(z[u] - f) <= rel_tol * f) {
-        m[u] = 0;
-      } else {
-        f = 0;
+  util::parallel_bands(depth.cols, 2, [&](int u0, int u1) {
+    for (int v = 0; v < depth.rows; ++v) {
+      const float* z = depth.ptr<float>(v);
+      uchar* m = mask.ptr<uchar>(v);
+      for (int u = u0; u < u1; ++u) {
+        if (!(z[u] > 0)) continue;
+        float& f = face[std::size_t(u)];
+        if (!m[u]) {
+          f = z[u];
+        } else if (f > 0 && std::abs(z[u] - f) <= rel_tol * f) {
+          m[u] = 0;
+        } else {
+          f = 0;
+        }
       }
     }
-  }
+  });
 }
 
 }  // namespace uav::stereo

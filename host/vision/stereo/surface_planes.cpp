@@ -28,6 +28,10 @@ struct PlaneSums {
     sud += u * d;
     svd += v * d;
   }
+  PlaneSums operator+(const PlaneSums& o) const {
+    return {n + o.n,     su + o.su, sv + o.sv,   suu + o.suu, suv + o.suv,
+            svv + o.svv, sd + o.sd, sud + o.sud, svd + o.svd};
+  }
   bool solve(Eigen::Vector3d& plane) const {
     if (n < 3) return false;
     Eigen::Matrix3d ata;
@@ -134,98 +138,104 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
   // A surface whose every disparity lies past far_d + band can replace no depth: it is left
   // out of the later passes (near surfaces are most of a frame's pixels).
   std::vector<char> wanted(count_n, 0);
-  long wanted_px = 0;
   for (int l = 1; l < n; ++l) {
     const std::size_t i = std::size_t(l);
     wanted[i] = pixels[i] >= p.min_pixels && fb / double(deepest[i]) <= far_d + band;
-    if (wanted[i]) wanted_px += pixels[i];
   }
-  // Every decision below is a surface's own: two tasks take the wanted surfaces of about half
-  // their pixels each (labels in order), with the same sums in the same order as one would.
-  std::vector<char> task_of(count_n, 0);
-  for (std::size_t i = 1, acc = 0; i < count_n; ++i) {
-    task_of[i] = char(2 * long(acc) >= wanted_px);
-    if (wanted[i]) acc += std::size_t(pixels[i]);
-  }
-  std::vector<PlaneSums> all(count_n), in(count_n);
-  std::vector<Fit> first(count_n), second(count_n);
-  std::vector<double> sq(count_n, 0.0), count(count_n, 0.0);
-  int refit[2] = {0, 0};
-  auto refit_task = [&](int task) {
-    auto runs = [&](auto&& visit) {
-      for (const Run& r : row_runs)
-        if (task_of[std::size_t(r.label)] == task && wanted[std::size_t(r.label)])
-          visit(std::size_t(r.label), r.y, (r.y - cy) * s, r.x0, r.x1, depth.ptr<float>(r.y),
-                disparity.ptr<double>(r.y));
-    };
-    auto mine = [&](int l) { return task_of[std::size_t(l)] == task; };
-    runs([&](std::size_t i, int, double v, int x0, int x1, const float* z, const double* d) {
-      PlaneSums acc = all[i];
-      for (int x = x0; x < x1; ++x)
-        if (z[x] > 0) acc.add((x - cx) * s, v, d[x]);
-      all[i] = acc;
-    });
-    for (int l = 1; l < n; ++l) {
-      const std::size_t i = std::size_t(l);
-      if (mine(l) && wanted[i]) wanted[i] = first[i].ok = all[i].solve(first[i].plane);
-    }
-    auto residual = [](const Eigen::Vector3d& q, double u, double v, double d) {
-      return d - (q[0] * u + q[1] * v + q[2]);
-    };
-    runs([&](std::size_t i, int, double v, int x0, int x1, const float* z, const double* d) {
-      const Eigen::Vector3d q = first[i].plane;
-      PlaneSums acc = in[i];
-      for (int x = x0; x < x1; ++x) {
-        const double u = (x - cx) * s;
-        if (z[x] > 0 && std::abs(residual(q, u, v, d[x])) <= band) acc.add(u, v, d[x]);
-      }
-      in[i] = acc;
-    });
-    for (int l = 1; l < n; ++l) {
-      if (!mine(l)) continue;
-      const std::size_t i = std::size_t(l);
-      if (first[i].ok && in[i].n >= p.min_inliers * all[i].n)
-        second[i].ok = in[i].solve(second[i].plane);
-      wanted[i] = second[i].ok;
-    }
-    runs([&](std::size_t i, int, double v, int x0, int x1, const float* z, const double* d) {
-      const Eigen::Vector3d q = second[i].plane;
-      double sqa = sq[i], ca = count[i];
-      for (int x = x0; x < x1; ++x) {
-        if (!(z[x] > 0)) continue;
-        const double r = residual(q, (x - cx) * s, v, d[x]);
-        if (std::abs(r) <= band) {
-          sqa += r * r;
-          ca += 1;
+  // The passes below run over the upper and the lower half of the rows at once: each of a
+  // surface's sums is the upper half's plus the lower half's, each added in raster order, on
+  // one thread or two alike (a frame's largest surface is most of the work).
+  const std::size_t mid =
+      std::size_t(std::partition_point(row_runs.begin(), row_runs.end(),
+                                       [&](const Run& r) { return 2 * r.y < depth.rows; }) -
+                  row_runs.begin());
+  auto halves = [&](auto&& visit) {
+    util::parallel_bands(2, 2, [&](int h0, int h1) {
+      for (int h = h0; h < h1; ++h)
+        for (std::size_t k = h == 0 ? 0 : mid, e = h == 0 ? mid : row_runs.size(); k < e; ++k) {
+          const Run& r = row_runs[k];
+          if (wanted[std::size_t(r.label)])
+            visit(h, std::size_t(r.label), r.y, (r.y - cy) * s, r.x0, r.x1, depth.ptr<float>(r.y),
+                  disparity.ptr<double>(r.y));
         }
-      }
-      sq[i] = sqa;
-      count[i] = ca;
-    });
-    for (int l = 1; l < n; ++l) {
-      if (!mine(l)) continue;
-      const std::size_t i = std::size_t(l);
-      const bool accept = second[i].ok && count[i] >= p.min_inliers * all[i].n &&
-                          std::sqrt(sq[i] / count[i]) <= p.max_rms_sigmas * p.sigma_px;
-      wanted[i] = accept;
-      refit[task] += accept;
-    }
-    if (!refit[task]) return;
-    runs([&](std::size_t i, int y, double v, int x0, int x1, const float*, const double* d) {
-      const Eigen::Vector3d q = second[i].plane;
-      float* z = depth.ptr<float>(y);
-      for (int x = x0; x < x1; ++x) {
-        if (!(z[x] > 0)) continue;
-        const double plane_d = q[0] * ((x - cx) * s) + q[1] * v + q[2];
-        if (std::abs(d[x] - plane_d) <= band && plane_d > 0 && plane_d <= far_d)
-          z[x] = float(fb / plane_d);
-      }
     });
   };
-  util::parallel_bands(2, 2, [&](int t0, int t1) {
-    for (int t = t0; t < t1; ++t) refit_task(t);
+  std::vector<PlaneSums> all_h[2] = {std::vector<PlaneSums>(count_n),
+                                     std::vector<PlaneSums>(count_n)};
+  halves([&](int h, std::size_t i, int, double v, int x0, int x1, const float* z, const double* d) {
+    PlaneSums acc = all_h[h][i];
+    for (int x = x0; x < x1; ++x)
+      if (z[x] > 0) acc.add((x - cx) * s, v, d[x]);
+    all_h[h][i] = acc;
   });
-  return refit[0] + refit[1];
+  std::vector<PlaneSums> all(count_n);
+  std::vector<Fit> first(count_n), second(count_n);
+  for (int l = 1; l < n; ++l) {
+    const std::size_t i = std::size_t(l);
+    if (!wanted[i]) continue;
+    all[i] = all_h[0][i] + all_h[1][i];
+    wanted[i] = first[i].ok = all[i].solve(first[i].plane);
+  }
+  auto residual = [](const Eigen::Vector3d& q, double u, double v, double d) {
+    return d - (q[0] * u + q[1] * v + q[2]);
+  };
+  std::vector<PlaneSums> in_h[2] = {std::vector<PlaneSums>(count_n),
+                                    std::vector<PlaneSums>(count_n)};
+  halves([&](int h, std::size_t i, int, double v, int x0, int x1, const float* z, const double* d) {
+    const Eigen::Vector3d q = first[i].plane;
+    PlaneSums acc = in_h[h][i];
+    for (int x = x0; x < x1; ++x) {
+      const double u = (x - cx) * s;
+      if (z[x] > 0 && std::abs(residual(q, u, v, d[x])) <= band) acc.add(u, v, d[x]);
+    }
+    in_h[h][i] = acc;
+  });
+  for (int l = 1; l < n; ++l) {
+    const std::size_t i = std::size_t(l);
+    if (!wanted[i]) continue;
+    const PlaneSums in = in_h[0][i] + in_h[1][i];
+    if (in.n >= p.min_inliers * all[i].n) second[i].ok = in.solve(second[i].plane);
+    wanted[i] = second[i].ok;
+  }
+  std::vector<double> sq_h[2] = {std::vector<double>(count_n, 0.0),
+                                 std::vector<double>(count_n, 0.0)};
+  std::vector<double> count_h[2] = {std::vector<double>(count_n, 0.0),
+                                    std::vector<double>(count_n, 0.0)};
+  halves([&](int h, std::size_t i, int, double v, int x0, int x1, const float* z, const double* d) {
+    const Eigen::Vector3d q = second[i].plane;
+    double sqa = sq_h[h][i], ca = count_h[h][i];
+    for (int x = x0; x < x1; ++x) {
+      if (!(z[x] > 0)) continue;
+      const double r = residual(q, (x - cx) * s, v, d[x]);
+      if (std::abs(r) <= band) {
+        sqa += r * r;
+        ca += 1;
+      }
+    }
+    sq_h[h][i] = sqa;
+    count_h[h][i] = ca;
+  });
+  int refit = 0;
+  for (int l = 1; l < n; ++l) {
+    const std::size_t i = std::size_t(l);
+    if (!wanted[i]) continue;
+    const double sq = sq_h[0][i] + sq_h[1][i], count = count_h[0][i] + count_h[1][i];
+    wanted[i] =
+        count >= p.min_inliers * all[i].n && std::sqrt(sq / count) <= p.max_rms_sigmas * p.sigma_px;
+    refit += wanted[i];
+  }
+  if (!refit) return 0;
+  halves([&](int, std::size_t i, int y, double v, int x0, int x1, const float*, const double* d) {
+    const Eigen::Vector3d q = second[i].plane;
+    float* z = depth.ptr<float>(y);
+    for (int x = x0; x < x1; ++x) {
+      if (!(z[x] > 0)) continue;
+      const double plane_d = q[0] * ((x - cx) * s) + q[1] * v + q[2];
+      if (std::abs(d[x] - plane_d) <= band && plane_d > 0 && plane_d <= far_d)
+        z[x] = float(fb / plane_d);
+    }
+  });
+  return refit;
 }
 
 }  // namespace uav::stereo

@@ -54,12 +54,21 @@ std::vector<float> depths_in(const Part& part, const cv::Mat& depth, float z_max
   return out;
 }
 
-// The union of two parts' masks over the union of their rois.
-cv::Mat merged_mask(const Part& a, const Part& b, const cv::Rect& roi) {
+// The union of two parts' masks over the union of their rois; `shared` counts the pixels
+// set in both.
+cv::Mat merged_mask(const Part& a, const Part& b, const cv::Rect& roi, int& shared) {
   cv::Mat m = cv::Mat::zeros(roi.size(), CV_8UC1);
   a.mask.copyTo(m(a.roi - roi.tl()));
   cv::Mat mb = m(b.roi - roi.tl());
-  mb |= b.mask;
+  shared = 0;
+  for (int y = 0; y < mb.rows; ++y) {
+    uchar* o = mb.ptr<uchar>(y);
+    const uchar* q = b.mask.ptr<uchar>(y);
+    for (int x = 0; x < mb.cols; ++x) {
+      shared += (o[x] != 0) & (q[x] != 0);
+      o[x] |= q[x];
+    }
+  }
   return m;
 }
 
@@ -284,11 +293,16 @@ std::vector<StereoObstacle> obstacles_of_parts(std::vector<Part> parts, const cv
             continue;
         }
         const cv::Rect roi = parts[a].roi | parts[b].roi;
-        parts[a].mask = merged_mask(parts[a], parts[b], roi);
+        int shared = 0;
+        parts[a].mask = merged_mask(parts[a], parts[b], roi, shared);
         parts[a].roi = roi;
         parts[a].box |= parts[b].box;
         parts[a].area += parts[b].area;
-        parts[a].zs = depths_in(parts[a], depth, z_max);
+        // Disjoint masks: the union's depths are the two parts' (only percentiles are read).
+        if (shared == 0)
+          parts[a].zs.insert(parts[a].zs.end(), parts[b].zs.begin(), parts[b].zs.end());
+        else
+          parts[a].zs = depths_in(parts[a], depth, z_max);
         parts[a].median_z = percentile(parts[a].zs, 0.5);
         if (parts[a].surface != parts[b].surface)
           parts[a].surface = majority_surface(parts[a], surfaces);

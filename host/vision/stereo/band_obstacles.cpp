@@ -392,12 +392,17 @@ std::vector<std::vector<StereoObstacle>> band_obstacles_of_bands(
   };
   std::vector<Region> regions;
   kept.resize(nb);
-  for (std::size_t b = 0; b < nb; ++b) {
-    kept[b] = cv::Mat::zeros(masks[b].size(), CV_8UC1);
-    const int n = connected_components(masks[b], labels[b], comps[b]);
-    for (int i = 1; i < n; ++i)
+  std::vector<int> count(nb, 0);
+  util::parallel_bands(int(nb), int(nb), [&](int b0, int b1) {
+    for (int b = b0; b < b1; ++b) {
+      kept[std::size_t(b)] = cv::Mat::zeros(masks[std::size_t(b)].size(), CV_8UC1);
+      count[std::size_t(b)] = connected_components(masks[std::size_t(b)], labels[std::size_t(b)],
+                                                   comps[std::size_t(b)]);
+    }
+  });
+  for (std::size_t b = 0; b < nb; ++b)
+    for (int i = 1; i < count[b]; ++i)
       if (comps[b][std::size_t(i)].area >= params[b].min_area_px) regions.push_back({b, i});
-  }
   std::vector<std::vector<Part>> parts_of(regions.size());
   util::parallel_bands(int(regions.size()), int(regions.size()), [&](int r0, int r1) {
     for (int r = r0; r < r1; ++r) {

@@ -235,11 +235,13 @@ void score(const bench::MonoScene& m, const MonoResult& r, Tally& t, bool verbos
                   o.textured ? "" : " (weak texture)", o.area_px, o.median_depth, what);
       if (hit)
         std::printf(
-            "%s DM %.2f (%d points), DS %s%.2f (%d interior points%s, %d beside), box %dx%d",
+            "%s DM %.2f (%d points, %d near the epipole), DS %s%.2f (%d interior points%s, %d "
+            "beside), box %dx%d",
             hit->silhouette ? " silhouette" : "", hit->outline_distance_m, hit->outline_points,
-            hit->interior_distance_m ? "" : "none ", hit->interior_distance_m.value_or(0.0),
-            hit->interior_points, hit->interior_from_sweep ? ", sweep" : "", hit->beside_points,
-            int(hit->bbox_px.width), int(hit->bbox_px.height));
+            hit->near_epipole_points, hit->interior_distance_m ? "" : "none ",
+            hit->interior_distance_m.value_or(0.0), hit->interior_points,
+            hit->interior_from_sweep ? ", sweep" : "", hit->beside_points, int(hit->bbox_px.width),
+            int(hit->bbox_px.height));
       std::printf("; truth box %dx%d\n", o.bbox.width, o.bbox.height);
       if (!hit || !(hit->kind == ObstacleKind::Closed || hit->kind == ObstacleKind::Convex) ==
                       solid(o.kind))

@@ -67,8 +67,15 @@ std::vector<bool> ground_points(const std::vector<const MonoPoint*>& pts, const 
   if (!p.remove_ground || int(pts.size()) < std::max(3, p.ground_min_points)) return best;
   const cv::Vec3d up = cv::normalize(p.up_camera);
   const double cos_tilt = std::cos(p.ground_max_tilt_deg * M_PI / 180.0);
+  // Hypotheses from points below the camera centre only (the ground lies below it): where the
+  // ground holds a fifth of the points, a triple drawn from all of them is all ground once in
+  // 125 draws, and 300 draws may miss the plane.
+  std::vector<cv::Vec3d> below;
+  for (const MonoPoint* m : pts)
+    if (vec(m).dot(up) < 0) below.push_back(vec(m));
+  if (below.size() < 3) return best;
   std::mt19937 rng(12345);
-  std::uniform_int_distribution<std::size_t> pick(0, pts.size() - 1);
+  std::uniform_int_distribution<std::size_t> pick(0, below.size() - 1);
   int best_count = 0;
   cv::Vec4d best_plane(0, 0, 0, 0);
   std::vector<bool> in(pts.size());
@@ -81,7 +88,7 @@ std::vector<bool> ground_points(const std::vector<const MonoPoint*>& pts, const 
     return count;
   };
   for (int it = 0; it < kIterations; ++it) {
-    const cv::Vec3d a = vec(pts[pick(rng)]), b = vec(pts[pick(rng)]), c = vec(pts[pick(rng)]);
+    const cv::Vec3d a = below[pick(rng)], b = below[pick(rng)], c = below[pick(rng)];
     cv::Vec3d n = (b - a).cross(c - a);
     const double len = cv::norm(n);
     if (len < 1e-9) continue;

@@ -20,11 +20,11 @@ double ground_depth_residual(const cv::Point3d& x, const cv::Vec4d& plane);
 bool near_ground(const cv::Point3d& x, const cv::Vec4d& plane, const MonoParams& p);
 
 /// Flags the points lying on the ground plane: the plane with the most inliers among planes
-/// through 3 sample points whose normal is within p.ground_max_tilt_deg of p.up_camera and
-/// which lies below the camera centre. A point is an inlier when near_ground. No plane (all false)
-/// when the best has fewer than p.ground_min_points inliers. Deterministic (fixed sampling seed).
-/// `plane`, when given, receives (n, d) of that plane (n.X + d = 0, n towards up_camera, d > 0
-/// the camera's height), or all zeros without one.
+/// through 3 sample points below the camera centre (against p.up_camera) whose normal is within
+/// p.ground_max_tilt_deg of p.up_camera and which lies below the camera centre. A point is an
+/// inlier when near_ground. No plane (all false) when the best has fewer than p.ground_min_points
+/// inliers. Deterministic (fixed sampling seed). `plane`, when given, receives (n, d) of that plane
+/// (n.X + d = 0, n towards up_camera, d > 0 the camera's height), or all zeros without one.
 std::vector<bool> ground_points(const std::vector<const MonoPoint*>& pts, const MonoParams& p,
                                 cv::Vec4d* plane = nullptr);
 

@@ -104,35 +104,58 @@ std::vector<int> clusters(const std::vector<MonoPoint>& pts, double px, double d
   return label;
 }
 
+// Each cluster (label) of `pts`: its label, pixel box and depths; `index` maps a point to its
+// cluster.
+struct Boxes {
+  std::vector<int> roots, index;
+  std::vector<cv::Point2f> lo, hi;  ///< box corners
+  std::vector<std::vector<double>> z;
+};
+
+Boxes cluster_boxes(const std::vector<MonoPoint>& pts, const std::vector<int>& label) {
+  Boxes b;
+  b.roots = label;
+  std::sort(b.roots.begin(), b.roots.end());
+  b.roots.erase(std::unique(b.roots.begin(), b.roots.end()), b.roots.end());
+  auto& lo = b.lo;
+  auto& hi = b.hi;
+  lo.assign(b.roots.size(), {1e30f, 1e30f});
+  hi.assign(b.roots.size(), {-1e30f, -1e30f});
+  b.z.resize(b.roots.size());
+  b.index.resize(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const int k = int(std::lower_bound(b.roots.begin(), b.roots.end(), label[i]) - b.roots.begin());
+    b.index[i] = k;
+    lo[k] = {std::min(lo[k].x, pts[i].pixel.x), std::min(lo[k].y, pts[i].pixel.y)};
+    hi[k] = {std::max(hi[k].x, pts[i].pixel.x), std::max(hi[k].y, pts[i].pixel.y)};
+    b.z[k].push_back(pts[i].point.z);
+  }
+  return b;
+}
+
+// The larger of the horizontal and vertical gaps between clusters i of a and j of b (0 where
+// their boxes overlap).
+float box_gap(const Boxes& a, std::size_t i, const Boxes& b, std::size_t j) {
+  const float dx = std::max({0.0f, a.lo[i].x - b.hi[j].x, b.lo[j].x - a.hi[i].x});
+  const float dy = std::max({0.0f, a.lo[i].y - b.hi[j].y, b.lo[j].y - a.hi[i].y});
+  return std::max(dx, dy);
+}
+
 // Clusters that are parts of one outline (a frame's posts and beams, split where a bar has no
 // points): at least 3 points each, median depths within cluster_depth_ratio, boxes at most
 // part_gap_px apart. Returns the joined labels.
 std::vector<int> join_parts(const std::vector<MonoPoint>& pts, const std::vector<int>& label,
                             const MonoParams& p) {
-  std::vector<int> roots = label;
-  std::sort(roots.begin(), roots.end());
-  roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
-  std::vector<cv::Point2f> lo(roots.size(), {1e30f, 1e30f}), hi(roots.size(), {-1e30f, -1e30f});
-  std::vector<std::vector<double>> z(roots.size());
-  std::vector<int> index(pts.size());
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    const int k = int(std::lower_bound(roots.begin(), roots.end(), label[i]) - roots.begin());
-    index[i] = k;
-    lo[k] = {std::min(lo[k].x, pts[i].pixel.x), std::min(lo[k].y, pts[i].pixel.y)};
-    hi[k] = {std::max(hi[k].x, pts[i].pixel.x), std::max(hi[k].y, pts[i].pixel.y)};
-    z[k].push_back(pts[i].point.z);
-  }
-  std::vector<double> zm(roots.size());
-  for (std::size_t k = 0; k < roots.size(); ++k) zm[k] = median(z[k]);
-  const float gap = float(p.part_gap_px);
-  const std::vector<int> part = groups(roots.size(), [&](std::size_t a, std::size_t b) {
-    if (z[a].size() < 3 || z[b].size() < 3) return false;
-    const float dx = std::max({0.0f, lo[a].x - hi[b].x, lo[b].x - hi[a].x});
-    const float dy = std::max({0.0f, lo[a].y - hi[b].y, lo[b].y - hi[a].y});
-    return dx <= gap && dy <= gap && similar_depth(zm[a], zm[b], p.cluster_depth_ratio);
+  const Boxes b = cluster_boxes(pts, label);
+  std::vector<double> zm(b.roots.size());
+  for (std::size_t k = 0; k < b.roots.size(); ++k) zm[k] = median(b.z[k]);
+  const std::vector<int> part = groups(b.roots.size(), [&](std::size_t i, std::size_t j) {
+    if (b.z[i].size() < 3 || b.z[j].size() < 3) return false;
+    return box_gap(b, i, b, j) <= float(p.part_gap_px) &&
+           similar_depth(zm[i], zm[j], p.cluster_depth_ratio);
   });
   std::vector<int> out(pts.size());
-  for (std::size_t i = 0; i < pts.size(); ++i) out[i] = part[index[i]];
+  for (std::size_t i = 0; i < pts.size(); ++i) out[i] = part[b.index[i]];
   return out;
 }
 
@@ -278,6 +301,38 @@ std::vector<MonoObstacle> face_obstacles(const std::vector<SilhouetteFace>& face
   return out;
 }
 
+// Appends the coarse points' clusters to `pts` (the outline points, labelled by `label`): a
+// cluster of at least 3 whose box lies within cluster_px of a cluster of `pts` of median depth
+// within cluster_depth_ratio of its own joins the nearest such; the others get labels of their
+// own. The coarse points cluster at half the link distance and with twice the core neighbours:
+// their depths are noisier, and a trail of them between a far box and the wall behind it must
+// not join the two.
+void attach_coarse(std::vector<MonoPoint>& pts, std::vector<int>& label,
+                   const std::vector<MonoPoint>& coarse, const MonoParams& p) {
+  if (coarse.empty()) return;
+  const std::vector<int> cl =
+      clusters(coarse, 0.5 * p.cluster_px, p.cluster_depth_ratio, 2 * p.cluster_core_neighbours);
+  const Boxes good = cluster_boxes(pts, label), loose = cluster_boxes(coarse, cl);
+  int next = int(pts.size() + coarse.size());  // above every label in use
+  std::vector<int> to(loose.roots.size(), -1);
+  for (std::size_t c = 0; c < loose.roots.size(); ++c) {
+    double best = 1e300;
+    for (std::size_t g = 0; g < good.roots.size() && loose.z[c].size() >= 3; ++g) {
+      const double gap = box_gap(good, g, loose, c);
+      if (gap <= p.cluster_px && gap < best &&
+          similar_depth(median(good.z[g]), median(loose.z[c]), p.cluster_depth_ratio)) {
+        best = gap;
+        to[c] = good.roots[g];
+      }
+    }
+    if (to[c] < 0) to[c] = next++;
+  }
+  for (std::size_t i = 0; i < coarse.size(); ++i) {
+    pts.push_back(coarse[i]);
+    label.push_back(to[loose.index[i]]);
+  }
+}
+
 bool overlapping(const MonoObstacle& a, const MonoObstacle& b, double depth_ratio) {
   const cv::Rect2d inter = a.bbox_px & b.bbox_px;
   const double small = std::min(a.bbox_px.area(), b.bbox_px.area());
@@ -289,8 +344,8 @@ bool overlapping(const MonoObstacle& a, const MonoObstacle& b, double depth_rati
 
 std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
                                           const std::vector<MonoPoint>& sift, const MonoParams& p,
-                                          const std::vector<SilhouetteFace>& faces,
-                                          cv::Size image) {
+                                          const std::vector<SilhouetteFace>& faces, cv::Size image,
+                                          const std::vector<MonoPoint>& coarse) {
   // The MOPS points off the ground plane (fitted to the MOPS and SIFT points together).
   std::vector<const MonoPoint*> all;
   for (const auto& m : mops_in) all.push_back(&m);
@@ -310,26 +365,37 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
   for (std::size_t i = 0; i < sift.size(); ++i)
     if (off_ground(mops_in.size() + i)) sift_off.push_back(&sift[i]);
 
-  const std::vector<int> label = join_parts(
+  std::vector<int> label = join_parts(
       mops, clusters(mops, p.cluster_px, p.cluster_depth_ratio, p.cluster_core_neighbours), p);
+  // The coarse points (near the epipole) off the ground: clusters of them join the outline they
+  // touch at their depth, or stand alone (a far box ahead, whose points the motion barely moves).
+  std::vector<MonoPoint> loose;
+  for (const MonoPoint& c : coarse)
+    if (!on_ground(c.point, ground, p)) loose.push_back(c);
+  const std::size_t n_good = mops.size();
+  attach_coarse(mops, label, loose, p);
   std::vector<int> roots = label;
   std::sort(roots.begin(), roots.end());
   roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
   std::vector<MonoObstacle> out;
   for (int root : roots) {
     std::vector<cv::Point2f> px;
-    std::vector<cv::Point3d> pts;
+    std::vector<cv::Point3d> pts, near_epipole;
     std::vector<const MonoPoint*> others = sift_off;
     for (std::size_t i = 0; i < mops.size(); ++i)
       if (label[i] == root) {
         px.push_back(mops[i].pixel);
-        pts.push_back(mops[i].point);
-      } else {
+        (i < n_good ? pts : near_epipole).push_back(mops[i].point);
+      } else if (i < n_good) {
         others.push_back(&mops[i]);
       }
+    // The outline's distance from its well-ranged points where it has enough of them.
+    if (int(pts.size()) < p.min_outline_points)
+      pts.insert(pts.end(), near_epipole.begin(), near_epipole.end());
     if (int(pts.size()) < p.min_outline_points) continue;
     MonoObstacle o;
     if (!make_obstacle(px, pts, o)) continue;
+    o.near_epipole_points = int(near_epipole.size());
     classify(o, others, p, &px, image);
     out.push_back(std::move(o));
   }

@@ -88,11 +88,22 @@ void distort_pixels(const cv::Matx33d& Ku, const PinholeCamera& cam, MonoResult&
   }
 }
 
+// A MOPS point the triangulation rejected only for its parallax or its depth uncertainty (near
+// the epipole), whose depth is still good enough to tell an obstacle from the wall behind it.
+bool coarse_point(const TriangulatedPoint& t, const MonoParams& p) {
+  if (t.status != TriangulationStatus::LowParallax && t.status != TriangulationStatus::Uncertain)
+    return false;
+  return t.reprojection_px <= p.triangulation.max_reprojection_px &&
+         t.point.z >= p.triangulation.min_depth_m && t.point.z <= p.triangulation.max_depth_m &&
+         t.depth_uncertainty <= p.coarse_max_depth_uncertainty;
+}
+
 struct Branch {
   Features prev, cur;
   std::vector<Match> matches;
   std::vector<std::pair<cv::Point2f, cv::Point2f>> pairs;  ///< refined positions, prev, cur
   std::vector<MonoPoint> points;
+  std::vector<MonoPoint> coarse;  ///< MOPS points too near the epipole for `points`
   BranchStats stats;
 };
 
@@ -224,7 +235,10 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
     for (std::size_t i = 0; i < pa.size(); ++i) b.pairs.emplace_back(pa[i], pb[i]);
     auto tri = triangulate_points(cam, pose_prev, pose_cur, pa, pb, params_.triangulation);
     for (std::size_t i = 0; i < tri.size(); ++i)
-      if (tri[i].status == TriangulationStatus::Ok) b.points.push_back({pb[i], tri[i].point, mops});
+      if (tri[i].status == TriangulationStatus::Ok)
+        b.points.push_back({pb[i], tri[i].point, mops});
+      else if (mops && coarse_point(tri[i], params_))
+        b.coarse.push_back({pb[i], tri[i].point, mops});
     b.stats.points = int(b.points.size());
     b.stats.ms = ms_since(tb);
   };
@@ -270,7 +284,7 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
   const auto tm = Clock::now();
   r.points = mops.points;
   r.points.insert(r.points.end(), sift.points.begin(), sift.points.end());
-  r.obstacles = merge_obstacles(mops.points, sift.points, params_, faces, cur.size());
+  r.obstacles = merge_obstacles(mops.points, sift.points, params_, faces, cur.size(), mops.coarse);
   // The sweep's region is the hull shrunk further (to 0.6): a frame's bars, seen at an angle
   // with their side faces, reach into the 0.7 hull and pull the correlation to the frame's
   // own depth.

@@ -82,6 +82,7 @@ std::string mono_result_json(const MonoResult& r, int indent) {
          {"outline_points", o.outline_points},
          {"interior_points", o.interior_points},
          {"beside_points", o.beside_points},
+         {"near_epipole_points", o.near_epipole_points},
          {"outline_from", o.silhouette ? "silhouette" : "mops"},
          {"interior_from", o.interior_from_sweep   ? "sweep"
                            : o.interior_distance_m ? "points"

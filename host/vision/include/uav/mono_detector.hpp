@@ -114,6 +114,10 @@ struct MonoParams {
   /// their interior (mono::interior_depth) where it finds a distinct depth.
   int interior_min_points = 10;
   double interior_min_zncc = 0.5;  ///< correlation the sweep's best depth needs
+  /// Outlines near the epipole: MOPS points the triangulation rejects for low parallax or depth
+  /// uncertainty only, with an uncertainty (relative depth error per pixel) up to this, cluster
+  /// among themselves and join the outline they touch at their depth, or make one of their own.
+  double coarse_max_depth_uncertainty = 2.0;
   double interior_min_sd = 4;  ///< grey-level sd below this: a flat interior, no sweep  ///< best
                                ///< score above the sweep's median score
 };
@@ -154,6 +158,10 @@ struct MonoObstacle {
   /// and all of them when those are the majority. They count for DS no more than they let
   /// the photometric sweep run.
   int beside_points = 0;
+  /// Outline points near the epipole (MonoParams::coarse_max_depth_uncertainty): rejected by
+  /// the triangulation for their parallax alone, they outline a far obstacle ahead; DM comes
+  /// from them only when the outline has fewer than min_outline_points others.
+  int near_epipole_points = 0;
   /// The outline is the silhouette of flat faces (SilhouetteFace), DM their depth; else the
   /// hull of a cluster of MOPS points.
   bool silhouette = false;
@@ -231,10 +239,14 @@ std::vector<cv::Point2f> interior_region(const MonoObstacle& o, const MonoParams
 /// their median depth), except, in a MOPS outline, points beyond T2 behind DM that its points
 /// do not surround (MonoObstacle::beside_points; the directions of a border of an `image` of
 /// that size which the outline reaches count as covered); the class is the paper's rule on DM
-/// vs DS, `closed` without interior points.
+/// vs DS, `closed` without interior points. `coarse` are MOPS points near the epipole
+/// (MonoObstacle::near_epipole_points): off the ground, clustered among themselves, they join
+/// the outline they touch at their depth or make outlines of their own; they are never interior
+/// evidence.
 std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops,
                                           const std::vector<MonoPoint>& sift, const MonoParams& p,
                                           const std::vector<SilhouetteFace>& faces = {},
-                                          cv::Size image = {});
+                                          cv::Size image = {},
+                                          const std::vector<MonoPoint>& coarse = {});
 
 }  // namespace uav

@@ -6,7 +6,7 @@
 // SIFT pipeline), interleaved per pair.
 // Usage: uav_eval_mono [--pairs N] [--seed S] [--runs R] [--verbose 1] [--flat G]
 //                      [--flat-radius R] [--thin-radius R] [--mops-keep a,b,..] [--sift-max N]
-//                      [--depth-ratio-pct P] [--ground-pct P]
+//                      [--depth-ratio-pct P] [--ground-pct P] [--coarse-pct P]
 //                      [--dump DIR]
 #include <algorithm>
 #include <chrono>
@@ -41,6 +41,8 @@ struct Options {
   int sift_max = MonoParams{}.sift.max_features;                 ///< --sift-max N
   double depth_ratio = MonoParams{}.cluster_depth_ratio;         ///< --depth-ratio-pct P (percent)
   double ground_ratio = MonoParams{}.ground_tolerance_ratio;     ///< --ground-pct P (percent)
+  /// --coarse-pct P (percent; 0: no outlines from points near the epipole)
+  double coarse = MonoParams{}.coarse_max_depth_uncertainty;
   std::string dump;  ///< --dump DIR: each pair's `uavision mono` outputs in DIR/seed_S
 };
 
@@ -50,7 +52,7 @@ struct Options {
                "[--verbose 0|1] [--flat G] [--flat-radius R] [--thin-radius R] [--mops-keep "
                "a,b,..] [--sift-max N] "
                "[--depth-ratio-pct "
-               "P] [--ground-pct P] [--dump DIR]\n",
+               "P] [--ground-pct P] [--coarse-pct P] [--dump DIR]\n",
                why.c_str());
   std::exit(2);
 }
@@ -91,6 +93,8 @@ Options parse(int argc, char** argv) {
       o.depth_ratio = double(v) / 100;
     else if (flag == "--ground-pct")
       o.ground_ratio = double(v) / 100;
+    else if (flag == "--coarse-pct")
+      o.coarse = double(v) / 100;
     else if (flag == "--sift-max")
       o.sift_max = int(v);
     else if (flag == "--flat")
@@ -331,6 +335,7 @@ int main(int argc, char** argv) {
     pc.sift.max_features = opt.sift_max;
     pc.cluster_depth_ratio = opt.depth_ratio;
     pc.ground_tolerance_ratio = opt.ground_ratio;
+    pc.coarse_max_depth_uncertainty = opt.coarse;
     MonoParams ps = pc;
     ps.concurrent = false;
     MonoObstacleDetector conc(rt, m.camera, pc), seq(rt, m.camera, ps);

@@ -2,6 +2,9 @@
 // by its silhouette alone is an obstacle with its outline's distance and no interior points.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
+#include "mono/ground_points.hpp"
 #include "uav/mono_detector.hpp"
 
 namespace uav {
@@ -156,6 +159,75 @@ TEST(MonoMerge, WallBesideAPoleIsNotSeenThroughIt) {
     EXPECT_EQ(hit->beside_points, 0);
     EXPECT_EQ(hit->kind, ObstacleKind::Open) << to_string(hit->kind);
   }
+}
+
+// The ground a small share of the points (6 %): a wall 15 m away fills most of the view, most of
+// it above the camera (its foot hidden), with a box 7.6 m ahead on the ground. A triple of
+// points drawn from all of them is all ground once in 4000 draws: the RANSAC plane is still the
+// ground, not a plane tilted through the box or the wall.
+TEST(MonoMerge, GroundPlaneIsFoundWhereItHoldsFewOfThePoints) {
+  std::vector<MonoPoint> pts;
+  for (double z = 3; z <= 12; z += 0.9)
+    for (double x = -2; x <= 2; x += 0.45) pts.push_back(at(x, 1.2, z));
+  const std::size_t n_ground = pts.size();
+  for (double x = -7; x <= 7; x += 0.25)
+    for (double y = -6; y <= 0.6; y += 0.25) pts.push_back(at(x, y, 15));
+  for (double x = 0; x <= 0.6; x += 0.1)
+    for (double y = 0; y <= 1.1; y += 0.12) pts.push_back(at(x, y, 7.6));
+  ASSERT_LT(double(n_ground), 0.07 * double(pts.size()));
+  std::vector<const MonoPoint*> all;
+  for (const auto& m : pts) all.push_back(&m);
+  cv::Vec4d plane;
+  const std::vector<bool> on = mono::ground_points(all, MonoParams{}, &plane);
+  EXPECT_NEAR(plane[1], -1.0, 0.01) << plane;
+  EXPECT_NEAR(plane[3], 1.2, 0.03) << plane;
+  int box_on = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    box_on += on[i] && pts[i].point.z < 8 && pts[i].point.y < 1.0;
+  EXPECT_EQ(box_on, 0) << "box points taken for ground";
+  EXPECT_GE(std::count(on.begin(), on.begin() + long(n_ground), true), long(n_ground) * 9 / 10);
+}
+
+// Far ahead, near the epipole of a forward motion, a box's points move too little between the
+// views for the triangulation's parallax limit: only its coarse points outline it. A far box
+// 9 m ahead (depths +-5 %) before a wall 15 m away whose points near the epipole are noisier
+// (+-15 %) and trail towards the box: the box is an obstacle of its own, not part of the wall.
+TEST(MonoMerge, FarBoxNearTheEpipoleIsOutlinedByItsCoarsePoints) {
+  std::vector<MonoPoint> mops, sift, coarse;
+  for (double z = 2; z <= 14; z += 0.3)
+    for (double x = -3; x <= 3; x += 0.3) sift.push_back(at(x, 1.2, z, false));
+  int k = 0;
+  auto noisy = [&](double x, double y, double z, double err) {  // along the ray
+    const double s = 1.0 + err * double((k++ * 7) % 9 - 4) / 4.0;
+    return at(x * s, y * s, z * s);
+  };
+  auto in_box = [](double x, double y) { return x > -0.1 && x < 0.5 && y > -0.1; };
+  for (double x = -7; x <= 7; x += 0.25)
+    for (double y = -1; y <= 1.15; y += 0.1) {
+      if (in_box(x * 9 / 15, y * 9 / 15)) continue;  // behind the box
+      const bool near_epipole = std::abs(x) < 2 && std::abs(y) < 1.2;
+      (near_epipole ? coarse : mops).push_back(noisy(x, y, 15, near_epipole ? 0.15 : 0.01));
+    }
+  for (double x = -0.05; x <= 0.45; x += 0.1)
+    for (double y = 0.0; y <= 1.1; y += 0.1) coarse.push_back(noisy(x, y, 9, 0.05));
+  const cv::Rect2d truth(at(-0.05, 0.0, 9).pixel, at(0.45, 1.1, 9).pixel);
+  auto box_at_9m = [&](const std::vector<MonoObstacle>& out) -> const MonoObstacle* {
+    for (const auto& o : out) {
+      const double inter = (o.bbox_px & truth).area();
+      if (inter > 0.5 * (o.bbox_px | truth).area() && std::abs(o.outline_distance_m - 9) < 0.9)
+        return &o;
+    }
+    return nullptr;
+  };
+  const cv::Size image(640, 480);
+  const auto out = merge_obstacles(mops, sift, MonoParams{}, {}, image, coarse);
+  const MonoObstacle* box = box_at_9m(out);
+  ASSERT_NE(box, nullptr) << "the far box is not an obstacle of its own";
+  EXPECT_GT(box->near_epipole_points, 40);
+  EXPECT_TRUE(box->kind == ObstacleKind::Closed || box->kind == ObstacleKind::Convex)
+      << to_string(box->kind);
+  EXPECT_EQ(box_at_9m(merge_obstacles(mops, sift, MonoParams{}, {}, image)), nullptr)
+      << "without its coarse points the test would not need them";
 }
 
 }  // namespace

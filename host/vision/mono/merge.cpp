@@ -303,10 +303,12 @@ std::vector<MonoObstacle> face_obstacles(const std::vector<SilhouetteFace>& face
 
 // Appends the coarse points' clusters to `pts` (the outline points, labelled by `label`): a
 // cluster of at least 3 whose box lies within cluster_px of a cluster of `pts` of median depth
-// within cluster_depth_ratio of its own joins the nearest such; the others get labels of their
-// own. The coarse points cluster at half the link distance and with twice the core neighbours:
-// their depths are noisier, and a trail of them between a far box and the wall behind it must
-// not join the two.
+// within cluster_depth_ratio of its own touches the nearest such, and joins it when it has more
+// points (an outline mostly near the epipole, its few ranged points on one edge); otherwise it
+// is left out (the ranged outline stands as it is: the coarse points' noisier depths would
+// only move its hull). The others get labels of their own. The coarse points cluster at half the
+// link distance and with twice the core neighbours: their depths are noisier, and a trail of them
+// between a far box and the wall behind it must not join the two.
 void attach_coarse(std::vector<MonoPoint>& pts, std::vector<int>& label,
                    const std::vector<MonoPoint>& coarse, const MonoParams& p) {
   if (coarse.empty()) return;
@@ -314,23 +316,29 @@ void attach_coarse(std::vector<MonoPoint>& pts, std::vector<int>& label,
       clusters(coarse, 0.5 * p.cluster_px, p.cluster_depth_ratio, 2 * p.cluster_core_neighbours);
   const Boxes good = cluster_boxes(pts, label), loose = cluster_boxes(coarse, cl);
   int next = int(pts.size() + coarse.size());  // above every label in use
-  std::vector<int> to(loose.roots.size(), -1);
+  constexpr int kDrop = -1;
+  std::vector<int> to(loose.roots.size(), kDrop);
   for (std::size_t c = 0; c < loose.roots.size(); ++c) {
     double best = 1e300;
+    std::size_t touched = good.roots.size();
     for (std::size_t g = 0; g < good.roots.size() && loose.z[c].size() >= 3; ++g) {
       const double gap = box_gap(good, g, loose, c);
       if (gap <= p.cluster_px && gap < best &&
           similar_depth(median(good.z[g]), median(loose.z[c]), p.cluster_depth_ratio)) {
         best = gap;
-        to[c] = good.roots[g];
+        touched = g;
       }
     }
-    if (to[c] < 0) to[c] = next++;
+    if (touched == good.roots.size())
+      to[c] = next++;
+    else if (loose.z[c].size() > good.z[touched].size())
+      to[c] = good.roots[touched];
   }
-  for (std::size_t i = 0; i < coarse.size(); ++i) {
-    pts.push_back(coarse[i]);
-    label.push_back(to[loose.index[i]]);
-  }
+  for (std::size_t i = 0; i < coarse.size(); ++i)
+    if (to[loose.index[i]] != kDrop) {
+      pts.push_back(coarse[i]);
+      label.push_back(to[loose.index[i]]);
+    }
 }
 
 bool overlapping(const MonoObstacle& a, const MonoObstacle& b, double depth_ratio) {
@@ -345,7 +353,8 @@ bool overlapping(const MonoObstacle& a, const MonoObstacle& b, double depth_rati
 std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
                                           const std::vector<MonoPoint>& sift, const MonoParams& p,
                                           const std::vector<SilhouetteFace>& faces, cv::Size image,
-                                          const std::vector<MonoPoint>& coarse) {
+                                          const std::vector<MonoPoint>& coarse,
+                                          cv::Vec4d* ground_out) {
   // The MOPS points off the ground plane (fitted to the MOPS and SIFT points together).
   std::vector<const MonoPoint*> all;
   for (const auto& m : mops_in) all.push_back(&m);
@@ -353,6 +362,7 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
   // Points on or below it are ground (nothing stands below the ground).
   cv::Vec4d ground;
   const std::vector<bool> on_plane = mono::ground_points(all, p, &ground);
+  if (ground_out) *ground_out = ground;
   auto off_ground = [&](std::size_t i) {
     return !on_plane[i] && !on_ground(all[i]->point, ground, p);
   };

@@ -284,7 +284,9 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
   const auto tm = Clock::now();
   r.points = mops.points;
   r.points.insert(r.points.end(), sift.points.begin(), sift.points.end());
-  r.obstacles = merge_obstacles(mops.points, sift.points, params_, faces, cur.size(), mops.coarse);
+  cv::Vec4d ground;
+  r.obstacles =
+      merge_obstacles(mops.points, sift.points, params_, faces, cur.size(), mops.coarse, &ground);
   // The sweep's region is the hull shrunk further (to 0.6): a frame's bars, seen at an angle
   // with their side faces, reach into the 0.7 hull and pull the correlation to the frame's
   // own depth.
@@ -300,7 +302,7 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
   util::parallel_tasks(int(swept.size()), [&](int i) {
     sweeps[i] = mono::interior_depth(prev, cur, cam, pose_prev, pose_cur,
                                      interior_region(*swept[i], sweep_params),
-                                     swept[i]->outline_distance_m, params_);
+                                     swept[i]->outline_distance_m, params_, ground);
   });
   for (std::size_t i = 0; i < swept.size(); ++i) {
     if (!sweeps[i]) continue;

@@ -312,15 +312,25 @@ std::optional<InteriorDepth> interior_depth(const cv::Mat& prev, const cv::Mat& 
                                             const Eigen::Isometry3d& pose_prev,
                                             const Eigen::Isometry3d& pose_cur,
                                             const std::vector<cv::Point2f>& region,
-                                            double outline_depth_m, const MonoParams& p) {
+                                            double outline_depth_m, const MonoParams& p,
+                                            const cv::Vec4d& ground) {
   const cv::Rect box = cv::boundingRect(region) & cv::Rect(1, 1, cur.cols - 2, cur.rows - 2);
   if (box.area() <= 0) return std::nullopt;
   const int step = std::max(2, int(std::sqrt(double(box.area()) / double(kMaxSamples))));
   std::vector<cv::Point2f> px;
   std::vector<float> c;
+  // Where the ray of (x, y) meets the ground lies within T2 behind DM, or in front of it.
+  const bool use_ground = ground[3] > 0 && outline_depth_m > 0;
+  const double fx = cam.K(0, 0), fy = cam.K(1, 1), cx = cam.K(0, 2), cy = cam.K(1, 2);
+  const double ground_limit = outline_depth_m * (1.0 + p.t2_ratio);
+  auto near_ground = [&](int x, int y) {
+    const double nr = ground[0] * (x - cx) / fx + ground[1] * (y - cy) / fy + ground[2];
+    return nr < 0 && -ground[3] / nr <= ground_limit;
+  };
   for (int y = box.y; y < box.br().y; y += step)
     for (int x = box.x; x < box.br().x; x += step)
-      if (cv::pointPolygonTest(region, cv::Point2f(float(x), float(y)), false) >= 0) {
+      if (cv::pointPolygonTest(region, cv::Point2f(float(x), float(y)), false) >= 0 &&
+          !(use_ground && near_ground(x, y))) {
         px.emplace_back(float(x), float(y));
         c.push_back(float(cur.at<uchar>(y, x)));
       }

@@ -54,12 +54,16 @@ struct InteriorDepth {
 /// broad) when it lies beyond p.t1_ratio of `outline_depth_m` (DM; 0: none) and exceeds the
 /// best correlation within p.t1_ratio of DM by 0.08. None for a flat region (grey-level sd
 /// below p.interior_min_sd), one leaving PREV at every depth, or no distinct best depth. A
-/// frame's hole shows what lies behind it: the best depth is the background's.
+/// frame's hole shows what lies behind it: the best depth is the background's. With a ground
+/// plane (n, d; d > 0) and DM, pixels whose ray meets the ground within T2 behind DM (or in
+/// front of it) are left out: ground just behind a frame's sill, or below a face, cannot tell
+/// "seen through" from "concave".
 std::optional<InteriorDepth> interior_depth(const cv::Mat& prev, const cv::Mat& cur,
                                             const PinholeCamera& cam,
                                             const Eigen::Isometry3d& pose_prev,
                                             const Eigen::Isometry3d& pose_cur,
                                             const std::vector<cv::Point2f>& region,
-                                            double outline_depth_m, const MonoParams& p);
+                                            double outline_depth_m, const MonoParams& p,
+                                            const cv::Vec4d& ground = {});
 
 }  // namespace uav::mono

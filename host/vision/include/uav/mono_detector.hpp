@@ -242,11 +242,12 @@ std::vector<cv::Point2f> interior_region(const MonoObstacle& o, const MonoParams
 /// vs DS, `closed` without interior points. `coarse` are MOPS points near the epipole
 /// (MonoObstacle::near_epipole_points): off the ground, clustered among themselves, they join
 /// the outline they touch at their depth or make outlines of their own; they are never interior
-/// evidence.
+/// evidence. `ground`, when given, receives the ground plane (n, d; zeros when none).
 std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops,
                                           const std::vector<MonoPoint>& sift, const MonoParams& p,
                                           const std::vector<SilhouetteFace>& faces = {},
                                           cv::Size image = {},
-                                          const std::vector<MonoPoint>& coarse = {});
+                                          const std::vector<MonoPoint>& coarse = {},
+                                          cv::Vec4d* ground = nullptr);
 
 }  // namespace uav

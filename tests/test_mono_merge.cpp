@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "mono/ground_points.hpp"
 #include "uav/mono_detector.hpp"
@@ -161,17 +162,19 @@ TEST(MonoMerge, WallBesideAPoleIsNotSeenThroughIt) {
   }
 }
 
-// The ground a small share of the points (6 %): a wall 15 m away fills most of the view, most of
-// it above the camera (its foot hidden), with a box 7.6 m ahead on the ground. A triple of
-// points drawn from all of them is all ground once in 4000 draws: the RANSAC plane is still the
-// ground, not a plane tilted through the box or the wall.
+// The ground a small share of the points (6 %): foliage overhead (3-6 m ahead, 2.5-4 m above
+// the camera) fills most of the view, with a box 7.6 m ahead on the ground. A triple of points
+// drawn from all of them is all ground once in 4000 draws, and 300 draws miss it; drawn from those
+// below the camera, once in 5: the RANSAC plane is the ground.
 TEST(MonoMerge, GroundPlaneIsFoundWhereItHoldsFewOfThePoints) {
   std::vector<MonoPoint> pts;
   for (double z = 3; z <= 12; z += 0.9)
     for (double x = -2; x <= 2; x += 0.45) pts.push_back(at(x, 1.2, z));
   const std::size_t n_ground = pts.size();
-  for (double x = -7; x <= 7; x += 0.25)
-    for (double y = -6; y <= 0.6; y += 0.25) pts.push_back(at(x, y, 15));
+  for (int i = 0; i < 1500; ++i)  // scattered by fractional parts of multiples (deterministic)
+    pts.push_back(at(-6 + 12 * std::fmod(i * 0.618034, 1.0),
+                     -4 + 1.5 * std::fmod(i * 0.414214, 1.0),
+                     3 + 3 * std::fmod(i * 0.732051, 1.0)));
   for (double x = 0; x <= 0.6; x += 0.1)
     for (double y = 0; y <= 1.1; y += 0.12) pts.push_back(at(x, y, 7.6));
   ASSERT_LT(double(n_ground), 0.07 * double(pts.size()));

@@ -88,6 +88,42 @@ void distort_pixels(const cv::Matx33d& Ku, const PinholeCamera& cam, MonoResult&
   }
 }
 
+// The forward matches whose CUR row's own nearest PREV row (in CUR's band of F_back = F^T) is
+// their PREV row. The backward search runs only for the CUR rows that some forward match
+// uses: each row's 2-NN does not depend on the other query rows, so this is mutual_check
+// against the full backward search, at a fraction of its work.
+std::vector<Match> mutual_matches(Runtime& rt, const std::vector<Match>& fwd, const cv::Mat& cur,
+                                  const cv::Mat& prev, const cv::Matx33f& F_back,
+                                  const EpipolarFilter& epi) {
+  std::vector<int> rows;
+  std::vector<char> used(std::size_t(cur.rows), 0);
+  for (const Match& m : fwd)
+    if (!used[std::size_t(m.train)]) {
+      used[std::size_t(m.train)] = 1;
+      rows.push_back(m.train);
+    }
+  EpipolarFilter back;
+  back.F = F_back;
+  back.max_distance_px = epi.max_distance_px;
+  back.train_points = epi.query_points;
+  cv::Mat query(int(rows.size()), cur.cols, cur.type());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    cur.row(rows[i]).copyTo(query.row(int(i)));
+    back.query_points.push_back(epi.train_points[std::size_t(rows[i])]);
+  }
+  std::vector<KnnMatch> some, bwd(std::size_t(cur.rows));
+  if (!rows.empty()) {
+    MatchParams bp;
+    bp.epipolar = &back;
+    match_descriptors(rt, query, prev, some, bp);
+  }
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    bwd[std::size_t(rows[i])] = some[i];
+    bwd[std::size_t(rows[i])].query = rows[i];
+  }
+  return mutual_check(fwd, bwd);
+}
+
 struct Branch {
   Features prev, cur;
   std::vector<Match> matches;
@@ -176,20 +212,11 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
     for (auto& k : b.cur.keypoints) epi.train_points.emplace_back(k.x, k.y);
     MatchParams mp;
     mp.epipolar = &epi;
-    std::vector<KnnMatch> fwd, bwd;
+    std::vector<KnnMatch> fwd;
     match_descriptors(rt_, b.prev.descriptors, b.cur.descriptors, fwd, mp);
     b.matches = ratio_test(fwd, ratio);
-    if (params_.mutual) {
-      EpipolarFilter back;
-      back.F = F.t();
-      back.max_distance_px = epi.max_distance_px;
-      back.query_points = epi.train_points;
-      back.train_points = epi.query_points;
-      MatchParams bp;
-      bp.epipolar = &back;
-      match_descriptors(rt_, b.cur.descriptors, b.prev.descriptors, bwd, bp);
-      b.matches = mutual_check(b.matches, bwd);
-    }
+    if (params_.mutual)
+      b.matches = mutual_matches(rt_, b.matches, b.cur.descriptors, b.prev.descriptors, F.t(), epi);
     std::vector<cv::Point2f> pa, pb;
     for (auto& m : b.matches) {
       pa.push_back(epi.query_points[m.query]);

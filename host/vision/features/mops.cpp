@@ -11,6 +11,7 @@
 #include "uav/gaussian.hpp"
 #include "uav/harris.hpp"
 #include "uav/pyramid.hpp"
+#include "util/parallel_tasks.hpp"
 
 namespace uav {
 
@@ -20,6 +21,7 @@ constexpr double kGreyScale = 255.0;  // mops_pyramid maps u8 to [0, 1]; strengt
 constexpr float kMinSd = 1e-6f;       // flat patch, on the [0, 1] grey range
 constexpr float kRadToDeg = 57.2957795130823f;
 constexpr int kWindow = 40;  // descriptor window side at level 0, pixels
+constexpr int kPointsPerTask = 64;
 
 // Scratch images reused between calls (see WorkspacePool).
 struct Workspace {
@@ -86,21 +88,36 @@ Features detect_mops(Runtime& rt, const cv::Mat& image, const MopsParams& p) {
     if (kept.empty()) continue;
     gaussian_blur(rt, level, ws.blurred, blur_s);
     const float scale = std::ldexp(1.0f, l);
-    float d[kMopsDescriptorSize];
-    for (int i : kept) {
-      const cv::Point2f q = features::mops_subpixel_peak(ws.strength, int(pts[i].x), int(pts[i].y));
-      const float theta = features::mops_orientation(level, q, p.sigma_o);
-      if (!features::mops_descriptor(ws.blurred, q, theta, float(kMopsSampleSpacing), kMinSd, d))
-        continue;
-      Keypoint k;
-      k.x = q.x * scale;
-      k.y = q.y * scale;
-      k.size = float(kWindow) * scale;
-      k.angle = theta * kRadToDeg;
-      k.angle = k.angle >= 360 ? k.angle - 360 : k.angle;
-      k.response = f[i] * grey2;
-      k.octave = l;
-      out.keypoints.push_back(k);
+    // The points' steps are independent: tasks of consecutive ANMS ranks on the threads the
+    // caller's budget gives, the results kept in rank order.
+    const int n = int(kept.size());
+    std::vector<Keypoint> kps(static_cast<std::size_t>(n));
+    std::vector<float> desc(std::size_t(n) * kMopsDescriptorSize);
+    std::vector<char> ok(static_cast<std::size_t>(n), 0);
+    util::parallel_tasks((n + kPointsPerTask - 1) / kPointsPerTask, [&](int t) {
+      for (int r = t * kPointsPerTask; r < std::min(n, (t + 1) * kPointsPerTask); ++r) {
+        const int i = kept[std::size_t(r)];
+        const cv::Point2f q =
+            features::mops_subpixel_peak(ws.strength, int(pts[i].x), int(pts[i].y));
+        const float theta = features::mops_orientation(level, q, p.sigma_o);
+        float* d = desc.data() + std::size_t(r) * kMopsDescriptorSize;
+        if (!features::mops_descriptor(ws.blurred, q, theta, float(kMopsSampleSpacing), kMinSd, d))
+          continue;
+        Keypoint& k = kps[std::size_t(r)];
+        k.x = q.x * scale;
+        k.y = q.y * scale;
+        k.size = float(kWindow) * scale;
+        k.angle = theta * kRadToDeg;
+        k.angle = k.angle >= 360 ? k.angle - 360 : k.angle;
+        k.response = f[i] * grey2;
+        k.octave = l;
+        ok[std::size_t(r)] = 1;
+      }
+    });
+    for (int r = 0; r < n; ++r) {
+      if (!ok[std::size_t(r)]) continue;
+      out.keypoints.push_back(kps[std::size_t(r)]);
+      const float* d = desc.data() + std::size_t(r) * kMopsDescriptorSize;
       rows.insert(rows.end(), d, d + kMopsDescriptorSize);
     }
   }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "fallback/simd_clones.hpp"
 #include "util/float_lanes.hpp"
 
 namespace uav::features {
@@ -60,7 +61,7 @@ void gauss_weights(int i0, int i1, double c, double k, float* w) {
 
 }  // namespace
 
-float mops_orientation(const cv::Mat& level, cv::Point2f p, double sigma_o) {
+UAV_SIMD_CLONES float mops_orientation(const cv::Mat& level, cv::Point2f p, double sigma_o) {
   // grad (G_sigma_o * P) at p = sum_q G_sigma_o(p - q) grad P(q): the blurred gradient,
   // evaluated only where it is needed. Window +-4 sigma (gaussian_ksize's reach). A window
   // with its central differences inside the level runs 4 columns at a time.

@@ -7,7 +7,9 @@
 #include <cmath>
 #include <cstring>
 
+#include "fallback/simd_clones.hpp"
 #include "util/float_lanes.hpp"
+#include "util/parallel_tasks.hpp"
 
 namespace uav::mono {
 
@@ -41,8 +43,8 @@ int padded(int n) {
 // column taps are found once, each row is interpolated vertically over the columns it spans,
 // then horizontally), written to w[0, side^2) with zeros up to the next multiple of kLanes;
 // returns its sd (0 when flat).
-float window(const cv::Mat& m, cv::Point2f c, int r, float step, std::vector<float>& w,
-             std::vector<float>& span) {
+UAV_SIMD_CLONES float window(const cv::Mat& m, cv::Point2f c, int r, float step,
+                             std::vector<float>& w, std::vector<float>& span) {
   const int side = 2 * r + 1, n = side * side, np = padded(n);
   // The column taps relative to the span's first column (taps ascend with k); `unit` when
   // they are consecutive columns (then the horizontal pass reads the span in order).
@@ -99,17 +101,14 @@ float zncc(const std::vector<float>& t, float sd_t, const std::vector<float>& w,
   return dot_lanes(t.data(), w.data(), int(t.size())) / (float(n) * sd_t * sd_w);
 }
 
-}  // namespace
-
-std::vector<bool> refine_along_epipolar(const cv::Mat& prev, const cv::Mat& cur,
-                                        const cv::Matx33f& F, const std::vector<cv::Point2f>& a,
-                                        std::vector<cv::Point2f>& b,
-                                        const std::vector<float>& scale,
-                                        const EpipolarRefineParams& p) {
-  std::vector<bool> keep(a.size(), false);
+// Matches [i0, i1) of refine_along_epipolar; keep[i] = 1 where kept.
+void refine_range(const cv::Mat& prev, const cv::Mat& cur, const cv::Matx33f& F,
+                  const std::vector<cv::Point2f>& a, std::vector<cv::Point2f>& b,
+                  const std::vector<float>& scale, const EpipolarRefineParams& p, std::size_t i0,
+                  std::size_t i1, std::vector<char>& keep) {
   std::vector<float> span, t, w, lo, hi, zn;  // span: one window row's vertical pass
   const int r = p.radius, n = (2 * r + 1) * (2 * r + 1), np = padded(n);
-  for (std::size_t i = 0; i < a.size(); ++i) {
+  for (std::size_t i = i0; i < i1; ++i) {
     const cv::Vec3f l = F * cv::Vec3f(a[i].x, a[i].y, 1.0f);
     const float norm = std::hypot(l[0], l[1]);
     if (!(norm > 0)) continue;
@@ -190,7 +189,27 @@ std::vector<bool> refine_along_epipolar(const cv::Mat& prev, const cv::Mat& cur,
     b[i] = q;
     keep[i] = true;
   }
-  return keep;
+}
+
+// Matches per task of refine_along_epipolar's threads.
+constexpr std::size_t kMatchesPerTask = 64;
+
+}  // namespace
+
+std::vector<bool> refine_along_epipolar(const cv::Mat& prev, const cv::Mat& cur,
+                                        const cv::Matx33f& F, const std::vector<cv::Point2f>& a,
+                                        std::vector<cv::Point2f>& b,
+                                        const std::vector<float>& scale,
+                                        const EpipolarRefineParams& p) {
+  // Each match is refined on its own: tasks of consecutive matches, on the threads the
+  // caller's budget gives (one while the other branch runs, both once it has ended).
+  std::vector<char> keep(a.size(), 0);
+  const int tasks = int((a.size() + kMatchesPerTask - 1) / kMatchesPerTask);
+  util::parallel_tasks(tasks, [&](int k) {
+    const std::size_t i0 = std::size_t(k) * kMatchesPerTask;
+    refine_range(prev, cur, F, a, b, scale, p, i0, std::min(a.size(), i0 + kMatchesPerTask), keep);
+  });
+  return std::vector<bool>(keep.begin(), keep.end());
 }
 
 }  // namespace uav::mono

@@ -8,6 +8,7 @@
 #include "mono/epipolar_refine.hpp"
 #include "support/test_support.hpp"
 #include "uav/triangulation.hpp"
+#include "util/parallel.hpp"
 
 namespace uav {
 namespace {
@@ -58,6 +59,30 @@ TEST(EpipolarRefine, FollowsTheLocalScale) {
     EXPECT_TRUE(keep[i]);
     EXPECT_NEAR(pb[i].x, 160 + k * (pa[i].x - 160), 0.1);
   }
+}
+
+// The matches are refined as tasks on the caller's thread budget: one thread and all of them
+// give the same positions and decisions.
+TEST(EpipolarRefine, OneThreadAndAllThreadsAgree) {
+  const auto [a, b] = shifted_pair(1.7f);
+  std::vector<cv::Point2f> pa, pb_all;
+  for (int i = 0; i < 300; ++i) {
+    pa.emplace_back(20.0f + float(i % 20) * 14.0f, 20.0f + float(i / 20) * 13.0f);
+    pb_all.push_back(pa.back() + cv::Point2f(i % 3 == 0 ? 40.0f : 2.5f, 0.4f));
+  }
+  std::vector<cv::Point2f> pb_one = pb_all;
+  const auto keep_all = mono::refine_along_epipolar(a, b, kRowsF, pa, pb_all, {}, {});
+  std::vector<bool> keep_one;
+  {
+    util::ScopedThreadBudget single(1);
+    keep_one = mono::refine_along_epipolar(a, b, kRowsF, pa, pb_one, {}, {});
+  }
+  EXPECT_EQ(keep_one, keep_all);
+  EXPECT_EQ(pb_one, pb_all);
+  int kept = 0;
+  for (bool k : keep_all) kept += k;
+  EXPECT_GT(kept, 150);  // the 2.5 px offsets are refined and kept
+  EXPECT_LT(kept, 300);  // the 40 px ones are not
 }
 
 TEST(EpipolarRefine, RejectsAWrongMatch) {

@@ -11,6 +11,7 @@
 #include "uav/anms.hpp"
 #include "uav/error.hpp"
 #include "uav/mops.hpp"
+#include "util/parallel.hpp"
 
 namespace uav {
 namespace {
@@ -118,6 +119,26 @@ TEST(MopsFallback, DescriptorsAreBiasGainNormalised) {
     EXPECT_NEAR(mean[0], 0.0, 1e-5) << i;
     EXPECT_NEAR(sd[0], 1.0, 1e-5) << i;
   }
+}
+
+// The per-point steps run as tasks on the caller's thread budget: one thread and all of them
+// give the same features, in the same order.
+TEST(MopsFallback, OneThreadAndAllThreadsGiveTheSameFeatures) {
+  const cv::Mat img = testkit::scene_image({320, 240}, 3);
+  const Features all = detect_mops(fallback_runtime(), img);
+  Features one;
+  {
+    util::ScopedThreadBudget single(1);
+    one = detect_mops(fallback_runtime(), img);
+  }
+  ASSERT_GT(all.keypoints.size(), 100u);
+  ASSERT_EQ(one.keypoints.size(), all.keypoints.size());
+  for (std::size_t i = 0; i < all.keypoints.size(); ++i) {
+    EXPECT_EQ(one.keypoints[i].x, all.keypoints[i].x) << i;
+    EXPECT_EQ(one.keypoints[i].y, all.keypoints[i].y) << i;
+    EXPECT_EQ(one.keypoints[i].angle, all.keypoints[i].angle) << i;
+  }
+  EXPECT_EQ(cv::norm(one.descriptors, all.descriptors, cv::NORM_INF), 0.0);
 }
 
 TEST(MopsFallback, LevelsSizesAndCounts) {

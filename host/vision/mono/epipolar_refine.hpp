@@ -26,7 +26,8 @@ struct EpipolarRefineParams {
 /// Windows are bilinear samples (border replicate) of `prev` and `cur` (CV_32FC1 grey levels).
 /// Returns, per match, whether it is kept: false when the final ZNCC is below min_zncc or the
 /// refinement left the scan range. Matches whose PREV window is flat (sd < min_sd) keep their
-/// position (projected onto the line) and are kept.
+/// position (projected onto the line) and are kept. The matches are refined independently, in
+/// tasks on up to util::thread_budget() threads: the result does not depend on their number.
 std::vector<bool> refine_along_epipolar(const cv::Mat& prev, const cv::Mat& cur,
                                         const cv::Matx33f& F, const std::vector<cv::Point2f>& a,
                                         std::vector<cv::Point2f>& b,

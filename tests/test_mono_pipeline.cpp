@@ -214,7 +214,7 @@ TEST(MonoScheduler, ConcurrentBranchesSplitTheThreadBudget) {
   const int full = util::thread_budget();
   const int half = std::max(1, full / 2);
   std::atomic<int> started{0};
-  std::atomic<bool> a_read{false};
+  std::atomic<bool> a_read{false}, b_read{false};
   int in_a = 0, in_b = 0, b_alone = 0;
   auto both_started = [&] {
     ++started;
@@ -226,10 +226,15 @@ TEST(MonoScheduler, ConcurrentBranchesSplitTheThreadBudget) {
         both_started();
         in_a = util::thread_budget();
         a_read = true;
+        // Both read their share while both run (on a busy machine b's thread may otherwise
+        // read it only after a has returned and its runner left).
+        while (!b_read.load() && std::chrono::steady_clock::now() < give_up)
+          std::this_thread::yield();
       },
       [&] {
         both_started();
         in_b = util::thread_budget();
+        b_read = true;
         while (!a_read.load()) std::this_thread::yield();
         // a's runner leaves once a returns: its threads come to b.
         while (util::thread_budget() != full && std::chrono::steady_clock::now() < give_up)

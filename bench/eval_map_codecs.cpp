@@ -6,13 +6,20 @@
 // clearing.
 // Usage: uav_eval_map_codecs FIRST_SEED COUNT WxH FRAMES [Q ...] (Q: JPEG qualities, default 90
 // 70; -1: the pairs side by side through an MJPG AVI written and read by OpenCV videoio, as
-// `uavision sequence --video` reads one; the focal length is 450 px per 640 columns, baseline
+// `uavision sequence --video` reads one; -2: the rendered true depth through detect_from_depth,
+// the map perfect disparity would give; the focal length is 450 px per 640 columns, baseline
 // 0.12 m, as synth's defaults).
+// The ceiling: the cells (inside the flight band) that true obstacle pixels fell in, at depths the
+// map trusts (within max_sigma_depth at the matcher's sigma_d), along the flown track: what a
+// perfect matcher could make occupied. Each map is scored against it: how many of its cells are
+// ceiling cells ("true"), and the share of its cells 0.6 m or more from any true surface.
 // UAV_EVAL_MAP_VERBOSE=1 lists every cell that a codec adds to or drops from the lossless map.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -64,7 +71,77 @@ struct MapRun {
   std::vector<cv::Point> occupied;
   int classes[4] = {0, 0, 0, 0};  // inside, < 0.3, 0.3-0.6, >= 0.6 m
   std::vector<double> distance;
+  int phantom_sources[4] = {0, 0, 0, 0};  // band points in the phantom cells, by Source
 };
+
+/// What the rendered truth says a band point is: the pixel it was measured at shows an obstacle
+/// and its depth is within 10 % of the true one, shows an obstacle at another depth, shows the
+/// ground, or shows the back wall or the sky.
+enum Source { kObstacle, kMisplaced, kGround, kFar };
+
+/// Band points (within the map's trusted depth) of every frame, per global cell and Source.
+using SourceTally = std::map<std::pair<int, int>, std::array<int, 4>>;
+
+void tally_sources(const GlobalMap& map, const RectifiedStereo& rig, const Frame& f,
+                   const std::vector<cv::Vec3f>& pts, SourceTally& tally) {
+  const GlobalMapParams& gp = map.params();
+  for (const cv::Vec3f& p : pts) {
+    if (!(p[2] > 0) || p[2] > map.max_sigma_depth()) continue;
+    const Eigen::Vector3d q = f.pose * Eigen::Vector3d(p[0], p[1], p[2]);
+    const cv::Vec3d w(q.x(), q.y(), q.z());
+    const double h = map.height_above_ground(w);
+    if (h < gp.flight_band_min_m || h > gp.flight_band_max_m) continue;
+    const int u = int(std::lround(rig.fx * p[0] / p[2] + rig.cx));
+    const int v = int(std::lround(rig.fy * p[1] / p[2] + rig.cy));
+    if (u < 0 || v < 0 || u >= f.labels.cols || v >= f.labels.rows) continue;
+    const int label = f.labels.at<int>(v, u);
+    const double zt = f.depth.at<float>(v, u);
+    const Source src = label >= 0 ? (std::fabs(p[2] - zt) <= 0.1 * zt ? kObstacle : kMisplaced)
+                       : label == synth::kLabelGround ? kGround
+                                                      : kFar;
+    const cv::Point c = map.cell_of_world(w);
+    ++tally[{c.x, c.y}][src];
+  }
+}
+
+constexpr int kTruth = -2;  // the codec "rendered true depth"
+constexpr int kMjpeg = -1;  // the codec "side by side through an MJPG AVI"
+const cv::Vec3d kUp(0, -1, 0);
+
+bool has(const std::vector<cv::Point>& v, cv::Point p) {
+  return std::find(v.begin(), v.end(), p) != v.end();
+}
+
+/// The ceiling (see the file comment): the global cells of a map made as map_flight makes it,
+/// with the scene's true ground, that true obstacle pixels (every kPointStepPx-th) fell in,
+/// inside the flight band and within the map's trusted depth at the matcher's sigma_d.
+std::vector<cv::Point> ceiling_cells(const synth::SynthScene& scene,
+                                     const std::vector<Frame>& frames,
+                                     const StereoObstacleDetector& det) {
+  const RectifiedStereo& rig = det.rig();
+  GlobalMapParams gp =
+      stereo_map_params(det.disparity_sigma_px(), rig.fx * rig.baseline, det.point_spacing_rad());
+  gp.up = kUp;
+  gp.ground_height_m = -scene.ground_y;
+  const GlobalMap map(gp);
+  const double z_max = map.max_sigma_depth();
+  std::vector<cv::Point> out;
+  constexpr int step = StereoObstacleDetector::kPointStepPx;
+  for (const Frame& f : frames)
+    for (int v = 0; v < f.depth.rows; v += step)
+      for (int u = 0; u < f.depth.cols; u += step) {
+        const double z = f.depth.at<float>(v, u);
+        if (f.labels.at<int>(v, u) < 0 || !(z > 0) || z > z_max) continue;
+        const Eigen::Vector3d q =
+            f.pose * Eigen::Vector3d((u - rig.cx) * z / rig.fx, (v - rig.cy) * z / rig.fy, z);
+        const cv::Vec3d w(q.x(), q.y(), q.z());
+        const double h = map.height_above_ground(w);
+        if (h < gp.flight_band_min_m || h > gp.flight_band_max_m) continue;
+        const cv::Point c = map.cell_of_world(w);
+        if (!has(out, c)) out.push_back(c);
+      }
+  return out;
+}
 
 /// The frames' pairs side by side through an MJPG AVI (FFmpeg's MJPEG encoder and decoder).
 std::vector<Frame> through_mjpeg(const std::vector<Frame>& frames) {
@@ -109,16 +186,19 @@ double frame_sigma(const StereoObstacleDetector& det, const StereoResult& r) {
 MapRun map_flight(Runtime& rt, const synth::FlightSequence& seq, const std::vector<Frame>& frames,
                   int quality) {
   StereoObstacleDetector det(rt, synth::rectified_calibration(seq.camera()), StereoParams{});
-  const cv::Vec3d up(0, -1, 0);
+  const cv::Vec3d up = kUp;
   GroundHeightFilter ground;
   std::unique_ptr<GlobalMap> map;
   std::vector<double> noise;         // robust disparity sigma on obstacles per frame, px
   std::vector<double> outlier_rate;  // share of obstacle pixels off by > 1 px
   std::vector<double> measured;      // StereoResult::disparity_noise_px
+  SourceTally sources;
   const double radius = 0.5 * StereoParams{}.vehicle.diameter_m;
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const Frame& f = frames[k];
-    const StereoResult r = det.detect(jpeg(f.left, quality), jpeg(f.right, quality));
+    const StereoResult r = quality == kTruth
+                               ? det.detect_from_depth(f.depth, f.left)
+                               : det.detect(jpeg(f.left, quality), jpeg(f.right, quality));
     if (std::isfinite(r.disparity_noise_px)) measured.push_back(r.disparity_noise_px);
     if (std::getenv("UAV_EVAL_MAP_NOISE")) {
       const double fb = det.rig().fx * det.rig().baseline;
@@ -162,6 +242,7 @@ MapRun map_flight(Runtime& rt, const synth::FlightSequence& seq, const std::vect
     }
     if (!map) continue;
     const std::vector<cv::Vec3f> pts(r.points.begin(), r.points.end());
+    tally_sources(*map, det.rig(), f, pts, sources);
     const double stamp = 0.05 * double(k);
     if (const char* wv = std::getenv("UAV_EVAL_MAP_WATCH")) {
       int wx = 0, wy = 0;
@@ -227,12 +308,12 @@ MapRun map_flight(Runtime& rt, const synth::FlightSequence& seq, const std::vect
       out.occupied.push_back(cell);
       out.distance.push_back(d);
       ++out.classes[d <= 0 ? 0 : d < 0.3 ? 1 : d < 0.6 ? 2 : 3];
+      if (d < 0.6) continue;
+      const auto it = sources.find({cell.x, cell.y});
+      if (it != sources.end())
+        for (int k = 0; k < 4; ++k) out.phantom_sources[k] += it->second[k];
     }
   return out;
-}
-
-bool has(const std::vector<cv::Point>& v, cv::Point p) {
-  return std::find(v.begin(), v.end(), p) != v.end();
 }
 
 }  // namespace
@@ -258,8 +339,8 @@ int main(int argc, char** argv) {
   RuntimeOptions ro;
   ro.backend = Backend::Fallback;
   Runtime rt(ro);
-  std::printf("%5s %8s %6s %9s %7s %7s %8s %s\n", "seed", "size", "codec", "occupied", "change",
-              "inside", "<0.3m", "0.3-0.6m+phantom");
+  std::printf("%5s %8s %6s %9s %7s %7s %8s %-16s %8s %5s\n", "seed", "size", "codec", "occupied",
+              "change", "inside", "<0.3m", "0.3-0.6m+phantom", "phantom%", "true");
   for (int s = 0; s < count; ++s) {
     const unsigned seed = first + unsigned(s);
     synth::CourseOptions co;
@@ -278,20 +359,34 @@ int main(int argc, char** argv) {
       frames.push_back({f.stereo.left.image, f.stereo.right.image, f.stereo.left.depth,
                         f.stereo.left.labels, pose});
     }
+    const StereoObstacleDetector det(rt, synth::rectified_calibration(cam), StereoParams{});
+    const std::vector<cv::Point> ceiling = ceiling_cells(seq.scene(), frames, det);
+    std::printf("%5u %4dx%-3d %6s %9zu (true obstacle cells seen within %.2f m)\n", seed, w, h,
+                "ceil", ceiling.size(), det.max_map_range(0.5 * GlobalMapParams{}.cell_m));
     std::vector<int> codecs = {0};
     codecs.insert(codecs.end(), qualities.begin(), qualities.end());
     MapRun png;
     for (const int q : codecs) {
-      const MapRun m =
-          q < 0 ? map_flight(rt, seq, through_mjpeg(frames), 0) : map_flight(rt, seq, frames, q);
+      const MapRun m = q == kMjpeg ? map_flight(rt, seq, through_mjpeg(frames), 0)
+                                   : map_flight(rt, seq, frames, q);
       if (q == 0) png = m;
       const int n = int(m.occupied.size()), n0 = int(png.occupied.size());
       const double change = n0 > 0 ? 100.0 * (n - n0) / n0 : 0.0;
-      std::printf("%5u %4dx%-3d %6s %9d %6.1f%% %7d %8d %4d+%-4d\n", seed, w, h,
-                  q < 0 ? "mjpeg"
-                  : q   ? ("q" + std::to_string(q)).c_str()
-                        : "png",
-                  n, change, m.classes[0], m.classes[1], m.classes[2], m.classes[3]);
+      const int on_ceiling = int(std::count_if(m.occupied.begin(), m.occupied.end(),
+                                               [&](cv::Point c) { return has(ceiling, c); }));
+      const std::string codec = q == kMjpeg   ? "mjpeg"
+                                : q == kTruth ? "truth"
+                                : q           ? "q" + std::to_string(q)
+                                              : "png";
+      std::printf("%5u %4dx%-3d %6s %9d %6.1f%% %7d %8d %4d+%-11d %7.1f%% %5d\n", seed, w, h,
+                  codec.c_str(), n, change, m.classes[0], m.classes[1], m.classes[2], m.classes[3],
+                  n > 0 ? 100.0 * m.classes[3] / n : 0.0, on_ceiling);
+      const int* ps = m.phantom_sources;
+      const int total = std::max(1, ps[0] + ps[1] + ps[2] + ps[3]);
+      std::printf("   phantom cells' band points: %d, obstacle %.0f %% / misplaced obstacle %.0f %% "
+                  "/ ground %.0f %% / wall or sky %.0f %%\n",
+                  ps[0] + ps[1] + ps[2] + ps[3], 100.0 * ps[0] / total, 100.0 * ps[1] / total,
+                  100.0 * ps[2] / total, 100.0 * ps[3] / total);
       if (verbose && q != 0) {
         for (std::size_t i = 0; i < m.occupied.size(); ++i)
           if (!has(png.occupied, m.occupied[i]))

@@ -235,6 +235,7 @@ MapRun map_flight(Runtime& rt, const synth::FlightSequence& seq, const std::vect
       gp.up = up;
       if (const char* a = std::getenv("UAV_EVAL_MAP_AREA")) gp.min_hit_area_m2 = std::atof(a);
       if (const char* a = std::getenv("UAV_EVAL_MAP_POINTS")) gp.min_hit_points = std::atoi(a);
+      if (const char* a = std::getenv("UAV_EVAL_MAP_PASS")) gp.max_pass_ratio = std::atof(a);
       if (const char* a = std::getenv("UAV_EVAL_MAP_THRESHOLD"))
         gp.occupied_threshold = std::atof(a);
       gp.ground_height_m = *ground.value();
@@ -363,8 +364,9 @@ int main(int argc, char** argv) {
     const std::vector<cv::Point> ceiling = ceiling_cells(seq.scene(), frames, det);
     std::printf("%5u %4dx%-3d %6s %9zu (true obstacle cells seen within %.2f m)\n", seed, w, h,
                 "ceil", ceiling.size(), det.max_map_range(0.5 * GlobalMapParams{}.cell_m));
-    std::vector<int> codecs = {0};
-    codecs.insert(codecs.end(), qualities.begin(), qualities.end());
+    std::vector<int> codecs = {0};  // PNG first, once (a 0 among the Q: nothing else)
+    for (const int q : qualities)
+      if (q != 0) codecs.push_back(q);
     MapRun png;
     for (const int q : codecs) {
       const MapRun m = q == kMjpeg ? map_flight(rt, seq, through_mjpeg(frames), 0)
@@ -383,10 +385,11 @@ int main(int argc, char** argv) {
                   n > 0 ? 100.0 * m.classes[3] / n : 0.0, on_ceiling);
       const int* ps = m.phantom_sources;
       const int total = std::max(1, ps[0] + ps[1] + ps[2] + ps[3]);
-      std::printf("   phantom cells' band points: %d, obstacle %.0f %% / misplaced obstacle %.0f %% "
-                  "/ ground %.0f %% / wall or sky %.0f %%\n",
-                  ps[0] + ps[1] + ps[2] + ps[3], 100.0 * ps[0] / total, 100.0 * ps[1] / total,
-                  100.0 * ps[2] / total, 100.0 * ps[3] / total);
+      std::printf(
+          "   phantom cells' band points: %d, obstacle %.0f %% / misplaced obstacle %.0f %% "
+          "/ ground %.0f %% / wall or sky %.0f %%\n",
+          ps[0] + ps[1] + ps[2] + ps[3], 100.0 * ps[0] / total, 100.0 * ps[1] / total,
+          100.0 * ps[2] / total, 100.0 * ps[3] / total);
       if (verbose && q != 0) {
         for (std::size_t i = 0; i < m.occupied.size(); ++i)
           if (!has(png.occupied, m.occupied[i]))

@@ -155,6 +155,29 @@ TEST(GlobalMapSensor, TailOfAFacesNoiseIsNotASurface) {
   EXPECT_THROW(GlobalMap{bad}, Error);
 }
 
+// A cluster of mismatches floating 1.2 m before a face: the face's rays pass through it at its
+// heights. With the pass rule it is not a hit; the face, whose rays all end at it, still is.
+TEST(GlobalMapSensor, CellThatRaysPassThroughIsNotAHitWithThePassRule) {
+  const Eigen::Isometry3d pose = look_pose({0, 0, 1.5}, 0.0);
+  std::vector<cv::Vec3f> pts = face_points(2.85);
+  for (int i = 0; i < 12; ++i)  // x 1.65 m, lateral 0.05 .. 0.12 m, heights 1.2 .. 1.3 m
+    pts.emplace_back(float(-(0.05 + 0.006 * i)), float(1.5 - (1.2 + 0.008 * i)), 1.65f);
+  GlobalMapParams rule = stereo_params(27);
+  EXPECT_DOUBLE_EQ(rule.max_pass_ratio, 0.0);  // off by default
+  rule.max_pass_ratio = 1.0;
+  GlobalMap plain(stereo_params(27)), passes(rule);
+  plain.integrate(pts, pose, 0);
+  passes.integrate(pts, pose, 0);
+  const cv::Point cluster = plain.cell_of({1.65, 0.08});
+  EXPECT_TRUE(plain.occupied(cluster));
+  EXPECT_FALSE(passes.occupied(cluster));
+  for (const double y : {-0.45, -0.15, 0.15, 0.45})
+    EXPECT_TRUE(passes.occupied(passes.cell_of({2.85, y})));
+  GlobalMapParams bad = stereo_params(27);
+  bad.max_pass_ratio = -1;
+  EXPECT_THROW(GlobalMap{bad}, Error);
+}
+
 // f B = 27: sigma_z reaches half a cell (0.15 m) at 3.18 m. A wall at 6 m is not a hit; its
 // rays clear up to 3.18 m.
 TEST(GlobalMapSensor, PointsPastMaxSigmaOnlyClear) {

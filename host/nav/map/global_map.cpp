@@ -48,6 +48,7 @@ void validate(const GlobalMapParams& p) {
     bad("min_measured_share must be in [0, 1]");
   if (!(p.min_neighbour_share >= 0 && p.min_neighbour_share < 1))
     bad("min_neighbour_share must be in [0, 1)");
+  if (!(p.max_pass_ratio >= 0) || !finite(p.max_pass_ratio)) bad("max_pass_ratio must be >= 0");
   if (p.min_support_points < 1) bad("min_support_points must be >= 1");
   if (!(p.support_fraction >= 0 && p.support_fraction <= 1))
     bad("support_fraction must be in [0, 1]");

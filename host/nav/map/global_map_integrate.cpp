@@ -130,6 +130,7 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
     ++at.points;
     add_point(window_slot(at.col, at.row), bin_of(h0 + dh));
     const double area = z * z * area_per_z2_;  // the point's pixel footprint, m^2
+    if (in_band(h0 + dh)) at.point_bins |= 1u << bin_of(h0 + dh);
     if (rel == 0) {
       if (in_band(h0 + dh)) {
         at.band_sixths += 6;
@@ -253,6 +254,14 @@ void GlobalMap::cast(const Bucket& bk, double cam_u, double cam_v, double cam_h)
         const std::size_t sl = window_slot(c, r);
         if (cleared_[sl] == 0) cleared_list_.push_back(static_cast<std::int32_t>(sl));
         cleared_[sl] |= mask;
+        // Rays that went on through a cell at the heights of its points: it did not stop them.
+        // The fan's rays count in the share of its heights there that the points hold, and only
+        // where the fan's line crosses the cell by half a cell or more (not past a corner).
+        const std::int32_t bi = is_end || (t1 - t0) * len < 0.5 ? -1 : bucket_of_[sl];
+        if (bi >= 0) {
+          const int both = __builtin_popcount(buckets_[bi].point_bins & mask);
+          if (both > 0) buckets_[bi].passes += bk.rays * both / __builtin_popcount(mask);
+        }
       }
     }
     if (last) break;

@@ -76,6 +76,15 @@
 //    come from points measured in the cell (their 2/3; exact points: all of it), so that nodes
 //    alone never make one (off by default: with the spread of cell means the nodes rarely reach
 //    the hit rule alone, and the share made standing-still maps flicker).
+//  * passes (max_pass_ratio > 0; off by default): a surface stops the rays that meet it. A cell
+//    whose band points' heights were crossed, in the same frame, by more than max_pass_ratio rays
+//    per point of its band hit weight that went on to end beyond it is not a hit. A ray counts
+//    where its fan's line crosses the cell by half a cell or more, in the share of the fan's
+//    heights there that the cell's points hold. Phantoms at 640x480 are mostly mismatched ground
+//    and sky pixels floating in free space that the rays to the ground and wall behind them pass
+//    through; but the fans are one line per end cell, so rays that went beside a true face within
+//    its cell count against it too (at 1 and 3 most true cells of a flight were lost too;
+//    bench/README.md, issue 16, session 10).
 //  * points farther than max_range_m are not hits; their rays clear space up to max_range_m.
 //  * points lower than min_point_height_m (under the ground's surface: mismatches, mostly of
 //    weak ground texture) are neither hits nor histogram counts; their rays clear.
@@ -136,6 +145,10 @@ struct GlobalMapParams {
   /// Share of the band hit weight of the densest of its 8 neighbours (same frame) that a cell's
   /// own must reach for a hit, in [0, 1) (see the file comment; 0 = off).
   double min_neighbour_share = 0;
+  /// Rays that crossed a cell at the heights of its band points and went on (same frame), per
+  /// point of its band hit weight, above which the cell is not a hit (see the file comment;
+  /// >= 0, 0 = off).
+  double max_pass_ratio = 0;
   int min_support_points = 3;       ///< a bin is supported with this many points ...
   double support_fraction = 0.2;    ///< ... and (robust height) this fraction of the fullest bin
   double min_crossing_cells = 0.2;  ///< shorter ray crossings (in cells) do not clear
@@ -307,7 +320,9 @@ class GlobalMap {
     int spread_n = 0;
     double spread_du = 0, spread_dv = 0, spread_dh = 0, spread_z = 0, spread_z4 = 0;
     double spread_area = 0;
-    bool tail = false;  // weaker than min_neighbour_share of a neighbour's band weight
+    bool tail = false;             // weaker than min_neighbour_share of a neighbour's band weight
+    std::uint32_t point_bins = 0;  // height bins of the band points measured in the cell
+    int passes = 0;                // rays that crossed the cell at those heights, went on
   };
   std::size_t slot(cv::Point cell) const;
   /// Ring slot of window cell (col, row).
@@ -323,7 +338,8 @@ class GlobalMap {
   bool is_hit(const Bucket& b) const {
     return !b.tail && b.band_sixths >= 6 * params_.min_hit_points &&
            b.band_area >= min_area_sixths_ &&
-           b.measured_sixths >= params_.min_measured_share * b.band_sixths;
+           b.measured_sixths >= params_.min_measured_share * b.band_sixths &&
+           !(params_.max_pass_ratio > 0 && 6.0 * b.passes > params_.max_pass_ratio * b.band_sixths);
   }
   /// Gives the nodes of each bucket's mean spread point their weight (see the file comment).
   void spread_buckets(double cam_u, double cam_v, double cam_h);

@@ -231,6 +231,7 @@ void GlobalMap::cast(const Bucket& bk, double cam_u, double cam_v, double cam_h)
   const double tdelta_c = du != 0 ? 1.0 / std::abs(du) : kInf;
   const double tdelta_r = dv != 0 ? 1.0 / std::abs(dv) : kInf;
   const double min_cross = params_.min_crossing_cells;
+  const bool count_passes = params_.max_pass_ratio > 0;
   double t0 = t_lo;
   bool first = true;
   for (;;) {
@@ -257,7 +258,8 @@ void GlobalMap::cast(const Bucket& bk, double cam_u, double cam_v, double cam_h)
         // Rays that went on through a cell at the heights of its points: it did not stop them.
         // The fan's rays count in the share of its heights there that the points hold, and only
         // where the fan's line crosses the cell by half a cell or more (not past a corner).
-        const std::int32_t bi = is_end || (t1 - t0) * len < 0.5 ? -1 : bucket_of_[sl];
+        const std::int32_t bi =
+            !count_passes || is_end || (t1 - t0) * len < 0.5 ? -1 : bucket_of_[sl];
         if (bi >= 0) {
           const int both = __builtin_popcount(buckets_[bi].point_bins & mask);
           if (both > 0) buckets_[bi].passes += bk.rays * both / __builtin_popcount(mask);

@@ -78,10 +78,10 @@ __kernel void sgm_disparity_census16(__global const uchar* img, int w, int h, in
   vstore16(code, 0, codes + y * w + x0);
 }
 
-/// P2' of a step between grey levels a and b.
-inline int p2_effective(int p1, int p2, int g, int a, int b) {
+/// P2' of a step between grey levels a and b; `floor` = max(P1, f).
+inline int p2_effective(int floor, int p2, int g, int a, int b) {
   if (g <= 0) return p2;
-  return max(p1, p2 * g / (g + (int)abs(a - b)));
+  return max(floor, p2 * g / (g + (int)abs(a - b)));
 }
 
 /// The first pixel of line `i` of direction (dx, dy): lines start where p - r is outside.
@@ -97,8 +97,8 @@ inline int2 line_start(int i, int dx, int dy, int w, int h) {
 /// with first = 1, stored into) the sum volume.
 __kernel void sgm_disparity_aggregate(__global const ulong* cl, __global const ulong* cr,
                                       __global const uchar* img, int w, int h, int dx, int dy,
-                                      int nlines, int p1, int p2, int p2_edge, int first,
-                                      __global ushort* sums) {
+                                      int nlines, int p1, int p2, int p2_edge, int p2_floor,
+                                      int first, __global ushort* sums) {
   const int line = get_global_id(0);
   if (line >= nlines) return;
   ushort lp[2][DS];
@@ -119,7 +119,7 @@ __kernel void sgm_disparity_aggregate(__global const ulong* cl, __global const u
       cost[k] = k >= DISP ? 0 : (k >= lo && k <= hi) ? pc : INVALID_COST;
     }
     const int g = img[pix];
-    const ushort p2e = (ushort)p2_effective(p1, p2, p2_edge, g, gprev);
+    const ushort p2e = (ushort)p2_effective(max(p1, p2_floor), p2, p2_edge, g, gprev);
     const int prev = cur ^ 1;
     USHORTV mins = (USHORTV)(BIG);
     const USHORTV mv = (USHORTV)(mprev), bound = (USHORTV)((ushort)(mprev + p2e));
@@ -380,7 +380,7 @@ inline v16c distances16_avx2(ulong code, __global const ulong* r) {
 /// this launch, and select's arguments for the rows a half selects.
 #define AGGREGATE_ROWS_ARGS(SCRATCH_T)                                                             \
   __global const uchar *costs, __global const uchar *img, int w, int h, int paths, int p1, int p2, \
-      int p2_edge, __global ushort *sums_fw, __global ushort *sums_bw,                             \
+      int p2_edge, int p2_floor, __global ushort *sums_fw, __global ushort *sums_bw,               \
       __global SCRATCH_T *scratch, int step0, int step1, int select, int uniqueness, int subpixel, \
       int lr_max_diff, __global short *sel_scratch, __global short *raw
 /// Work-item 0 is the forward half, 1 the backward one.
@@ -390,7 +390,7 @@ inline v16c distances16_avx2(ulong code, __global const ulong* r) {
   const int forward = part == 0, sx = forward ? 1 : -1, npath = paths == 8 ? 4 : 2; \
   __global ushort* sums = forward ? sums_fw : sums_bw;                              \
   int p2t[256]; /* P2' by grey-level step: one division per level */                \
-  for (int i = 0; i < 256; ++i) p2t[i] = p2_effective(p1, p2, p2_edge, i, 0);
+  for (int i = 0; i < 256; ++i) p2t[i] = p2_effective(max(p1, p2_floor), p2, p2_edge, i, 0);
 
 /// Step yi of a half: its row y, the previous row yp, the row's costs, and which row buffers
 /// hold the current and the previous row.

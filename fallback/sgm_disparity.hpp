@@ -11,8 +11,8 @@
 
 namespace uav::fallback {
 
-/// Cost of an invalid lane (a disparity the right image cannot show), one above any census
-/// distance.
+/// One above any census distance (0..63): the bound of every cost, also of the lanes the right
+/// image cannot show (they take its border column's distance).
 constexpr int kSgmInvalidCost = 64;
 
 /// Invalid disparity value, (m - 1) * 16.

@@ -45,8 +45,12 @@ struct SgmParams {
 ///    of the 64-bit code; unused high bits are 0.
 /// 2. Cost: lane k of pixel (x, y) is valid when 0 <= x - m - k <= W - 1 (a disparity the
 ///    right image can show: near the left border only the disparities that fit are
-///    searched, there is no blind strip). C(x, y, k) = popcount(codeL(x, y) ^ codeR(x - m -
-///    k, y)) (0..63) for a valid lane, 64 for an invalid one.
+///    searched, there is no blind strip). C(x, y, k) = popcount(codeL(x, y) ^ codeR(clamp(x -
+///    m - k, 0, W - 1), y)) (0..63) for every lane: an invalid lane takes the distance to the
+///    right image's border column, as the valid lane next to it, so that a path does not
+///    carry a preference for the lanes it saw valid first (a fixed high cost there made the
+///    horizontal path from the left border favour small disparities over any flat region
+///    it then crosses). Only steps 4-7 tell valid lanes from invalid ones.
 /// 3. Aggregation along each path direction r (4 paths: (1,0), (-1,0), (0,1), (0,-1); 8 add
 ///    (1,1), (-1,1), (1,-1), (-1,-1)): where p - r is outside the image L_r(p, k) = C(p, k);
 ///    else, with Lp = L_r(p - r, .) and M = min_k Lp(k),

@@ -1,5 +1,6 @@
 // util::parallel_bands: bands cover the rows once, exceptions reach the caller, and a caller
-// waiting for its own job's bands takes bands of a job another band posted meanwhile.
+// waiting for its own job's bands takes bands of a job another band posted meanwhile, and
+// never those of another outer job (which could re-enter a band it is still inside).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -54,6 +55,30 @@ TEST(ParallelBands, WaitingCallerTakesANestedJobsBands) {
   });
   EXPECT_TRUE(second_ran);
   EXPECT_FALSE(timed_out) << "the nested job's second band waited for its first";
+}
+
+// Two threads each run jobs whose bands post nested jobs. A thread waiting for a nested job's
+// band must never start a band of the other thread's job (or another band of its own outer
+// job) meanwhile: it is still inside its outer band, whose thread-local scratch a second band
+// of the same function would overwrite (a race ThreadSanitizer found in the stereo pipeline).
+TEST(ParallelBands, WaitingCallerNeverReentersAnOuterBand) {
+  if (util::parallel_threads() < 2) GTEST_SKIP() << "one thread: nothing runs beside the caller";
+  static thread_local int inside = 0;  // outer bands this thread is in now
+  std::atomic<int> reentered{0};
+  auto outer_band = [&](int, int) {
+    if (inside++ > 0) ++reentered;
+    util::parallel_bands(
+        2, 2, [](int, int) { std::this_thread::sleep_for(std::chrono::microseconds(100)); });
+    --inside;
+  };
+  auto loop = [&] {
+    for (int i = 0; i < 100; ++i) util::parallel_bands(4, 4, outer_band);
+  };
+  std::vector<std::thread> others;
+  for (int t = 0; t < 3; ++t) others.emplace_back(loop);
+  loop();
+  for (auto& t : others) t.join();
+  EXPECT_EQ(reentered.load(), 0) << "a waiting caller ran an outer band inside another";
 }
 
 }  // namespace

@@ -42,11 +42,15 @@ void spin_until(Ready ready) {
 // for every claimed band before it takes the job out of the queue.
 struct Job {
   const std::function<void(int, int)>* fn = nullptr;
+  const Job* parent = nullptr;  // the job whose band posted this one (null: posted outside any)
   int rows = 0, bands = 0;
   int next = 0;               // next band to claim
   std::atomic<int> done = 0;  // bands finished (written under the mutex, polled without it)
   std::exception_ptr error;
 };
+
+/// The job whose band this thread runs now (innermost), or null.
+thread_local const Job* t_running = nullptr;
 
 class Pool {
  public:
@@ -67,16 +71,20 @@ class Pool {
   int threads() const { return int(threads_.size()) + 1; }
 
   void run(Job& job) {
+    job.parent = t_running;
     std::unique_lock<std::mutex> lock(mutex_);
     queue_.push_back(&job);
     posted_.fetch_add(1, std::memory_order_release);
     wake_.notify_all();
     while (job.next < job.bands) run_band(job, lock);
-    // Until the bands others run are done, help with any other queued job: a band of this
-    // job may be waiting on a job it posted itself (a task that splits its own work), which
-    // this thread would otherwise leave to the rest of the pool.
+    // Until the bands others run are done, help with the jobs nested in this one: a band of
+    // this job may be waiting on a job it posted itself (a task that splits its own work),
+    // which this thread would otherwise leave to the rest of the pool. Never a job from
+    // outside it: this thread is still inside the band that called us, and a band of a sibling
+    // or unrelated job run here could re-enter that band's function and its thread-local
+    // scratch, which the caller still uses.
     while (job.done != job.bands) {
-      if (Job* other = claimable()) {
+      if (Job* other = claimable(&job)) {
         run_band(*other, lock);
         continue;
       }
@@ -87,7 +95,7 @@ class Pool {
                posted_.load(std::memory_order_acquire) != seen;
       });
       lock.lock();
-      wake_.wait(lock, [&] { return job.done == job.bands || claimable() != nullptr; });
+      wake_.wait(lock, [&] { return job.done == job.bands || claimable(&job) != nullptr; });
     }
     queue_.erase(std::find(queue_.begin(), queue_.end(), &job));
     if (job.error) std::rethrow_exception(job.error);
@@ -99,12 +107,15 @@ class Pool {
     const int b = job.next++;
     const long rows = job.rows;
     lock.unlock();
+    const Job* const outer = t_running;
+    t_running = &job;
     std::exception_ptr error;
     try {
       (*job.fn)(int(rows * b / job.bands), int(rows * (b + 1) / job.bands));
     } catch (...) {
       error = std::current_exception();
     }
+    t_running = outer;
     lock.lock();
     if (error && !job.error) job.error = error;
     // The job's caller may be waiting on wake_ (helping others meanwhile).
@@ -127,10 +138,16 @@ class Pool {
     }
   }
 
-  /// A queued job with bands left to claim (mutex held).
-  Job* claimable() const {
-    for (Job* j : queue_)
-      if (j->next < j->bands) return j;
+  /// A queued job with bands left to claim (mutex held); with `within`, only one nested in
+  /// it (posted by a band of it, or of a job nested in it). A nested job's ancestors are alive
+  /// while it is queued: each waits in a band for the one below it.
+  Job* claimable(const Job* within = nullptr) const {
+    for (Job* j : queue_) {
+      if (j->next >= j->bands) continue;
+      if (!within) return j;
+      for (const Job* a = j->parent; a; a = a->parent)
+        if (a == within) return j;
+    }
     return nullptr;
   }
 

@@ -12,8 +12,10 @@ namespace uav::util {
 /// (hardware_concurrency - 1 of them, started on first use) take bands as they become free,
 /// and the call returns when all are done. Safe to call from many threads at once and from
 /// inside fn. An exception thrown by fn is rethrown here (the first one). A caller waiting for
-/// bands others run takes bands of any other queued job meanwhile (so a task that splits its
-/// own work, fn calling parallel_bands, gets every idle thread, the waiting caller's too).
+/// bands others run takes bands of the jobs nested in its own meanwhile (so a task that splits
+/// its own work, fn calling parallel_bands, gets every idle thread, the waiting caller's too),
+/// never those of a sibling or unrelated job: fn may keep thread-local scratch across a nested
+/// call, which a band of another call of the same function would overwrite.
 /// Idle workers, and a waiting caller with nothing to take, poll for up to 40 us before they
 /// sleep: a pipeline of short parallel stages hands its next job over without a thread wake-up.
 void parallel_bands(int rows, int bands, const std::function<void(int y0, int y1)>& fn);

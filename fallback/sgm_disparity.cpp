@@ -114,6 +114,151 @@ __attribute__((target("avx2"))) void cost_row_avx2(const std::uint64_t* cl,
 }
 #endif
 
+/// Nibble planes of the reversed right row: byte j of plane 2 b holds the low nibble of byte b
+/// of rev[j], plane 2 b + 1 its high nibble (j = 0 .. n - 1, n a multiple of 16), for rows of
+/// up to kNibbleCodes codes. A fixed stride makes each plane's offset an immediate in the
+/// distance loop below; it is not a multiple of 4 KiB, so that the 16 planes' bytes of one
+/// lane fall into different cache sets (a stride of 4096 made every load of a pixel compete
+/// for one set and the loop slower than the one it replaced).
+constexpr int kNibbleCodes = 4096, kNibbleStride = kNibbleCodes + 64;
+
+__attribute__((target("avx2"))) void nibble_planes(const std::uint64_t* rev, int n,
+                                                   std::uint8_t* planes) {
+  // 16 codes a step: each 128-bit lane of in_i holds codes 2 i, 2 i + 1 (low) or 8 + 2 i,
+  // 9 + 2 i (high); bytes grouped by index within lanes, then words and double words
+  // interleaved across the four, so that u_i holds the bytes 2 i and 2 i + 1 of codes 0..15.
+  const __m256i by_byte = _mm256_setr_epi8(0, 8, 1, 9, 2, 10, 3, 11, 4, 12, 5, 13, 6, 14, 7, 15, 0,
+                                           8, 1, 9, 2, 10, 3, 11, 4, 12, 5, 13, 6, 14, 7, 15);
+  const __m256i low = _mm256_set1_epi8(0x0f);
+  for (int j = 0; j < n; j += 16) {
+    __m256i in[4];
+    for (int i = 0; i < 4; ++i) {
+      const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(rev + j + 2 * i));
+      const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(rev + j + 8 + 2 * i));
+      in[i] =
+          _mm256_shuffle_epi8(_mm256_inserti128_si256(_mm256_castsi128_si256(a), b, 1), by_byte);
+    }
+    const __m256i t0 = _mm256_unpacklo_epi16(in[0], in[1]),
+                  t1 = _mm256_unpackhi_epi16(in[0], in[1]),
+                  t2 = _mm256_unpacklo_epi16(in[2], in[3]),
+                  t3 = _mm256_unpackhi_epi16(in[2], in[3]);
+    const __m256i u[4] = {_mm256_unpacklo_epi32(t0, t2), _mm256_unpackhi_epi32(t0, t2),
+                          _mm256_unpacklo_epi32(t1, t3), _mm256_unpackhi_epi32(t1, t3)};
+    for (int i = 0; i < 4; ++i) {
+      // Bytes 2 i (low 128 bits) and 2 i + 1 (high) of codes 0..15, in order.
+      const __m256i v = _mm256_permute4x64_epi64(u[i], 0xd8);
+      const __m256i lo = _mm256_and_si256(v, low);
+      const __m256i hi = _mm256_and_si256(_mm256_srli_epi16(v, 4), low);
+      std::uint8_t* q = planes + j;
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(q + (4 * i) * kNibbleStride),
+                       _mm256_castsi256_si128(lo));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(q + (4 * i + 1) * kNibbleStride),
+                       _mm256_castsi256_si128(hi));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(q + (4 * i + 2) * kNibbleStride),
+                       _mm256_extracti128_si256(lo, 1));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(q + (4 * i + 3) * kNibbleStride),
+                       _mm256_extracti128_si256(hi, 1));
+    }
+  }
+}
+
+/// Per plane g, the byte of a pixel's nibbles (see cost_row_nibbles) that plane g pairs with,
+/// in all 32 lanes: the broadcasts below are one shuffle from memory each.
+struct NibbleIndex {
+  alignas(32) std::uint8_t v[16][32];
+  constexpr NibbleIndex() : v{} {
+    for (int g = 0; g < 16; ++g)
+      for (int i = 0; i < 32; ++i) v[g][i] = std::uint8_t(g / 4 * 2 + g % 4 / 2 + 8 * (g % 2));
+  }
+};
+constexpr NibbleIndex kNibbleIndex{};
+
+/// Distances of 32 B lanes of one pixel from its code's nibbles `nib` (both 128-bit halves:
+/// low nibbles of bytes 0..7, then the high ones) and the planes at its first lane: per plane
+/// g one broadcast of the nibble it pairs with, then per block an XOR, a lookup and an add.
+/// kHalfLast: the last block stores 16 lanes (the pixel's slot ends there).
+template <int B, bool kHalfLast>
+__attribute__((target("avx2"), always_inline)) inline void nibble_distances(
+    __m256i nib, const std::uint8_t* index, const std::uint8_t* planes, __m256i lut,
+    std::uint8_t* o) {
+  __m256i acc[B];
+  for (int b = 0; b < B; ++b) acc[b] = _mm256_setzero_si256();
+#pragma GCC unroll 16
+  for (int g = 0; g < 16; ++g) {
+    const __m256i c = _mm256_shuffle_epi8(
+        nib, _mm256_load_si256(reinterpret_cast<const __m256i*>(index + 32 * g)));
+    const std::uint8_t* q = planes + g * kNibbleStride;
+#pragma GCC unroll 4
+    for (int b = 0; b < B; ++b) {
+      const __m256i r = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q + 32 * b));
+      acc[b] = _mm256_add_epi8(acc[b], _mm256_shuffle_epi8(lut, _mm256_xor_si256(r, c)));
+      // Kept in a register as it is summed: the compiler would otherwise take every lookup
+      // first and spill them to the stack before it adds them up.
+      asm("" : "+x"(acc[b]));
+    }
+  }
+  for (int b = 0; b < (kHalfLast ? B - 1 : B); ++b)
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(o + 32 * b), acc[b]);
+  if (kHalfLast)
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(o + 32 * (B - 1)),
+                     _mm256_castsi256_si128(acc[B - 1]));
+}
+
+/// The distances of every pixel of a row: `groups` steps of 4 blocks of 32 lanes, then R
+/// blocks (the last of 16 lanes when kHalf).
+template <int R, bool kHalf>
+__attribute__((target("avx2"))) void nibble_row(const std::uint64_t* cl, const std::uint8_t* planes,
+                                                int width, int groups, int dp, std::uint8_t* out) {
+  const __m256i lut = _mm256_setr_epi8(0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4, 0, 1, 1, 2,
+                                       1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4);
+  const __m128i low = _mm_set1_epi8(0x0f);
+  // The table's address made opaque: the compiler would otherwise build its 16 constants
+  // with broadcasts and keep them on the stack; from memory each is a shuffle's operand.
+  const std::uint8_t* index = &kNibbleIndex.v[0][0];
+  asm("" : "+r"(index));
+  for (int x = 0; x < width; ++x) {
+    std::uint8_t* o = out + std::size_t(x) * dp;
+    const __m128i c = _mm_cvtsi64_si128(static_cast<long long>(cl[x]));
+    const __m256i nib = _mm256_broadcastsi128_si256(
+        _mm_unpacklo_epi64(_mm_and_si128(c, low), _mm_and_si128(_mm_srli_epi16(c, 4), low)));
+    const std::uint8_t* q = planes + (width - 1 - x);
+    for (int g = 0; g < groups; ++g)
+      nibble_distances<4, false>(nib, index, q + 128 * g, lut, o + 128 * g);
+    if (R > 0) nibble_distances<R, kHalf>(nib, index, q + 128 * groups, lut, o + 128 * groups);
+  }
+}
+
+/// AVX2 on nibble planes (rows up to kNibbleCodes codes): C(x, k) = sum over the 16 nibbles
+/// of popcount(nibble of cl[x] ^ nibble of rev[W - 1 - x + k]), 32 lanes per vector, the
+/// planes built once per row. Lanes out of view and pad lanes are set after, only on the
+/// pixels that have them.
+__attribute__((target("avx2"))) void cost_row_nibbles(const std::uint64_t* cl,
+                                                      const std::uint64_t* rev, int width,
+                                                      const SgmParams& p, int dp,
+                                                      std::uint8_t* out) {
+  thread_local std::vector<std::uint8_t> planes_kept;
+  planes_kept.resize(std::size_t(16) * kNibbleStride);
+  nibble_planes(rev, (width + dp + 15) / 16 * 16, planes_kept.data());
+  const int blocks = (dp + 31) / 32;
+  const bool half = dp % 32 != 0;
+  const int r = half ? (blocks - 1) % 4 + 1 : blocks % 4, groups = (blocks - r) / 4;
+  using Row = void (*)(const std::uint64_t*, const std::uint8_t*, int, int, int, std::uint8_t*);
+  static constexpr Row rows[2][5] = {
+      {nibble_row<0, false>, nibble_row<1, false>, nibble_row<2, false>, nibble_row<3, false>,
+       nibble_row<4, false>},
+      {nibble_row<0, true>, nibble_row<1, true>, nibble_row<2, true>, nibble_row<3, true>,
+       nibble_row<4, true>}};
+  rows[half][r](cl, planes_kept.data(), width, groups, dp, out);
+  // Every lane of x is in view for d - 1 + m <= x < W + m.
+  const int d = p.num_disparities, m = p.min_disparity;
+  const int xa = std::clamp(d - 1 + m, 0, width),
+            xb = std::max(xa, std::clamp(width + m, 0, width));
+  for (int x = 0; x < width; ++x) {
+    if (d == dp && x == xa) x = xb;
+    if (x < width) mark_lanes_out_of_view(x, width, p, dp, out + std::size_t(x) * dp);
+  }
+}
+
 /// The census distances: AVX-512 VPOPCNTDQ, else AVX2 nibble lookups, else POPCNT per lane.
 void cost_row(const std::uint64_t* cl, const std::uint64_t* rev, int width, const SgmParams& p,
               int dp, std::uint8_t* out) {
@@ -121,6 +266,7 @@ void cost_row(const std::uint64_t* cl, const std::uint64_t* rev, int width, cons
   static const bool vpopcnt = __builtin_cpu_supports("avx512vpopcntdq");
   if (vpopcnt) return cost_row_vpopcnt(cl, rev, width, p, dp, out);
   static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2 && width + dp + 32 <= kNibbleCodes) return cost_row_nibbles(cl, rev, width, p, dp, out);
   if (avx2) return cost_row_avx2(cl, rev, width, p, dp, out);
 #endif
   cost_row_plain(cl, rev, width, p, dp, out);
@@ -132,10 +278,11 @@ void cost_rows(const std::uint64_t* cl, const std::uint64_t* cr, int w, const Sg
                std::uint8_t* costs, int y0, int y1) {
   const int dp = padded_lanes(p.num_disparities);
   thread_local std::vector<std::uint64_t> rev;
-  rev.resize(std::size_t(w + dp));
+  const int n = (w + dp + 15) / 16 * 16;  // whole steps of 16 for the nibble planes
+  rev.resize(std::size_t(n));
   for (int y = y0; y < y1; ++y) {
     const std::uint64_t* right_row = cr + std::size_t(y) * w;
-    for (int j = 0; j < w + dp; ++j) {
+    for (int j = 0; j < n; ++j) {
       const int xr = w - 1 - p.min_disparity - j;
       rev[std::size_t(j)] = xr >= 0 && xr < w ? right_row[xr] : 0;
     }

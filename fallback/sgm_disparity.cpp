@@ -112,7 +112,6 @@ __attribute__((target("avx2"))) void cost_row_avx2(const std::uint64_t* cl,
     mark_lanes_out_of_view(x, width, p, dp, o);
   }
 }
-#endif
 
 /// Nibble planes of the reversed right row: byte j of plane 2 b holds the low nibble of byte b
 /// of rev[j], plane 2 b + 1 its high nibble (j = 0 .. n - 1, n a multiple of 16), for rows of
@@ -258,6 +257,8 @@ __attribute__((target("avx2"))) void cost_row_nibbles(const std::uint64_t* cl,
     if (x < width) mark_lanes_out_of_view(x, width, p, dp, out + std::size_t(x) * dp);
   }
 }
+
+#endif
 
 /// The census distances: AVX-512 VPOPCNTDQ, else AVX2 nibble lookups, else POPCNT per lane.
 void cost_row(const std::uint64_t* cl, const std::uint64_t* rev, int width, const SgmParams& p,

@@ -19,8 +19,10 @@ constexpr int kMaxRow = 2 * kMaxRadius + 1;
 constexpr int kPrefetchRows = 4;  // rows ahead whose gradients are prefetched
 constexpr float kTwoPi = 6.28318530717959f;
 
-// Padded histogram: rows and cols -1..d, orientation 0..n (n folds onto 0).
-constexpr int kPr = kCells + 2, kPo = kBins + 1;
+// Padded histogram: cells at rows and cols -1..d, one vector of the n orientation bins each.
+constexpr int kPr = kCells + 2;
+typedef float VecF __attribute__((vector_size(kBins * sizeof(float))));
+typedef int VecI __attribute__((vector_size(kBins * sizeof(int))));
 
 // dx range (lo, hi) where a * dx + b lies in (-1, d), intersected into [lo, hi].
 void clip_interval(float a, float b, float& lo, float& hi) {
@@ -34,18 +36,16 @@ void clip_interval(float a, float b, float& lo, float& hi) {
 }
 
 // One row of samples, first pass (vectorised: selects only; this file is compiled with
-// -fno-math-errno -fno-trapping-math): bin coordinates and weights of samples
-// i0..i1 (wx[i - i0]: column i's Gaussian weight); samples outside the d x d cells get
-// weight 0 (and in-range bins).
+// -fno-math-errno -fno-trapping-math): for samples i0..i1 (wx[i - i0]: column i's Gaussian
+// weight) the base cell, the two orientation bins with their weights, and the bilinear
+// weights of the 2 x 2 cells; samples outside the d x d cells get weight 0 (and in-range
+// cells).
 struct RowBins {
-  int base[kMaxRow];
-  float w[8][kMaxRow];  // trilinear weights of the 2 x 2 x 2 bins, in kOffsets order
+  int cell[kMaxRow];
+  int o0[kMaxRow], o1[kMaxRow];    // orientation bins o0 and (o0 + 1) mod n
+  float f0[kMaxRow], f1[kMaxRow];  // their weights, 1 - fo and fo
+  float w[4][kMaxRow];             // cells (0, 0), (0, 1), (1, 0), (1, 1) from the base
 };
-
-// Offsets of the 2 x 2 x 2 bins from a sample's base bin: (row, col, orientation) in
-// {0, 1}^3, orientation fastest.
-constexpr int kOffsets[8] = {
-    0, 1, kPo, kPo + 1, kPr* kPo, kPr* kPo + 1, kPr* kPo + kPo, kPr* kPo + kPo + 1};
 
 UAV_SIMD_CLONES void row_bins(const float* m, const float* o, const float* wx, int i0, int i1,
                               float x, float rb0, float cb0, float s, float c, float angle,
@@ -63,50 +63,56 @@ UAV_SIMD_CLONES void row_bins(const float* m, const float* o, const float* wx, i
     const int r0 = int(rc + 1) - 1, c0 = int(cc + 1) - 1;
     const int o0 = std::min(int(ob), kBins - 1);
     const int k = i - i0;
-    out.base[k] = ((r0 + 1) * kPr + (c0 + 1)) * kPo + o0;
+    out.cell[k] = (r0 + 1) * kPr + (c0 + 1);
+    out.o0[k] = o0;
+    out.o1[k] = (o0 + 1) & (kBins - 1);
     const float fr = rc - float(r0), fc = cc - float(c0), fo = ob - float(o0);
+    out.f0[k] = 1 - fo;
+    out.f1[k] = fo;
     const float mv = m[i] * wx[i - i0] * wy;
     const float v = inside ? mv : 0.0f;
     const float v1 = v * fr, v0 = v - v1;
-    const float v11 = v1 * fc, v10 = v1 - v11, v01 = v0 * fc, v00 = v0 - v01;
-    out.w[0][k] = v00 * (1 - fo);
-    out.w[1][k] = v00 * fo;
-    out.w[2][k] = v01 * (1 - fo);
-    out.w[3][k] = v01 * fo;
-    out.w[4][k] = v10 * (1 - fo);
-    out.w[5][k] = v10 * fo;
-    out.w[6][k] = v11 * (1 - fo);
-    out.w[7][k] = v11 * fo;
+    const float v11 = v1 * fc, v01 = v0 * fc;
+    out.w[0][k] = v0 - v01;
+    out.w[1][k] = v01;
+    out.w[2][k] = v1 - v11;
+    out.w[3][k] = v11;
   }
 }
 
-// Second pass: adds each sample's 8 weights to its bins. Consecutive samples often share
-// bins, so even and odd samples go to two histograms (summed later) to keep the adds of
-// neighbouring samples independent.
-void scatter(const RowBins& b, int n, float* hist0, float* hist1) {
+// Adds sample k to the histogram h: its orientation vector (f0 in lane o0, f1 in lane o1,
+// zeros elsewhere) times each of its 2 x 2 cells' weights, one vector add a cell.
+inline void add_sample(const RowBins& b, int k, VecF* h) {
+  const VecI lane = {0, 1, 2, 3, 4, 5, 6, 7};
+  const VecI at0 = lane == b.o0[k], at1 = lane == b.o1[k];
+  const VecI bits0 = VecI(VecF{} + b.f0[k]), bits1 = VecI(VecF{} + b.f1[k]);
+  const VecF ov = VecF((at0 & bits0) | (at1 & bits1));
+  VecF* cell = h + b.cell[k];
+  cell[0] += b.w[0][k] * ov;
+  cell[1] += b.w[1][k] * ov;
+  cell[kPr] += b.w[2][k] * ov;
+  cell[kPr + 1] += b.w[3][k] * ov;
+}
+
+// Second pass: adds each sample to its 2 x 2 cells. Consecutive samples often share cells, so
+// even and odd samples go to two histograms (summed later) to keep the adds of neighbouring
+// samples independent.
+UAV_SIMD_CLONES void scatter(const RowBins& b, int n, VecF* hist0, VecF* hist1) {
   int k = 0;
   for (; k + 1 < n; k += 2) {
-    float* h = hist0 + b.base[k];
-    float* g = hist1 + b.base[k + 1];
-    for (int j = 0; j < 8; ++j) {
-      h[kOffsets[j]] += b.w[j][k];
-      g[kOffsets[j]] += b.w[j][k + 1];
-    }
+    add_sample(b, k, hist0);
+    add_sample(b, k + 1, hist1);
   }
-  if (k < n) {
-    float* h = hist0 + b.base[k];
-    for (int j = 0; j < 8; ++j) h[kOffsets[j]] += b.w[j][k];
-  }
+  if (k < n) add_sample(b, k, hist0);
 }
 
-void normalise(const float* hist, float* out) {
+void normalise(const VecF* hist, float* out) {
   float norm2 = 0;
   for (int r = 0; r < kCells; ++r)
     for (int cc = 0; cc < kCells; ++cc) {
-      const float* h = hist + ((r + 1) * kPr + (cc + 1)) * kPo;
+      const VecF& h = hist[(r + 1) * kPr + (cc + 1)];
       float* d = out + (r * kCells + cc) * kBins;
       for (int b = 0; b < kBins; ++b) d[b] = h[b];
-      d[0] += h[kBins];  // the wrapped orientation bin
       for (int b = 0; b < kBins; ++b) norm2 += d[b] * d[b];
     }
   constexpr int n = kCells * kCells * kBins;
@@ -130,7 +136,7 @@ void sift_descriptor(const cv::Mat& mag, const cv::Mat& ori, float x, float y, f
   const int xi = int(std::lround(x)), yi = int(std::lround(y));
   const int x0 = std::max(xi - radius, 0), x1 = std::min(xi + radius, mag.cols - 1);
   const int y0 = std::max(yi - radius, 0), y1 = std::min(yi + radius, mag.rows - 1);
-  float hist[kPr * kPr * kPo] = {}, hist1[kPr * kPr * kPo] = {};
+  VecF hist[kPr * kPr] = {}, hist1[kPr * kPr] = {};
   // Rotation by -angle into the keypoint's frame, in cell units.
   const float c = std::cos(angle) / cell, s = std::sin(angle) / cell;
   // Gaussian weight of sigma d / 2 cells: rotation-invariant, hence separable in (dx, dy).
@@ -164,7 +170,7 @@ void sift_descriptor(const cv::Mat& mag, const cv::Mat& ori, float x, float y, f
              std::exp(k * dy * dy), bins);
     scatter(bins, i1 - i0 + 1, hist, hist1);
   }
-  for (int i = 0; i < kPr * kPr * kPo; ++i) hist[i] += hist1[i];
+  for (int i = 0; i < kPr * kPr; ++i) hist[i] += hist1[i];
   normalise(hist, out);
 }
 

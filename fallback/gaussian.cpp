@@ -3,6 +3,7 @@
 #include "gaussian.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 #include "parallel_rows.hpp"
 #include "row_ring.hpp"
@@ -23,30 +24,51 @@ void pad_row(const float* src, int width, int r, Border b, float* pad) {
   for (int x = width; x < width + r; ++x) pad[r + x] = src[border_index(x, width, b)];
 }
 
+namespace {
+
+constexpr int kTile = 32;  // floats summed in registers at once (4 AVX2 vectors)
+typedef float Tile __attribute__((vector_size(kTile * sizeof(float))));
+
+// out[x] = wt[0] c[x] + wt[1] (lo(1)[x] + hi(1)[x]) + ... + wt[r] (lo(r)[x] + hi(r)[x]), added
+// left to right: the same operations in the same order as one pass over the row per tap, but
+// each tile of kTile sums stays in registers across the taps instead of being stored and
+// reloaded r times.
+template <class Lo, class Hi>
+inline __attribute__((always_inline)) void blur_taps(const float* c, Lo lo, Hi hi, int width,
+                                                     const float* wt, int r, float* out) {
+  int x0 = 0;
+  for (; x0 + kTile <= width; x0 += kTile) {
+    Tile a, b;
+    std::memcpy(&a, c + x0, sizeof a);
+    Tile acc = wt[0] * a;
+    for (int i = 1; i <= r; ++i) {
+      std::memcpy(&a, lo(i) + x0, sizeof a);
+      std::memcpy(&b, hi(i) + x0, sizeof b);
+      acc += wt[i] * (a + b);
+    }
+    std::memcpy(out + x0, &acc, sizeof acc);
+  }
+  for (int x = x0; x < width; ++x) {
+    float s = wt[0] * c[x];
+    for (int i = 1; i <= r; ++i) s += wt[i] * (lo(i)[x] + hi(i)[x]);
+    out[x] = s;
+  }
+}
+
+}  // namespace
+
 UAV_SIMD_CLONES void gaussian_blur_rows(const float* pad, int width, const float* wt, int r,
                                         float* out) {
   const float* c = pad + r;
-  const float w0 = wt[0];
-  for (int x = 0; x < width; ++x) out[x] = w0 * c[x];
-  for (int i = 1; i <= r; ++i) {
-    const float wi = wt[i];
-    const float* lo = c - i;
-    const float* hi = c + i;
-    for (int x = 0; x < width; ++x) out[x] += wi * (lo[x] + hi[x]);
-  }
+  blur_taps(
+      c, [c](int i) { return c - i; }, [c](int i) { return c + i; }, width, wt, r, out);
 }
 
 UAV_SIMD_CLONES void gaussian_blur_cols(const float* const* rows, int width, const float* wt, int r,
                                         float* out) {
-  const float* c = rows[r];
-  const float w0 = wt[0];
-  for (int x = 0; x < width; ++x) out[x] = w0 * c[x];
-  for (int i = 1; i <= r; ++i) {
-    const float wi = wt[i];
-    const float* lo = rows[r - i];
-    const float* hi = rows[r + i];
-    for (int x = 0; x < width; ++x) out[x] += wi * (lo[x] + hi[x]);
-  }
+  blur_taps(
+      rows[r], [rows, r](int i) { return rows[r - i]; }, [rows, r](int i) { return rows[r + i]; },
+      width, wt, r, out);
 }
 
 namespace {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace uav::features {
 
@@ -80,13 +81,20 @@ UAV_SIMD_CLONES void row_bins(const float* m, const float* o, const float* wx, i
   }
 }
 
+// Rows of the 8 x 8 identity: unit orientation vectors.
+alignas(32) constexpr float kUnit[kBins][kBins] = {
+    {1, 0, 0, 0, 0, 0, 0, 0}, {0, 1, 0, 0, 0, 0, 0, 0}, {0, 0, 1, 0, 0, 0, 0, 0},
+    {0, 0, 0, 1, 0, 0, 0, 0}, {0, 0, 0, 0, 1, 0, 0, 0}, {0, 0, 0, 0, 0, 1, 0, 0},
+    {0, 0, 0, 0, 0, 0, 1, 0}, {0, 0, 0, 0, 0, 0, 0, 1}};
+
 // Adds sample k to the histogram h: its orientation vector (f0 in lane o0, f1 in lane o1,
-// zeros elsewhere) times each of its 2 x 2 cells' weights, one vector add a cell.
+// zeros elsewhere: f0 e_o0 + f1 e_o1 is exact) times each of its 2 x 2 cells' weights, one
+// vector add a cell.
 inline void add_sample(const RowBins& b, int k, VecF* h) {
-  const VecI lane = {0, 1, 2, 3, 4, 5, 6, 7};
-  const VecI at0 = lane == b.o0[k], at1 = lane == b.o1[k];
-  const VecI bits0 = VecI(VecF{} + b.f0[k]), bits1 = VecI(VecF{} + b.f1[k]);
-  const VecF ov = VecF((at0 & bits0) | (at1 & bits1));
+  VecF e0, e1;
+  std::memcpy(&e0, kUnit[b.o0[k]], sizeof e0);
+  std::memcpy(&e1, kUnit[b.o1[k]], sizeof e1);
+  const VecF ov = b.f0[k] * e0 + b.f1[k] * e1;
   VecF* cell = h + b.cell[k];
   cell[0] += b.w[0][k] * ov;
   cell[1] += b.w[1][k] * ov;

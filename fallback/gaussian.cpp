@@ -26,8 +26,8 @@ void pad_row(const float* src, int width, int r, Border b, float* pad) {
 
 namespace {
 
-constexpr int kTile = 32;  // floats summed in registers at once (4 AVX2 vectors)
-typedef float Tile __attribute__((vector_size(kTile * sizeof(float))));
+typedef float Lanes8 __attribute__((vector_size(8 * sizeof(float))));
+constexpr int kTile = 32;  // floats summed in registers at once (4 vectors of 8)
 
 // out[x] = wt[0] c[x] + wt[1] (lo(1)[x] + hi(1)[x]) + ... + wt[r] (lo(r)[x] + hi(r)[x]), added
 // left to right: the same operations in the same order as one pass over the row per tap, but
@@ -36,17 +36,47 @@ typedef float Tile __attribute__((vector_size(kTile * sizeof(float))));
 template <class Lo, class Hi>
 inline __attribute__((always_inline)) void blur_taps(const float* c, Lo lo, Hi hi, int width,
                                                      const float* wt, int r, float* out) {
+  constexpr std::size_t kV = sizeof(Lanes8);
   int x0 = 0;
   for (; x0 + kTile <= width; x0 += kTile) {
-    Tile a, b;
-    std::memcpy(&a, c + x0, sizeof a);
-    Tile acc = wt[0] * a;
+    Lanes8 a0, a1, a2, a3, b0, b1, b2, b3;
+    std::memcpy(&a0, c + x0, kV);
+    std::memcpy(&a1, c + x0 + 8, kV);
+    std::memcpy(&a2, c + x0 + 16, kV);
+    std::memcpy(&a3, c + x0 + 24, kV);
+    Lanes8 s0 = wt[0] * a0, s1 = wt[0] * a1, s2 = wt[0] * a2, s3 = wt[0] * a3;
     for (int i = 1; i <= r; ++i) {
-      std::memcpy(&a, lo(i) + x0, sizeof a);
-      std::memcpy(&b, hi(i) + x0, sizeof b);
-      acc += wt[i] * (a + b);
+      const float* l = lo(i) + x0;
+      const float* h = hi(i) + x0;
+      std::memcpy(&a0, l, kV);
+      std::memcpy(&a1, l + 8, kV);
+      std::memcpy(&a2, l + 16, kV);
+      std::memcpy(&a3, l + 24, kV);
+      std::memcpy(&b0, h, kV);
+      std::memcpy(&b1, h + 8, kV);
+      std::memcpy(&b2, h + 16, kV);
+      std::memcpy(&b3, h + 24, kV);
+      const float w = wt[i];
+      s0 += w * (a0 + b0);
+      s1 += w * (a1 + b1);
+      s2 += w * (a2 + b2);
+      s3 += w * (a3 + b3);
     }
-    std::memcpy(out + x0, &acc, sizeof acc);
+    std::memcpy(out + x0, &s0, kV);
+    std::memcpy(out + x0 + 8, &s1, kV);
+    std::memcpy(out + x0 + 16, &s2, kV);
+    std::memcpy(out + x0 + 24, &s3, kV);
+  }
+  for (; x0 + 8 <= width; x0 += 8) {
+    Lanes8 a, b;
+    std::memcpy(&a, c + x0, kV);
+    Lanes8 s = wt[0] * a;
+    for (int i = 1; i <= r; ++i) {
+      std::memcpy(&a, lo(i) + x0, kV);
+      std::memcpy(&b, hi(i) + x0, kV);
+      s += wt[i] * (a + b);
+    }
+    std::memcpy(out + x0, &s, kV);
   }
   for (int x = x0; x < width; ++x) {
     float s = wt[0] * c[x];

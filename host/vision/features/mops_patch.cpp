@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "fallback/simd_clones.hpp"
@@ -59,12 +60,46 @@ void gauss_weights(int i0, int i1, double c, double k, float* w) {
   }
 }
 
+typedef float Lanes8 __attribute__((vector_size(8 * sizeof(float))));
+
+// Sum over the window's rows of wy[j] * (sum over its columns of wx * the central difference),
+// 8 columns at a time: columns x0 .. x0 + 8 n - 1 (wx zero past the window's last column) and
+// their neighbours all inside the level, rows y0 - 1 .. y1 + 1 too.
+UAV_SIMD_CLONES void blurred_gradient8(const cv::Mat& level, int x0, int n, int y0, int y1,
+                                       const float* wx, const float* wy, double& gx, double& gy) {
+  for (int j = y0; j <= y1; ++j) {
+    const float* up = level.ptr<float>(j - 1) + x0;
+    const float* row = level.ptr<float>(j) + x0;
+    const float* down = level.ptr<float>(j + 1) + x0;
+    Lanes8 vx{}, vy{};
+    for (int i = 0; i < 8 * n; i += 8) {
+      Lanes8 w, l, r, u, d;
+      std::memcpy(&w, wx + i, sizeof w);
+      std::memcpy(&l, row + i - 1, sizeof l);
+      std::memcpy(&r, row + i + 1, sizeof r);
+      std::memcpy(&u, up + i, sizeof u);
+      std::memcpy(&d, down + i, sizeof d);
+      vx += w * (r - l);
+      vy += w * (d - u);
+    }
+    float sx = 0, sy = 0;
+    for (int l = 0; l < 8; ++l) {
+      sx += vx[l];
+      sy += vy[l];
+    }
+    gx += double(wy[j - y0]) * sx;
+    gy += double(wy[j - y0]) * sy;
+  }
+}
+
 }  // namespace
 
 UAV_SIMD_CLONES float mops_orientation(const cv::Mat& level, cv::Point2f p, double sigma_o) {
   // grad (G_sigma_o * P) at p = sum_q G_sigma_o(p - q) grad P(q): the blurred gradient,
   // evaluated only where it is needed. Window +-4 sigma (gaussian_ksize's reach). A window
-  // with its central differences inside the level runs 4 columns at a time.
+  // whose central differences, padded to a multiple of 8 columns, lie inside the level runs 8
+  // columns at a time (zero weights past its last column); one nearer the border 4 columns at
+  // a time where it can, else one by one.
   using util::FloatLanes;
   using util::load_lanes;
   const int r = int(std::ceil(4 * sigma_o));
@@ -72,38 +107,42 @@ UAV_SIMD_CLONES float mops_orientation(const cv::Mat& level, cv::Point2f p, doub
   const int x0 = std::max(xc - r, 0), x1 = std::min(xc + r, level.cols - 1);
   const int y0 = std::max(yc - r, 0), y1 = std::min(yc + r, level.rows - 1);
   const double k = -1.0 / (2 * sigma_o * sigma_o);
-  const int nx = x1 - x0 + 1;
-  std::vector<float> weights(std::size_t(nx + y1 - y0 + 1));
+  const int nx = x1 - x0 + 1, n8 = (nx + 7) / 8;
+  std::vector<float> weights(std::size_t(8 * n8 + y1 - y0 + 1), 0.0f);
   float* wx = weights.data();
-  float* wy = wx + nx;
+  float* wy = wx + 8 * n8;
   gauss_weights(x0, x1, p.x, k, wx);
   gauss_weights(y0, y1, p.y, k, wy);
-  const bool inside = x0 >= 1 && x1 <= level.cols - 2 && y0 >= 1 && y1 <= level.rows - 2;
   double gx = 0, gy = 0;
-  for (int j = y0; j <= y1; ++j) {
-    const float* up = level.ptr<float>(std::max(j - 1, 0));
-    const float* row = level.ptr<float>(j);
-    const float* down = level.ptr<float>(std::min(j + 1, level.rows - 1));
-    float sx = 0, sy = 0;
-    int i = x0;
-    if (inside) {
-      FloatLanes vx{}, vy{};
-      for (; i + util::kFloatLanes <= x1 + 1; i += util::kFloatLanes) {
-        const FloatLanes w = load_lanes(wx + i - x0);
-        vx += w * (load_lanes(row + i + 1) - load_lanes(row + i - 1));
-        vy += w * (load_lanes(down + i) - load_lanes(up + i));
+  if (x0 >= 1 && x0 + 8 * n8 <= level.cols - 1 && y0 >= 1 && y1 <= level.rows - 2) {
+    blurred_gradient8(level, x0, n8, y0, y1, wx, wy, gx, gy);
+  } else {
+    const bool inside = x0 >= 1 && x1 <= level.cols - 2 && y0 >= 1 && y1 <= level.rows - 2;
+    for (int j = y0; j <= y1; ++j) {
+      const float* up = level.ptr<float>(std::max(j - 1, 0));
+      const float* row = level.ptr<float>(j);
+      const float* down = level.ptr<float>(std::min(j + 1, level.rows - 1));
+      float sx = 0, sy = 0;
+      int i = x0;
+      if (inside) {
+        FloatLanes vx{}, vy{};
+        for (; i + util::kFloatLanes <= x1 + 1; i += util::kFloatLanes) {
+          const FloatLanes w = load_lanes(wx + i - x0);
+          vx += w * (load_lanes(row + i + 1) - load_lanes(row + i - 1));
+          vy += w * (load_lanes(down + i) - load_lanes(up + i));
+        }
+        sx = util::lane_sum(vx);
+        sy = util::lane_sum(vy);
       }
-      sx = util::lane_sum(vx);
-      sy = util::lane_sum(vy);
+      for (; i <= x1; ++i) {
+        const float dx = row[std::min(i + 1, level.cols - 1)] - row[std::max(i - 1, 0)];
+        const float dy = down[i] - up[i];
+        sx += wx[i - x0] * dx;
+        sy += wx[i - x0] * dy;
+      }
+      gx += double(wy[j - y0]) * sx;
+      gy += double(wy[j - y0]) * sy;
     }
-    for (; i <= x1; ++i) {
-      const float dx = row[std::min(i + 1, level.cols - 1)] - row[std::max(i - 1, 0)];
-      const float dy = down[i] - up[i];
-      sx += wx[i - x0] * dx;
-      sy += wx[i - x0] * dy;
-    }
-    gx += double(wy[j - y0]) * sx;
-    gy += double(wy[j - y0]) * sy;
   }
   if (gx == 0 && gy == 0) return 0;
   double t = std::atan2(gy, gx);

@@ -62,15 +62,16 @@ void gauss_weights(int i0, int i1, double c, double k, float* w) {
 
 typedef float Lanes8 __attribute__((vector_size(8 * sizeof(float))));
 
-// Sum over the window's rows of wy[j] * (sum over its columns of wx * the central difference),
-// 8 columns at a time: columns x0 .. x0 + 8 n - 1 (wx zero past the window's last column) and
-// their neighbours all inside the level, rows y0 - 1 .. y1 + 1 too.
+// Sum over the window's rows y0..y1 of wy[j] * (sum over its columns of wx * the central
+// difference), 8 columns at a time: columns x0 .. x0 + 8 n - 1 (wx zero outside the window)
+// and their left and right neighbours inside the level; the row above the first and below the
+// last replicated, as in the one-by-one sum.
 UAV_SIMD_CLONES void blurred_gradient8(const cv::Mat& level, int x0, int n, int y0, int y1,
                                        const float* wx, const float* wy, double& gx, double& gy) {
   for (int j = y0; j <= y1; ++j) {
-    const float* up = level.ptr<float>(j - 1) + x0;
+    const float* up = level.ptr<float>(std::max(j - 1, 0)) + x0;
     const float* row = level.ptr<float>(j) + x0;
-    const float* down = level.ptr<float>(j + 1) + x0;
+    const float* down = level.ptr<float>(std::min(j + 1, level.rows - 1)) + x0;
     Lanes8 vx{}, vy{};
     for (int i = 0; i < 8 * n; i += 8) {
       Lanes8 w, l, r, u, d;
@@ -97,9 +98,9 @@ UAV_SIMD_CLONES void blurred_gradient8(const cv::Mat& level, int x0, int n, int 
 UAV_SIMD_CLONES float mops_orientation(const cv::Mat& level, cv::Point2f p, double sigma_o) {
   // grad (G_sigma_o * P) at p = sum_q G_sigma_o(p - q) grad P(q): the blurred gradient,
   // evaluated only where it is needed. Window +-4 sigma (gaussian_ksize's reach). A window
-  // whose central differences, padded to a multiple of 8 columns, lie inside the level runs 8
-  // columns at a time (zero weights past its last column); one nearer the border 4 columns at
-  // a time where it can, else one by one.
+  // whose columns' central differences lie inside the level runs 8 columns at a time (blocks
+  // padded with zero weights, shifted left where they would pass the level's right side); one
+  // at the left or right side one by one (4 at a time where its rows are inside).
   using util::FloatLanes;
   using util::load_lanes;
   const int r = int(std::ceil(4 * sigma_o));
@@ -108,14 +109,18 @@ UAV_SIMD_CLONES float mops_orientation(const cv::Mat& level, cv::Point2f p, doub
   const int y0 = std::max(yc - r, 0), y1 = std::min(yc + r, level.rows - 1);
   const double k = -1.0 / (2 * sigma_o * sigma_o);
   const int nx = x1 - x0 + 1, n8 = (nx + 7) / 8;
+  // The 8-column blocks start at xs <= x0 so that they end inside the level (zero weights on
+  // the columns that are not the window's).
+  const int xs = std::min(x0, level.cols - 1 - 8 * n8);
   std::vector<float> weights(std::size_t(8 * n8 + y1 - y0 + 1), 0.0f);
-  float* wx = weights.data();
-  float* wy = wx + 8 * n8;
+  const bool wide = xs >= 1 && x1 <= level.cols - 2;
+  float* wx = weights.data() + (wide ? x0 - xs : 0);
+  float* wy = weights.data() + 8 * n8;
   gauss_weights(x0, x1, p.x, k, wx);
   gauss_weights(y0, y1, p.y, k, wy);
   double gx = 0, gy = 0;
-  if (x0 >= 1 && x0 + 8 * n8 <= level.cols - 1 && y0 >= 1 && y1 <= level.rows - 2) {
-    blurred_gradient8(level, x0, n8, y0, y1, wx, wy, gx, gy);
+  if (wide) {
+    blurred_gradient8(level, xs, n8, y0, y1, weights.data(), wy, gx, gy);
   } else {
     const bool inside = x0 >= 1 && x1 <= level.cols - 2 && y0 >= 1 && y1 <= level.rows - 2;
     for (int j = y0; j <= y1; ++j) {

@@ -87,31 +87,35 @@ alignas(32) constexpr float kUnit[kBins][kBins] = {
     {0, 0, 0, 1, 0, 0, 0, 0}, {0, 0, 0, 0, 1, 0, 0, 0}, {0, 0, 0, 0, 0, 1, 0, 0},
     {0, 0, 0, 0, 0, 0, 1, 0}, {0, 0, 0, 0, 0, 0, 0, 1}};
 
-// Adds sample k to the histogram h: its orientation vector (f0 in lane o0, f1 in lane o1,
-// zeros elsewhere: f0 e_o0 + f1 e_o1 is exact) times each of its 2 x 2 cells' weights, one
-// vector add a cell.
-inline void add_sample(const RowBins& b, int k, VecF* h) {
+// Sample k's orientation vector: f0 in lane o0, f1 in lane o1, zeros elsewhere (f0 e_o0 +
+// f1 e_o1 is exact).
+inline void orientation_vector(const RowBins& b, int k, VecF& ov) {
   VecF e0, e1;
   std::memcpy(&e0, kUnit[b.o0[k]], sizeof e0);
   std::memcpy(&e1, kUnit[b.o1[k]], sizeof e1);
-  const VecF ov = b.f0[k] * e0 + b.f1[k] * e1;
-  VecF* cell = h + b.cell[k];
-  cell[0] += b.w[0][k] * ov;
-  cell[1] += b.w[1][k] * ov;
-  cell[kPr] += b.w[2][k] * ov;
-  cell[kPr + 1] += b.w[3][k] * ov;
+  ov = b.f0[k] * e0 + b.f1[k] * e1;
 }
 
-// Second pass: adds each sample to its 2 x 2 cells. Consecutive samples often share cells, so
-// even and odd samples go to two histograms (summed later) to keep the adds of neighbouring
-// samples independent.
-UAV_SIMD_CLONES void scatter(const RowBins& b, int n, VecF* hist0, VecF* hist1) {
-  int k = 0;
-  for (; k + 1 < n; k += 2) {
-    add_sample(b, k, hist0);
-    add_sample(b, k + 1, hist1);
+// Second pass: adds each sample's orientation vector times its 2 x 2 cells' weights to the
+// histogram. Consecutive samples of a row mostly share their base cell: a run of them is summed
+// in registers and added to the histogram once.
+UAV_SIMD_CLONES void scatter(const RowBins& b, int n, VecF* hist) {
+  for (int k = 0; k < n;) {
+    const int cell = b.cell[k];
+    VecF s0{}, s1{}, s2{}, s3{}, ov;
+    for (; k < n && b.cell[k] == cell; ++k) {
+      orientation_vector(b, k, ov);
+      s0 += b.w[0][k] * ov;
+      s1 += b.w[1][k] * ov;
+      s2 += b.w[2][k] * ov;
+      s3 += b.w[3][k] * ov;
+    }
+    VecF* h = hist + cell;
+    h[0] += s0;
+    h[1] += s1;
+    h[kPr] += s2;
+    h[kPr + 1] += s3;
   }
-  if (k < n) add_sample(b, k, hist0);
 }
 
 void normalise(const VecF* hist, float* out) {
@@ -144,7 +148,7 @@ void sift_descriptor(const cv::Mat& mag, const cv::Mat& ori, float x, float y, f
   const int xi = int(std::lround(x)), yi = int(std::lround(y));
   const int x0 = std::max(xi - radius, 0), x1 = std::min(xi + radius, mag.cols - 1);
   const int y0 = std::max(yi - radius, 0), y1 = std::min(yi + radius, mag.rows - 1);
-  VecF hist[kPr * kPr] = {}, hist1[kPr * kPr] = {};
+  VecF hist[kPr * kPr] = {};
   // Rotation by -angle into the keypoint's frame, in cell units.
   const float c = std::cos(angle) / cell, s = std::sin(angle) / cell;
   // Gaussian weight of sigma d / 2 cells: rotation-invariant, hence separable in (dx, dy).
@@ -176,9 +180,8 @@ void sift_descriptor(const cv::Mat& mag, const cv::Mat& ori, float x, float y, f
     if (i0 > i1) continue;
     row_bins(mag.ptr<float>(j), ori.ptr<float>(j), wx + (i0 - x0), i0, i1, x, rb0, cb0, s, c, angle,
              std::exp(k * dy * dy), bins);
-    scatter(bins, i1 - i0 + 1, hist, hist1);
+    scatter(bins, i1 - i0 + 1, hist);
   }
-  for (int i = 0; i < kPr * kPr; ++i) hist[i] += hist1[i];
   normalise(hist, out);
 }
 

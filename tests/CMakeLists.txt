@@ -54,6 +54,7 @@ add_executable(uav_tests
   test_data_required.cpp
   support/ray_cast_depth.cpp
   test_sift_quality.cpp
+  test_mops_orientation.cpp
   test_obstacle_distance.cpp
   test_obstacle_distance_scenes.cpp
   test_mavlink.cpp

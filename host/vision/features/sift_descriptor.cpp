@@ -43,7 +43,7 @@ void clip_interval(float a, float b, float& lo, float& hi) {
 // cells).
 struct RowBins {
   int cell[kMaxRow];
-  int o0[kMaxRow], o1[kMaxRow];    // orientation bins o0 and (o0 + 1) mod n
+  int o0[kMaxRow], o1[kMaxRow];    // n * the orientation bins o0 and (o0 + 1) mod n
   float f0[kMaxRow], f1[kMaxRow];  // their weights, 1 - fo and fo
   float w[4][kMaxRow];             // cells (0, 0), (0, 1), (1, 0), (1, 1) from the base
 };
@@ -65,8 +65,8 @@ UAV_SIMD_CLONES void row_bins(const float* m, const float* o, const float* wx, i
     const int o0 = std::min(int(ob), kBins - 1);
     const int k = i - i0;
     out.cell[k] = (r0 + 1) * kPr + (c0 + 1);
-    out.o0[k] = o0;
-    out.o1[k] = (o0 + 1) & (kBins - 1);
+    out.o0[k] = o0 * kBins;  // offsets of their rows in kUnit
+    out.o1[k] = ((o0 + 1) & (kBins - 1)) * kBins;
     const float fr = rc - float(r0), fc = cc - float(c0), fo = ob - float(o0);
     out.f0[k] = 1 - fo;
     out.f1[k] = fo;
@@ -91,8 +91,8 @@ alignas(32) constexpr float kUnit[kBins][kBins] = {
 // f1 e_o1 is exact).
 inline void orientation_vector(const RowBins& b, int k, VecF& ov) {
   VecF e0, e1;
-  std::memcpy(&e0, kUnit[b.o0[k]], sizeof e0);
-  std::memcpy(&e1, kUnit[b.o1[k]], sizeof e1);
+  std::memcpy(&e0, &kUnit[0][0] + b.o0[k], sizeof e0);
+  std::memcpy(&e1, &kUnit[0][0] + b.o1[k], sizeof e1);
   ov = b.f0[k] * e0 + b.f1[k] * e1;
 }
 

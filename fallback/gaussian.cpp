@@ -3,6 +3,7 @@
 #include "gaussian.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 #include "parallel_rows.hpp"
 #include "row_ring.hpp"
@@ -23,30 +24,81 @@ void pad_row(const float* src, int width, int r, Border b, float* pad) {
   for (int x = width; x < width + r; ++x) pad[r + x] = src[border_index(x, width, b)];
 }
 
+namespace {
+
+typedef float Lanes8 __attribute__((vector_size(8 * sizeof(float))));
+constexpr int kTile = 32;  // floats summed in registers at once (4 vectors of 8)
+
+// out[x] = wt[0] c[x] + wt[1] (lo(1)[x] + hi(1)[x]) + ... + wt[r] (lo(r)[x] + hi(r)[x]), added
+// left to right: the same operations in the same order as one pass over the row per tap, but
+// each tile of kTile sums stays in registers across the taps instead of being stored and
+// reloaded r times.
+template <class Lo, class Hi>
+inline __attribute__((always_inline)) void blur_taps(const float* c, Lo lo, Hi hi, int width,
+                                                     const float* wt, int r, float* out) {
+  constexpr std::size_t kV = sizeof(Lanes8);
+  int x0 = 0;
+  for (; x0 + kTile <= width; x0 += kTile) {
+    Lanes8 a0, a1, a2, a3, b0, b1, b2, b3;
+    std::memcpy(&a0, c + x0, kV);
+    std::memcpy(&a1, c + x0 + 8, kV);
+    std::memcpy(&a2, c + x0 + 16, kV);
+    std::memcpy(&a3, c + x0 + 24, kV);
+    Lanes8 s0 = wt[0] * a0, s1 = wt[0] * a1, s2 = wt[0] * a2, s3 = wt[0] * a3;
+    for (int i = 1; i <= r; ++i) {
+      const float* l = lo(i) + x0;
+      const float* h = hi(i) + x0;
+      std::memcpy(&a0, l, kV);
+      std::memcpy(&a1, l + 8, kV);
+      std::memcpy(&a2, l + 16, kV);
+      std::memcpy(&a3, l + 24, kV);
+      std::memcpy(&b0, h, kV);
+      std::memcpy(&b1, h + 8, kV);
+      std::memcpy(&b2, h + 16, kV);
+      std::memcpy(&b3, h + 24, kV);
+      const float w = wt[i];
+      s0 += w * (a0 + b0);
+      s1 += w * (a1 + b1);
+      s2 += w * (a2 + b2);
+      s3 += w * (a3 + b3);
+    }
+    std::memcpy(out + x0, &s0, kV);
+    std::memcpy(out + x0 + 8, &s1, kV);
+    std::memcpy(out + x0 + 16, &s2, kV);
+    std::memcpy(out + x0 + 24, &s3, kV);
+  }
+  for (; x0 + 8 <= width; x0 += 8) {
+    Lanes8 a, b;
+    std::memcpy(&a, c + x0, kV);
+    Lanes8 s = wt[0] * a;
+    for (int i = 1; i <= r; ++i) {
+      std::memcpy(&a, lo(i) + x0, kV);
+      std::memcpy(&b, hi(i) + x0, kV);
+      s += wt[i] * (a + b);
+    }
+    std::memcpy(out + x0, &s, kV);
+  }
+  for (int x = x0; x < width; ++x) {
+    float s = wt[0] * c[x];
+    for (int i = 1; i <= r; ++i) s += wt[i] * (lo(i)[x] + hi(i)[x]);
+    out[x] = s;
+  }
+}
+
+}  // namespace
+
 UAV_SIMD_CLONES void gaussian_blur_rows(const float* pad, int width, const float* wt, int r,
                                         float* out) {
   const float* c = pad + r;
-  const float w0 = wt[0];
-  for (int x = 0; x < width; ++x) out[x] = w0 * c[x];
-  for (int i = 1; i <= r; ++i) {
-    const float wi = wt[i];
-    const float* lo = c - i;
-    const float* hi = c + i;
-    for (int x = 0; x < width; ++x) out[x] += wi * (lo[x] + hi[x]);
-  }
+  blur_taps(
+      c, [c](int i) { return c - i; }, [c](int i) { return c + i; }, width, wt, r, out);
 }
 
 UAV_SIMD_CLONES void gaussian_blur_cols(const float* const* rows, int width, const float* wt, int r,
                                         float* out) {
-  const float* c = rows[r];
-  const float w0 = wt[0];
-  for (int x = 0; x < width; ++x) out[x] = w0 * c[x];
-  for (int i = 1; i <= r; ++i) {
-    const float wi = wt[i];
-    const float* lo = rows[r - i];
-    const float* hi = rows[r + i];
-    for (int x = 0; x < width; ++x) out[x] += wi * (lo[x] + hi[x]);
-  }
+  blur_taps(
+      rows[r], [rows, r](int i) { return rows[r - i]; }, [rows, r](int i) { return rows[r + i]; },
+      width, wt, r, out);
 }
 
 namespace {

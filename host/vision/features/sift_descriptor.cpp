@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace uav::features {
 
@@ -19,8 +20,10 @@ constexpr int kMaxRow = 2 * kMaxRadius + 1;
 constexpr int kPrefetchRows = 4;  // rows ahead whose gradients are prefetched
 constexpr float kTwoPi = 6.28318530717959f;
 
-// Padded histogram: rows and cols -1..d, orientation 0..n (n folds onto 0).
-constexpr int kPr = kCells + 2, kPo = kBins + 1;
+// Padded histogram: cells at rows and cols -1..d, one vector of the n orientation bins each.
+constexpr int kPr = kCells + 2;
+typedef float VecF __attribute__((vector_size(kBins * sizeof(float))));
+typedef int VecI __attribute__((vector_size(kBins * sizeof(int))));
 
 // dx range (lo, hi) where a * dx + b lies in (-1, d), intersected into [lo, hi].
 void clip_interval(float a, float b, float& lo, float& hi) {
@@ -34,18 +37,16 @@ void clip_interval(float a, float b, float& lo, float& hi) {
 }
 
 // One row of samples, first pass (vectorised: selects only; this file is compiled with
-// -fno-math-errno -fno-trapping-math): bin coordinates and weights of samples
-// i0..i1 (wx[i - i0]: column i's Gaussian weight); samples outside the d x d cells get
-// weight 0 (and in-range bins).
+// -fno-math-errno -fno-trapping-math): for samples i0..i1 (wx[i - i0]: column i's Gaussian
+// weight) the base cell, the two orientation bins with their weights, and the bilinear
+// weights of the 2 x 2 cells; samples outside the d x d cells get weight 0 (and in-range
+// cells).
 struct RowBins {
-  int base[kMaxRow];
-  float w[8][kMaxRow];  // trilinear weights of the 2 x 2 x 2 bins, in kOffsets order
+  int cell[kMaxRow];
+  int o0[kMaxRow], o1[kMaxRow];    // n * the orientation bins o0 and (o0 + 1) mod n
+  float f0[kMaxRow], f1[kMaxRow];  // their weights, 1 - fo and fo
+  float w[4][kMaxRow];             // cells (0, 0), (0, 1), (1, 0), (1, 1) from the base
 };
-
-// Offsets of the 2 x 2 x 2 bins from a sample's base bin: (row, col, orientation) in
-// {0, 1}^3, orientation fastest.
-constexpr int kOffsets[8] = {
-    0, 1, kPo, kPo + 1, kPr* kPo, kPr* kPo + 1, kPr* kPo + kPo, kPr* kPo + kPo + 1};
 
 UAV_SIMD_CLONES void row_bins(const float* m, const float* o, const float* wx, int i0, int i1,
                               float x, float rb0, float cb0, float s, float c, float angle,
@@ -63,50 +64,67 @@ UAV_SIMD_CLONES void row_bins(const float* m, const float* o, const float* wx, i
     const int r0 = int(rc + 1) - 1, c0 = int(cc + 1) - 1;
     const int o0 = std::min(int(ob), kBins - 1);
     const int k = i - i0;
-    out.base[k] = ((r0 + 1) * kPr + (c0 + 1)) * kPo + o0;
+    out.cell[k] = (r0 + 1) * kPr + (c0 + 1);
+    out.o0[k] = o0 * kBins;  // offsets of their rows in kUnit
+    out.o1[k] = ((o0 + 1) & (kBins - 1)) * kBins;
     const float fr = rc - float(r0), fc = cc - float(c0), fo = ob - float(o0);
+    out.f0[k] = 1 - fo;
+    out.f1[k] = fo;
     const float mv = m[i] * wx[i - i0] * wy;
     const float v = inside ? mv : 0.0f;
     const float v1 = v * fr, v0 = v - v1;
-    const float v11 = v1 * fc, v10 = v1 - v11, v01 = v0 * fc, v00 = v0 - v01;
-    out.w[0][k] = v00 * (1 - fo);
-    out.w[1][k] = v00 * fo;
-    out.w[2][k] = v01 * (1 - fo);
-    out.w[3][k] = v01 * fo;
-    out.w[4][k] = v10 * (1 - fo);
-    out.w[5][k] = v10 * fo;
-    out.w[6][k] = v11 * (1 - fo);
-    out.w[7][k] = v11 * fo;
+    const float v11 = v1 * fc, v01 = v0 * fc;
+    out.w[0][k] = v0 - v01;
+    out.w[1][k] = v01;
+    out.w[2][k] = v1 - v11;
+    out.w[3][k] = v11;
   }
 }
 
-// Second pass: adds each sample's 8 weights to its bins. Consecutive samples often share
-// bins, so even and odd samples go to two histograms (summed later) to keep the adds of
-// neighbouring samples independent.
-void scatter(const RowBins& b, int n, float* hist0, float* hist1) {
-  int k = 0;
-  for (; k + 1 < n; k += 2) {
-    float* h = hist0 + b.base[k];
-    float* g = hist1 + b.base[k + 1];
-    for (int j = 0; j < 8; ++j) {
-      h[kOffsets[j]] += b.w[j][k];
-      g[kOffsets[j]] += b.w[j][k + 1];
+// Rows of the 8 x 8 identity: unit orientation vectors.
+alignas(32) constexpr float kUnit[kBins][kBins] = {
+    {1, 0, 0, 0, 0, 0, 0, 0}, {0, 1, 0, 0, 0, 0, 0, 0}, {0, 0, 1, 0, 0, 0, 0, 0},
+    {0, 0, 0, 1, 0, 0, 0, 0}, {0, 0, 0, 0, 1, 0, 0, 0}, {0, 0, 0, 0, 0, 1, 0, 0},
+    {0, 0, 0, 0, 0, 0, 1, 0}, {0, 0, 0, 0, 0, 0, 0, 1}};
+
+// Sample k's orientation vector: f0 in lane o0, f1 in lane o1, zeros elsewhere (f0 e_o0 +
+// f1 e_o1 is exact).
+inline void orientation_vector(const RowBins& b, int k, VecF& ov) {
+  VecF e0, e1;
+  std::memcpy(&e0, &kUnit[0][0] + b.o0[k], sizeof e0);
+  std::memcpy(&e1, &kUnit[0][0] + b.o1[k], sizeof e1);
+  ov = b.f0[k] * e0 + b.f1[k] * e1;
+}
+
+// Second pass: adds each sample's orientation vector times its 2 x 2 cells' weights to the
+// histogram. Consecutive samples of a row mostly share their base cell: a run of them is summed
+// in registers and added to the histogram once.
+UAV_SIMD_CLONES void scatter(const RowBins& b, int n, VecF* hist) {
+  for (int k = 0; k < n;) {
+    const int cell = b.cell[k];
+    VecF s0{}, s1{}, s2{}, s3{}, ov;
+    for (; k < n && b.cell[k] == cell; ++k) {
+      orientation_vector(b, k, ov);
+      s0 += b.w[0][k] * ov;
+      s1 += b.w[1][k] * ov;
+      s2 += b.w[2][k] * ov;
+      s3 += b.w[3][k] * ov;
     }
-  }
-  if (k < n) {
-    float* h = hist0 + b.base[k];
-    for (int j = 0; j < 8; ++j) h[kOffsets[j]] += b.w[j][k];
+    VecF* h = hist + cell;
+    h[0] += s0;
+    h[1] += s1;
+    h[kPr] += s2;
+    h[kPr + 1] += s3;
   }
 }
 
-void normalise(const float* hist, float* out) {
+void normalise(const VecF* hist, float* out) {
   float norm2 = 0;
   for (int r = 0; r < kCells; ++r)
     for (int cc = 0; cc < kCells; ++cc) {
-      const float* h = hist + ((r + 1) * kPr + (cc + 1)) * kPo;
+      const VecF& h = hist[(r + 1) * kPr + (cc + 1)];
       float* d = out + (r * kCells + cc) * kBins;
       for (int b = 0; b < kBins; ++b) d[b] = h[b];
-      d[0] += h[kBins];  // the wrapped orientation bin
       for (int b = 0; b < kBins; ++b) norm2 += d[b] * d[b];
     }
   constexpr int n = kCells * kCells * kBins;
@@ -130,7 +148,7 @@ void sift_descriptor(const cv::Mat& mag, const cv::Mat& ori, float x, float y, f
   const int xi = int(std::lround(x)), yi = int(std::lround(y));
   const int x0 = std::max(xi - radius, 0), x1 = std::min(xi + radius, mag.cols - 1);
   const int y0 = std::max(yi - radius, 0), y1 = std::min(yi + radius, mag.rows - 1);
-  float hist[kPr * kPr * kPo] = {}, hist1[kPr * kPr * kPo] = {};
+  VecF hist[kPr * kPr] = {};
   // Rotation by -angle into the keypoint's frame, in cell units.
   const float c = std::cos(angle) / cell, s = std::sin(angle) / cell;
   // Gaussian weight of sigma d / 2 cells: rotation-invariant, hence separable in (dx, dy).
@@ -162,9 +180,8 @@ void sift_descriptor(const cv::Mat& mag, const cv::Mat& ori, float x, float y, f
     if (i0 > i1) continue;
     row_bins(mag.ptr<float>(j), ori.ptr<float>(j), wx + (i0 - x0), i0, i1, x, rb0, cb0, s, c, angle,
              std::exp(k * dy * dy), bins);
-    scatter(bins, i1 - i0 + 1, hist, hist1);
+    scatter(bins, i1 - i0 + 1, hist);
   }
-  for (int i = 0; i < kPr * kPr * kPo; ++i) hist[i] += hist1[i];
   normalise(hist, out);
 }
 

@@ -233,5 +233,59 @@ TEST(MonoMerge, FarBoxNearTheEpipoleIsOutlinedByItsCoarsePoints) {
       << "without its coarse points the test would not need them";
 }
 
+// A frame whose weakly textured bars give points mostly low down (sill and the posts' feet, dense)
+// and a few high up, one at a time: a point halfway up each post, two at each post's top, one at
+// the beam's middle, each further than cluster_px from the next and over part_gap_px from the
+// feet. Its outline spans the whole frame, through which the wall 14.7 m away is seen: `open`,
+// near and tall (1.3 x 2.4 m at 3.2 m) as far and wide (2.6 x 1.5 m at 6 m). A box 2.5 m ahead
+// with a stray point at its depth off its corner keeps its own outline and stays closed.
+TEST(MonoMerge, FrameOutlineSpansTheFrameFromItsFewUpperPoints) {
+  std::vector<MonoPoint> sift;
+  for (double z = 2; z <= 14; z += 0.3)
+    for (double x = -3; x <= 3; x += 0.3) sift.push_back(at(x, 1.2, z, false));
+  for (double x = -7; x <= 7; x += 0.25)
+    for (double y = -3; y <= 1.15; y += 0.12) sift.push_back(at(x, y, 14.7, false));
+  const cv::Size image(640, 480);
+  struct Shape {
+    double left, width, height, z;
+  };
+  for (const Shape& s : {Shape{-0.5, 1.3, 2.4, 3.2}, Shape{-1.6, 2.6, 1.5, 6.0}}) {
+    SCOPED_TRACE(s.z);
+    const double bottom = 1.2 - 0.3, top = bottom - s.height, bar = 0.15;
+    std::vector<MonoPoint> mops;
+    for (double x = s.left; x <= s.left + s.width + 1e-9; x += 0.1)
+      for (double y = bottom - bar; y <= bottom + 1e-9; y += 0.05) mops.push_back(at(x, y, s.z));
+    for (double y = bottom - 0.3 * s.height; y < bottom - bar; y += 0.08)
+      for (double x : {s.left, s.left + bar, s.left + s.width - bar, s.left + s.width})
+        mops.push_back(at(x, y, s.z));
+    for (double post : {s.left + bar / 2, s.left + s.width - bar / 2}) {
+      mops.push_back(at(post, bottom - 0.65 * s.height, s.z));
+      mops.push_back(at(post, top + 0.12, s.z));
+      mops.push_back(at(post, top + 0.02, s.z * 1.02));
+    }
+    mops.push_back(at(s.left + s.width / 2, top + 0.05, s.z * 0.98));
+    const auto out = merge_obstacles(mops, sift, MonoParams{}, {}, image);
+    const MonoObstacle* frame = nullptr;
+    for (const auto& o : out)
+      if (std::abs(o.outline_distance_m - s.z) < 0.1 * s.z) frame = &o;
+    ASSERT_NE(frame, nullptr);
+    EXPECT_LE(frame->bbox_px.y, at(0, top + 0.05, s.z).pixel.y) << "outline " << frame->bbox_px;
+    EXPECT_EQ(frame->kind, ObstacleKind::Open) << to_string(frame->kind);
+  }
+  std::vector<MonoPoint> box;
+  for (double x = 0.6; x <= 1.4001; x += 0.1)
+    for (double y = -0.2; y <= 1.1001; y += 0.1) box.push_back(at(x, y, 2.5));
+  box.push_back(at(1.9, -0.6, 2.5));  // 54 px right of and 72 px above its corner
+  const cv::Rect2d face(at(0.6, -0.2, 2.5).pixel, at(1.4, 1.1, 2.5).pixel);
+  std::vector<MonoPoint> seen;  // the wall and ground the box does not hide
+  for (const auto& m : sift)
+    if (!face.contains(m.pixel)) seen.push_back(m);
+  const auto out = merge_obstacles(box, seen, MonoParams{}, {}, image);
+  ASSERT_FALSE(out.empty());
+  EXPECT_NEAR(out[0].outline_distance_m, 2.5, 0.01);
+  EXPECT_GE(out[0].bbox_px.y, at(1.0, -0.2, 2.5).pixel.y - 1) << "outline " << out[0].bbox_px;
+  EXPECT_EQ(out[0].kind, ObstacleKind::Closed) << to_string(out[0].kind);
+}
+
 }  // namespace
 }  // namespace uav

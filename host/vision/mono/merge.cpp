@@ -133,12 +133,17 @@ Boxes cluster_boxes(const std::vector<MonoPoint>& pts, const std::vector<int>& l
   return b;
 }
 
-// The larger of the horizontal and vertical gaps between clusters i of a and j of b (0 where
-// their boxes overlap).
+// The horizontal and vertical gaps between clusters i of a and j of b (0 where their boxes
+// overlap along that axis).
+cv::Point2f box_gaps(const Boxes& a, std::size_t i, const Boxes& b, std::size_t j) {
+  return {std::max({0.0f, a.lo[i].x - b.hi[j].x, b.lo[j].x - a.hi[i].x}),
+          std::max({0.0f, a.lo[i].y - b.hi[j].y, b.lo[j].y - a.hi[i].y})};
+}
+
+// The larger of the two.
 float box_gap(const Boxes& a, std::size_t i, const Boxes& b, std::size_t j) {
-  const float dx = std::max({0.0f, a.lo[i].x - b.hi[j].x, b.lo[j].x - a.hi[i].x});
-  const float dy = std::max({0.0f, a.lo[i].y - b.hi[j].y, b.lo[j].y - a.hi[i].y});
-  return std::max(dx, dy);
+  const cv::Point2f d = box_gaps(a, i, b, j);
+  return std::max(d.x, d.y);
 }
 
 // Clusters that are parts of one outline (a frame's posts and beams, split where a bar has no
@@ -156,6 +161,57 @@ std::vector<int> join_parts(const std::vector<MonoPoint>& pts, const std::vector
   });
   std::vector<int> out(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) out[i] = part[b.index[i]];
+  return out;
+}
+
+// Clusters too small for an outline of their own (fewer than min_outline_points: the few
+// points a frame's weakly textured beam or posts yield over the wall, split off by the gaps
+// between them) join the outline (a cluster of at least min_outline_points) of median depth
+// within cluster_depth_ratio of theirs that is nearest: straight above or below it (sharing
+// its columns) by at most the larger of part_gap_px and the outline's larger side before it
+// grew (a frame's posts rise from its sill as far as the frame is wide or tall), beside it
+// (sharing its rows) by at most cluster_px (what stands beside an outline at its depth is as
+// likely another obstacle, e.g. a near box's receding side face, as more of it), never off a
+// corner. The nearest first, the outline's box growing with each, so a post's points chain up
+// to its beam.
+std::vector<int> attach_fragments(const std::vector<MonoPoint>& pts, const std::vector<int>& label,
+                                  const MonoParams& p) {
+  Boxes b = cluster_boxes(pts, label);
+  const std::size_t n = b.roots.size();
+  std::vector<double> zm(n);
+  std::vector<float> reach(n, 0.0f);  // outlines only: how far above or below a fragment may lie
+  std::vector<std::size_t> to(n);
+  std::iota(to.begin(), to.end(), std::size_t(0));
+  for (std::size_t k = 0; k < n; ++k) {
+    zm[k] = median(b.z[k]);
+    if (int(b.z[k].size()) >= p.min_outline_points)
+      reach[k] = std::max({float(p.part_gap_px), b.hi[k].x - b.lo[k].x, b.hi[k].y - b.lo[k].y});
+  }
+  std::vector<bool> loose(n);
+  for (std::size_t k = 0; k < n; ++k) loose[k] = reach[k] == 0.0f;
+  for (;;) {
+    float best = 1e30f;
+    std::size_t frag = n, into = n;
+    for (std::size_t f = 0; f < n; ++f)
+      for (std::size_t o = 0; o < n && loose[f]; ++o) {
+        if (reach[o] == 0.0f || !similar_depth(zm[f], zm[o], p.cluster_depth_ratio)) continue;
+        const cv::Point2f d = box_gaps(b, f, b, o);
+        const bool near =
+            (d.x == 0.0f && d.y <= reach[o]) || (d.y == 0.0f && d.x <= float(p.cluster_px));
+        if (near && std::max(d.x, d.y) < best) {
+          best = std::max(d.x, d.y);
+          frag = f;
+          into = o;
+        }
+      }
+    if (frag == n) break;
+    loose[frag] = false;
+    to[frag] = into;
+    b.lo[into] = {std::min(b.lo[into].x, b.lo[frag].x), std::min(b.lo[into].y, b.lo[frag].y)};
+    b.hi[into] = {std::max(b.hi[into].x, b.hi[frag].x), std::max(b.hi[into].y, b.hi[frag].y)};
+  }
+  std::vector<int> out(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) out[i] = b.roots[to[b.index[i]]];
   return out;
 }
 
@@ -375,8 +431,11 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
   for (std::size_t i = 0; i < sift.size(); ++i)
     if (off_ground(mops_in.size() + i)) sift_off.push_back(&sift[i]);
 
-  std::vector<int> label = join_parts(
-      mops, clusters(mops, p.cluster_px, p.cluster_depth_ratio, p.cluster_core_neighbours), p);
+  std::vector<int> label = attach_fragments(
+      mops,
+      join_parts(mops,
+                 clusters(mops, p.cluster_px, p.cluster_depth_ratio, p.cluster_core_neighbours), p),
+      p);
   // The coarse points (near the epipole) off the ground: clusters of them join the outline they
   // touch at their depth, or stand alone (a far box ahead, whose points the motion barely moves).
   std::vector<MonoPoint> loose;

@@ -287,5 +287,35 @@ TEST(MonoMerge, FrameOutlineSpansTheFrameFromItsFewUpperPoints) {
   EXPECT_EQ(out[0].kind, ObstacleKind::Closed) << to_string(out[0].kind);
 }
 
+// Far ahead a pixel of matching error moves a depth by 15 %: a box 9.5 m ahead (its points'
+// depths +-25 %) before a wall 14.7 m away (+-25 %, the two ranges overlap) is chained to the
+// wall's cluster by its noisiest points. It is split off as an obstacle of its own, at its
+// depth, and the wall stays one obstacle behind it.
+TEST(MonoMerge, FarBoxChainedToTheWallIsSplitOffIt) {
+  std::vector<MonoPoint> mops, sift;
+  int k = 0;
+  auto noisy = [&](double x, double y, double z) {  // along the ray, -25 % .. +25 %
+    const double s = 1.0 + 0.25 * double((k++ * 7) % 9 - 4) / 4.0;
+    return at(x * s, y * s, z * s);
+  };
+  auto in_box = [](double x, double y) { return x > -0.05 && x < 0.55 && y > -0.35; };
+  for (double x = -7; x <= 7; x += 0.3)
+    for (double y = -1.5; y <= 1.15; y += 0.15)
+      if (!in_box(x * 9.5 / 14.7, y * 9.5 / 14.7)) mops.push_back(noisy(x, y, 14.7));
+  for (double x = 0.0; x <= 0.5001; x += 0.1)
+    for (double y = -0.3; y <= 1.1001; y += 0.1) mops.push_back(noisy(x, y, 9.5));
+  const cv::Rect2d truth(at(0.0, -0.3, 9.5).pixel, at(0.5, 1.1, 9.5).pixel);
+  const auto out = merge_obstacles(mops, sift, MonoParams{}, {}, cv::Size(640, 480));
+  const MonoObstacle* box = nullptr;
+  int walls = 0;
+  for (const auto& o : out) {
+    if ((o.bbox_px & truth).area() > 0.5 * (o.bbox_px | truth).area()) box = &o;
+    walls += std::abs(o.outline_distance_m - 14.7) < 1.5;
+  }
+  ASSERT_NE(box, nullptr) << "the far box is not an obstacle of its own";
+  EXPECT_NEAR(box->outline_distance_m, 9.5, 1.0);
+  EXPECT_EQ(walls, 1);
+}
+
 }  // namespace
 }  // namespace uav

@@ -215,6 +215,63 @@ std::vector<int> attach_fragments(const std::vector<MonoPoint>& pts, const std::
   return out;
 }
 
+// Obstacles before a wall that its cluster took: far ahead, a pixel of matching error moves a
+// point's depth by 10-20 %, and such noisy depths chain a far box's points to the wall's. In a
+// cluster of at least 4 min_outline_points points, a point whose kFrontNeighbours or more
+// neighbours in the cluster within cluster_px / 2 have a median depth nearer than the cluster's
+// median by T2 (z (1 + t2_ratio) < the median), and whose own depth lies nearer to theirs than
+// to the cluster's (in ratio), is in front of it; the front points linked within
+// cluster_px / 2 form a cluster of their own where at least min_outline_points of them do,
+// with the cluster's other points inside their box (the obstacle's noisiest points: the wall
+// behind it is hidden).
+constexpr int kFrontNeighbours = 4;
+
+std::vector<int> split_front(const std::vector<MonoPoint>& pts, std::vector<int> label,
+                             const MonoParams& p) {
+  const Boxes b = cluster_boxes(pts, label);
+  const float r2 = float(0.25 * p.cluster_px * p.cluster_px);
+  int next = int(pts.size());  // above every label in use
+  for (std::size_t k = 0; k < b.roots.size(); ++k) {
+    if (int(b.z[k].size()) < 4 * p.min_outline_points) continue;
+    const double zm = median(b.z[k]);
+    std::vector<std::size_t> members, front;
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      if (b.index[i] == int(k)) members.push_back(i);
+    for (std::size_t i : members) {
+      std::vector<double> z;
+      for (std::size_t j : members) {
+        const cv::Point2f d = pts[j].pixel - pts[i].pixel;
+        if (d.dot(d) <= r2) z.push_back(pts[j].point.z);
+      }
+      if (int(z.size()) <= kFrontNeighbours) continue;
+      const double local = median(z), zi = pts[i].point.z;
+      if (local * (1.0 + p.t2_ratio) < zm && std::abs(std::log(zi / local)) < std::log(zm / zi))
+        front.push_back(i);
+    }
+    const std::vector<int> part = groups(front.size(), [&](std::size_t i, std::size_t j) {
+      const cv::Point2f d = pts[front[i]].pixel - pts[front[j]].pixel;
+      return d.dot(d) <= r2;
+    });
+    for (std::size_t g = 0; g < front.size(); ++g) {
+      if (part[g] != int(g) || std::count(part.begin(), part.end(), int(g)) < p.min_outline_points)
+        continue;
+      cv::Point2f lo(1e30f, 1e30f), hi(-1e30f, -1e30f);
+      for (std::size_t i = 0; i < front.size(); ++i)
+        if (part[i] == int(g)) {
+          const cv::Point2f q = pts[front[i]].pixel;
+          lo = {std::min(lo.x, q.x), std::min(lo.y, q.y)};
+          hi = {std::max(hi.x, q.x), std::max(hi.y, q.y)};
+        }
+      for (std::size_t i : members) {  // with its noisiest points, inside the front points' box
+        const cv::Point2f q = pts[i].pixel;
+        if (q.x >= lo.x && q.x <= hi.x && q.y >= lo.y && q.y <= hi.y) label[i] = next;
+      }
+      ++next;
+    }
+  }
+  return label;
+}
+
 // The ground plane (n, d; zeros when none) and whether x lies on or below it.
 bool on_ground(const cv::Point3d& x, const cv::Vec4d& g, const MonoParams& p) {
   if (g[3] <= 0) return false;
@@ -371,7 +428,7 @@ void attach_coarse(std::vector<MonoPoint>& pts, std::vector<int>& label,
   const std::vector<int> cl =
       clusters(coarse, 0.5 * p.cluster_px, p.cluster_depth_ratio, 2 * p.cluster_core_neighbours);
   const Boxes good = cluster_boxes(pts, label), loose = cluster_boxes(coarse, cl);
-  int next = int(pts.size() + coarse.size());  // above every label in use
+  int next = label.empty() ? 0 : *std::max_element(label.begin(), label.end()) + 1;
   constexpr int kDrop = -1;
   std::vector<int> to(loose.roots.size(), kDrop);
   for (std::size_t c = 0; c < loose.roots.size(); ++c) {
@@ -431,10 +488,14 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
   for (std::size_t i = 0; i < sift.size(); ++i)
     if (off_ground(mops_in.size() + i)) sift_off.push_back(&sift[i]);
 
-  std::vector<int> label = attach_fragments(
+  std::vector<int> label = split_front(
       mops,
-      join_parts(mops,
-                 clusters(mops, p.cluster_px, p.cluster_depth_ratio, p.cluster_core_neighbours), p),
+      attach_fragments(
+          mops,
+          join_parts(mops,
+                     clusters(mops, p.cluster_px, p.cluster_depth_ratio, p.cluster_core_neighbours),
+                     p),
+          p),
       p);
   // The coarse points (near the epipole) off the ground: clusters of them join the outline they
   // touch at their depth, or stand alone (a far box ahead, whose points the motion barely moves).

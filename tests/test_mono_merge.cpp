@@ -109,8 +109,8 @@ TEST(MonoMerge, FarPoleKeepsItsFootAndNoGround) {
 }
 
 // A wall 14.7 m away on the ground, seen beside a far pole and through a frame. The pole's
-// cluster also holds three points at its depth 30 px to its left (20 cm above the ground:
-// ground beside its foot with depth errors, off the plane), so its hull reaches over the wall:
+// cluster also holds three points at its depth 30 px to its left (30 cm above the ground, so
+// not taken for ground beside its foot: stray points), so its hull reaches over the wall:
 // those wall points are beside the pole, not seen through it (its points lie on one side of
 // them only), and it is not `open`. The frame's bars surround its hole: the wall points there
 // make it `open`, also where the frame is cut by the image's left border (its left post out
@@ -125,7 +125,7 @@ TEST(MonoMerge, WallBesideAPoleIsNotSeenThroughIt) {
     mops.push_back(at(0.0, y, 9.6));
     mops.push_back(at(0.12, y, 9.6));
   }
-  for (double x : {-0.66, -0.6, -0.54}) mops.push_back(at(x, 1.0, 9.7));
+  for (double x : {-0.66, -0.6, -0.54}) mops.push_back(at(x, 0.9, 9.7));
   const cv::Size image(640, 480);
   auto over = [&](const std::vector<MonoObstacle>& out, cv::Point2f q) {
     const MonoObstacle* hit = nullptr;
@@ -137,7 +137,7 @@ TEST(MonoMerge, WallBesideAPoleIsNotSeenThroughIt) {
   const MonoObstacle* pole = over(out, at(0.06, 0.0, 9.6).pixel);
   ASSERT_NE(pole, nullptr);
   EXPECT_NEAR(pole->outline_distance_m, 9.6, 0.2);
-  ASSERT_LE(pole->bbox_px.x, at(-0.6, 1.0, 9.7).pixel.x) << "no spill to test: " << pole->bbox_px;
+  ASSERT_LE(pole->bbox_px.x, at(-0.6, 0.9, 9.7).pixel.x) << "no spill to test: " << pole->bbox_px;
   EXPECT_GT(pole->beside_points, 0);
   EXPECT_NE(pole->kind, ObstacleKind::Open) << "DS " << pole->interior_distance_m.value_or(-1);
 
@@ -315,6 +315,32 @@ TEST(MonoMerge, FarBoxChainedToTheWallIsSplitOffIt) {
   ASSERT_NE(box, nullptr) << "the far box is not an obstacle of its own";
   EXPECT_NEAR(box->outline_distance_m, 9.5, 1.0);
   EXPECT_EQ(walls, 1);
+}
+
+// Far ahead, ground points whose depths are 15 % short of the plane (a pixel of matching error
+// there) pass the ground test and join the cluster of a far box standing on that ground: the
+// box's outline keeps to the columns of its body, and with the wall 14.7 m away inside a hull
+// that spilled along the ground it would be called open.
+TEST(MonoMerge, GroundBesideAFarBoxFootStaysOutOfItsOutline) {
+  std::vector<MonoPoint> mops, sift;
+  for (double z = 2; z <= 14; z += 0.3)
+    for (double x = -3; x <= 3; x += 0.3) mops.push_back(at(x, 1.2, z));
+  for (double z = 10.4; z <= 11.6; z += 0.3)
+    for (double x = 0.7; x <= 2.0; x += 0.08) mops.push_back(at(0.85 * x, 1.02, 0.85 * z));
+  for (double x = 0.0; x <= 0.5001; x += 0.1)
+    for (double y = -0.6; y <= 1.2001; y += 0.1) mops.push_back(at(x, y, 10.0));
+  const cv::Rect2d body(at(0.0, -0.6, 10.0).pixel, at(0.5, 1.2, 10.0).pixel);
+  for (double x = -7; x <= 7; x += 0.25)
+    for (double y = -2; y <= 1.15; y += 0.12)
+      if (!body.contains(at(x, y, 14.7).pixel)) sift.push_back(at(x, y, 14.7, false));
+  const auto out = merge_obstacles(mops, sift, MonoParams{}, {}, cv::Size(640, 480));
+  const MonoObstacle* box = nullptr;
+  for (const auto& o : out)
+    if ((o.bbox_px & body).area() > 0.5 * body.area()) box = &o;
+  ASSERT_NE(box, nullptr);
+  EXPECT_NEAR(box->outline_distance_m, 10.0, 0.3);
+  EXPECT_LE(box->bbox_px.br().x, body.br().x + 10) << "outline " << box->bbox_px;
+  EXPECT_NE(box->kind, ObstacleKind::Open);
 }
 
 }  // namespace

@@ -454,6 +454,37 @@ void attach_coarse(std::vector<MonoPoint>& pts, std::vector<int>& label,
     }
 }
 
+// Ground beside an obstacle's foot that joined its cluster: far ahead, a ground point whose
+// depth is 10 % short of where its ray meets the plane is within the depth error of one pixel,
+// yet beyond the ground tolerance, and a far box's foot is as near the plane. Of a cluster
+// (`label`), the points less than kFootHeightM above the ground plane (n.X + d, d > 0) lie
+// under its body (its points above that) or are ground: those outside the columns of its body
+// (kFootSlackPx aside) are flagged. Nothing is flagged without a plane or in a cluster without
+// a body (a low obstacle).
+constexpr double kFootHeightM = 0.25;
+constexpr float kFootSlackPx = 8;
+
+std::vector<char> ground_beside_foot(const std::vector<MonoPoint>& pts,
+                                     const std::vector<int>& label, const cv::Vec4d& g) {
+  auto low = [&](const MonoPoint& m) {
+    return g[3] > 0 && g[0] * m.point.x + g[1] * m.point.y + g[2] * m.point.z + g[3] < kFootHeightM;
+  };
+  const Boxes b = cluster_boxes(pts, label);
+  std::vector<float> lo(b.roots.size(), 1e30f), hi(b.roots.size(), -1e30f);  // body columns
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (!low(pts[i])) {
+      lo[b.index[i]] = std::min(lo[b.index[i]], pts[i].pixel.x);
+      hi[b.index[i]] = std::max(hi[b.index[i]], pts[i].pixel.x);
+    }
+  std::vector<char> flag(pts.size(), 0);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const int k = b.index[i];
+    flag[i] = lo[k] <= hi[k] && low(pts[i]) &&
+              (pts[i].pixel.x < lo[k] - kFootSlackPx || pts[i].pixel.x > hi[k] + kFootSlackPx);
+  }
+  return flag;
+}
+
 bool overlapping(const MonoObstacle& a, const MonoObstacle& b, double depth_ratio) {
   const cv::Rect2d inter = a.bbox_px & b.bbox_px;
   const double small = std::min(a.bbox_px.area(), b.bbox_px.area());
@@ -508,12 +539,15 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
   std::sort(roots.begin(), roots.end());
   roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
   std::vector<MonoObstacle> out;
+  const std::vector<char> ground_spill = ground_beside_foot(mops, label, ground);
   for (int root : roots) {
     std::vector<cv::Point2f> px;
     std::vector<cv::Point3d> pts, near_epipole;
     std::vector<const MonoPoint*> others = sift_off;
     for (std::size_t i = 0; i < mops.size(); ++i)
-      if (label[i] == root) {
+      if (ground_spill[i]) {
+        continue;
+      } else if (label[i] == root) {
         px.push_back(mops[i].pixel);
         (i < n_good ? pts : near_epipole).push_back(mops[i].point);
       } else if (i < n_good) {

@@ -231,7 +231,11 @@ std::vector<cv::Point2f> interior_region(const MonoObstacle& o, const MonoParams
 
 /// The merge step alone (for tests): drops the MOPS points on the ground plane (RANSAC over
 /// all points, see MonoParams::remove_ground), clusters the rest into outlines (neighbours
-/// within cluster_px in CUR's image and cluster_depth_ratio in depth); drops the faces whose
+/// within cluster_px in CUR's image and cluster_depth_ratio in depth; clusters too small for an
+/// outline join the outline above or below them at their depth, e.g. a frame's upper bars; a
+/// far obstacle chained to the wall's cluster by noisy depths is split off it; points less than
+/// 0.25 m above the plane outside the columns of their cluster's other points are ground beside
+/// its foot and left out); drops the faces whose
 /// outline's mean point lies on (or below) that plane and joins faces that touch at one depth into
 /// one silhouette outline; where a MOPS outline and a silhouette outline overlap at one depth
 /// keeps the larger. The interior of an outline is its hull shrunk by interior_shrink; its

@@ -109,8 +109,8 @@ TEST(MonoMerge, FarPoleKeepsItsFootAndNoGround) {
 }
 
 // A wall 14.7 m away on the ground, seen beside a far pole and through a frame. The pole's
-// cluster also holds three points at its depth 30 px to its left (20 cm above the ground:
-// ground beside its foot with depth errors, off the plane), so its hull reaches over the wall:
+// cluster also holds three points at its depth 30 px to its left (30 cm above the ground, so
+// not taken for ground beside its foot: stray points), so its hull reaches over the wall:
 // those wall points are beside the pole, not seen through it (its points lie on one side of
 // them only), and it is not `open`. The frame's bars surround its hole: the wall points there
 // make it `open`, also where the frame is cut by the image's left border (its left post out
@@ -125,7 +125,7 @@ TEST(MonoMerge, WallBesideAPoleIsNotSeenThroughIt) {
     mops.push_back(at(0.0, y, 9.6));
     mops.push_back(at(0.12, y, 9.6));
   }
-  for (double x : {-0.66, -0.6, -0.54}) mops.push_back(at(x, 1.0, 9.7));
+  for (double x : {-0.66, -0.6, -0.54}) mops.push_back(at(x, 0.9, 9.7));
   const cv::Size image(640, 480);
   auto over = [&](const std::vector<MonoObstacle>& out, cv::Point2f q) {
     const MonoObstacle* hit = nullptr;
@@ -137,7 +137,7 @@ TEST(MonoMerge, WallBesideAPoleIsNotSeenThroughIt) {
   const MonoObstacle* pole = over(out, at(0.06, 0.0, 9.6).pixel);
   ASSERT_NE(pole, nullptr);
   EXPECT_NEAR(pole->outline_distance_m, 9.6, 0.2);
-  ASSERT_LE(pole->bbox_px.x, at(-0.6, 1.0, 9.7).pixel.x) << "no spill to test: " << pole->bbox_px;
+  ASSERT_LE(pole->bbox_px.x, at(-0.6, 0.9, 9.7).pixel.x) << "no spill to test: " << pole->bbox_px;
   EXPECT_GT(pole->beside_points, 0);
   EXPECT_NE(pole->kind, ObstacleKind::Open) << "DS " << pole->interior_distance_m.value_or(-1);
 
@@ -231,6 +231,116 @@ TEST(MonoMerge, FarBoxNearTheEpipoleIsOutlinedByItsCoarsePoints) {
       << to_string(box->kind);
   EXPECT_EQ(box_at_9m(merge_obstacles(mops, sift, MonoParams{}, {}, image)), nullptr)
       << "without its coarse points the test would not need them";
+}
+
+// A frame whose weakly textured bars give points mostly low down (sill and the posts' feet, dense)
+// and a few high up, one at a time: a point halfway up each post, two at each post's top, one at
+// the beam's middle, each further than cluster_px from the next and over part_gap_px from the
+// feet. Its outline spans the whole frame, through which the wall 14.7 m away is seen: `open`,
+// near and tall (1.3 x 2.4 m at 3.2 m) as far and wide (2.6 x 1.5 m at 6 m). A box 2.5 m ahead
+// with a stray point at its depth off its corner keeps its own outline and stays closed.
+TEST(MonoMerge, FrameOutlineSpansTheFrameFromItsFewUpperPoints) {
+  std::vector<MonoPoint> sift;
+  for (double z = 2; z <= 14; z += 0.3)
+    for (double x = -3; x <= 3; x += 0.3) sift.push_back(at(x, 1.2, z, false));
+  for (double x = -7; x <= 7; x += 0.25)
+    for (double y = -3; y <= 1.15; y += 0.12) sift.push_back(at(x, y, 14.7, false));
+  const cv::Size image(640, 480);
+  struct Shape {
+    double left, width, height, z;
+  };
+  for (const Shape& s : {Shape{-0.5, 1.3, 2.4, 3.2}, Shape{-1.6, 2.6, 1.5, 6.0}}) {
+    SCOPED_TRACE(s.z);
+    const double bottom = 1.2 - 0.3, top = bottom - s.height, bar = 0.15;
+    std::vector<MonoPoint> mops;
+    for (double x = s.left; x <= s.left + s.width + 1e-9; x += 0.1)
+      for (double y = bottom - bar; y <= bottom + 1e-9; y += 0.05) mops.push_back(at(x, y, s.z));
+    for (double y = bottom - 0.3 * s.height; y < bottom - bar; y += 0.08)
+      for (double x : {s.left, s.left + bar, s.left + s.width - bar, s.left + s.width})
+        mops.push_back(at(x, y, s.z));
+    for (double post : {s.left + bar / 2, s.left + s.width - bar / 2}) {
+      mops.push_back(at(post, bottom - 0.65 * s.height, s.z));
+      mops.push_back(at(post, top + 0.12, s.z));
+      mops.push_back(at(post, top + 0.02, s.z * 1.02));
+    }
+    mops.push_back(at(s.left + s.width / 2, top + 0.05, s.z * 0.98));
+    const auto out = merge_obstacles(mops, sift, MonoParams{}, {}, image);
+    const MonoObstacle* frame = nullptr;
+    for (const auto& o : out)
+      if (std::abs(o.outline_distance_m - s.z) < 0.1 * s.z) frame = &o;
+    ASSERT_NE(frame, nullptr);
+    EXPECT_LE(frame->bbox_px.y, at(0, top + 0.05, s.z).pixel.y) << "outline " << frame->bbox_px;
+    EXPECT_EQ(frame->kind, ObstacleKind::Open) << to_string(frame->kind);
+  }
+  std::vector<MonoPoint> box;
+  for (double x = 0.6; x <= 1.4001; x += 0.1)
+    for (double y = -0.2; y <= 1.1001; y += 0.1) box.push_back(at(x, y, 2.5));
+  box.push_back(at(1.9, -0.6, 2.5));  // 54 px right of and 72 px above its corner
+  const cv::Rect2d face(at(0.6, -0.2, 2.5).pixel, at(1.4, 1.1, 2.5).pixel);
+  std::vector<MonoPoint> seen;  // the wall and ground the box does not hide
+  for (const auto& m : sift)
+    if (!face.contains(m.pixel)) seen.push_back(m);
+  const auto out = merge_obstacles(box, seen, MonoParams{}, {}, image);
+  ASSERT_FALSE(out.empty());
+  EXPECT_NEAR(out[0].outline_distance_m, 2.5, 0.01);
+  EXPECT_GE(out[0].bbox_px.y, at(1.0, -0.2, 2.5).pixel.y - 1) << "outline " << out[0].bbox_px;
+  EXPECT_EQ(out[0].kind, ObstacleKind::Closed) << to_string(out[0].kind);
+}
+
+// Far ahead a pixel of matching error moves a depth by 15 %: a box 9.5 m ahead (its points'
+// depths +-25 %) before a wall 14.7 m away (+-25 %, the two ranges overlap) is chained to the
+// wall's cluster by its noisiest points. It is split off as an obstacle of its own, at its
+// depth, and the wall stays one obstacle behind it.
+TEST(MonoMerge, FarBoxChainedToTheWallIsSplitOffIt) {
+  std::vector<MonoPoint> mops, sift;
+  int k = 0;
+  auto noisy = [&](double x, double y, double z) {  // along the ray, -25 % .. +25 %
+    const double s = 1.0 + 0.25 * double((k++ * 7) % 9 - 4) / 4.0;
+    return at(x * s, y * s, z * s);
+  };
+  auto in_box = [](double x, double y) { return x > -0.05 && x < 0.55 && y > -0.35; };
+  for (double x = -7; x <= 7; x += 0.3)
+    for (double y = -1.5; y <= 1.15; y += 0.15)
+      if (!in_box(x * 9.5 / 14.7, y * 9.5 / 14.7)) mops.push_back(noisy(x, y, 14.7));
+  for (double x = 0.0; x <= 0.5001; x += 0.1)
+    for (double y = -0.3; y <= 1.1001; y += 0.1) mops.push_back(noisy(x, y, 9.5));
+  const cv::Rect2d truth(at(0.0, -0.3, 9.5).pixel, at(0.5, 1.1, 9.5).pixel);
+  const auto out = merge_obstacles(mops, sift, MonoParams{}, {}, cv::Size(640, 480));
+  const MonoObstacle* box = nullptr;
+  int walls = 0;
+  for (const auto& o : out) {
+    if ((o.bbox_px & truth).area() > 0.5 * (o.bbox_px | truth).area()) box = &o;
+    walls += std::abs(o.outline_distance_m - 14.7) < 1.5;
+  }
+  ASSERT_NE(box, nullptr) << "the far box is not an obstacle of its own";
+  EXPECT_NEAR(box->outline_distance_m, 9.5, 1.0);
+  EXPECT_EQ(walls, 1);
+}
+
+// Far ahead, ground points whose depths are 15 % short of the plane (a pixel of matching error
+// there) pass the ground test and join the cluster of a far box standing on that ground: the
+// box's outline keeps to the columns of its body, and with the wall 14.7 m away inside a hull
+// that spilled along the ground it would be called open.
+TEST(MonoMerge, GroundBesideAFarBoxFootStaysOutOfItsOutline) {
+  std::vector<MonoPoint> mops, sift;
+  for (double z = 2; z <= 14; z += 0.3)
+    for (double x = -3; x <= 3; x += 0.3) mops.push_back(at(x, 1.2, z));
+  for (double z = 10.4; z <= 11.6; z += 0.3)
+    for (double x = 0.7; x <= 2.0; x += 0.08) mops.push_back(at(0.85 * x, 1.02, 0.85 * z));
+  for (double x = 0.0; x <= 0.5001; x += 0.1)
+    for (double y = -0.6; y <= 1.2001; y += 0.1) mops.push_back(at(x, y, 10.0));
+  const cv::Rect2d body(at(0.0, -0.6, 10.0).pixel, at(0.5, 1.2, 10.0).pixel);
+  for (double x = -7; x <= 7; x += 0.25)
+    for (double y = -2; y <= 1.15; y += 0.12)
+      if (!body.contains(at(x, y, 14.7).pixel)) sift.push_back(at(x, y, 14.7, false));
+  const auto out = merge_obstacles(mops, sift, MonoParams{}, {}, cv::Size(640, 480));
+  const MonoObstacle* box = nullptr;
+  for (const auto& o : out)
+    if ((o.bbox_px & body).area() > 0.5 * body.area()) box = &o;
+  ASSERT_NE(box, nullptr);
+  EXPECT_NEAR(box->outline_distance_m, 10.0, 0.3);
+  EXPECT_LE(box->bbox_px.br().x, body.br().x + 10) << "outline " << box->bbox_px;
+  EXPECT_NE(box->kind, ObstacleKind::Open);
 }
 
 }  // namespace

@@ -133,12 +133,17 @@ Boxes cluster_boxes(const std::vector<MonoPoint>& pts, const std::vector<int>& l
   return b;
 }
 
-// The larger of the horizontal and vertical gaps between clusters i of a and j of b (0 where
-// their boxes overlap).
+// The horizontal and vertical gaps between clusters i of a and j of b (0 where their boxes
+// overlap along that axis).
+cv::Point2f box_gaps(const Boxes& a, std::size_t i, const Boxes& b, std::size_t j) {
+  return {std::max({0.0f, a.lo[i].x - b.hi[j].x, b.lo[j].x - a.hi[i].x}),
+          std::max({0.0f, a.lo[i].y - b.hi[j].y, b.lo[j].y - a.hi[i].y})};
+}
+
+// The larger of the two.
 float box_gap(const Boxes& a, std::size_t i, const Boxes& b, std::size_t j) {
-  const float dx = std::max({0.0f, a.lo[i].x - b.hi[j].x, b.lo[j].x - a.hi[i].x});
-  const float dy = std::max({0.0f, a.lo[i].y - b.hi[j].y, b.lo[j].y - a.hi[i].y});
-  return std::max(dx, dy);
+  const cv::Point2f d = box_gaps(a, i, b, j);
+  return std::max(d.x, d.y);
 }
 
 // Clusters that are parts of one outline (a frame's posts and beams, split where a bar has no
@@ -157,6 +162,114 @@ std::vector<int> join_parts(const std::vector<MonoPoint>& pts, const std::vector
   std::vector<int> out(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) out[i] = part[b.index[i]];
   return out;
+}
+
+// Clusters too small for an outline of their own (fewer than min_outline_points: the few
+// points a frame's weakly textured beam or posts yield over the wall, split off by the gaps
+// between them) join the outline (a cluster of at least min_outline_points) of median depth
+// within cluster_depth_ratio of theirs that is nearest: straight above or below it (sharing
+// its columns) by at most the larger of part_gap_px and the outline's larger side before it
+// grew (a frame's posts rise from its sill as far as the frame is wide or tall), beside it
+// (sharing its rows) by at most cluster_px (what stands beside an outline at its depth is as
+// likely another obstacle, e.g. a near box's receding side face, as more of it), never off a
+// corner. The nearest first, the outline's box growing with each, so a post's points chain up
+// to its beam.
+std::vector<int> attach_fragments(const std::vector<MonoPoint>& pts, const std::vector<int>& label,
+                                  const MonoParams& p) {
+  Boxes b = cluster_boxes(pts, label);
+  const std::size_t n = b.roots.size();
+  std::vector<double> zm(n);
+  std::vector<float> reach(n, 0.0f);  // outlines only: how far above or below a fragment may lie
+  std::vector<std::size_t> to(n);
+  std::iota(to.begin(), to.end(), std::size_t(0));
+  for (std::size_t k = 0; k < n; ++k) {
+    zm[k] = median(b.z[k]);
+    if (int(b.z[k].size()) >= p.min_outline_points)
+      reach[k] = std::max({float(p.part_gap_px), b.hi[k].x - b.lo[k].x, b.hi[k].y - b.lo[k].y});
+  }
+  std::vector<bool> loose(n);
+  for (std::size_t k = 0; k < n; ++k) loose[k] = reach[k] == 0.0f;
+  for (;;) {
+    float best = 1e30f;
+    std::size_t frag = n, into = n;
+    for (std::size_t f = 0; f < n; ++f)
+      for (std::size_t o = 0; o < n && loose[f]; ++o) {
+        if (reach[o] == 0.0f || !similar_depth(zm[f], zm[o], p.cluster_depth_ratio)) continue;
+        const cv::Point2f d = box_gaps(b, f, b, o);
+        const bool near =
+            (d.x == 0.0f && d.y <= reach[o]) || (d.y == 0.0f && d.x <= float(p.cluster_px));
+        if (near && std::max(d.x, d.y) < best) {
+          best = std::max(d.x, d.y);
+          frag = f;
+          into = o;
+        }
+      }
+    if (frag == n) break;
+    loose[frag] = false;
+    to[frag] = into;
+    b.lo[into] = {std::min(b.lo[into].x, b.lo[frag].x), std::min(b.lo[into].y, b.lo[frag].y)};
+    b.hi[into] = {std::max(b.hi[into].x, b.hi[frag].x), std::max(b.hi[into].y, b.hi[frag].y)};
+  }
+  std::vector<int> out(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) out[i] = b.roots[to[b.index[i]]];
+  return out;
+}
+
+// Obstacles before a wall that its cluster took: far ahead, a pixel of matching error moves a
+// point's depth by 10-20 %, and such noisy depths chain a far box's points to the wall's. In a
+// cluster of at least 4 min_outline_points points, a point whose kFrontNeighbours or more
+// neighbours in the cluster within cluster_px / 2 have a median depth nearer than the cluster's
+// median by T2 (z (1 + t2_ratio) < the median), and whose own depth lies nearer to theirs than
+// to the cluster's (in ratio), is in front of it; the front points linked within
+// cluster_px / 2 form a cluster of their own where at least min_outline_points of them do,
+// with the cluster's other points inside their box (the obstacle's noisiest points: the wall
+// behind it is hidden).
+constexpr int kFrontNeighbours = 4;
+
+std::vector<int> split_front(const std::vector<MonoPoint>& pts, std::vector<int> label,
+                             const MonoParams& p) {
+  const Boxes b = cluster_boxes(pts, label);
+  const float r2 = float(0.25 * p.cluster_px * p.cluster_px);
+  int next = int(pts.size());  // above every label in use
+  for (std::size_t k = 0; k < b.roots.size(); ++k) {
+    if (int(b.z[k].size()) < 4 * p.min_outline_points) continue;
+    const double zm = median(b.z[k]);
+    std::vector<std::size_t> members, front;
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      if (b.index[i] == int(k)) members.push_back(i);
+    for (std::size_t i : members) {
+      std::vector<double> z;
+      for (std::size_t j : members) {
+        const cv::Point2f d = pts[j].pixel - pts[i].pixel;
+        if (d.dot(d) <= r2) z.push_back(pts[j].point.z);
+      }
+      if (int(z.size()) <= kFrontNeighbours) continue;
+      const double local = median(z), zi = pts[i].point.z;
+      if (local * (1.0 + p.t2_ratio) < zm && std::abs(std::log(zi / local)) < std::log(zm / zi))
+        front.push_back(i);
+    }
+    const std::vector<int> part = groups(front.size(), [&](std::size_t i, std::size_t j) {
+      const cv::Point2f d = pts[front[i]].pixel - pts[front[j]].pixel;
+      return d.dot(d) <= r2;
+    });
+    for (std::size_t g = 0; g < front.size(); ++g) {
+      if (part[g] != int(g) || std::count(part.begin(), part.end(), int(g)) < p.min_outline_points)
+        continue;
+      cv::Point2f lo(1e30f, 1e30f), hi(-1e30f, -1e30f);
+      for (std::size_t i = 0; i < front.size(); ++i)
+        if (part[i] == int(g)) {
+          const cv::Point2f q = pts[front[i]].pixel;
+          lo = {std::min(lo.x, q.x), std::min(lo.y, q.y)};
+          hi = {std::max(hi.x, q.x), std::max(hi.y, q.y)};
+        }
+      for (std::size_t i : members) {  // with its noisiest points, inside the front points' box
+        const cv::Point2f q = pts[i].pixel;
+        if (q.x >= lo.x && q.x <= hi.x && q.y >= lo.y && q.y <= hi.y) label[i] = next;
+      }
+      ++next;
+    }
+  }
+  return label;
 }
 
 // The ground plane (n, d; zeros when none) and whether x lies on or below it.
@@ -315,7 +428,7 @@ void attach_coarse(std::vector<MonoPoint>& pts, std::vector<int>& label,
   const std::vector<int> cl =
       clusters(coarse, 0.5 * p.cluster_px, p.cluster_depth_ratio, 2 * p.cluster_core_neighbours);
   const Boxes good = cluster_boxes(pts, label), loose = cluster_boxes(coarse, cl);
-  int next = int(pts.size() + coarse.size());  // above every label in use
+  int next = label.empty() ? 0 : *std::max_element(label.begin(), label.end()) + 1;
   constexpr int kDrop = -1;
   std::vector<int> to(loose.roots.size(), kDrop);
   for (std::size_t c = 0; c < loose.roots.size(); ++c) {
@@ -339,6 +452,37 @@ void attach_coarse(std::vector<MonoPoint>& pts, std::vector<int>& label,
       pts.push_back(coarse[i]);
       label.push_back(to[loose.index[i]]);
     }
+}
+
+// Ground beside an obstacle's foot that joined its cluster: far ahead, a ground point whose
+// depth is 10 % short of where its ray meets the plane is within the depth error of one pixel,
+// yet beyond the ground tolerance, and a far box's foot is as near the plane. Of a cluster
+// (`label`), the points less than kFootHeightM above the ground plane (n.X + d, d > 0) lie
+// under its body (its points above that) or are ground: those outside the columns of its body
+// (kFootSlackPx aside) are flagged. Nothing is flagged without a plane or in a cluster without
+// a body (a low obstacle).
+constexpr double kFootHeightM = 0.25;
+constexpr float kFootSlackPx = 8;
+
+std::vector<char> ground_beside_foot(const std::vector<MonoPoint>& pts,
+                                     const std::vector<int>& label, const cv::Vec4d& g) {
+  auto low = [&](const MonoPoint& m) {
+    return g[3] > 0 && g[0] * m.point.x + g[1] * m.point.y + g[2] * m.point.z + g[3] < kFootHeightM;
+  };
+  const Boxes b = cluster_boxes(pts, label);
+  std::vector<float> lo(b.roots.size(), 1e30f), hi(b.roots.size(), -1e30f);  // body columns
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (!low(pts[i])) {
+      lo[b.index[i]] = std::min(lo[b.index[i]], pts[i].pixel.x);
+      hi[b.index[i]] = std::max(hi[b.index[i]], pts[i].pixel.x);
+    }
+  std::vector<char> flag(pts.size(), 0);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const int k = b.index[i];
+    flag[i] = lo[k] <= hi[k] && low(pts[i]) &&
+              (pts[i].pixel.x < lo[k] - kFootSlackPx || pts[i].pixel.x > hi[k] + kFootSlackPx);
+  }
+  return flag;
 }
 
 bool overlapping(const MonoObstacle& a, const MonoObstacle& b, double depth_ratio) {
@@ -375,8 +519,15 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
   for (std::size_t i = 0; i < sift.size(); ++i)
     if (off_ground(mops_in.size() + i)) sift_off.push_back(&sift[i]);
 
-  std::vector<int> label = join_parts(
-      mops, clusters(mops, p.cluster_px, p.cluster_depth_ratio, p.cluster_core_neighbours), p);
+  std::vector<int> label = split_front(
+      mops,
+      attach_fragments(
+          mops,
+          join_parts(mops,
+                     clusters(mops, p.cluster_px, p.cluster_depth_ratio, p.cluster_core_neighbours),
+                     p),
+          p),
+      p);
   // The coarse points (near the epipole) off the ground: clusters of them join the outline they
   // touch at their depth, or stand alone (a far box ahead, whose points the motion barely moves).
   std::vector<MonoPoint> loose;
@@ -388,12 +539,15 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
   std::sort(roots.begin(), roots.end());
   roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
   std::vector<MonoObstacle> out;
+  const std::vector<char> ground_spill = ground_beside_foot(mops, label, ground);
   for (int root : roots) {
     std::vector<cv::Point2f> px;
     std::vector<cv::Point3d> pts, near_epipole;
     std::vector<const MonoPoint*> others = sift_off;
     for (std::size_t i = 0; i < mops.size(); ++i)
-      if (label[i] == root) {
+      if (ground_spill[i]) {
+        continue;
+      } else if (label[i] == root) {
         px.push_back(mops[i].pixel);
         (i < n_good ? pts : near_epipole).push_back(mops[i].point);
       } else if (i < n_good) {

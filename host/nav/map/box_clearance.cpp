@@ -46,39 +46,50 @@ bool envelope_half(const double* h, int n, const double* inv2, int* v, double* z
 }  // namespace
 
 void box_distance_transform(const cv::Mat& mask, cv::Mat& dist) {
+  DistanceScratch scratch;
+  box_distance_transform(mask, dist, scratch);
+}
+
+void box_distance_transform(const cv::Mat& mask, cv::Mat& dist, DistanceScratch& sc) {
   CV_Assert(mask.type() == CV_8UC1);
   const int rows = mask.rows, cols = mask.cols;
   // Column pass (swept row by row): rows to the nearest obstacle above and below in each
   // column, turned into the squared vertical term f(k)^2.
   constexpr int kNone = 1 << 29;
-  std::vector<int> above(static_cast<std::size_t>(rows) * cols), below(above.size());
-  std::vector<int> run(cols, kNone);
+  sc.above.resize(static_cast<std::size_t>(rows) * cols);
+  sc.below.resize(sc.above.size());
+  sc.run.assign(cols, kNone);
   for (int r = 0; r < rows; ++r) {
     const uchar* m = mask.ptr<uchar>(r);
-    int* a = &above[static_cast<std::size_t>(r) * cols];
-    for (int c = 0; c < cols; ++c) a[c] = run[c] = m[c] ? 0 : std::min(run[c] + 1, kNone);
+    int* a = &sc.above[static_cast<std::size_t>(r) * cols];
+    for (int c = 0; c < cols; ++c) a[c] = sc.run[c] = m[c] ? 0 : std::min(sc.run[c] + 1, kNone);
   }
-  std::fill(run.begin(), run.end(), kNone);
+  std::fill(sc.run.begin(), sc.run.end(), kNone);
   for (int r = rows - 1; r >= 0; --r) {
     const uchar* m = mask.ptr<uchar>(r);
-    int* b = &below[static_cast<std::size_t>(r) * cols];
-    for (int c = 0; c < cols; ++c) b[c] = run[c] = m[c] ? 0 : std::min(run[c] + 1, kNone);
+    int* b = &sc.below[static_cast<std::size_t>(r) * cols];
+    for (int c = 0; c < cols; ++c) b[c] = sc.run[c] = m[c] ? 0 : std::min(sc.run[c] + 1, kNone);
   }
   // Row pass: D^2(x) = min(h(x), E(x - 1/2), E(x + 1/2)) with E the envelope of h.
   dist.create(rows, cols, CV_32FC1);
-  std::vector<double> h(cols), e(cols + 1), z(cols + 2), inv2(cols + 1, 0.0);
-  std::vector<int> v(cols + 1);
-  for (int k = 1; k <= cols; ++k) inv2[k] = 0.5 / k;
+  sc.h.resize(cols);
+  sc.e.resize(cols + 1);
+  sc.z.resize(cols + 2);
+  sc.v.resize(cols + 1);
+  sc.inv2.assign(cols + 1, 0.0);
+  for (int k = 1; k <= cols; ++k) sc.inv2[k] = 0.5 / k;
+  double* h = sc.h.data();
+  const double* e = sc.e.data();
   for (int r = 0; r < rows; ++r) {
-    const int* a = &above[static_cast<std::size_t>(r) * cols];
-    const int* b = &below[static_cast<std::size_t>(r) * cols];
+    const int* a = &sc.above[static_cast<std::size_t>(r) * cols];
+    const int* b = &sc.below[static_cast<std::size_t>(r) * cols];
     for (int c = 0; c < cols; ++c) {
       const int k = std::min(a[c], b[c]);
       const double f = k >= kNone ? kInf : std::max(0.0, k - 0.5);
       h[c] = f * f;
     }
     float* d = dist.ptr<float>(r);
-    if (!envelope_half(h.data(), cols, inv2.data(), v.data(), z.data(), e.data())) {
+    if (!envelope_half(h, cols, sc.inv2.data(), sc.v.data(), sc.z.data(), sc.e.data())) {
       std::fill(d, d + cols, kFarCells);
       continue;
     }

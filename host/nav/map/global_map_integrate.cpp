@@ -15,6 +15,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::uint16_t kHistCap = 4096;
 constexpr int kMaxRuns = 16;
 constexpr double kSqrt3 = 1.7320508075688772;
+/// Window cells between a ray end and the window's edge beyond which the end is inside it
+/// whatever the rounding of the exit parameter.
+constexpr double kWindowSlack = 1e-3;
 
 /// Bits lo..hi (inclusive) set.
 std::uint32_t bit_range(int lo, int hi) {
@@ -45,8 +48,8 @@ void GlobalMap::add_point(std::size_t s, int bin) {
     for (int b = 0; b < params_.hist_bins; ++b) h[b] = static_cast<std::uint16_t>(h[b] >> 1);
 }
 
-GlobalMap::Bucket& GlobalMap::bucket_at(int col, int row) {
-  std::int32_t& bi = bucket_of_[window_slot(col, row)];
+GlobalMap::Bucket& GlobalMap::bucket_at(std::size_t slot, int col, int row) {
+  std::int32_t& bi = bucket_of_[slot];
   if (bi < 0) {
     bi = static_cast<std::int32_t>(buckets_.size());
     Bucket b;
@@ -104,42 +107,56 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
     }
     if (h0 + dh < params_.min_point_height_m) is_point = false;
     if (!is_point) rel = 0;
-    // Keep the ray end inside the window (the camera is inside it).
+    // Keep the ray end inside the window (the camera is inside it). Ends well inside it (the
+    // common case: the window is wider than the range) skip the exit parameter's divisions.
+    const double far_u = cam_u + s * (1 + rel) * du, far_v = cam_v + s * (1 + rel) * dv;
+    const bool well_inside = far_u > kWindowSlack && far_u < hi_u - kWindowSlack &&
+                             far_v > kWindowSlack && far_v < hi_u - kWindowSlack;
     double s_win = kInf;
-    if (du > 0) s_win = std::min(s_win, (hi_u - cam_u) / du);
-    if (du < 0) s_win = std::min(s_win, -cam_u / du);
-    if (dv > 0) s_win = std::min(s_win, (hi_u - cam_v) / dv);
-    if (dv < 0) s_win = std::min(s_win, -cam_v / dv);
+    if (!well_inside) {
+      if (du > 0) s_win = std::min(s_win, (hi_u - cam_u) / du);
+      if (du < 0) s_win = std::min(s_win, -cam_u / du);
+      if (dv > 0) s_win = std::min(s_win, (hi_u - cam_v) / dv);
+      if (dv < 0) s_win = std::min(s_win, -cam_v / dv);
+    }
     if (s_win < s * (1 + rel)) {
       is_point = false;
       rel = 0;
       s = std::min(s, s_win);
     }
     const double s_end = s * (1 - rel);
-    Bucket& end = bucket_at(static_cast<int>(cell_u(cam_u + s_end * du)),
-                            static_cast<int>(cell_u(cam_v + s_end * dv)));
+    const double end_u = cell_u(cam_u + s_end * du), end_v = cell_u(cam_v + s_end * dv);
+    const int end_c = static_cast<int>(end_u), end_r = static_cast<int>(end_v);
+    const std::size_t end_slot = window_slot(end_c, end_r);
+    Bucket& end = bucket_at(end_slot, end_c, end_r);
     ++end.rays;
-    end.sum_u += cell_u(cam_u + s_end * du);
-    end.sum_v += cell_u(cam_v + s_end * dv);
+    end.sum_u += end_u;
+    end.sum_v += end_v;
     end.bins |= 1u << bin_of(h0 + s_end * dh);
     if (!is_point) continue;
     // An exact point's ray ends where it lies.
-    Bucket& at = rel == 0 ? end
-                          : bucket_at(static_cast<int>(cell_u(cam_u + du)),
-                                      static_cast<int>(cell_u(cam_v + dv)));
+    std::size_t at_slot = end_slot;
+    if (rel != 0) {
+      const int c = static_cast<int>(cell_u(cam_u + du)), r = static_cast<int>(cell_u(cam_v + dv));
+      at_slot = window_slot(c, r);
+      bucket_at(at_slot, c, r);
+    }
+    Bucket& at = buckets_[bucket_of_[at_slot]];
     ++at.points;
-    add_point(window_slot(at.col, at.row), bin_of(h0 + dh));
+    const int bin = bin_of(h0 + dh);
+    add_point(at_slot, bin);
     const double area = z * z * area_per_z2_;  // the point's pixel footprint, m^2
-    if (in_band(h0 + dh)) at.point_bins |= 1u << bin_of(h0 + dh);
+    const bool band = in_band(h0 + dh);
+    if (band) at.point_bins |= 1u << bin;
     if (rel == 0) {
-      if (in_band(h0 + dh)) {
+      if (band) {
         at.band_sixths += 6;
         at.measured_sixths += 6;
         at.band_area += 6 * area;
       }
       continue;
     }
-    if (!in_band(h0 + dh)) continue;
+    if (!band) continue;
     at.band_sixths += 4;
     at.measured_sixths += 4;
     at.band_area += 4 * area;
@@ -171,7 +188,8 @@ void GlobalMap::spread_buckets(double cam_u, double cam_v, double cam_h) {
     for (const double k : {1 - rel, 1 + rel}) {
       const double h = cam_h + k * dh;
       if (h < params_.flight_band_min_m || h > params_.flight_band_max_m) continue;
-      Bucket& b = bucket_at(cell_u(cam_u + k * du), cell_u(cam_v + k * dv));
+      const int c = cell_u(cam_u + k * du), r = cell_u(cam_v + k * dv);
+      Bucket& b = bucket_at(window_slot(c, r), c, r);
       b.band_sixths += bk.spread_n;
       b.band_area += k * k * bk.spread_area;
     }
@@ -232,6 +250,12 @@ void GlobalMap::cast(const Bucket& bk, double cam_u, double cam_v, double cam_h)
   const double tdelta_r = dv != 0 ? 1.0 / std::abs(dv) : kInf;
   const double min_cross = params_.min_crossing_cells;
   const bool count_passes = params_.max_pass_ratio > 0;
+  // The ring column and row of window cell (c, r), stepped with the traversal.
+  if (c < 0 || r < 0 || c >= n_ || r >= n_) return;
+  int ring_c = ring_c_ + c, ring_r = ring_r_ + r;
+  if (ring_c >= n_) ring_c -= n_;
+  if (ring_r >= n_) ring_r -= n_;
+  const std::size_t n = static_cast<std::size_t>(n_);
   double t0 = t_lo;
   bool first = true;
   for (;;) {
@@ -240,7 +264,6 @@ void GlobalMap::cast(const Bucket& bk, double cam_u, double cam_v, double cam_h)
     const double t1 = last ? t_hi : t_next;
     const bool is_end = c == bk.col && r == bk.row;
     const bool grazed = !first && !last && (t1 - t0) * len < min_cross;
-    if (c < 0 || r < 0 || c >= n_ || r >= n_) break;
     if (!(hit && is_end) && !grazed) {
       std::uint32_t mask = 0;
       for (int k = 0; k < runs; ++k) {
@@ -252,14 +275,15 @@ void GlobalMap::cast(const Bucket& bk, double cam_u, double cam_v, double cam_h)
       }
       mask &= band_bins_;
       if (mask) {
-        const std::size_t sl = window_slot(c, r);
+        const std::size_t sl =
+            static_cast<std::size_t>(ring_r) * n + static_cast<std::size_t>(ring_c);
         if (cleared_[sl] == 0) cleared_list_.push_back(static_cast<std::int32_t>(sl));
         cleared_[sl] |= mask;
         // Rays that went on through a cell at the heights of its points: it did not stop them.
         // The fan's rays count in the share of its heights there that the points hold, and only
         // where the fan's line crosses the cell by half a cell or more (not past a corner).
         const std::int32_t bi =
-            !count_passes || is_end || (t1 - t0) * len < 0.5 ? -1 : bucket_of_[sl];
+            count_passes && !is_end && (t1 - t0) * len >= 0.5 ? bucket_of_[sl] : -1;
         if (bi >= 0) {
           const int both = __builtin_popcount(buckets_[bi].point_bins & mask);
           if (both > 0) buckets_[bi].passes += bk.rays * both / __builtin_popcount(mask);
@@ -269,9 +293,15 @@ void GlobalMap::cast(const Bucket& bk, double cam_u, double cam_v, double cam_h)
     if (last) break;
     if (tmax_c < tmax_r) {
       c += step_c;
+      if (c < 0 || c >= n_) break;
+      ring_c += step_c;
+      ring_c = ring_c < 0 ? n_ - 1 : (ring_c >= n_ ? 0 : ring_c);
       tmax_c += tdelta_c;
     } else {
       r += step_r;
+      if (r < 0 || r >= n_) break;
+      ring_r += step_r;
+      ring_r = ring_r < 0 ? n_ - 1 : (ring_r >= n_ ? 0 : ring_r);
       tmax_r += tdelta_r;
     }
     t0 = t_next;

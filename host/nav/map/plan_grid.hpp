@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "map/box_clearance.hpp"
+
 namespace uav::map_detail {
 
 /// Buffers a PathPlanner keeps between plans.
@@ -21,6 +23,7 @@ struct PlanBuffers {
   std::vector<std::pair<float, int>> open;  // min-heap on f
   std::vector<unsigned char> node_state;    // PlanGrid::node cache
   std::vector<cv::Point2d> node_pos;
+  DistanceScratch distance;  // box_distance_transform's buffers
 };
 
 /// Geometry of one plan in window-cell coordinates: cell (c, r) covers [c, c+1) x [r, r+1);

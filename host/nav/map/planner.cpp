@@ -204,7 +204,7 @@ PlanResult PathPlanner::plan(const GlobalMap& map, const cv::Vec3d& start_world,
   PlanBuffers& b = *buf_;
   b.obstacle = map.occupied_mask();
   b.known = map.known_mask();
-  map_detail::box_distance_transform(b.obstacle, b.dist_cells);
+  map_detail::box_distance_transform(b.obstacle, b.dist_cells, b.distance);
   b.clearance_m.create(n, n, CV_32FC1);
   b.cost.create(n, n, CV_32FC1);
   const double need = required_clearance_m() / cell;

@@ -334,7 +334,8 @@ class GlobalMap {
   void recenter_plane(double a, double b);
   std::uint32_t supported_bins(std::size_t s, std::uint32_t mask) const;
   void add_point(std::size_t s, int bin);
-  Bucket& bucket_at(int col, int row);
+  /// The bucket of window cell (col, row) at ring slot `slot`, made empty on first use.
+  Bucket& bucket_at(std::size_t slot, int col, int row);
   bool is_hit(const Bucket& b) const {
     return !b.tail && b.band_sixths >= 6 * params_.min_hit_points &&
            b.band_area >= min_area_sixths_ &&

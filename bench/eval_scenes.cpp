@@ -45,8 +45,8 @@ struct Options {
   std::string dump;      ///< --dump DIR: each scene's sgm result files (overlay, disparity, ...)
   bool sgm_fill = true;  ///< --sgm-fill 0: the sgm row without the segment fill
   float fill_agree = MatcherParams{}.segment_fill_agree_px;  ///< --fill-agree PX
-  SgmParams sgm;    ///< --sgm k=v,k=v: SgmParams of the sgm row (sgm_keys.hpp)
-  bool sad = true;  ///< --sad 0: leave the sad row out (empty in the table)
+  SgmParams sgm = MatcherParams{}.sgm;  ///< --sgm k=v,k=v: the sgm row's (sgm_keys.hpp)
+  bool sad = true;                      ///< --sad 0: leave the sad row out (empty in the table)
   double mixed = StereoParams{}.bands.mixed_pixel_ratio;  ///< --mixed R: the sgm row's ratio
   bool planes = StereoParams{}.bands.refit_planes;        ///< --planes 0|1: the sgm row's refit
 };

@@ -9,16 +9,17 @@ bool set_sgm_key(SgmParams& p, const std::string& key, int value) {
     p.median = value != 0;
     return true;
   }
-  int* field = key == "paths"  ? &p.paths
-               : key == "p1"   ? &p.p1
-               : key == "p2"   ? &p.p2
-               : key == "edge" ? &p.p2_edge
-               : key == "uniq" ? &p.uniqueness_ratio
-               : key == "lr"   ? &p.lr_max_diff
-               : key == "ct"   ? &p.census_threshold
-               : key == "cw"   ? &p.census_width
-               : key == "ch"   ? &p.census_height
-                               : nullptr;
+  int* field = key == "paths"   ? &p.paths
+               : key == "p1"    ? &p.p1
+               : key == "p2"    ? &p.p2
+               : key == "edge"  ? &p.p2_edge
+               : key == "floor" ? &p.p2_edge_floor
+               : key == "uniq"  ? &p.uniqueness_ratio
+               : key == "lr"    ? &p.lr_max_diff
+               : key == "ct"    ? &p.census_threshold
+               : key == "cw"    ? &p.census_width
+               : key == "ch"    ? &p.census_height
+                                : nullptr;
   if (!field) return false;
   *field = value;
   return true;

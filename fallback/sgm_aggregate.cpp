@@ -213,6 +213,7 @@ UAV_SGM_CLONES void aggregate(const cv::Mat& left, const std::uint8_t* costs, co
   LineRow<T> line;
   line.init(dk, kN, sentinel);
   const T p1 = T(p.p1);
+  const std::array<int, 256> p2_by_step = sgm_p2_table(p);
   int cur = 0;
   for (int yi = 0; yi < h; ++yi) {
     const int y = forward ? yi : h - 1 - yi;
@@ -234,8 +235,7 @@ UAV_SGM_CLONES void aggregate(const cv::Mat& left, const std::uint8_t* costs, co
     T* const vmin_cur = &vert.min_of(cur, 0);
     T* const line_slot[2] = {line.lane0(0), line.lane0(1)};
     const T* const padp = pad.data();
-    const bool edge_p2 = p.p2_edge > 0;
-    auto p2_at = [&](int a, int b) { return edge_p2 ? sgm_p2_effective(p, a, b) : p.p2; };
+    auto p2_at = [&](int a, int b) { return p2_by_step[std::size_t(a > b ? a - b : b - a)]; };
     for (int xi = 0; xi < w; ++xi) {
       const int x = forward ? xi : w - 1 - xi;
       const int xb = std::clamp(x - sx, 0, w - 1);
@@ -307,9 +307,7 @@ UAV_SGM_CLONES void aggregate4_bytes(const cv::Mat& left, const std::uint8_t* co
   PathRows<T> vert;
   vert.init(w, NV * kN, d, kN, sentinel);
   const V p1 = V{} + T(p.p1);
-  // P2' by grey-level step (one division per level, not per pixel).
-  std::array<int, 256> p2_by_step;
-  for (int i = 0; i < 256; ++i) p2_by_step[std::size_t(i)] = sgm_p2_effective(p, i, 0);
+  const std::array<int, 256> p2_by_step = sgm_p2_table(p);
   auto p2_at = [&](int a, int b) { return p2_by_step[std::size_t(a > b ? a - b : b - a)]; };
   const std::ptrdiff_t ds = vert.ds, step = sx * ds, cstep = std::ptrdiff_t(sx) * dp;
   int cur = 0;

@@ -30,18 +30,14 @@ namespace {
 
 using namespace sgm;
 
-/// The lanes of pixel x that the right image cannot show take kSgmInvalidCost; pad lanes 0 (L
-/// of a pad lane is forced to the sentinel).
-inline void mark_lanes_out_of_view(int x, int width, const SgmParams& p, int dp, std::uint8_t* o) {
-  const int d = p.num_disparities;
-  const SgmLanes lanes = sgm_valid_lanes(x, width, p);
-  for (int k = 0; k < lanes.lo; ++k) o[k] = std::uint8_t(kSgmInvalidCost);
-  for (int k = std::max(0, lanes.hi + 1); k < d; ++k) o[k] = std::uint8_t(kSgmInvalidCost);
-  for (int k = d; k < dp; ++k) o[k] = 0;
+/// Pad lanes 0 (L of a pad lane is forced to the sentinel). The lanes the right image cannot
+/// show keep the distance to its border column (`rev` replicates it).
+inline void clear_pad_lanes(const SgmParams& p, int dp, std::uint8_t* o) {
+  for (int k = p.num_disparities; k < dp; ++k) o[k] = 0;
 }
 
 /// Stage cost of one row: C(x, k) for all x, Dp lanes per pixel (bytes; lanes past D: 0). `rev`
-/// holds the right row's codes reversed, rev[j] = codeR(W - 1 - m - j) (0 outside the image),
+/// holds the right row's codes reversed, rev[j] = codeR(clamp(W - 1 - m - j, 0, W - 1)),
 /// so that lane k of pixel x reads rev[W - 1 - x + k], ascending.
 __attribute__((always_inline)) inline void cost_row_body(const std::uint64_t* cl,
                                                          const std::uint64_t* rev, int width,
@@ -53,7 +49,7 @@ __attribute__((always_inline)) inline void cost_row_body(const std::uint64_t* cl
     const std::uint64_t c = cl[x];
     const std::uint64_t* r = rev + (width - 1 - x);
     for (int k = 0; k < d; ++k) o[k] = std::uint8_t(__builtin_popcountll(c ^ r[k]));
-    mark_lanes_out_of_view(x, width, p, dp, o);
+    clear_pad_lanes(p, dp, o);
   }
 }
 
@@ -109,7 +105,7 @@ __attribute__((target("avx2"))) void cost_row_avx2(const std::uint64_t* cl,
       _mm_storeu_si128(reinterpret_cast<__m128i*>(o + k), _mm_shuffle_epi8(g, transpose));
     }
     for (int k = full; k < d; ++k) o[k] = std::uint8_t(__builtin_popcountll(c ^ r[k]));
-    mark_lanes_out_of_view(x, width, p, dp, o);
+    clear_pad_lanes(p, dp, o);
   }
 }
 #endif
@@ -126,7 +122,7 @@ void cost_row(const std::uint64_t* cl, const std::uint64_t* rev, int width, cons
   cost_row_plain(cl, rev, width, p, dp, out);
 }
 
-/// Stage cost of rows [y0, y1): C(x, y, k) as bytes (each <= 64), W x Dp per row, into
+/// Stage cost of rows [y0, y1): C(x, y, k) as bytes (each <= 63), W x Dp per row, into
 /// `costs`; computed once and read by both halves of the paths.
 void cost_rows(const std::uint64_t* cl, const std::uint64_t* cr, int w, const SgmParams& p,
                std::uint8_t* costs, int y0, int y1) {
@@ -137,7 +133,7 @@ void cost_rows(const std::uint64_t* cl, const std::uint64_t* cr, int w, const Sg
     const std::uint64_t* right_row = cr + std::size_t(y) * w;
     for (int j = 0; j < w + dp; ++j) {
       const int xr = w - 1 - p.min_disparity - j;
-      rev[std::size_t(j)] = xr >= 0 && xr < w ? right_row[xr] : 0;
+      rev[std::size_t(j)] = right_row[std::clamp(xr, 0, w - 1)];
     }
     cost_row(cl + std::size_t(y) * w, rev.data(), w, p, dp, costs + std::size_t(y) * w * dp);
   }

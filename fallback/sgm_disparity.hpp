@@ -1,6 +1,8 @@
 // CPU twin of kernels/sgm_disparity.cl (stages census, cost, aggregate, select, lr, median),
 // and the sizes both backends share.
 #pragma once
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <vector>
@@ -9,8 +11,8 @@
 
 namespace uav::fallback {
 
-/// Cost of an invalid lane (a disparity the right image cannot show), one above any census
-/// distance.
+/// One above any census distance (0..63): the bound of every cost, also of the lanes the right
+/// image cannot show (they take its border column's distance).
 constexpr int kSgmInvalidCost = 64;
 
 /// Invalid disparity value, (m - 1) * 16.
@@ -36,7 +38,14 @@ void sgm_disparity_census(const cv::Mat& img, const SgmParams& p, std::uint64_t*
 inline int sgm_p2_effective(const SgmParams& p, int a, int b) {
   if (p.p2_edge <= 0) return p.p2;
   const int diff = a > b ? a - b : b - a;
-  return std::max(p.p1, p.p2 * p.p2_edge / (p.p2_edge + diff));
+  return std::max(std::max(p.p1, p.p2_edge_floor), p.p2 * p.p2_edge / (p.p2_edge + diff));
+}
+
+/// P2' by grey-level step |a - b| (0..255): one division per level, not per pixel.
+inline std::array<int, 256> sgm_p2_table(const SgmParams& p) {
+  std::array<int, 256> t{};
+  for (int i = 0; i < 256; ++i) t[std::size_t(i)] = sgm_p2_effective(p, i, 0);
+  return t;
 }
 
 /// Stages select and lr of one row from the two halves' sums fw and bw (W x Dp lanes, Dp =

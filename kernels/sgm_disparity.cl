@@ -15,7 +15,6 @@
 #define VLOAD CAT(vload, VEC)
 #define VSTORE CAT(vstore, VEC)
 #define NV (DP / VEC)
-#define INVALID_COST 64
 // Lanes left out of a step: above every real L and S, and +P1 does not wrap (as the twin).
 #define BIG 0x7fff
 #define DS (DP + 2 * VEC)
@@ -78,10 +77,10 @@ __kernel void sgm_disparity_census16(__global const uchar* img, int w, int h, in
   vstore16(code, 0, codes + y * w + x0);
 }
 
-/// P2' of a step between grey levels a and b.
-inline int p2_effective(int p1, int p2, int g, int a, int b) {
+/// P2' of a step between grey levels a and b; `floor` = max(P1, f).
+inline int p2_effective(int floor, int p2, int g, int a, int b) {
   if (g <= 0) return p2;
-  return max(p1, p2 * g / (g + (int)abs(a - b)));
+  return max(floor, p2 * g / (g + (int)abs(a - b)));
 }
 
 /// The first pixel of line `i` of direction (dx, dy): lines start where p - r is outside.
@@ -97,8 +96,8 @@ inline int2 line_start(int i, int dx, int dy, int w, int h) {
 /// with first = 1, stored into) the sum volume.
 __kernel void sgm_disparity_aggregate(__global const ulong* cl, __global const ulong* cr,
                                       __global const uchar* img, int w, int h, int dx, int dy,
-                                      int nlines, int p1, int p2, int p2_edge, int first,
-                                      __global ushort* sums) {
+                                      int nlines, int p1, int p2, int p2_edge, int p2_floor,
+                                      int first, __global ushort* sums) {
   const int line = get_global_id(0);
   if (line >= nlines) return;
   ushort lp[2][DS];
@@ -112,14 +111,13 @@ __kernel void sgm_disparity_aggregate(__global const ulong* cl, __global const u
   while (p.x >= 0 && p.x < w && p.y >= 0 && p.y < h) {
     const int x = p.x, pix = p.y * w + x;
     const ulong c = cl[pix];
-    const int lo = max(0, x - MINDISP - w + 1), hi = min(DISP - 1, x - MINDISP);
     for (int k = 0; k < DP; ++k) {
       const int xr = clamp(x - MINDISP - k, 0, w - 1);
       const ushort pc = (ushort)popcount(c ^ cr[p.y * w + xr]);
-      cost[k] = k >= DISP ? 0 : (k >= lo && k <= hi) ? pc : INVALID_COST;
+      cost[k] = k >= DISP ? 0 : pc;  // out of view: the border column's distance
     }
     const int g = img[pix];
-    const ushort p2e = (ushort)p2_effective(p1, p2, p2_edge, g, gprev);
+    const ushort p2e = (ushort)p2_effective(max(p1, p2_floor), p2, p2_edge, g, gprev);
     const int prev = cur ^ 1;
     USHORTV mins = (USHORTV)(BIG);
     const USHORTV mv = (USHORTV)(mprev), bound = (USHORTV)((ushort)(mprev + p2e));
@@ -380,7 +378,7 @@ inline v16c distances16_avx2(ulong code, __global const ulong* r) {
 /// this launch, and select's arguments for the rows a half selects.
 #define AGGREGATE_ROWS_ARGS(SCRATCH_T)                                                             \
   __global const uchar *costs, __global const uchar *img, int w, int h, int paths, int p1, int p2, \
-      int p2_edge, __global ushort *sums_fw, __global ushort *sums_bw,                             \
+      int p2_edge, int p2_floor, __global ushort *sums_fw, __global ushort *sums_bw,               \
       __global SCRATCH_T *scratch, int step0, int step1, int select, int uniqueness, int subpixel, \
       int lr_max_diff, __global short *sel_scratch, __global short *raw
 /// Work-item 0 is the forward half, 1 the backward one.
@@ -390,7 +388,7 @@ inline v16c distances16_avx2(ulong code, __global const ulong* r) {
   const int forward = part == 0, sx = forward ? 1 : -1, npath = paths == 8 ? 4 : 2; \
   __global ushort* sums = forward ? sums_fw : sums_bw;                              \
   int p2t[256]; /* P2' by grey-level step: one division per level */                \
-  for (int i = 0; i < 256; ++i) p2t[i] = p2_effective(p1, p2, p2_edge, i, 0);
+  for (int i = 0; i < 256; ++i) p2t[i] = p2_effective(max(p1, p2_floor), p2, p2_edge, i, 0);
 
 /// Step yi of a half: its row y, the previous row yp, the row's costs, and which row buffers
 /// hold the current and the previous row.
@@ -415,7 +413,8 @@ inline v16c distances16_avx2(ulong code, __global const ulong* r) {
   }
 
 /// CPU devices: the census distances of row y = get_global_id(0) as bytes (W x DP: lanes the
-/// right image cannot show INVALID_COST, pad lanes 0), computed once and read by both halves.
+/// right image cannot show take its border column's, pad lanes 0), computed once and read by
+/// both halves.
 /// `revs` holds a reversed right row per row.
 __kernel void sgm_disparity_cost_rows(__global const ulong* cl, __global const ulong* cr, int w,
                                       int h, __global ulong* revs, __global uchar* costs) {
@@ -423,20 +422,16 @@ __kernel void sgm_disparity_cost_rows(__global const ulong* cl, __global const u
   if (y >= h) return;
   __global ulong* rev = revs + (size_t)y * (w + DP);
   __global uchar* cost = costs + (size_t)y * w * DP;
-  // The right row reversed, rev[j] = codeR(W - 1 - m - j) (0 outside): lane k of pixel x
-  // reads rev[W - 1 - x + k], ascending, eight lanes a vector.
-  for (int j = 0; j < w + DP; ++j) {
-    const int xr = w - 1 - MINDISP - j;
-    rev[j] = xr >= 0 && xr < w ? cr[y * w + xr] : 0;
-  }
+  // The right row reversed, rev[j] = codeR(clamp(W - 1 - m - j, 0, W - 1)): lane k of pixel
+  // x reads rev[W - 1 - x + k], ascending, eight lanes a vector.
+  for (int j = 0; j < w + DP; ++j) rev[j] = cr[y * w + clamp(w - 1 - MINDISP - j, 0, w - 1)];
   for (int x = 0; x < w; ++x) {
     const ulong16 c = (ulong16)(cl[y * w + x]);
-    const int lo = max(0, x - MINDISP - w + 1), hi = min(DISP - 1, x - MINDISP);
     __global uchar* o = cost + (size_t)x * DP;
     __global const ulong* r = rev + (w - 1 - x);
     for (int j = 0; j < DP / 16; ++j) {
       const int k0 = j * 16;
-      if (k0 >= lo && k0 + 15 <= hi) {  // every lane the right image shows (hi < D)
+      if (k0 + 15 < DISP) {  // no pad lane
 #if defined(__AVX2__)
         *(__global v16c_u*)(o + k0) = distances16_avx2(cl[y * w + x], r + k0);
 #else
@@ -448,10 +443,8 @@ __kernel void sgm_disparity_cost_rows(__global const ulong* cl, __global const u
       const uchar16 pc = convert_uchar16(popcount(c ^ *(__global const ulong16_u*)(r + k0)));
       const uchar16 k = (uchar16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
       const short16 ks = convert_short16(k) + (short16)((short)k0);
-      const uchar16 valid =
-          as_uchar16(convert_char16((ks >= (short16)((short)lo)) & (ks <= (short16)((short)hi))));
       const uchar16 pad = as_uchar16(convert_char16(ks >= (short16)((short)DISP)));
-      *(__global uchar16_u*)(o + k0) = ((pc & valid) | ((uchar16)(INVALID_COST) & ~valid)) & ~pad;
+      *(__global uchar16_u*)(o + k0) = pc & ~pad;
     }
   }
 }

@@ -50,6 +50,7 @@ std::string describe(const SgmParams& p) {
          " census=" + std::to_string(p.census_width) + "x" + std::to_string(p.census_height) +
          " paths=" + std::to_string(p.paths) + " P1=" + std::to_string(p.p1) +
          " P2=" + std::to_string(p.p2) + " edge=" + std::to_string(p.p2_edge) +
+         " floor=" + std::to_string(p.p2_edge_floor) +
          " uniq=" + std::to_string(p.uniqueness_ratio) + " lr=" + std::to_string(p.lr_max_diff) +
          " sub=" + std::to_string(p.subpixel) + " median=" + std::to_string(p.median) +
          " t=" + std::to_string(p.census_threshold);
@@ -65,10 +66,26 @@ const std::vector<Case>& cases() {
   static const std::vector<Case> c{
       {SgmParams{}, true},
       {params(128, 0, 9, 7, 8, 10, 120, 0, 10, 1, true, true), false},
-      {params(21, -8, 5, 5, 4, 8, 96, 16, 5, 0, true, false), false},
+      {[] {
+         SgmParams p = params(21, -8, 5, 5, 4, 8, 96, 16, 5, 0, true, false);
+         p.p2_edge_floor = 40;
+         return p;
+       }(),
+       false},
       {params(37, 3, 7, 1, 8, 4, 4, 32, 0, -1, false, true), false},
       {params(1, 2, 1, 1, 4, 1, 4000, 0, 25, 2, true, true), false},
-      {params(16, 0, 3, 9, 4, 20, 60, 8, 100, 0, false, false), false},
+      {[] {
+         SgmParams p = params(16, 0, 3, 9, 4, 20, 60, 8, 100, 0, false, false);
+         p.p2_edge_floor = 30;
+         return p;
+       }(),
+       false},
+      {[] {
+         SgmParams p = params(40, 0, 9, 7, 8, 10, 120, 8, 5, 3, true, true);
+         p.p2_edge_floor = 50;
+         return p;
+       }(),
+       false},
       {[] {
          SgmParams p = params(48, 0, 9, 7, 8, 10, 120, 0, 5, 3, true, true);
          p.census_threshold = 3;
@@ -146,28 +163,39 @@ TEST(SgmDisparity, StepEdge) {
 
 // A textureless horizontal band (rows 24..39) between textured ones, all on one 12 px plane:
 // the band's own costs are all 0; the vertical paths carry the plane into it.
+// The band is filled with a constant P2 and with P2 reduced across intensity edges (g 8, the
+// pipeline's default) alike. With g 8 it had read 0-0.75 px: on the noise every step's P2'
+// falls to P1, so the vertical paths carry little of the textured rows' disparity into the
+// band, and the horizontal path from the left border favoured the small disparities it saw
+// valid first (the lanes out of view had a fixed cost of 64). Out-of-view lanes now take the
+// distance to the right image's border column, and carry no such preference.
 TEST(SgmDisparity, FillsTexturelessBand) {
   const GridSize s{160, 64, false};
   auto pair = stereo_pair(s, 7, {12}, 0);
   pair.left.rowRange(24, 40).setTo(128);
   pair.right.rowRange(24, 40).setTo(128);
-  const cv::Mat d = run(fallback_runtime(), pair.left, pair.right, SgmParams{});
   const cv::Rect band(16, 28, s.width - 16, 8);
-  EXPECT_GT(share_near(d, band, 12, 8), 0.95);
-  // The band alone, without the textured rows around it, cannot be matched (all sums tie):
-  // the fill above comes from aggregation.
-  EXPECT_LT(share_near(run(fallback_runtime(), pair.left(cv::Rect(0, 28, 160, 8)),
-                           pair.right(cv::Rect(0, 28, 160, 8)), SgmParams{}),
-                       cv::Rect(16, 0, 144, 8), 12, 8),
-            0.05);
+  for (int g : {0, 8}) {
+    SgmParams p;
+    p.p2_edge = g;
+    EXPECT_GT(share_near(run(fallback_runtime(), pair.left, pair.right, p), band, 12, 8), 0.95)
+        << "p2_edge " << g;
+    // The band alone, without the textured rows around it, cannot be matched (all sums tie):
+    // the fill above comes from aggregation.
+    EXPECT_LT(share_near(run(fallback_runtime(), pair.left(cv::Rect(0, 28, 160, 8)),
+                             pair.right(cv::Rect(0, 28, 160, 8)), p),
+                         cv::Rect(16, 0, 144, 8), 12, 8),
+              0.05)
+        << "p2_edge " << g;
+  }
 }
 
 // A flat square (grey 200, every census bit 0 inside) at 16 px in front of a blurred textured
 // plane at 6 px: with P2 reduced across intensity edges (p2_edge 8) the paths that cross into
 // it change disparity at its edges, so the face keeps the disparity its own edges match; with a
-// constant P2 (p2_edge 0, the default) it takes the plane's from the paths that come from it
-// (on this pair 13-25 % of the face within 1 px of 16). The default stays 0: on unblurred
-// noise P2' falls to P1 at every step and FillsTexturelessBand above fails.
+// constant P2 (p2_edge 0, the op's default) it takes the plane's from the paths that come from
+// it (on this pair 13-25 % of the face within 1 px of 16). A floor on P2' (p2_edge_floor) gives
+// some of that back: at 60 the face keeps 74-88 %.
 TEST(SgmDisparity, FlatFaceKeepsItsOwnEdgesDisparity) {
   const int w = 128, h = 96, side = 48, d_plane = 6, d_face = 16;
   for (int seed : {3, 9}) {
@@ -188,6 +216,11 @@ TEST(SgmDisparity, FlatFaceKeepsItsOwnEdgesDisparity) {
     const cv::Rect inside(face.x + 2, face.y + 2, side - 4, side - 4);
     EXPECT_GT(share_near(run(fallback_runtime(), left, right, p), inside, d_face, 16), 0.97)
         << seed;
+    p.p2_edge_floor = 60;  // between the two
+    const double floored = share_near(run(fallback_runtime(), left, right, p), inside, d_face, 16);
+    EXPECT_GT(floored, 0.6) << seed;
+    EXPECT_LT(floored, 0.95) << seed;
+    p.p2_edge_floor = 0;
     p.p2_edge = 0;
     EXPECT_LT(share_near(run(fallback_runtime(), left, right, p), inside, d_face, 16), 0.5) << seed;
   }
@@ -269,6 +302,9 @@ TEST(SgmDisparity, RejectsBadInput) {
   p = SgmParams{};
   p.p2 = 5;
   expect_bad(a, a, p, "p2");
+  p = SgmParams{};
+  p.p2_edge_floor = p.p2 + 1;
+  expect_bad(a, a, p, "p2_edge_floor");
   p = SgmParams{};
   p.num_disparities = 257;
   expect_bad(a, a, p, "num_disparities");

@@ -56,9 +56,9 @@ void aggregate_and_select_rows(cl_detail::Launch& l, Leases& leases, const Sourc
   const cl::Buffer& rows = lease(leases, l, 2 * per_row * sizeof(cl_short));
   const int mid = (h + 1) / 2, sub = p.subpixel ? 1 : 0;
   for (int phase = 0; phase < 2; ++phase) {
-    cl_detail::set_args(ka, costs, il, w, h, p.paths, p.p1, p.p2, p.p2_edge, fw, bw, scratch,
-                        phase ? mid : 0, phase ? h : mid, phase, p.uniqueness_ratio, sub,
-                        p.lr_max_diff, rows, raw);
+    cl_detail::set_args(ka, costs, il, w, h, p.paths, p.p1, p.p2, p.p2_edge, p.p2_edge_floor, fw,
+                        bw, scratch, phase ? mid : 0, phase ? h : mid, phase, p.uniqueness_ratio,
+                        sub, p.lr_max_diff, rows, raw);
     l.run(ka, cl::NDRange(2), cl::NDRange(1));
   }
   if (h % 2 == 0) return;
@@ -84,7 +84,7 @@ void aggregate_and_select_lines(cl_detail::Launch& l, Leases& leases, const Sour
     const int dx = kDirs[i][0], dy = kDirs[i][1];
     const int lines = dx == 0 ? w : dy == 0 ? h : w + h - 1;
     cl_detail::set_args(ka, codes_l, codes_r, il, w, h, dx, dy, lines, p.p1, p.p2, p.p2_edge,
-                        i == 0 ? 1 : 0, sums);
+                        p.p2_edge_floor, i == 0 ? 1 : 0, sums);
     l.run(ka, cl::NDRange(cl_detail::round_up(lines, 8)), cl::NDRange(8));
   }
   const cl::Buffer& best = lease(leases, l, n * sizeof(cl_int));

@@ -30,6 +30,7 @@ void sgm_disparity(Runtime& rt, const cv::Mat& left, const cv::Mat& right, cv::M
   ops::require_range(op, "p1", p.p1, 1, 4000);
   ops::require_range(op, "p2", p.p2, p.p1, 4000);
   ops::require_range(op, "p2_edge", p.p2_edge, 0, 255);
+  ops::require_range(op, "p2_edge_floor", p.p2_edge_floor, 0, p.p2);
   ops::require_range(op, "uniqueness_ratio", p.uniqueness_ratio, 0, 100);
   if (p.lr_max_diff >= 0) ops::require_range(op, "lr_max_diff", p.lr_max_diff, 0, 255);
   ops::prepare_output(op, right, disparity, left.rows, left.cols, CV_16SC1);

@@ -21,6 +21,9 @@ struct SgmParams {
   int p1 = 10;      ///< P1: penalty of a 1 px disparity change along a path, 1..4000
   int p2 = 120;     ///< P2: penalty of a larger change, p1..4000
   int p2_edge = 0;  ///< g: P2 reduced across intensity edges (see below); 0 = off
+  /// f: the least P2' across an edge (with g > 0), 0..P2; below P1 it is P1. A floor well
+  /// above P1 lets a path carry a disparity over the many small edges of a noisy texture.
+  int p2_edge_floor = 0;
   /// u: percent margin of the best sum, 0..100; 0 = no check. 5, with lr_max_diff 3: on the
   /// Middlebury 2001/2003 pairs and rendered scenes the densest setting whose bad-2 (empty
   /// counted as wrong) beats the stricter checks (bench/README.md, "Semi-global matching").
@@ -42,14 +45,18 @@ struct SgmParams {
 ///    of the 64-bit code; unused high bits are 0.
 /// 2. Cost: lane k of pixel (x, y) is valid when 0 <= x - m - k <= W - 1 (a disparity the
 ///    right image can show: near the left border only the disparities that fit are
-///    searched, there is no blind strip). C(x, y, k) = popcount(codeL(x, y) ^ codeR(x - m -
-///    k, y)) (0..63) for a valid lane, 64 for an invalid one.
+///    searched, there is no blind strip). C(x, y, k) = popcount(codeL(x, y) ^ codeR(clamp(x -
+///    m - k, 0, W - 1), y)) (0..63) for every lane: an invalid lane takes the distance to the
+///    right image's border column, as the valid lane next to it, so that a path does not
+///    carry a preference for the lanes it saw valid first (a fixed high cost there made the
+///    horizontal path from the left border favour small disparities over any flat region
+///    it then crosses). Only steps 4-7 tell valid lanes from invalid ones.
 /// 3. Aggregation along each path direction r (4 paths: (1,0), (-1,0), (0,1), (0,-1); 8 add
 ///    (1,1), (-1,1), (1,-1), (-1,-1)): where p - r is outside the image L_r(p, k) = C(p, k);
 ///    else, with Lp = L_r(p - r, .) and M = min_k Lp(k),
 ///    L_r(p, k) = C(p, k) + min(Lp(k), Lp(k - 1) + P1, Lp(k + 1) + P1, M + P2') - M
 ///    (terms with lanes outside 0..D-1 left out), P2' = P2 when g = 0, else
-///    P2' = max(P1, P2 * g / (g + |I(p) - I(p - r)|)) (integer division, left image).
+///    P2' = max(P1, f, P2 * g / (g + |I(p) - I(p - r)|)) (integer division, left image).
 ///    L_r <= 64 + P2; S(p, k) = sum_r L_r(p, k) fits 16 bits unsigned.
 /// 4. Winner-take-all over the valid lanes: k* = argmin S, ties to the smallest k; S* its sum.
 /// 5. Uniqueness (u > 0): S2 = min S over the valid lanes with |k - k*| >= 2 (none: passes);

@@ -92,9 +92,16 @@ struct MatcherParams {
   int num_disparities = 0;
   double min_range_m = 0.5;  ///< nearest distance the disparity range must reach, metres
   SadParams sad;             ///< Sad and Hybrid: block 9, prefilter, LR check
-  SgmParams sgm;             ///< Sgm: census 9x7, 4 paths, P1 10, P2 120
-  SiftMatchParams sift;      ///< Sift and Hybrid
-  HybridParams hybrid;       ///< Hybrid
+  /// Sgm: census 9x7, 4 paths, P1 10, P2 120, P2 reduced across intensity edges (g 8: a flat
+  /// face keeps the disparity of its own edges instead of taking the surface's behind it;
+  /// bench/README.md "Session 10").
+  SgmParams sgm = [] {
+    SgmParams s;
+    s.p2_edge = 8;
+    return s;
+  }();
+  SiftMatchParams sift;  ///< Sift and Hybrid
+  HybridParams hybrid;   ///< Hybrid
   /// Sgm: each low-texture segment also gets the hybrid's plane from its row runs (see
   /// Hybrid), replacing SGM's values inside it; a segment without a plane keeps them.
   bool segment_fill = true;

@@ -380,6 +380,7 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
     const std::uint32_t key = smallest_sum_lane(vm, vi);
     const short sb = short(key >> 16);
     const int kb = int(key & 0xffff);
+    if (sgm_beside_out_of_view(kb, lanes, p)) continue;
     if (p.uniqueness_ratio > 0) {
       // The smallest sum outside kb-1 .. kb+1: per vector position at most one of those
       // lanes, so its smallest other sum where its first smallest is one of them.

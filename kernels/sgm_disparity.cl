@@ -147,6 +147,12 @@ __kernel void sgm_disparity_aggregate(__global const ulong* cl, __global const u
   }
 }
 
+/// The twin's border rule: lane k is one of the CW / 2 valid lanes next to lanes the right
+/// image cannot show (they take its border column's distance); a winner there is invalid.
+inline bool beside_out_of_view(int k, int lo, int hi) {
+  return (hi < DISP - 1 && k > hi - CW / 2) || (lo > 0 && k < lo + CW / 2);
+}
+
 /// Winner-take-all, uniqueness and sub-pixel of each pixel: raw x16 output and k* (-1 when
 /// invalid).
 __kernel void sgm_disparity_select(__global const ushort* sums, int w, int h, int uniqueness,
@@ -163,6 +169,7 @@ __kernel void sgm_disparity_select(__global const ushort* sums, int w, int h, in
   uint key = 0xffffffffu;
   for (int k = lo; k <= hi; ++k) key = min(key, ((uint)s[k] << 8) | (uint)k);
   const int kb = (int)(key & 255u), sb = (int)(key >> 8);
+  if (beside_out_of_view(kb, lo, hi)) return;
   if (uniqueness > 0) {
     uint s2 = 0xffffffffu;
     for (int k = lo; k <= hi; ++k)
@@ -507,6 +514,7 @@ inline void select_row(__global const ushort* fw, __global const ushort* bw, int
     }
     const short sb = hmins16(vm);
     const int kb = hmins16(select(none, vi, vm == (short16)(sb)));
+    if (beside_out_of_view(kb, lo, hi)) continue;
     if (uniqueness > 0) {
       // The smallest sum outside kb-1 .. kb+1: at most one of those lanes per vector position.
       const short16 excluded =

@@ -346,14 +346,17 @@ std::vector<StereoObstacle> obstacles_of_parts(std::vector<Part> parts, const cv
       o.contour = *std::max_element(contours.begin(), contours.end(),
                                     [](auto& a, auto& b) { return a.size() < b.size(); });
   };
+  auto big_enough = [&](const Part& part) {
+    const double z = part.median_z;
+    return part.area >= p.min_area_px && part.area * z * z >= p.min_area_m2 * cam.fx * cam.fy;
+  };
   util::parallel_bands(int(parts.size()), int(parts.size()), [&](int i0, int i1) {
     for (int i = i0; i < i1; ++i)
-      if (parts[std::size_t(i)].area >= p.min_area_px)
-        describe(parts[std::size_t(i)], found[std::size_t(i)]);
+      if (big_enough(parts[std::size_t(i)])) describe(parts[std::size_t(i)], found[std::size_t(i)]);
   });
   std::vector<StereoObstacle> out;
   for (std::size_t i = 0; i < parts.size(); ++i) {
-    if (parts[i].area < p.min_area_px) continue;
+    if (!big_enough(parts[i])) continue;
     cv::Mat kept_roi = kept(parts[i].roi);
     kept_roi |= parts[i].mask;
     out.push_back(std::move(found[i]));

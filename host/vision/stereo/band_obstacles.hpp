@@ -14,6 +14,9 @@ namespace uav::stereo {
 struct BandObstacleParams {
   double band_m = 2.0;
   double min_area_px = 300;
+  /// A part must also cover this much at its median depth, m^2 (area_px z^2 / (fx fy)); 0 =
+  /// only min_area_px, which holds at the band's far edge and lets a nearer sliver through.
+  double min_area_m2 = 0;
   double split_ratio = 0.15;  ///< depth modes farther apart than this (relative) split
   double merge_gap_m = 0.15;  ///< same-layer fragments closer than this (metric) merge
 };

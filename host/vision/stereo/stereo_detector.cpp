@@ -492,6 +492,7 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
     stereo::BandObstacleParams& op = ops[std::size_t(b)];
     op.band_m = bands[std::size_t(b)];
     op.min_area_px = band.min_area_px;
+    op.min_area_m2 = params_.bands.min_obstacle_area_m2;
     op.split_ratio = params_.bands.depth_split_ratio;
   }
   // Each band's feasible regions in its own task, as soon as its obstacles are ready.

@@ -64,5 +64,26 @@ TEST(BandObstacles, SameDepthOnTwoSurfacesStaysApart) {
   EXPECT_EQ(band_4_5m(z, true).size(), 2u);
 }
 
+// The 4.5 m band's pixel bound holds at its far edge (0.08 m^2 at 4.5 m, fx 600: 1422 px): a
+// 60x30 px sliver at 1.5 m passes it (1800 px) but covers 0.011 m^2 there, under the minimum at
+// its own depth, and is dropped; a 60x60 px face at 3 m (0.09 m^2) stays. (The fisheye pair's
+// extra box in EquidistantPair was such a sliver, of mixed disparities at a soft edge.)
+TEST(BandObstacles, PartSmallerThanTheMetricMinimumAtItsDepthIsDropped) {
+  cv::Mat z(160, 200, CV_32FC1, cv::Scalar(0));
+  z(cv::Rect(10, 20, 60, 30)).setTo(1.5);
+  z(cv::Rect(110, 60, 60, 60)).setTo(3.0);
+  const stereo::Pinhole cam{600, 600, 100, 80};
+  stereo::BandObstacleParams p;
+  p.band_m = 4.5;
+  p.min_area_px = stereo::min_area_px_at(0.08, cam, p.band_m);
+  cv::Mat band = (z > 0) & (z < p.band_m), kept;
+  ASSERT_EQ(stereo::band_obstacles(band, z, z, cam, p, kept, cv::Mat()).size(), 2u);
+  p.min_area_m2 = 0.08;
+  const auto found = stereo::band_obstacles(band, z, z, cam, p, kept, cv::Mat());
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].bbox_px, cv::Rect(110, 60, 60, 60));
+  EXPECT_EQ(cv::countNonZero(kept(cv::Rect(10, 20, 60, 30))), 0);
+}
+
 }  // namespace
 }  // namespace uav

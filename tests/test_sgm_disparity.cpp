@@ -1,6 +1,7 @@
 // sgm_disparity: OpenCL vs fallback parity, hand-made cases (fronto-parallel plane, step
 // edge, a textureless band that aggregation must fill, a flat face that keeps its own edges'
-// disparity with edge-aware P2, no blind strip at the left border),
+// disparity with edge-aware P2, no blind strip at the left border, no match taken at the
+// right image's border column for a pixel whose match is out of view),
 // cv::StereoSGBM as a reference, bad input.
 #include <gtest/gtest.h>
 
@@ -240,6 +241,30 @@ TEST(SgmDisparity, NoBlindStripAtTheLeftBorder) {
   const cv::Mat dm = run(fallback_runtime(), pair.left, pair.right, p);
   for (int y = 1; y < s.height - 1; ++y)
     for (int x = 0; x < 3; ++x) EXPECT_EQ(dm.at<short>(y, x), (4 - 1) * 16) << x << "," << y;
+}
+
+// A 20 px plane: pixels x < 20 have their match left of the right image. Their lanes out of
+// view take the right border column's distance (step 2), the same as the last valid lane, so
+// that lane would win there; the border rule (step 4) leaves them invalid. Without it about 11 %
+// of these columns read their own x, a surface ever nearer towards the border (on the EuRoC
+// clip the standing vehicle's map grew from them).
+TEST(SgmDisparity, MatchOutOfViewIsNotTakenAtTheRightBorderColumn) {
+  const GridSize s{160, 64, false};
+  auto pair = stereo_pair(s, 10, {20}, 1);
+  for (int paths : {4, 8}) {
+    SgmParams p;
+    p.num_disparities = 64;
+    p.paths = paths;
+    const cv::Mat d = run(fallback_runtime(), pair.left, pair.right, p);
+    int at_border = 0;
+    for (int y = 0; y < s.height; ++y)
+      for (int x = 0; x < 20; ++x) {
+        const int v = d.at<short>(y, x);
+        at_border += v >= 0 && std::abs(v - 16 * x) <= 16 * (p.census_width / 2);
+      }
+    EXPECT_LT(at_border, s.height * 20 / 50) << paths;
+    EXPECT_GT(share_near(d, cv::Rect(24, 0, s.width - 24, s.height), 20, 8), 0.99) << paths;
+  }
 }
 
 // Against cv::StereoSGBM on a blurred, noisy two-plane pair: at least as many pixels within

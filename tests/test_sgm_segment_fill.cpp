@@ -29,6 +29,7 @@ int false_boxes(const StereoParams& p, const synth::SynthCamera& rig,
 // 320x240 with a 6 cm baseline: a dark frame whose bars are flat at pixel scale. Every run
 // end counting (segment_fill_agree_px 0), the fill gives pieces of the bars planes at
 // 1.7-3.4 m (true 2.6 m): 4 false boxes; with run ends within 1 px of SGM's disparity two.
+// Since parts must cover the minimum area at their own depth (session 11), 2 against 0.
 TEST(SgmSegmentFill, RunEndsAgreeingWithSgmKeepSmoothFacesRight) {
   synth::SceneOptions so;
   so.low_texture_fraction = 0;
@@ -43,9 +44,10 @@ TEST(SgmSegmentFill, RunEndsAgreeingWithSgmKeepSmoothFacesRight) {
   const synth::SynthStereo st = synth::render_stereo(synth::random_scene(seed, so), rig, ro);
   StereoParams p;
   p.matcher.segment_fill_agree_px = 1;
-  EXPECT_LE(false_boxes(p, rig, st), 2);
+  const int agreeing = false_boxes(p, rig, st);
+  EXPECT_LE(agreeing, 1);
   p.matcher.segment_fill_agree_px = 0;
-  EXPECT_GE(false_boxes(p, rig, st), 3);
+  EXPECT_GE(false_boxes(p, rig, st), agreeing + 2);
 }
 
 }  // namespace

@@ -30,12 +30,13 @@ inline SgmLanes sgm_valid_lanes(int x, int width, const SgmParams& p) {
   return {lo, hi};
 }
 
-/// Step 4's border rule: lane k is one of the census_width / 2 valid lanes next to lanes the
+/// Step 4's border rule: lane k is one of the census_width / 4 valid lanes next to lanes the
 /// right image cannot show, so it matches one of the right image's border columns, whose census
-/// windows leave the image and whose distance those lanes take (step 2). A winner there is
-/// invalid: the lanes beyond share its cost, so it wins wherever the true match is out of view.
+/// windows lose a third or more of their columns and whose distance those lanes take (step 2).
+/// A winner there is invalid: the lanes beyond share its cost, so it wins wherever the true
+/// match is out of view.
 inline bool sgm_beside_out_of_view(int k, SgmLanes lanes, const SgmParams& p) {
-  const int r = p.census_width / 2;
+  const int r = p.census_width / 4;
   return (lanes.hi < p.num_disparities - 1 && k > lanes.hi - r) ||
          (lanes.lo > 0 && k < lanes.lo + r);
 }

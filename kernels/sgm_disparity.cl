@@ -147,10 +147,10 @@ __kernel void sgm_disparity_aggregate(__global const ulong* cl, __global const u
   }
 }
 
-/// The twin's border rule: lane k is one of the CW / 2 valid lanes next to lanes the right
+/// The twin's border rule: lane k is one of the CW / 4 valid lanes next to lanes the right
 /// image cannot show (they take its border column's distance); a winner there is invalid.
 inline bool beside_out_of_view(int k, int lo, int hi) {
-  return (hi < DISP - 1 && k > hi - CW / 2) || (lo > 0 && k < lo + CW / 2);
+  return (hi < DISP - 1 && k > hi - CW / 4) || (lo > 0 && k < lo + CW / 4);
 }
 
 /// Winner-take-all, uniqueness and sub-pixel of each pixel: raw x16 output and k* (-1 when

@@ -260,7 +260,7 @@ TEST(SgmDisparity, MatchOutOfViewIsNotTakenAtTheRightBorderColumn) {
     for (int y = 0; y < s.height; ++y)
       for (int x = 0; x < 20; ++x) {
         const int v = d.at<short>(y, x);
-        at_border += v >= 0 && std::abs(v - 16 * x) <= 16 * (p.census_width / 2);
+        at_border += v >= 0 && std::abs(v - 16 * x) < 16 * (p.census_width / 4);
       }
     EXPECT_LT(at_border, s.height * 20 / 50) << paths;
     EXPECT_GT(share_near(d, cv::Rect(24, 0, s.width - 24, s.height), 20, 8), 0.99) << paths;

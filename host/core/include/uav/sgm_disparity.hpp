@@ -59,10 +59,12 @@ struct SgmParams {
 ///    P2' = max(P1, f, P2 * g / (g + |I(p) - I(p - r)|)) (integer division, left image).
 ///    L_r <= 64 + P2; S(p, k) = sum_r L_r(p, k) fits 16 bits unsigned.
 /// 4. Winner-take-all over the valid lanes: k* = argmin S, ties to the smallest k; S* its sum.
-///    Invalid when k* is one of the r = census_width / 2 valid lanes next to invalid ones
+///    Invalid when k* is one of the r = census_width / 4 valid lanes next to invalid ones
 ///    (lanes [lo, hi] valid: k* > hi - r with hi < D - 1, or k* < lo + r with lo > 0): it
-///    matches a right border column, whose census window leaves the image and whose distance
-///    the invalid lanes beyond take, so it would win wherever the true match is out of view.
+///    matches a right border column, whose census window loses a third or more of its
+///    columns and whose distance the invalid lanes beyond take, so it would win wherever the
+///    true match is out of view (r = 1 still let the EuRoC standing map grow; 4 cost 1 point
+///    of Middlebury density: bench/README.md, "Session 11").
 /// 5. Uniqueness (u > 0): S2 = min S over the valid lanes with |k - k*| >= 2 (none: passes);
 ///    invalid when 100 * S2 <= (100 + u) * S* (as sad_disparity).
 /// 6. Sub-pixel: as sad_disparity (parabola through S(k*-1), S*, S(k*+1), vertex x16

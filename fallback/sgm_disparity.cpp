@@ -225,8 +225,7 @@ __attribute__((target("avx2"))) void nibble_row(const std::uint64_t* cl, const s
 
 /// AVX2 on nibble planes (rows up to kNibbleCodes codes): C(x, k) = sum over the 16 nibbles
 /// of popcount(nibble of cl[x] ^ nibble of rev[W - 1 - x + k]), 32 lanes per vector, the
-/// planes built once per row. Lanes out of view and pad lanes are set after, only on the
-/// pixels that have them.
+/// planes built once per row; pad lanes are cleared after, where D is not a multiple of 16.
 __attribute__((target("avx2"))) void cost_row_nibbles(const std::uint64_t* cl,
                                                       const std::uint64_t* rev, int width,
                                                       const SgmParams& p, int dp,
@@ -244,14 +243,9 @@ __attribute__((target("avx2"))) void cost_row_nibbles(const std::uint64_t* cl,
       {nibble_row<0, true>, nibble_row<1, true>, nibble_row<2, true>, nibble_row<3, true>,
        nibble_row<4, true>}};
   rows[half][r](cl, planes_kept.data(), width, groups, dp, out);
-  // Every lane of x is in view for d - 1 + m <= x < W + m.
-  const int d = p.num_disparities, m = p.min_disparity;
-  const int xa = std::clamp(d - 1 + m, 0, width),
-            xb = std::max(xa, std::clamp(width + m, 0, width));
-  for (int x = 0; x < width; ++x) {
-    if (d == dp && x == xa) x = xb;
-    if (x < width) mark_lanes_out_of_view(x, width, p, dp, out + std::size_t(x) * dp);
-  }
+  // Lanes out of view keep the distance to the border column (rev replicates it); pad lanes 0.
+  if (p.num_disparities != dp)
+    for (int x = 0; x < width; ++x) clear_pad_lanes(p, dp, out + std::size_t(x) * dp);
 }
 
 #endif

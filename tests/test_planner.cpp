@@ -33,6 +33,7 @@ cv::Mat brute_clearance(const cv::Mat& mask) {
 }
 
 TEST(PlannerClearance, BoxDistanceTransformIsExact) {
+  map_detail::DistanceScratch scratch;
   cv::RNG rng(3);
   for (const cv::Size& s : {cv::Size(1, 1), cv::Size(7, 5), cv::Size(40, 33), cv::Size(3, 50)}) {
     for (double density : {0.0, 0.01, 0.1, 0.5}) {
@@ -41,7 +42,7 @@ TEST(PlannerClearance, BoxDistanceTransformIsExact) {
         for (int c = 0; c < s.width; ++c)
           mask.at<uchar>(r, c) = rng.uniform(0.0, 1.0) < density ? 255 : 0;
       cv::Mat d;
-      map_detail::box_distance_transform(mask, d);
+      map_detail::box_distance_transform(mask, d, scratch);  // reused: sizes grow and shrink
       const cv::Mat ref = brute_clearance(mask);
       for (int r = 0; r < s.height; ++r)
         for (int c = 0; c < s.width; ++c)
@@ -54,7 +55,7 @@ TEST(PlannerClearance, BoxDistanceTransformIsExact) {
   cv::Mat one = cv::Mat::zeros(5, 5, CV_8UC1);
   one.at<uchar>(2, 2) = 1;
   cv::Mat d;
-  map_detail::box_distance_transform(one, d);
+  map_detail::box_distance_transform(one, d, scratch);
   EXPECT_FLOAT_EQ(d.at<float>(2, 2), 0.0f);
   EXPECT_FLOAT_EQ(d.at<float>(2, 3), 0.5f);
   EXPECT_FLOAT_EQ(d.at<float>(3, 3), std::sqrt(0.5f));

@@ -45,11 +45,6 @@ bool envelope_half(const double* h, int n, const double* inv2, int* v, double* z
 
 }  // namespace
 
-void box_distance_transform(const cv::Mat& mask, cv::Mat& dist) {
-  DistanceScratch scratch;
-  box_distance_transform(mask, dist, scratch);
-}
-
 void box_distance_transform(const cv::Mat& mask, cv::Mat& dist, DistanceScratch& sc) {
   CV_Assert(mask.type() == CV_8UC1);
   const int rows = mask.rows, cols = mask.cols;

@@ -17,16 +17,15 @@ constexpr float kFarCells = 1e18f;
 /// and each of these overestimates f on the other side, so the row term is
 /// min(h(x), E(x - 1/2), E(x + 1/2)) with E(y) = min_i (y - i)^2 + h(i) the lower envelope of
 /// parabolas, built once per row and read at the half-integers. O(cells). `dist` is CV_32FC1.
-void box_distance_transform(const cv::Mat& mask, cv::Mat& dist);
+/// `scratch` holds the working buffers, kept by a caller that runs it every frame.
+struct DistanceScratch;
+void box_distance_transform(const cv::Mat& mask, cv::Mat& dist, DistanceScratch& scratch);
 
-/// Working buffers of box_distance_transform, kept by a caller that runs it every frame (they
-/// grow to the largest mask once).
+/// Working buffers of box_distance_transform (they grow to the largest mask once).
 struct DistanceScratch {
   std::vector<int> above, below, run, v;
   std::vector<double> h, e, z, inv2;
 };
-/// box_distance_transform with the caller's buffers.
-void box_distance_transform(const cv::Mat& mask, cv::Mat& dist, DistanceScratch& scratch);
 
 /// Squared distance from point (px, py) to the square [c, c + 1] x [r, r + 1].
 inline double point_square_dist2(double px, double py, int c, int r) {

@@ -92,14 +92,10 @@ struct MatcherParams {
   int num_disparities = 0;
   double min_range_m = 0.5;  ///< nearest distance the disparity range must reach, metres
   SadParams sad;             ///< Sad and Hybrid: block 9, prefilter, LR check
-  /// Sgm: census 9x7, 4 paths, P1 10, P2 120, P2 reduced across intensity edges (g 8: a flat
-  /// face keeps the disparity of its own edges instead of taking the surface's behind it;
-  /// bench/README.md "Session 10").
-  SgmParams sgm = [] {
-    SgmParams s;
-    s.p2_edge = 8;
-    return s;
-  }();
+  /// Sgm: census 9x7, 4 paths, P1 10, P2 120, P2 not reduced across intensity edges. With
+  /// p2_edge 8 (bench/README.md "Session 10") the closed-loop wall course (SitlFallback.Wall,
+  /// SitlOpenCL.Wall) stopped 5.4 m short of the wall on a phantom at the range's near end.
+  SgmParams sgm;
   SiftMatchParams sift;  ///< Sift and Hybrid
   HybridParams hybrid;   ///< Hybrid
   /// Sgm: each low-texture segment also gets the hybrid's plane from its row runs (see

@@ -23,7 +23,6 @@ constexpr float kTwoPi = 6.28318530717959f;
 // Padded histogram: cells at rows and cols -1..d, one vector of the n orientation bins each.
 constexpr int kPr = kCells + 2;
 typedef float VecF __attribute__((vector_size(kBins * sizeof(float))));
-typedef int VecI __attribute__((vector_size(kBins * sizeof(int))));
 
 // dx range (lo, hi) where a * dx + b lies in (-1, d), intersected into [lo, hi].
 void clip_interval(float a, float b, float& lo, float& hi) {

@@ -58,7 +58,9 @@ struct Lanes8 {
   }
   static void store(T* p, V v) { std::memcpy(p, &v, sizeof v); }
   static V load_cost(const std::uint8_t* p) { return load(p); }
-  static T hmin(V v) {
+  static T hmin(V v) { return hmin_all(v)[0]; }
+  /// The smallest lane in every lane (XOR butterflies).
+  static V hmin_all(V v) {
     auto m = [](V a, V b) { return a < b ? a : b; };
     v = m(v,
           __builtin_shuffle(v, V{16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31,
@@ -75,7 +77,7 @@ struct Lanes8 {
     v = m(v,
           __builtin_shuffle(v, V{1,  0,  3,  2,  5,  4,  7,  6,  9,  8,  11, 10, 13, 12, 15, 14,
                                  17, 16, 19, 18, 21, 20, 23, 22, 25, 24, 27, 26, 29, 28, 31, 30}));
-    return v[0];
+    return v;
   }
   /// s0, s1 += l widened to 16 bits (in the order sums_in_order undoes).
   static void add_sum(v16& s0, v16& s1, V l) {
@@ -326,14 +328,18 @@ UAV_SGM_CLONES void aggregate4_bytes(const cv::Mat& left, const std::uint8_t* co
     u16* s = sums_row + std::size_t(x0) * dp;
     V line[NV];
     for (int j = 0; j < NV; ++j) line[j] = line0[j];
-    T line_min = 0;
+    // The horizontal path's smallest L in every lane: kept as a vector from one pixel to the
+    // next (no extract and broadcast on the path's chain).
+    V line_min = V{};
     for (int xi = 0; xi < w;
          ++xi, pv += step, out += step, mprev += sx, mcur += sx, c += cstep, s += cstep) {
       const int x = x0 + sx * xi, xb = std::clamp(x - sx, 0, w - 1), g = img[x];
       const T m_vert = *mprev;
-      const V cap_l = V{} + K::clamp(int(line_min) + p2_at(g, img[xb]));
+      // min(m + P2', 255) as min(m, 255 - P2') + P2' (P2' <= P2 < 255).
+      const int p2l = p2_at(g, img[xb]);
+      const V cap_l = vmin(line_min, V{} + T(255 - p2l)) + T(p2l);
       const V cap_v = V{} + K::clamp(int(m_vert) + p2_at(g, imgp[x]));
-      const V ml = V{} + line_min, mv = V{} + m_vert;
+      const V ml = line_min, mv = V{} + m_vert;
       V min_l = sent, min_v = sent, before_v = K::load(pv - kN), here_v = K::load(pv);
       V next_line[NV];
       for (int j = 0; j < NV; ++j) {
@@ -364,7 +370,7 @@ UAV_SGM_CLONES void aggregate4_bytes(const cv::Mat& left, const std::uint8_t* co
         if (!Pad || o + kLanes < dp) store(s + o + kLanes, s1);
       }
       for (int j = 0; j < NV; ++j) line[j] = next_line[j];
-      line_min = K::hmin(min_l);
+      line_min = K::hmin_all(min_l);
       *mcur = K::hmin(min_v);
     }
     meeting.finish(y, sums_row);

@@ -460,14 +460,15 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
   for (int i = 0; i < kLanes; ++i) lane_idx[i] = short(i);
   const s16 none = s16{} + kNone;
   auto vmins = [](s16 a, s16 b) { return a < b ? a : b; };
-  // Right view: rmin/rlane of right pixel xr at q0 - xr, q0 = W - 1 - m, so that the lanes
-  // k..k+15 of one left pixel (right pixels xr descending) are ascending in memory; lanes
-  // that reach outside the image are invalid (kNone) and never update.
-  thread_local std::vector<u16> rmin, rlane;
+  // Right view: the key sum << 16 | lane of right pixel xr's smallest sum at q0 - xr, q0 =
+  // W - 1 - m, so that the lanes k..k+15 of one left pixel (right pixels xr descending) are
+  // ascending in memory. A key's minimum is the smallest sum, among equal sums the smallest
+  // lane. Lanes that reach outside the image hold kNone and take no real right pixel's place.
+  typedef std::uint32_t v8u32 __attribute__((vector_size(32)));
+  thread_local std::vector<std::uint32_t> rkey;
   thread_local std::vector<int> best;
   const int q0 = width - 1 - p.min_disparity;
-  rmin.assign(std::size_t(width + dp), u16(kNone));
-  rlane.assign(rmin.size(), u16(kNone));
+  rkey.assign(std::size_t(width + dp), std::uint32_t(kNone) << 16 | std::uint32_t(kNone));
   best.assign(std::size_t(width), -1);
   thread_local std::vector<u16> pad_lanes;  // all ones in the lanes past D, 0 below
   pad_lanes.assign(std::size_t(dp), 0);
@@ -535,31 +536,45 @@ UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uin
     const int disp16 = (p.min_disparity + kb) * 16;
     out[x] = short(!p.subpixel || kb == lanes.lo || kb == lanes.hi
                        ? disp16
-                       : disp16 + subpixel_offset_in<int>(s[kb - 1], sb, s[kb + 1]));
+                       : disp16 + subpixel_offset_small(s[kb - 1], sb, s[kb + 1]));
   }
   if (p.lr_max_diff < 0) return;
   // Right view: lanes k..k+15 of pixel x are right pixels xr = x - m - k - i, at q0 - xr =
   // W - 1 - x + k + i ascending. Pixels are visited 16 apart (x, x + 16, ...: the window of
   // block j of x + 16 is the one of block j - 1 of x, so every reload is of a whole earlier
-  // store); the (sum, lane) order keeps the smallest lane among equal sums whatever the order.
+  // store); the keys keep the smallest lane among equal sums whatever the order.
+  auto vminu = [](v8u32 a, v8u32 b) { return a < b ? a : b; };
+  auto load_keys = [](const std::uint32_t* q) {
+    v8u32 v;
+    std::memcpy(&v, q, sizeof v);
+    return v;
+  };
+  auto store_keys = [](std::uint32_t* q, v8u32 v) { std::memcpy(q, &v, sizeof v); };
   for (int x0 = 0; x0 < kLanes; ++x0)
     for (int x = x0; x < width; x += kLanes) {
       const u16* s = sums + std::size_t(x) * dp;
       s16 idx = lane_idx;
       for (int j = 0; j < nv; ++j, idx += short(kLanes)) {
-        const std::size_t q = std::size_t(width - 1 - x + j * kLanes);
-        const s16 v = load<s16>(s + j * kLanes), cur = load<s16>(&rmin[q]),
-                  curk = load<s16>(&rlane[q]);
-        const s16 better = (v < cur) | ((v == cur) & (idx < curk));
-        store(&rmin[q], better ? v : cur);
-        store(&rlane[q], better ? idx : curk);
+        std::uint32_t* q = rkey.data() + std::size_t(width - 1 - x + j * kLanes);
+        const s16 v = load<s16>(s + j * kLanes);
+        // Lane i's key (sum high, lane low) in 32-bit lane i of the pair (lo: 0-7, hi: 8-15).
+        const s16 lo =
+            __builtin_shuffle(idx, v, s16{0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23});
+        const s16 hi = __builtin_shuffle(
+            idx, v, s16{8, 24, 9, 25, 10, 26, 11, 27, 12, 28, 13, 29, 14, 30, 15, 31});
+        v8u32 klo, khi;
+        std::memcpy(&klo, &lo, sizeof klo);
+        std::memcpy(&khi, &hi, sizeof khi);
+        store_keys(q, vminu(klo, load_keys(q)));
+        store_keys(q + 8, vminu(khi, load_keys(q + 8)));
       }
     }
   for (int x = 0; x < width; ++x) {
     const int kb = best[std::size_t(x)];
     if (kb < 0) continue;
     const int xr = x - p.min_disparity - kb;
-    if (std::abs(kb - int(rlane[std::size_t(q0 - xr)])) > p.lr_max_diff) out[x] = invalid;
+    const int right_lane = int(rkey[std::size_t(q0 - xr)] & 0xffff);
+    if (std::abs(kb - right_lane) > p.lr_max_diff) out[x] = invalid;
   }
 }
 

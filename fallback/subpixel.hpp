@@ -8,17 +8,23 @@ namespace uav::fallback {
 
 /// Offset x16 of the vertex of the parabola through (d-1, cm), (d, c0), (d+1, cp):
 /// n = 16 (cm - cp), q = 2 (cm + cp - 2 c0), sign(n) floor((2 |n| + q) / (2 q)); 0 when q <= 0.
-/// In the integer type I, which must hold 32 times the costs (SAD sums: 64 bits; SGM sums, at
-/// most 32767: int, whose division is the cheaper one).
-template <class I>
-inline int subpixel_offset_in(I cm, I c0, I cp) {
-  const I n = 16 * (cm - cp), q = 2 * (cm + cp - 2 * c0);
+/// In 64 bits, which hold 32 times any SAD sum.
+inline int subpixel_offset(std::int64_t cm, std::int64_t c0, std::int64_t cp) {
+  const std::int64_t n = 16 * (cm - cp), q = 2 * (cm + cp - 2 * c0);
   if (q <= 0) return 0;
-  const I a = (2 * (n < 0 ? -n : n) + q) / (2 * q);
+  const std::int64_t a = (2 * (n < 0 ? -n : n) + q) / (2 * q);
   return int(n < 0 ? -a : a);
 }
-inline int subpixel_offset(std::int64_t cm, std::int64_t c0, std::int64_t cp) {
-  return subpixel_offset_in<std::int64_t>(cm, c0, cp);
+
+/// The same for costs of at most 2^20 (SGM sums), with the quotient of a double division:
+/// numerator and divisor are below 2^26, and a correctly rounded double quotient of such
+/// integers reaches an integer only where the exact one does, so its truncation is the
+/// integer quotient. (A pipelined division: the integer one stalls the select's pixel loop.)
+inline int subpixel_offset_small(int cm, int c0, int cp) {
+  const int n = 16 * (cm - cp), q = 2 * (cm + cp - 2 * c0);
+  if (q <= 0) return 0;
+  const int a = int(double(2 * (n < 0 ? -n : n) + q) / double(2 * q));
+  return n < 0 ? -a : a;
 }
 
 }  // namespace uav::fallback

@@ -8,6 +8,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "fallback/subpixel.hpp"
 #include "support/stereo_pair.hpp"
 #include "support/test_support.hpp"
 #include "uav/error.hpp"
@@ -297,6 +298,32 @@ TEST(SgmDisparity, ResultDoesNotDependOnThreads) {
     one = run(fallback_runtime(), pair.left, pair.right, p);
   }
   EXPECT_EQ(testkit::exact_mismatch(many, one), "");
+}
+
+// The select's sub-pixel step divides in double; it must give the integer quotient on every
+// sum the aggregation can produce (up to 32767), the smallest sum in the middle or not.
+TEST(SgmDisparity, SubpixelStepInDoubleIsTheIntegerOne) {
+  cv::RNG rng(7);
+  int checked = 0, nonzero = 0;
+  auto check = [&](int cm, int c0, int cp) {
+    const int exact = fallback::subpixel_offset(cm, c0, cp);
+    ASSERT_EQ(fallback::subpixel_offset_small(cm, c0, cp), exact) << cm << " " << c0 << " " << cp;
+    ++checked;
+    nonzero += exact != 0;
+  };
+  for (int i = 0; i < 200000; ++i) {
+    const int c0 = rng.uniform(0, 32768), span = 1 << rng.uniform(0, 16);
+    check(std::min(32767, c0 + rng.uniform(0, span)), c0,
+          std::min(32767, c0 + rng.uniform(0, span)));
+    check(rng.uniform(0, 32768), rng.uniform(0, 32768), rng.uniform(0, 32768));
+  }
+  // Exact halves (the rounding boundary) and the extremes.
+  for (int q = 1; q <= 64; ++q)
+    for (int d = 0; d <= q; ++d) check(1000 + q + d, 1000, 1000 + q - d);
+  check(32767, 0, 32767);
+  check(32767, 0, 0);
+  check(0, 0, 32767);
+  EXPECT_GT(nonzero, checked / 4);
 }
 
 TEST(SgmDisparity, RejectsBadInput) {

@@ -452,8 +452,10 @@ inline std::uint32_t smallest_sum_lane(s16 vm, s16 vi) {
 }
 
 UAV_SGM_CLONES void sgm_disparity_select(const std::uint16_t* fw, const std::uint16_t* bw,
-                                         int width, const SgmParams& p, std::uint16_t* sums,
+                                         int width, const SgmParams& params, std::uint16_t* sums,
                                          short* out) {
+  // A copy the stores below cannot alias: its fields stay in registers over the pixels.
+  const SgmParams p = params;
   const int d = p.num_disparities, dp = padded_lanes(d), nv = dp / kLanes;
   const short invalid = sgm_invalid(p);
   s16 lane_idx;

@@ -30,14 +30,29 @@ struct Part {
   cv::Rect box;  // bounding box of the part's pixels (inside roi)
   double median_z = 0;
   int area = 0;
-  int surface = 0;        // the surface label most of its pixels carry (0 = none or unknown)
-  std::vector<float> zs;  // depths of its pixels (any order: only percentiles are read)
+  int surface = 0;  // the surface label most of its pixels carry (0 = none or unknown)
+  // Depths of its pixels (any order: only percentiles are read). Wherever they change,
+  // median_z = percentile(zs, 0.5) follows, which leaves them partitioned at the median.
+  std::vector<float> zs;
 };
+
+std::size_t percentile_index(std::size_t n, double q) {
+  return std::min(n - 1, std::size_t(q * double(n - 1) + 0.5));
+}
 
 double percentile(std::vector<float>& v, double q) {
   if (v.empty()) return 0;
-  const std::size_t k = std::min(v.size() - 1, std::size_t(q * (v.size() - 1) + 0.5));
+  const std::size_t k = percentile_index(v.size(), q);
   std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+// percentile(v, q) for q <= 0.5 of depths partitioned at their median (Part::zs): the values
+// up to the median's index are the smallest ones, so the search stays among them.
+double percentile_below_median(std::vector<float>& v, double q) {
+  if (v.empty()) return 0;
+  const std::size_t k = percentile_index(v.size(), q), m = percentile_index(v.size(), 0.5);
+  std::nth_element(v.begin(), v.begin() + k, v.begin() + m + 1);
   return v[k];
 }
 
@@ -316,8 +331,8 @@ std::vector<StereoObstacle> obstacles_of_parts(std::vector<Part> parts, const cv
   auto describe = [&](Part& part, StereoObstacle& o) {
     o.bbox_px = part.box;
     o.area_px = part.area;
-    o.median_distance_m = percentile(part.zs, 0.5);
-    o.min_distance_m = percentile(part.zs, 0.02);
+    o.median_distance_m = part.median_z;
+    o.min_distance_m = percentile_below_median(part.zs, 0.02);
     cv::Vec3d sum(0, 0, 0);
     int count = 0;
     // cam.ray(x, y) * z, its column and row factors divided once.

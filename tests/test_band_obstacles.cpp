@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <deque>
+#include <opencv2/core.hpp>
 
 #include "stereo/band_obstacles.hpp"
 
@@ -41,6 +43,49 @@ TEST(SurfaceLabels, RampIsOneSurfaceAndAJumpSplitsIt) {
   EXPECT_NE(l.at<int>(80, 99), l.at<int>(80, 100));
   EXPECT_GT(l.at<int>(80, 99), 0);
   EXPECT_GT(l.at<int>(80, 100), 0);
+}
+
+// The labelling against a flood fill with the same rule (4-neighbours join when their depths
+// differ by at most 4 % of the nearer; labels numbered by first pixel in raster order), on
+// noisy depth with holes, ramps, steps and shapes that wrap around others (U shapes, whose
+// arms meet rows below their first pixels).
+TEST(SurfaceLabels, MatchAFloodFillOnNoisyDepth) {
+  cv::RNG rng(11);
+  for (int trial = 0; trial < 6; ++trial) {
+    cv::Mat z(90, 130, CV_32FC1);
+    for (int y = 0; y < z.rows; ++y)
+      for (int x = 0; x < z.cols; ++x) {
+        const double base = 2.0 + ((x / 17 + y / 13 + trial) % 3) * 0.6 + 0.004 * x;
+        const bool u_shape = std::abs(x - 60) < 25 && y > 30 && (std::abs(x - 60) > 15 || y > 70);
+        z.at<float>(y, x) = float((u_shape ? 1.2 : base) * (1.0 + rng.gaussian(0.012)));
+        if (rng.uniform(0.0, 1.0) < 0.08) z.at<float>(y, x) = 0;
+      }
+    const cv::Mat got = stereo::surface_labels(z);
+    cv::Mat want(z.size(), CV_32SC1, cv::Scalar(0));
+    int n = 0;
+    auto joins = [](float a, float b) { return std::abs(a - b) <= 0.04 * std::min(a, b); };
+    for (int y0 = 0; y0 < z.rows; ++y0)
+      for (int x0 = 0; x0 < z.cols; ++x0) {
+        if (!(z.at<float>(y0, x0) > 0) || want.at<int>(y0, x0)) continue;
+        want.at<int>(y0, x0) = ++n;
+        std::deque<cv::Point> todo{{x0, y0}};
+        while (!todo.empty()) {
+          const cv::Point p = todo.front();
+          todo.pop_front();
+          const cv::Point next[4] = {
+              {p.x + 1, p.y}, {p.x - 1, p.y}, {p.x, p.y + 1}, {p.x, p.y - 1}};
+          for (const cv::Point& q : next) {
+            if (q.x < 0 || q.y < 0 || q.x >= z.cols || q.y >= z.rows) continue;
+            const float zq = z.at<float>(q), zp = z.at<float>(p);
+            if (!(zq > 0) || want.at<int>(q) || !joins(zp, zq)) continue;
+            want.at<int>(q) = n;
+            todo.push_back(q);
+          }
+        }
+      }
+    ASSERT_GT(n, 20);
+    EXPECT_EQ(cv::countNonZero(got != want), 0) << "trial " << trial;
+  }
 }
 
 // A face whose middle lies beyond the band (a corner pointing away, 4.2 m at its ends, 4.8 m

@@ -31,12 +31,25 @@ int label_depth_segments(const cv::Mat& region, const cv::Mat& depth, const cv::
     const float* zu = y > box.y ? depth.ptr<float>(y - 1) : nullptr;
     int* l = labels.ptr<int>(y - ext.y);
     const int* lu = y > box.y ? labels.ptr<int>(y - 1 - ext.y) : nullptr;
+    // The upper neighbour's label of the previous pixel when that label's set holds the
+    // previous pixel (whose label is its root), else 0.
+    int joined_up = 0;
     for (int x = box.x; x < box.x + box.width; ++x) {
       const int i = x - ext.x;
-      if ((r && !r[i]) || !(z[x] > 0) || z[x] >= z_max) continue;
+      if ((r && !r[i]) || !(z[x] > 0) || z[x] >= z_max) {
+        joined_up = 0;
+        continue;
+      }
       // The left neighbour's label was set in the previous step, a root then and still.
       const int a = (x > box.x && l[i - 1] && join(z[x], z[x - 1])) ? l[i - 1] : 0;
+      if (a && lu && lu[i] && lu[i] == joined_up) {
+        // The upper neighbour's set already holds the left one: whether or not it joins
+        // this pixel too, the label is a.
+        l[i] = a;
+        continue;
+      }
       const int b = (lu && lu[i] && join(z[x], zu[x])) ? find(lu[i]) : 0;
+      joined_up = b ? lu[i] : 0;
       if (!a && !b) {
         parent.push_back(int(parent.size()));
         l[i] = int(parent.size()) - 1;

@@ -3,22 +3,37 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "stereo/sift_stereo.hpp"
-#include "uav/box_filter.hpp"
 
 namespace uav::stereo {
 
 namespace {
 
 // Clears `flat` where the 3x3 mean of `grey` differs from a 4-neighbour's by more than t.
-void cut_at_steps(Runtime& rt, const cv::Mat& grey, int threshold, cv::Mat& flat) {
-  cv::Mat g, mean;
-  grey.convertTo(g, CV_32F);
-  BoxFilterParams bp;
-  bp.ksize = 3;
-  box_filter(rt, g, mean, bp);
+// The mean is box_filter's on the grey levels as floats (border replicate): its sums of
+// whole numbers are exact, so it is the integer 3x3 sum times 1/9, computed here so.
+void cut_at_steps(const cv::Mat& grey, int threshold, cv::Mat& flat) {
   const int w = grey.cols, h = grey.rows;
+  thread_local cv::Mat row_sums, mean;
+  row_sums.create(h, w, CV_16UC1);
+  mean.create(h, w, CV_32FC1);
+  for (int y = 0; y < h; ++y) {
+    const uchar* g = grey.ptr<uchar>(y);
+    std::uint16_t* rs = row_sums.ptr<std::uint16_t>(y);
+    rs[0] = std::uint16_t(g[0] + g[0] + g[std::min(1, w - 1)]);
+    for (int x = 1; x < w - 1; ++x) rs[x] = std::uint16_t(g[x - 1] + g[x] + g[x + 1]);
+    if (w > 1) rs[w - 1] = std::uint16_t(g[w - 2] + g[w - 1] + g[w - 1]);
+  }
+  const float scale = 1.0f / 9.0f;
+  for (int y = 0; y < h; ++y) {
+    const std::uint16_t* a = row_sums.ptr<std::uint16_t>(std::max(y - 1, 0));
+    const std::uint16_t* b = row_sums.ptr<std::uint16_t>(y);
+    const std::uint16_t* c = row_sums.ptr<std::uint16_t>(std::min(y + 1, h - 1));
+    float* m = mean.ptr<float>(y);
+    for (int x = 0; x < w; ++x) m[x] = float(int(a[x]) + int(b[x]) + int(c[x])) * scale;
+  }
   const float t = float(threshold);
   for (int y = 0; y < h; ++y) {
     const float* m = mean.ptr<float>(y);
@@ -42,7 +57,7 @@ void cut_at_steps(Runtime& rt, const cv::Mat& grey, int threshold, cv::Mat& flat
 cv::Mat flat_mask(Runtime& rt, const cv::Mat& grey, const FlatMaskParams& p) {
   cv::Mat flat = low_texture_mask(rt, grey, p.ksize, p.threshold);
   if (p.edge_threshold > 0) flat &= low_texture_mask(rt, grey, 3, p.edge_threshold);
-  if (p.step_threshold > 0) cut_at_steps(rt, grey, p.step_threshold, flat);
+  if (p.step_threshold > 0) cut_at_steps(grey, p.step_threshold, flat);
   return flat;
 }
 

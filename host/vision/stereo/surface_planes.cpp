@@ -160,12 +160,17 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
         }
     });
   };
+  // Each column's u, computed once for the passes.
+  thread_local std::vector<double> u_of_column;
+  u_of_column.resize(std::size_t(depth.cols));
+  for (int x = 0; x < depth.cols; ++x) u_of_column[std::size_t(x)] = (x - cx) * s;
+  const double* const us = u_of_column.data();
   std::vector<PlaneSums> all_h[2] = {std::vector<PlaneSums>(count_n),
                                      std::vector<PlaneSums>(count_n)};
   halves([&](int h, std::size_t i, int, double v, int x0, int x1, const float* z, const double* d) {
     PlaneSums acc = all_h[h][i];
     for (int x = x0; x < x1; ++x)
-      if (z[x] > 0) acc.add((x - cx) * s, v, d[x]);
+      if (z[x] > 0) acc.add(us[x], v, d[x]);
     all_h[h][i] = acc;
   });
   std::vector<PlaneSums> all(count_n);
@@ -185,7 +190,7 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
     const Eigen::Vector3d q = first[i].plane;
     PlaneSums acc = in_h[h][i];
     for (int x = x0; x < x1; ++x) {
-      const double u = (x - cx) * s;
+      const double u = us[x];
       if (z[x] > 0 && std::abs(residual(q, u, v, d[x])) <= band) acc.add(u, v, d[x]);
     }
     in_h[h][i] = acc;
@@ -206,7 +211,7 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
     double sqa = sq_h[h][i], ca = count_h[h][i];
     for (int x = x0; x < x1; ++x) {
       if (!(z[x] > 0)) continue;
-      const double r = residual(q, (x - cx) * s, v, d[x]);
+      const double r = residual(q, us[x], v, d[x]);
       if (std::abs(r) <= band) {
         sqa += r * r;
         ca += 1;
@@ -230,7 +235,7 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
     float* z = depth.ptr<float>(y);
     for (int x = x0; x < x1; ++x) {
       if (!(z[x] > 0)) continue;
-      const double plane_d = q[0] * ((x - cx) * s) + q[1] * v + q[2];
+      const double plane_d = q[0] * us[x] + q[1] * v + q[2];
       if (std::abs(d[x] - plane_d) <= band && plane_d > 0 && plane_d <= far_d)
         z[x] = float(fb / plane_d);
     }

@@ -213,6 +213,10 @@ void score(const bench::MonoScene& m, const MonoResult& r, Tally& t, bool verbos
   const auto& truth = m.pair.cur_obstacles;
   const cv::Mat& depth = m.pair.cur.depth;
   for (const auto& o : truth) {
+    if (verbose && o.visible() && o.area_px < kMinArea)
+      std::printf("  seed %u %s %d px at %.1f m, truth box %dx%d at %d,%d (under %d px)\n", m.seed,
+                  synth::to_string(o.kind), o.area_px, o.median_depth, o.bbox.width,
+                  o.bbox.height, o.bbox.x, o.bbox.y, kMinArea);
     if (o.area_px < kMinArea) continue;
     const MonoObstacle* hit = best_match(r, o.bbox);
     const char* what = hit ? to_string(hit->kind) : "missed";
@@ -247,9 +251,10 @@ void score(const bench::MonoScene& m, const MonoResult& r, Tally& t, bool verbos
             hit->interior_from_sweep ? ", sweep" : "", hit->beside_points, int(hit->bbox_px.width),
             int(hit->bbox_px.height));
       std::printf("; truth box %dx%d\n", o.bbox.width, o.bbox.height);
-      if (!hit || !(hit->kind == ObstacleKind::Closed || hit->kind == ObstacleKind::Convex) ==
-                      solid(o.kind))
-        diagnose_miss(m, r, o);
+      const bool right = hit && (solid(o.kind) ? hit->kind == ObstacleKind::Closed ||
+                                                     hit->kind == ObstacleKind::Convex
+                                               : hit->kind == ObstacleKind::Open);
+      if (!right) diagnose_miss(m, r, o);
     }
   }
   // Solid obstacles called open: an open result whose best-overlapping truth is solid.

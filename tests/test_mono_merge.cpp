@@ -343,5 +343,58 @@ TEST(MonoMerge, GroundBesideAFarBoxFootStaysOutOfItsOutline) {
   EXPECT_NE(box->kind, ObstacleKind::Open);
 }
 
+// A pole 0.25 m wide 7.4 m ahead stands 3 px beside the left post of a 1.8 x 1.8 m frame 6.4 m
+// ahead. Their points' depths are +-5 % and +-4 % (a fraction of a pixel far ahead), so the
+// frame's farthest points chain the pole's nearest into one cluster. The pole is split off:
+// the frame's outline starts at its post, at its own depth, and it is open; the pole is an
+// obstacle at its depth. A box whose receding side face ramps from its front's depth (2.5 m)
+// to 3.3 m over 26 px stays one obstacle.
+TEST(MonoMerge, PoleBesideAFrameIsSplitOffItsOutline) {
+  std::vector<MonoPoint> sift;
+  for (double z = 2; z <= 14; z += 0.3)
+    for (double x = -3; x <= 3; x += 0.3) sift.push_back(at(x, 1.2, z, false));
+  for (double x = -7; x <= 7; x += 0.25)
+    for (double y = -2; y <= 1.15; y += 0.12) sift.push_back(at(x, y, 14.7, false));
+  int k = 0;
+  auto noisy = [&](double x, double y, double z, double spread) {  // along the ray
+    const double s = 1.0 + spread * double((k++ * 7) % 5 - 2) / 2.0;
+    return at(x * s, y * s, z * s);
+  };
+  const double left = -0.6, bar = 0.15;
+  std::vector<MonoPoint> mops;
+  for (double t = 0; t <= 1.0001; t += 0.05) {
+    const double x = left + 1.8 * t, y = -0.9 + 1.8 * t;
+    for (double d : {0.0, bar})
+      for (const cv::Point2d q : {cv::Point2d(x, -0.9 + d), cv::Point2d(x, 0.75 + d),
+                                  cv::Point2d(left + d, y), cv::Point2d(left + 1.65 + d, y)})
+        mops.push_back(noisy(q.x, q.y, 6.4, 0.05));
+  }
+  for (double y = -1.3; y <= 1.0001; y += 0.1)
+    for (double x : {-1.0, -0.875, -0.75}) mops.push_back(noisy(x, y, 7.4, 0.04));
+  const cv::Size image(640, 480);
+  const float pole_right = at(-0.75, 0, 7.4).pixel.x;
+  const auto out = merge_obstacles(mops, sift, MonoParams{}, {}, image);
+  const MonoObstacle *frame = nullptr, *pole = nullptr;
+  for (const auto& o : out) {
+    if (o.bbox_px.contains(at(left + 0.9, 0.0, 6.4).pixel)) frame = &o;
+    if (o.bbox_px.contains(at(-0.875, 0.0, 7.4).pixel) && o.bbox_px.width < 30) pole = &o;
+  }
+  ASSERT_NE(frame, nullptr);
+  EXPECT_GT(frame->bbox_px.x, pole_right) << "the outline spills over the pole: " << frame->bbox_px;
+  EXPECT_NEAR(frame->outline_distance_m, 6.4, 0.15);
+  EXPECT_EQ(frame->kind, ObstacleKind::Open) << to_string(frame->kind);
+  ASSERT_NE(pole, nullptr) << "the pole is not an obstacle of its own";
+  EXPECT_NEAR(pole->outline_distance_m, 7.4, 0.3);
+
+  std::vector<MonoPoint> box;
+  for (double y = -0.2; y <= 1.1001; y += 0.1) {
+    for (double x = -1.4; x <= -0.5999; x += 0.1) box.push_back(at(x, y, 2.5));
+    for (double z = 2.6; z <= 3.3001; z += 0.1) box.push_back(at(-0.6, y, z));
+  }
+  const auto ramp = merge_obstacles(box, {}, MonoParams{}, {}, image);
+  ASSERT_EQ(ramp.size(), 1u) << "the side face was split off its box";
+  EXPECT_GE(ramp[0].bbox_px.br().x, at(-0.6, 0, 3.3).pixel.x - 1) << ramp[0].bbox_px;
+}
+
 }  // namespace
 }  // namespace uav

@@ -272,6 +272,77 @@ std::vector<int> split_front(const std::vector<MonoPoint>& pts, std::vector<int>
   return label;
 }
 
+// Two obstacles side by side that one cluster took: a pole 17 % deeper than the frame beside
+// it is within cluster_depth_ratio of the frame's noisiest points, which chain the two, and the
+// frame's hull then spills over the pole and the background between (its interior sweep then
+// sees the frame's own post). A vertical cut between two of a cluster's points at most
+// cluster_px / 2 apart splits it where the depth steps there:
+// * the median depths of its two sides differ by more than T1, each side holding at least
+//   2 min_outline_points points (far ahead a step of T1 is about a pixel of matching error:
+//   fewer points, e.g. a far box's front face and the stray points at its edge, are no
+//   evidence of two obstacles);
+// * so do those of the points within cluster_px / 2 of the cut on either side (at least
+//   min_outline_points each), the strips;
+// * and the kAdjacent points nearest the cut on either side differ by at least half the
+//   strips' step, the same way. A box's receding side face ramps away from its front's
+//   depth: its points next to the cut are at the front's depth.
+// The cut of the largest strips' step splits, once per cluster; its side of fewer points gets a
+// label of its own.
+constexpr std::size_t kAdjacent = 5;
+
+std::vector<int> split_beside(const std::vector<MonoPoint>& pts, std::vector<int> label,
+                              const MonoParams& p) {
+  if (label.empty()) return label;
+  const Boxes b = cluster_boxes(pts, label);
+  int next = *std::max_element(label.begin(), label.end()) + 1;
+  std::vector<std::size_t> m;  // a cluster's points, by column
+  std::vector<double> zs;
+  auto depth = [&](std::size_t from, std::size_t to) {  // the median depth of m[from, to)
+    zs.clear();
+    for (std::size_t i = from; i < to; ++i) zs.push_back(pts[m[i]].point.z);
+    return median(zs);
+  };
+  auto first_right_of = [&](float x) {  // the first of m right of column x
+    return std::size_t(std::partition_point(m.begin(), m.end(),
+                                            [&](std::size_t i) { return pts[i].pixel.x < x; }) -
+                       m.begin());
+  };
+  const std::size_t least = std::size_t(std::max(p.min_outline_points, int(kAdjacent))),
+                    side = 2 * least;
+  const double t1 = std::log(1.0 + p.t1_ratio);
+  const float strip = 0.5f * float(p.cluster_px);
+  for (std::size_t k = 0; k < b.roots.size(); ++k) {
+    const std::size_t n = b.z[k].size();
+    if (n < 2 * side) continue;
+    m.clear();
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      if (b.index[i] == int(k)) m.push_back(i);
+    std::sort(m.begin(), m.end(),
+              [&](std::size_t i, std::size_t j) { return pts[i].pixel.x < pts[j].pixel.x; });
+    double best = t1;
+    std::size_t cut = 0;
+    for (std::size_t c = side; c + side <= n; ++c) {
+      const float xl = pts[m[c - 1]].pixel.x, xr = pts[m[c]].pixel.x;
+      if (xr <= xl || xr - xl > strip) continue;
+      const std::size_t lo = first_right_of(xl - strip), hi = first_right_of(xr + strip);
+      if (c - lo < least || hi - c < least) continue;
+      const double step = std::log(depth(c, hi) / depth(lo, c));
+      if (std::abs(step) <= best) continue;
+      const double next_to = std::log(depth(c, c + kAdjacent) / depth(c - kAdjacent, c));
+      const double whole = std::log(depth(c, n) / depth(0, c));
+      if (std::abs(whole) > t1 && whole * step > 0 && next_to * step >= 0.5 * step * step) {
+        best = std::abs(step);
+        cut = c;
+      }
+    }
+    if (cut == 0) continue;
+    const bool right = 2 * cut > n;  // the side of fewer points
+    for (std::size_t i = right ? cut : 0; i < (right ? n : cut); ++i) label[m[i]] = next;
+    ++next;
+  }
+  return label;
+}
+
 // The ground plane (n, d; zeros when none) and whether x lies on or below it.
 bool on_ground(const cv::Point3d& x, const cv::Vec4d& g, const MonoParams& p) {
   if (g[3] <= 0) return false;
@@ -519,14 +590,16 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
   for (std::size_t i = 0; i < sift.size(); ++i)
     if (off_ground(mops_in.size() + i)) sift_off.push_back(&sift[i]);
 
-  std::vector<int> label = split_front(
+  std::vector<int> label = split_beside(
       mops,
-      attach_fragments(
-          mops,
-          join_parts(mops,
-                     clusters(mops, p.cluster_px, p.cluster_depth_ratio, p.cluster_core_neighbours),
-                     p),
-          p),
+      split_front(mops,
+                  attach_fragments(mops,
+                                   join_parts(mops,
+                                              clusters(mops, p.cluster_px, p.cluster_depth_ratio,
+                                                       p.cluster_core_neighbours),
+                                              p),
+                                   p),
+                  p),
       p);
   // The coarse points (near the epipole) off the ground: clusters of them join the outline they
   // touch at their depth, or stand alone (a far box ahead, whose points the motion barely moves).

@@ -29,6 +29,16 @@ std::vector<MonoPoint> face_and_ground(std::vector<MonoPoint>& sift) {
   return mops;
 }
 
+// SIFT points on the ground from 2 to 14 m and on a wall 14.7 m ahead, from y = top down.
+std::vector<MonoPoint> ground_and_wall(double top) {
+  std::vector<MonoPoint> sift;
+  for (double z = 2; z <= 14; z += 0.3)
+    for (double x = -3; x <= 3; x += 0.3) sift.push_back(at(x, 1.2, z, false));
+  for (double x = -7; x <= 7; x += 0.25)
+    for (double y = top; y <= 1.15; y += 0.12) sift.push_back(at(x, y, 14.7, false));
+  return sift;
+}
+
 TEST(MonoMerge, GroundPointsNeverJoinAnOutline) {
   std::vector<MonoPoint> sift;
   const std::vector<MonoPoint> mops = face_and_ground(sift);
@@ -240,11 +250,7 @@ TEST(MonoMerge, FarBoxNearTheEpipoleIsOutlinedByItsCoarsePoints) {
 // near and tall (1.3 x 2.4 m at 3.2 m) as far and wide (2.6 x 1.5 m at 6 m). A box 2.5 m ahead
 // with a stray point at its depth off its corner keeps its own outline and stays closed.
 TEST(MonoMerge, FrameOutlineSpansTheFrameFromItsFewUpperPoints) {
-  std::vector<MonoPoint> sift;
-  for (double z = 2; z <= 14; z += 0.3)
-    for (double x = -3; x <= 3; x += 0.3) sift.push_back(at(x, 1.2, z, false));
-  for (double x = -7; x <= 7; x += 0.25)
-    for (double y = -3; y <= 1.15; y += 0.12) sift.push_back(at(x, y, 14.7, false));
+  const std::vector<MonoPoint> sift = ground_and_wall(-3);
   const cv::Size image(640, 480);
   struct Shape {
     double left, width, height, z;
@@ -350,11 +356,7 @@ TEST(MonoMerge, GroundBesideAFarBoxFootStaysOutOfItsOutline) {
 // obstacle at its depth. A box whose receding side face ramps from its front's depth (2.5 m)
 // to 3.3 m over 26 px stays one obstacle.
 TEST(MonoMerge, PoleBesideAFrameIsSplitOffItsOutline) {
-  std::vector<MonoPoint> sift;
-  for (double z = 2; z <= 14; z += 0.3)
-    for (double x = -3; x <= 3; x += 0.3) sift.push_back(at(x, 1.2, z, false));
-  for (double x = -7; x <= 7; x += 0.25)
-    for (double y = -2; y <= 1.15; y += 0.12) sift.push_back(at(x, y, 14.7, false));
+  const std::vector<MonoPoint> sift = ground_and_wall(-2);
   int k = 0;
   auto noisy = [&](double x, double y, double z, double spread) {  // along the ray
     const double s = 1.0 + spread * double((k++ * 7) % 5 - 2) / 2.0;

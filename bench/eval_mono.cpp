@@ -215,8 +215,8 @@ void score(const bench::MonoScene& m, const MonoResult& r, Tally& t, bool verbos
   for (const auto& o : truth) {
     if (verbose && o.visible() && o.area_px < kMinArea)
       std::printf("  seed %u %s %d px at %.1f m, truth box %dx%d at %d,%d (under %d px)\n", m.seed,
-                  synth::to_string(o.kind), o.area_px, o.median_depth, o.bbox.width,
-                  o.bbox.height, o.bbox.x, o.bbox.y, kMinArea);
+                  synth::to_string(o.kind), o.area_px, o.median_depth, o.bbox.width, o.bbox.height,
+                  o.bbox.x, o.bbox.y, kMinArea);
     if (o.area_px < kMinArea) continue;
     const MonoObstacle* hit = best_match(r, o.bbox);
     const char* what = hit ? to_string(hit->kind) : "missed";

@@ -39,36 +39,17 @@ int padded(int n) {
   return (n + kLanes - 1) / kLanes * kLanes;
 }
 
-// Eight floats (a GCC vector: one AVX2 register, two SSE ones in the baseline clone).
-constexpr int kRowLanes = 8;
-typedef float RowLanes __attribute__((vector_size(kRowLanes * sizeof(float))));
-constexpr int kMaxSide = 64;  // 2 * 31 + 1, padded to kRowLanes
-
-// By reference: an 8-float vector passed or returned by value would change the baseline ABI.
-inline void load_row(RowLanes& v, const float* p) {
-  std::memcpy(&v, p, sizeof v);
-}
-
-inline void store_row(float* p, const RowLanes& v) {
-  std::memcpy(p, &v, sizeof v);
-}
-
 // Zero-mean window of `m` centred at c, samples spaced `step` (the grid is separable: the
-// column taps are found once; each sample is the vertical interpolation of its two columns,
-// then the horizontal one, a0 + fy (a1 - a0) and b0 + fy (b1 - b0), then a + fx (b - a)),
-// written to w[0, side^2) with zeros up to the next multiple of kLanes; returns its sd (0 when
-// flat). With consecutive column taps (`unit`) each row is interpolated vertically over its
-// span once and the horizontal pass reads the span at k and k + 1; otherwise the two taps of
-// every column are gathered once per source row (into `span`, rows ascending) and both passes
-// run over the window's columns, 8 at a time. The same operations on the same values either
-// way.
+// column taps are found once, each row is interpolated vertically over the columns it spans,
+// then horizontally), written to w[0, side^2) with zeros up to the next multiple of kLanes;
+// returns its sd (0 when flat).
 UAV_SIMD_CLONES float window(const cv::Mat& m, cv::Point2f c, int r, float step,
                              std::vector<float>& w, std::vector<float>& span) {
   const int side = 2 * r + 1, n = side * side, np = padded(n);
-  const int sp_side = (side + kRowLanes - 1) / kRowLanes * kRowLanes;
-  // The column taps relative to the span's first column (taps ascend with k).
-  int i0[kMaxSide] = {}, i1[kMaxSide] = {};
-  alignas(32) float fx[kMaxSide] = {};
+  // The column taps relative to the span's first column (taps ascend with k); `unit` when
+  // they are consecutive columns (then the horizontal pass reads the span in order).
+  int i0[64] = {}, i1[64] = {};
+  float fx[64];
   bool unit = true;
   for (int k = 0; k < side; ++k) {
     const Tap t = tap(c.x + step * float(k - r), m.cols);
@@ -82,70 +63,31 @@ UAV_SIMD_CLONES float window(const cv::Mat& m, cv::Point2f c, int r, float step,
     i1[k] -= x_lo;
     unit = unit && i0[k] == k && i1[k] == k + 1;
   }
-  // Rows are written 8 samples at a time: a row's spill lands in the next row, which is written
-  // after it, and the last one's in the tail, zeroed at the end.
-  w.resize(std::size_t(std::max(np, (side - 1) * side + sp_side)));
-  const Tap ty0 = tap(c.y - step * float(r), m.rows);
-  const int y_lo = ty0.i0;
-  if (unit) {
-    span.resize(std::size_t(padded(width) + sp_side));
-  } else {
-    // Two gathered rows (taps i0, i1) of sp_side floats per source row y_lo..y_hi.
-    const int y_hi = tap(c.y + step * float(r), m.rows).i1;
-    span.resize(std::size_t(2 * sp_side) * std::size_t(y_hi - y_lo + 1));
-  }
-  int gathered = y_lo - 1;  // last source row gathered
-  auto gathered_row = [&](int y) -> const float* {
-    float* g = span.data() + std::size_t(2 * sp_side) * std::size_t(y - y_lo);
-    for (; gathered < y;) {
-      ++gathered;
-      const float* src = m.ptr<float>(gathered) + x_lo;
-      float* d = span.data() + std::size_t(2 * sp_side) * std::size_t(gathered - y_lo);
-      for (int k = 0; k < sp_side; ++k) {
-        const int kk = std::min(k, side - 1);
-        d[k] = src[i0[kk]];
-        d[sp_side + k] = src[i1[kk]];
-      }
-    }
-    return g;
-  };
+  span.resize(std::size_t(padded(width)));
+  w.resize(std::size_t(np));
+  std::fill(w.begin() + n, w.end(), 0.0f);
   for (int j = 0; j < side; ++j) {
     const Tap ty = tap(c.y + step * float(j - r), m.rows);
+    const float* r0 = m.ptr<float>(ty.i0) + x_lo;
+    const float* r1 = m.ptr<float>(ty.i1) + x_lo;
     const float fy = ty.f;
+    int x = 0;
+    for (; x + kLanes <= width; x += kLanes) {
+      const FloatLanes a = load_lanes(r0 + x);
+      util::store_lanes(span.data() + x, a + fy * (load_lanes(r1 + x) - a));
+    }
+    for (; x < width; ++x) span[x] = r0[x] + fy * (r1[x] - r0[x]);
     float* out = w.data() + std::size_t(j) * side;
+    const float* sp = span.data();
     if (unit) {
-      const float* r0 = m.ptr<float>(ty.i0) + x_lo;
-      const float* r1 = m.ptr<float>(ty.i1) + x_lo;
-      float* sp = span.data();
-      int x = 0;
-      for (; x + kLanes <= width; x += kLanes) {
-        const FloatLanes a = load_lanes(r0 + x);
-        util::store_lanes(sp + x, a + fy * (load_lanes(r1 + x) - a));
-      }
-      for (; x < width; ++x) sp[x] = r0[x] + fy * (r1[x] - r0[x]);
-      for (int k = 0; k < side; k += kRowLanes) {
-        RowLanes a, b, f;
-        load_row(a, sp + k);
-        load_row(b, sp + k + 1);
-        load_row(f, fx + k);
-        store_row(out + k, a + f * (b - a));
-      }
+      for (int k = 0; k < side; ++k) out[k] = sp[k] + fx[k] * (sp[k + 1] - sp[k]);
     } else {
-      const float* g0 = gathered_row(ty.i0);
-      const float* g1 = gathered_row(ty.i1);
-      for (int k = 0; k < side; k += kRowLanes) {
-        RowLanes a0, a1, b0, b1, f;
-        load_row(a0, g0 + k);
-        load_row(a1, g1 + k);
-        load_row(b0, g0 + sp_side + k);
-        load_row(b1, g1 + sp_side + k);
-        load_row(f, fx + k);
-        const RowLanes a = a0 + fy * (a1 - a0), b = b0 + fy * (b1 - b0);
-        store_row(out + k, a + f * (b - a));
+      for (int k = 0; k < side; ++k) {
+        const float a = sp[i0[k]], b = sp[i1[k]];
+        out[k] = a + fx[k] * (b - a);
       }
     }
   }
-  std::fill(w.begin() + n, w.end(), 0.0f);
   FloatLanes acc{};
   for (int i = 0; i < np; i += kLanes) acc += load_lanes(w.data() + i);
   const float mean = lane_sum(acc) / float(n);
@@ -156,7 +98,7 @@ UAV_SIMD_CLONES float window(const cv::Mat& m, cv::Point2f c, int r, float step,
 float zncc(const std::vector<float>& t, float sd_t, const std::vector<float>& w, float sd_w,
            int n) {
   if (sd_t <= 0 || sd_w <= 0) return -1;
-  return dot_lanes(t.data(), w.data(), padded(n)) / (float(n) * sd_t * sd_w);
+  return dot_lanes(t.data(), w.data(), int(t.size())) / (float(n) * sd_t * sd_w);
 }
 
 // Matches [i0, i1) of refine_along_epipolar; keep[i] = 1 where kept.

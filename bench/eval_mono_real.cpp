@@ -6,7 +6,7 @@
 // pairs_with_poses), compared in the rectified left frame of the stereo pair. The poses' scale
 // need not fit the images (KITTI's does not, SOURCE.txt), so both pipelines are scored around
 // their own median ratio mono z / stereo z: |ratio / median - 1| (median, share within 10 %).
-// Usage: uav_eval_mono_real [DATA_DIR] [--sift-quantize 0|1] (MonoParams::sift.quantize)
+// Usage: uav_eval_mono_real [DATA_DIR]
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cstdio>
@@ -105,7 +105,7 @@ std::vector<Eigen::Vector3d> opencv_points(cv::SIFT& sift, const PinholeCamera& 
 }
 
 // KITTI 00: frame 0 with frames 1-5, in frame 0's camera. False when the data is missing.
-bool kitti(const std::string& data, const MonoParams& mp) {
+bool kitti(const std::string& data) {
   const std::string dir = data + "/kitti_seq00";
   const std::vector<Eigen::Isometry3d> poses = read_poses(dir + "/groundtruth/poses_frames0-5.txt");
   if (poses.size() < 6) {
@@ -119,7 +119,7 @@ bool kitti(const std::string& data, const MonoParams& mp) {
   StereoObstacleDetector stereo(rt, kitti_rig(f0.size()), {});
   const cv::Mat depth = stereo.detect(f0, read_image_gray(dir + "/image_1/000000.png")).depth;
   const PinholeCamera cam{cv::Matx33d(kFx, 0, kCx, 0, kFx, kCy, 0, 0, 1), cv::Mat()};
-  MonoObstacleDetector mono(rt, cam, mp);
+  MonoObstacleDetector mono(rt, cam);
   auto sift = cv::SIFT::create();
   for (int k = 1; k <= 5; ++k) {
     char name[64];
@@ -157,7 +157,7 @@ std::vector<Eigen::Isometry3d> euroc_cam0_poses(const std::string& path) {
 }
 
 // EuRoC V1_01 pairs: PREV -> CUR, CUR's stereo depth in its rectified left frame.
-bool euroc(const std::string& data, const MonoParams& mp) {
+bool euroc(const std::string& data) {
   const std::string dir = data + "/euroc_v1_01_easy/pairs_with_poses";
   const auto poses = euroc_cam0_poses(dir + "/gt_at_frames_from_euroc_original.csv");
   if (poses.size() < 4) {
@@ -170,7 +170,7 @@ bool euroc(const std::string& data, const MonoParams& mp) {
   Runtime& rt = testkit::fallback_runtime();
   StereoObstacleDetector stereo(rt, calib, {});
   const PinholeCamera cam{calib.left.K, calib.left.D};
-  MonoObstacleDetector mono(rt, cam, mp);
+  MonoObstacleDetector mono(rt, cam);
   auto sift = cv::SIFT::create();
   for (const auto& [a, b] : {std::pair<int, int>{3, 2}, std::pair<int, int>{1, 0}}) {
     auto img = [&](const char* side, int i) {
@@ -198,25 +198,10 @@ bool euroc(const std::string& data, const MonoParams& mp) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string data = testkit::data_dir();
-  MonoParams mp;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--sift-quantize") {
-      const std::string v = i + 1 < argc ? argv[++i] : "";
-      if (v != "0" && v != "1") {
-        std::fprintf(stderr, "uav_eval_mono_real: --sift-quantize takes 0 or 1, not '%s'\n",
-                     v.c_str());
-        return 2;
-      }
-      mp.sift.quantize = v == "1";
-    } else {
-      data = a;
-    }
-  }
+  const std::string data = argc > 1 ? std::string(argv[1]) : testkit::data_dir();
   std::printf(
       "| frames | pipeline | points with stereo depth | median mono / stereo | median "
       "deviation from it | within 10 %% of it |\n|---|---|---|---|---|---|\n");
-  const bool k = kitti(data, mp), e = euroc(data, mp);
+  const bool k = kitti(data), e = euroc(data);
   return k && e ? 0 : 2;
 }

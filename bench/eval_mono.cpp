@@ -6,7 +6,6 @@
 // SIFT pipeline), interleaved per pair.
 // Usage: uav_eval_mono [--pairs N] [--seed S] [--runs R] [--verbose 1] [--flat G]
 //                      [--flat-radius R] [--thin-radius R] [--mops-keep a,b,..] [--sift-max N]
-//                      [--sift-quantize 0|1]
 //                      [--depth-ratio-pct P] [--ground-pct P] [--coarse-pct P]
 //                      [--dump DIR]
 #include <algorithm>
@@ -40,7 +39,6 @@ struct Options {
   int thin_radius = MonoParams{}.thin_flat_radius;               ///< --thin-radius R (0: none)
   std::vector<int> mops_keep = MonoParams{}.mops.keep_by_level;  ///< --mops-keep a,b,..
   int sift_max = MonoParams{}.sift.max_features;                 ///< --sift-max N
-  bool sift_quantize = MonoParams{}.sift.quantize;               ///< --sift-quantize 0|1
   double depth_ratio = MonoParams{}.cluster_depth_ratio;         ///< --depth-ratio-pct P (percent)
   double ground_ratio = MonoParams{}.ground_tolerance_ratio;     ///< --ground-pct P (percent)
   /// --coarse-pct P (percent; 0: no outlines from points near the epipole)
@@ -52,7 +50,7 @@ struct Options {
   std::fprintf(stderr,
                "uav_eval_mono: %s\nusage: uav_eval_mono [--pairs N] [--seed S] [--runs R] "
                "[--verbose 0|1] [--flat G] [--flat-radius R] [--thin-radius R] [--mops-keep "
-               "a,b,..] [--sift-max N] [--sift-quantize 0|1] "
+               "a,b,..] [--sift-max N] "
                "[--depth-ratio-pct "
                "P] [--ground-pct P] [--coarse-pct P] [--dump DIR]\n",
                why.c_str());
@@ -99,8 +97,6 @@ Options parse(int argc, char** argv) {
       o.coarse = double(v) / 100;
     else if (flag == "--sift-max")
       o.sift_max = int(v);
-    else if (flag == "--sift-quantize")
-      o.sift_quantize = v != 0;
     else if (flag == "--flat")
       o.flat_max_gradient = float(v);
     else if (flag == "--flat-radius")
@@ -337,7 +333,6 @@ int main(int argc, char** argv) {
     pc.thin_flat_radius = opt.thin_radius;
     pc.mops.keep_by_level = opt.mops_keep;
     pc.sift.max_features = opt.sift_max;
-    pc.sift.quantize = opt.sift_quantize;
     pc.cluster_depth_ratio = opt.depth_ratio;
     pc.ground_tolerance_ratio = opt.ground_ratio;
     pc.coarse_max_depth_uncertainty = opt.coarse;

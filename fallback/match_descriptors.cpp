@@ -11,9 +11,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <thread>
-#if defined(__x86_64__)
-#include <immintrin.h>
-#endif
 
 namespace uav::fallback {
 
@@ -29,33 +26,7 @@ struct KnnJob {
   const cv::Point2f* train_points;
   float max_d;
   KnnMatch* out;
-  const std::int32_t* train_pairs;  // byte-valued descriptors: the train rows packed by
-  int pairs;                        // byte_pair, `pairs` int32 a row; null: the float path
 };
-
-// Values 2p and 2p + 1 of a byte-valued row (zero past dim) as two int16 in one int32.
-inline std::int32_t byte_pair(const float* row, int d, int dim) {
-  const std::uint32_t lo = std::uint32_t(int(row[d]));
-  const std::uint32_t hi = d + 1 < dim ? std::uint32_t(int(row[d + 1])) : 0u;
-  return std::int32_t(lo | (hi << 16));
-}
-
-// Whether every value of m is an integer in 0..255.
-[[maybe_unused]] bool byte_valued(const cv::Mat& m) {
-  for (int r = 0; r < m.rows; ++r) {
-    const float* p = m.ptr<float>(r);
-    int ok = 1;
-    for (int c = 0; c < m.cols; ++c) {
-      const float v = std::min(std::max(p[c], 0.0f), 255.0f);
-      ok &= int(v == p[c]) & int(float(int(v)) == v);
-    }
-    if (!ok) return false;
-  }
-  return true;
-}
-
-// Longest descriptor the byte path takes: its squared distances stay below 2^24.
-constexpr int kMaxByteDim = 256;
 
 // Baseline x86-64 (SSE2) or whatever the build targets.
 namespace base {
@@ -77,7 +48,6 @@ namespace avx2 {
 constexpr int kLanes = 8;
 constexpr int kSteps = 8;
 #include "match_descriptors_simd.inc"
-#include "match_descriptors_u8.inc"
 }  // namespace avx2
 #pragma GCC pop_options
 #endif
@@ -160,42 +130,25 @@ void match_descriptors(const cv::Mat& query, const cv::Mat& train, std::vector<K
     order = pencil_order(*p.epipolar, lines);
   }
   out.assign(query.rows, KnnMatch{});
-  KnnJob job{&query,
-             t.ptr<float>(),
-             query.rows,
-             t.rows,
-             query.cols,
-             p.epipolar ? lines.data() : nullptr,
-             order.data(),
-             p.epipolar ? p.epipolar->train_points.data() : nullptr,
-             p.epipolar ? p.epipolar->max_distance_px : 0.0f,
-             out.data(),
-             nullptr,
-             0};
+  const KnnJob job{&query,
+                   t.ptr<float>(),
+                   query.rows,
+                   t.rows,
+                   query.cols,
+                   p.epipolar ? lines.data() : nullptr,
+                   order.data(),
+                   p.epipolar ? p.epipolar->train_points.data() : nullptr,
+                   p.epipolar ? p.epipolar->max_distance_px : 0.0f,
+                   out.data()};
 #ifdef UAV_MATCH_AVX2
   const bool wide = __builtin_cpu_supports("avx2") && !simd_baseline;
   const int lanes = wide ? avx2::kLanes : base::kLanes;
-  // Byte-valued descriptors (quantised SIFT): the integer path, the same results.
-  std::vector<std::int32_t> train_pairs;
-  if (wide && job.dim <= kMaxByteDim && byte_valued(query) && byte_valued(t)) {
-    job.pairs = (job.dim + 1) / 2;
-    train_pairs.resize(std::size_t(job.nt) * std::size_t(job.pairs));
-    for (int j = 0; j < job.nt; ++j)
-      for (int q = 0; q < job.pairs; ++q)
-        train_pairs[std::size_t(j) * std::size_t(job.pairs) + std::size_t(q)] =
-            byte_pair(t.ptr<float>(j), 2 * q, job.dim);
-    job.train_pairs = train_pairs.data();
-  }
 #else
   const int lanes = base::kLanes;
 #endif
   auto run_blocks = [&](int first, int stride) {
     std::vector<float> scratch(std::size_t(job.dim + 3) * lanes);
 #ifdef UAV_MATCH_AVX2
-    if (wide && job.train_pairs) {
-      std::vector<std::int32_t> packed(std::size_t(job.pairs) * std::size_t(lanes));
-      return avx2::knn_blocks_bytes(job, first, stride, packed.data(), scratch.data());
-    }
     if (wide) return avx2::knn_blocks(job, first, stride, scratch.data());
 #endif
     base::knn_blocks(job, first, stride, scratch.data());

@@ -19,23 +19,16 @@ struct Nearest2 {
 };
 
 // Stage 1: query rows order[b * kLanes .. b * kLanes + kLanes) -> packed[d * kLanes + l],
-// zeros past the last row.
-inline void match_descriptors_pack(const KnnJob& job, int b, float* packed) {
+// zeros past the last row; the block's epipolar lines -> lines[c * kLanes + l] (a, b, c), the
+// last line repeated into the padding lanes.
+inline void match_descriptors_pack(const KnnJob& job, int b, float* packed, float* lines) {
   for (int l = 0; l < kLanes; ++l) {
     const int i = b * kLanes + l;
     const float* row = i < job.nq ? job.query->ptr<float>(job.order[i]) : nullptr;
     for (int d = 0; d < job.dim; ++d) packed[d * kLanes + l] = row ? row[d] : 0.0f;
-  }
-}
-
-// The block's epipolar lines -> lines[c * kLanes + l] (a, b, c), the last line repeated into
-// the padding lanes.
-inline void match_descriptors_pack_lines(const KnnJob& job, int b, float* lines) {
-  if (!job.lines) return;
-  for (int l = 0; l < kLanes; ++l) {
-    const int i = b * kLanes + l;
-    for (int c = 0; c < 3; ++c)
-      lines[c * kLanes + l] = job.lines[job.order[i < job.nq ? i : job.nq - 1]][c];
+    if (job.lines)
+      for (int c = 0; c < 3; ++c)
+        lines[c * kLanes + l] = job.lines[job.order[i < job.nq ? i : job.nq - 1]][c];
   }
 }
 
@@ -69,41 +62,30 @@ inline bool any_lane(VecI m) {
   return some != 0;
 }
 
-// Squared distances of a packed float block to Steps train rows rows[0..Steps), d ascending
-// (acc = acc + (q - t) * (q - t)).
-struct FloatDistances {
-  const KnnJob& job;
-  const float* packed;
-  template <int Steps>
-  void squared(const int* rows, VecF* acc) const {
-    const float* t[Steps];
+// Steps candidates, train rows rows[0..Steps): squared distances with d ascending
+// (acc = acc + (q - t) * (q - t)), then the updates in row order.
+template <int Steps>
+inline void knn_step(const KnnJob& job, const float* packed, const float* lines, const int* rows,
+                     Nearest2& s) {
+  const float* t[Steps];
+  VecF acc[Steps];
+  for (int k = 0; k < Steps; ++k) {
+    t[k] = job.train + std::size_t(rows[k]) * job.dim;
+    acc[k] = VecF{};
+  }
+  for (int d = 0; d < job.dim; ++d) {
+    const VecF q = load(packed + d * kLanes);
     for (int k = 0; k < Steps; ++k) {
-      t[k] = job.train + std::size_t(rows[k]) * job.dim;
-      acc[k] = VecF{};
-    }
-    for (int d = 0; d < job.dim; ++d) {
-      const VecF q = load(packed + d * kLanes);
-      for (int k = 0; k < Steps; ++k) {
-        const VecF e = q - t[k][d];
-        acc[k] += e * e;
-      }
+      const VecF e = q - t[k][d];
+      acc[k] += e * e;
     }
   }
-};
-
-// Steps candidates: their squared distances, then the updates in row order.
-template <int Steps, class Distances>
-inline void knn_step(const KnnJob& job, const Distances& dist, const float* lines, const int* rows,
-                     Nearest2& s) {
-  VecF d2[Steps];
-  dist.template squared<Steps>(rows, d2);
-  for (int k = 0; k < Steps; ++k) update(s, d2[k], row_mask(job, lines, rows[k]), rows[k]);
+  for (int k = 0; k < Steps; ++k) update(s, acc[k], row_mask(job, lines, rows[k]), rows[k]);
 }
 
 // Stage 2: the two nearest train rows of every lane of one packed block, rows ascending. With
 // the epipolar band, rows outside every lane's band are skipped (they are no candidate).
-template <class Distances>
-inline void match_descriptors_knn(const KnnJob& job, const Distances& dist, const float* lines,
+inline void match_descriptors_knn(const KnnJob& job, const float* packed, const float* lines,
                                   Nearest2& s) {
   constexpr int kChunk = 64;
   s.best = s.second = VecI{} - 1;
@@ -114,34 +96,23 @@ inline void match_descriptors_knn(const KnnJob& job, const Distances& dist, cons
     for (int j = j0; j < std::min(j0 + kChunk, job.nt); ++j)
       if (!job.lines || any_lane(row_mask(job, lines, j))) rows[n++] = j;
     int c = 0;
-    for (; c + kSteps <= n; c += kSteps) knn_step<kSteps>(job, dist, lines, rows + c, s);
-    for (; c < n; ++c) knn_step<1>(job, dist, lines, rows + c, s);
+    for (; c + kSteps <= n; c += kSteps) knn_step<kSteps>(job, packed, lines, rows + c, s);
+    for (; c < n; ++c) knn_step<1>(job, packed, lines, rows + c, s);
   }
 }
 
-// Blocks first, first + stride, ... of the job: pack(b) packs block b for `dist`, whose
-// two nearest rows go to job.out; `lines` holds 3 * kLanes floats.
-template <class Pack, class Distances>
-void knn_blocks_with(const KnnJob& job, int first, int stride, float* lines, Pack&& pack,
-                     const Distances& dist) {
+// Blocks first, first + stride, ... of the job; `scratch` holds (dim + 3) * kLanes floats.
+void knn_blocks(const KnnJob& job, int first, int stride, float* scratch) {
+  float* packed = scratch;
+  float* lines = scratch + std::size_t(job.dim) * kLanes;
   const int blocks = (job.nq + kLanes - 1) / kLanes;
   for (int b = first; b < blocks; b += stride) {
-    pack(b);
-    match_descriptors_pack_lines(job, b, lines);
+    match_descriptors_pack(job, b, packed, lines);
     Nearest2 s;
-    match_descriptors_knn(job, dist, lines, s);
+    match_descriptors_knn(job, packed, lines, s);
     for (int l = 0; l < kLanes && b * kLanes + l < job.nq; ++l) {
       const int i = job.order[b * kLanes + l];
       job.out[i] = knn_from_squared(i, s.best[l], s.second[l], s.best_d2[l], s.second_d2[l]);
     }
   }
-}
-
-// The float path; `scratch` holds (dim + 3) * kLanes floats.
-void knn_blocks(const KnnJob& job, int first, int stride, float* scratch) {
-  float* packed = scratch;
-  const FloatDistances dist{job, packed};
-  knn_blocks_with(
-      job, first, stride, scratch + std::size_t(job.dim) * kLanes,
-      [&](int b) { match_descriptors_pack(job, b, packed); }, dist);
 }

@@ -355,51 +355,6 @@ TEST(MatchFallback, BaselineAndWideSimdAgreeExactly) {
   EXPECT_EQ(knn_mismatch(run(*baseline, c.q, c.t, p), wide, 0.0f), "");
 }
 
-// Byte-valued descriptors (quantised SIFT) take the fallback's integer path where the CPU has
-// AVX2: exactly the SSE2 float path's results, with and without the epipolar band, up to the
-// largest distance it takes (D = 256, all 0 against all 255).
-TEST(MatchFallback, ByteDescriptorsMatchTheFloatPathExactly) {
-  std::vector<std::pair<cv::Mat, cv::Mat>> cases;
-  for (int dim : {128, 3, 256})
-    for (int n : {1, 7, 500})
-      cases.emplace_back(testkit::random_byte_descriptors(n, dim, 60 + n + dim),
-                         testkit::random_byte_descriptors(n + 5, dim, 61 + dim));
-  cv::Mat zeros(2, 256, CV_32FC1, cv::Scalar(0)), full(3, 256, CV_32FC1, cv::Scalar(255));
-  full.at<float>(2, 7) = 254;  // one train row nearer than the others
-  cases.emplace_back(zeros, full);
-  EpipolarCase c = make_epipolar_case(300, 30, 9);
-  for (cv::Mat* m : {&c.q, &c.t})
-    for (int i = 0; i < m->rows; ++i)
-      for (int d = 0; d < m->cols; ++d)
-        m->at<float>(i, d) =
-            std::min(std::nearbyint(std::max(512 * m->at<float>(i, d), 0.0f)), 255.0f);
-  MatchParams p;
-  p.epipolar = &c.filter;
-  std::vector<std::vector<KnnMatch>> wide;
-  for (const auto& [q, t] : cases) wide.push_back(run(fallback_runtime(), q, t));
-  const std::vector<KnnMatch> wide_band = run(fallback_runtime(), c.q, c.t, p);
-  EXPECT_EQ(wide.back()[0].best, 2);
-  EXPECT_EQ(wide.back()[0].second_dist, 255.0f * 16);  // sqrt(256 * 255^2)
-  EnvGuard g("UAV_MATCH_SIMD", "baseline");
-  const auto baseline = testkit::fresh_runtime(Backend::Fallback);  // reads UAV_MATCH_SIMD
-  for (std::size_t i = 0; i < cases.size(); ++i) {
-    SCOPED_TRACE("case " + std::to_string(i));
-    EXPECT_EQ(knn_mismatch(run(*baseline, cases[i].first, cases[i].second), wide[i], 0.0f), "");
-  }
-  EXPECT_EQ(knn_mismatch(run(*baseline, c.q, c.t, p), wide_band, 0.0f), "");
-}
-
-// The kernels on byte-valued descriptors: the distances are exact integers on both sides.
-TEST(MatchOpenCL, ParityByteDescriptors) {
-  UAV_OPENCL_RUNTIME_OR_SKIP(cl);
-  for (int n : {1, 7, 500}) {
-    SCOPED_TRACE("n=" + std::to_string(n));
-    const cv::Mat q = testkit::random_byte_descriptors(n, 128, 70 + n),
-                  t = testkit::random_byte_descriptors(n + 9, 128, 71);
-    EXPECT_EQ(knn_mismatch(run(*cl, q, t), run(fallback_runtime(), q, t), 0.0f), "");
-  }
-}
-
 TEST(MatchFallback, EmptyInputs) {
   Runtime& rt = fallback_runtime();
   const cv::Mat d = random_sift_descriptors(5, 128, 1);

@@ -134,28 +134,6 @@ TEST(SiftFallback, MaxFeaturesKeepsTheStrongest) {
   }
 }
 
-// quantize: the same keypoints, each value the unquantised one rounded (ties to even) and
-// capped at 255, as cv::SIFT's bytes.
-TEST(SiftFallback, QuantizedDescriptorsAreTheRoundedBytes) {
-  const cv::Mat img = testkit::scene_image({320, 240}, 5);
-  SiftParams p;
-  const Features f = detect_sift(fallback_runtime(), img, p);
-  p.quantize = true;
-  const Features q = detect_sift(fallback_runtime(), img, p);
-  ASSERT_GT(f.keypoints.size(), 100u);
-  ASSERT_EQ(q.keypoints.size(), f.keypoints.size());
-  ASSERT_EQ(q.descriptors.type(), CV_32F);
-  int capped = 0;
-  for (int i = 0; i < f.descriptors.rows; ++i)
-    for (int d = 0; d < kSiftDescriptorSize; ++d) {
-      const float v = f.descriptors.at<float>(i, d);
-      capped += v > 255.5f;
-      ASSERT_EQ(q.descriptors.at<float>(i, d), std::min(std::nearbyint(v), 255.0f))
-          << "keypoint " << i << " value " << d;
-    }
-  EXPECT_LT(capped, f.descriptors.rows);  // the cap is rare
-}
-
 TEST(SiftFallback, BlankAndTinyImagesGiveNoFeatures) {
   for (cv::Size s : {cv::Size(1, 1), cv::Size(7, 5), cv::Size(64, 48)}) {
     const Features f = detect_sift(fallback_runtime(), cv::Mat(s, CV_8UC1, cv::Scalar(128)));

@@ -21,16 +21,6 @@ inline cv::Mat random_sift_descriptors(int n, int dim, unsigned seed) {
   return m;
 }
 
-/// random_sift_descriptors scaled by 512, rounded and capped at 255: byte-valued floats, as
-/// SiftParams::quantize gives.
-inline cv::Mat random_byte_descriptors(int n, int dim, unsigned seed) {
-  cv::Mat m = random_sift_descriptors(n, dim, seed);
-  for (int i = 0; i < m.rows; ++i)
-    for (int d = 0; d < m.cols; ++d)
-      m.at<float>(i, d) = std::min(std::nearbyint(512 * m.at<float>(i, d)), 255.0f);
-  return m;
-}
-
 /// n x dim CV_32FC1, rows Gaussian then bias/gain normalised to zero mean and unit variance
 /// (MOPS-like); a row of one element stays 0.
 inline cv::Mat random_mops_descriptors(int n, int dim, unsigned seed) {

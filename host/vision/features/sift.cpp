@@ -180,7 +180,7 @@ Features detect_sift(Runtime& rt, const cv::Mat& image, const SiftParams& p) {
       out.keypoints[i] = all[i].first;
       const SiftCandidate& c = cands[all[i].second.candidate];
       const Gradients& g = grads[c.octave][c.layer];
-      features::sift_descriptor(g.mag, g.ori, c.x, c.y, c.sigma, all[i].second.angle, p.quantize,
+      features::sift_descriptor(g.mag, g.ori, c.x, c.y, c.sigma, all[i].second.angle,
                                 out.descriptors.ptr<float>(i));
     }
   });

@@ -15,7 +15,6 @@ constexpr int kBins = 8;         // n: orientation bins per cell
 constexpr float kCellWidth = 3;  // cell side, in keypoint sigmas
 constexpr float kClip = 0.2f;    // clip of the normalised vector
 constexpr float kScale = 512;    // final scale (OpenCV's)
-constexpr float kMaxByte = 255;  // cap of a quantised value
 constexpr int kMaxRadius = 96;   // cap on the window radius, pixels
 constexpr int kMaxRow = 2 * kMaxRadius + 1;
 constexpr int kPrefetchRows = 4;  // rows ahead whose gradients are prefetched
@@ -118,7 +117,7 @@ UAV_SIMD_CLONES void scatter(const RowBins& b, int n, VecF* hist) {
   }
 }
 
-void normalise(const VecF* hist, bool quantize, float* out) {
+void normalise(const VecF* hist, float* out) {
   float norm2 = 0;
   for (int r = 0; r < kCells; ++r)
     for (int cc = 0; cc < kCells; ++cc) {
@@ -136,14 +135,12 @@ void normalise(const VecF* hist, bool quantize, float* out) {
   }
   const float scale = clipped2 > 0 ? kScale / std::sqrt(clipped2) : 0.0f;
   for (int i = 0; i < n; ++i) out[i] *= scale;
-  if (quantize)
-    for (int i = 0; i < n; ++i) out[i] = std::min(std::nearbyint(out[i]), kMaxByte);
 }
 
 }  // namespace
 
 void sift_descriptor(const cv::Mat& mag, const cv::Mat& ori, float x, float y, float sigma,
-                     float angle, bool quantize, float* out) {
+                     float angle, float* out) {
   const float cell = kCellWidth * sigma;
   const int radius =
       std::min(kMaxRadius, int(std::lround(cell * std::sqrt(2.0f) * (kCells + 1) * 0.5f)));
@@ -184,7 +181,7 @@ void sift_descriptor(const cv::Mat& mag, const cv::Mat& ori, float x, float y, f
              std::exp(k * dy * dy), bins);
     scatter(bins, i1 - i0 + 1, hist);
   }
-  normalise(hist, quantize, out);
+  normalise(hist, out);
 }
 
 }  // namespace uav::features

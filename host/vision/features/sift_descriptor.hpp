@@ -9,9 +9,8 @@ namespace uav::features {
 /// from the gradient images `mag`, `ori` (sift_gradients) of its Gaussian level. Layout:
 /// out[(row * 4 + col) * 8 + bin], rows along the keypoint's y axis, cols along its x axis,
 /// bin k covering relative gradient angles [k, k + 1) * 45 degrees. Samples outside the image
-/// are left out. The maths is in uav/sift.hpp. `quantize`: each value rounded to the nearest
-/// integer (ties to even), at most 255 (SiftParams::quantize).
+/// are left out. The maths is in uav/sift.hpp.
 void sift_descriptor(const cv::Mat& mag, const cv::Mat& ori, float x, float y, float sigma,
-                     float angle, bool quantize, float* out);
+                     float angle, float* out);
 
 }  // namespace uav::features

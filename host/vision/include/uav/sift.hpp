@@ -15,11 +15,6 @@ struct SiftParams {
   double edge_threshold = 10;        ///< r: keep tr(H)^2 / det(H) < (r + 1)^2 / r, r >= 1
   bool upsample = true;              ///< double the image first (input blur assumed 0.5 px)
   int max_features = 0;              ///< 0 = all; else keep the strongest (by response)
-  /// Round each descriptor value to the nearest integer (ties to even) and cap it at 255, as
-  /// cv::SIFT does (saturate_cast<uchar>; still stored as float): byte-valued descriptors,
-  /// whose squared distances match_descriptors' CPU path sums in int16 pairs (the same results
-  /// as its float path, in about half the instructions).
-  bool quantize = false;
 };
 
 /// Number of floats in a SIFT descriptor: 4 x 4 spatial cells x 8 orientations.
@@ -55,8 +50,7 @@ constexpr int kSiftDescriptorSize = 128;
 /// the keypoint's) goes to 8 orientation bins with trilinear weights in (row, column,
 /// orientation), weighted by m and by a Gaussian of sigma = 2 cells (half the window width).
 /// The 128 values are normalised to unit length, clipped at 0.2, renormalised and scaled by
-/// 512 (OpenCV's scale: L2 distances are comparable to cv::SIFT's; kept as float; rounded to
-/// integers 0..255 with `quantize`, as cv::SIFT's).
+/// 512 (OpenCV's scale: L2 distances are comparable to cv::SIFT's; kept as float).
 ///
 /// Output: keypoints sorted by response (descending), ties by (x, y, size, angle); octave is
 /// -1 for the doubled octave when upsampling; angle as atan2(gy, gx) with y down, degrees.

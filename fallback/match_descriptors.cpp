@@ -16,6 +16,20 @@ namespace uav::fallback {
 
 namespace {
 
+// The train points bucketed in a uniform grid over their bounding box (finite points only: the
+// others are no candidate of any line): cell c holds rows[start[c] .. start[c + 1]), ascending,
+// its centre (cx, cy) and half extents (hx, hy).
+struct TrainGrid {
+  std::vector<int> start, rows;
+  std::vector<float> cx, cy, hx, hy;
+};
+
+// Per-thread scratch of the grid path: a bitmap of candidate rows and their list.
+struct KnnScratch {
+  std::vector<std::uint64_t> bits;
+  std::vector<int> rows;
+};
+
 // Everything the stages read, and where they write.
 struct KnnJob {
   const cv::Mat* query;
@@ -26,7 +40,54 @@ struct KnnJob {
   const cv::Point2f* train_points;
   float max_d;
   KnnMatch* out;
+  const TrainGrid* grid;  // with the epipolar filter and enough train rows; else null
 };
+
+// Below this many train rows the band test runs over every row (no grid).
+constexpr int kGridMinRows = 256;
+constexpr int kPointsPerCell = 8;
+
+TrainGrid train_grid(const std::vector<cv::Point2f>& pts) {
+  TrainGrid g;
+  float x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+  for (const cv::Point2f& p : pts)
+    if (std::isfinite(p.x) && std::isfinite(p.y)) {
+      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x);
+      y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+    }
+  const int side = std::clamp(int(std::sqrt(double(pts.size()) / kPointsPerCell)), 1, 64);
+  const float w = std::max(x1 - x0, 1.0f) / float(side), h = std::max(y1 - y0, 1.0f) / float(side);
+  std::vector<int> cell(pts.size(), -1);
+  g.start.assign(std::size_t(side * side) + 1, 0);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const cv::Point2f& p = pts[i];
+    if (!(std::isfinite(p.x) && std::isfinite(p.y))) continue;
+    const int cx = std::clamp(int((p.x - x0) / w), 0, side - 1);
+    const int cy = std::clamp(int((p.y - y0) / h), 0, side - 1);
+    cell[i] = cy * side + cx;
+    ++g.start[std::size_t(cell[i]) + 1];
+  }
+  for (std::size_t c = 1; c < g.start.size(); ++c) g.start[c] += g.start[c - 1];
+  g.rows.resize(std::size_t(g.start.back()));
+  std::vector<int> fill(g.start.begin(), g.start.end() - 1);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (cell[i] >= 0) g.rows[std::size_t(fill[std::size_t(cell[i])]++)] = int(i);
+  // Each cell's extent from its own points (an empty cell is never visited).
+  for (int c = 0; c < side * side; ++c) {
+    float a0 = INFINITY, b0 = INFINITY, a1 = -INFINITY, b1 = -INFINITY;
+    for (int k = g.start[c]; k < g.start[c + 1]; ++k) {
+      const cv::Point2f& p = pts[std::size_t(g.rows[k])];
+      a0 = std::min(a0, p.x), a1 = std::max(a1, p.x);
+      b0 = std::min(b0, p.y), b1 = std::max(b1, p.y);
+    }
+    const bool empty = g.start[c + 1] == g.start[c];
+    g.cx.push_back(empty ? 0.0f : 0.5f * (a0 + a1));
+    g.cy.push_back(empty ? 0.0f : 0.5f * (b0 + b1));
+    g.hx.push_back(empty ? 0.0f : 0.5f * (a1 - a0));
+    g.hy.push_back(empty ? 0.0f : 0.5f * (b1 - b0));
+  }
+  return g;
+}
 
 // Baseline x86-64 (SSE2) or whatever the build targets.
 namespace base {
@@ -130,16 +191,22 @@ void match_descriptors(const cv::Mat& query, const cv::Mat& train, std::vector<K
     order = pencil_order(*p.epipolar, lines);
   }
   out.assign(query.rows, KnnMatch{});
-  const KnnJob job{&query,
-                   t.ptr<float>(),
-                   query.rows,
-                   t.rows,
-                   query.cols,
-                   p.epipolar ? lines.data() : nullptr,
-                   order.data(),
-                   p.epipolar ? p.epipolar->train_points.data() : nullptr,
-                   p.epipolar ? p.epipolar->max_distance_px : 0.0f,
-                   out.data()};
+  KnnJob job{&query,
+             t.ptr<float>(),
+             query.rows,
+             t.rows,
+             query.cols,
+             p.epipolar ? lines.data() : nullptr,
+             order.data(),
+             p.epipolar ? p.epipolar->train_points.data() : nullptr,
+             p.epipolar ? p.epipolar->max_distance_px : 0.0f,
+             out.data(),
+             nullptr};
+  TrainGrid grid;
+  if (p.epipolar && t.rows >= kGridMinRows) {
+    grid = train_grid(p.epipolar->train_points);
+    job.grid = &grid;
+  }
 #ifdef UAV_MATCH_AVX2
   const bool wide = __builtin_cpu_supports("avx2") && !simd_baseline;
   const int lanes = wide ? avx2::kLanes : base::kLanes;

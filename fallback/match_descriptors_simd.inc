@@ -83,13 +83,50 @@ inline void knn_step(const KnnJob& job, const float* packed, const float* lines,
   for (int k = 0; k < Steps; ++k) update(s, acc[k], row_mask(job, lines, rows[k]), rows[k]);
 }
 
+// Whether some lane's epipolar line may pass within max_d of a train point of grid cell c: the
+// line's distance to the cell's centre, less the cell's half extent along the line's normal,
+// against max_d plus a slack far above float rounding (a prefilter: row_mask decides).
+inline bool cell_near(const KnnJob& job, const float* lines, VecF abs_a, VecF abs_b, int c) {
+  const TrainGrid& g = *job.grid;
+  const VecF a = load(lines), b = load(lines + kLanes), cc = load(lines + 2 * kLanes);
+  const VecF ax = a * g.cx[c], by = b * g.cy[c];
+  const VecF r = ax + by + cc;
+  const VecF reach = abs_a * g.hx[c] + abs_b * g.hy[c];
+  const VecF size = (ax < 0 ? -ax : ax) + (by < 0 ? -by : by) + (cc < 0 ? -cc : cc) + reach;
+  const VecF slack = 1.0f + 1e-5f * size;
+  return any_lane(((r < 0 ? -r : r) - reach) <= job.max_d + slack);
+}
+
 // Stage 2: the two nearest train rows of every lane of one packed block, rows ascending. With
-// the epipolar band, rows outside every lane's band are skipped (they are no candidate).
+// the epipolar band, rows outside every lane's band are skipped (they are no candidate); with
+// a grid of the train points, only the rows of cells the band reaches are tested, in
+// ascending order (a bitmap of rows), the same candidates as testing every row.
 inline void match_descriptors_knn(const KnnJob& job, const float* packed, const float* lines,
-                                  Nearest2& s) {
+                                  Nearest2& s, KnnScratch& ks) {
   constexpr int kChunk = 64;
   s.best = s.second = VecI{} - 1;
   s.best_d2 = s.second_d2 = VecF{} + INFINITY;
+  if (job.grid) {
+    const TrainGrid& g = *job.grid;
+    const VecF a = load(lines), b = load(lines + kLanes);
+    const VecF abs_a = a < 0 ? -a : a, abs_b = b < 0 ? -b : b;
+    std::fill(ks.bits.begin(), ks.bits.end(), 0);
+    for (int c = 0; c + 1 < int(g.start.size()); ++c)
+      if (g.start[c + 1] > g.start[c] && cell_near(job, lines, abs_a, abs_b, c))
+        for (int k = g.start[c]; k < g.start[c + 1]; ++k)
+          ks.bits[std::size_t(g.rows[k]) >> 6] |= std::uint64_t(1) << (g.rows[k] & 63);
+    int n = 0;
+    for (std::size_t w = 0; w < ks.bits.size(); ++w)
+      for (std::uint64_t m = ks.bits[w]; m; m &= m - 1) {
+        const int j = int(w * 64) + __builtin_ctzll(m);
+        if (any_lane(row_mask(job, lines, j))) ks.rows[std::size_t(n++)] = j;
+      }
+    const int* rows = ks.rows.data();
+    int c = 0;
+    for (; c + kSteps <= n; c += kSteps) knn_step<kSteps>(job, packed, lines, rows + c, s);
+    for (; c < n; ++c) knn_step<1>(job, packed, lines, rows + c, s);
+    return;
+  }
   int rows[kChunk];
   for (int j0 = 0; j0 < job.nt; j0 += kChunk) {
     int n = 0;
@@ -106,10 +143,15 @@ void knn_blocks(const KnnJob& job, int first, int stride, float* scratch) {
   float* packed = scratch;
   float* lines = scratch + std::size_t(job.dim) * kLanes;
   const int blocks = (job.nq + kLanes - 1) / kLanes;
+  KnnScratch ks;
+  if (job.grid) {
+    ks.bits.resize((std::size_t(job.nt) + 63) / 64);
+    ks.rows.resize(std::size_t(job.nt));
+  }
   for (int b = first; b < blocks; b += stride) {
     match_descriptors_pack(job, b, packed, lines);
     Nearest2 s;
-    match_descriptors_knn(job, packed, lines, s);
+    match_descriptors_knn(job, packed, lines, s, ks);
     for (int l = 0; l < kLanes && b * kLanes + l < job.nq; ++l) {
       const int i = job.order[b * kLanes + l];
       job.out[i] = knn_from_squared(i, s.best[l], s.second[l], s.best_d2[l], s.second_d2[l]);

@@ -83,6 +83,14 @@ inline void knn_step(const KnnJob& job, const float* packed, const float* lines,
   for (int k = 0; k < Steps; ++k) update(s, acc[k], row_mask(job, lines, rows[k]), rows[k]);
 }
 
+// Candidates rows[0..n), ascending, kSteps at a time.
+inline void knn_rows(const KnnJob& job, const float* packed, const float* lines, const int* rows,
+                     int n, Nearest2& s) {
+  int c = 0;
+  for (; c + kSteps <= n; c += kSteps) knn_step<kSteps>(job, packed, lines, rows + c, s);
+  for (; c < n; ++c) knn_step<1>(job, packed, lines, rows + c, s);
+}
+
 // Whether some lane's epipolar line may pass within max_d of a train point of grid cell c: the
 // line's distance to the cell's centre, less the cell's half extent along the line's normal,
 // against max_d plus a slack far above float rounding (a prefilter: row_mask decides).
@@ -121,10 +129,7 @@ inline void match_descriptors_knn(const KnnJob& job, const float* packed, const 
         const int j = int(w * 64) + __builtin_ctzll(m);
         if (any_lane(row_mask(job, lines, j))) ks.rows[std::size_t(n++)] = j;
       }
-    const int* rows = ks.rows.data();
-    int c = 0;
-    for (; c + kSteps <= n; c += kSteps) knn_step<kSteps>(job, packed, lines, rows + c, s);
-    for (; c < n; ++c) knn_step<1>(job, packed, lines, rows + c, s);
+    knn_rows(job, packed, lines, ks.rows.data(), n, s);
     return;
   }
   int rows[kChunk];
@@ -132,9 +137,7 @@ inline void match_descriptors_knn(const KnnJob& job, const float* packed, const 
     int n = 0;
     for (int j = j0; j < std::min(j0 + kChunk, job.nt); ++j)
       if (!job.lines || any_lane(row_mask(job, lines, j))) rows[n++] = j;
-    int c = 0;
-    for (; c + kSteps <= n; c += kSteps) knn_step<kSteps>(job, packed, lines, rows + c, s);
-    for (; c < n; ++c) knn_step<1>(job, packed, lines, rows + c, s);
+    knn_rows(job, packed, lines, rows, n, s);
   }
 }
 

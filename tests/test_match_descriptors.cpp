@@ -281,6 +281,61 @@ double line_distance(const EpipolarFilter& f, int i, int j) {
          std::hypot(l[0], l[1]);
 }
 
+// The fallback's band search (a grid of the train points from 256 rows on) against a direct
+// loop over every train row: the same lines (double, rounded to float), the same float test
+// and distances, so the same two nearest and distances; train points off the image, at NaN or
+// infinity included.
+TEST(MatchFallback, EpipolarGridKeepsEveryCandidateOfTheBand) {
+  const testkit::TwoViewScene scene = testkit::make_two_view_scene(700, 21);
+  const int nq = 240, nt = 700, dim = 16;
+  const cv::Mat q = random_mops_descriptors(nq, dim, 22), t = random_mops_descriptors(nt, dim, 23);
+  EpipolarFilter f;
+  f.F = fundamental_from_poses(scene.K, scene.R_a, scene.t_a, scene.R_b, scene.t_b);
+  f.max_distance_px = 3.0f;
+  f.query_points.assign(scene.pa.begin(), scene.pa.begin() + nq);
+  f.train_points = scene.pb;
+  f.train_points[5] = {NAN, 100.0f};
+  f.train_points[6] = {INFINITY, 200.0f};
+  f.train_points[7] = {-900.0f, 3000.0f};
+  MatchParams p;
+  p.epipolar = &f;
+  const std::vector<KnnMatch> got = run(fallback_runtime(), q, t, p);
+  int seconds = 0;
+  for (int i = 0; i < nq; ++i) {
+    const cv::Matx33d F(f.F);
+    const cv::Vec3d l = F * cv::Vec3d(f.query_points[i].x, f.query_points[i].y, 1.0);
+    const double n = std::hypot(l[0], l[1]);
+    const float a = float(l[0] / n), b = float(l[1] / n), c = float(l[2] / n);
+    int best = -1, second = -1;
+    float d_best = INFINITY, d_second = INFINITY;
+    for (int j = 0; j < nt; ++j) {
+      const float r = a * f.train_points[j].x + b * f.train_points[j].y + c;
+      if (!(r <= f.max_distance_px && r >= -f.max_distance_px)) continue;
+      float d2 = 0;
+      for (int d = 0; d < dim; ++d) {
+        const float e = q.at<float>(i, d) - t.at<float>(j, d);
+        d2 += e * e;
+      }
+      if (best < 0 || d2 < d_best) {
+        second = best, d_second = d_best;
+        best = j, d_best = d2;
+      } else if (second < 0 || d2 < d_second) {
+        second = j, d_second = d2;
+      }
+    }
+    seconds += second >= 0;
+    ASSERT_EQ(got[i].best, best) << "query " << i;
+    ASSERT_EQ(got[i].second, second) << "query " << i;
+    if (best >= 0) {
+      EXPECT_EQ(got[i].best_dist, std::sqrt(d_best)) << "query " << i;
+    }
+    if (second >= 0) {
+      EXPECT_EQ(got[i].second_dist, std::sqrt(d_second)) << "query " << i;
+    }
+  }
+  EXPECT_GT(seconds, nq / 2);  // the band holds candidates
+}
+
 void expect_epipolar_filter(Runtime& rt) {
   const EpipolarCase c = make_epipolar_case(400, 60, 77);
   const std::vector<KnnMatch> plain = run(rt, c.q, c.t);

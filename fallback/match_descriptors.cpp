@@ -1,6 +1,7 @@
 // match_descriptors (CPU): blocks of query rows packed d-major so that each SIMD lane is one
 // query (stages in match_descriptors_simd.inc, per instruction set); threads over blocks. With
-// the epipolar filter the queries are ordered along the pencil of their lines first.
+// the epipolar filter the queries are ordered along the pencil of their lines first, and the
+// train points are bucketed in a grid so that a block tests only the rows near its band.
 #include "match_descriptors.hpp"
 
 #include "util/parallel.hpp"

@@ -48,14 +48,16 @@ struct KnnJob {
 constexpr int kGridMinRows = 256;
 constexpr int kPointsPerCell = 8;
 
-TrainGrid train_grid(const std::vector<cv::Point2f>& pts) {
-  TrainGrid g;
+// False (no grid: every row is tested) without finite points or when their extent overflows
+// float, where the cells' bounds would not be finite.
+bool train_grid(const std::vector<cv::Point2f>& pts, TrainGrid& g) {
   float x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
   for (const cv::Point2f& p : pts)
     if (std::isfinite(p.x) && std::isfinite(p.y)) {
       x0 = std::min(x0, p.x), x1 = std::max(x1, p.x);
       y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
     }
+  if (!std::isfinite(x1 - x0) || !std::isfinite(y1 - y0)) return false;
   const int side = std::clamp(int(std::sqrt(double(pts.size()) / kPointsPerCell)), 1, 64);
   const float w = std::max(x1 - x0, 1.0f) / float(side), h = std::max(y1 - y0, 1.0f) / float(side);
   std::vector<int> cell(pts.size(), -1);
@@ -82,12 +84,13 @@ TrainGrid train_grid(const std::vector<cv::Point2f>& pts) {
       b0 = std::min(b0, p.y), b1 = std::max(b1, p.y);
     }
     const bool empty = g.start[c + 1] == g.start[c];
-    g.cx.push_back(empty ? 0.0f : 0.5f * (a0 + a1));
-    g.cy.push_back(empty ? 0.0f : 0.5f * (b0 + b1));
+    // The centre as the low end plus half the extent: finite where a0 + a1 may not be.
+    g.cx.push_back(empty ? 0.0f : a0 + 0.5f * (a1 - a0));
+    g.cy.push_back(empty ? 0.0f : b0 + 0.5f * (b1 - b0));
     g.hx.push_back(empty ? 0.0f : 0.5f * (a1 - a0));
     g.hy.push_back(empty ? 0.0f : 0.5f * (b1 - b0));
   }
-  return g;
+  return true;
 }
 
 // Baseline x86-64 (SSE2) or whatever the build targets.
@@ -204,10 +207,8 @@ void match_descriptors(const cv::Mat& query, const cv::Mat& train, std::vector<K
              out.data(),
              nullptr};
   TrainGrid grid;
-  if (p.epipolar && t.rows >= kGridMinRows) {
-    grid = train_grid(p.epipolar->train_points);
+  if (p.epipolar && t.rows >= kGridMinRows && train_grid(p.epipolar->train_points, grid))
     job.grid = &grid;
-  }
 #ifdef UAV_MATCH_AVX2
   const bool wide = __builtin_cpu_supports("avx2") && !simd_baseline;
   const int lanes = wide ? avx2::kLanes : base::kLanes;

@@ -281,38 +281,25 @@ double line_distance(const EpipolarFilter& f, int i, int j) {
          std::hypot(l[0], l[1]);
 }
 
-// The fallback's band search (a grid of the train points from 256 rows on) against a direct
-// loop over every train row: the same lines (double, rounded to float), the same float test
-// and distances, so the same two nearest and distances; train points off the image, at NaN or
-// infinity included.
-TEST(MatchFallback, EpipolarGridKeepsEveryCandidateOfTheBand) {
-  const testkit::TwoViewScene scene = testkit::make_two_view_scene(700, 21);
-  const int nq = 240, nt = 700, dim = 16;
-  const cv::Mat q = random_mops_descriptors(nq, dim, 22), t = random_mops_descriptors(nt, dim, 23);
-  EpipolarFilter f;
-  f.F = fundamental_from_poses(scene.K, scene.R_a, scene.t_a, scene.R_b, scene.t_b);
-  f.max_distance_px = 3.0f;
-  f.query_points.assign(scene.pa.begin(), scene.pa.begin() + nq);
-  f.train_points = scene.pb;
-  f.train_points[5] = {NAN, 100.0f};
-  f.train_points[6] = {INFINITY, 200.0f};
-  f.train_points[7] = {-900.0f, 3000.0f};
+// The two nearest of every query by a direct loop over every train row: the same lines
+// (double, rounded to float), the same float band test and distances as both backends.
+void expect_band_search_exact(const EpipolarFilter& f, const cv::Mat& q, const cv::Mat& t) {
   MatchParams p;
   p.epipolar = &f;
   const std::vector<KnnMatch> got = run(fallback_runtime(), q, t, p);
   int seconds = 0;
-  for (int i = 0; i < nq; ++i) {
+  for (int i = 0; i < q.rows; ++i) {
     const cv::Matx33d F(f.F);
     const cv::Vec3d l = F * cv::Vec3d(f.query_points[i].x, f.query_points[i].y, 1.0);
     const double n = std::hypot(l[0], l[1]);
     const float a = float(l[0] / n), b = float(l[1] / n), c = float(l[2] / n);
     int best = -1, second = -1;
     float d_best = INFINITY, d_second = INFINITY;
-    for (int j = 0; j < nt; ++j) {
+    for (int j = 0; j < t.rows; ++j) {
       const float r = a * f.train_points[j].x + b * f.train_points[j].y + c;
       if (!(r <= f.max_distance_px && r >= -f.max_distance_px)) continue;
       float d2 = 0;
-      for (int d = 0; d < dim; ++d) {
+      for (int d = 0; d < q.cols; ++d) {
         const float e = q.at<float>(i, d) - t.at<float>(j, d);
         d2 += e * e;
       }
@@ -333,7 +320,29 @@ TEST(MatchFallback, EpipolarGridKeepsEveryCandidateOfTheBand) {
       EXPECT_EQ(got[i].second_dist, std::sqrt(d_second)) << "query " << i;
     }
   }
-  EXPECT_GT(seconds, nq / 2);  // the band holds candidates
+  EXPECT_GT(seconds, q.rows / 2);  // the band holds candidates
+}
+
+// The fallback's band search (a grid of the train points from 256 rows on) against the direct
+// loop, with train points off the image, at NaN or infinity; then with one point at 3e38 (one
+// huge cell) and with the points' extent beyond float (no grid).
+TEST(MatchFallback, EpipolarGridKeepsEveryCandidateOfTheBand) {
+  const testkit::TwoViewScene scene = testkit::make_two_view_scene(700, 21);
+  const int nq = 240, nt = 700, dim = 16;
+  const cv::Mat q = random_mops_descriptors(nq, dim, 22), t = random_mops_descriptors(nt, dim, 23);
+  EpipolarFilter f;
+  f.F = fundamental_from_poses(scene.K, scene.R_a, scene.t_a, scene.R_b, scene.t_b);
+  f.max_distance_px = 3.0f;
+  f.query_points.assign(scene.pa.begin(), scene.pa.begin() + nq);
+  f.train_points = scene.pb;
+  f.train_points[5] = {NAN, 100.0f};
+  f.train_points[6] = {INFINITY, 200.0f};
+  f.train_points[7] = {-900.0f, 3000.0f};
+  expect_band_search_exact(f, q, t);
+  f.train_points[8] = {3e38f, 10.0f};
+  expect_band_search_exact(f, q, t);
+  f.train_points[9] = {-3e38f, 10.0f};
+  expect_band_search_exact(f, q, t);
 }
 
 void expect_epipolar_filter(Runtime& rt) {

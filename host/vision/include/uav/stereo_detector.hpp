@@ -92,10 +92,19 @@ struct MatcherParams {
   int num_disparities = 0;
   double min_range_m = 0.5;  ///< nearest distance the disparity range must reach, metres
   SadParams sad;             ///< Sad and Hybrid: block 9, prefilter, LR check
-  /// Sgm: census 9x7, 4 paths, P1 10, P2 120, P2 not reduced across intensity edges. With
-  /// p2_edge 8 (bench/README.md "Session 10") the closed-loop wall course (SitlFallback.Wall,
-  /// SitlOpenCL.Wall) stopped 5.4 m short of the wall on a phantom at the range's near end.
-  SgmParams sgm;
+  /// Sgm: census 9x7, 4 paths, P1 10, P2 120, P2 reduced across intensity edges (p2_edge 8)
+  /// down to a floor of 60. Without the floor (session 10) a path crossed the edge between a
+  /// textured surface and a featureless one (the sky above the SITL wall course) for P1 alone,
+  /// the featureless side kept its random noise matches, and the obstacle fan, which reads the
+  /// nearest of them, saw a phantom at the range's near end (the closed loop stopped 5.4 m
+  /// short of the wall). With the floor the featureless side keeps its edge's disparity
+  /// (bench/README.md "Session 12"; SgmNearEnd.SkyAboveTheWallCourseGivesNoPhantomWithTheDefaults).
+  SgmParams sgm = [] {
+    SgmParams s;
+    s.p2_edge = 8;
+    s.p2_edge_floor = 60;
+    return s;
+  }();
   SiftMatchParams sift;  ///< Sift and Hybrid
   HybridParams hybrid;   ///< Hybrid
   /// Sgm: each low-texture segment also gets the hybrid's plane from its row runs (see

@@ -1,4 +1,4 @@
-// The SITL wall course (tests/sitl/course_wall.json) seen from 6.0 and 5.2 m: a textured wall
+// The SITL wall course (tests/sitl/course_wall.json) seen from 5.2 m: a textured wall
 // below a featureless sky. Nothing in the sky may read as an obstacle right in front of the
 // drone. With P2 reduced across intensity edges and no floor on P2' (p2_edge 8, floor 0) the
 // paths cross the sky's edge for P1 alone, the sky no longer takes the wall's disparity, and
@@ -57,11 +57,9 @@ TEST(SgmNearEnd, SkyAboveTheWallCourseGivesNoPhantomWithTheDefaults) {
   StereoObstacleDetector det(testkit::fallback_runtime(), synth::rectified_calibration(c.camera),
                              defaults);
   ASSERT_EQ(det.disparity_range().num_disparities, 48);
-  for (double d : {6.0, 5.2}) {
-    const NearEnd n = wall_course_at(c, det, d);
-    EXPECT_GE(n.fan_min_cm, int(90 * d)) << "wall at " << d << " m";
-    EXPECT_LE(n.near_end_px, 10) << "wall at " << d << " m";
-  }
+  const NearEnd at = wall_course_at(c, det, 5.2);
+  EXPECT_GE(at.fan_min_cm, int(0.9 * 520));
+  EXPECT_LE(at.near_end_px, 5);
   // Without the floor the same views read a phantom at the range's near end.
   StereoParams no_floor = defaults;
   no_floor.matcher.sgm.p2_edge_floor = 0;

@@ -21,6 +21,19 @@ cv::Mat jpeg_round_trip(const cv::Mat& img, int quality) {
   return cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
 }
 
+// The point nearest to `goal` whose footprint distance is >= clearance (the goal itself when it
+// has it): rings of 2 cm up to 2 m, 360 directions each.
+cv::Point2d clear_goal(const Course& course, cv::Point2d goal, double clearance) {
+  if (course.footprint_distance(goal) >= clearance) return goal;
+  for (int ring = 1; ring <= 100; ++ring)
+    for (int i = 0; i < 360; ++i) {
+      const double a = i * CV_PI / 180, r = 0.02 * ring;
+      const cv::Point2d p = goal + cv::Point2d(std::cos(a), std::sin(a)) * r;
+      if (course.footprint_distance(p) >= clearance) return p;
+    }
+  return goal;
+}
+
 }  // namespace
 
 Course plane_course(const synth::SynthScene& scene) {
@@ -56,6 +69,7 @@ CourseFlight fly_gap_course(Runtime& rt, unsigned seed, const CourseFlightOption
   CourseFlight out;
   out.seed = seed;
   out.truth = plane_course(seq.scene());
+  out.goal = {seq.goal().x(), seq.goal().z()};
 
   StereoObstacleDetector det(rt, synth::rectified_calibration(cam), StereoParams{});
   const cv::Vec3d up(0, -1, 0);  // synth world: y down
@@ -111,8 +125,8 @@ CourseFlight fly_gap_course(Runtime& rt, unsigned seed, const CourseFlightOption
   for (std::size_t k = 1; k < out.track.size(); ++k)
     out.length_m += cv::norm(out.track[k] - out.track[k - 1]);
   out.clearance_m = out.truth.polyline_distance(out.track, 0.01);
-  const cv::Vec3d end = out.track.back();
-  out.shortest_m = shortest_path_with_clearance(out.truth, {0, 0}, {end[0], end[1]}, o.clearance_m);
+  out.shortest_m = shortest_path_with_clearance(
+      out.truth, {0, 0}, clear_goal(out.truth, out.goal, o.clearance_m), o.clearance_m);
   return out;
 }
 

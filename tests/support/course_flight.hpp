@@ -32,7 +32,11 @@ struct CourseFlight {
   int frames = 0;
   std::vector<cv::Vec3d> track;  ///< plane points (x, z of the synth world, 0): start first
   double length_m = 0;
-  double shortest_m = 0;   ///< shortest start -> end path keeping clearance_m (analytic)
+  cv::Point2d goal;  ///< the course's goal in the plane (x, z)
+  /// Shortest start -> goal path keeping clearance_m from the true obstacles (analytic; to the
+  /// nearest point with that clearance when the goal lacks it): a property of the course, the
+  /// same bar for every image size and codec, whatever the flight did.
+  double shortest_m = 0;
   double clearance_m = 0;  ///< least distance of the track to a true obstacle
   Course truth;            ///< the course's obstacles in the plane (x, z)
   /// Arrived, track clearance >= clearance_m and length <= 1.15 x shortest_m.

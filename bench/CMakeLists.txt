@@ -46,7 +46,7 @@ add_executable(uav_eval_scenes eval_scenes.cpp depth_oracle.cpp scene_diagnosis.
 target_link_libraries(uav_eval_scenes PRIVATE uav_test_support uavision)
 
 # Closed-loop flights through rendered gap courses: 320x240 / 640x480, PNG / JPEG q70-90.
-add_executable(uav_eval_courses eval_courses.cpp
+add_executable(uav_eval_courses eval_courses.cpp map_variant.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/course_flight.cpp)
 target_link_libraries(uav_eval_courses PRIVATE uav_test_support uavision)
 
@@ -61,5 +61,5 @@ target_link_libraries(uav_eval_mono_real PRIVATE uav_test_support uavision)
 
 # One rendered flight mapped from lossless and from JPEG frames: occupied cells by distance to
 # the true obstacles.
-add_executable(uav_eval_map_codecs eval_map_codecs.cpp)
+add_executable(uav_eval_map_codecs eval_map_codecs.cpp map_variant.cpp)
 target_link_libraries(uav_eval_map_codecs PRIVATE uav_test_support uavision opencv_videoio)

@@ -3,13 +3,15 @@
 // true obstacles: arrival, clearance >= 0.35 m, <= 1.15 x the shortest path with that
 // clearance. Usage: uav_eval_courses [FIRST_SEED [COUNT [WIDTHS [Q ...]]]] (default 101 10
 // 320,640 0 70 80 90: seeds the map and planner were not tuned on; WIDTHS: image widths at 4:3,
-// comma-separated; Q: 0 = PNG, else the JPEG quality).
+// comma-separated; Q: 0 = PNG, else the JPEG quality). UAV_EVAL_COURSE_MAP="k=v,..." changes the
+// map's parameters (bench/map_variant.hpp).
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "map_variant.hpp"
 #include "support/course_flight.hpp"
 #include "uav/runtime.hpp"
 
@@ -43,8 +45,9 @@ int main(int argc, char** argv) {
   RuntimeOptions ro;
   ro.backend = Backend::Fallback;
   Runtime rt(ro);
-  std::printf("%-8s %-8s %5s %8s %7s %9s %8s %6s %s\n", "size", "frames", "seed", "arrived",
-              "length", "shortest", "ratio", "clear", "end");
+  std::printf("%-8s %-8s %5s %8s %7s %9s %8s %6s %5s %7s %7s %s\n", "size", "frames", "seed",
+              "arrived", "length", "shortest", "ratio", "clear", "cells", "phantom", "to_trk",
+              "end");
   for (const int quality : qualities)
     for (const int width : widths) {
       const cv::Size size(width, width * 3 / 4);
@@ -52,15 +55,25 @@ int main(int argc, char** argv) {
       o.size = size;
       o.focal = 225.0 * size.width / 320;
       o.jpeg_quality = quality;
+      if (const char* spec = std::getenv("UAV_EVAL_COURSE_MAP"))
+        o.tune_map = [s = std::string(spec)](GlobalMapParams& gp) {
+          bench::apply_map_variant(s, gp);
+        };
       int passed = 0, crossed = 0;
       for (int k = 0; k < count; ++k) {
         const testkit::CourseFlight f = testkit::fly_gap_course(rt, first + unsigned(k), o);
         const std::string codec = quality ? "jpeg" + std::to_string(quality) : "png";
-        std::printf("%-8s %-8s %5u %8s %7.2f %9.2f %8.3f %6.3f %s\n",
+        std::printf("%-8s %-8s %5u %8s %7.2f %9.2f %8.3f %6.3f %5d %7d %7.2f %s\n",
                     (std::to_string(size.width) + "x" + std::to_string(size.height)).c_str(),
                     codec.c_str(), f.seed, f.arrived ? "yes" : "no", f.length_m, f.shortest_m,
                     f.shortest_m > 0 ? f.length_m / f.shortest_m : 0.0, f.clearance_m,
+                    f.occupied_cells, f.phantom_cells, f.phantom_track_m,
                     f.goal_exact ? "goal" : f.last_reason.c_str());
+        if (std::getenv("UAV_EVAL_COURSE_TRACK")) {
+          std::printf("   track:");
+          for (const cv::Vec3d& t : f.track) std::printf(" (%.2f %.2f)", t[0], t[1]);
+          std::printf("\n");
+        }
         passed += f.passed(o.clearance_m);
         crossed += f.clearance_m <= 0;
       }

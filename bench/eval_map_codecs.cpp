@@ -24,10 +24,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "map_variant.hpp"
 #include "uav/global_map.hpp"
 #include "uav/ground_height.hpp"
 #include "uav/runtime.hpp"
@@ -67,8 +69,13 @@ double truth_distance(const synth::SynthScene& s, double x, double z) {
   return d;
 }
 
+/// Per band point: how many of its point-grid neighbours at Chebyshev distance R (1, 2) ended
+/// 0.6 m or more deeper, in tenths of the ring (0..10), summed per global cell.
+using RingTally = std::map<std::pair<int, int>, std::array<std::array<int, 11>, 2>>;
+
 struct MapRun {
   std::vector<cv::Point> occupied;
+  std::array<std::array<int, 11>, 2> ring_phantom{}, ring_true{};  // UAV_EVAL_MAP_RINGS
   int classes[4] = {0, 0, 0, 0};  // inside, < 0.3, 0.3-0.6, >= 0.6 m
   std::vector<double> distance;
   int phantom_sources[4] = {0, 0, 0, 0};  // band points in the phantom cells, by Source
@@ -101,6 +108,45 @@ void tally_sources(const GlobalMap& map, const RectifiedStereo& rig, const Frame
                                                       : kFar;
     const cv::Point c = map.cell_of_world(w);
     ++tally[{c.x, c.y}][src];
+  }
+}
+
+void tally_rings(const GlobalMap& map, const RectifiedStereo& rig, const Frame& f,
+                 const std::vector<cv::Vec3f>& pts, RingTally& tally) {
+  constexpr int step = StereoObstacleDetector::kPointStepPx;
+  const int gw = f.left.cols / step + 1, gh = f.left.rows / step + 1;
+  cv::Mat grid(gh, gw, CV_32F, cv::Scalar(0));
+  auto at = [&](const cv::Vec3f& p) {
+    return cv::Point(int(std::lround((rig.fx * p[0] / p[2] + rig.cx) / step)),
+                     int(std::lround((rig.fy * p[1] / p[2] + rig.cy) / step)));
+  };
+  for (const cv::Vec3f& p : pts) {
+    if (!(p[2] > 0)) continue;
+    const cv::Point g = at(p);
+    if (g.x >= 0 && g.y >= 0 && g.x < gw && g.y < gh) grid.at<float>(g) = p[2];
+  }
+  const GlobalMapParams& gp = map.params();
+  for (const cv::Vec3f& p : pts) {
+    if (!(p[2] > 0) || p[2] > map.max_sigma_depth()) continue;
+    const Eigen::Vector3d q = f.pose * Eigen::Vector3d(p[0], p[1], p[2]);
+    const cv::Vec3d w(q.x(), q.y(), q.z());
+    const double h = map.height_above_ground(w);
+    if (h < gp.flight_band_min_m || h > gp.flight_band_max_m) continue;
+    const cv::Point g = at(p);
+    const cv::Point c = map.cell_of_world(w);
+    for (int R = 1; R <= 2; ++R) {
+      int deeper = 0, ring = 0;
+      for (int dy = -R; dy <= R; ++dy)
+        for (int dx = -R; dx <= R; ++dx) {
+          if (std::max(std::abs(dx), std::abs(dy)) != R) continue;
+          ++ring;
+          const int x = g.x + dx, y = g.y + dy;
+          if (x < 0 || y < 0 || x >= gw || y >= gh) continue;
+          const float zn = grid.at<float>(y, x);
+          deeper += zn > p[2] + 0.6f;
+        }
+      ++tally[{c.x, c.y}][R - 1][10 * deeper / ring];
+    }
   }
 }
 
@@ -183,16 +229,31 @@ double frame_sigma(const StereoObstacleDetector& det, const StereoResult& r) {
   return std::sqrt(s * s + scale * scale * std::max(0.0, m * m - ref * ref));
 }
 
-MapRun map_flight(Runtime& rt, const synth::FlightSequence& seq, const std::vector<Frame>& frames,
-                  int quality) {
+/// The map variants (UAV_EVAL_MAP_VARIANTS="spec;spec", each spec as bench::apply_map_variant
+/// takes it), fed the same detections as the default map ("", first).
+std::vector<std::string> variants() {
+  std::vector<std::string> out{""};
+  if (const char* v = std::getenv("UAV_EVAL_MAP_VARIANTS")) {
+    std::stringstream list(v);
+    for (std::string one; std::getline(list, one, ';');) out.push_back(one);
+  }
+  return out;
+}
+
+std::vector<MapRun> map_flight(Runtime& rt, const synth::FlightSequence& seq,
+                               const std::vector<Frame>& frames, int quality) {
   StereoObstacleDetector det(rt, synth::rectified_calibration(seq.camera()), StereoParams{});
   const cv::Vec3d up = kUp;
   GroundHeightFilter ground;
   std::unique_ptr<GlobalMap> map;
+  std::vector<std::unique_ptr<GlobalMap>> others;  // the variants after the first
+  const std::vector<std::string> specs = variants();
   std::vector<double> noise;         // robust disparity sigma on obstacles per frame, px
   std::vector<double> outlier_rate;  // share of obstacle pixels off by > 1 px
   std::vector<double> measured;      // StereoResult::disparity_noise_px
   SourceTally sources;
+  RingTally rings;
+  const bool want_rings = std::getenv("UAV_EVAL_MAP_RINGS") != nullptr;
   const double radius = 0.5 * StereoParams{}.vehicle.diameter_m;
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const Frame& f = frames[k];
@@ -227,8 +288,10 @@ MapRun map_flight(Runtime& rt, const synth::FlightSequence& seq, const std::vect
     if (r.ground) {
       ground.add(cam.dot(up) - r.ground->d);
       if (map) map->set_ground_height(*ground.value());
+      for (auto& m : others) m->set_ground_height(*ground.value());
     }
     if (map) map->set_disparity_sigma(frame_sigma(det, r));
+    for (auto& m : others) m->set_disparity_sigma(frame_sigma(det, r));
     if (!map && ground.value()) {
       GlobalMapParams gp = stereo_map_params(frame_sigma(det, r), det.rig().fx * det.rig().baseline,
                                              det.point_spacing_rad());
@@ -239,11 +302,17 @@ MapRun map_flight(Runtime& rt, const synth::FlightSequence& seq, const std::vect
       if (const char* a = std::getenv("UAV_EVAL_MAP_THRESHOLD"))
         gp.occupied_threshold = std::atof(a);
       gp.ground_height_m = *ground.value();
+      for (std::size_t v = 1; v < specs.size(); ++v) {
+        GlobalMapParams g = gp;
+        bench::apply_map_variant(specs[v], g);
+        others.push_back(std::make_unique<GlobalMap>(g));
+      }
       map = std::make_unique<GlobalMap>(gp);
     }
     if (!map) continue;
     const std::vector<cv::Vec3f> pts(r.points.begin(), r.points.end());
     tally_sources(*map, det.rig(), f, pts, sources);
+    if (want_rings) tally_rings(*map, det.rig(), f, pts, rings);
     const double stamp = 0.05 * double(k);
     if (const char* wv = std::getenv("UAV_EVAL_MAP_WATCH")) {
       int wx = 0, wy = 0;
@@ -283,8 +352,12 @@ MapRun map_flight(Runtime& rt, const synth::FlightSequence& seq, const std::vect
       map->integrate(pts, f.pose, stamp);
     }
     map->clear_footprint(cam, radius, stamp);
+    for (auto& m : others) {
+      m->integrate(pts, f.pose, stamp);
+      m->clear_footprint(cam, radius, stamp);
+    }
   }
-  MapRun out;
+  std::vector<MapRun> runs(specs.size());
   if (!measured.empty()) {
     std::sort(measured.begin(), measured.end());
     std::printf("   measured disparity noise: median %.3f px, range %.3f .. %.3f\n",
@@ -297,24 +370,33 @@ MapRun map_flight(Runtime& rt, const synth::FlightSequence& seq, const std::vect
     std::sort(outlier_rate.begin(), outlier_rate.end());
     std::printf("   off by > 1 px: median %.4f\n", outlier_rate[outlier_rate.size() / 2]);
   }
-  if (!map) return out;
-  const cv::Point o = map->window_origin();
-  const int n = map->window_cells();
-  for (int r = 0; r < n; ++r)
-    for (int c = 0; c < n; ++c) {
-      const cv::Point cell(o.x + c, o.y + r);
-      if (!map->occupied(cell)) continue;
-      const cv::Vec3d w = map->to_world(map->cell_center(cell), 1.0);
-      const double d = truth_distance(seq.scene(), w[0], w[2]);
-      out.occupied.push_back(cell);
-      out.distance.push_back(d);
-      ++out.classes[d <= 0 ? 0 : d < 0.3 ? 1 : d < 0.6 ? 2 : 3];
-      if (d < 0.6) continue;
-      const auto it = sources.find({cell.x, cell.y});
-      if (it != sources.end())
-        for (int k = 0; k < 4; ++k) out.phantom_sources[k] += it->second[k];
-    }
-  return out;
+  if (!map) return runs;
+  for (std::size_t v = 0; v < specs.size(); ++v) {
+    const GlobalMap& mv = v == 0 ? *map : *others[v - 1];
+    MapRun& out = runs[v];
+    const cv::Point o = mv.window_origin();
+    const int n = mv.window_cells();
+    for (int r = 0; r < n; ++r)
+      for (int c = 0; c < n; ++c) {
+        const cv::Point cell(o.x + c, o.y + r);
+        if (!mv.occupied(cell)) continue;
+        const cv::Vec3d w = mv.to_world(mv.cell_center(cell), 1.0);
+        const double d = truth_distance(seq.scene(), w[0], w[2]);
+        out.occupied.push_back(cell);
+        out.distance.push_back(d);
+        ++out.classes[d <= 0 ? 0 : d < 0.3 ? 1 : d < 0.6 ? 2 : 3];
+        const auto rt = rings.find({cell.x, cell.y});
+        if (rt != rings.end())
+          for (int R = 0; R < 2; ++R)
+            for (int k = 0; k <= 10; ++k)
+              (d < 0.6 ? out.ring_true : out.ring_phantom)[R][k] += rt->second[R][k];
+        if (d < 0.6) continue;
+        const auto it = sources.find({cell.x, cell.y});
+        if (it != sources.end())
+          for (int k = 0; k < 4; ++k) out.phantom_sources[k] += it->second[k];
+      }
+  }
+  return runs;
 }
 
 }  // namespace
@@ -367,38 +449,52 @@ int main(int argc, char** argv) {
     std::vector<int> codecs = {0};  // PNG first, once (a 0 among the Q: nothing else)
     for (const int q : qualities)
       if (q != 0) codecs.push_back(q);
-    MapRun png;
+    std::vector<MapRun> pngs;
+    const std::vector<std::string> specs = variants();
     for (const int q : codecs) {
-      const MapRun m = q == kMjpeg ? map_flight(rt, seq, through_mjpeg(frames), 0)
-                                   : map_flight(rt, seq, frames, q);
-      if (q == 0) png = m;
-      const int n = int(m.occupied.size()), n0 = int(png.occupied.size());
-      const double change = n0 > 0 ? 100.0 * (n - n0) / n0 : 0.0;
-      const int on_ceiling = int(std::count_if(m.occupied.begin(), m.occupied.end(),
-                                               [&](cv::Point c) { return has(ceiling, c); }));
-      const std::string codec = q == kMjpeg   ? "mjpeg"
-                                : q == kTruth ? "truth"
-                                : q           ? "q" + std::to_string(q)
-                                              : "png";
-      std::printf("%5u %4dx%-3d %6s %9d %6.1f%% %7d %8d %4d+%-11d %7.1f%% %5d\n", seed, w, h,
-                  codec.c_str(), n, change, m.classes[0], m.classes[1], m.classes[2], m.classes[3],
-                  n > 0 ? 100.0 * m.classes[3] / n : 0.0, on_ceiling);
-      const int* ps = m.phantom_sources;
-      const int total = std::max(1, ps[0] + ps[1] + ps[2] + ps[3]);
-      std::printf(
-          "   phantom cells' band points: %d, obstacle %.0f %% / misplaced obstacle %.0f %% "
-          "/ ground %.0f %% / wall or sky %.0f %%\n",
-          ps[0] + ps[1] + ps[2] + ps[3], 100.0 * ps[0] / total, 100.0 * ps[1] / total,
-          100.0 * ps[2] / total, 100.0 * ps[3] / total);
-      if (verbose && q != 0) {
-        for (std::size_t i = 0; i < m.occupied.size(); ++i)
-          if (!has(png.occupied, m.occupied[i]))
-            std::printf("   + cell (%d, %d) %.2f m from the truth\n", m.occupied[i].x,
-                        m.occupied[i].y, m.distance[i]);
-        for (std::size_t i = 0; i < png.occupied.size(); ++i)
-          if (!has(m.occupied, png.occupied[i]))
-            std::printf("   - cell (%d, %d) %.2f m from the truth\n", png.occupied[i].x,
-                        png.occupied[i].y, png.distance[i]);
+      const std::vector<MapRun> ms = q == kMjpeg ? map_flight(rt, seq, through_mjpeg(frames), 0)
+                                                 : map_flight(rt, seq, frames, q);
+      if (q == 0) pngs = ms;
+      for (std::size_t v = 0; v < ms.size(); ++v) {
+        const MapRun& m = ms[v];
+        const MapRun& png = pngs[v];
+        if (v > 0) std::printf("   variant %s\n", specs[v].c_str());
+        const int n = int(m.occupied.size()), n0 = int(png.occupied.size());
+        const double change = n0 > 0 ? 100.0 * (n - n0) / n0 : 0.0;
+        const int on_ceiling = int(std::count_if(m.occupied.begin(), m.occupied.end(),
+                                                 [&](cv::Point c) { return has(ceiling, c); }));
+        const std::string codec = q == kMjpeg   ? "mjpeg"
+                                  : q == kTruth ? "truth"
+                                  : q           ? "q" + std::to_string(q)
+                                                : "png";
+        std::printf("%5u %4dx%-3d %6s %9d %6.1f%% %7d %8d %4d+%-11d %7.1f%% %5d\n", seed, w, h,
+                    codec.c_str(), n, change, m.classes[0], m.classes[1], m.classes[2],
+                    m.classes[3], n > 0 ? 100.0 * m.classes[3] / n : 0.0, on_ceiling);
+        const int* ps = m.phantom_sources;
+        const int total = std::max(1, ps[0] + ps[1] + ps[2] + ps[3]);
+        std::printf(
+            "   phantom cells' band points: %d, obstacle %.0f %% / misplaced obstacle %.0f %% "
+            "/ ground %.0f %% / wall or sky %.0f %%\n",
+            ps[0] + ps[1] + ps[2] + ps[3], 100.0 * ps[0] / total, 100.0 * ps[1] / total,
+            100.0 * ps[2] / total, 100.0 * ps[3] / total);
+        if (std::getenv("UAV_EVAL_MAP_RINGS"))
+          for (int R = 0; R < 2; ++R)
+            for (const bool ph : {false, true}) {
+              std::printf("   ring %d %-7s deeper tenths:", R + 1, ph ? "phantom" : "true");
+              for (int k = 0; k <= 10; ++k)
+                std::printf(" %d", (ph ? m.ring_phantom : m.ring_true)[R][k]);
+              std::printf("\n");
+            }
+        if (verbose && q != 0) {
+          for (std::size_t i = 0; i < m.occupied.size(); ++i)
+            if (!has(png.occupied, m.occupied[i]))
+              std::printf("   + cell (%d, %d) %.2f m from the truth\n", m.occupied[i].x,
+                          m.occupied[i].y, m.distance[i]);
+          for (std::size_t i = 0; i < png.occupied.size(); ++i)
+            if (!has(m.occupied, png.occupied[i]))
+              std::printf("   - cell (%d, %d) %.2f m from the truth\n", png.occupied[i].x,
+                          png.occupied[i].y, png.distance[i]);
+        }
       }
       std::fflush(stdout);
     }

@@ -163,9 +163,11 @@ TEST(GlobalMapSensor, CellThatRaysPassThroughIsNotAHitWithThePassRule) {
   for (int i = 0; i < 12; ++i)  // x 1.65 m, lateral 0.05 .. 0.12 m, heights 1.2 .. 1.3 m
     pts.emplace_back(float(-(0.05 + 0.006 * i)), float(1.5 - (1.2 + 0.008 * i)), 1.65f);
   GlobalMapParams rule = stereo_params(27);
-  EXPECT_DOUBLE_EQ(rule.max_pass_ratio, 0.0);  // off by default
+  EXPECT_DOUBLE_EQ(rule.max_pass_ratio, 6.0);  // on in stereo_map_params
   rule.max_pass_ratio = 1.0;
-  GlobalMap plain(stereo_params(27)), passes(rule);
+  GlobalMapParams off = stereo_params(27);
+  off.max_pass_ratio = 0;
+  GlobalMap plain(off), passes(rule);
   plain.integrate(pts, pose, 0);
   passes.integrate(pts, pose, 0);
   const cv::Point cluster = plain.cell_of({1.65, 0.08});

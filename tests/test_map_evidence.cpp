@@ -53,6 +53,7 @@ int cells_seen_at(double fx, bool area_rule) {
   const double fb = 0.12 * fx, spacing = cam.step / fx, sigma_d = 0.4 * fx / 200;
   GlobalMapParams gp = stereo_map_params(sigma_d, fb, area_rule ? spacing : 0.0);
   gp.min_hit_area_m2 = 0.002;  // the rule as measured in session 7 (off by default)
+  gp.max_pass_ratio = 0;       // without the pass rule, as then (it removes these mismatches too)
   GlobalMap map(gp);
   const Eigen::Isometry3d pose = look_pose({0, 0, 1.4}, 0.0, 0.1);
   const auto truth = render_points(course, pose, cam);

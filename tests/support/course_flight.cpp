@@ -2,6 +2,7 @@
 #include "support/course_flight.hpp"
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
@@ -100,6 +101,7 @@ CourseFlight fly_gap_course(Runtime& rt, unsigned seed, const CourseFlightOption
           det.disparity_sigma_px(), det.rig().fx * det.rig().baseline, det.point_spacing_rad());
       gp.up = up;
       gp.ground_height_m = *ground.value();
+      if (o.tune_map) o.tune_map(gp);
       map = std::make_unique<GlobalMap>(gp);
     } else if (map && r.ground) {
       map->set_ground_height(*ground.value());
@@ -121,6 +123,23 @@ CourseFlight fly_gap_course(Runtime& rt, unsigned seed, const CourseFlightOption
     }
     out.track.push_back({pos[0], pos[2], 0});
     out.arrived = last_leg && len <= o.step_m && !plan.goal_clipped;
+  }
+  out.phantom_track_m = std::numeric_limits<double>::infinity();
+  if (map) {
+    const cv::Point o0 = map->window_origin();
+    for (int r = 0; r < map->window_cells(); ++r)
+      for (int c = 0; c < map->window_cells(); ++c) {
+        const cv::Point cell(o0.x + c, o0.y + r);
+        if (!map->occupied(cell)) continue;
+        ++out.occupied_cells;
+        const cv::Vec3d w = map->to_world(map->cell_center(cell), 1.0);
+        const cv::Point2d p(w[0], w[2]);
+        if (out.truth.footprint_distance(p) < 0.6 || seq.scene().wall_z - p.y < 0.6) continue;
+        ++out.phantom_cells;
+        for (const cv::Vec3d& t : out.track)
+          out.phantom_track_m =
+              std::min(out.phantom_track_m, cv::norm(p - cv::Point2d(t[0], t[1])));
+      }
   }
   for (std::size_t k = 1; k < out.track.size(); ++k)
     out.length_m += cv::norm(out.track[k] - out.track[k - 1]);

@@ -3,11 +3,13 @@
 // GlobalMap with the stereo sensor model and the filtered ground, plan to the course's goal and
 // fly a step along the plan; then score the flown track against the true obstacles.
 #pragma once
+#include <functional>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
 #include "support/synthetic_course.hpp"
+#include "uav/global_map.hpp"
 #include "uav/runtime.hpp"
 #include "uav/synth.hpp"
 
@@ -21,6 +23,8 @@ struct CourseFlightOptions {
   int max_frames = 45;   ///< gives up after this many frames
   double low_texture_fraction = 0.4;
   double clearance_m = 0.35;  ///< the scoring clearance from the true obstacles
+  /// Changes the map's parameters (stereo_map_params') before the map is made; empty: none.
+  std::function<void(GlobalMapParams&)> tune_map;
 };
 
 /// What one flight did and how it scores.
@@ -39,6 +43,11 @@ struct CourseFlight {
   double shortest_m = 0;
   double clearance_m = 0;  ///< least distance of the track to a true obstacle
   Course truth;            ///< the course's obstacles in the plane (x, z)
+  int occupied_cells = 0;  ///< of the map at the end
+  /// Of those, the cells whose centre lies >= 0.6 m from every true footprint and the back
+  /// wall (phantoms), and the least distance of the flown track to one (inf when none).
+  int phantom_cells = 0;
+  double phantom_track_m = 0;
   /// Arrived, track clearance >= clearance_m and length <= 1.15 x shortest_m.
   bool passed(double min_clearance) const {
     return arrived && clearance_m >= min_clearance && shortest_m > 0 &&

@@ -78,6 +78,7 @@ GlobalMapParams stereo_map_params(double disparity_sigma_px, double focal_baseli
   p.focal_baseline_px_m = focal_baseline_px_m;
   p.min_hit_points = 3;
   p.min_neighbour_share = 0.2;
+  p.max_pass_ratio = 6;
   p.point_spacing_rad = point_spacing_rad;
   return p;
 }

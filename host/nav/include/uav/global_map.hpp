@@ -76,15 +76,19 @@
 //    come from points measured in the cell (their 2/3; exact points: all of it), so that nodes
 //    alone never make one (off by default: with the spread of cell means the nodes rarely reach
 //    the hit rule alone, and the share made standing-still maps flicker).
-//  * passes (max_pass_ratio > 0; off by default): a surface stops the rays that meet it. A cell
-//    whose band points' heights were crossed, in the same frame, by more than max_pass_ratio rays
-//    per point of its band hit weight that went on to end beyond it is not a hit. A ray counts
-//    where its fan's line crosses the cell by half a cell or more, in the share of the fan's
-//    heights there that the cell's points hold. Phantoms at 640x480 are mostly mismatched ground
-//    and sky pixels floating in free space that the rays to the ground and wall behind them pass
-//    through; but the fans are one line per end cell, so rays that went beside a true face within
-//    its cell count against it too (at 1 and 3 most true cells of a flight were lost too;
-//    bench/README.md, issue 16, session 10).
+//  * passes (max_pass_ratio > 0; stereo_map_params: 6): a surface stops the rays that meet it.
+//    A cell whose band points' heights were crossed, in the same frame, by more than
+//    max_pass_ratio rays per point of its band hit weight that went on to end beyond it is not a
+//    hit. A ray counts where its fan's line crosses the cell by half a cell or more, in the share
+//    of the fan's heights there that the cell's points hold. Phantoms at 640x480 are mostly
+//    mismatched ground and sky pixels, and compressed box pixels, matched too near: blobs of one
+//    wrong disparity (their points' image neighbours lie at the same depth: the flying-pixel
+//    test and the speckle filter have removed the isolated ones) floating in free space that the
+//    rays to the ground and wall behind them pass through. The fans are one line per end cell,
+//    so rays that went beside a true face within its cell count against it too: at ratios 1-3
+//    true cells were lost with the phantoms; at 6 the phantoms of 640x480 flights fall from a
+//    third of the map to a tenth, 7 % of its true cells go, and gap courses that a phantom sent
+//    round the row fly through the gap (bench/README.md, issue 16, session 12).
 //  * points farther than max_range_m are not hits; their rays clear space up to max_range_m.
 //  * points lower than min_point_height_m (under the ground's surface: mismatches, mostly of
 //    weak ground texture) are neither hits nor histogram counts; their rays clear.
@@ -147,7 +151,7 @@ struct GlobalMapParams {
   double min_neighbour_share = 0;
   /// Rays that crossed a cell at the heights of its band points and went on (same frame), per
   /// point of its band hit weight, above which the cell is not a hit (see the file comment;
-  /// >= 0, 0 = off).
+  /// >= 0, 0 = off; stereo_map_params: 6).
   double max_pass_ratio = 0;
   int min_support_points = 3;       ///< a bin is supported with this many points ...
   double support_fraction = 0.2;    ///< ... and (robust height) this fraction of the fullest bin
@@ -165,7 +169,9 @@ struct GlobalMapParams {
 /// EuRoC standing clip, 2 let single-frame clusters of mismatches flicker in and out), the tail
 /// rule at min_neighbour_share 0.2 (gap courses 121-130: 10 of 10 at 320x240 and 640x480, against
 /// 9 and 7 without it; bench/README.md, issue 16), and the points' angular spacing (radians: the
-/// detector's point step / f) for the area rule (off while min_hit_area_m2 = 0).
+/// detector's point step / f) for the area rule (off while min_hit_area_m2 = 0), and the pass
+/// rule at max_pass_ratio 6 (phantoms of 640x480 flights 76-79: 34 % of the map -> 10 %;
+/// gap courses 151-160 at 640x480: 10 of 10 against 8).
 GlobalMapParams stereo_map_params(double disparity_sigma_px, double focal_baseline_px_m,
                                   double point_spacing_rad);
 

@@ -45,9 +45,9 @@ int main(int argc, char** argv) {
   RuntimeOptions ro;
   ro.backend = Backend::Fallback;
   Runtime rt(ro);
-  std::printf("%-8s %-8s %5s %8s %7s %9s %8s %6s %5s %7s %7s %s\n", "size", "frames", "seed",
+  std::printf("%-8s %-8s %5s %8s %7s %9s %8s %6s %5s %7s %7s %6s %s\n", "size", "frames", "seed",
               "arrived", "length", "shortest", "ratio", "clear", "cells", "phantom", "to_trk",
-              "end");
+              "near", "end");
   for (const int quality : qualities)
     for (const int width : widths) {
       const cv::Size size(width, width * 3 / 4);
@@ -63,11 +63,11 @@ int main(int argc, char** argv) {
       for (int k = 0; k < count; ++k) {
         const testkit::CourseFlight f = testkit::fly_gap_course(rt, first + unsigned(k), o);
         const std::string codec = quality ? "jpeg" + std::to_string(quality) : "png";
-        std::printf("%-8s %-8s %5u %8s %7.2f %9.2f %8.3f %6.3f %5d %7d %7.2f %s\n",
+        std::printf("%-8s %-8s %5u %8s %7.2f %9.2f %8.3f %6.3f %5d %7d %7.2f %6.2f %s\n",
                     (std::to_string(size.width) + "x" + std::to_string(size.height)).c_str(),
                     codec.c_str(), f.seed, f.arrived ? "yes" : "no", f.length_m, f.shortest_m,
                     f.shortest_m > 0 ? f.length_m / f.shortest_m : 0.0, f.clearance_m,
-                    f.occupied_cells, f.phantom_cells, f.phantom_track_m,
+                    f.occupied_cells, f.phantom_cells, f.phantom_track_m, f.phantom_near_m,
                     f.goal_exact ? "goal" : f.last_reason.c_str());
         if (std::getenv("UAV_EVAL_COURSE_TRACK")) {
           std::printf("   track:");

@@ -89,15 +89,21 @@ enum Source { kObstacle, kMisplaced, kGround, kFar };
 /// Band points (within the map's trusted depth) of every frame, per global cell and Source.
 using SourceTally = std::map<std::pair<int, int>, std::array<int, 4>>;
 
+/// A point of frame `f` in the world (`w`) when it lies inside the flight band within the map's
+/// trusted depth.
+bool band_point(const GlobalMap& map, const Frame& f, const cv::Vec3f& p, cv::Vec3d& w) {
+  if (!(p[2] > 0) || p[2] > map.max_sigma_depth()) return false;
+  const Eigen::Vector3d q = f.pose * Eigen::Vector3d(p[0], p[1], p[2]);
+  w = cv::Vec3d(q.x(), q.y(), q.z());
+  const double h = map.height_above_ground(w);
+  return h >= map.params().flight_band_min_m && h <= map.params().flight_band_max_m;
+}
+
 void tally_sources(const GlobalMap& map, const RectifiedStereo& rig, const Frame& f,
                    const std::vector<cv::Vec3f>& pts, SourceTally& tally) {
-  const GlobalMapParams& gp = map.params();
   for (const cv::Vec3f& p : pts) {
-    if (!(p[2] > 0) || p[2] > map.max_sigma_depth()) continue;
-    const Eigen::Vector3d q = f.pose * Eigen::Vector3d(p[0], p[1], p[2]);
-    const cv::Vec3d w(q.x(), q.y(), q.z());
-    const double h = map.height_above_ground(w);
-    if (h < gp.flight_band_min_m || h > gp.flight_band_max_m) continue;
+    cv::Vec3d w;
+    if (!band_point(map, f, p, w)) continue;
     const int u = int(std::lround(rig.fx * p[0] / p[2] + rig.cx));
     const int v = int(std::lround(rig.fy * p[1] / p[2] + rig.cy));
     if (u < 0 || v < 0 || u >= f.labels.cols || v >= f.labels.rows) continue;
@@ -125,13 +131,9 @@ void tally_rings(const GlobalMap& map, const RectifiedStereo& rig, const Frame& 
     const cv::Point g = at(p);
     if (g.x >= 0 && g.y >= 0 && g.x < gw && g.y < gh) grid.at<float>(g) = p[2];
   }
-  const GlobalMapParams& gp = map.params();
   for (const cv::Vec3f& p : pts) {
-    if (!(p[2] > 0) || p[2] > map.max_sigma_depth()) continue;
-    const Eigen::Vector3d q = f.pose * Eigen::Vector3d(p[0], p[1], p[2]);
-    const cv::Vec3d w(q.x(), q.y(), q.z());
-    const double h = map.height_above_ground(w);
-    if (h < gp.flight_band_min_m || h > gp.flight_band_max_m) continue;
+    cv::Vec3d w;
+    if (!band_point(map, f, p, w)) continue;
     const cv::Point g = at(p);
     const cv::Point c = map.cell_of_world(w);
     for (int R = 1; R <= 2; ++R) {

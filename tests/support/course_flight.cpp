@@ -35,6 +35,21 @@ cv::Point2d clear_goal(const Course& course, cv::Point2d goal, double clearance)
   return goal;
 }
 
+// Centres (x, z) of the map's occupied cells >= 0.6 m from every true footprint and the wall.
+std::vector<cv::Point2d> phantom_cells(const GlobalMap& map, const Course& truth, double wall_z) {
+  std::vector<cv::Point2d> out;
+  const cv::Point o = map.window_origin();
+  for (int r = 0; r < map.window_cells(); ++r)
+    for (int c = 0; c < map.window_cells(); ++c) {
+      const cv::Point cell(o.x + c, o.y + r);
+      if (!map.occupied(cell)) continue;
+      const cv::Vec3d w = map.to_world(map.cell_center(cell), 1.0);
+      const cv::Point2d p(w[0], w[2]);
+      if (truth.footprint_distance(p) >= 0.6 && wall_z - p.y >= 0.6) out.push_back(p);
+    }
+  return out;
+}
+
 }  // namespace
 
 Course plane_course(const synth::SynthScene& scene) {
@@ -69,6 +84,7 @@ CourseFlight fly_gap_course(Runtime& rt, unsigned seed, const CourseFlightOption
   const synth::FlightSequence seq(seed, cam, co, ro);
   CourseFlight out;
   out.seed = seed;
+  out.phantom_near_m = std::numeric_limits<double>::infinity();
   out.truth = plane_course(seq.scene());
   out.goal = {seq.goal().x(), seq.goal().z()};
 
@@ -110,6 +126,8 @@ CourseFlight fly_gap_course(Runtime& rt, unsigned seed, const CourseFlightOption
     const std::vector<cv::Vec3f> pts(r.points.begin(), r.points.end());
     map->integrate(pts, pose, 0.1 * k);
     map->clear_footprint(pos, pp.uav_radius_m, 0.1 * k);
+    for (const cv::Point2d& p : phantom_cells(*map, out.truth, seq.scene().wall_z))
+      out.phantom_near_m = std::min(out.phantom_near_m, cv::norm(p - cv::Point2d(pos[0], pos[2])));
     const PlanResult plan = planner.plan(*map, pos, goal);
     out.last_reason = plan.reason;
     if (!plan.found || plan.waypoints.size() < 2) continue;  // hover and look again
@@ -126,20 +144,12 @@ CourseFlight fly_gap_course(Runtime& rt, unsigned seed, const CourseFlightOption
   }
   out.phantom_track_m = std::numeric_limits<double>::infinity();
   if (map) {
-    const cv::Point o0 = map->window_origin();
-    for (int r = 0; r < map->window_cells(); ++r)
-      for (int c = 0; c < map->window_cells(); ++c) {
-        const cv::Point cell(o0.x + c, o0.y + r);
-        if (!map->occupied(cell)) continue;
-        ++out.occupied_cells;
-        const cv::Vec3d w = map->to_world(map->cell_center(cell), 1.0);
-        const cv::Point2d p(w[0], w[2]);
-        if (out.truth.footprint_distance(p) < 0.6 || seq.scene().wall_z - p.y < 0.6) continue;
-        ++out.phantom_cells;
-        for (const cv::Vec3d& t : out.track)
-          out.phantom_track_m =
-              std::min(out.phantom_track_m, cv::norm(p - cv::Point2d(t[0], t[1])));
-      }
+    const std::vector<cv::Point2d> phantoms = phantom_cells(*map, out.truth, seq.scene().wall_z);
+    out.occupied_cells = map->occupied_cells();
+    out.phantom_cells = static_cast<int>(phantoms.size());
+    for (const cv::Point2d& p : phantoms)
+      for (const cv::Vec3d& t : out.track)
+        out.phantom_track_m = std::min(out.phantom_track_m, cv::norm(p - cv::Point2d(t[0], t[1])));
   }
   for (std::size_t k = 1; k < out.track.size(); ++k)
     out.length_m += cv::norm(out.track[k] - out.track[k - 1]);

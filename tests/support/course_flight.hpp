@@ -48,6 +48,8 @@ struct CourseFlight {
   /// wall (phantoms), and the least distance of the flown track to one (inf when none).
   int phantom_cells = 0;
   double phantom_track_m = 0;
+  /// Least distance from the vehicle to a phantom of the map, over every frame's plan.
+  double phantom_near_m = 0;
   /// Arrived, track clearance >= clearance_m and length <= 1.15 x shortest_m.
   bool passed(double min_clearance) const {
     return arrived && clearance_m >= min_clearance && shortest_m > 0 &&

@@ -156,7 +156,8 @@ TEST(GlobalMapSensor, TailOfAFacesNoiseIsNotASurface) {
 }
 
 // A cluster of mismatches floating 1.2 m before a face: the face's rays pass through it at its
-// heights. With the pass rule it is not a hit; the face, whose rays all end at it, still is.
+// heights. With the pass rule (at 1, and at stereo_map_params' 6) it is not a hit; the face,
+// whose rays all end at it, still is.
 TEST(GlobalMapSensor, CellThatRaysPassThroughIsNotAHitWithThePassRule) {
   const Eigen::Isometry3d pose = look_pose({0, 0, 1.5}, 0.0);
   std::vector<cv::Vec3f> pts = face_points(2.85);
@@ -167,14 +168,18 @@ TEST(GlobalMapSensor, CellThatRaysPassThroughIsNotAHitWithThePassRule) {
   rule.max_pass_ratio = 1.0;
   GlobalMapParams off = stereo_params(27);
   off.max_pass_ratio = 0;
-  GlobalMap plain(off), passes(rule);
+  GlobalMap plain(off), passes(rule), defaults(stereo_params(27));
   plain.integrate(pts, pose, 0);
   passes.integrate(pts, pose, 0);
+  defaults.integrate(pts, pose, 0);
   const cv::Point cluster = plain.cell_of({1.65, 0.08});
   EXPECT_TRUE(plain.occupied(cluster));
   EXPECT_FALSE(passes.occupied(cluster));
-  for (const double y : {-0.45, -0.15, 0.15, 0.45})
+  EXPECT_FALSE(defaults.occupied(cluster));
+  for (const double y : {-0.45, -0.15, 0.15, 0.45}) {
     EXPECT_TRUE(passes.occupied(passes.cell_of({2.85, y})));
+    EXPECT_TRUE(defaults.occupied(defaults.cell_of({2.85, y})));
+  }
   GlobalMapParams bad = stereo_params(27);
   bad.max_pass_ratio = -1;
   EXPECT_THROW(GlobalMap{bad}, Error);

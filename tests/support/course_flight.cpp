@@ -2,6 +2,7 @@
 #include "support/course_flight.hpp"
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
@@ -19,6 +20,34 @@ cv::Mat jpeg_round_trip(const cv::Mat& img, int quality) {
   std::vector<uchar> bytes;
   cv::imencode(".jpg", img, bytes, {cv::IMWRITE_JPEG_QUALITY, quality});
   return cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
+}
+
+// The point nearest to `goal` whose footprint distance is >= clearance (the goal itself when it
+// has it): rings of 2 cm up to 2 m, 360 directions each.
+cv::Point2d clear_goal(const Course& course, cv::Point2d goal, double clearance) {
+  if (course.footprint_distance(goal) >= clearance) return goal;
+  for (int ring = 1; ring <= 100; ++ring)
+    for (int i = 0; i < 360; ++i) {
+      const double a = i * CV_PI / 180, r = 0.02 * ring;
+      const cv::Point2d p = goal + cv::Point2d(std::cos(a), std::sin(a)) * r;
+      if (course.footprint_distance(p) >= clearance) return p;
+    }
+  return goal;
+}
+
+// Centres (x, z) of the map's occupied cells >= 0.6 m from every true footprint and the wall.
+std::vector<cv::Point2d> phantom_cells(const GlobalMap& map, const Course& truth, double wall_z) {
+  std::vector<cv::Point2d> out;
+  const cv::Point o = map.window_origin();
+  for (int r = 0; r < map.window_cells(); ++r)
+    for (int c = 0; c < map.window_cells(); ++c) {
+      const cv::Point cell(o.x + c, o.y + r);
+      if (!map.occupied(cell)) continue;
+      const cv::Vec3d w = map.to_world(map.cell_center(cell), 1.0);
+      const cv::Point2d p(w[0], w[2]);
+      if (truth.footprint_distance(p) >= 0.6 && wall_z - p.y >= 0.6) out.push_back(p);
+    }
+  return out;
 }
 
 }  // namespace
@@ -55,7 +84,9 @@ CourseFlight fly_gap_course(Runtime& rt, unsigned seed, const CourseFlightOption
   const synth::FlightSequence seq(seed, cam, co, ro);
   CourseFlight out;
   out.seed = seed;
+  out.phantom_near_m = std::numeric_limits<double>::infinity();
   out.truth = plane_course(seq.scene());
+  out.goal = {seq.goal().x(), seq.goal().z()};
 
   StereoObstacleDetector det(rt, synth::rectified_calibration(cam), StereoParams{});
   const cv::Vec3d up(0, -1, 0);  // synth world: y down
@@ -86,6 +117,7 @@ CourseFlight fly_gap_course(Runtime& rt, unsigned seed, const CourseFlightOption
           det.disparity_sigma_px(), det.rig().fx * det.rig().baseline, det.point_spacing_rad());
       gp.up = up;
       gp.ground_height_m = *ground.value();
+      if (o.tune_map) o.tune_map(gp);
       map = std::make_unique<GlobalMap>(gp);
     } else if (map && r.ground) {
       map->set_ground_height(*ground.value());
@@ -94,6 +126,8 @@ CourseFlight fly_gap_course(Runtime& rt, unsigned seed, const CourseFlightOption
     const std::vector<cv::Vec3f> pts(r.points.begin(), r.points.end());
     map->integrate(pts, pose, 0.1 * k);
     map->clear_footprint(pos, pp.uav_radius_m, 0.1 * k);
+    for (const cv::Point2d& p : phantom_cells(*map, out.truth, seq.scene().wall_z))
+      out.phantom_near_m = std::min(out.phantom_near_m, cv::norm(p - cv::Point2d(pos[0], pos[2])));
     const PlanResult plan = planner.plan(*map, pos, goal);
     out.last_reason = plan.reason;
     if (!plan.found || plan.waypoints.size() < 2) continue;  // hover and look again
@@ -108,11 +142,20 @@ CourseFlight fly_gap_course(Runtime& rt, unsigned seed, const CourseFlightOption
     out.track.push_back({pos[0], pos[2], 0});
     out.arrived = last_leg && len <= o.step_m && !plan.goal_clipped;
   }
+  out.phantom_track_m = std::numeric_limits<double>::infinity();
+  if (map) {
+    const std::vector<cv::Point2d> phantoms = phantom_cells(*map, out.truth, seq.scene().wall_z);
+    out.occupied_cells = map->occupied_cells();
+    out.phantom_cells = static_cast<int>(phantoms.size());
+    for (const cv::Point2d& p : phantoms)
+      for (const cv::Vec3d& t : out.track)
+        out.phantom_track_m = std::min(out.phantom_track_m, cv::norm(p - cv::Point2d(t[0], t[1])));
+  }
   for (std::size_t k = 1; k < out.track.size(); ++k)
     out.length_m += cv::norm(out.track[k] - out.track[k - 1]);
   out.clearance_m = out.truth.polyline_distance(out.track, 0.01);
-  const cv::Vec3d end = out.track.back();
-  out.shortest_m = shortest_path_with_clearance(out.truth, {0, 0}, {end[0], end[1]}, o.clearance_m);
+  out.shortest_m = shortest_path_with_clearance(
+      out.truth, {0, 0}, clear_goal(out.truth, out.goal, o.clearance_m), o.clearance_m);
   return out;
 }
 

@@ -3,11 +3,13 @@
 // GlobalMap with the stereo sensor model and the filtered ground, plan to the course's goal and
 // fly a step along the plan; then score the flown track against the true obstacles.
 #pragma once
+#include <functional>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
 #include "support/synthetic_course.hpp"
+#include "uav/global_map.hpp"
 #include "uav/runtime.hpp"
 #include "uav/synth.hpp"
 
@@ -21,6 +23,8 @@ struct CourseFlightOptions {
   int max_frames = 45;   ///< gives up after this many frames
   double low_texture_fraction = 0.4;
   double clearance_m = 0.35;  ///< the scoring clearance from the true obstacles
+  /// Changes the map's parameters (stereo_map_params') before the map is made; empty: none.
+  std::function<void(GlobalMapParams&)> tune_map;
 };
 
 /// What one flight did and how it scores.
@@ -32,9 +36,20 @@ struct CourseFlight {
   int frames = 0;
   std::vector<cv::Vec3d> track;  ///< plane points (x, z of the synth world, 0): start first
   double length_m = 0;
-  double shortest_m = 0;   ///< shortest start -> end path keeping clearance_m (analytic)
+  cv::Point2d goal;  ///< the course's goal in the plane (x, z)
+  /// Shortest start -> goal path keeping clearance_m from the true obstacles (analytic; to the
+  /// nearest point with that clearance when the goal lacks it): a property of the course, the
+  /// same bar for every image size and codec, whatever the flight did.
+  double shortest_m = 0;
   double clearance_m = 0;  ///< least distance of the track to a true obstacle
   Course truth;            ///< the course's obstacles in the plane (x, z)
+  int occupied_cells = 0;  ///< of the map at the end
+  /// Of those, the cells whose centre lies >= 0.6 m from every true footprint and the back
+  /// wall (phantoms), and the least distance of the flown track to one (inf when none).
+  int phantom_cells = 0;
+  double phantom_track_m = 0;
+  /// Least distance from the vehicle to a phantom of the map, over every frame's plan.
+  double phantom_near_m = 0;
   /// Arrived, track clearance >= clearance_m and length <= 1.15 x shortest_m.
   bool passed(double min_clearance) const {
     return arrived && clearance_m >= min_clearance && shortest_m > 0 &&

@@ -34,9 +34,14 @@ NearEnd wall_course_at(const cli::SimCourse& c, StereoObstacleDetector& det, dou
   ro.noise_sigma = c.noise_sigma;
   const synth::SynthStereo st = synth::render_stereo(c.scene, cam, ro);
   const StereoResult r = det.detect(st.left.image, st.right.image);
-  ObstacleDistanceParams fan;
-  fan.height_band_m = 0.5;  // as tests/sitl/run_sitl.sh
-  const ObstacleDistance od = obstacle_distance_from_stereo(r, det.rig(), det.params(), fan);
+  // The fan's settings built where the call takes them (a copy of their empty optional ground
+  // trips GCC's maybe-uninitialized check in the sanitizer builds).
+  auto sitl_fan = [] {
+    ObstacleDistanceParams p;
+    p.height_band_m = 0.5;  // as tests/sitl/run_sitl.sh
+    return p;
+  };
+  const ObstacleDistance od = obstacle_distance_from_stereo(r, det.rig(), det.params(), sitl_fan());
   NearEnd out;
   out.fan_min_cm = 1 << 16;
   for (int i = 0; i < od.elements_in_view; ++i)

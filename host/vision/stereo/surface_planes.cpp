@@ -161,8 +161,7 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
     });
   };
   // Each column's u, computed once for the passes.
-  thread_local std::vector<double> u_of_column;
-  u_of_column.resize(std::size_t(depth.cols));
+  std::vector<double> u_of_column(std::size_t(depth.cols));
   for (int x = 0; x < depth.cols; ++x) u_of_column[std::size_t(x)] = (x - cx) * s;
   const double* const us = u_of_column.data();
   std::vector<PlaneSums> all_h[2] = {std::vector<PlaneSums>(count_n),

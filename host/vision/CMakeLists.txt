@@ -43,6 +43,7 @@ set(UAV_MONO_SOURCES
   mono/epipolar_refine.cpp
   mono/merge.cpp
   mono/silhouettes.cpp
+  mono/sweep_projection.cpp
   mono/ground_points.cpp
   mono/mono_detector.cpp
   mono/mono_outputs.cpp

@@ -7,6 +7,8 @@
 #include <opencv2/imgproc.hpp>
 #include <optional>
 
+#include "mono/sweep_projection.hpp"
+
 namespace uav::mono {
 
 namespace {
@@ -31,7 +33,7 @@ constexpr double kMinTileSupport = 0.3;
 // of them).
 struct Band {
   std::vector<cv::Point2f> px;
-  std::vector<cv::Vec3d> ray;
+  TurnedRays ray;
   std::vector<bool> flat;
   std::vector<int> tile;
   int tiles = 0;
@@ -44,13 +46,6 @@ std::vector<cv::Point3d> rays_of(const std::vector<cv::Point2f>& px, const Pinho
   cv::undistortPoints(px, norm, cv::Mat(cam.K), cam.D.empty() ? cv::noArray() : cam.D);
   for (const auto& n : norm) rays.emplace_back(n.x, n.y, 1.0);
   return rays;
-}
-
-// CUR rays (z = 1) turned into PREV's axes, R ray: a point at depth z is then z R ray + t.
-std::vector<cv::Vec3d> turned(const std::vector<cv::Point3d>& rays, const cv::Matx33d& R) {
-  std::vector<cv::Vec3d> out(rays.size());
-  for (std::size_t i = 0; i < rays.size(); ++i) out[i] = R * cv::Vec3d(rays[i].x, rays[i].y, 1.0);
-  return out;
 }
 
 // PREV <- CUR camera motion and the intrinsics.
@@ -107,33 +102,8 @@ Band boundary_band(const cv::Mat& labels, int label, const cv::Rect& bbox, const
   const int tile_cols = (labels.cols + kTilePx - 1) / kTilePx;
   b.tiles = tile_cols * ((labels.rows + kTilePx - 1) / kTilePx);
   for (const auto& q : b.px) b.tile.push_back(int(q.y) / kTilePx * tile_cols + int(q.x) / kTilePx);
-  b.ray = turned(rays_of(b.px, mo.cam), mo.R);
+  b.ray = turned_rays(rays_of(b.px, mo.cam), mo.R);
   return b;
-}
-
-// The turned CUR rays placed at depth z, in PREV's pixels ((-1, -1) behind PREV's camera).
-void project_at_depth(const std::vector<cv::Vec3d>& turned_rays, double z, const cv::Vec3d& t,
-                      const PinholeCamera& cam, std::vector<cv::Point2f>& q,
-                      std::vector<cv::Point3d>& X) {
-  X.resize(turned_rays.size());
-  for (std::size_t i = 0; i < X.size(); ++i) {
-    const cv::Vec3d p = turned_rays[i] * z + t;
-    X[i] = {p[0], p[1], p[2]};
-  }
-  q.resize(X.size());
-  if (cam.D.empty()) {
-    const double fx = cam.K(0, 0), fy = cam.K(1, 1), cx = cam.K(0, 2), cy = cam.K(1, 2);
-    for (std::size_t i = 0; i < X.size(); ++i) {
-      const double iz = 1.0 / X[i].z;
-      q[i] = {float(fx * X[i].x * iz + cx), float(fy * X[i].y * iz + cy)};
-    }
-  } else if (!X.empty()) {
-    std::vector<cv::Point2d> qd;  // projectPoints gives the depth of its input points
-    cv::projectPoints(X, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), cv::Mat(cam.K), cam.D, qd);
-    for (std::size_t i = 0; i < qd.size(); ++i) q[i] = cv::Point2f(qd[i]);
-  }
-  for (std::size_t i = 0; i < X.size(); ++i)
-    if (X[i].z < 0.05) q[i] = {-1, -1};
 }
 
 // Share of `agree` among `valid` of `n` samples, -1 when fewer than half of them are valid.
@@ -145,12 +115,12 @@ double share(int agree, int valid, int n) {
 // in CUR (samples leaving PREV's image are not counted; -1 when fewer than half remain). With
 // `by_tile`, adds each tile's agreeing and valid samples to (*by_tile)[2 tile], [2 tile + 1].
 double sweep_score(const Band& b, double z, const Motion& m, const cv::Mat& prev_flat,
-                   std::vector<cv::Point2f>& q, std::vector<cv::Point3d>& X,
+                   std::vector<float>& qx, std::vector<float>& qy,
                    std::vector<int>* by_tile = nullptr) {
-  project_at_depth(b.ray, z, m.t, m.cam, q, X);
+  project_at_depth(b.ray, z, m.t, m.cam, qx, qy);
   int valid = 0, agree = 0;
-  for (std::size_t i = 0; i < q.size(); ++i) {
-    const int x = int(std::floor(q[i].x + 0.5f)), y = int(std::floor(q[i].y + 0.5f));
+  for (std::size_t i = 0; i < qx.size(); ++i) {
+    const int x = int(std::floor(qx[i] + 0.5f)), y = int(std::floor(qy[i] + 0.5f));
     if (x < 0 || y < 0 || x >= prev_flat.cols || y >= prev_flat.rows) continue;
     const bool same = (prev_flat.at<uchar>(y, x) != 0) == b.flat[i];
     ++valid;
@@ -160,7 +130,7 @@ double sweep_score(const Band& b, double z, const Motion& m, const cv::Mat& prev
       ++(*by_tile)[2 * b.tile[i] + 1];
     }
   }
-  return share(agree, valid, int(q.size()));
+  return share(agree, valid, int(qx.size()));
 }
 
 // The index of the best of `scores` when it is a distinct depth: not at either end of the
@@ -246,18 +216,18 @@ void faces_of_masks(const cv::Mat& prev_flat, const cv::Mat& cur_flat, const Mot
     if (b.px.size() < 20) continue;
     std::vector<double> scores(kCoarseSteps);
     std::vector<std::vector<int>> by_tile(kCoarseSteps, std::vector<int>(2 * b.tiles, 0));
-    std::vector<cv::Point2f> q;
-    std::vector<cv::Point3d> X;
+    std::vector<float> qx, qy;
     const double ratio = std::pow(kMaxDepth / kMinDepth, 1.0 / (kCoarseSteps - 1));
     for (int k = 0; k < kCoarseSteps; ++k)
-      scores[k] = sweep_score(b, kMinDepth * std::pow(ratio, k), mo, prev_flat, q, X, &by_tile[k]);
+      scores[k] =
+          sweep_score(b, kMinDepth * std::pow(ratio, k), mo, prev_flat, qx, qy, &by_tile[k]);
     int best = distinct_best(scores, p);
     if (best < 0) best = tile_depth_step(b, by_tile, ratio, p);
     if (best < 0) continue;
     double z = kMinDepth * std::pow(ratio, best), score = scores[best];
     for (int k = 0; k <= kFineSteps; ++k) {
       const double zk = kMinDepth * std::pow(ratio, best - 1 + 2.0 * k / kFineSteps);
-      const double s = sweep_score(b, zk, mo, prev_flat, q, X);
+      const double s = sweep_score(b, zk, mo, prev_flat, qx, qy);
       if (s > score) {
         score = s;
         z = zk;
@@ -341,24 +311,22 @@ std::optional<InteriorDepth> interior_depth(const cv::Mat& prev, const cv::Mat& 
   for (float v : c) var += (v - mean) * (v - mean);
   if (std::sqrt(var / double(c.size())) < p.interior_min_sd) return std::nullopt;  // flat
   const Motion mo = motion(cam, pose_prev, pose_cur);
-  const std::vector<cv::Vec3d> rays = turned(rays_of(px, cam), mo.R);
+  const TurnedRays rays = turned_rays(rays_of(px, cam), mo.R);
   const double ratio = std::pow(kMaxDepth / kMinDepth, 1.0 / (kCoarseSteps - 1));
   std::vector<double> scores(kCoarseSteps, -1.0);
-  std::vector<cv::Point2f> q;
-  std::vector<cv::Point3d> X;
+  std::vector<float> qx, qy;
   int best = 0;
   for (int k = 0; k < kCoarseSteps; ++k) {
-    project_at_depth(rays, kMinDepth * std::pow(ratio, k), mo.t, mo.cam, q, X);
+    project_at_depth(rays, kMinDepth * std::pow(ratio, k), mo.t, mo.cam, qx, qy);
     double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
     int n = 0;
-    for (std::size_t i = 0; i < q.size(); ++i) {
-      if (!(q[i].x >= 0 && q[i].y >= 0 && q[i].x < prev.cols - 1 && q[i].y < prev.rows - 1))
-        continue;
-      const double a = c[i], b = bilinear(prev, q[i]);
+    for (std::size_t i = 0; i < qx.size(); ++i) {
+      if (!(qx[i] >= 0 && qy[i] >= 0 && qx[i] < prev.cols - 1 && qy[i] < prev.rows - 1)) continue;
+      const double a = c[i], b = bilinear(prev, {qx[i], qy[i]});
       sa += a, sb += b, saa += a * a, sbb += b * b, sab += a * b;
       ++n;
     }
-    if (10 * n < 7 * int(q.size())) continue;  // most of the region leaves PREV
+    if (10 * n < 7 * int(qx.size())) continue;  // most of the region leaves PREV
     const double va = saa - sa * sa / n, vb = sbb - sb * sb / n;
     if (va > 0 && vb > 0) scores[k] = (sab - sa * sb / n) / std::sqrt(va * vb);
     if (scores[k] > scores[best]) best = k;

@@ -39,6 +39,31 @@ int padded(int n) {
   return (n + kLanes - 1) / kLanes * kLanes;
 }
 
+typedef float Lanes8 __attribute__((vector_size(8 * sizeof(float))));
+
+// out[x] = a[x] + f[x] (b[x] - a[x]) for x in [0, n) (f[x] = f0 when f is null), 8 lanes, then
+// 4, then one at a time: each value the same as the one-at-a-time loop's.
+inline __attribute__((always_inline)) void lerp(const float* a, const float* b, const float* f,
+                                                float f0, int n, float* out) {
+  int x = 0;
+  for (; x + 8 <= n; x += 8) {
+    Lanes8 u, v, g;
+    std::memcpy(&u, a + x, sizeof u);
+    std::memcpy(&v, b + x, sizeof v);
+    if (f)
+      std::memcpy(&g, f + x, sizeof g);
+    else
+      g = Lanes8{f0, f0, f0, f0, f0, f0, f0, f0};
+    v = u + g * (v - u);
+    std::memcpy(out + x, &v, sizeof v);
+  }
+  for (; x + kLanes <= n; x += kLanes) {
+    const FloatLanes u = load_lanes(a + x), d = load_lanes(b + x) - u;
+    util::store_lanes(out + x, f ? u + load_lanes(f + x) * d : u + f0 * d);
+  }
+  for (; x < n; ++x) out[x] = a[x] + (f ? f[x] : f0) * (b[x] - a[x]);
+}
+
 // Zero-mean window of `m` centred at c, samples spaced `step` (the grid is separable: the
 // column taps are found once, each row is interpolated vertically over the columns it spans,
 // then horizontally), written to w[0, side^2) with zeros up to the next multiple of kLanes;
@@ -70,17 +95,11 @@ UAV_SIMD_CLONES float window(const cv::Mat& m, cv::Point2f c, int r, float step,
     const Tap ty = tap(c.y + step * float(j - r), m.rows);
     const float* r0 = m.ptr<float>(ty.i0) + x_lo;
     const float* r1 = m.ptr<float>(ty.i1) + x_lo;
-    const float fy = ty.f;
-    int x = 0;
-    for (; x + kLanes <= width; x += kLanes) {
-      const FloatLanes a = load_lanes(r0 + x);
-      util::store_lanes(span.data() + x, a + fy * (load_lanes(r1 + x) - a));
-    }
-    for (; x < width; ++x) span[x] = r0[x] + fy * (r1[x] - r0[x]);
+    lerp(r0, r1, nullptr, ty.f, width, span.data());
     float* out = w.data() + std::size_t(j) * side;
     const float* sp = span.data();
     if (unit) {
-      for (int k = 0; k < side; ++k) out[k] = sp[k] + fx[k] * (sp[k + 1] - sp[k]);
+      lerp(sp, sp + 1, fx, 0.0f, side, out);
     } else {
       for (int k = 0; k < side; ++k) {
         const float a = sp[i0[k]], b = sp[i1[k]];
@@ -91,7 +110,14 @@ UAV_SIMD_CLONES float window(const cv::Mat& m, cv::Point2f c, int r, float step,
   FloatLanes acc{};
   for (int i = 0; i < np; i += kLanes) acc += load_lanes(w.data() + i);
   const float mean = lane_sum(acc) / float(n);
-  for (int i = 0; i < n; ++i) w[i] -= mean;
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    Lanes8 v;
+    std::memcpy(&v, w.data() + i, sizeof v);
+    v -= mean;
+    std::memcpy(w.data() + i, &v, sizeof v);
+  }
+  for (; i < n; ++i) w[i] -= mean;
   return std::sqrt(std::max(0.0f, dot_lanes(w.data(), w.data(), np) / float(n)));
 }
 

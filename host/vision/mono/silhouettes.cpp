@@ -28,14 +28,21 @@ constexpr int kMinTileSamples = 30;
 // T1) carry the face when they hold this share of the band's samples.
 constexpr double kMinTileSupport = 0.3;
 
+// Samples [begin, end) of a band that lie in one tile.
+struct TileRun {
+  int tile, begin, end;
+};
+
 // Boundary band samples of one face: CUR pixels, their rays (normalised, z = 1) turned into
-// PREV's axes, whether they are flat in CUR, and their tile (kTilePx squares of CUR, tiles
-// of them).
+// PREV's axes, whether they are flat in CUR (1 or 0), and their tile (kTilePx squares of
+// CUR, tiles of them). The samples are ordered by tile (the scores count them, so their order
+// does not matter), `runs` the ranges of one tile.
 struct Band {
   std::vector<cv::Point2f> px;
   TurnedRays ray;
-  std::vector<bool> flat;
+  std::vector<uchar> flat;
   std::vector<int> tile;
+  std::vector<TileRun> runs;
   int tiles = 0;
 };
 
@@ -101,7 +108,25 @@ Band boundary_band(const cv::Mat& labels, int label, const cv::Rect& bbox, const
   }
   const int tile_cols = (labels.cols + kTilePx - 1) / kTilePx;
   b.tiles = tile_cols * ((labels.rows + kTilePx - 1) / kTilePx);
-  for (const auto& q : b.px) b.tile.push_back(int(q.y) / kTilePx * tile_cols + int(q.x) / kTilePx);
+  std::vector<int> tile_of;
+  for (const auto& q : b.px) tile_of.push_back(int(q.y) / kTilePx * tile_cols + int(q.x) / kTilePx);
+  std::vector<int> order(b.px.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = int(i);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int u, int v) { return tile_of[std::size_t(u)] < tile_of[std::size_t(v)]; });
+  std::vector<cv::Point2f> px(order.size());
+  std::vector<uchar> flat_of(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const std::size_t k = std::size_t(order[i]);
+    px[i] = b.px[k];
+    flat_of[i] = b.flat[k];
+    b.tile.push_back(tile_of[k]);
+    if (b.runs.empty() || b.runs.back().tile != b.tile.back())
+      b.runs.push_back({b.tile.back(), int(i), int(i)});
+    ++b.runs.back().end;
+  }
+  b.px = std::move(px);
+  b.flat = std::move(flat_of);
   b.ray = turned_rays(rays_of(b.px, mo.cam), mo.R);
   return b;
 }
@@ -115,22 +140,26 @@ double share(int agree, int valid, int n) {
 // in CUR (samples leaving PREV's image are not counted; -1 when fewer than half remain). With
 // `by_tile`, adds each tile's agreeing and valid samples to (*by_tile)[2 tile], [2 tile + 1].
 double sweep_score(const Band& b, double z, const Motion& m, const cv::Mat& prev_flat,
-                   std::vector<float>& qx, std::vector<float>& qy,
-                   std::vector<int>* by_tile = nullptr) {
-  project_at_depth(b.ray, z, m.t, m.cam, qx, qy);
+                   std::vector<int>& offset, std::vector<int>* by_tile = nullptr) {
+  pixels_at_depth(b.ray, z, m.t, m.cam, prev_flat.size(), int(prev_flat.step), offset);
+  const uchar* pf = prev_flat.data;
   int valid = 0, agree = 0;
-  for (std::size_t i = 0; i < qx.size(); ++i) {
-    const int x = int(std::floor(qx[i] + 0.5f)), y = int(std::floor(qy[i] + 0.5f));
-    if (x < 0 || y < 0 || x >= prev_flat.cols || y >= prev_flat.rows) continue;
-    const bool same = (prev_flat.at<uchar>(y, x) != 0) == b.flat[i];
-    ++valid;
-    agree += same;
+  for (const TileRun& run : b.runs) {
+    int a = 0, v = 0;
+    for (int i = run.begin; i < run.end; ++i) {
+      const int o = offset[std::size_t(i)];
+      if (o < 0) continue;
+      a += (pf[o] != 0) == (b.flat[std::size_t(i)] != 0);
+      ++v;
+    }
+    agree += a;
+    valid += v;
     if (by_tile) {
-      (*by_tile)[2 * b.tile[i]] += same;
-      ++(*by_tile)[2 * b.tile[i] + 1];
+      (*by_tile)[2 * run.tile] += a;
+      (*by_tile)[2 * run.tile + 1] += v;
     }
   }
-  return share(agree, valid, int(qx.size()));
+  return share(agree, valid, int(offset.size()));
 }
 
 // The index of the best of `scores` when it is a distinct depth: not at either end of the
@@ -216,18 +245,18 @@ void faces_of_masks(const cv::Mat& prev_flat, const cv::Mat& cur_flat, const Mot
     if (b.px.size() < 20) continue;
     std::vector<double> scores(kCoarseSteps);
     std::vector<std::vector<int>> by_tile(kCoarseSteps, std::vector<int>(2 * b.tiles, 0));
-    std::vector<float> qx, qy;
+    std::vector<int> offset;
     const double ratio = std::pow(kMaxDepth / kMinDepth, 1.0 / (kCoarseSteps - 1));
     for (int k = 0; k < kCoarseSteps; ++k)
       scores[k] =
-          sweep_score(b, kMinDepth * std::pow(ratio, k), mo, prev_flat, qx, qy, &by_tile[k]);
+          sweep_score(b, kMinDepth * std::pow(ratio, k), mo, prev_flat, offset, &by_tile[k]);
     int best = distinct_best(scores, p);
     if (best < 0) best = tile_depth_step(b, by_tile, ratio, p);
     if (best < 0) continue;
     double z = kMinDepth * std::pow(ratio, best), score = scores[best];
     for (int k = 0; k <= kFineSteps; ++k) {
       const double zk = kMinDepth * std::pow(ratio, best - 1 + 2.0 * k / kFineSteps);
-      const double s = sweep_score(b, zk, mo, prev_flat, qx, qy);
+      const double s = sweep_score(b, zk, mo, prev_flat, offset);
       if (s > score) {
         score = s;
         z = zk;

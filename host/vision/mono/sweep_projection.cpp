@@ -3,6 +3,7 @@
 // cv::projectPoints.
 #include "mono/sweep_projection.hpp"
 
+#include <cmath>
 #include <opencv2/calib3d.hpp>
 
 #include "fallback/simd_clones.hpp"
@@ -17,16 +18,43 @@ struct Pinhole {
   double fx, fy, cx, cy;
 };
 
-UAV_SIMD_CLONES void project_pinhole(const double* rx, const double* ry, const double* rz, int n,
-                                     double z, double tx, double ty, double tz, Pinhole k,
+struct Rays {
+  const double *x, *y, *z;
+};
+
+// Ray i at depth z projected by k: (qx, qy), (-1, -1) less than kMinFront in front.
+inline __attribute__((always_inline)) void project_one(Rays r, int i, double z, const cv::Vec3d& t,
+                                                       Pinhole k, float& qx, float& qy) {
+  const double px = r.x[i] * z + t[0], py = r.y[i] * z + t[1], pz = r.z[i] * z + t[2];
+  const double iz = 1.0 / pz;
+  const bool front = !(pz < kMinFront);
+  qx = front ? float(k.fx * px * iz + k.cx) : -1.0f;
+  qy = front ? float(k.fy * py * iz + k.cy) : -1.0f;
+}
+
+// The offset of the pixel nearest to q in an image of cols x rows, `step` a row; -1 outside.
+inline __attribute__((always_inline)) int pixel_offset(float qx, float qy, int cols, int rows,
+                                                       int step) {
+  const int x = int(std::floor(qx + 0.5f)), y = int(std::floor(qy + 0.5f));
+  return x < 0 || y < 0 || x >= cols || y >= rows ? -1 : y * step + x;
+}
+
+UAV_SIMD_CLONES void project_pinhole(Rays r, int n, double z, const cv::Vec3d& t, Pinhole k,
                                      float* qx, float* qy) {
+  for (int i = 0; i < n; ++i) project_one(r, i, z, t, k, qx[i], qy[i]);
+}
+
+UAV_SIMD_CLONES void pixels_pinhole(Rays r, int n, double z, const cv::Vec3d& t, Pinhole k,
+                                    int cols, int rows, int step, int* offset) {
   for (int i = 0; i < n; ++i) {
-    const double px = rx[i] * z + tx, py = ry[i] * z + ty, pz = rz[i] * z + tz;
-    const double iz = 1.0 / pz;
-    const bool front = !(pz < kMinFront);
-    qx[i] = front ? float(k.fx * px * iz + k.cx) : -1.0f;
-    qy[i] = front ? float(k.fy * py * iz + k.cy) : -1.0f;
+    float qx, qy;
+    project_one(r, i, z, t, k, qx, qy);
+    offset[i] = pixel_offset(qx, qy, cols, rows, step);
   }
+}
+
+Pinhole pinhole(const PinholeCamera& cam) {
+  return {cam.K(0, 0), cam.K(1, 1), cam.K(0, 2), cam.K(1, 2)};
 }
 
 }  // namespace
@@ -52,8 +80,8 @@ void project_at_depth(const TurnedRays& rays, double z, const cv::Vec3d& t,
   qy.resize(n);
   if (n == 0) return;
   if (cam.D.empty()) {
-    project_pinhole(rays.x.data(), rays.y.data(), rays.z.data(), int(n), z, t[0], t[1], t[2],
-                    {cam.K(0, 0), cam.K(1, 1), cam.K(0, 2), cam.K(1, 2)}, qx.data(), qy.data());
+    project_pinhole({rays.x.data(), rays.y.data(), rays.z.data()}, int(n), z, t, pinhole(cam),
+                    qx.data(), qy.data());
     return;
   }
   std::vector<cv::Point3d> X(n);
@@ -66,6 +94,21 @@ void project_at_depth(const TurnedRays& rays, double z, const cv::Vec3d& t,
     qx[i] = front ? float(q[i].x) : -1.0f;
     qy[i] = front ? float(q[i].y) : -1.0f;
   }
+}
+
+void pixels_at_depth(const TurnedRays& rays, double z, const cv::Vec3d& t, const PinholeCamera& cam,
+                     cv::Size size, int step, std::vector<int>& offset) {
+  const std::size_t n = rays.size();
+  offset.resize(n);
+  if (cam.D.empty()) {
+    pixels_pinhole({rays.x.data(), rays.y.data(), rays.z.data()}, int(n), z, t, pinhole(cam),
+                   size.width, size.height, step, offset.data());
+    return;
+  }
+  std::vector<float> qx, qy;
+  project_at_depth(rays, z, t, cam, qx, qy);
+  for (std::size_t i = 0; i < n; ++i)
+    offset[i] = pixel_offset(qx[i], qy[i], size.width, size.height, step);
 }
 
 }  // namespace uav::mono

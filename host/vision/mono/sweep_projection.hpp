@@ -25,4 +25,10 @@ TurnedRays turned_rays(const std::vector<cv::Point3d>& rays, const cv::Matx33d& 
 void project_at_depth(const TurnedRays& rays, double z, const cv::Vec3d& t,
                       const PinholeCamera& cam, std::vector<float>& qx, std::vector<float>& qy);
 
+/// Offsets y step + x (into an image of `size`, `step` bytes a row) of the PREV pixels nearest
+/// to the rays at depth z, (x, y) = floor(q + 0.5) of project_at_depth's q; -1 where that
+/// pixel lies outside the image or the point less than 5 cm in front of PREV's camera.
+void pixels_at_depth(const TurnedRays& rays, double z, const cv::Vec3d& t, const PinholeCamera& cam,
+                     cv::Size size, int step, std::vector<int>& offset);
+
 }  // namespace uav::mono

@@ -17,6 +17,11 @@ constexpr float kClip = 0.2f;    // clip of the normalised vector
 constexpr float kScale = 512;    // final scale (OpenCV's)
 constexpr int kMaxRadius = 96;   // cap on the window radius, pixels
 constexpr int kMaxRow = 2 * kMaxRadius + 1;
+// row_bins runs over a multiple of kRowBlock columns (real image columns beside the window's
+// where there are), so that its vectorised loop needs no one-by-one tail; scatter takes only
+// the window's own.
+constexpr int kRowBlock = 8;
+constexpr int kMaxBlocked = (kMaxRow + kRowBlock - 1) / kRowBlock * kRowBlock;
 constexpr int kPrefetchRows = 4;  // rows ahead whose gradients are prefetched
 constexpr float kTwoPi = 6.28318530717959f;
 
@@ -41,10 +46,10 @@ void clip_interval(float a, float b, float& lo, float& hi) {
 // weights of the 2 x 2 cells; samples outside the d x d cells get weight 0 (and in-range
 // cells).
 struct RowBins {
-  int cell[kMaxRow];
-  int o0[kMaxRow], o1[kMaxRow];    // n * the orientation bins o0 and (o0 + 1) mod n
-  float f0[kMaxRow], f1[kMaxRow];  // their weights, 1 - fo and fo
-  float w[4][kMaxRow];             // cells (0, 0), (0, 1), (1, 0), (1, 1) from the base
+  int cell[kMaxBlocked];
+  int o0[kMaxBlocked], o1[kMaxBlocked];    // n * the orientation bins o0 and (o0 + 1) mod n
+  float f0[kMaxBlocked], f1[kMaxBlocked];  // their weights, 1 - fo and fo
+  float w[4][kMaxBlocked];                 // cells (0, 0), (0, 1), (1, 0), (1, 1) from the base
 };
 
 UAV_SIMD_CLONES void row_bins(const float* m, const float* o, const float* wx, int i0, int i1,
@@ -95,11 +100,11 @@ inline void orientation_vector(const RowBins& b, int k, VecF& ov) {
   ov = b.f0[k] * e0 + b.f1[k] * e1;
 }
 
-// Second pass: adds each sample's orientation vector times its 2 x 2 cells' weights to the
-// histogram. Consecutive samples of a row mostly share their base cell: a run of them is summed
-// in registers and added to the histogram once.
-UAV_SIMD_CLONES void scatter(const RowBins& b, int n, VecF* hist) {
-  for (int k = 0; k < n;) {
+// Second pass: adds the orientation vector of each sample k in [k0, k1) times its 2 x 2 cells'
+// weights to the histogram. Consecutive samples of a row mostly share their base cell: a run of
+// them is summed in registers and added to the histogram once.
+UAV_SIMD_CLONES void scatter(const RowBins& b, int k0, int n, VecF* hist) {
+  for (int k = k0; k < n;) {
     const int cell = b.cell[k];
     VecF s0{}, s1{}, s2{}, s3{}, ov;
     for (; k < n && b.cell[k] == cell; ++k) {
@@ -152,8 +157,10 @@ void sift_descriptor(const cv::Mat& mag, const cv::Mat& ori, float x, float y, f
   const float c = std::cos(angle) / cell, s = std::sin(angle) / cell;
   // Gaussian weight of sigma d / 2 cells: rotation-invariant, hence separable in (dx, dy).
   const float sw = 0.5f * kCells * cell, k = -1.0f / (2 * sw * sw);
-  float wx[kMaxRow];  // wx[i - x0] for columns i in x0..x1
-  for (int i = x0; i <= x1; ++i) wx[i - x0] = std::exp(k * (i - x) * (i - x));
+  // wx[i - xa] for columns i in xa..xb: the window's and up to kRowBlock - 1 beside it.
+  const int xa = std::max(x0 - (kRowBlock - 1), 0), xb = std::min(x1 + kRowBlock - 1, mag.cols - 1);
+  float wx[kMaxRow + 2 * (kRowBlock - 1)];
+  for (int i = xa; i <= xb; ++i) wx[i - xa] = std::exp(k * (i - x) * (i - x));
   const float half = 0.5f * kCells - 0.5f;
   RowBins bins;
   for (int j = y0; j <= y1; ++j) {
@@ -177,9 +184,14 @@ void sift_descriptor(const cv::Mat& mag, const cv::Mat& ori, float x, float y, f
     const int i0 = std::max(x0, int(std::floor(x + lo)) - 1);
     const int i1 = std::min(x1, int(std::ceil(x + hi)) + 1);
     if (i0 > i1) continue;
-    row_bins(mag.ptr<float>(j), ori.ptr<float>(j), wx + (i0 - x0), i0, i1, x, rb0, cb0, s, c, angle,
-             std::exp(k * dy * dy), bins);
-    scatter(bins, i1 - i0 + 1, hist);
+    // Columns a0..a0 + len - 1 for row_bins: a multiple of kRowBlock within xa..xb that holds
+    // i0..i1 (the extra columns' bins are computed and left unused).
+    const int n = i1 - i0 + 1, blocked = (n + kRowBlock - 1) / kRowBlock * kRowBlock;
+    const int len = blocked <= xb - xa + 1 ? blocked : n;
+    const int a0 = std::max(xa, std::min(i0, xb - len + 1));
+    row_bins(mag.ptr<float>(j), ori.ptr<float>(j), wx + (a0 - xa), a0, a0 + len - 1, x, rb0, cb0, s,
+             c, angle, std::exp(k * dy * dy), bins);
+    scatter(bins, i0 - a0, i0 - a0 + n, hist);
   }
   normalise(hist, out);
 }

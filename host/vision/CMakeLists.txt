@@ -42,7 +42,6 @@ set(UAV_MONO_SOURCES
   mono/triangulation.cpp
   mono/epipolar_refine.cpp
   mono/merge.cpp
-  mono/pixel_grid.cpp
   mono/silhouettes.cpp
   mono/sweep_projection.cpp
   mono/ground_points.cpp

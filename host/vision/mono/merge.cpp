@@ -7,7 +7,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include "ground_points.hpp"
-#include "mono/pixel_grid.hpp"
 #include "uav/mono_detector.hpp"
 
 namespace uav {
@@ -54,31 +53,22 @@ bool similar_depth(double za, double zb, double ratio) {
   return std::max(za, zb) <= std::min(za, zb) * (1.0 + ratio);
 }
 
-// Union-find over n items: `pairs(unite)` calls unite(i, j) for each linked pair; each item's
-// group label.
-template <class Pairs>
-std::vector<int> groups_of_pairs(std::size_t n, const Pairs& pairs) {
+// Union-find over n items linked by `linked(i, j)` (inlined: it runs for every pair): each
+// item's group label.
+template <class Linked>
+std::vector<int> groups(std::size_t n, const Linked& linked) {
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int i) {
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
   };
-  pairs([&](std::size_t i, std::size_t j) { parent[find(int(i))] = find(int(j)); });
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      if (linked(i, j)) parent[find(int(i))] = find(int(j));
   std::vector<int> label(n);
   for (std::size_t i = 0; i < n; ++i) label[i] = find(int(i));
   return label;
-}
-
-// groups_of_pairs over the pairs i < j (in that order) linked by `linked(i, j)` (inlined: it
-// runs for every pair).
-template <class Linked>
-std::vector<int> groups(std::size_t n, const Linked& linked) {
-  return groups_of_pairs(n, [&](const auto& unite) {
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t j = i + 1; j < n; ++j)
-        if (linked(i, j)) unite(i, j);
-  });
 }
 
 // Points linked when near in the image and in relative depth, density-based: only points with
@@ -92,27 +82,22 @@ std::vector<int> clusters(const std::vector<MonoPoint>& pts, double px, double d
     const cv::Point2f d = pts[i].pixel - pts[j].pixel;
     return d.dot(d) <= px2 && similar_depth(pts[i].point.z, pts[j].point.z, depth_ratio);
   };
-  // Each point's near points, ascending (from the grid's candidates): the pair loops below
-  // visit exactly the near pairs in the order of a loop over all pairs.
-  std::vector<cv::Point2f> pixels;
-  for (const MonoPoint& q : pts) pixels.push_back(q.pixel);
-  std::vector<std::vector<int>> nb = mono::grid_candidates(pixels, px);
-  for (std::size_t i = 0; i < nb.size(); ++i)
-    nb[i].erase(
-        std::remove_if(nb[i].begin(), nb[i].end(), [&](int j) { return !near(i, std::size_t(j)); }),
-        nb[i].end());
-  auto is_core = [&](std::size_t i) { return int(nb[i].size()) >= core; };
-  std::vector<int> label = groups_of_pairs(pts.size(), [&](const auto& unite) {
-    for (std::size_t i = 0; i < nb.size(); ++i)
-      if (is_core(i))
-        for (int j : nb[i])
-          if (std::size_t(j) > i && is_core(std::size_t(j))) unite(i, std::size_t(j));
+  std::vector<int> neighbours(pts.size(), 0);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    for (std::size_t j = i + 1; j < pts.size(); ++j)
+      if (near(i, j)) {
+        ++neighbours[i];
+        ++neighbours[j];
+      }
+  auto is_core = [&](std::size_t i) { return neighbours[i] >= core; };
+  std::vector<int> label = groups(pts.size(), [&](std::size_t i, std::size_t j) {
+    return is_core(i) && is_core(j) && near(i, j);
   });
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (is_core(i)) continue;
-    for (int j : nb[i])
-      if (is_core(std::size_t(j))) {
-        label[i] = label[std::size_t(j)];
+    for (std::size_t j = 0; j < pts.size(); ++j)
+      if (is_core(j) && near(i, j)) {
+        label[i] = label[j];
         break;
       }
   }

@@ -42,6 +42,7 @@ set(UAV_MONO_SOURCES
   mono/triangulation.cpp
   mono/epipolar_refine.cpp
   mono/merge.cpp
+  mono/near_rows.cpp
   mono/silhouettes.cpp
   mono/sweep_projection.cpp
   mono/ground_points.cpp

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "ground_points.hpp"
+#include "mono/near_rows.hpp"
 #include "uav/mono_detector.hpp"
 
 namespace uav {
@@ -53,22 +54,31 @@ bool similar_depth(double za, double zb, double ratio) {
   return std::max(za, zb) <= std::min(za, zb) * (1.0 + ratio);
 }
 
-// Union-find over n items linked by `linked(i, j)` (inlined: it runs for every pair): each
-// item's group label.
-template <class Linked>
-std::vector<int> groups(std::size_t n, const Linked& linked) {
+// Union-find over n items: `pairs(unite)` calls unite(i, j) for each linked pair; each item's
+// group label.
+template <class Pairs>
+std::vector<int> groups_of_pairs(std::size_t n, const Pairs& pairs) {
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int i) {
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
   };
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j)
-      if (linked(i, j)) parent[find(int(i))] = find(int(j));
+  pairs([&](std::size_t i, std::size_t j) { parent[find(int(i))] = find(int(j)); });
   std::vector<int> label(n);
   for (std::size_t i = 0; i < n; ++i) label[i] = find(int(i));
   return label;
+}
+
+// groups_of_pairs over the pairs i < j, in that order, linked by `linked(i, j)` (inlined: it
+// runs for every pair).
+template <class Linked>
+std::vector<int> groups(std::size_t n, const Linked& linked) {
+  return groups_of_pairs(n, [&](const auto& unite) {
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j)
+        if (linked(i, j)) unite(i, j);
+  });
 }
 
 // Points linked when near in the image and in relative depth, density-based: only points with
@@ -77,26 +87,42 @@ std::vector<int> groups(std::size_t n, const Linked& linked) {
 // of one of their core neighbours or stay alone.
 std::vector<int> clusters(const std::vector<MonoPoint>& pts, double px, double depth_ratio,
                           int core) {
-  const double px2 = px * px;
-  auto near = [&](std::size_t i, std::size_t j) {
-    const cv::Point2f d = pts[i].pixel - pts[j].pixel;
-    return d.dot(d) <= px2 && similar_depth(pts[i].point.z, pts[j].point.z, depth_ratio);
-  };
-  std::vector<int> neighbours(pts.size(), 0);
-  for (std::size_t i = 0; i < pts.size(); ++i)
-    for (std::size_t j = i + 1; j < pts.size(); ++j)
-      if (near(i, j)) {
-        ++neighbours[i];
-        ++neighbours[j];
-      }
+  // The near test of a point against a run of others at once (mono/near_rows.hpp); the loops
+  // visit the pairs in the order of the plain pair loops.
+  const std::size_t n = pts.size();
+  mono::NearPoints np;
+  np.px2 = px * px;
+  np.ratio1 = 1.0 + depth_ratio;
+  for (const MonoPoint& q : pts) {
+    np.x.push_back(q.pixel.x);
+    np.y.push_back(q.pixel.y);
+    np.z.push_back(q.point.z);
+  }
+  std::vector<std::uint8_t> row(n);
+  std::vector<int> neighbours(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    mono::near_row(np, int(i), int(i) + 1, int(n), row.data());
+    int k = 0;
+    for (std::size_t j = i + 1; j < n; ++j) {
+      k += row[j - i - 1];
+      neighbours[j] += row[j - i - 1];
+    }
+    neighbours[i] += k;
+  }
   auto is_core = [&](std::size_t i) { return neighbours[i] >= core; };
-  std::vector<int> label = groups(pts.size(), [&](std::size_t i, std::size_t j) {
-    return is_core(i) && is_core(j) && near(i, j);
+  std::vector<int> label = groups_of_pairs(n, [&](const auto& unite) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!is_core(i)) continue;
+      mono::near_row(np, int(i), int(i) + 1, int(n), row.data());
+      for (std::size_t j = i + 1; j < n; ++j)
+        if (row[j - i - 1] && is_core(j)) unite(i, j);
+    }
   });
-  for (std::size_t i = 0; i < pts.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     if (is_core(i)) continue;
-    for (std::size_t j = 0; j < pts.size(); ++j)
-      if (is_core(j) && near(i, j)) {
+    mono::near_row(np, int(i), 0, int(n), row.data());
+    for (std::size_t j = 0; j < n; ++j)
+      if (row[j] && is_core(j)) {
         label[i] = label[j];
         break;
       }

@@ -6,6 +6,8 @@
 #include <limits>
 #include <random>
 
+#include "fallback/simd_clones.hpp"
+
 namespace uav::mono {
 
 namespace {
@@ -46,6 +48,21 @@ bool refit(const std::vector<const MonoPoint*>& pts, const std::vector<bool>& fl
   return true;
 }
 
+// The number of points (coordinate arrays x, y, z) near the ground plane g: near_ground's test,
+// the same operations per point in one loop (vectorised in its SIMD clones).
+UAV_SIMD_CLONES int count_near_ground(const double* x, const double* y, const double* z, int n,
+                                      double g0, double g1, double g2, double g3, double tol_m,
+                                      double tol_ratio) {
+  int count = 0;
+  for (int i = 0; i < n; ++i) {
+    const double zi = z[i];
+    const double nr = (g0 * x[i] + g1 * y[i]) / zi + g2;
+    const double residual = zi + g3 / nr;
+    count += (zi > 0) & (nr < 0) & (std::abs(residual) <= tol_m + tol_ratio * zi);
+  }
+  return count;
+}
+
 }  // namespace
 
 double ground_depth_residual(const cv::Point3d& x, const cv::Vec4d& g) {
@@ -79,6 +96,17 @@ std::vector<bool> ground_points(const std::vector<const MonoPoint*>& pts, const 
   int best_count = 0;
   cv::Vec4d best_plane(0, 0, 0, 0);
   std::vector<bool> in(pts.size());
+  std::vector<double> px, py, pz;
+  for (const MonoPoint* m : pts) {
+    px.push_back(m->point.x);
+    py.push_back(m->point.y);
+    pz.push_back(m->point.z);
+  }
+  // A hypothesis's inliers are counted first; they are flagged only for a new best.
+  auto count_inliers = [&](const cv::Vec4d& g) {
+    return count_near_ground(px.data(), py.data(), pz.data(), int(pts.size()), g[0], g[1], g[2],
+                             g[3], p.ground_tolerance_m, p.ground_tolerance_ratio);
+  };
   auto inliers = [&](const cv::Vec4d& g) {
     int count = 0;
     for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -98,8 +126,8 @@ std::vector<bool> ground_points(const std::vector<const MonoPoint*>& pts, const 
     const double d = -n.dot(a);  // plane n.X + d = 0; the camera centre is at height d
     if (d <= 0) continue;        // the plane must lie below the camera
     cv::Vec4d g(n[0], n[1], n[2], d);
+    if (count_inliers(g) <= best_count) continue;
     int count = inliers(g);
-    if (count <= best_count) continue;
     // A plane through three noisy points is tilted a little, and along the rays of far ground
     // points a little tilt is a large depth difference: refit each new best to its inliers
     // (least squares) while that keeps the tilt limit and does not lose inliers.

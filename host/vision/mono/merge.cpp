@@ -528,16 +528,13 @@ void attach_coarse(std::vector<MonoPoint>& pts, std::vector<int>& label,
   int next = label.empty() ? 0 : *std::max_element(label.begin(), label.end()) + 1;
   constexpr int kDrop = -1;
   std::vector<int> to(loose.roots.size(), kDrop);
-  std::vector<double> good_z(good.roots.size()), loose_z(loose.roots.size());  // medians
-  for (std::size_t g = 0; g < good.roots.size(); ++g) good_z[g] = median(good.z[g]);
-  for (std::size_t c = 0; c < loose.roots.size(); ++c) loose_z[c] = median(loose.z[c]);
   for (std::size_t c = 0; c < loose.roots.size(); ++c) {
     double best = 1e300;
     std::size_t touched = good.roots.size();
     for (std::size_t g = 0; g < good.roots.size() && loose.z[c].size() >= 3; ++g) {
       const double gap = box_gap(good, g, loose, c);
       if (gap <= p.cluster_px && gap < best &&
-          similar_depth(good_z[g], loose_z[c], p.cluster_depth_ratio)) {
+          similar_depth(median(good.z[g]), median(loose.z[c]), p.cluster_depth_ratio)) {
         best = gap;
         touched = g;
       }

@@ -275,9 +275,11 @@ void add_sequence(CLI::App& app, Action& action) {
   auto a = std::make_shared<SequenceArgs>();
   cmd->add_option("--camera", a->camera, "stereo | mono (default stereo)")
       ->check(CLI::IsMember({"stereo", "mono"}));
-  cmd->add_option("--calib", a->calib,
-                  "stereo: OpenCV YAML/XML, EuRoC sensor.yaml (left), or fx cx cy baseline; "
-                  "mono: intrinsics (OpenCV YAML K1 D1, fx fy cx cy, or EuRoC sensor.yaml)")
+  cmd->add_option(
+         "--calib", a->calib,
+         "stereo: OpenCV YAML/XML (K1 D1 K2 D2 R T), EuRoC sensor.yaml (left), Kalibr "
+         "camchain.yaml, or a rectified rig as YAML fields fx, cx, cy, baseline (metres); "
+         "mono: intrinsics (OpenCV YAML K1 D1, YAML fields fx fy cx cy, or EuRoC sensor.yaml)")
       ->required();
   cmd->add_option("--calib-right", a->calib_right, "EuRoC sensor.yaml of the right camera");
   cmd->add_option("--left-dir", a->left_dir, "stereo: left frames (name order; names in ns)");

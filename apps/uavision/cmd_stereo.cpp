@@ -167,8 +167,10 @@ int run(const StereoArgs& a) {
 void add_stereo(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand("stereo", "Stereo obstacle detection (DJI Guidance method)");
   auto a = std::make_shared<StereoArgs>();
-  cmd->add_option("--calib", a->calib,
-                  "calibration: OpenCV YAML/XML, EuRoC sensor.yaml (left), or fx cx cy baseline")
+  cmd->add_option(
+         "--calib", a->calib,
+         "calibration file: OpenCV YAML/XML (K1 D1 K2 D2 R T), EuRoC sensor.yaml (left), Kalibr "
+         "camchain.yaml, or a rectified rig as YAML fields fx, cx, cy, baseline (metres)")
       ->required();
   cmd->add_option("--calib-right", a->calib_right, "EuRoC sensor.yaml of the right camera");
   cmd->add_option("--left", a->left, "left image");

@@ -235,9 +235,11 @@ std::uint32_t GlobalMap::supported_bins(std::size_t s, std::uint32_t mask) const
   const std::uint16_t* h = &hist_[s * params_.hist_bins];
   const int need = params_.min_support_points;
   std::uint32_t out = 0;
-  for (int b = 0; b < params_.hist_bins; ++b)
+  for (std::uint32_t m = mask; m != 0; m &= m - 1) {
+    const int b = __builtin_ctz(m);
     if (h[b] >= need) out |= 1u << b;
-  return out & mask;
+  }
+  return out;
 }
 
 bool GlobalMap::known(cv::Point c) const {

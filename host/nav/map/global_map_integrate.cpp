@@ -256,6 +256,17 @@ void GlobalMap::cast(const Bucket& bk, double cam_u, double cam_v, double cam_h)
   if (ring_c >= n_) ring_c -= n_;
   if (ring_r >= n_) ring_r -= n_;
   const std::size_t n = static_cast<std::size_t>(n_);
+  // Over a crossing [t0, t1] a fan's lowest ray (h = cam_h + t slope_lo) is lowest at t1 where it
+  // descends, else at t0; its highest ray is highest at t1 where it climbs (h is monotone in t,
+  // rounded too).
+  double slope_lo[kMaxRuns], slope_hi[kMaxRuns];
+  bool lo_at_t1[kMaxRuns], hi_at_t1[kMaxRuns];
+  for (int k = 0; k < runs; ++k) {
+    slope_lo[k] = run_lo[k] - cam_h;
+    slope_hi[k] = run_hi[k] - cam_h;
+    lo_at_t1[k] = slope_lo[k] < 0;
+    hi_at_t1[k] = slope_hi[k] > 0;
+  }
   double t0 = t_lo;
   bool first = true;
   for (;;) {
@@ -267,10 +278,8 @@ void GlobalMap::cast(const Bucket& bk, double cam_u, double cam_v, double cam_h)
     if (!(hit && is_end) && !grazed) {
       std::uint32_t mask = 0;
       for (int k = 0; k < runs; ++k) {
-        const double lo0 = cam_h + t0 * (run_lo[k] - cam_h), lo1 = cam_h + t1 * (run_lo[k] - cam_h);
-        const double hi0 = cam_h + t0 * (run_hi[k] - cam_h), hi1 = cam_h + t1 * (run_hi[k] - cam_h);
-        const double hmin = std::max(band_lo, std::min(lo0, lo1));
-        const double hmax = std::min(band_hi, std::max(hi0, hi1));
+        const double hmin = std::max(band_lo, cam_h + (lo_at_t1[k] ? t1 : t0) * slope_lo[k]);
+        const double hmax = std::min(band_hi, cam_h + (hi_at_t1[k] ? t1 : t0) * slope_hi[k]);
         if (hmin < hmax) mask |= bit_range(bin_of(hmin), bin_of(hmax));
       }
       mask &= band_bins_;
@@ -331,8 +340,10 @@ void GlobalMap::apply_evidence(double stamp_s) {
     log_odds_[sl] = std::max(lo, log_odds_[sl] + miss);
     // The band evidence decays with the belief.
     std::uint16_t* h = &hist_[sl * params_.hist_bins];
-    for (int b = 0; b < params_.hist_bins; ++b)
-      if (band_bins_ >> b & 1u) h[b] = static_cast<std::uint16_t>(h[b] >> 1);
+    for (std::uint32_t m = band_bins_; m != 0; m &= m - 1) {
+      const int b = __builtin_ctz(m);
+      h[b] = static_cast<std::uint16_t>(h[b] >> 1);
+    }
   }
   cleared_list_.clear();
   for (const Bucket& bk : buckets_) bucket_of_[window_slot(bk.col, bk.row)] = -1;

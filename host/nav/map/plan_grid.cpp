@@ -66,15 +66,29 @@ bool PlanGrid::segment_cheapest(cv::Point2d p, cv::Point2d q) const {
   return traverse(p, q, [&](int c, int r, double, double) { return cost_[r * n_ + c] <= 1.0f; });
 }
 
+int PlanGrid::obstacles_near(int c, int r, double cap, cv::Point* out) const {
+  const int rad = static_cast<int>(cap) + 1;
+  int count = 0;
+  for (int y = std::max(0, r - rad); y <= std::min(n_ - 1, r + rad); ++y)
+    for (int x = std::max(0, c - rad); x <= std::min(n_ - 1, c + rad); ++x)
+      if (obst_[y * n_ + x]) out[count++] = {x, y};
+  return count;
+}
+
+double PlanGrid::clearance_among(cv::Point2d p, double cap, const cv::Point* cells,
+                                 int count) const {
+  double best2 = cap * cap;
+  for (int k = 0; k < count; ++k)
+    best2 = std::min(best2, point_square_dist2(p.x, p.y, cells[k].x, cells[k].y));
+  return std::sqrt(best2);
+}
+
 double PlanGrid::point_clearance(cv::Point2d p, double cap) const {
   const int c = static_cast<int>(std::floor(p.x)), r = static_cast<int>(std::floor(p.y));
   if (clearance(c, r) - dist(p, centre(c, r)) >= cap) return cap;
-  const int rad = static_cast<int>(cap) + 1;
-  double best2 = cap * cap;
-  for (int y = std::max(0, r - rad); y <= std::min(n_ - 1, r + rad); ++y)
-    for (int x = std::max(0, c - rad); x <= std::min(n_ - 1, c + rad); ++x)
-      if (obst_[y * n_ + x]) best2 = std::min(best2, point_square_dist2(p.x, p.y, x, y));
-  return std::sqrt(best2);
+  b_.near_cells.resize(near_cells_cap(cap));
+  const int count = obstacles_near(c, r, cap, b_.near_cells.data());
+  return clearance_among(p, cap, b_.near_cells.data(), count);
 }
 
 double PlanGrid::polyline_clearance(const std::vector<cv::Point2d>& pts) const {
@@ -122,12 +136,18 @@ bool PlanGrid::node(int c, int r, cv::Point2d& pos) {
       st = kNodeOpen;
     } else {
       static const double kOff[5] = {-0.45, -0.25, 0.0, 0.25, 0.45};
+      // Every point of the pattern lies in cell (c, r): point_clearance's obstacle cells, once.
+      const double cap = need_ + 1.0;
+      b_.near_cells.resize(near_cells_cap(cap));
+      const int count = obstacles_near(c, r, cap, b_.near_cells.data());
       double best_clr = need_;
       for (double oy : kOff)
         for (double ox : kOff) {
           if (dc + std::sqrt(ox * ox + oy * oy) < best_clr) continue;
           const cv::Point2d p = centre(c, r) + cv::Point2d(ox, oy);
-          const double clr = point_clearance(p, need_ + 1.0);
+          const double clr = dc - dist(p, centre(c, r)) >= cap
+                                 ? cap
+                                 : clearance_among(p, cap, b_.near_cells.data(), count);
           if (clr >= best_clr) {
             best_clr = clr;
             best = p;

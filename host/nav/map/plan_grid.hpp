@@ -23,7 +23,8 @@ struct PlanBuffers {
   std::vector<std::pair<float, int>> open;  // min-heap on f
   std::vector<unsigned char> node_state;    // PlanGrid::node cache
   std::vector<cv::Point2d> node_pos;
-  DistanceScratch distance;  // box_distance_transform's buffers
+  std::vector<cv::Point> near_cells;  // PlanGrid::point_clearance's obstacle cells
+  DistanceScratch distance;           // box_distance_transform's buffers
 };
 
 /// Geometry of one plan in window-cell coordinates: cell (c, r) covers [c, c+1) x [r, r+1);
@@ -71,6 +72,15 @@ class PlanGrid {
 
  private:
   bool portion_clear(int c, int r, cv::Point2d p0, cv::Point2d p1, double req) const;
+  /// Cells of the square that point_clearance(p, cap) searches around cell (c, r).
+  static std::size_t near_cells_cap(double cap) {
+    const std::size_t side = 2 * static_cast<std::size_t>(cap) + 3;
+    return side * side;
+  }
+  /// The obstacle cells of that square, into `out` (near_cells_cap(cap) long); their count.
+  int obstacles_near(int c, int r, double cap, cv::Point* out) const;
+  /// sqrt(min(cap^2, squared distance from p to the nearest of `cells`)).
+  double clearance_among(cv::Point2d p, double cap, const cv::Point* cells, int count) const;
 
   PlanBuffers& b_;
   int n_;

@@ -93,7 +93,7 @@ GlobalMap::GlobalMap(const GlobalMapParams& params) : params_(params) {
   e2_ = up_.cross(e1_);
   n_ = std::max(2, static_cast<int>(std::lround(params_.window_m / params_.cell_m)));
   bin_m_ = (params_.hist_max_m - params_.hist_min_m) / params_.hist_bins;
-  inv_bin_m_ = 1.0 / bin_m_;
+  bins_ = {params_.hist_min_m, 1.0 / bin_m_, static_cast<double>(params_.hist_bins - 1)};
   max_sigma_m_ = std::isnan(params_.max_sigma_m) ? 0.5 * params_.cell_m : params_.max_sigma_m;
   if (params_.disparity_sigma_px > 0) set_disparity_sigma(params_.disparity_sigma_px);
   if (params_.point_spacing_rad > 0) {
@@ -111,7 +111,7 @@ GlobalMap::GlobalMap(const GlobalMapParams& params) : params_(params) {
   bucket_of_.assign(cells, -1);
   cleared_.assign(cells, 0);
   buckets_.reserve(cells);
-  cleared_list_.reserve(cells);
+  cleared_list_.assign(cells, 0);
   i0_ = -n_ / 2;
   j0_ = -n_ / 2;
   ring_c_ = mod(i0_, n_);

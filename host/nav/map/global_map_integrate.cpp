@@ -19,10 +19,10 @@ constexpr double kSqrt3 = 1.7320508075688772;
 /// whatever the rounding of the exit parameter.
 constexpr double kWindowSlack = 1e-3;
 
-/// Bits lo..hi (inclusive) set.
+/// Bits lo..hi (inclusive, 0 <= lo, hi <= 31) set.
 std::uint32_t bit_range(int lo, int hi) {
-  const std::uint32_t upto_hi = hi >= 31 ? 0xffffffffu : (2u << hi) - 1u;
-  return upto_hi & ~((1u << lo) - 1u);
+  const auto upto_hi = static_cast<std::uint32_t>((std::uint64_t{2} << hi) - 1);
+  return upto_hi & (0xffffffffu << lo);
 }
 
 /// Restricts [t_lo, t_hi] to the t where h0 + t * d >= bound (ge) or <= bound (!ge).
@@ -83,6 +83,7 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
   buckets_.clear();
 
   const bool spread = sigma_per_z2_ > 0;
+  const HeightBins bins = bins_;
   auto in_band = [&](double h) { return h >= band_lo && h <= band_hi; };
   // A window coordinate kept inside the window.
   auto cell_u = [&](double d) { return std::clamp(d, 0.0, hi_u); };
@@ -132,7 +133,7 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
     ++end.rays;
     end.sum_u += end_u;
     end.sum_v += end_v;
-    end.bins |= 1u << bin_of(h0 + s_end * dh);
+    end.bins |= 1u << bins.of(h0 + s_end * dh);
     if (!is_point) continue;
     // An exact point's ray ends where it lies.
     std::size_t at_slot = end_slot;
@@ -143,7 +144,7 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
     }
     Bucket& at = buckets_[bucket_of_[at_slot]];
     ++at.points;
-    const int bin = bin_of(h0 + dh);
+    const int bin = bins.of(h0 + dh);
     add_point(at_slot, bin);
     const double area = z * z * area_per_z2_;  // the point's pixel footprint, m^2
     const bool band = in_band(h0 + dh);
@@ -267,27 +268,35 @@ void GlobalMap::cast(const Bucket& bk, double cam_u, double cam_v, double cam_h)
     lo_at_t1[k] = slope_lo[k] < 0;
     hi_at_t1[k] = slope_hi[k] > 0;
   }
+  // The loop reads these from registers (its stores could alias the members).
+  const HeightBins bins = bins_;
+  const int n_cells = n_, end_col = bk.col, end_row = bk.row, rays = bk.rays;
+  const std::uint32_t band = band_bins_;
+  std::uint32_t* const cleared = cleared_.data();
+  std::int32_t* const cleared_list = cleared_list_.data();
+  std::size_t cleared_count = cleared_count_;
   double t0 = t_lo;
   bool first = true;
   for (;;) {
     const double t_next = std::min(tmax_c, tmax_r);
     const bool last = t_next >= t_hi;
     const double t1 = last ? t_hi : t_next;
-    const bool is_end = c == bk.col && r == bk.row;
+    const bool is_end = c == end_col && r == end_row;
     const bool grazed = !first && !last && (t1 - t0) * len < min_cross;
     if (!(hit && is_end) && !grazed) {
       std::uint32_t mask = 0;
       for (int k = 0; k < runs; ++k) {
         const double hmin = std::max(band_lo, cam_h + (lo_at_t1[k] ? t1 : t0) * slope_lo[k]);
         const double hmax = std::min(band_hi, cam_h + (hi_at_t1[k] ? t1 : t0) * slope_hi[k]);
-        if (hmin < hmax) mask |= bit_range(bin_of(hmin), bin_of(hmax));
+        const std::uint32_t bits = bit_range(bins.of(hmin), bins.of(hmax));
+        mask |= hmin < hmax ? bits : 0u;
       }
-      mask &= band_bins_;
+      mask &= band;
       if (mask) {
         const std::size_t sl =
             static_cast<std::size_t>(ring_r) * n + static_cast<std::size_t>(ring_c);
-        if (cleared_[sl] == 0) cleared_list_.push_back(static_cast<std::int32_t>(sl));
-        cleared_[sl] |= mask;
+        if (cleared[sl] == 0) cleared_list[cleared_count++] = static_cast<std::int32_t>(sl);
+        cleared[sl] |= mask;
         // Rays that went on through a cell at the heights of its points: it did not stop them.
         // The fan's rays count in the share of its heights there that the points hold, and only
         // where the fan's line crosses the cell by half a cell or more (not past a corner).
@@ -295,27 +304,28 @@ void GlobalMap::cast(const Bucket& bk, double cam_u, double cam_v, double cam_h)
             count_passes && !is_end && (t1 - t0) * len >= 0.5 ? bucket_of_[sl] : -1;
         if (bi >= 0) {
           const int both = __builtin_popcount(buckets_[bi].point_bins & mask);
-          if (both > 0) buckets_[bi].passes += bk.rays * both / __builtin_popcount(mask);
+          if (both > 0) buckets_[bi].passes += rays * both / __builtin_popcount(mask);
         }
       }
     }
     if (last) break;
     if (tmax_c < tmax_r) {
       c += step_c;
-      if (c < 0 || c >= n_) break;
+      if (c < 0 || c >= n_cells) break;
       ring_c += step_c;
-      ring_c = ring_c < 0 ? n_ - 1 : (ring_c >= n_ ? 0 : ring_c);
+      ring_c = ring_c < 0 ? n_cells - 1 : (ring_c >= n_cells ? 0 : ring_c);
       tmax_c += tdelta_c;
     } else {
       r += step_r;
-      if (r < 0 || r >= n_) break;
+      if (r < 0 || r >= n_cells) break;
       ring_r += step_r;
-      ring_r = ring_r < 0 ? n_ - 1 : (ring_r >= n_ ? 0 : ring_r);
+      ring_r = ring_r < 0 ? n_cells - 1 : (ring_r >= n_cells ? 0 : ring_r);
       tmax_r += tdelta_r;
     }
     t0 = t_next;
     first = false;
   }
+  cleared_count_ = cleared_count;
 }
 
 void GlobalMap::apply_evidence(double stamp_s) {
@@ -328,8 +338,8 @@ void GlobalMap::apply_evidence(double stamp_s) {
     if (is_hit(bk)) log_odds_[sl] = std::min(hi, log_odds_[sl] + hit);
     if (bk.points > 0 || bk.band_sixths > 0) stamp_[sl] = stamp_s;
   }
-  for (const std::int32_t idx : cleared_list_) {
-    const std::size_t sl = static_cast<std::size_t>(idx);
+  for (std::size_t k = 0; k < cleared_count_; ++k) {
+    const std::size_t sl = static_cast<std::size_t>(cleared_list_[k]);
     const std::uint32_t seen = cleared_[sl];
     cleared_[sl] = 0;
     stamp_[sl] = stamp_s;
@@ -345,7 +355,7 @@ void GlobalMap::apply_evidence(double stamp_s) {
       h[b] = static_cast<std::uint16_t>(h[b] >> 1);
     }
   }
-  cleared_list_.clear();
+  cleared_count_ = 0;
   for (const Bucket& bk : buckets_) bucket_of_[window_slot(bk.col, bk.row)] = -1;
   buckets_.clear();
 }

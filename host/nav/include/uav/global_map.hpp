@@ -104,6 +104,7 @@
 // buffer allocated once, so memory_bytes() is constant however long the flight.
 #pragma once
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -355,18 +356,26 @@ class GlobalMap {
   void cast(const Bucket& bucket, double cam_u, double cam_v, double cam_h);
   void apply_evidence(double stamp_s);
   double bin_bottom(int bin) const { return params_.hist_min_m + bin * bin_m_; }
+  /// Histogram bin of a height (clamped to the end bins). Held by value, so that a hot loop
+  /// copies it into registers instead of reading the parameters after every store.
+  /// Branch-free: x <= 0 gives 0, x >= top the top bin (heights are finite).
+  struct HeightBins {
+    double min_m = 0, inv_bin_m = 0, top = 0;
+    int of(double h) const {
+      const double x = (h - min_m) * inv_bin_m;
+      return static_cast<int>(std::min(std::max(x, 0.0), top));
+    }
+  };
   /// Histogram bin of height h (clamped to the end bins).
-  int bin_of(double h) const {
-    const double x = (h - params_.hist_min_m) * inv_bin_m_;
-    return x <= 0 ? 0 : (x >= params_.hist_bins ? params_.hist_bins - 1 : static_cast<int>(x));
-  }
+  int bin_of(double h) const { return bins_.of(h); }
 
   GlobalMapParams params_;
   cv::Vec3d up_, e1_, e2_;
   int n_ = 0;
   int i0_ = 0, j0_ = 0;
   int ring_c_ = 0, ring_r_ = 0;  // ring slot column / row of window cell (0, 0)
-  double bin_m_ = 0, inv_bin_m_ = 0;
+  double bin_m_ = 0;
+  HeightBins bins_;
   std::uint32_t band_bins_ = 0;  // bins overlapping the flight band
   double sigma_per_z2_ = 0;      // sigma_d / (f B), 1 / metres
   double max_sigma_m_ = 0;       // resolved max_sigma_m
@@ -382,7 +391,8 @@ class GlobalMap {
   std::vector<std::int32_t> bucket_of_;  // n*n, -1 = none
   std::vector<std::uint32_t> cleared_;   // n*n, bins seen through this frame
   std::vector<Bucket> buckets_;
-  std::vector<std::int32_t> cleared_list_;
+  std::vector<std::int32_t> cleared_list_;  // n*n; the slots cleared this frame: the first
+  std::size_t cleared_count_ = 0;           // cleared_count_ (each slot at most once)
 };
 
 }  // namespace uav

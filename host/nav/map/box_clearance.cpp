@@ -89,7 +89,7 @@ void box_distance_transform(const cv::Mat& mask, cv::Mat& dist, DistanceScratch&
       continue;
     }
     for (int c = 0; c < cols; ++c)
-      d[c] = std::sqrt(static_cast<float>(std::min({h[c], e[c], e[c + 1]})));
+      d[c] = std::sqrt(static_cast<float>(std::min(h[c], std::min(e[c], e[c + 1]))));
   }
 }
 

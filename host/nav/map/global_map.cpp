@@ -302,24 +302,25 @@ cv::Mat GlobalMap::occupancy_grid() const {
 cv::Mat GlobalMap::occupied_mask() const {
   cv::Mat m(n_, n_, CV_8UC1);
   const float thr = static_cast<float>(params_.occupied_threshold);
-  const int split = n_ - ring_c_;  // window columns [0, split) sit at ring columns [ring_c_, n)
-  for (int r = 0; r < n_; ++r) {
-    const float* lo = &log_odds_[window_slot(0, r) - ring_c_];
-    auto* row = m.ptr<std::uint8_t>(r);
-    for (int col = 0; col < split; ++col) row[col] = lo[ring_c_ + col] > thr ? 255 : 0;
-    for (int col = split; col < n_; ++col) row[col] = lo[col - split] > thr ? 255 : 0;
+  // Locals: the byte stores could alias the members, which would then be read at every cell.
+  const int n = n_, ring_c = ring_c_, split = n - ring_c;  // window columns [0, split) sit at
+  for (int r = 0; r < n; ++r) {                            // ring columns [ring_c, n)
+    const float* ring_row = &log_odds_[window_slot(0, r) - ring_c];
+    std::uint8_t* row = m.ptr<std::uint8_t>(r);
+    for (int col = 0; col < split; ++col) row[col] = ring_row[ring_c + col] > thr ? 255 : 0;
+    for (int col = split; col < n; ++col) row[col] = ring_row[col - split] > thr ? 255 : 0;
   }
   return m;
 }
 
 cv::Mat GlobalMap::known_mask() const {
   cv::Mat m(n_, n_, CV_8UC1);
-  const int split = n_ - ring_c_;
-  for (int r = 0; r < n_; ++r) {
-    const double* st = &stamp_[window_slot(0, r) - ring_c_];
-    auto* row = m.ptr<std::uint8_t>(r);
-    for (int col = 0; col < split; ++col) row[col] = std::isnan(st[ring_c_ + col]) ? 0 : 255;
-    for (int col = split; col < n_; ++col) row[col] = std::isnan(st[col - split]) ? 0 : 255;
+  const int n = n_, ring_c = ring_c_, split = n - ring_c;
+  for (int r = 0; r < n; ++r) {
+    const double* ring_row = &stamp_[window_slot(0, r) - ring_c];
+    std::uint8_t* row = m.ptr<std::uint8_t>(r);
+    for (int col = 0; col < split; ++col) row[col] = std::isnan(ring_row[ring_c + col]) ? 0 : 255;
+    for (int col = split; col < n; ++col) row[col] = std::isnan(ring_row[col - split]) ? 0 : 255;
   }
   return m;
 }

@@ -208,7 +208,7 @@ PlanResult PathPlanner::plan(const GlobalMap& map, const cv::Vec3d& start_world,
   b.clearance_m.create(n, n, CV_32FC1);
   b.cost.create(n, n, CV_32FC1);
   const double need = required_clearance_m() / cell;
-  const double safe = params_.safe_clearance_m;
+  const double safe = params_.safe_clearance_m, risk_floor = required_clearance_m();
   for (int r = 0; r < n; ++r) {
     const float* dc = b.dist_cells.ptr<float>(r);
     const uchar* kn = b.known.ptr<uchar>(r);
@@ -220,8 +220,10 @@ PlanResult PathPlanner::plan(const GlobalMap& map, const cv::Vec3d& start_world,
       cm[c] = static_cast<float>(clr);
       // Cells whose centre is inside the inflated zone cost as much as its edge: their nodes
       // may move to a clear point, and an escaping start's first segment crosses them.
-      const double risk_clr = std::max(clr, required_clearance_m());
-      double k = 1 + params_.risk_weight * std::max(0.0, (safe - risk_clr) / safe);
+      const double risk_clr = std::max(clr, risk_floor);
+      // 1 + risk_weight max(0, (safe - risk_clr) / safe), without the division where it is 0.
+      double k = 1;
+      if (risk_clr < safe) k += params_.risk_weight * ((safe - risk_clr) / safe);
       if (!kn[c]) k += params_.unknown_penalty;
       const bool blocked = !kn[c] && !params_.unknown_passable;
       co[c] = blocked ? std::numeric_limits<float>::infinity() : static_cast<float>(k);

@@ -40,15 +40,15 @@ void restrict_linear(double h0, double d, double bound, bool ge, double& t_lo, d
     t_hi = std::min(t_hi, t);
 }
 
-}  // namespace
-
-void GlobalMap::add_point(std::size_t s, int bin) {
-  std::uint16_t* h = &hist_[s * params_.hist_bins];
+/// Counts a point in height bin `bin` of histogram h (`bins` long), halving it at the cap.
+void add_point(std::uint16_t* h, int bins, int bin) {
   if (++h[bin] >= kHistCap)
-    for (int b = 0; b < params_.hist_bins; ++b) h[b] = static_cast<std::uint16_t>(h[b] >> 1);
+    for (int b = 0; b < bins; ++b) h[b] = static_cast<std::uint16_t>(h[b] >> 1);
 }
 
-GlobalMap::Bucket& GlobalMap::bucket_at(std::size_t slot, int col, int row) {
+}  // namespace
+
+inline GlobalMap::Bucket& GlobalMap::bucket_at(std::size_t slot, int col, int row) {
   std::int32_t& bi = bucket_of_[slot];
   if (bi < 0) {
     bi = static_cast<std::int32_t>(buckets_.size());
@@ -83,7 +83,13 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
   buckets_.clear();
 
   const bool spread = sigma_per_z2_ > 0;
+  // The loop reads these from registers (its stores could alias the members).
   const HeightBins bins = bins_;
+  const double sigma_per_z2 = sigma_per_z2_, max_sigma_depth = max_sigma_depth_;
+  const double max_range = params_.max_range_m, min_point_height = params_.min_point_height_m;
+  const double area_per_z2 = area_per_z2_;
+  std::uint16_t* const hist = hist_.data();
+  const int hist_bins = params_.hist_bins;
   auto in_band = [&](double h) { return h >= band_lo && h <= band_hi; };
   // A window coordinate kept inside the window.
   auto cell_u = [&](double d) { return std::clamp(d, 0.0, hi_u); };
@@ -95,18 +101,18 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
     const double dv = (rb[0] * x + rb[1] * y + rb[2] * z) * inv_cell;
     const double dh = rh[0] * x + rh[1] * y + rh[2] * z;
     // The point's nodes lie at scales 1 and 1 -+ rel of its ray (rel = sqrt(3) sigma_z / z).
-    double rel = spread && z > 0 ? kSqrt3 * z * sigma_per_z2_ : 0.0;
+    double rel = spread && z > 0 ? kSqrt3 * z * sigma_per_z2 : 0.0;
     double s = 1.0;  // where the ray ends
     bool is_point = true;
     if (d2 > range2) {
-      s = params_.max_range_m / std::sqrt(d2);
+      s = max_range / std::sqrt(d2);
       is_point = false;
     }
-    if (z > max_sigma_depth_) {
-      s = std::min(s, max_sigma_depth_ / z);
+    if (z > max_sigma_depth) {
+      s = std::min(s, max_sigma_depth / z);
       is_point = false;
     }
-    if (h0 + dh < params_.min_point_height_m) is_point = false;
+    if (h0 + dh < min_point_height) is_point = false;
     if (!is_point) rel = 0;
     // Keep the ray end inside the window (the camera is inside it). Ends well inside it (the
     // common case: the window is wider than the range) skip the exit parameter's divisions.
@@ -137,16 +143,17 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
     if (!is_point) continue;
     // An exact point's ray ends where it lies.
     std::size_t at_slot = end_slot;
+    Bucket* at_bucket = &end;
     if (rel != 0) {
       const int c = static_cast<int>(cell_u(cam_u + du)), r = static_cast<int>(cell_u(cam_v + dv));
       at_slot = window_slot(c, r);
-      bucket_at(at_slot, c, r);
+      at_bucket = &bucket_at(at_slot, c, r);
     }
-    Bucket& at = buckets_[bucket_of_[at_slot]];
+    Bucket& at = *at_bucket;
     ++at.points;
     const int bin = bins.of(h0 + dh);
-    add_point(at_slot, bin);
-    const double area = z * z * area_per_z2_;  // the point's pixel footprint, m^2
+    add_point(hist + at_slot * hist_bins, hist_bins, bin);
+    const double area = z * z * area_per_z2;  // the point's pixel footprint, m^2
     const bool band = in_band(h0 + dh);
     if (band) at.point_bins |= 1u << bin;
     if (rel == 0) {

@@ -340,7 +340,6 @@ class GlobalMap {
   void clear_slot(std::size_t s);
   void recenter_plane(double a, double b);
   std::uint32_t supported_bins(std::size_t s, std::uint32_t mask) const;
-  void add_point(std::size_t s, int bin);
   /// The bucket of window cell (col, row) at ring slot `slot`, made empty on first use.
   Bucket& bucket_at(std::size_t slot, int col, int row);
   bool is_hit(const Bucket& b) const {

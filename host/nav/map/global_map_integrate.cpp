@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "uav/error.hpp"
 #include "uav/global_map.hpp"
@@ -282,56 +283,64 @@ void GlobalMap::cast(const Bucket& bk, double cam_u, double cam_v, double cam_h)
   std::uint32_t* const cleared = cleared_.data();
   std::int32_t* const cleared_list = cleared_list_.data();
   std::size_t cleared_count = cleared_count_;
-  double t0 = t_lo;
-  bool first = true;
-  for (;;) {
-    const double t_next = std::min(tmax_c, tmax_r);
-    const bool last = t_next >= t_hi;
-    const double t1 = last ? t_hi : t_next;
-    const bool is_end = c == end_col && r == end_row;
-    const bool grazed = !first && !last && (t1 - t0) * len < min_cross;
-    if (!(hit && is_end) && !grazed) {
-      std::uint32_t mask = 0;
-      for (int k = 0; k < runs; ++k) {
-        const double hmin = std::max(band_lo, cam_h + (lo_at_t1[k] ? t1 : t0) * slope_lo[k]);
-        const double hmax = std::min(band_hi, cam_h + (hi_at_t1[k] ? t1 : t0) * slope_hi[k]);
-        const std::uint32_t bits = bit_range(bins.of(hmin), bins.of(hmax));
-        mask |= hmin < hmax ? bits : 0u;
-      }
-      mask &= band;
-      if (mask) {
-        const std::size_t sl =
-            static_cast<std::size_t>(ring_r) * n + static_cast<std::size_t>(ring_c);
-        if (cleared[sl] == 0) cleared_list[cleared_count++] = static_cast<std::int32_t>(sl);
-        cleared[sl] |= mask;
-        // Rays that went on through a cell at the heights of its points: it did not stop them.
-        // The fan's rays count in the share of its heights there that the points hold, and only
-        // where the fan's line crosses the cell by half a cell or more (not past a corner).
-        const std::int32_t bi =
-            count_passes && !is_end && (t1 - t0) * len >= 0.5 ? bucket_of_[sl] : -1;
-        if (bi >= 0) {
-          const int both = __builtin_popcount(buckets_[bi].point_bins & mask);
-          if (both > 0) buckets_[bi].passes += rays * both / __builtin_popcount(mask);
+  // The traversal, compiled apart for a single fan (its heights then stay in registers).
+  auto traverse = [&](auto fixed_runs) {
+    const int fans = fixed_runs.value > 0 ? fixed_runs.value : runs;
+    double t0 = t_lo;
+    bool first = true;
+    for (;;) {
+      const double t_next = std::min(tmax_c, tmax_r);
+      const bool last = t_next >= t_hi;
+      const double t1 = last ? t_hi : t_next;
+      const bool is_end = c == end_col && r == end_row;
+      const bool grazed = !first && !last && (t1 - t0) * len < min_cross;
+      if (!(hit && is_end) && !grazed) {
+        std::uint32_t mask = 0;
+        for (int k = 0; k < fans; ++k) {
+          const double hmin = std::max(band_lo, cam_h + (lo_at_t1[k] ? t1 : t0) * slope_lo[k]);
+          const double hmax = std::min(band_hi, cam_h + (hi_at_t1[k] ? t1 : t0) * slope_hi[k]);
+          const std::uint32_t bits = bit_range(bins.of(hmin), bins.of(hmax));
+          mask |= hmin < hmax ? bits : 0u;
+        }
+        mask &= band;
+        if (mask) {
+          const std::size_t sl =
+              static_cast<std::size_t>(ring_r) * n + static_cast<std::size_t>(ring_c);
+          if (cleared[sl] == 0) cleared_list[cleared_count++] = static_cast<std::int32_t>(sl);
+          cleared[sl] |= mask;
+          // Rays that went on through a cell at the heights of its points: it did not stop them.
+          // The fan's rays count in the share of its heights there that the points hold, and only
+          // where the fan's line crosses the cell by half a cell or more (not past a corner).
+          const std::int32_t bi =
+              count_passes && !is_end && (t1 - t0) * len >= 0.5 ? bucket_of_[sl] : -1;
+          if (bi >= 0) {
+            const int both = __builtin_popcount(buckets_[bi].point_bins & mask);
+            if (both > 0) buckets_[bi].passes += rays * both / __builtin_popcount(mask);
+          }
         }
       }
+      if (last) break;
+      if (tmax_c < tmax_r) {
+        c += step_c;
+        if (c < 0 || c >= n_cells) break;
+        ring_c += step_c;
+        ring_c = ring_c < 0 ? n_cells - 1 : (ring_c >= n_cells ? 0 : ring_c);
+        tmax_c += tdelta_c;
+      } else {
+        r += step_r;
+        if (r < 0 || r >= n_cells) break;
+        ring_r += step_r;
+        ring_r = ring_r < 0 ? n_cells - 1 : (ring_r >= n_cells ? 0 : ring_r);
+        tmax_r += tdelta_r;
+      }
+      t0 = t_next;
+      first = false;
     }
-    if (last) break;
-    if (tmax_c < tmax_r) {
-      c += step_c;
-      if (c < 0 || c >= n_cells) break;
-      ring_c += step_c;
-      ring_c = ring_c < 0 ? n_cells - 1 : (ring_c >= n_cells ? 0 : ring_c);
-      tmax_c += tdelta_c;
-    } else {
-      r += step_r;
-      if (r < 0 || r >= n_cells) break;
-      ring_r += step_r;
-      ring_r = ring_r < 0 ? n_cells - 1 : (ring_r >= n_cells ? 0 : ring_r);
-      tmax_r += tdelta_r;
-    }
-    t0 = t_next;
-    first = false;
-  }
+  };
+  if (runs == 1)
+    traverse(std::integral_constant<int, 1>{});
+  else
+    traverse(std::integral_constant<int, 0>{});
   cleared_count_ = cleared_count;
 }
 

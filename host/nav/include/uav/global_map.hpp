@@ -355,18 +355,16 @@ class GlobalMap {
   void cast(const Bucket& bucket, double cam_u, double cam_v, double cam_h);
   void apply_evidence(double stamp_s);
   double bin_bottom(int bin) const { return params_.hist_min_m + bin * bin_m_; }
-  /// Histogram bin of a height (clamped to the end bins). Held by value, so that a hot loop
-  /// copies it into registers instead of reading the parameters after every store.
-  /// Branch-free: x <= 0 gives 0, x >= top the top bin (heights are finite).
+  /// Histogram bin of a height, clamped to the end bins without a branch (heights are finite).
+  /// Held by value, so that a hot loop copies it into registers instead of reading the
+  /// parameters again after every store.
   struct HeightBins {
-    double min_m = 0, inv_bin_m = 0, top = 0;
+    double min_m = 0, inv_bin_m = 0, top = 0;  // top: the last bin's index
     int of(double h) const {
       const double x = (h - min_m) * inv_bin_m;
       return static_cast<int>(std::min(std::max(x, 0.0), top));
     }
   };
-  /// Histogram bin of height h (clamped to the end bins).
-  int bin_of(double h) const { return bins_.of(h); }
 
   GlobalMapParams params_;
   cv::Vec3d up_, e1_, e2_;

@@ -93,7 +93,7 @@ GlobalMap::GlobalMap(const GlobalMapParams& params) : params_(params) {
   e2_ = up_.cross(e1_);
   n_ = std::max(2, static_cast<int>(std::lround(params_.window_m / params_.cell_m)));
   bin_m_ = (params_.hist_max_m - params_.hist_min_m) / params_.hist_bins;
-  inv_bin_m_ = 1.0 / bin_m_;
+  bins_ = {params_.hist_min_m, 1.0 / bin_m_, static_cast<double>(params_.hist_bins - 1)};
   max_sigma_m_ = std::isnan(params_.max_sigma_m) ? 0.5 * params_.cell_m : params_.max_sigma_m;
   if (params_.disparity_sigma_px > 0) set_disparity_sigma(params_.disparity_sigma_px);
   if (params_.point_spacing_rad > 0) {
@@ -111,7 +111,7 @@ GlobalMap::GlobalMap(const GlobalMapParams& params) : params_(params) {
   bucket_of_.assign(cells, -1);
   cleared_.assign(cells, 0);
   buckets_.reserve(cells);
-  cleared_list_.reserve(cells);
+  cleared_list_.assign(cells, 0);
   i0_ = -n_ / 2;
   j0_ = -n_ / 2;
   ring_c_ = mod(i0_, n_);
@@ -235,9 +235,11 @@ std::uint32_t GlobalMap::supported_bins(std::size_t s, std::uint32_t mask) const
   const std::uint16_t* h = &hist_[s * params_.hist_bins];
   const int need = params_.min_support_points;
   std::uint32_t out = 0;
-  for (int b = 0; b < params_.hist_bins; ++b)
+  for (std::uint32_t m = mask; m != 0; m &= m - 1) {
+    const int b = __builtin_ctz(m);
     if (h[b] >= need) out |= 1u << b;
-  return out & mask;
+  }
+  return out;
 }
 
 bool GlobalMap::known(cv::Point c) const {
@@ -300,24 +302,25 @@ cv::Mat GlobalMap::occupancy_grid() const {
 cv::Mat GlobalMap::occupied_mask() const {
   cv::Mat m(n_, n_, CV_8UC1);
   const float thr = static_cast<float>(params_.occupied_threshold);
-  const int split = n_ - ring_c_;  // window columns [0, split) sit at ring columns [ring_c_, n)
-  for (int r = 0; r < n_; ++r) {
-    const float* lo = &log_odds_[window_slot(0, r) - ring_c_];
-    auto* row = m.ptr<std::uint8_t>(r);
-    for (int col = 0; col < split; ++col) row[col] = lo[ring_c_ + col] > thr ? 255 : 0;
-    for (int col = split; col < n_; ++col) row[col] = lo[col - split] > thr ? 255 : 0;
+  // Locals: the byte stores could alias the members, which would then be read at every cell.
+  const int n = n_, ring_c = ring_c_, split = n - ring_c;  // window columns [0, split) sit at
+  for (int r = 0; r < n; ++r) {                            // ring columns [ring_c, n)
+    const float* ring_row = &log_odds_[window_slot(0, r) - ring_c];
+    std::uint8_t* row = m.ptr<std::uint8_t>(r);
+    for (int col = 0; col < split; ++col) row[col] = ring_row[ring_c + col] > thr ? 255 : 0;
+    for (int col = split; col < n; ++col) row[col] = ring_row[col - split] > thr ? 255 : 0;
   }
   return m;
 }
 
 cv::Mat GlobalMap::known_mask() const {
   cv::Mat m(n_, n_, CV_8UC1);
-  const int split = n_ - ring_c_;
-  for (int r = 0; r < n_; ++r) {
-    const double* st = &stamp_[window_slot(0, r) - ring_c_];
-    auto* row = m.ptr<std::uint8_t>(r);
-    for (int col = 0; col < split; ++col) row[col] = std::isnan(st[ring_c_ + col]) ? 0 : 255;
-    for (int col = split; col < n_; ++col) row[col] = std::isnan(st[col - split]) ? 0 : 255;
+  const int n = n_, ring_c = ring_c_, split = n - ring_c;
+  for (int r = 0; r < n; ++r) {
+    const double* ring_row = &stamp_[window_slot(0, r) - ring_c];
+    std::uint8_t* row = m.ptr<std::uint8_t>(r);
+    for (int col = 0; col < split; ++col) row[col] = std::isnan(ring_row[ring_c + col]) ? 0 : 255;
+    for (int col = split; col < n; ++col) row[col] = std::isnan(ring_row[col - split]) ? 0 : 255;
   }
   return m;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "uav/error.hpp"
 #include "uav/global_map.hpp"
@@ -19,10 +20,10 @@ constexpr double kSqrt3 = 1.7320508075688772;
 /// whatever the rounding of the exit parameter.
 constexpr double kWindowSlack = 1e-3;
 
-/// Bits lo..hi (inclusive) set.
+/// Bits lo..hi (inclusive, 0 <= lo, hi <= 31) set.
 std::uint32_t bit_range(int lo, int hi) {
-  const std::uint32_t upto_hi = hi >= 31 ? 0xffffffffu : (2u << hi) - 1u;
-  return upto_hi & ~((1u << lo) - 1u);
+  const auto upto_hi = static_cast<std::uint32_t>((std::uint64_t{2} << hi) - 1);
+  return upto_hi & (0xffffffffu << lo);
 }
 
 /// Restricts [t_lo, t_hi] to the t where h0 + t * d >= bound (ge) or <= bound (!ge).
@@ -40,15 +41,15 @@ void restrict_linear(double h0, double d, double bound, bool ge, double& t_lo, d
     t_hi = std::min(t_hi, t);
 }
 
-}  // namespace
-
-void GlobalMap::add_point(std::size_t s, int bin) {
-  std::uint16_t* h = &hist_[s * params_.hist_bins];
+/// Counts a point in height bin `bin` of histogram h (`bins` long), halving it at the cap.
+void add_point(std::uint16_t* h, int bins, int bin) {
   if (++h[bin] >= kHistCap)
-    for (int b = 0; b < params_.hist_bins; ++b) h[b] = static_cast<std::uint16_t>(h[b] >> 1);
+    for (int b = 0; b < bins; ++b) h[b] = static_cast<std::uint16_t>(h[b] >> 1);
 }
 
-GlobalMap::Bucket& GlobalMap::bucket_at(std::size_t slot, int col, int row) {
+}  // namespace
+
+inline GlobalMap::Bucket& GlobalMap::bucket_at(std::size_t slot, int col, int row) {
   std::int32_t& bi = bucket_of_[slot];
   if (bi < 0) {
     bi = static_cast<std::int32_t>(buckets_.size());
@@ -83,6 +84,13 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
   buckets_.clear();
 
   const bool spread = sigma_per_z2_ > 0;
+  // The loop reads these from registers (its stores could alias the members).
+  const HeightBins bins = bins_;
+  const double sigma_per_z2 = sigma_per_z2_, max_sigma_depth = max_sigma_depth_;
+  const double max_range = params_.max_range_m, min_point_height = params_.min_point_height_m;
+  const double area_per_z2 = area_per_z2_;
+  std::uint16_t* const hist = hist_.data();
+  const int hist_bins = params_.hist_bins;
   auto in_band = [&](double h) { return h >= band_lo && h <= band_hi; };
   // A window coordinate kept inside the window.
   auto cell_u = [&](double d) { return std::clamp(d, 0.0, hi_u); };
@@ -94,18 +102,18 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
     const double dv = (rb[0] * x + rb[1] * y + rb[2] * z) * inv_cell;
     const double dh = rh[0] * x + rh[1] * y + rh[2] * z;
     // The point's nodes lie at scales 1 and 1 -+ rel of its ray (rel = sqrt(3) sigma_z / z).
-    double rel = spread && z > 0 ? kSqrt3 * z * sigma_per_z2_ : 0.0;
+    double rel = spread && z > 0 ? kSqrt3 * z * sigma_per_z2 : 0.0;
     double s = 1.0;  // where the ray ends
     bool is_point = true;
     if (d2 > range2) {
-      s = params_.max_range_m / std::sqrt(d2);
+      s = max_range / std::sqrt(d2);
       is_point = false;
     }
-    if (z > max_sigma_depth_) {
-      s = std::min(s, max_sigma_depth_ / z);
+    if (z > max_sigma_depth) {
+      s = std::min(s, max_sigma_depth / z);
       is_point = false;
     }
-    if (h0 + dh < params_.min_point_height_m) is_point = false;
+    if (h0 + dh < min_point_height) is_point = false;
     if (!is_point) rel = 0;
     // Keep the ray end inside the window (the camera is inside it). Ends well inside it (the
     // common case: the window is wider than the range) skip the exit parameter's divisions.
@@ -132,20 +140,21 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
     ++end.rays;
     end.sum_u += end_u;
     end.sum_v += end_v;
-    end.bins |= 1u << bin_of(h0 + s_end * dh);
+    end.bins |= 1u << bins.of(h0 + s_end * dh);
     if (!is_point) continue;
     // An exact point's ray ends where it lies.
     std::size_t at_slot = end_slot;
+    Bucket* at_bucket = &end;
     if (rel != 0) {
       const int c = static_cast<int>(cell_u(cam_u + du)), r = static_cast<int>(cell_u(cam_v + dv));
       at_slot = window_slot(c, r);
-      bucket_at(at_slot, c, r);
+      at_bucket = &bucket_at(at_slot, c, r);
     }
-    Bucket& at = buckets_[bucket_of_[at_slot]];
+    Bucket& at = *at_bucket;
     ++at.points;
-    const int bin = bin_of(h0 + dh);
-    add_point(at_slot, bin);
-    const double area = z * z * area_per_z2_;  // the point's pixel footprint, m^2
+    const int bin = bins.of(h0 + dh);
+    add_point(hist + at_slot * hist_bins, hist_bins, bin);
+    const double area = z * z * area_per_z2;  // the point's pixel footprint, m^2
     const bool band = in_band(h0 + dh);
     if (band) at.point_bins |= 1u << bin;
     if (rel == 0) {
@@ -256,57 +265,83 @@ void GlobalMap::cast(const Bucket& bk, double cam_u, double cam_v, double cam_h)
   if (ring_c >= n_) ring_c -= n_;
   if (ring_r >= n_) ring_r -= n_;
   const std::size_t n = static_cast<std::size_t>(n_);
-  double t0 = t_lo;
-  bool first = true;
-  for (;;) {
-    const double t_next = std::min(tmax_c, tmax_r);
-    const bool last = t_next >= t_hi;
-    const double t1 = last ? t_hi : t_next;
-    const bool is_end = c == bk.col && r == bk.row;
-    const bool grazed = !first && !last && (t1 - t0) * len < min_cross;
-    if (!(hit && is_end) && !grazed) {
-      std::uint32_t mask = 0;
-      for (int k = 0; k < runs; ++k) {
-        const double lo0 = cam_h + t0 * (run_lo[k] - cam_h), lo1 = cam_h + t1 * (run_lo[k] - cam_h);
-        const double hi0 = cam_h + t0 * (run_hi[k] - cam_h), hi1 = cam_h + t1 * (run_hi[k] - cam_h);
-        const double hmin = std::max(band_lo, std::min(lo0, lo1));
-        const double hmax = std::min(band_hi, std::max(hi0, hi1));
-        if (hmin < hmax) mask |= bit_range(bin_of(hmin), bin_of(hmax));
-      }
-      mask &= band_bins_;
-      if (mask) {
-        const std::size_t sl =
-            static_cast<std::size_t>(ring_r) * n + static_cast<std::size_t>(ring_c);
-        if (cleared_[sl] == 0) cleared_list_.push_back(static_cast<std::int32_t>(sl));
-        cleared_[sl] |= mask;
-        // Rays that went on through a cell at the heights of its points: it did not stop them.
-        // The fan's rays count in the share of its heights there that the points hold, and only
-        // where the fan's line crosses the cell by half a cell or more (not past a corner).
-        const std::int32_t bi =
-            count_passes && !is_end && (t1 - t0) * len >= 0.5 ? bucket_of_[sl] : -1;
-        if (bi >= 0) {
-          const int both = __builtin_popcount(buckets_[bi].point_bins & mask);
-          if (both > 0) buckets_[bi].passes += bk.rays * both / __builtin_popcount(mask);
+  // Over a crossing [t0, t1] a fan's lowest ray (h = cam_h + t slope_lo) is lowest at t1 where it
+  // descends, else at t0; its highest ray is highest at t1 where it climbs (h is monotone in t,
+  // rounded too).
+  double slope_lo[kMaxRuns], slope_hi[kMaxRuns];
+  bool lo_at_t1[kMaxRuns], hi_at_t1[kMaxRuns];
+  for (int k = 0; k < runs; ++k) {
+    slope_lo[k] = run_lo[k] - cam_h;
+    slope_hi[k] = run_hi[k] - cam_h;
+    lo_at_t1[k] = slope_lo[k] < 0;
+    hi_at_t1[k] = slope_hi[k] > 0;
+  }
+  // The loop reads these from registers (its stores could alias the members).
+  const HeightBins bins = bins_;
+  const int n_cells = n_, end_col = bk.col, end_row = bk.row, rays = bk.rays;
+  const std::uint32_t band = band_bins_;
+  std::uint32_t* const cleared = cleared_.data();
+  std::int32_t* const cleared_list = cleared_list_.data();
+  std::size_t cleared_count = cleared_count_;
+  // The traversal, compiled apart for a single fan (its heights then stay in registers).
+  auto traverse = [&](auto fixed_runs) {
+    const int fans = fixed_runs.value > 0 ? fixed_runs.value : runs;
+    double t0 = t_lo;
+    bool first = true;
+    for (;;) {
+      const double t_next = std::min(tmax_c, tmax_r);
+      const bool last = t_next >= t_hi;
+      const double t1 = last ? t_hi : t_next;
+      const bool is_end = c == end_col && r == end_row;
+      const bool grazed = !first && !last && (t1 - t0) * len < min_cross;
+      if (!(hit && is_end) && !grazed) {
+        std::uint32_t mask = 0;
+        for (int k = 0; k < fans; ++k) {
+          const double hmin = std::max(band_lo, cam_h + (lo_at_t1[k] ? t1 : t0) * slope_lo[k]);
+          const double hmax = std::min(band_hi, cam_h + (hi_at_t1[k] ? t1 : t0) * slope_hi[k]);
+          const std::uint32_t bits = bit_range(bins.of(hmin), bins.of(hmax));
+          mask |= hmin < hmax ? bits : 0u;
+        }
+        mask &= band;
+        if (mask) {
+          const std::size_t sl =
+              static_cast<std::size_t>(ring_r) * n + static_cast<std::size_t>(ring_c);
+          if (cleared[sl] == 0) cleared_list[cleared_count++] = static_cast<std::int32_t>(sl);
+          cleared[sl] |= mask;
+          // Rays that went on through a cell at the heights of its points: it did not stop them.
+          // The fan's rays count in the share of its heights there that the points hold, and only
+          // where the fan's line crosses the cell by half a cell or more (not past a corner).
+          const std::int32_t bi =
+              count_passes && !is_end && (t1 - t0) * len >= 0.5 ? bucket_of_[sl] : -1;
+          if (bi >= 0) {
+            const int both = __builtin_popcount(buckets_[bi].point_bins & mask);
+            if (both > 0) buckets_[bi].passes += rays * both / __builtin_popcount(mask);
+          }
         }
       }
+      if (last) break;
+      if (tmax_c < tmax_r) {
+        c += step_c;
+        if (c < 0 || c >= n_cells) break;
+        ring_c += step_c;
+        ring_c = ring_c < 0 ? n_cells - 1 : (ring_c >= n_cells ? 0 : ring_c);
+        tmax_c += tdelta_c;
+      } else {
+        r += step_r;
+        if (r < 0 || r >= n_cells) break;
+        ring_r += step_r;
+        ring_r = ring_r < 0 ? n_cells - 1 : (ring_r >= n_cells ? 0 : ring_r);
+        tmax_r += tdelta_r;
+      }
+      t0 = t_next;
+      first = false;
     }
-    if (last) break;
-    if (tmax_c < tmax_r) {
-      c += step_c;
-      if (c < 0 || c >= n_) break;
-      ring_c += step_c;
-      ring_c = ring_c < 0 ? n_ - 1 : (ring_c >= n_ ? 0 : ring_c);
-      tmax_c += tdelta_c;
-    } else {
-      r += step_r;
-      if (r < 0 || r >= n_) break;
-      ring_r += step_r;
-      ring_r = ring_r < 0 ? n_ - 1 : (ring_r >= n_ ? 0 : ring_r);
-      tmax_r += tdelta_r;
-    }
-    t0 = t_next;
-    first = false;
-  }
+  };
+  if (runs == 1)
+    traverse(std::integral_constant<int, 1>{});
+  else
+    traverse(std::integral_constant<int, 0>{});
+  cleared_count_ = cleared_count;
 }
 
 void GlobalMap::apply_evidence(double stamp_s) {
@@ -319,8 +354,8 @@ void GlobalMap::apply_evidence(double stamp_s) {
     if (is_hit(bk)) log_odds_[sl] = std::min(hi, log_odds_[sl] + hit);
     if (bk.points > 0 || bk.band_sixths > 0) stamp_[sl] = stamp_s;
   }
-  for (const std::int32_t idx : cleared_list_) {
-    const std::size_t sl = static_cast<std::size_t>(idx);
+  for (std::size_t k = 0; k < cleared_count_; ++k) {
+    const std::size_t sl = static_cast<std::size_t>(cleared_list_[k]);
     const std::uint32_t seen = cleared_[sl];
     cleared_[sl] = 0;
     stamp_[sl] = stamp_s;
@@ -331,10 +366,12 @@ void GlobalMap::apply_evidence(double stamp_s) {
     log_odds_[sl] = std::max(lo, log_odds_[sl] + miss);
     // The band evidence decays with the belief.
     std::uint16_t* h = &hist_[sl * params_.hist_bins];
-    for (int b = 0; b < params_.hist_bins; ++b)
-      if (band_bins_ >> b & 1u) h[b] = static_cast<std::uint16_t>(h[b] >> 1);
+    for (std::uint32_t m = band_bins_; m != 0; m &= m - 1) {
+      const int b = __builtin_ctz(m);
+      h[b] = static_cast<std::uint16_t>(h[b] >> 1);
+    }
   }
-  cleared_list_.clear();
+  cleared_count_ = 0;
   for (const Bucket& bk : buckets_) bucket_of_[window_slot(bk.col, bk.row)] = -1;
   buckets_.clear();
 }

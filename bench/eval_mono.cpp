@@ -7,7 +7,7 @@
 // Usage: uav_eval_mono [--pairs N] [--seed S] [--runs R] [--verbose 1] [--flat G]
 //                      [--flat-radius R] [--thin-radius R] [--mops-keep a,b,..] [--sift-max N]
 //                      [--depth-ratio-pct P] [--ground-pct P] [--coarse-pct P]
-//                      [--dump DIR]
+//                      [--few-points N] [--dump DIR]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -43,6 +43,7 @@ struct Options {
   double ground_ratio = MonoParams{}.ground_tolerance_ratio;     ///< --ground-pct P (percent)
   /// --coarse-pct P (percent; 0: no outlines from points near the epipole)
   double coarse = MonoParams{}.coarse_max_depth_uncertainty;
+  int few_points = MonoParams{}.interior_few_points;  ///< --few-points N (0: off)
   std::string dump;  ///< --dump DIR: each pair's `uavision mono` outputs in DIR/seed_S
 };
 
@@ -52,7 +53,7 @@ struct Options {
                "[--verbose 0|1] [--flat G] [--flat-radius R] [--thin-radius R] [--mops-keep "
                "a,b,..] [--sift-max N] "
                "[--depth-ratio-pct "
-               "P] [--ground-pct P] [--coarse-pct P] [--dump DIR]\n",
+               "P] [--ground-pct P] [--coarse-pct P] [--few-points N] [--dump DIR]\n",
                why.c_str());
   std::exit(2);
 }
@@ -95,6 +96,8 @@ Options parse(int argc, char** argv) {
       o.ground_ratio = double(v) / 100;
     else if (flag == "--coarse-pct")
       o.coarse = double(v) / 100;
+    else if (flag == "--few-points")
+      o.few_points = int(v);
     else if (flag == "--sift-max")
       o.sift_max = int(v);
     else if (flag == "--flat")
@@ -341,6 +344,7 @@ int main(int argc, char** argv) {
     pc.cluster_depth_ratio = opt.depth_ratio;
     pc.ground_tolerance_ratio = opt.ground_ratio;
     pc.coarse_max_depth_uncertainty = opt.coarse;
+    pc.interior_few_points = opt.few_points;
     MonoParams ps = pc;
     ps.concurrent = false;
     MonoObstacleDetector conc(rt, m.camera, pc), seq(rt, m.camera, ps);

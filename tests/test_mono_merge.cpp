@@ -398,5 +398,41 @@ TEST(MonoMerge, PoleBesideAFrameIsSplitOffItsOutline) {
   EXPECT_GE(ramp[0].bbox_px.br().x, at(-0.6, 0, 3.3).pixel.x - 1) << ramp[0].bbox_px;
 }
 
+// A near tall frame (1.3 x 2.4 m at 4.1 m, 0.15 m bars) whose left post and sill give dense
+// points and whose beam and right post give one point, at its top right corner: the wall
+// 14.7 m away seen between them is seen through it, `open`. Seen from most of its hole the post
+// and the sill leave a gap of more than 135 degrees (the corner's single point is not dense),
+// and the two posts' rule finds no right post: without the three sides' rule the wall points
+// are all beside it and it is `closed`.
+TEST(MonoMerge, FrameBoundOnThreeSidesIsOpen) {
+  const std::vector<MonoPoint> sift = ground_and_wall(-3);
+  const cv::Size image(640, 480);
+  const double left = -1.8, width = 1.3, bottom = 0.9, top = bottom - 2.4, bar = 0.15, z = 4.1;
+  std::vector<MonoPoint> mops;
+  for (double y = top; y <= bottom + 1e-9; y += 0.08)
+    for (double x : {left, left + bar}) mops.push_back(at(x, y, z));
+  for (double x = left + 2 * bar; x <= left + width + 1e-9; x += 0.1)
+    for (double y : {bottom - bar, bottom}) mops.push_back(at(x, y, z));
+  mops.push_back(at(left + width - bar / 2, top + bar / 2, z));
+  const cv::Rect2d frame(at(left, top, z).pixel, at(left + width, bottom, z).pixel);
+  const cv::Rect2d hole(at(left + bar, top + bar, z).pixel,
+                        at(left + width - bar, bottom - bar, z).pixel);
+  std::vector<MonoPoint> seen;  // the wall and ground the bars do not hide
+  for (const auto& m : sift)
+    if (!frame.contains(m.pixel) || hole.contains(m.pixel)) seen.push_back(m);
+  const auto out = merge_obstacles(mops, seen, MonoParams{}, {}, image);
+  const MonoObstacle* hit = nullptr;
+  for (const auto& o : out)
+    if (std::abs(o.outline_distance_m - z) < 0.1 * z) hit = &o;
+  ASSERT_NE(hit, nullptr);
+  EXPECT_GE(hit->bbox_px.y, frame.y - 1);
+  EXPECT_LE(hit->bbox_px.y, frame.y + 1) << "the corner point is not in the outline";
+  EXPECT_GT(hit->interior_points, 20);
+  EXPECT_EQ(hit->beside_points, 0) << hit->interior_points << " interior points";
+  EXPECT_EQ(hit->kind, ObstacleKind::Open)
+      << to_string(hit->kind) << " DS " << hit->interior_distance_m.value_or(-1) << " from "
+      << hit->interior_points << " points";
+}
+
 }  // namespace
 }  // namespace uav

@@ -375,19 +375,50 @@ bool make_obstacle(const std::vector<cv::Point2f>& outline_px, const std::vector
   return true;
 }
 
+// Whether the outline's points bound q on three sides: with the sides right, down, left and up
+// (the 90-degree sector about each direction), a side *passes* q where its points lie on both
+// sides of q's row (right, left) or column (down, up), and q is bound when both up and down pass
+// (a frame's sill and beam, its posts without points), or two adjacent sides pass and some point
+// lies in the quadrant opposite their corner (a frame's post and sill, and a point of its far
+// corner where its other bars gave no more). The top and the foot of a pole seen from a point
+// beside it lie on the pole's side of that point's column: a pole passes it on one side only,
+// and a pole with a few stray points at its depth below its side has nothing opposite them.
+bool bound_on_three_sides(cv::Point2f q, const std::vector<cv::Point2f>& outline) {
+  bool before[4] = {false, false, false, false}, after[4] = {false, false, false, false};
+  bool quadrant[4] = {false, false, false, false};  // right-down, down-left, left-up, up-right
+  for (const cv::Point2f& o : outline) {
+    const cv::Point2f d = o - q;
+    if (d.x == 0.0f || d.y == 0.0f) continue;
+    const bool across = std::abs(d.x) >= std::abs(d.y);  // right or left: across q's row
+    const int side = across ? (d.x > 0 ? 0 : 2) : (d.y > 0 ? 1 : 3);
+    const float along = across ? d.y : d.x;  // which side of q's row or column
+    before[side] = before[side] || along < 0;
+    after[side] = after[side] || along > 0;
+    quadrant[d.y > 0 ? (d.x > 0 ? 0 : 1) : (d.x < 0 ? 2 : 3)] = true;
+  }
+  bool passes[4];
+  for (int k = 0; k < 4; ++k) passes[k] = before[k] && after[k];
+  if (passes[1] && passes[3]) return true;
+  for (int k = 0; k < 4; ++k)
+    if (passes[k] && passes[(k + 1) % 4] && quadrant[(k + 2) % 4]) return true;
+  return false;
+}
+
 // Whether the outline's points surround q: seen from q, no angular gap between the directions
 // of its points with at least kDenseNeighbours others within kDenseRadiusPx exceeds
 // kMaxEnclosureGapDeg (a frame's bars all around its hole), or some lie within 45 degrees of
-// either horizontal direction (a frame's two posts, its beam or sill without points); the
-// directions of an image border the outline's box reaches count as covered (`image` empty: none
-// does). Background beside a pole, inside a hull that spilled past it over a few stray or ground
-// points at its depth, sees the pole on one side only.
+// either horizontal direction (a frame's two posts, its beam or sill without points), or its
+// points bound q on three sides (bound_on_three_sides); the directions of an image border the
+// outline's box reaches count as covered (`image` empty: none does). Background beside a pole,
+// inside a hull that spilled past it over a few stray or ground points at its depth, sees the
+// pole on one side only.
 constexpr double kMaxEnclosureGapDeg = 135;
 constexpr float kDenseRadiusPx = 30;
 constexpr int kDenseNeighbours = 1;
 
 bool surrounded(cv::Point2f q, const std::vector<cv::Point2f>& outline, const cv::Rect2d& box,
                 cv::Size image) {
+  if (bound_on_three_sides(q, outline)) return true;
   std::vector<double> deg;  // directions from q, image axes (0: right, 90: down)
   for (const cv::Point2f& o : outline) {
     int near = 0;

@@ -320,10 +320,14 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
   MonoParams sweep_params = params_;
   sweep_params.interior_shrink = std::min(params_.interior_shrink, 0.6);
   // The sweeps of different obstacles are independent: one task each, on all the threads.
-  // An obstacle with wall points beside it (not seen through it) is not swept.
+  // An obstacle with wall points beside it (not seen through it) is not swept. One with fewer
+  // than interior_few_points interior points, not `open`, is swept too, and takes the sweep's
+  // DS only where it says `open` (MonoParams::interior_few_points).
   std::vector<MonoObstacle*> swept;
   for (MonoObstacle& o : r.obstacles)
-    if (o.interior_points < params_.interior_min_points && o.beside_points == 0)
+    if (o.beside_points == 0 &&
+        (o.interior_points < params_.interior_min_points ||
+         (o.interior_points < params_.interior_few_points && o.kind != ObstacleKind::Open)))
       swept.push_back(&o);
   std::vector<std::optional<mono::InteriorDepth>> sweeps(swept.size());
   util::parallel_tasks(int(swept.size()), [&](int i) {
@@ -334,6 +338,10 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
   for (std::size_t i = 0; i < swept.size(); ++i) {
     if (!sweeps[i]) continue;
     MonoObstacle& o = *swept[i];
+    if (o.interior_points >= params_.interior_min_points &&
+        kind_from_distances(o.outline_distance_m, sweeps[i]->depth_m, params_) !=
+            ObstacleKind::Open)
+      continue;
     o.interior_distance_m = sweeps[i]->depth_m;
     o.interior_from_sweep = true;
     o.kind = kind_from_distances(o.outline_distance_m, sweeps[i]->depth_m, params_);

@@ -113,6 +113,13 @@ struct MonoParams {
   /// Outlines with fewer interior points than this get DS from a photometric plane sweep of
   /// their interior (mono::interior_depth) where it finds a distinct depth.
   int interior_min_points = 10;
+  /// Outlines with at least interior_min_points but fewer than this interior points, not
+  /// `open`, are swept as well, and take the sweep's depth where it says `open`: a frame's own
+  /// bars, seen at an angle inside its shrunk hull, give a few points at DM (near the epipole
+  /// with a pixel of matching error up to 25 % of their depth, the most the triangulation
+  /// keeps), while the sweep of the whole hole finds the background behind it; a solid face's
+  /// interior correlates at its own depth and gives no `open`.
+  int interior_few_points = 20;
   double interior_min_zncc = 0.5;  ///< correlation the sweep's best depth needs
   /// Outlines near the epipole: MOPS points the triangulation rejects for low parallax or depth
   /// uncertainty only, with an uncertainty (relative depth error per pixel) up to this, cluster
@@ -154,8 +161,9 @@ struct MonoObstacle {
   int outline_points = 0, interior_points = 0;
   /// Points inside the interior region, beyond T2 behind DM, taken for background beside the
   /// obstacle that its hull spilled over, not seen through it (MOPS outlines only): those the
-  /// outline's points do not surround (an angular gap over 135 degrees seen from the point),
-  /// and all of them when those are the majority. They count for DS no more than they let
+  /// outline's points do not surround (an angular gap over 135 degrees seen from the point, no
+  /// points on both horizontal sides, not bound on three sides), and all of them when those are
+  /// the majority. They count for DS no more than they let
   /// the photometric sweep run.
   int beside_points = 0;
   /// Outline points near the epipole (MonoParams::coarse_max_depth_uncertainty): rejected by

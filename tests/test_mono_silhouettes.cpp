@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <opencv2/imgproc.hpp>
+#include <string>
 
 #include "mono/silhouettes.hpp"
 #include "support/test_support.hpp"
@@ -163,6 +164,78 @@ TEST(MonoSilhouettes, OpenFramesOfEveryShapeAreOpen) {
     EXPECT_GE(s.iou, 0.3);
     EXPECT_EQ(s.best->kind, ObstacleKind::Open) << to_string(s.best->kind);
   }
+}
+
+// The evaluation's pair 7908: a weak square frame 4.4 m ahead near the epipole of a nearly
+// forward step (0.33 degrees of parallax at its centre), beside a weak near box and before a far
+// pole. Its outline is its silhouette, and its bars, seen at an angle inside the shrunk hull,
+// give 10-19 points at its own depth; the wall behind its hole is too near the epipole to be
+// ranged. The sweep of the hole finds the wall: `open`. Without the sweep for few interior
+// points the frame is `closed`.
+TEST(MonoSilhouettes, WeakFrameNearTheEpipoleIsOpenFromItsSweep) {
+  synth::SynthScene scene;
+  scene.seed = 7908;
+  scene.background_texture_scale = 1.5190002269421523;
+  synth::Obstacle box = weak_box();
+  box.width = 0.72538250785962355;
+  box.height = 1.996342958834469;
+  box.depth = 0.9680842775120827;
+  box.yaw = 0.17582408961745893;
+  box.base = Eigen::Vector3d(1.0542239147388006, 1.2, 3.10154055914722);
+  box.albedo = 0.58531041274091755;
+  box.texture_scale = 17.871840691806856;
+  box.texture_seed = 245149;
+  synth::Obstacle f = frame(1.6806529093504428, 1.8167373437881789, 4.4078010068935782, false);
+  f.id = 1;
+  f.base.x() = -1.4239083557300365;
+  f.bar = 0.19150297341883571;
+  f.sill = 0.24142565019068124;
+  f.depth = 0.22835097220611228;
+  f.yaw = 0.050759136343192346;
+  f.albedo = 0.74007729964267677;
+  f.texture_seed = 245150;
+  synth::Obstacle pole;
+  pole.id = 2;
+  pole.kind = synth::ObstacleKind::Pole;
+  pole.width = pole.depth = 0.25;
+  pole.height = 1.7461552648008141;
+  pole.base = Eigen::Vector3d(-0.073165080940699123, 1.2, 9.1972545089016222);
+  pole.texture_scale = 1.9148332617776518;
+  pole.albedo = 0.58884476687672505;
+  pole.texture_seed = 245151;
+  scene.obstacles = {box, f, pole};
+  const synth::SynthCamera cam = synth::SynthCamera::make({640, 480}, 448, 0.12);
+  synth::RenderOptions ro;
+  ro.noise_sigma = 1.5;
+  ro.noise_seed = 7908u * 2654435761u + 1u;
+  const synth::SynthMonoPair pair = synth::render_mono_pair(scene, cam, 7908, {}, ro);
+  const cv::Rect2d truth(pair.cur_obstacles[1].bbox);
+  const PinholeCamera pc{cv::Matx33d(cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1), cv::Mat()};
+  auto frame_kind = [&](const MonoParams& p, int* interior) {
+    MonoObstacleDetector det(testkit::fallback_runtime(), pc, p);
+    const MonoResult r = det.detect(pair.prev.image, pair.cur.image, to_isometry(pair.prev_pose),
+                                    to_isometry(pair.cur_pose));
+    const MonoObstacle* best = nullptr;
+    double best_iou = 0.3;
+    for (const auto& ob : r.obstacles) {
+      const double inter = (ob.bbox_px & truth).area();
+      const double iou = inter / (ob.bbox_px.area() + truth.area() - inter);
+      if (iou >= best_iou) {
+        best_iou = iou;
+        best = &ob;
+      }
+    }
+    if (!best) return std::string("missed");
+    *interior = best->interior_points;
+    return std::string(to_string(best->kind));
+  };
+  int interior = 0;
+  EXPECT_EQ(frame_kind(MonoParams{}, &interior), "open");
+  MonoParams off;
+  off.interior_few_points = 0;
+  int without = 0;
+  EXPECT_EQ(frame_kind(off, &without), "closed") << "the test does not need the few points' sweep";
+  EXPECT_GE(without, MonoParams{}.interior_min_points);
 }
 
 // A textured box on a textured ground: its outline ends where the box meets the ground (the

@@ -434,49 +434,5 @@ TEST(MonoMerge, FrameBoundOnThreeSidesIsOpen) {
       << hit->interior_points << " points";
 }
 
-// A 2 x 2 m frame 6 m ahead whose hole shows the wall 14.7 m away near the epipole only: the
-// wall there gives coarse points (depths +-15 %), no ranged ones. Enough of them, surrounded by
-// the frame's bars, are background seen through it: `open`. Four of them are no evidence (fewer
-// than min_outline_points), and the frame, with no interior points, is `closed`.
-TEST(MonoMerge, FrameHoleNearTheEpipoleIsSeenThroughByItsCoarsePoints) {
-  const double left = -1.0, bar = 0.15, z = 6.0;
-  std::vector<MonoPoint> mops;
-  for (double t = 0; t <= 1.0001; t += 0.05) {
-    const double x = left + 2.0 * t, y = -0.8 + 2.0 * t;
-    for (double d : {0.0, bar})
-      for (const MonoPoint& m : {at(x, -0.8 + d, z), at(x, 1.05 + d, z),          // beam, sill
-                                 at(left + d, y, z), at(left + 1.85 + d, y, z)})  // posts
-        mops.push_back(m);
-  }
-  const cv::Rect2d frame(at(left, -0.8, z).pixel, at(left + 2.0, 1.2, z).pixel);
-  const cv::Rect2d hole(at(left + bar, -0.8 + bar, z).pixel, at(left + 1.85, 1.05, z).pixel);
-  std::vector<MonoPoint> sift;  // the ranged wall and ground outside the frame
-  for (const auto& m : ground_and_wall(-3))
-    if (!frame.contains(m.pixel)) sift.push_back(m);
-  std::vector<MonoPoint> coarse;
-  int k = 0;
-  for (double x = -4; x <= 4; x += 0.25)
-    for (double y = -2; y <= 1.15; y += 0.15) {
-      const double s = 1.0 + 0.15 * double((k++ * 7) % 9 - 4) / 4.0;  // along the ray
-      const MonoPoint m = at(x * s, y * s, 14.7 * s);
-      if (hole.contains(m.pixel)) coarse.push_back(m);
-    }
-  ASSERT_GE(coarse.size(), 30u);
-  const cv::Size image(640, 480);
-  auto frame_of = [&](const std::vector<MonoPoint>& c) {
-    const auto out = merge_obstacles(mops, sift, MonoParams{}, {}, image, c);
-    for (const auto& o : out)
-      if (std::abs(o.outline_distance_m - z) < 0.1 * z) return o;
-    ADD_FAILURE() << "no frame";
-    return MonoObstacle{};
-  };
-  const MonoObstacle seen = frame_of(coarse);
-  EXPECT_GE(seen.interior_points, 30);
-  EXPECT_EQ(seen.kind, ObstacleKind::Open) << to_string(seen.kind);
-  const MonoObstacle few = frame_of({coarse.begin(), coarse.begin() + 4});
-  EXPECT_EQ(few.interior_points, 0);
-  EXPECT_EQ(few.kind, ObstacleKind::Closed) << to_string(few.kind);
-}
-
 }  // namespace
 }  // namespace uav

@@ -455,14 +455,9 @@ bool surrounded(cv::Point2f q, const std::vector<cv::Point2f>& outline, const cv
 // surrounds most of them: one sees background through a frame between its bars, while
 // background beside an obstacle is inside a hull only where it spilled over it (ground or
 // stray points at the obstacle's depth off to one side); then they are all beside_points, and
-// otherwise the few it does not surround are. `coarse` (other clusters' points near the epipole,
-// each too uncertain in depth to be evidence on its own) add to the points seen through where at
-// least min_outline_points of them lie beyond T2 behind DM and the outline surrounds them: the
-// background of a frame's hole near the epipole, which the triangulation cannot range. They are
-// never evidence of a face at DM, nor beside it.
+// otherwise the few it does not surround are.
 void classify(MonoObstacle& o, const std::vector<const MonoPoint*>& candidates, const MonoParams& p,
-              const std::vector<cv::Point2f>* outline = nullptr, cv::Size image = {},
-              const std::vector<const MonoPoint*>& coarse = {}) {
+              const std::vector<cv::Point2f>* outline = nullptr, cv::Size image = {}) {
   const std::vector<cv::Point2f> inner = interior_region(o, p);
   const double behind = o.outline_distance_m * (1.0 + p.t2_ratio);
   std::vector<double> zi, through;
@@ -475,13 +470,6 @@ void classify(MonoObstacle& o, const std::vector<const MonoPoint*>& candidates, 
     else
       ++o.beside_points;
   }
-  std::vector<double> far;  // coarse points seen through it
-  for (const MonoPoint* s : coarse)
-    if (outline && s->point.z > behind && cv::pointPolygonTest(inner, s->pixel, false) >= 0 &&
-        surrounded(s->pixel, *outline, o.bbox_px, image))
-      far.push_back(s->point.z);
-  if (int(far.size()) >= p.min_outline_points)
-    through.insert(through.end(), far.begin(), far.end());
   if (o.beside_points > int(through.size()))
     o.beside_points += int(through.size());
   else
@@ -659,7 +647,7 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
   for (int root : roots) {
     std::vector<cv::Point2f> px;
     std::vector<cv::Point3d> pts, near_epipole;
-    std::vector<const MonoPoint*> others = sift_off, coarse_others;
+    std::vector<const MonoPoint*> others = sift_off;
     for (std::size_t i = 0; i < mops.size(); ++i)
       if (ground_spill[i]) {
         continue;
@@ -668,8 +656,6 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
         (i < n_good ? pts : near_epipole).push_back(mops[i].point);
       } else if (i < n_good) {
         others.push_back(&mops[i]);
-      } else {
-        coarse_others.push_back(&mops[i]);
       }
     // The outline's distance from its well-ranged points where it has enough of them.
     if (int(pts.size()) < p.min_outline_points)
@@ -678,7 +664,7 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
     MonoObstacle o;
     if (!make_obstacle(px, pts, o)) continue;
     o.near_epipole_points = int(near_epipole.size());
-    classify(o, others, p, &px, image, coarse_others);
+    classify(o, others, p, &px, image);
     out.push_back(std::move(o));
   }
   std::vector<const MonoPoint*> points = sift_off;

@@ -253,10 +253,8 @@ std::vector<cv::Point2f> interior_region(const MonoObstacle& o, const MonoParams
 /// that size which the outline reaches count as covered); the class is the paper's rule on DM
 /// vs DS, `closed` without interior points. `coarse` are MOPS points near the epipole
 /// (MonoObstacle::near_epipole_points): off the ground, clustered among themselves, they join
-/// the outline they touch at their depth or make outlines of their own; they are interior
-/// evidence only as background seen through another MOPS outline (at least min_outline_points
-/// of them beyond T2 behind its DM that its points surround). `ground`, when given, receives the
-/// ground plane (n, d; zeros when none).
+/// the outline they touch at their depth or make outlines of their own; they are never interior
+/// evidence. `ground`, when given, receives the ground plane (n, d; zeros when none).
 std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops,
                                           const std::vector<MonoPoint>& sift, const MonoParams& p,
                                           const std::vector<SilhouetteFace>& faces = {},

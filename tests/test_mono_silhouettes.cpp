@@ -24,6 +24,20 @@ struct Seen {
   double iou = 0;
 };
 
+// The obstacle of `r` of largest IoU with `t` (nullptr where none overlaps it), and that IoU.
+const MonoObstacle* best_by_iou(const MonoResult& r, const cv::Rect2d& t, double& iou) {
+  const MonoObstacle* best = nullptr;
+  iou = 0;
+  for (const auto& ob : r.obstacles) {
+    const double inter = (ob.bbox_px & t).area(), uni = ob.bbox_px.area() + t.area() - inter;
+    if (uni > 0 && inter / uni > iou) {
+      iou = inter / uni;
+      best = &ob;
+    }
+  }
+  return best;
+}
+
 // Obstacle `o` alone before a textured wall 15 m away, on a textured ground; the camera steps
 // 0.3 m right and 0.2 m forward.
 Seen run(const synth::Obstacle& o, const MonoParams& p = {}) {
@@ -44,14 +58,7 @@ Seen run(const synth::Obstacle& o, const MonoParams& p = {}) {
   Seen s;
   s.result = det.detect(a.image, b.image, prev, cur);
   s.truth = synth::obstacle_truth(scene, b)[0];
-  const cv::Rect2d t(s.truth.bbox);
-  for (const auto& ob : s.result.obstacles) {
-    const double inter = (ob.bbox_px & t).area(), uni = ob.bbox_px.area() + t.area() - inter;
-    if (uni > 0 && inter / uni > s.iou) {
-      s.iou = inter / uni;
-      s.best = &ob;
-    }
-  }
+  s.best = best_by_iou(s.result, cv::Rect2d(s.truth.bbox), s.iou);
   for (const auto& ob : s.result.obstacles)
     std::cout << "obstacle " << ob.id << " " << to_string(ob.kind) << " DM "
               << ob.outline_distance_m << " DS " << ob.interior_distance_m.value_or(-1)
@@ -215,16 +222,9 @@ TEST(MonoSilhouettes, WeakFrameNearTheEpipoleIsOpenFromItsSweep) {
     MonoObstacleDetector det(testkit::fallback_runtime(), pc, p);
     const MonoResult r = det.detect(pair.prev.image, pair.cur.image, to_isometry(pair.prev_pose),
                                     to_isometry(pair.cur_pose));
-    const MonoObstacle* best = nullptr;
-    double best_iou = 0.3;
-    for (const auto& ob : r.obstacles) {
-      const double inter = (ob.bbox_px & truth).area();
-      const double iou = inter / (ob.bbox_px.area() + truth.area() - inter);
-      if (iou >= best_iou) {
-        best_iou = iou;
-        best = &ob;
-      }
-    }
+    double iou = 0;
+    const MonoObstacle* best = best_by_iou(r, truth, iou);
+    if (iou < 0.3) best = nullptr;
     if (!best) return std::string("missed");
     *interior = best->interior_points;
     return std::string(to_string(best->kind));

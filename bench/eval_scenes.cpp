@@ -7,7 +7,7 @@
 // Usage: uav_eval_scenes [--scenes N] [--seed S] [--sets a,b,..] [--sizes 320,640]
 //                        [--baselines 0.06,0.2] [--diagnose N]
 //                        [--diagnose-sgm 1] [--sgm-fill 0] [--fill-agree PX] [--sgm k=v,..]
-//                        [--mixed R] [--planes 0|1] [--sad 0]
+//                        [--mixed R] [--planes 0|1] [--edge-k K] [--sad 0]
 //                        [--dump DIR]
 #include <array>
 #include <chrono>
@@ -47,8 +47,9 @@ struct Options {
   float fill_agree = MatcherParams{}.segment_fill_agree_px;  ///< --fill-agree PX
   SgmParams sgm = MatcherParams{}.sgm;  ///< --sgm k=v,k=v: the sgm row's (sgm_keys.hpp)
   bool sad = true;                      ///< --sad 0: leave the sad row out (empty in the table)
-  double mixed = StereoParams{}.bands.mixed_pixel_ratio;  ///< --mixed R: the sgm row's ratio
-  bool planes = StereoParams{}.bands.refit_planes;        ///< --planes 0|1: the sgm row's refit
+  double mixed = StereoParams{}.bands.mixed_pixel_ratio;     ///< --mixed R: the sgm row's ratio
+  bool planes = StereoParams{}.bands.refit_planes;           ///< --planes 0|1: the sgm row's refit
+  double edge_k = StereoParams{}.bands.edge_noise_multiple;  ///< --edge-k K: the sgm row's
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -100,6 +101,8 @@ Options parse(int argc, char** argv) {
       o.fill_agree = float(std::atof(value.c_str()));
     } else if (flag == "--planes") {
       o.planes = std::atoi(value.c_str()) != 0;
+    } else if (flag == "--edge-k") {
+      o.edge_k = std::atof(value.c_str());
     } else if (flag == "--mixed") {
       o.mixed = std::atof(value.c_str());
     } else if (flag == "--sad") {
@@ -171,6 +174,7 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
   sgm_params.matcher.sgm = opt.sgm;
   sgm_params.bands.mixed_pixel_ratio = opt.mixed;
   sgm_params.bands.refit_planes = opt.planes;
+  sgm_params.bands.edge_noise_multiple = opt.edge_k;
   StereoObstacleDetector sgm(rt, calib, sgm_params);
   StereoObstacleDetector sad(rt, calib, params_for(StereoMatcher::Sad));
   out.num_disparities = sgm.disparity_range().num_disparities;

@@ -1,4 +1,5 @@
-// stereo::surface_labels and band_obstacles' merging of fragments that lie on one surface.
+// stereo::surface_labels, band_obstacles' merging of fragments that lie on one surface and its
+// judgment of surfaces at the band's far edge.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -128,6 +129,54 @@ TEST(BandObstacles, PartSmallerThanTheMetricMinimumAtItsDepthIsDropped) {
   ASSERT_EQ(found.size(), 1u);
   EXPECT_EQ(found[0].bbox_px, cv::Rect(110, 60, 60, 60));
   EXPECT_EQ(cv::countNonZero(kept(cv::Rect(10, 20, 60, 30))), 0);
+}
+
+// The obstacles of the 4.5 m band when `depth` holds every distance (as in the pipeline:
+// obstacle depths of the whole frame), fx 600, with the surfaces, edge rule at `tolerance`.
+std::vector<StereoObstacle> band_4_5m_edge(const cv::Mat& z, double tolerance) {
+  stereo::BandObstacleParams p;
+  p.band_m = 4.5;
+  p.min_area_px = 100;
+  p.edge_tolerance = tolerance;
+  const stereo::Pinhole cam{600, 600, 100, 80};
+  cv::Mat band = (z > 0) & (z < p.band_m), kept;
+  return stereo::band_obstacles(band, z, z, cam, p, kept, stereo::surface_labels(z));
+}
+
+// A 120x120 face whose depth waves around the band's far edge (the matcher's noise over a
+// face at 4.4 m: 4.2-4.6 m, a third of it beyond). Judged whole it is one obstacle with all
+// its pixels; by the threshold alone the band keeps only the stripes nearer than the edge.
+TEST(BandObstacles, FaceReadAroundTheFarEdgeIsKeptWhole) {
+  const cv::Mat z =
+      columns_depth(40, 160, [](int x) { return 4.4 + 0.2 * std::sin(2 * M_PI * x / 30.0); });
+  const auto cut = band_4_5m_edge(z, 0);
+  ASSERT_GE(cut.size(), 1u);
+  EXPECT_LT(cut[0].area_px, 0.8 * 120 * 120);
+  const auto whole = band_4_5m_edge(z, 0.1);
+  ASSERT_EQ(whole.size(), 1u);
+  EXPECT_EQ(whole[0].bbox_px, cv::Rect(40, 20, 120, 120));
+  EXPECT_EQ(whole[0].area_px, 120 * 120);
+  EXPECT_NEAR(whole[0].median_distance_m, 4.4, 0.05);
+}
+
+// The same face at 4.6 m (4.4-4.8 m): the stripes that read nearer than the edge are noise on
+// a face beyond the band, and no obstacle of the band.
+TEST(BandObstacles, FaceBeyondTheFarEdgeGivesNoObstacle) {
+  const cv::Mat z =
+      columns_depth(40, 160, [](int x) { return 4.6 + 0.2 * std::sin(2 * M_PI * x / 30.0); });
+  EXPECT_GE(band_4_5m_edge(z, 0).size(), 1u);
+  EXPECT_EQ(band_4_5m_edge(z, 0.1).size(), 0u);
+}
+
+// A face receding from 3.5 to 5.5 m crosses the edge but is not at it: its nearer part is the
+// band's obstacle, as by the threshold alone.
+TEST(BandObstacles, FaceRecedingThroughTheEdgeKeepsItsNearerPart) {
+  const cv::Mat z = columns_depth(40, 160, [](int x) { return 3.5 + 2.0 * (x - 40) / 119.0; });
+  const auto cut = band_4_5m_edge(z, 0), judged = band_4_5m_edge(z, 0.1);
+  ASSERT_EQ(cut.size(), 1u);
+  ASSERT_EQ(judged.size(), 1u);
+  EXPECT_EQ(judged[0].bbox_px, cut[0].bbox_px);
+  EXPECT_LT(judged[0].bbox_px.x + judged[0].bbox_px.width, 105);
 }
 
 }  // namespace

@@ -20,6 +20,7 @@ set_source_files_properties(features/sift_gradients.cpp features/sift_descriptor
 set(UAV_STEREO_SOURCES
   stereo/ground_plane.cpp
   stereo/band_obstacles.cpp
+  stereo/edge_surfaces.cpp
   stereo/components.cpp
   stereo/feasible_region.cpp
   stereo/distance_transform.cpp

@@ -8,6 +8,7 @@
 #include "fallback/morphology.hpp"
 #include "stereo/components.hpp"
 #include "stereo/depth_labels.hpp"
+#include "stereo/edge_surfaces.hpp"
 #include "uav/morphology.hpp"
 #include "util/parallel.hpp"
 
@@ -283,6 +284,68 @@ std::vector<Part> region_parts(const cv::Mat& labels, int i, const cv::Rect& box
   return parts;
 }
 
+// Parts on surfaces at the band's far edge (edge_verdict): a surface read inside it becomes
+// one part holding all its pixels (its fragments and the pieces read just beyond the edge),
+// the parts of one read beyond it are dropped. Other parts are left as they are.
+void judge_edge_surfaces(std::vector<Part>& parts, const cv::Mat& depth, const cv::Mat& surfaces,
+                         const BandObstacleParams& p) {
+  if (surfaces.empty() || p.edge_tolerance <= 0) return;
+  std::vector<int> labels;
+  for (const Part& part : parts)
+    if (part.surface && part.median_z >= p.band_m / (1.0 + p.edge_tolerance) &&
+        std::find(labels.begin(), labels.end(), part.surface) == labels.end())
+      labels.push_back(part.surface);
+  if (labels.empty()) return;
+  std::vector<SurfaceDepths> found = surface_depths(surfaces, depth, labels);
+  const cv::Rect image(0, 0, depth.cols, depth.rows);
+  for (SurfaceDepths& s : found) {
+    std::vector<float> zs = s.zs;
+    const EdgeVerdict verdict = edge_verdict(zs, p.band_m, p.edge_tolerance);
+    if (verdict == EdgeVerdict::Apart) continue;
+    auto on_it = [&](const Part& part) { return part.surface == s.label; };
+    const auto first = std::find_if(parts.begin(), parts.end(), on_it);
+    if (verdict == EdgeVerdict::Inside) {
+      // The surface's pixels and its parts' (closed) masks, in one part at the first's place.
+      cv::Rect roi = s.box;
+      for (const Part& part : parts)
+        if (on_it(part)) roi |= part.roi;
+      roi &= image;
+      cv::Mat mask = cv::Mat::zeros(roi.size(), CV_8UC1);
+      for (const Part& part : parts)
+        if (on_it(part)) {
+          cv::Mat at = mask(part.roi - roi.tl());
+          at |= part.mask;
+        }
+      for (int y = s.box.y; y < s.box.y + s.box.height; ++y) {
+        const int* l = surfaces.ptr<int>(y);
+        const float* z = depth.ptr<float>(y);
+        uchar* m = mask.ptr<uchar>(y - roi.y) - roi.x;
+        for (int x = s.box.x; x < s.box.x + s.box.width; ++x)
+          if (l[x] == s.label && z[x] > 0) m[x] = 255;
+      }
+      Part whole;
+      whole.mask = mask;
+      whole.roi = roi;
+      whole.box = cv::boundingRect(mask) + roi.tl();
+      whole.zs = depths_in(whole, depth, std::numeric_limits<float>::infinity());
+      whole.median_z = percentile(whole.zs, 0.5);
+      whole.area = cv::countNonZero(mask);
+      whole.surface = s.label;
+      *first = std::move(whole);
+    }
+    // The surface's other parts go (all of them when it is beyond the edge).
+    const std::size_t keep =
+        verdict == EdgeVerdict::Inside ? std::size_t(first - parts.begin()) : parts.size();
+    std::size_t to = 0;
+    for (std::size_t i = 0; i < parts.size(); ++i)
+      if (i == keep || !on_it(parts[i])) {
+        if (to != i) parts[to] = std::move(parts[i]);
+        ++to;
+      }
+    parts.resize(to);
+  }
+}
+
 // One band's obstacles from its regions' parts (in region order): fragments merged, small
 // ones dropped, statistics and contours; `kept` receives their mask.
 std::vector<StereoObstacle> obstacles_of_parts(std::vector<Part> parts, const cv::Mat& depth,
@@ -290,6 +353,7 @@ std::vector<StereoObstacle> obstacles_of_parts(std::vector<Part> parts, const cv
                                                const BandObstacleParams& p, cv::Mat& kept,
                                                const cv::Mat& surfaces) {
   const float z_max = float(p.band_m);
+  judge_edge_surfaces(parts, depth, surfaces, p);
   // Merge fragments of one layer: similar median depth and boxes within the metric gap.
   for (bool merged = true; merged;) {
     merged = false;

@@ -19,6 +19,9 @@ struct BandObstacleParams {
   double min_area_m2 = 0;
   double split_ratio = 0.15;  ///< depth modes farther apart than this (relative) split
   double merge_gap_m = 0.15;  ///< same-layer fragments closer than this (metric) merge
+  /// Surfaces whose depths lie within this fraction of the band's far edge, on both sides,
+  /// are judged whole (edge_surfaces.hpp; BandParams::edge_noise_multiple). 0 = off.
+  double edge_tolerance = 0;
 };
 
 /// Minimum pixel area of an obstacle of `area_m2` at distance `z_m`: area * fx * fy / z^2.

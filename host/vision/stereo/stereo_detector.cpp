@@ -494,6 +494,13 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
     op.min_area_px = band.min_area_px;
     op.min_area_m2 = params_.bands.min_obstacle_area_m2;
     op.split_ratio = params_.bands.depth_split_ratio;
+    // The matcher's noise at the edge as a depth fraction (capped: a surface that spreads
+    // wider is not judged whole); a given disparity or depth has no matcher noise.
+    const double edge_d = rig_.fx * rig_.baseline / op.band_m;
+    op.edge_tolerance =
+        r.matcher != "input" && edge_d > 0
+            ? std::min(0.2, params_.bands.edge_noise_multiple * disparity_sigma_px() / edge_d)
+            : 0.0;
   }
   // Each band's feasible regions in its own task, as soon as its obstacles are ready.
   std::vector<cv::Mat> kept;

@@ -145,6 +145,16 @@ struct BandParams {
   /// the bands and obstacles (host/stereo/surface_planes.hpp); `depth` and the 3-D points
   /// keep the matched values.
   bool refit_planes = true;
+  /// Obstacles that straddle a band's far edge: a depth-continuous surface whose disparities
+  /// (10th to 90th percentile) all lie within this many times the matcher's disparity noise
+  /// (StereoObstacleDetector::disparity_sigma_px, 0.4 px for SGM) of the edge's disparity,
+  /// some on either side, is one face read with the matcher's noise around the edge. It is
+  /// judged whole by its median: nearer than the edge, all its pixels make one obstacle (no
+  /// fragment cut off by the threshold); at or beyond it, none of it is an obstacle of the
+  /// band. A surface that crosses the edge by its shape (a face receding through it) spans
+  /// more than the noise and keeps its nearer part. 0 = off; off also for a given disparity
+  /// or depth (detect_from_disparity, detect_from_depth), whose noise is not the matcher's.
+  double edge_noise_multiple = 2.0;
 };
 
 /// The vehicle that has to pass: the feasible regions and the blocked bands.

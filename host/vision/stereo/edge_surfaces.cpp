@@ -1,0 +1,52 @@
+// Surfaces at a band's far edge: gathered in one scan, judged by their depth percentiles.
+#include "stereo/edge_surfaces.hpp"
+
+#include <algorithm>
+
+namespace uav::stereo {
+
+std::vector<SurfaceDepths> surface_depths(const cv::Mat& surfaces, const cv::Mat& depth,
+                                          const std::vector<int>& labels) {
+  std::vector<SurfaceDepths> out(labels.size());
+  for (std::size_t i = 0; i < labels.size(); ++i) out[i].label = labels[i];
+  if (labels.empty()) return out;
+  std::vector<int> x0(labels.size(), surfaces.cols), x1(labels.size(), -1);
+  std::vector<int> y0(labels.size(), surfaces.rows), y1(labels.size(), -1);
+  for (int y = 0; y < surfaces.rows; ++y) {
+    const int* l = surfaces.ptr<int>(y);
+    const float* z = depth.ptr<float>(y);
+    std::size_t last = 0;  // runs of one label: the previous pixel's entry first
+    for (int x = 0; x < surfaces.cols; ++x) {
+      if (!l[x] || !(z[x] > 0)) continue;
+      std::size_t k = last;
+      if (labels[k] != l[x]) {
+        k = std::size_t(std::find(labels.begin(), labels.end(), l[x]) - labels.begin());
+        if (k == labels.size()) continue;
+        last = k;
+      }
+      out[k].zs.push_back(z[x]);
+      x0[k] = std::min(x0[k], x);
+      x1[k] = std::max(x1[k], x);
+      y0[k] = std::min(y0[k], y);
+      y1[k] = std::max(y1[k], y);
+    }
+  }
+  for (std::size_t k = 0; k < labels.size(); ++k)
+    if (x1[k] >= 0) out[k].box = cv::Rect(x0[k], y0[k], x1[k] - x0[k] + 1, y1[k] - y0[k] + 1);
+  return out;
+}
+
+EdgeVerdict edge_verdict(std::vector<float>& zs, double band_m, double tolerance) {
+  if (zs.empty()) return EdgeVerdict::Apart;
+  auto at = [&](double q) {
+    const std::size_t k = std::min(zs.size() - 1, std::size_t(q * double(zs.size() - 1) + 0.5));
+    std::nth_element(zs.begin(), zs.begin() + std::ptrdiff_t(k), zs.end());
+    return double(zs[k]);
+  };
+  const double lo = at(0.1), hi = at(0.9), median = at(0.5);
+  const bool near_edge = lo >= band_m / (1.0 + tolerance) && hi < band_m * (1.0 + tolerance);
+  if (!near_edge || lo >= band_m || hi < band_m) return EdgeVerdict::Apart;
+  return median < band_m ? EdgeVerdict::Inside : EdgeVerdict::Beyond;
+}
+
+}  // namespace uav::stereo

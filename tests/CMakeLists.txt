@@ -62,6 +62,7 @@ add_executable(uav_tests
   test_mavlink_receive.cpp
   test_cli_fly.cpp
   test_sgm_near_end.cpp
+  test_sgm_low_texture_near.cpp
   test_ground_tilt.cpp
   ${PROJECT_SOURCE_DIR}/apps/uavision/fly_course.cpp
   ${PROJECT_SOURCE_DIR}/apps/uavision/fan_orientation.cpp

@@ -12,23 +12,25 @@ std::vector<SurfaceDepths> surface_depths(const cv::Mat& surfaces, const cv::Mat
   if (labels.empty()) return out;
   std::vector<int> x0(labels.size(), surfaces.cols), x1(labels.size(), -1);
   std::vector<int> y0(labels.size(), surfaces.rows), y1(labels.size(), -1);
+  // Each wanted label's entry by label (-1: not wanted); labels above the largest wanted one
+  // are skipped with one comparison.
+  const int top = *std::max_element(labels.begin(), labels.end());
+  std::vector<int> entry(std::size_t(std::max(top, 0)) + 1, -1);
+  for (std::size_t k = 0; k < labels.size(); ++k)
+    if (labels[k] > 0) entry[std::size_t(labels[k])] = int(k);
   for (int y = 0; y < surfaces.rows; ++y) {
     const int* l = surfaces.ptr<int>(y);
     const float* z = depth.ptr<float>(y);
-    std::size_t last = 0;  // runs of one label: the previous pixel's entry first
     for (int x = 0; x < surfaces.cols; ++x) {
-      if (!l[x] || !(z[x] > 0)) continue;
-      std::size_t k = last;
-      if (labels[k] != l[x]) {
-        k = std::size_t(std::find(labels.begin(), labels.end(), l[x]) - labels.begin());
-        if (k == labels.size()) continue;
-        last = k;
-      }
-      out[k].zs.push_back(z[x]);
-      x0[k] = std::min(x0[k], x);
-      x1[k] = std::max(x1[k], x);
-      y0[k] = std::min(y0[k], y);
-      y1[k] = std::max(y1[k], y);
+      if (l[x] <= 0 || l[x] > top) continue;
+      const int k = entry[std::size_t(l[x])];
+      if (k < 0 || !(z[x] > 0)) continue;
+      const std::size_t i = std::size_t(k);
+      out[i].zs.push_back(z[x]);
+      x0[i] = std::min(x0[i], x);
+      x1[i] = std::max(x1[i], x);
+      y0[i] = std::min(y0[i], y);
+      y1[i] = std::max(y1[i], y);
     }
   }
   for (std::size_t k = 0; k < labels.size(); ++k)

@@ -152,9 +152,11 @@ struct BandParams {
   /// judged whole by its median: nearer than the edge, all its pixels make one obstacle (no
   /// fragment cut off by the threshold); at or beyond it, none of it is an obstacle of the
   /// band. A surface that crosses the edge by its shape (a face receding through it) spans
-  /// more than the noise and keeps its nearer part. 0 = off; off also for a given disparity
-  /// or depth (detect_from_disparity, detect_from_depth), whose noise is not the matcher's.
-  double edge_noise_multiple = 2.0;
+  /// more than the noise and keeps its nearer part. Always off for a given disparity or depth
+  /// (detect_from_disparity, detect_from_depth), whose noise is not the matcher's. 0 = off,
+  /// the default: with 2 it raised precision on the tuning seeds but cost recall on 13 of the
+  /// 28 unseen rigs (bench/README.md, session 13 of issue 14).
+  double edge_noise_multiple = 0.0;
 };
 
 /// The vehicle that has to pass: the feasible regions and the blocked bands.

@@ -8,6 +8,7 @@
 #include "fallback/morphology.hpp"
 #include "stereo/components.hpp"
 #include "stereo/depth_labels.hpp"
+#include "stereo/depth_percentile.hpp"
 #include "stereo/edge_surfaces.hpp"
 #include "uav/morphology.hpp"
 #include "util/parallel.hpp"
@@ -36,17 +37,6 @@ struct Part {
   // median_z = percentile(zs, 0.5) follows, which leaves them partitioned at the median.
   std::vector<float> zs;
 };
-
-std::size_t percentile_index(std::size_t n, double q) {
-  return std::min(n - 1, std::size_t(q * double(n - 1) + 0.5));
-}
-
-double percentile(std::vector<float>& v, double q) {
-  if (v.empty()) return 0;
-  const std::size_t k = percentile_index(v.size(), q);
-  std::nth_element(v.begin(), v.begin() + k, v.end());
-  return v[k];
-}
 
 // percentile(v, q) for q <= 0.5 of depths partitioned at their median (Part::zs): the values
 // up to the median's index are the smallest ones, so the search stays among them.

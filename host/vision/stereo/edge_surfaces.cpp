@@ -3,6 +3,8 @@
 
 #include <algorithm>
 
+#include "stereo/depth_percentile.hpp"
+
 namespace uav::stereo {
 
 std::vector<SurfaceDepths> surface_depths(const cv::Mat& surfaces, const cv::Mat& depth,
@@ -40,12 +42,7 @@ std::vector<SurfaceDepths> surface_depths(const cv::Mat& surfaces, const cv::Mat
 
 EdgeVerdict edge_verdict(std::vector<float>& zs, double band_m, double tolerance) {
   if (zs.empty()) return EdgeVerdict::Apart;
-  auto at = [&](double q) {
-    const std::size_t k = std::min(zs.size() - 1, std::size_t(q * double(zs.size() - 1) + 0.5));
-    std::nth_element(zs.begin(), zs.begin() + std::ptrdiff_t(k), zs.end());
-    return double(zs[k]);
-  };
-  const double lo = at(0.1), hi = at(0.9), median = at(0.5);
+  const double lo = percentile(zs, 0.1), hi = percentile(zs, 0.9), median = percentile(zs, 0.5);
   const bool near_edge = lo >= band_m / (1.0 + tolerance) && hi < band_m * (1.0 + tolerance);
   if (!near_edge || lo >= band_m || hi < band_m) return EdgeVerdict::Apart;
   return median < band_m ? EdgeVerdict::Inside : EdgeVerdict::Beyond;

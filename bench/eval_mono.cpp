@@ -7,7 +7,7 @@
 // Usage: uav_eval_mono [--pairs N] [--seed S] [--runs R] [--verbose 1] [--flat G]
 //                      [--flat-radius R] [--thin-radius R] [--mops-keep a,b,..] [--sift-max N]
 //                      [--depth-ratio-pct P] [--ground-pct P] [--coarse-pct P]
-//                      [--few-points N] [--dump DIR]
+//                      [--few-points N] [--flat-area N] [--dump DIR]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -44,17 +44,19 @@ struct Options {
   /// --coarse-pct P (percent; 0: no outlines from points near the epipole)
   double coarse = MonoParams{}.coarse_max_depth_uncertainty;
   int few_points = MonoParams{}.interior_few_points;  ///< --few-points N (0: off)
+  int flat_area = MonoParams{}.flat_min_area_px;      ///< --flat-area N (pixels)
   std::string dump;  ///< --dump DIR: each pair's `uavision mono` outputs in DIR/seed_S
 };
 
 [[noreturn]] void usage(const std::string& why) {
-  std::fprintf(stderr,
-               "uav_eval_mono: %s\nusage: uav_eval_mono [--pairs N] [--seed S] [--runs R] "
-               "[--verbose 0|1] [--flat G] [--flat-radius R] [--thin-radius R] [--mops-keep "
-               "a,b,..] [--sift-max N] "
-               "[--depth-ratio-pct "
-               "P] [--ground-pct P] [--coarse-pct P] [--few-points N] [--dump DIR]\n",
-               why.c_str());
+  std::fprintf(
+      stderr,
+      "uav_eval_mono: %s\nusage: uav_eval_mono [--pairs N] [--seed S] [--runs R] "
+      "[--verbose 0|1] [--flat G] [--flat-radius R] [--thin-radius R] [--mops-keep "
+      "a,b,..] [--sift-max N] "
+      "[--depth-ratio-pct "
+      "P] [--ground-pct P] [--coarse-pct P] [--few-points N] [--flat-area N] [--dump DIR]\n",
+      why.c_str());
   std::exit(2);
 }
 
@@ -98,6 +100,8 @@ Options parse(int argc, char** argv) {
       o.coarse = double(v) / 100;
     else if (flag == "--few-points")
       o.few_points = int(v);
+    else if (flag == "--flat-area")
+      o.flat_area = int(v);
     else if (flag == "--sift-max")
       o.sift_max = int(v);
     else if (flag == "--flat")
@@ -345,6 +349,7 @@ int main(int argc, char** argv) {
     pc.ground_tolerance_ratio = opt.ground_ratio;
     pc.coarse_max_depth_uncertainty = opt.coarse;
     pc.interior_few_points = opt.few_points;
+    pc.flat_min_area_px = opt.flat_area;
     MonoParams ps = pc;
     ps.concurrent = false;
     MonoObstacleDetector conc(rt, m.camera, pc), seq(rt, m.camera, ps);

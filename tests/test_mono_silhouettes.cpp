@@ -238,6 +238,45 @@ TEST(MonoSilhouettes, WeakFrameNearTheEpipoleIsOpenFromItsSweep) {
   EXPECT_GE(without, MonoParams{}.interior_min_points);
 }
 
+// A weak square frame 6.5 m ahead whose bars are 0.12 m wide (8 px): the flat cores its bars keep
+// make one part of the flat mask around the hole, of fewer pixels than flat_min_area_px. That part
+// encloses the wall seen through the hole, so it is a face all the same: its hull is the frame's,
+// at the frame's depth.
+TEST(MonoSilhouettes, ThinFlatBarsAroundAHoleAreAFace) {
+  synth::Obstacle f = frame(1.8, 1.8, 6.5, false);
+  f.bar = 0.12;
+  synth::SynthScene scene;
+  scene.seed = 21;
+  scene.obstacles.push_back(f);
+  const synth::SynthCamera cam = synth::SynthCamera::make({640, 480}, 448, 0.12);
+  Eigen::Isometry3d prev = Eigen::Isometry3d::Identity(), cur = prev;
+  cur.translation() = Eigen::Vector3d(0.3, 0, 0.2);
+  synth::RenderOptions ro;
+  ro.noise_sigma = 1.5;
+  const auto a = synth::render_view(scene, cam, prev, ro);
+  ro.noise_seed = 2;
+  const auto b = synth::render_view(scene, cam, cur, ro);
+  const synth::ObstacleTruth truth = synth::obstacle_truth(scene, b)[0];
+  const PinholeCamera pc{cv::Matx33d(cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1), cv::Mat()};
+  const MonoParams p;
+  const SilhouetteFace* ring = nullptr;
+  std::vector<SilhouetteFace> faces;
+  for (int radius : {p.flat_radius, p.thin_flat_radius}) {
+    const auto some = mono::flat_faces_of_radius(
+        to_gray8(a.image, 8, "PREV"), to_gray8(b.image, 8, "CUR"), pc, prev, cur, radius, p);
+    faces.insert(faces.end(), some.begin(), some.end());
+  }
+  for (const auto& face : faces) {
+    const cv::Rect box = cv::boundingRect(face.outline);
+    std::cout << "face " << box << " area " << face.area_px << " depth " << face.depth_m << "\n";
+    const double inter = (box & truth.bbox).area(), uni = box.area() + truth.bbox.area() - inter;
+    if (face.area_px < p.flat_min_area_px && inter >= 0.8 * uni) ring = &face;
+  }
+  ASSERT_NE(ring, nullptr) << "no face of the frame's thin bars over " << truth.bbox;
+  EXPECT_GE(ring->depth_m, 0.9 * truth.min_depth);
+  EXPECT_LE(ring->depth_m, 1.1 * truth.aabb_max.z());
+}
+
 // A textured box on a textured ground: its outline ends where the box meets the ground (the
 // ground points in front of it are on the fitted plane and join no outline), and no outline
 // over it is called open.

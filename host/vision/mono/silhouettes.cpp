@@ -229,18 +229,34 @@ float bilinear(const cv::Mat& m, cv::Point2f q) {
   return top + fy * (bottom - top);
 }
 
-// Appends the faces of CUR's flat mask (its parts of at least p.flat_min_area_px pixels whose
-// band sweep into PREV's flat mask finds a distinct depth).
+// Whether part `label` of `labels` (its box `bbox`) encloses a hole of at least `min_area` px:
+// a frame's thin flat bars around the background seen through it.
+bool encloses_hole(const cv::Mat& labels, int label, const cv::Rect& bbox, int min_area) {
+  if (double(bbox.area()) < 2.0 * min_area) return false;
+  std::vector<std::vector<cv::Point>> contours;
+  std::vector<cv::Vec4i> tree;
+  cv::findContours(labels(bbox) == label, contours, tree, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
+  for (std::size_t i = 0; i < contours.size(); ++i)
+    if (tree[i][3] >= 0 && cv::contourArea(contours[i]) >= min_area) return true;
+  return false;
+}
+
+// Appends the faces of CUR's flat mask (its parts of at least p.flat_min_area_px pixels, or of
+// at least half that around a hole of p.flat_min_area_px, whose band sweep into PREV's flat mask
+// finds a distinct depth).
 void faces_of_masks(const cv::Mat& prev_flat, const cv::Mat& cur_flat, const Motion& mo,
                     const MonoParams& p, std::vector<SilhouetteFace>& out) {
   const PinholeCamera& cam = mo.cam;
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(cur_flat, labels, stats, centroids, 8, CV_32S);
   for (int label = 1; label < n; ++label) {
-    if (stats.at<int>(label, cv::CC_STAT_AREA) < p.flat_min_area_px) continue;
+    const int area = stats.at<int>(label, cv::CC_STAT_AREA);
     const cv::Rect bbox(
         stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
         stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
+    if (area < p.flat_min_area_px &&
+        !(2 * area >= p.flat_min_area_px && encloses_hole(labels, label, bbox, p.flat_min_area_px)))
+      continue;
     const Band b = boundary_band(labels, label, bbox, cur_flat, mo, p.silhouette_band_px);
     if (b.px.size() < 20) continue;
     std::vector<double> scores(kCoarseSteps);

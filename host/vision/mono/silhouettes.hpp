@@ -16,13 +16,14 @@ namespace uav::mono {
 cv::Mat flat_mask(const cv::Mat& grey, int radius, const MonoParams& p);
 
 /// The flat faces of CUR (8-connected parts of its flat mask of at least p.flat_min_area_px
-/// pixels; the mask of mean-gradient radius `radius`: the detector takes the faces of
-/// p.flat_radius and those of p.thin_flat_radius, on its two branch threads) whose
-/// depth a plane sweep finds: for depths z (log-spaced 0.5-40 m, then finer
-/// around the best), the pixels of a band of p.silhouette_band_px inside and outside the
-/// face's boundary are moved into PREV as points of the plane z = const of CUR's camera (a
-/// face seen nearly head-on), and the share of them whose flatness in PREV equals their
-/// flatness in CUR is its score. A face is kept when its best score is at least
+/// pixels, or of at least half that that enclose a hole of p.flat_min_area_px: a frame's thin
+/// flat bars around the background seen through it, whose hull is the frame's; the mask of
+/// mean-gradient radius `radius`: the detector takes the faces of p.flat_radius and those of
+/// p.thin_flat_radius, on its two branch threads) whose depth a plane sweep finds: for depths z
+/// (log-spaced 0.5-40 m, then finer around the best), the pixels of a band of p.silhouette_band_px
+/// inside and outside the face's boundary are moved into PREV as points of the plane z = const of
+/// CUR's camera (a face seen nearly head-on), and the share of them whose flatness in PREV equals
+/// their flatness in CUR is its score. A face is kept when its best score is at least
 /// p.silhouette_min_score and exceeds the median score of the sweep by
 /// p.silhouette_min_contrast (a boundary whose position the motion does not change, e.g. an
 /// edge along the epipolar lines only, has no distinct best depth). Without a distinct best

@@ -105,8 +105,10 @@ struct MonoParams {
   /// keeps a flat core in a bar 10-15 px wide (a far frame's post), r = 4 keeps a near smooth
   /// face in one piece.
   int thin_flat_radius = 2;
-  float flat_max_gradient = 16;       ///< ... below this (|Sobel_x| + |Sobel_y|, 8x grey levels)
-  int flat_min_area_px = 1600;        ///< smaller flat parts are no face
+  float flat_max_gradient = 16;  ///< ... below this (|Sobel_x| + |Sobel_y|, 8x grey levels)
+  /// Smaller flat parts are no face, except those of at least half this around a hole of this
+  /// (a frame's thin flat bars: at 6-7 m a bar 0.12-0.2 m wide keeps a flat core of a few px).
+  int flat_min_area_px = 1600;
   int silhouette_band_px = 6;         ///< band inside and outside the boundary that is swept
   double silhouette_min_score = 0.8;  ///< share of band pixels whose flatness PREV confirms
   double silhouette_min_contrast = 0.12;

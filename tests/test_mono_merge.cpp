@@ -434,5 +434,59 @@ TEST(MonoMerge, FrameBoundOnThreeSidesIsOpen) {
       << hit->interior_points << " points";
 }
 
+// A 2 x 2 m frame 6 m ahead whose hole shows the wall 14.7 m away near the epipole only: the
+// wall there gives points near the epipole (depths +-15 %), no ranged ones. With an uncertainty
+// of 0.3 of their depth per pixel they lie behind the frame by T2 even a pixel nearer, and the
+// frame's bars surround them: background seen through it, `open`. The same points with an
+// uncertainty of 1.5 (a pixel nearer puts them at 40 % of their depth, within T2 of the frame's)
+// are no evidence, nor are four precise ones (fewer than min_outline_points): `closed`.
+TEST(MonoMerge, FrameHoleNearTheEpipoleIsSeenThroughByItsPointsThatItsDepthCannotReach) {
+  const double left = -1.0, bar = 0.15, z = 6.0;
+  std::vector<MonoPoint> mops;
+  for (double t = 0; t <= 1.0001; t += 0.05) {
+    const double x = left + 2.0 * t, y = -0.8 + 2.0 * t;
+    for (double d : {0.0, bar})
+      for (const MonoPoint& m : {at(x, -0.8 + d, z), at(x, 1.05 + d, z),          // beam, sill
+                                 at(left + d, y, z), at(left + 1.85 + d, y, z)})  // posts
+        mops.push_back(m);
+  }
+  const cv::Rect2d frame(at(left, -0.8, z).pixel, at(left + 2.0, 1.2, z).pixel);
+  const cv::Rect2d hole(at(left + bar, -0.8 + bar, z).pixel, at(left + 1.85, 1.05, z).pixel);
+  std::vector<MonoPoint> sift;  // the ranged wall and ground outside the frame
+  for (const auto& m : ground_and_wall(-3))
+    if (!frame.contains(m.pixel)) sift.push_back(m);
+  auto hole_points = [&](double uncertainty) {
+    std::vector<MonoPoint> near_epipole;
+    int k = 0;
+    for (double x = -4; x <= 4; x += 0.25)
+      for (double y = -2; y <= 1.15; y += 0.15) {
+        const double s = 1.0 + 0.15 * double((k++ * 7) % 9 - 4) / 4.0;  // along the ray
+        MonoPoint m = at(x * s, y * s, 14.7 * s);
+        m.depth_uncertainty = uncertainty;
+        if (hole.contains(m.pixel)) near_epipole.push_back(m);
+      }
+    return near_epipole;
+  };
+  const cv::Size image(640, 480);
+  auto frame_of = [&](const std::vector<MonoPoint>& c) {
+    const auto out = merge_obstacles(mops, sift, MonoParams{}, {}, image, c);
+    for (const auto& o : out)
+      if (std::abs(o.outline_distance_m - z) < 0.1 * z) return o;
+    ADD_FAILURE() << "no frame";
+    return MonoObstacle{};
+  };
+  const std::vector<MonoPoint> precise = hole_points(0.3);
+  ASSERT_GE(precise.size(), 30u);
+  const MonoObstacle seen = frame_of(precise);
+  EXPECT_GE(seen.interior_points, 30);
+  EXPECT_EQ(seen.kind, ObstacleKind::Open) << to_string(seen.kind);
+  const MonoObstacle vague = frame_of(hole_points(1.5));
+  EXPECT_EQ(vague.interior_points, 0);
+  EXPECT_EQ(vague.kind, ObstacleKind::Closed) << to_string(vague.kind);
+  const MonoObstacle few = frame_of({precise.begin(), precise.begin() + 4});
+  EXPECT_EQ(few.interior_points, 0);
+  EXPECT_EQ(few.kind, ObstacleKind::Closed) << to_string(few.kind);
+}
+
 }  // namespace
 }  // namespace uav

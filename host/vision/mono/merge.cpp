@@ -481,9 +481,16 @@ bool surrounded(cv::Point2f q, const std::vector<cv::Point2f>& outline, const cv
 // surrounds most of them: one sees background through a frame between its bars, while
 // background beside an obstacle is inside a hull only where it spilled over it (ground or
 // stray points at the obstacle's depth off to one side); then they are all beside_points, and
-// otherwise the few it does not surround are.
+// otherwise the few it does not surround are. `coarse` (other clusters' points near the epipole)
+// add to the points seen through where they lie behind DM by T2 even one pixel of matching error
+// nearer (z / (1 + u) with u their depth_uncertainty: the farther the outline, the nearer its DM
+// to the background and the more precise the points that can tell them apart) and the outline
+// surrounds them, when at least min_outline_points of them do: the background of a frame's hole
+// near the epipole, which the triangulation cannot range. They are never evidence of a face at
+// DM, nor beside it.
 void classify(MonoObstacle& o, const std::vector<const MonoPoint*>& candidates, const MonoParams& p,
-              const std::vector<cv::Point2f>* outline = nullptr, cv::Size image = {}) {
+              const std::vector<cv::Point2f>* outline = nullptr, cv::Size image = {},
+              const std::vector<const MonoPoint*>& coarse = {}) {
   const std::vector<cv::Point2f> inner = interior_region(o, p);
   const double behind = o.outline_distance_m * (1.0 + p.t2_ratio);
   std::vector<double> zi, through;
@@ -496,6 +503,14 @@ void classify(MonoObstacle& o, const std::vector<const MonoPoint*>& candidates, 
     else
       ++o.beside_points;
   }
+  std::vector<double> far;  // coarse points seen through it
+  for (const MonoPoint* s : coarse)
+    if (outline && s->point.z > behind * (1.0 + s->depth_uncertainty) &&
+        cv::pointPolygonTest(inner, s->pixel, false) >= 0 &&
+        surrounded(s->pixel, *outline, o.bbox_px, image))
+      far.push_back(s->point.z);
+  if (int(far.size()) >= p.min_outline_points)
+    through.insert(through.end(), far.begin(), far.end());
   if (o.beside_points > int(through.size()))
     o.beside_points += int(through.size());
   else
@@ -673,15 +688,15 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
   for (int root : roots) {
     std::vector<cv::Point2f> px;
     std::vector<cv::Point3d> pts, near_epipole;
-    std::vector<const MonoPoint*> others = sift_off;
+    std::vector<const MonoPoint*> others = sift_off, coarse_others;
     for (std::size_t i = 0; i < mops.size(); ++i)
       if (ground_spill[i]) {
         continue;
       } else if (label[i] == root) {
         px.push_back(mops[i].pixel);
         (i < n_good ? pts : near_epipole).push_back(mops[i].point);
-      } else if (i < n_good) {
-        others.push_back(&mops[i]);
+      } else {
+        (i < n_good ? others : coarse_others).push_back(&mops[i]);
       }
     // The outline's distance from its well-ranged points where it has enough of them.
     if (int(pts.size()) < p.min_outline_points)
@@ -690,7 +705,7 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
     MonoObstacle o;
     if (!make_obstacle(px, pts, o)) continue;
     o.near_epipole_points = int(near_epipole.size());
-    classify(o, others, p, &px, image);
+    classify(o, others, p, &px, image, coarse_others);
     out.push_back(std::move(o));
   }
   std::vector<const MonoPoint*> points = sift_off;

@@ -263,9 +263,9 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
     auto tri = triangulate_points(cam, pose_prev, pose_cur, pa, pb, params_.triangulation);
     for (std::size_t i = 0; i < tri.size(); ++i)
       if (tri[i].status == TriangulationStatus::Ok)
-        b.points.push_back({pb[i], tri[i].point, mops});
+        b.points.push_back({pb[i], tri[i].point, mops, tri[i].depth_uncertainty});
       else if (mops && coarse_point(tri[i], params_))
-        b.coarse.push_back({pb[i], tri[i].point, mops});
+        b.coarse.push_back({pb[i], tri[i].point, mops, tri[i].depth_uncertainty});
     b.stats.points = int(b.points.size());
     b.stats.ms = ms_since(tb);
   };

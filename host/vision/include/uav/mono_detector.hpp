@@ -145,6 +145,9 @@ struct MonoPoint {
   cv::Point2f pixel;  ///< in CUR's image
   cv::Point3d point;  ///< CUR's camera frame
   bool from_mops = false;
+  /// Relative depth error |dz| / z that one pixel of matching error causes (the triangulation's
+  /// TriangulatedPoint::depth_uncertainty, from the parallax at the point); 0: not known.
+  double depth_uncertainty = 0;
 };
 
 /// One merged obstacle.

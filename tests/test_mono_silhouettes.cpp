@@ -38,26 +38,38 @@ const MonoObstacle* best_by_iou(const MonoResult& r, const cv::Rect2d& t, double
   return best;
 }
 
-// Obstacle `o` alone before a textured wall 15 m away, on a textured ground; the camera steps
-// 0.3 m right and 0.2 m forward.
-Seen run(const synth::Obstacle& o, const MonoParams& p = {}) {
+// Obstacle `o` alone before a textured wall 15 m away, on a textured ground, seen from `prev`
+// and from `cur`, 0.3 m right and 0.2 m forward of it.
+struct Views {
+  synth::SynthView a, b;  ///< PREV, CUR
+  Eigen::Isometry3d prev = Eigen::Isometry3d::Identity(), cur = prev;
+  PinholeCamera camera;
+  synth::ObstacleTruth truth;  ///< `o` in CUR
+};
+
+Views render(const synth::Obstacle& o) {
   synth::SynthScene scene;
   scene.seed = 21;
   scene.obstacles.push_back(o);
   const synth::SynthCamera cam = synth::SynthCamera::make({640, 480}, 448, 0.12);
-  Eigen::Isometry3d prev = Eigen::Isometry3d::Identity(), cur = prev;
-  cur.translation() = Eigen::Vector3d(0.3, 0, 0.2);
+  Views v;
+  v.cur.translation() = Eigen::Vector3d(0.3, 0, 0.2);
   synth::RenderOptions ro;
   ro.noise_sigma = 1.5;
-  const auto a = synth::render_view(scene, cam, prev, ro);
+  v.a = synth::render_view(scene, cam, v.prev, ro);
   ro.noise_seed = 2;
-  const auto b = synth::render_view(scene, cam, cur, ro);
-  MonoObstacleDetector det(testkit::fallback_runtime(),
-                           {cv::Matx33d(cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1), cv::Mat()},
-                           p);
+  v.b = synth::render_view(scene, cam, v.cur, ro);
+  v.camera = {cv::Matx33d(cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1), cv::Mat()};
+  v.truth = synth::obstacle_truth(scene, v.b)[0];
+  return v;
+}
+
+Seen run(const synth::Obstacle& o, const MonoParams& p = {}) {
+  const Views v = render(o);
+  MonoObstacleDetector det(testkit::fallback_runtime(), v.camera, p);
   Seen s;
-  s.result = det.detect(a.image, b.image, prev, cur);
-  s.truth = synth::obstacle_truth(scene, b)[0];
+  s.result = det.detect(v.a.image, v.b.image, v.prev, v.cur);
+  s.truth = v.truth;
   s.best = best_by_iou(s.result, cv::Rect2d(s.truth.bbox), s.iou);
   for (const auto& ob : s.result.obstacles)
     std::cout << "obstacle " << ob.id << " " << to_string(ob.kind) << " DM "
@@ -245,25 +257,15 @@ TEST(MonoSilhouettes, WeakFrameNearTheEpipoleIsOpenFromItsSweep) {
 TEST(MonoSilhouettes, ThinFlatBarsAroundAHoleAreAFace) {
   synth::Obstacle f = frame(1.8, 1.8, 6.5, false);
   f.bar = 0.12;
-  synth::SynthScene scene;
-  scene.seed = 21;
-  scene.obstacles.push_back(f);
-  const synth::SynthCamera cam = synth::SynthCamera::make({640, 480}, 448, 0.12);
-  Eigen::Isometry3d prev = Eigen::Isometry3d::Identity(), cur = prev;
-  cur.translation() = Eigen::Vector3d(0.3, 0, 0.2);
-  synth::RenderOptions ro;
-  ro.noise_sigma = 1.5;
-  const auto a = synth::render_view(scene, cam, prev, ro);
-  ro.noise_seed = 2;
-  const auto b = synth::render_view(scene, cam, cur, ro);
-  const synth::ObstacleTruth truth = synth::obstacle_truth(scene, b)[0];
-  const PinholeCamera pc{cv::Matx33d(cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1), cv::Mat()};
+  const Views v = render(f);
+  const synth::ObstacleTruth& truth = v.truth;
   const MonoParams p;
   const SilhouetteFace* ring = nullptr;
   std::vector<SilhouetteFace> faces;
   for (int radius : {p.flat_radius, p.thin_flat_radius}) {
-    const auto some = mono::flat_faces_of_radius(
-        to_gray8(a.image, 8, "PREV"), to_gray8(b.image, 8, "CUR"), pc, prev, cur, radius, p);
+    const auto some =
+        mono::flat_faces_of_radius(to_gray8(v.a.image, 8, "PREV"), to_gray8(v.b.image, 8, "CUR"),
+                                   v.camera, v.prev, v.cur, radius, p);
     faces.insert(faces.end(), some.begin(), some.end());
   }
   for (const auto& face : faces) {

@@ -9,6 +9,11 @@
 #include "fallback/sgm_disparity.hpp"
 #include "fallback/sgm_lanes.hpp"
 
+#if defined(__x86_64__) && defined(UAV_SIMD_CLONES_ON)
+#include <immintrin.h>
+#define UAV_SGM_MINPOS 1
+#endif
+
 namespace uav::fallback::sgm {
 
 namespace {
@@ -282,13 +287,44 @@ UAV_SGM_CLONES void aggregate(const cv::Mat& left, const std::uint8_t* costs, co
   }
 }
 
+/// The smallest of 32 byte lanes, in every lane (all) or as a value (first): XOR butterflies.
+struct HminButterfly {
+  static v8x32 all(v8x32 v) { return Lanes8::hmin_all(v); }
+  static std::uint8_t first(v8x32 v) { return Lanes8::hmin(v); }
+};
+
+#if defined(UAV_SGM_MINPOS)
+/// The same minima by PHMINPOSUW (SSE4.1): the two halves' minimum, its byte pairs' minima
+/// as words (the high byte min(odd byte, 0) = 0), and the smallest word: 5 steps instead of 10
+/// on a pixel's chain. Only the AVX2 and AVX-512 versions below use it.
+struct HminMinpos {
+  __attribute__((target("avx2"))) static __m128i smallest(v8x32 v) {
+    __m256i a;
+    std::memcpy(&a, &v, sizeof a);
+    const __m128i m = _mm_min_epu8(_mm256_castsi256_si128(a), _mm256_extracti128_si256(a, 1));
+    return _mm_minpos_epu16(_mm_min_epu8(m, _mm_srli_epi16(m, 8)));
+  }
+  __attribute__((target("avx2"))) static v8x32 all(v8x32 v) {
+    const __m256i b = _mm256_broadcastb_epi8(smallest(v));
+    v8x32 r;
+    std::memcpy(&r, &b, sizeof r);
+    return r;
+  }
+  __attribute__((target("avx2"))) static std::uint8_t first(v8x32 v) {
+    return std::uint8_t(_mm_cvtsi128_si32(smallest(v)));
+  }
+};
+#endif
+
 /// The 4-path half on 8-bit lanes with NV vectors of 32 lanes (D <= 32 NV; Pad: D < 32 NV):
 /// the same L as aggregate<Lanes8, false>, with the horizontal path's L kept in registers from
 /// one pixel to the next (no slot to store and reload) and the vertical path's slot pointers
 /// stepped along the row.
-template <int NV, bool Pad>
-UAV_SGM_CLONES void aggregate4_bytes(const cv::Mat& left, const std::uint8_t* costs,
-                                     const SgmParams& p, bool forward, RowMeeting& meeting) {
+template <int NV, bool Pad, class Hmin>
+__attribute__((always_inline)) inline void aggregate4_bytes(const cv::Mat& left,
+                                                            const std::uint8_t* costs,
+                                                            const SgmParams& p, bool forward,
+                                                            RowMeeting& meeting) {
   using K = Lanes8;
   using T = K::T;
   using V = K::V;
@@ -370,12 +406,65 @@ UAV_SGM_CLONES void aggregate4_bytes(const cv::Mat& left, const std::uint8_t* co
         if (!Pad || o + kLanes < dp) store(s + o + kLanes, s1);
       }
       for (int j = 0; j < NV; ++j) line[j] = next_line[j];
-      line_min = K::hmin_all(min_l);
-      *mcur = K::hmin(min_v);
+      line_min = Hmin::all(min_l);
+      *mcur = Hmin::first(min_v);
     }
     meeting.finish(y, sums_row);
     cur ^= 1;
   }
+}
+
+using Half = void (*)(const cv::Mat&, const std::uint8_t*, const SgmParams&, bool, RowMeeting&);
+
+/// aggregate4_bytes compiled for one instruction set: the baseline, x86-64-v3 (AVX2) or
+/// x86-64-v4 (AVX-512); picked once by the CPU (integer only: every version gives the same L).
+struct BytesBaseline {
+  template <int NV, bool Pad>
+  static void run(const cv::Mat& left, const std::uint8_t* costs, const SgmParams& p, bool forward,
+                  RowMeeting& meeting) {
+    aggregate4_bytes<NV, Pad, HminButterfly>(left, costs, p, forward, meeting);
+  }
+};
+#if defined(UAV_SGM_MINPOS)
+struct BytesV3 {
+  template <int NV, bool Pad>
+  __attribute__((target("arch=x86-64-v3"))) static void run(const cv::Mat& left,
+                                                            const std::uint8_t* costs,
+                                                            const SgmParams& p, bool forward,
+                                                            RowMeeting& meeting) {
+    aggregate4_bytes<NV, Pad, HminMinpos>(left, costs, p, forward, meeting);
+  }
+};
+struct BytesV4 {
+  template <int NV, bool Pad>
+  __attribute__((target("arch=x86-64-v4"))) static void run(const cv::Mat& left,
+                                                            const std::uint8_t* costs,
+                                                            const SgmParams& p, bool forward,
+                                                            RowMeeting& meeting) {
+    aggregate4_bytes<NV, Pad, HminMinpos>(left, costs, p, forward, meeting);
+  }
+};
+#endif
+
+/// The version for 1 to 4 vectors of 32 lanes (nv = vectors - 1), with pad lanes or none.
+template <class Isa>
+Half bytes_half(int nv, bool pad) {
+  static constexpr Half kHalves[2][4] = {{Isa::template run<1, false>, Isa::template run<2, false>,
+                                          Isa::template run<3, false>, Isa::template run<4, false>},
+                                         {Isa::template run<1, true>, Isa::template run<2, true>,
+                                          Isa::template run<3, true>, Isa::template run<4, true>}};
+  return kHalves[pad][nv];
+}
+
+Half bytes_half_for_cpu(int nv, bool pad) {
+#if defined(UAV_SGM_MINPOS)
+  static const int level = __builtin_cpu_supports("x86-64-v4")   ? 4
+                           : __builtin_cpu_supports("x86-64-v3") ? 3
+                                                                 : 0;
+  if (level == 4) return bytes_half<BytesV4>(nv, pad);
+  if (level == 3) return bytes_half<BytesV3>(nv, pad);
+#endif
+  return bytes_half<BytesBaseline>(nv, pad);
 }
 
 }  // namespace
@@ -387,13 +476,8 @@ void aggregate_half(const cv::Mat& left, const std::uint8_t* costs, const SgmPar
     (bytes ? aggregate<Lanes8, true> : aggregate<Lanes16, true>)(left, costs, p, forward, meeting);
   else if (bytes && p.num_disparities <= 4 * Lanes8::kN) {
     // The horizontal path in registers: 1 to 4 vectors of 32 lanes, pad lanes or none.
-    using Half = void (*)(const cv::Mat&, const std::uint8_t*, const SgmParams&, bool, RowMeeting&);
-    static constexpr Half kHalves[2][4] = {{aggregate4_bytes<1, false>, aggregate4_bytes<2, false>,
-                                            aggregate4_bytes<3, false>, aggregate4_bytes<4, false>},
-                                           {aggregate4_bytes<1, true>, aggregate4_bytes<2, true>,
-                                            aggregate4_bytes<3, true>, aggregate4_bytes<4, true>}};
     const int nv = (p.num_disparities - 1) / Lanes8::kN;
-    kHalves[p.num_disparities % Lanes8::kN != 0][nv](left, costs, p, forward, meeting);
+    bytes_half_for_cpu(nv, p.num_disparities % Lanes8::kN != 0)(left, costs, p, forward, meeting);
   } else
     (bytes ? aggregate<Lanes8, false> : aggregate<Lanes16, false>)(left, costs, p, forward,
                                                                    meeting);

@@ -395,8 +395,10 @@ UAV_SGM_CLONES void sgm_disparity_census(const cv::Mat& img, const SgmParams& p,
     const std::uint8_t* centre = img.ptr<std::uint8_t>(y);
     // Bits in byte planes first (32 pixels per AVX2 step): q + t < c  <=>  q < c -sat t.
     for (int x = 0; x < w; ++x) lowered[std::size_t(x)] = std::uint8_t(std::max(0, centre[x] - t));
+    // No zeroing per row: a used plane's byte is shifted left 8 times in all (the last plane's
+    // spare shift below included), so the previous row's bits leave it; unused planes stay 0
+    // from the allocation.
     int plane = 0, in_plane = 0;
-    std::fill(planes.begin(), planes.end(), std::uint8_t(0));
     for (int j = 0; j <= 2 * rh; ++j)
       for (int i = 0; i <= 2 * rw; ++i) {
         if (j == rh && i == rw) continue;

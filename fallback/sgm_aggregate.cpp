@@ -9,9 +9,8 @@
 #include "fallback/sgm_disparity.hpp"
 #include "fallback/sgm_lanes.hpp"
 
-#if defined(__x86_64__) && defined(UAV_SIMD_CLONES_ON)
+#if defined(UAV_SGM_VERSIONS)
 #include <immintrin.h>
-#define UAV_SGM_MINPOS 1
 #endif
 
 namespace uav::fallback::sgm {
@@ -293,7 +292,7 @@ struct HminButterfly {
   static std::uint8_t first(v8x32 v) { return Lanes8::hmin(v); }
 };
 
-#if defined(UAV_SGM_MINPOS)
+#if defined(UAV_SGM_VERSIONS)
 /// The same minima by PHMINPOSUW (SSE4.1): the two halves' minimum, its byte pairs' minima
 /// as words (the high byte min(odd byte, 0) = 0), and the smallest word: 5 steps instead of 10
 /// on a pixel's chain. Only the AVX2 and AVX-512 versions below use it.
@@ -425,7 +424,7 @@ struct BytesBaseline {
     aggregate4_bytes<NV, Pad, HminButterfly>(left, costs, p, forward, meeting);
   }
 };
-#if defined(UAV_SGM_MINPOS)
+#if defined(UAV_SGM_VERSIONS)
 struct BytesV3 {
   template <int NV, bool Pad>
   __attribute__((target("arch=x86-64-v3"))) static void run(const cv::Mat& left,
@@ -457,12 +456,9 @@ Half bytes_half(int nv, bool pad) {
 }
 
 Half bytes_half_for_cpu(int nv, bool pad) {
-#if defined(UAV_SGM_MINPOS)
-  static const int level = __builtin_cpu_supports("x86-64-v4")   ? 4
-                           : __builtin_cpu_supports("x86-64-v3") ? 3
-                                                                 : 0;
-  if (level == 4) return bytes_half<BytesV4>(nv, pad);
-  if (level == 3) return bytes_half<BytesV3>(nv, pad);
+#if defined(UAV_SGM_VERSIONS)
+  if (isa_level() == 4) return bytes_half<BytesV4>(nv, pad);
+  if (isa_level() == 3) return bytes_half<BytesV3>(nv, pad);
 #endif
   return bytes_half<BytesBaseline>(nv, pad);
 }

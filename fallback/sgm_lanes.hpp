@@ -13,6 +13,9 @@
 // baseline clones; integer only, so every clone gives the same result.
 #if defined(__x86_64__) && defined(UAV_SIMD_CLONES_ON)
 #define UAV_SGM_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+// Stages with explicit x86-64-v4, v3 and baseline versions, where the v3 and v4 ones use
+// instructions that a clone of the baseline cannot name (PHMINPOSUW through intrinsics).
+#define UAV_SGM_VERSIONS 1
 #else
 #define UAV_SGM_CLONES
 #endif
@@ -58,6 +61,19 @@ inline auto hmin(V v) {
   v = m(v, __builtin_shuffle(v, V{2, 3, 0, 1, 6, 7, 4, 5, 10, 11, 8, 9, 14, 15, 12, 13}));
   v = m(v, __builtin_shuffle(v, V{1, 0, 3, 2, 5, 4, 7, 6, 9, 8, 11, 10, 13, 12, 15, 14}));
   return v[0];
+}
+
+/// The version of the explicitly versioned stages this CPU runs: 4 (x86-64-v4), 3 (x86-64-v3)
+/// or 0 (the baseline), as the clones' resolver would pick.
+inline int isa_level() {
+#if defined(UAV_SGM_VERSIONS)
+  static const int level = __builtin_cpu_supports("x86-64-v4")   ? 4
+                           : __builtin_cpu_supports("x86-64-v3") ? 3
+                                                                 : 0;
+  return level;
+#else
+  return 0;
+#endif
 }
 
 inline int padded_lanes(int d) {

@@ -16,6 +16,7 @@ set(UAV_FALLBACK_SOURCES
   ${PROJECT_SOURCE_DIR}/fallback/sad_disparity.cpp
   ${PROJECT_SOURCE_DIR}/fallback/sgm_aggregate.cpp
   ${PROJECT_SOURCE_DIR}/fallback/sgm_disparity.cpp
+  ${PROJECT_SOURCE_DIR}/fallback/sgm_select.cpp
   ${PROJECT_SOURCE_DIR}/fallback/remap.cpp
 )
 # No a*b+c -> FMA contraction in the CPU twins (the top-level -ffp-contract=off; GCC contracts

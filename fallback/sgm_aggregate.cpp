@@ -286,17 +286,29 @@ UAV_SGM_CLONES void aggregate(const cv::Mat& left, const std::uint8_t* costs, co
   }
 }
 
-/// The smallest of 32 byte lanes, in every lane (all) or as a value (first): XOR butterflies.
-struct HminButterfly {
+/// The steps of aggregate4_bytes that x86 does in fewer instructions than the generic vectors
+/// give: the smallest of 32 byte lanes, in every lane (all) or as a value (first), and the two
+/// paths' L widened and added into 16-bit sums in lane order (sum_pair: s0 lanes 0..15, s1
+/// 16..31). Here: XOR butterflies and unpacks.
+struct BytesGeneric {
   static v8x32 all(v8x32 v) { return Lanes8::hmin_all(v); }
   static std::uint8_t first(v8x32 v) { return Lanes8::hmin(v); }
+  static void sum_pair(v8x32 l0, v8x32 l1, v16& s0, v16& s1) {
+    s0 = v16{};
+    s1 = v16{};
+    Lanes8::add_sum(s0, s1, l0);
+    Lanes8::add_sum(s0, s1, l1);
+    Lanes8::sums_in_order(s0, s1);
+  }
 };
 
 #if defined(UAV_SGM_VERSIONS)
-/// The same minima by PHMINPOSUW (SSE4.1): the two halves' minimum, its byte pairs' minima
-/// as words (the high byte min(odd byte, 0) = 0), and the smallest word: 5 steps instead of 10
-/// on a pixel's chain. Only the AVX2 and AVX-512 versions below use it.
-struct HminMinpos {
+/// The same by SSE4.1 / AVX2 instructions (only the AVX2 and AVX-512 versions below use it).
+/// Minima: PHMINPOSUW on the two halves' minimum with its byte pairs' minima as words (the
+/// high byte min(odd byte, 0) = 0): 5 steps instead of 10 on a pixel's chain. Sums: the two
+/// paths' bytes interleaved and each pair added by PMADDUBSW with ones (l0 + l1 <= 510, no
+/// saturation): 2 unpacks and 2 multiply-adds instead of 4 widenings and 2 additions.
+struct BytesX86 {
   __attribute__((target("avx2"))) static __m128i smallest(v8x32 v) {
     __m256i a;
     std::memcpy(&a, &v, sizeof a);
@@ -312,6 +324,19 @@ struct HminMinpos {
   __attribute__((target("avx2"))) static std::uint8_t first(v8x32 v) {
     return std::uint8_t(_mm_cvtsi128_si32(smallest(v)));
   }
+  __attribute__((target("avx2"))) static void sum_pair(v8x32 l0, v8x32 l1, v16& s0, v16& s1) {
+    __m256i a, b;
+    std::memcpy(&a, &l0, sizeof a);
+    std::memcpy(&b, &l1, sizeof b);
+    const __m256i ones = _mm256_set1_epi8(1);
+    // Lanes 0..7 and 16..23 (lo), 8..15 and 24..31 (hi), then in order.
+    const __m256i lo = _mm256_maddubs_epi16(_mm256_unpacklo_epi8(a, b), ones);
+    const __m256i hi = _mm256_maddubs_epi16(_mm256_unpackhi_epi8(a, b), ones);
+    const __m256i first = _mm256_permute2x128_si256(lo, hi, 0x20);
+    const __m256i second = _mm256_permute2x128_si256(lo, hi, 0x31);
+    std::memcpy(&s0, &first, sizeof s0);
+    std::memcpy(&s1, &second, sizeof s1);
+  }
 };
 #endif
 
@@ -319,7 +344,7 @@ struct HminMinpos {
 /// the same L as aggregate<Lanes8, false>, with the horizontal path's L kept in registers from
 /// one pixel to the next (no slot to store and reload) and the vertical path's slot pointers
 /// stepped along the row.
-template <int NV, bool Pad, class Hmin>
+template <int NV, bool Pad, class Steps>
 __attribute__((always_inline)) inline void aggregate4_bytes(const cv::Mat& left,
                                                             const std::uint8_t* costs,
                                                             const SgmParams& p, bool forward,
@@ -397,16 +422,14 @@ __attribute__((always_inline)) inline void aggregate4_bytes(const cv::Mat& left,
         const V l1 = Pad ? (pad[j] ? sent : cost + (tv - mv)) : cost + (tv - mv);
         K::store(out + o, l1);
         min_v = vmin(min_v, l1);
-        v16 s0 = {}, s1 = {};
-        K::add_sum(s0, s1, l0);
-        K::add_sum(s0, s1, l1);
-        K::sums_in_order(s0, s1);
+        v16 s0, s1;
+        Steps::sum_pair(l0, l1, s0, s1);
         store(s + o, s0);
         if (!Pad || o + kLanes < dp) store(s + o + kLanes, s1);
       }
       for (int j = 0; j < NV; ++j) line[j] = next_line[j];
-      line_min = Hmin::all(min_l);
-      *mcur = Hmin::first(min_v);
+      line_min = Steps::all(min_l);
+      *mcur = Steps::first(min_v);
     }
     meeting.finish(y, sums_row);
     cur ^= 1;
@@ -421,7 +444,7 @@ struct BytesBaseline {
   template <int NV, bool Pad>
   static void run(const cv::Mat& left, const std::uint8_t* costs, const SgmParams& p, bool forward,
                   RowMeeting& meeting) {
-    aggregate4_bytes<NV, Pad, HminButterfly>(left, costs, p, forward, meeting);
+    aggregate4_bytes<NV, Pad, BytesGeneric>(left, costs, p, forward, meeting);
   }
 };
 #if defined(UAV_SGM_VERSIONS)
@@ -431,7 +454,7 @@ struct BytesV3 {
                                                             const std::uint8_t* costs,
                                                             const SgmParams& p, bool forward,
                                                             RowMeeting& meeting) {
-    aggregate4_bytes<NV, Pad, HminMinpos>(left, costs, p, forward, meeting);
+    aggregate4_bytes<NV, Pad, BytesX86>(left, costs, p, forward, meeting);
   }
 };
 struct BytesV4 {
@@ -440,7 +463,7 @@ struct BytesV4 {
                                                             const std::uint8_t* costs,
                                                             const SgmParams& p, bool forward,
                                                             RowMeeting& meeting) {
-    aggregate4_bytes<NV, Pad, HminMinpos>(left, costs, p, forward, meeting);
+    aggregate4_bytes<NV, Pad, BytesX86>(left, costs, p, forward, meeting);
   }
 };
 #endif

@@ -1,6 +1,8 @@
 // The SGM fallback's 16-bit disparity lanes: vector types and helpers shared by its stages
 // (sgm_disparity.cpp, sgm_aggregate.cpp). Internal to the fallback.
 #pragma once
+#include <algorithm>
+#include <atomic>
 #include <cstdint>
 #include <cstring>
 
@@ -63,14 +65,22 @@ inline auto hmin(V v) {
   return v[0];
 }
 
+/// Tests: the highest version of the explicitly versioned stages that they may take (-1: no
+/// cap), so that the versions can be compared on one CPU. Set before a run, not during one.
+inline std::atomic<int>& isa_level_cap() {
+  static std::atomic<int> cap{-1};
+  return cap;
+}
+
 /// The version of the explicitly versioned stages this CPU runs: 4 (x86-64-v4), 3 (x86-64-v3)
-/// or 0 (the baseline), as the clones' resolver would pick.
+/// or 0 (the baseline), as the clones' resolver would pick, at most isa_level_cap().
 inline int isa_level() {
 #if defined(UAV_SGM_VERSIONS)
-  static const int level = __builtin_cpu_supports("x86-64-v4")   ? 4
-                           : __builtin_cpu_supports("x86-64-v3") ? 3
-                                                                 : 0;
-  return level;
+  static const int cpu = __builtin_cpu_supports("x86-64-v4")   ? 4
+                         : __builtin_cpu_supports("x86-64-v3") ? 3
+                                                               : 0;
+  const int cap = isa_level_cap().load(std::memory_order_relaxed);
+  return cap < 0 ? cpu : std::min(cap, cpu);
 #else
   return 0;
 #endif

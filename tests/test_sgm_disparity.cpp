@@ -8,6 +8,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "fallback/sgm_lanes.hpp"
 #include "fallback/subpixel.hpp"
 #include "support/stereo_pair.hpp"
 #include "support/test_support.hpp"
@@ -298,6 +299,33 @@ TEST(SgmDisparity, ResultDoesNotDependOnThreads) {
     one = run(fallback_runtime(), pair.left, pair.right, p);
   }
   EXPECT_EQ(testkit::exact_mismatch(many, one), "");
+}
+
+// The fallback's stages with explicit versions (the 4-path byte aggregation and the select, in
+// AVX-512, AVX2 and baseline versions) give the same disparities in every version this CPU
+// can run, on the awkward cases (pad lanes, 1 to 8 vectors, checks on and off).
+TEST(SgmDisparity, InstructionSetVersionsAgree) {
+  const int top = fallback::sgm::isa_level();
+  if (top == 0) GTEST_SKIP() << "this CPU runs only the baseline version: nothing to compare";
+  std::vector<Case> all = cases();
+  for (int d : {64, 100, 128, 256}) {  // 2, 4 (pad lanes), 4 and 8 byte vectors; NV 4..16
+    SgmParams p;
+    p.num_disparities = d;
+    all.push_back({p, false});
+  }
+  auto pair = stereo_pair({331, 83, false}, 40, {23, 5, 60}, 5);
+  for (const Case& c : all) {
+    fallback::sgm::isa_level_cap() = -1;
+    const cv::Mat native = run(fallback_runtime(), pair.left, pair.right, c.p);
+    for (int level : {0, 3}) {
+      if (level >= top) continue;
+      fallback::sgm::isa_level_cap() = level;
+      const cv::Mat capped = run(fallback_runtime(), pair.left, pair.right, c.p);
+      fallback::sgm::isa_level_cap() = -1;
+      EXPECT_EQ(testkit::exact_mismatch(native, capped), "")
+          << describe(c.p) << " level " << level << " against " << top;
+    }
+  }
 }
 
 // The select's sub-pixel step divides in double; it must give the integer quotient on every

@@ -9,6 +9,10 @@
 #include "fallback/sgm_disparity.hpp"
 #include "fallback/sgm_lanes.hpp"
 
+#if defined(UAV_SGM_VERSIONS)
+#include <immintrin.h>
+#endif
+
 namespace uav::fallback::sgm {
 
 namespace {
@@ -282,13 +286,69 @@ UAV_SGM_CLONES void aggregate(const cv::Mat& left, const std::uint8_t* costs, co
   }
 }
 
+/// The steps of aggregate4_bytes that x86 does in fewer instructions than the generic vectors
+/// give: the smallest of 32 byte lanes, in every lane (all) or as a value (first), and the two
+/// paths' L widened and added into 16-bit sums in lane order (sum_pair: s0 lanes 0..15, s1
+/// 16..31). Here: XOR butterflies and unpacks.
+struct BytesGeneric {
+  static v8x32 all(v8x32 v) { return Lanes8::hmin_all(v); }
+  static std::uint8_t first(v8x32 v) { return Lanes8::hmin(v); }
+  static void sum_pair(v8x32 l0, v8x32 l1, v16& s0, v16& s1) {
+    s0 = v16{};
+    s1 = v16{};
+    Lanes8::add_sum(s0, s1, l0);
+    Lanes8::add_sum(s0, s1, l1);
+    Lanes8::sums_in_order(s0, s1);
+  }
+};
+
+#if defined(UAV_SGM_VERSIONS)
+/// The same by SSE4.1 / AVX2 instructions (only the AVX2 and AVX-512 versions below use it).
+/// Minima: PHMINPOSUW on the two halves' minimum with its byte pairs' minima as words (the
+/// high byte min(odd byte, 0) = 0): 5 steps instead of 10 on a pixel's chain. Sums: the two
+/// paths' bytes interleaved and each pair added by PMADDUBSW with ones (l0 + l1 <= 510, no
+/// saturation): 2 unpacks and 2 multiply-adds instead of 4 widenings and 2 additions.
+struct BytesX86 {
+  __attribute__((target("avx2"))) static __m128i smallest(v8x32 v) {
+    __m256i a;
+    std::memcpy(&a, &v, sizeof a);
+    const __m128i m = _mm_min_epu8(_mm256_castsi256_si128(a), _mm256_extracti128_si256(a, 1));
+    return _mm_minpos_epu16(_mm_min_epu8(m, _mm_srli_epi16(m, 8)));
+  }
+  __attribute__((target("avx2"))) static v8x32 all(v8x32 v) {
+    const __m256i b = _mm256_broadcastb_epi8(smallest(v));
+    v8x32 r;
+    std::memcpy(&r, &b, sizeof r);
+    return r;
+  }
+  __attribute__((target("avx2"))) static std::uint8_t first(v8x32 v) {
+    return std::uint8_t(_mm_cvtsi128_si32(smallest(v)));
+  }
+  __attribute__((target("avx2"))) static void sum_pair(v8x32 l0, v8x32 l1, v16& s0, v16& s1) {
+    __m256i a, b;
+    std::memcpy(&a, &l0, sizeof a);
+    std::memcpy(&b, &l1, sizeof b);
+    const __m256i ones = _mm256_set1_epi8(1);
+    // Lanes 0..7 and 16..23 (lo), 8..15 and 24..31 (hi), then in order.
+    const __m256i lo = _mm256_maddubs_epi16(_mm256_unpacklo_epi8(a, b), ones);
+    const __m256i hi = _mm256_maddubs_epi16(_mm256_unpackhi_epi8(a, b), ones);
+    const __m256i first = _mm256_permute2x128_si256(lo, hi, 0x20);
+    const __m256i second = _mm256_permute2x128_si256(lo, hi, 0x31);
+    std::memcpy(&s0, &first, sizeof s0);
+    std::memcpy(&s1, &second, sizeof s1);
+  }
+};
+#endif
+
 /// The 4-path half on 8-bit lanes with NV vectors of 32 lanes (D <= 32 NV; Pad: D < 32 NV):
 /// the same L as aggregate<Lanes8, false>, with the horizontal path's L kept in registers from
 /// one pixel to the next (no slot to store and reload) and the vertical path's slot pointers
 /// stepped along the row.
-template <int NV, bool Pad>
-UAV_SGM_CLONES void aggregate4_bytes(const cv::Mat& left, const std::uint8_t* costs,
-                                     const SgmParams& p, bool forward, RowMeeting& meeting) {
+template <int NV, bool Pad, class Steps>
+__attribute__((always_inline)) inline void aggregate4_bytes(const cv::Mat& left,
+                                                            const std::uint8_t* costs,
+                                                            const SgmParams& p, bool forward,
+                                                            RowMeeting& meeting) {
   using K = Lanes8;
   using T = K::T;
   using V = K::V;
@@ -362,20 +422,68 @@ UAV_SGM_CLONES void aggregate4_bytes(const cv::Mat& left, const std::uint8_t* co
         const V l1 = Pad ? (pad[j] ? sent : cost + (tv - mv)) : cost + (tv - mv);
         K::store(out + o, l1);
         min_v = vmin(min_v, l1);
-        v16 s0 = {}, s1 = {};
-        K::add_sum(s0, s1, l0);
-        K::add_sum(s0, s1, l1);
-        K::sums_in_order(s0, s1);
+        v16 s0, s1;
+        Steps::sum_pair(l0, l1, s0, s1);
         store(s + o, s0);
         if (!Pad || o + kLanes < dp) store(s + o + kLanes, s1);
       }
       for (int j = 0; j < NV; ++j) line[j] = next_line[j];
-      line_min = K::hmin_all(min_l);
-      *mcur = K::hmin(min_v);
+      line_min = Steps::all(min_l);
+      *mcur = Steps::first(min_v);
     }
     meeting.finish(y, sums_row);
     cur ^= 1;
   }
+}
+
+using Half = void (*)(const cv::Mat&, const std::uint8_t*, const SgmParams&, bool, RowMeeting&);
+
+/// aggregate4_bytes compiled for one instruction set: the baseline, x86-64-v3 (AVX2) or
+/// x86-64-v4 (AVX-512); picked once by the CPU (integer only: every version gives the same L).
+struct BytesBaseline {
+  template <int NV, bool Pad>
+  static void run(const cv::Mat& left, const std::uint8_t* costs, const SgmParams& p, bool forward,
+                  RowMeeting& meeting) {
+    aggregate4_bytes<NV, Pad, BytesGeneric>(left, costs, p, forward, meeting);
+  }
+};
+#if defined(UAV_SGM_VERSIONS)
+struct BytesV3 {
+  template <int NV, bool Pad>
+  __attribute__((target("arch=x86-64-v3"))) static void run(const cv::Mat& left,
+                                                            const std::uint8_t* costs,
+                                                            const SgmParams& p, bool forward,
+                                                            RowMeeting& meeting) {
+    aggregate4_bytes<NV, Pad, BytesX86>(left, costs, p, forward, meeting);
+  }
+};
+struct BytesV4 {
+  template <int NV, bool Pad>
+  __attribute__((target("arch=x86-64-v4"))) static void run(const cv::Mat& left,
+                                                            const std::uint8_t* costs,
+                                                            const SgmParams& p, bool forward,
+                                                            RowMeeting& meeting) {
+    aggregate4_bytes<NV, Pad, BytesX86>(left, costs, p, forward, meeting);
+  }
+};
+#endif
+
+/// The version for 1 to 4 vectors of 32 lanes (nv = vectors - 1), with pad lanes or none.
+template <class Isa>
+Half bytes_half(int nv, bool pad) {
+  static constexpr Half kHalves[2][4] = {{Isa::template run<1, false>, Isa::template run<2, false>,
+                                          Isa::template run<3, false>, Isa::template run<4, false>},
+                                         {Isa::template run<1, true>, Isa::template run<2, true>,
+                                          Isa::template run<3, true>, Isa::template run<4, true>}};
+  return kHalves[pad][nv];
+}
+
+Half bytes_half_for_cpu(int nv, bool pad) {
+#if defined(UAV_SGM_VERSIONS)
+  if (isa_level() == 4) return bytes_half<BytesV4>(nv, pad);
+  if (isa_level() == 3) return bytes_half<BytesV3>(nv, pad);
+#endif
+  return bytes_half<BytesBaseline>(nv, pad);
 }
 
 }  // namespace
@@ -387,13 +495,8 @@ void aggregate_half(const cv::Mat& left, const std::uint8_t* costs, const SgmPar
     (bytes ? aggregate<Lanes8, true> : aggregate<Lanes16, true>)(left, costs, p, forward, meeting);
   else if (bytes && p.num_disparities <= 4 * Lanes8::kN) {
     // The horizontal path in registers: 1 to 4 vectors of 32 lanes, pad lanes or none.
-    using Half = void (*)(const cv::Mat&, const std::uint8_t*, const SgmParams&, bool, RowMeeting&);
-    static constexpr Half kHalves[2][4] = {{aggregate4_bytes<1, false>, aggregate4_bytes<2, false>,
-                                            aggregate4_bytes<3, false>, aggregate4_bytes<4, false>},
-                                           {aggregate4_bytes<1, true>, aggregate4_bytes<2, true>,
-                                            aggregate4_bytes<3, true>, aggregate4_bytes<4, true>}};
     const int nv = (p.num_disparities - 1) / Lanes8::kN;
-    kHalves[p.num_disparities % Lanes8::kN != 0][nv](left, costs, p, forward, meeting);
+    bytes_half_for_cpu(nv, p.num_disparities % Lanes8::kN != 0)(left, costs, p, forward, meeting);
   } else
     (bytes ? aggregate<Lanes8, false> : aggregate<Lanes16, false>)(left, costs, p, forward,
                                                                    meeting);

@@ -131,6 +131,46 @@ TEST(BandObstacles, PartSmallerThanTheMetricMinimumAtItsDepthIsDropped) {
   EXPECT_EQ(cv::countNonZero(kept(cv::Rect(10, 20, 60, 30))), 0);
 }
 
+// A pole 30 px wide at 0.7 m from the top of the view to its bottom (fx 600): 4800 px, 0.0065
+// m^2 seen, under the metric minimum, but the view cuts it on both sides, so it is larger than
+// it shows and stays; the same pole ending 40 px above the bottom is seen whole there and
+// dropped as before.
+TEST(BandObstacles, PartTheViewCutsOnTwoSidesNeedsOnlyThePixelMinimum) {
+  const stereo::Pinhole cam{600, 600, 100, 80};
+  stereo::BandObstacleParams p;
+  p.band_m = 4.5;
+  p.min_area_px = stereo::min_area_px_at(0.08, cam, p.band_m);
+  p.min_area_m2 = 0.08;
+  for (const int rows : {160, 120}) {
+    cv::Mat z(160, 200, CV_32FC1, cv::Scalar(0));
+    z(cv::Rect(80, 0, 30, rows)).setTo(0.7);
+    cv::Mat band = (z > 0) & (z < p.band_m), kept;
+    const auto found = stereo::band_obstacles(band, z, z, cam, p, kept, cv::Mat());
+    if (rows == 160) {
+      ASSERT_EQ(found.size(), 1u);
+      EXPECT_EQ(found[0].bbox_px, cv::Rect(80, 0, 30, 160));
+    } else {
+      EXPECT_EQ(found.size(), 0u);
+    }
+  }
+}
+
+// A face at 3.5 m, an occluder at 1.8 m beside it and, beyond that, a face at `far` m (fx 600,
+// 50 px between the faces: twice the merge gap). At 3.6 m the far face is the same surface
+// seen on both sides of the occluder and merges with the near one; at 4.0 m (14 % deeper, within
+// the split ratio but not within half of it) it is another obstacle and stays apart.
+TEST(BandObstacles, FacesBesideAnOccluderMergeOnlyAtOneDepth) {
+  for (const double far : {3.6, 4.0}) {
+    const cv::Mat z = columns_depth(20, 150, [&](int x) {
+      return x < 60 ? 3.5 : x < 110 ? 1.8 : far;
+    });
+    const auto found = band_4_5m(z, false);
+    ASSERT_EQ(found.size(), far < 3.8 ? 2u : 3u) << far;
+    EXPECT_NEAR(found[0].median_distance_m, 1.8, 1e-6) << far;          // the occluder, nearest
+    EXPECT_GE(found.back().bbox_px.width, far < 3.8 ? 130 : 1) << far;  // both faces in one
+  }
+}
+
 // The obstacles of the 4.5 m band when `depth` holds every distance (as in the pipeline:
 // obstacle depths of the whole frame), fx 600, with the surfaces, edge rule at `tolerance`.
 std::vector<StereoObstacle> band_4_5m_edge(const cv::Mat& z, double tolerance) {

@@ -357,8 +357,12 @@ std::vector<StereoObstacle> obstacles_of_parts(std::vector<Part> parts, const cv
                                  std::max(za, zb) <= std::min(za, zb) * (1.0 + 2 * p.split_ratio);
         if (!one_surface) {
           if (std::max(za, zb) > std::min(za, zb) * (1.0 + p.split_ratio)) continue;
+          // Apart, they are one obstacle only when something nearer covers the space between
+          // them and their depths agree as the two sides of one surface do (within half the
+          // split ratio: a fragment of an obstacle behind, beside the occluder, differs more).
           if (gap > gap_px &&
-              !occluded_between(parts[a].box, parts[b].box, full_depth, std::min(za, zb)))
+              (std::max(za, zb) > std::min(za, zb) * (1.0 + 0.5 * p.split_ratio) ||
+               !occluded_between(parts[a].box, parts[b].box, full_depth, std::min(za, zb))))
             continue;
         }
         const cv::Rect roi = parts[a].roi | parts[b].roi;
@@ -415,9 +419,15 @@ std::vector<StereoObstacle> obstacles_of_parts(std::vector<Part> parts, const cv
       o.contour = *std::max_element(contours.begin(), contours.end(),
                                     [](auto& a, auto& b) { return a.size() < b.size(); });
   };
+  // The metric minimum is for what is seen whole; a part the view cuts on two opposite sides
+  // (a near pole from the top of the image to its bottom) is larger than what it shows.
   auto big_enough = [&](const Part& part) {
+    if (part.area < p.min_area_px) return false;
+    const cv::Rect& b = part.box;
+    const bool spans =
+        (b.y == 0 && b.y + b.height == depth.rows) || (b.x == 0 && b.x + b.width == depth.cols);
     const double z = part.median_z;
-    return part.area >= p.min_area_px && part.area * z * z >= p.min_area_m2 * cam.fx * cam.fy;
+    return spans || part.area * z * z >= p.min_area_m2 * cam.fx * cam.fy;
   };
   util::parallel_bands(int(parts.size()), int(parts.size()), [&](int i0, int i1) {
     for (int i = i0; i < i1; ++i)

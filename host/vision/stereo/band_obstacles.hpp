@@ -16,9 +16,13 @@ struct BandObstacleParams {
   double min_area_px = 300;
   /// A part must also cover this much at its median depth, m^2 (area_px z^2 / (fx fy)); 0 =
   /// only min_area_px, which holds at the band's far edge and lets a nearer sliver through.
+  /// A part the view cuts on two opposite sides (touching its top and bottom, or its left and
+  /// right border) is larger than it shows and needs only min_area_px.
   double min_area_m2 = 0;
   double split_ratio = 0.15;  ///< depth modes farther apart than this (relative) split
-  double merge_gap_m = 0.15;  ///< same-layer fragments closer than this (metric) merge
+  /// Same-layer fragments closer than this (metric) merge; farther apart, when something
+  /// nearer covers the space between them and their depths agree within split_ratio / 2.
+  double merge_gap_m = 0.15;
   /// Surfaces whose depths lie within this fraction of the band's far edge, on both sides,
   /// are judged whole (edge_surfaces.hpp; BandParams::edge_noise_multiple). 0 = off.
   double edge_tolerance = 0;

@@ -154,8 +154,8 @@ __attribute__((always_inline)) inline void select_row(const std::uint16_t* fw,
       // one of them where vi - (kb - 1), as an unsigned 16-bit value, is at most 2 (kNone
       // never is).
       v16 from;
-      const s16 offset = vi - short(kb - 1);
-      std::memcpy(&from, &offset, sizeof from);
+      std::memcpy(&from, &vi, sizeof from);
+      from -= u16(kb - 1);  // wraps as unsigned (a signed lane would overflow at kNone)
       const s16 excluded = from <= u16(2);
       const int s2 = SumMin::smallest(excluded ? vs : vm);
       if (s2 != kNone && 100 * s2 <= (100 + p.uniqueness_ratio) * sb) continue;

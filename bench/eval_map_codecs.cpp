@@ -29,6 +29,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "map_variant.hpp"
 #include "uav/global_map.hpp"
 #include "uav/ground_height.hpp"
@@ -193,7 +195,8 @@ std::vector<cv::Point> ceiling_cells(const synth::SynthScene& scene,
 
 /// The frames' pairs side by side through an MJPG AVI (FFmpeg's MJPEG encoder and decoder).
 std::vector<Frame> through_mjpeg(const std::vector<Frame>& frames) {
-  const std::string path = "/tmp/uav_eval_map_codecs.avi";
+  // One file per process, so that runs side by side do not read each other's video.
+  const std::string path = "/tmp/uav_eval_map_codecs." + std::to_string(getpid()) + ".avi";
   const cv::Size size(2 * frames.front().left.cols, frames.front().left.rows);
   {
     cv::VideoWriter w(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 20, size, false);
@@ -216,6 +219,7 @@ std::vector<Frame> through_mjpeg(const std::vector<Frame>& frames) {
     f.left = grey(cv::Rect(0, 0, size.width / 2, size.height)).clone();
     f.right = grey(cv::Rect(size.width / 2, 0, size.width / 2, size.height)).clone();
   }
+  std::remove(path.c_str());
   return out;
 }
 

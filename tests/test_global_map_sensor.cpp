@@ -84,6 +84,7 @@ TEST(GlobalMapSensor, PointSpreadsOverTheCellsItMayFallIn) {
   const Eigen::Isometry3d pose = look_pose({0, 0, 1.5}, 0.0);
   GlobalMapParams p = stereo_params(27);
   p.min_neighbour_share = 0;
+  p.trust_taper = 0;  // the patch's far node is at 0.94 z_max (trust 0.39)
   GlobalMap model(p), exact, patch(p);
   for (int i = 0; i < 3; ++i) {
     model.integrate(face_points(2.95), pose, i);
@@ -182,6 +183,33 @@ TEST(GlobalMapSensor, CellThatRaysPassThroughIsNotAHitWithThePassRule) {
   }
   GlobalMapParams bad = stereo_params(27);
   bad.max_pass_ratio = -1;
+  EXPECT_THROW(GlobalMap{bad}, Error);
+}
+
+// f B = 27: the map trusts points to 3.18 m (sigma_z = half a cell). A patch of 10 points at 3.10 m
+// (sigma_z 0.142 m, 0.95 of the bound) has trust (1 - 0.95) / 0.3 = 0.17 a point with
+// stereo_map_params' taper 0.3: 1.7 trusted points, under the 3-point rule, so one frame of it is
+// not a hit, while the same patch at 2.0 m (trust 1) and a whole face at 3.10 m (4636 points) are.
+// Without the taper the far patch is a hit.
+TEST(GlobalMapSensor, FewPointsAtTheEdgeOfTheTrustedDepthAreNotAHit) {
+  const Eigen::Isometry3d pose = look_pose({0, 0, 1.5}, 0.0);
+  GlobalMapParams off = stereo_params(27);
+  EXPECT_DOUBLE_EQ(off.trust_taper, 0.3);  // on in stereo_map_params
+  off.trust_taper = 0;
+  GlobalMap far(stereo_params(27)), near(stereo_params(27)), face(stereo_params(27)), plain(off);
+  far.integrate(patch_points(3.10, 10), pose, 0);
+  plain.integrate(patch_points(3.10, 10), pose, 0);
+  near.integrate(patch_points(2.0, 10), pose, 0);
+  face.integrate(face_points(3.10), pose, 0);
+  const cv::Point at_far = far.cell_of({3.10, 0.14}), at_near = near.cell_of({2.0, 0.14});
+  EXPECT_FALSE(far.occupied(at_far));
+  EXPECT_TRUE(far.known(at_far));
+  EXPECT_TRUE(plain.occupied(at_far));
+  EXPECT_TRUE(near.occupied(at_near));
+  for (const double y : {-0.45, -0.15, 0.15, 0.45})
+    EXPECT_TRUE(face.occupied(face.cell_of({3.10, y})));
+  GlobalMapParams bad = stereo_params(27);
+  bad.trust_taper = 1.5;
   EXPECT_THROW(GlobalMap{bad}, Error);
 }
 

@@ -49,6 +49,7 @@ void validate(const GlobalMapParams& p) {
   if (!(p.min_neighbour_share >= 0 && p.min_neighbour_share < 1))
     bad("min_neighbour_share must be in [0, 1)");
   if (!(p.max_pass_ratio >= 0) || !finite(p.max_pass_ratio)) bad("max_pass_ratio must be >= 0");
+  if (!(p.trust_taper >= 0 && p.trust_taper <= 1)) bad("trust_taper must be in [0, 1]");
   if (p.min_support_points < 1) bad("min_support_points must be >= 1");
   if (!(p.support_fraction >= 0 && p.support_fraction <= 1))
     bad("support_fraction must be in [0, 1]");
@@ -79,6 +80,7 @@ GlobalMapParams stereo_map_params(double disparity_sigma_px, double focal_baseli
   p.min_hit_points = 3;
   p.min_neighbour_share = 0.2;
   p.max_pass_ratio = 6;
+  p.trust_taper = 0.3;
   p.point_spacing_rad = point_spacing_rad;
   return p;
 }

@@ -89,6 +89,10 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
   const double sigma_per_z2 = sigma_per_z2_, max_sigma_depth = max_sigma_depth_;
   const double max_range = params_.max_range_m, min_point_height = params_.min_point_height_m;
   const double area_per_z2 = area_per_z2_;
+  // A band point's trust: 1 - (sigma_z / max_sigma) = 1 - (z / z_max)^2, over the taper.
+  const bool tapered = spread && params_.trust_taper > 0;
+  const double inv_zmax2 = tapered ? 1.0 / (max_sigma_depth * max_sigma_depth) : 0.0;
+  const double inv_taper = tapered ? 1.0 / params_.trust_taper : 0.0;
   std::uint16_t* const hist = hist_.data();
   const int hist_bins = params_.hist_bins;
   auto in_band = [&](double h) { return h >= band_lo && h <= band_hi; };
@@ -161,13 +165,18 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
       if (band) {
         at.band_sixths += 6;
         at.measured_sixths += 6;
+        at.trust_sixths += 6;
         at.band_area += 6 * area;
       }
       continue;
     }
     if (!band) continue;
+    const double trust =
+        tapered ? std::min(1.0, std::max(0.0, (1 - z * z * inv_zmax2) * inv_taper)) : 1.0;
     at.band_sixths += 4;
     at.measured_sixths += 4;
+    at.trust_sixths += 4 * trust;
+    at.spread_trust += trust;
     at.band_area += 4 * area;
     ++at.spread_n;
     at.spread_du += du;
@@ -200,6 +209,7 @@ void GlobalMap::spread_buckets(double cam_u, double cam_v, double cam_h) {
       const int c = cell_u(cam_u + k * du), r = cell_u(cam_v + k * dv);
       Bucket& b = bucket_at(window_slot(c, r), c, r);
       b.band_sixths += bk.spread_n;
+      b.trust_sixths += bk.spread_trust;
       b.band_area += k * k * bk.spread_area;
     }
   }

@@ -52,6 +52,16 @@
 //    images, near faces) and the cells around every face turn occupied or not with the noise
 //    (compressed frames gave 20 % more cells than lossless ones at 640x480; see bench/README.md);
 //    a node at depth k z counts (k z point_spacing_rad)^2 times its weight;
+//  * trust (trust_taper > 0; stereo_map_params: 0.3): the points' weight in the hit rule above
+//    (min_hit_points) is their trust, 1 - (sigma_z / max_sigma_m) = 1 - (z / z_max)^2 over the
+//    taper, clamped to [0, 1]: full up to sigma_z = (1 - taper) max_sigma_m (0.84 z_max at 0.3),
+//    falling to 0 at z_max. A point just inside the depth the model trusts is a hair from being
+//    dropped, and a few of them (a far mismatch, or the near tail of a face just beyond z_max,
+//    cut by the limit) are not a surface; a face there still gives a cell hundreds of points.
+//    The nodes of a cell mean carry its points' mean trust. On the demo's flight the MJPEG map's
+//    one phantom and a cell 0.35 m before a face were each made by 3-6 points at 0.97-1.0 z_max
+//    in the flight's last frames (bench/README.md, issue 16, sessions 13-14). The other rules
+//    below weigh the points untrusted;
 //  * tails (min_neighbour_share > 0; stereo_map_params: 0.2): a cell whose band hit weight is
 //    below that share of the densest of its 8 neighbours' in the same frame is not a hit. A
 //    face's measured points scatter by the matcher's noise; the few that land in the cells before,
@@ -154,6 +164,11 @@ struct GlobalMapParams {
   /// point of its band hit weight, above which the cell is not a hit (see the file comment;
   /// >= 0, 0 = off; stereo_map_params: 6).
   double max_pass_ratio = 0;
+  /// Under the sensor model: the share of max_sigma_m over which a band point's trust falls from
+  /// 1 (sigma_z <= (1 - trust_taper) max_sigma_m) to 0 (sigma_z = max_sigma_m), in [0, 1]; the
+  /// hit rule counts trusted points (see the file comment). 0 = off (every point trusted);
+  /// stereo_map_params: 0.3.
+  double trust_taper = 0;
   int min_support_points = 3;       ///< a bin is supported with this many points ...
   double support_fraction = 0.2;    ///< ... and (robust height) this fraction of the fullest bin
   double min_crossing_cells = 0.2;  ///< shorter ray crossings (in cells) do not clear
@@ -172,7 +187,8 @@ struct GlobalMapParams {
 /// 9 and 7 without it; bench/README.md, issue 16), and the points' angular spacing (radians: the
 /// detector's point step / f) for the area rule (off while min_hit_area_m2 = 0), and the pass
 /// rule at max_pass_ratio 6 (phantoms of 640x480 flights 76-79: 34 % of the map -> 10 %;
-/// gap courses 151-160 at 640x480: 10 of 10 against 8).
+/// gap courses 151-160 at 640x480: 10 of 10 against 8), and the trust taper 0.3 (MJPEG vs PNG
+/// within 10 % on 7 of 13 320x240 flights 76-88 against 3; the demo's flight +12.5 % against +25).
 GlobalMapParams stereo_map_params(double disparity_sigma_px, double focal_baseline_px_m,
                                   double point_spacing_rad);
 
@@ -318,6 +334,7 @@ class GlobalMap {
     int band_sixths = 0;          // hit weight inside the flight band, sixths of a point
     double band_area = 0;         // hit weight x (z point_spacing_rad)^2, sixths of a m^2
     int measured_sixths = 0;      // band hit weight of the points measured in the cell, sixths
+    double trust_sixths = 0;      // band hit weight x each point's trust, sixths of a point
     int rays = 0;                 // ray ends (nearer spread points, or clipped ends) in the cell
     int points = 0;               // points added to the histogram
     double sum_u = 0, sum_v = 0;  // sum of ray ends, window cell units
@@ -326,7 +343,7 @@ class GlobalMap {
     // from the camera (window cell units; height metres), depth z, z^4 and pixel footprint.
     int spread_n = 0;
     double spread_du = 0, spread_dv = 0, spread_dh = 0, spread_z = 0, spread_z4 = 0;
-    double spread_area = 0;
+    double spread_area = 0, spread_trust = 0;
     bool tail = false;             // weaker than min_neighbour_share of a neighbour's band weight
     std::uint32_t point_bins = 0;  // height bins of the band points measured in the cell
     int passes = 0;                // rays that crossed the cell at those heights, went on
@@ -343,7 +360,7 @@ class GlobalMap {
   /// The bucket of window cell (col, row) at ring slot `slot`, made empty on first use.
   Bucket& bucket_at(std::size_t slot, int col, int row);
   bool is_hit(const Bucket& b) const {
-    return !b.tail && b.band_sixths >= 6 * params_.min_hit_points &&
+    return !b.tail && b.trust_sixths >= 6 * params_.min_hit_points &&
            b.band_area >= min_area_sixths_ &&
            b.measured_sixths >= params_.min_measured_share * b.band_sixths &&
            !(params_.max_pass_ratio > 0 && 6.0 * b.passes > params_.max_pass_ratio * b.band_sixths);

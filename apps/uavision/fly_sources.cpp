@@ -6,10 +6,6 @@
 #include <chrono>
 #include <exception>
 
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-
 #include "uav/mavlink_connection.hpp"
 
 namespace uav::cli {
@@ -20,21 +16,11 @@ constexpr double kSmoothing = 0.2;  // weight of a new sample in the period and 
 /// Longest wait of the renderer for a pose that arrives after its turn (PX4 streams the
 /// attitude at 50 Hz, ArduPilot's default streams at 10 Hz).
 constexpr double kPoseWaitS = 0.12;
-/// Nice value of the render thread: it stands in for a camera, which costs the companion
-/// board nothing, so processing gets the cores first and the renderer the rest.
-constexpr int kRenderNice = 19;
 
-/// Lowers the calling thread's scheduling priority (Linux: a thread is a task with its own
-/// nice value); false where that is refused, which only costs latency.
-bool lower_this_thread_priority(int nice_value) {
-#ifdef __linux__
-  return setpriority(PRIO_PROCESS, id_t(syscall(SYS_gettid)), nice_value) == 0;
-#else
-  (void)nice_value;
-  return false;
-#endif
-}
-
+/// The simulated camera. Its render thread runs at the process's own priority: lowered (nice
+/// 19, until session 14) it stood in for a camera that costs nothing only on an idle machine;
+/// beside any other work it starved, and the loop fell to 1-2 frames a second (the Wall course
+/// then stopped 0.57 m from the wall at load 3, where at nice 0 it stops 1.0 m away at load 15).
 class SimSource : public LiveSource {
  public:
   SimSource(const SimCourse& course, const MavlinkPoseTracker& poses)
@@ -114,7 +100,6 @@ class SimSource : public LiveSource {
   }
 
   void run() {
-    lower_this_thread_priority(kRenderNice);
     double last_pose_s = -1;
     try {
       for (std::size_t index = 0;; ++index) {

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <memory>
 
+#include "bench_support.hpp"
 #include "support/synthetic_course.hpp"
 #include "uav/global_map.hpp"
 #include "uav/planner.hpp"
@@ -90,6 +91,7 @@ void run(benchmark::State& state, int mode, bool sensor_model = false) {
   int found = 0, plans = 0;
   std::size_t k = 0;
   double stamp = 100;
+  const std::optional<CpuTimes> start = cpu_times();
   for (auto _ : state) {
     const Frame& f = frames[k++ % frames.size()];
     const auto t0 = std::chrono::steady_clock::now();
@@ -104,6 +106,7 @@ void run(benchmark::State& state, int mode, bool sensor_model = false) {
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
   }
   report(state, us, points / frames.size(), found, plans);
+  report_steal(state, start);
 }
 
 const bool registered = [] {

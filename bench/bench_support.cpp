@@ -1,7 +1,9 @@
 // Benchmark helpers (see bench_support.hpp).
 #include "bench_support.hpp"
 
+#include <fstream>
 #include <memory>
+#include <sstream>
 
 #include "support/test_support.hpp"
 
@@ -36,6 +38,27 @@ Runtime* runtime_for(benchmark::State& state, const std::string& backend) {
   return rt;
 }
 
+std::optional<CpuTimes> cpu_times() {
+  std::ifstream in("/proc/stat");
+  std::string line;
+  if (!in || !std::getline(in, line) || line.rfind("cpu ", 0) != 0) return std::nullopt;
+  std::istringstream fields(line.substr(4));
+  // user nice system idle iowait irq softirq steal (guest times are inside user and nice)
+  CpuTimes t;
+  double v = 0;
+  for (int i = 0; i < 8 && fields >> v; ++i) {
+    t.total += v;
+    if (i == 7) t.steal = v;
+  }
+  return t;
+}
+
+void report_steal(benchmark::State& state, const std::optional<CpuTimes>& start) {
+  const std::optional<CpuTimes> end = cpu_times();
+  if (!start || !end || end->total <= start->total) return;
+  state.counters["steal_pct"] = 100 * (end->steal - start->steal) / (end->total - start->total);
+}
+
 void register_op(const std::string& op, MakeStep make, const std::vector<std::string>& backends,
                  const std::vector<cv::Size>& sizes) {
   for (const auto& b : backends)
@@ -54,7 +77,9 @@ void register_op(const std::string& op, MakeStep make, const std::vector<std::st
                                      }
                                      Step step = make(s, rt);
                                      step();  // warm-up: builds OpenCL programs, allocates
+                                     const std::optional<CpuTimes> start = cpu_times();
                                      for (auto _ : state) step();
+                                     report_steal(state, start);
                                      state.SetItemsProcessed(state.iterations() * s.area());
                                    })
           ->Unit(benchmark::kMicrosecond)

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,5 +31,17 @@ using MakeStep = std::function<Step(cv::Size, Runtime*)>;
 void register_op(const std::string& op, MakeStep make,
                  const std::vector<std::string>& backends = {"opencl", "fallback", "opencv"},
                  const std::vector<cv::Size>& sizes = standard_sizes());
+
+/// The machine's CPU time so far, from the first line of /proc/stat (clock ticks): all of it
+/// and the part a hypervisor took for other guests (steal). nullopt where there is no such file.
+struct CpuTimes {
+  double total = 0, steal = 0;
+};
+std::optional<CpuTimes> cpu_times();
+
+/// Sets the counter `steal_pct`: the share (%) of the machine's CPU time since `start` that the
+/// hypervisor took (as top's %st). On a shared VM a run with a high share is slower for reasons
+/// outside the code: compare binaries only in runs where it is low.
+void report_steal(benchmark::State& state, const std::optional<CpuTimes>& start);
 
 }  // namespace uav::bench

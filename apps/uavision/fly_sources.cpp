@@ -17,10 +17,10 @@ constexpr double kSmoothing = 0.2;  // weight of a new sample in the period and 
 /// attitude at 50 Hz, ArduPilot's default streams at 10 Hz).
 constexpr double kPoseWaitS = 0.12;
 
-/// The simulated camera. Its render thread runs at the process's own priority: lowered (nice
-/// 19, until session 14) it stood in for a camera that costs nothing only on an idle machine;
-/// beside any other work it starved, and the loop fell to 1-2 frames a second (the Wall course
-/// then stopped 0.57 m from the wall at load 3, where at nice 0 it stops 1.0 m away at load 15).
+/// The simulated camera. Its render thread runs at the process's own priority: lowered to nice
+/// 19, it stood in for a camera that costs nothing only on an idle machine; beside any other
+/// work it starved and the loop fell to about 1 frame a second (bench/README.md, "Session 14:
+/// the bounds on a quiet machine").
 class SimSource : public LiveSource {
  public:
   SimSource(const SimCourse& course, const MavlinkPoseTracker& poses)

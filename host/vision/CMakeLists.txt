@@ -44,6 +44,7 @@ set(UAV_MONO_SOURCES
   mono/epipolar_refine.cpp
   mono/merge.cpp
   mono/near_rows.cpp
+  mono/point_clusters.cpp
   mono/silhouettes.cpp
   mono/sweep_projection.cpp
   mono/ground_points.cpp

@@ -7,8 +7,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "ground_points.hpp"
-#include "mono/near_rows.hpp"
+#include "mono/point_clusters.hpp"
 #include "uav/mono_detector.hpp"
+#include "util/parallel_tasks.hpp"
 
 namespace uav {
 
@@ -54,80 +55,15 @@ bool similar_depth(double za, double zb, double ratio) {
   return std::max(za, zb) <= std::min(za, zb) * (1.0 + ratio);
 }
 
-// Union-find over n items: `pairs(unite)` calls unite(i, j) for each linked pair; each item's
-// group label.
-template <class Pairs>
-std::vector<int> groups_of_pairs(std::size_t n, const Pairs& pairs) {
-  std::vector<int> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
-  pairs([&](std::size_t i, std::size_t j) { parent[find(int(i))] = find(int(j)); });
-  std::vector<int> label(n);
-  for (std::size_t i = 0; i < n; ++i) label[i] = find(int(i));
-  return label;
-}
-
 // groups_of_pairs over the pairs i < j, in that order, linked by `linked(i, j)` (inlined: it
 // runs for every pair).
 template <class Linked>
 std::vector<int> groups(std::size_t n, const Linked& linked) {
-  return groups_of_pairs(n, [&](const auto& unite) {
+  return mono::groups_of_pairs(n, [&](const auto& unite) {
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = i + 1; j < n; ++j)
         if (linked(i, j)) unite(i, j);
   });
-}
-
-// Points linked when near in the image and in relative depth, density-based: only points with
-// at least `core` such neighbours link (a stray point or a thin trail of them, e.g. ground
-// points the plane missed, cannot chain two obstacles together); the others join the group
-// of one of their core neighbours or stay alone.
-std::vector<int> clusters(const std::vector<MonoPoint>& pts, double px, double depth_ratio,
-                          int core) {
-  // The near test of a point against a run of others at once (mono/near_rows.hpp); the loops
-  // visit the pairs in the order of the plain pair loops.
-  const std::size_t n = pts.size();
-  mono::NearPoints np;
-  np.px2 = px * px;
-  np.ratio1 = 1.0 + depth_ratio;
-  for (const MonoPoint& q : pts) {
-    np.x.push_back(q.pixel.x);
-    np.y.push_back(q.pixel.y);
-    np.z.push_back(q.point.z);
-  }
-  std::vector<std::uint8_t> row(n);
-  std::vector<int> neighbours(n, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    mono::near_row(np, int(i), int(i) + 1, int(n), row.data());
-    int k = 0;
-    for (std::size_t j = i + 1; j < n; ++j) {
-      k += row[j - i - 1];
-      neighbours[j] += row[j - i - 1];
-    }
-    neighbours[i] += k;
-  }
-  auto is_core = [&](std::size_t i) { return neighbours[i] >= core; };
-  std::vector<int> label = groups_of_pairs(n, [&](const auto& unite) {
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!is_core(i)) continue;
-      mono::near_row(np, int(i), int(i) + 1, int(n), row.data());
-      for (std::size_t j = i + 1; j < n; ++j)
-        if (row[j - i - 1] && is_core(j)) unite(i, j);
-    }
-  });
-  for (std::size_t i = 0; i < n; ++i) {
-    if (is_core(i)) continue;
-    mono::near_row(np, int(i), 0, int(n), row.data());
-    for (std::size_t j = 0; j < n; ++j)
-      if (row[j] && is_core(j)) {
-        label[i] = label[j];
-        break;
-      }
-  }
-  return label;
 }
 
 // Each cluster (label) of `pts`: its label, pixel box and depths; `index` maps a point to its
@@ -564,12 +500,16 @@ std::vector<MonoObstacle> face_obstacles(const std::vector<SilhouetteFace>& face
 // is left out (the ranged outline stands as it is: the coarse points' noisier depths would
 // only move its hull). The others get labels of their own. The coarse points cluster at half the
 // link distance and with twice the core neighbours: their depths are noisier, and a trail of them
-// between a far box and the wall behind it must not join the two.
+// between a far box and the wall behind it must not join the two (coarse_clusters: `cl`).
+std::vector<int> coarse_clusters(const std::vector<MonoPoint>& coarse, const MonoParams& p) {
+  return mono::clusters(coarse, 0.5 * p.cluster_px, p.cluster_depth_ratio,
+                        2 * p.cluster_core_neighbours);
+}
+
 void attach_coarse(std::vector<MonoPoint>& pts, std::vector<int>& label,
-                   const std::vector<MonoPoint>& coarse, const MonoParams& p) {
+                   const std::vector<MonoPoint>& coarse, const std::vector<int>& cl,
+                   const MonoParams& p) {
   if (coarse.empty()) return;
-  const std::vector<int> cl =
-      clusters(coarse, 0.5 * p.cluster_px, p.cluster_depth_ratio, 2 * p.cluster_core_neighbours);
   const Boxes good = cluster_boxes(pts, label), loose = cluster_boxes(coarse, cl);
   int next = label.empty() ? 0 : *std::max_element(label.begin(), label.end()) + 1;
   constexpr int kDrop = -1;
@@ -662,24 +602,33 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
   for (std::size_t i = 0; i < sift.size(); ++i)
     if (off_ground(mops_in.size() + i)) sift_off.push_back(&sift[i]);
 
-  std::vector<int> label = split_beside(
-      mops,
-      split_front(mops,
-                  attach_fragments(mops,
-                                   join_parts(mops,
-                                              clusters(mops, p.cluster_px, p.cluster_depth_ratio,
-                                                       p.cluster_core_neighbours),
-                                              p),
-                                   p),
-                  p),
-      p);
   // The coarse points (near the epipole) off the ground: clusters of them join the outline they
   // touch at their depth, or stand alone (a far box ahead, whose points the motion barely moves).
+  // Their clusters and the outline points' labels do not depend on each other: both at once.
   std::vector<MonoPoint> loose;
   for (const MonoPoint& c : coarse)
     if (!on_ground(c.point, ground, p)) loose.push_back(c);
+  std::vector<int> label, loose_label;
+  util::parallel_tasks(2, [&](int task) {
+    if (task == 1) {
+      loose_label = coarse_clusters(loose, p);
+      return;
+    }
+    label = split_beside(
+        mops,
+        split_front(
+            mops,
+            attach_fragments(mops,
+                             join_parts(mops,
+                                        mono::clusters(mops, p.cluster_px, p.cluster_depth_ratio,
+                                                       p.cluster_core_neighbours),
+                                        p),
+                             p),
+            p),
+        p);
+  });
   const std::size_t n_good = mops.size();
-  attach_coarse(mops, label, loose, p);
+  attach_coarse(mops, label, loose, loose_label, p);
   std::vector<int> roots = label;
   std::sort(roots.begin(), roots.end());
   roots.erase(std::unique(roots.begin(), roots.end()), roots.end());

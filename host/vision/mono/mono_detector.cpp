@@ -24,6 +24,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Depths of an interior sweep per task of its threads.
+constexpr int kSweepDepthsPerTask = 10;
+
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
@@ -329,12 +332,29 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
         (o.interior_points < params_.interior_min_points ||
          (o.interior_points < params_.interior_few_points && o.kind != ObstacleKind::Open)))
       swept.push_back(&o);
-  std::vector<std::optional<mono::InteriorDepth>> sweeps(swept.size());
+  // Each sweep's depths are independent too: tasks of kSweepDepthsPerTask depths, after the
+  // samples of each region (the same scores, so the same depths, as interior_depth).
+  std::vector<std::optional<mono::InteriorSweep>> samples(swept.size());
   util::parallel_tasks(int(swept.size()), [&](int i) {
-    sweeps[i] = mono::interior_depth(prev, cur, cam, pose_prev, pose_cur,
-                                     interior_region(*swept[i], sweep_params),
-                                     swept[i]->outline_distance_m, params_, ground);
+    samples[i] = mono::interior_samples(cur, cam, pose_prev, pose_cur,
+                                        interior_region(*swept[i], sweep_params),
+                                        swept[i]->outline_distance_m, params_, ground);
   });
+  const int steps = mono::interior_steps();
+  const int chunks = (steps + kSweepDepthsPerTask - 1) / kSweepDepthsPerTask;
+  std::vector<std::vector<double>> scores(swept.size(), std::vector<double>(steps));
+  util::parallel_tasks(int(swept.size()) * chunks, [&](int t) {
+    const std::size_t i = std::size_t(t / chunks);
+    if (!samples[i]) return;
+    std::vector<float> qx, qy;
+    const int k0 = (t % chunks) * kSweepDepthsPerTask;
+    for (int k = k0; k < std::min(steps, k0 + kSweepDepthsPerTask); ++k)
+      scores[i][std::size_t(k)] = mono::interior_score(*samples[i], prev, k, qx, qy);
+  });
+  std::vector<std::optional<mono::InteriorDepth>> sweeps(swept.size());
+  for (std::size_t i = 0; i < swept.size(); ++i)
+    if (samples[i])
+      sweeps[i] = mono::interior_pick(scores[i], swept[i]->outline_distance_m, params_);
   for (std::size_t i = 0; i < swept.size(); ++i) {
     if (!sweeps[i]) continue;
     MonoObstacle& o = *swept[i];

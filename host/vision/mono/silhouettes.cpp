@@ -322,18 +322,22 @@ std::vector<SilhouetteFace> flat_faces_of_radius(const cv::Mat& prev, const cv::
 
 namespace uav::mono {
 
-std::optional<InteriorDepth> interior_depth(const cv::Mat& prev, const cv::Mat& cur,
-                                            const PinholeCamera& cam,
-                                            const Eigen::Isometry3d& pose_prev,
-                                            const Eigen::Isometry3d& pose_cur,
-                                            const std::vector<cv::Point2f>& region,
-                                            double outline_depth_m, const MonoParams& p,
-                                            const cv::Vec4d& ground) {
+int interior_steps() {
+  return kCoarseSteps;
+}
+
+std::optional<InteriorSweep> interior_samples(const cv::Mat& cur, const PinholeCamera& cam,
+                                              const Eigen::Isometry3d& pose_prev,
+                                              const Eigen::Isometry3d& pose_cur,
+                                              const std::vector<cv::Point2f>& region,
+                                              double outline_depth_m, const MonoParams& p,
+                                              const cv::Vec4d& ground) {
   const cv::Rect box = cv::boundingRect(region) & cv::Rect(1, 1, cur.cols - 2, cur.rows - 2);
   if (box.area() <= 0) return std::nullopt;
   const int step = std::max(2, int(std::sqrt(double(box.area()) / double(kMaxSamples))));
   std::vector<cv::Point2f> px;
-  std::vector<float> c;
+  InteriorSweep s;
+  std::vector<float>& c = s.grey;
   // Where the ray of (x, y) meets the ground lies within T2 behind DM, or in front of it.
   const bool use_ground = ground[3] > 0 && outline_depth_m > 0;
   const double fx = cam.K(0, 0), fy = cam.K(1, 1), cx = cam.K(0, 2), cy = cam.K(1, 2);
@@ -356,26 +360,35 @@ std::optional<InteriorDepth> interior_depth(const cv::Mat& prev, const cv::Mat& 
   for (float v : c) var += (v - mean) * (v - mean);
   if (std::sqrt(var / double(c.size())) < p.interior_min_sd) return std::nullopt;  // flat
   const Motion mo = motion(cam, pose_prev, pose_cur);
-  const TurnedRays rays = turned_rays(rays_of(px, cam), mo.R);
+  s.rays = turned_rays(rays_of(px, cam), mo.R);
+  s.t = mo.t;
+  s.cam = mo.cam;
+  return s;
+}
+
+double interior_score(const InteriorSweep& s, const cv::Mat& prev, int k, std::vector<float>& qx,
+                      std::vector<float>& qy) {
   const double ratio = std::pow(kMaxDepth / kMinDepth, 1.0 / (kCoarseSteps - 1));
-  std::vector<double> scores(kCoarseSteps, -1.0);
-  std::vector<float> qx, qy;
-  int best = 0;
-  for (int k = 0; k < kCoarseSteps; ++k) {
-    project_at_depth(rays, kMinDepth * std::pow(ratio, k), mo.t, mo.cam, qx, qy);
-    double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
-    int n = 0;
-    for (std::size_t i = 0; i < qx.size(); ++i) {
-      if (!(qx[i] >= 0 && qy[i] >= 0 && qx[i] < prev.cols - 1 && qy[i] < prev.rows - 1)) continue;
-      const double a = c[i], b = bilinear(prev, {qx[i], qy[i]});
-      sa += a, sb += b, saa += a * a, sbb += b * b, sab += a * b;
-      ++n;
-    }
-    if (10 * n < 7 * int(qx.size())) continue;  // most of the region leaves PREV
-    const double va = saa - sa * sa / n, vb = sbb - sb * sb / n;
-    if (va > 0 && vb > 0) scores[k] = (sab - sa * sb / n) / std::sqrt(va * vb);
-    if (scores[k] > scores[best]) best = k;
+  project_at_depth(s.rays, kMinDepth * std::pow(ratio, k), s.t, s.cam, qx, qy);
+  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < qx.size(); ++i) {
+    if (!(qx[i] >= 0 && qy[i] >= 0 && qx[i] < prev.cols - 1 && qy[i] < prev.rows - 1)) continue;
+    const double a = s.grey[i], b = bilinear(prev, {qx[i], qy[i]});
+    sa += a, sb += b, saa += a * a, sbb += b * b, sab += a * b;
+    ++n;
   }
+  if (10 * n < 7 * int(qx.size())) return -1.0;  // most of the region leaves PREV
+  const double va = saa - sa * sa / n, vb = sbb - sb * sb / n;
+  return va > 0 && vb > 0 ? (sab - sa * sb / n) / std::sqrt(va * vb) : -1.0;
+}
+
+std::optional<InteriorDepth> interior_pick(const std::vector<double>& scores,
+                                           double outline_depth_m, const MonoParams& p) {
+  const double ratio = std::pow(kMaxDepth / kMinDepth, 1.0 / (kCoarseSteps - 1));
+  int best = 0;
+  for (int k = 0; k < kCoarseSteps; ++k)
+    if (scores[k] > scores[best]) best = k;
   if (scores[best] < p.interior_min_zncc) return std::nullopt;
   std::vector<double> sorted = scores;
   std::nth_element(sorted.begin(), sorted.begin() + kCoarseSteps / 2, sorted.end());
@@ -396,6 +409,22 @@ std::optional<InteriorDepth> interior_depth(const cv::Mat& prev, const cv::Mat& 
   }
   if (at_outline < -0.5 || scores[best] - at_outline < kOutlineMargin) return std::nullopt;
   return InteriorDepth{best_z, scores[best]};
+}
+
+std::optional<InteriorDepth> interior_depth(const cv::Mat& prev, const cv::Mat& cur,
+                                            const PinholeCamera& cam,
+                                            const Eigen::Isometry3d& pose_prev,
+                                            const Eigen::Isometry3d& pose_cur,
+                                            const std::vector<cv::Point2f>& region,
+                                            double outline_depth_m, const MonoParams& p,
+                                            const cv::Vec4d& ground) {
+  const std::optional<InteriorSweep> s =
+      interior_samples(cur, cam, pose_prev, pose_cur, region, outline_depth_m, p, ground);
+  if (!s) return std::nullopt;
+  std::vector<double> scores(kCoarseSteps);
+  std::vector<float> qx, qy;
+  for (int k = 0; k < kCoarseSteps; ++k) scores[k] = interior_score(*s, prev, k, qx, qy);
+  return interior_pick(scores, outline_depth_m, p);
 }
 
 }  // namespace uav::mono

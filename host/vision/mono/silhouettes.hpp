@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "mono/sweep_projection.hpp"
 #include "uav/mono_detector.hpp"
 
 namespace uav::mono {
@@ -66,5 +67,36 @@ std::optional<InteriorDepth> interior_depth(const cv::Mat& prev, const cv::Mat& 
                                             const std::vector<cv::Point2f>& region,
                                             double outline_depth_m, const MonoParams& p,
                                             const cv::Vec4d& ground = {});
+
+/// interior_depth in three stages, so that its depths can run on several threads: the
+/// samples (interior_samples), the score of each depth index (interior_score, independent of
+/// the others), the pick (interior_pick); interior_depth is interior_pick of the scores of
+/// indices 0 .. interior_steps() - 1 of interior_samples, none where that is none.
+struct InteriorSweep {
+  std::vector<float> grey;  ///< the samples' CUR grey levels
+  TurnedRays rays;          ///< their rays in PREV's axes
+  cv::Vec3d t;              ///< PREV <- CUR translation
+  PinholeCamera cam;
+};
+
+/// Depths of the interior sweep: index k is 0.5 m (80)^(k / (interior_steps() - 1)).
+int interior_steps();
+
+/// The region's samples, none for a region with too few of them or flat.
+std::optional<InteriorSweep> interior_samples(const cv::Mat& cur, const PinholeCamera& cam,
+                                              const Eigen::Isometry3d& pose_prev,
+                                              const Eigen::Isometry3d& pose_cur,
+                                              const std::vector<cv::Point2f>& region,
+                                              double outline_depth_m, const MonoParams& p,
+                                              const cv::Vec4d& ground = {});
+
+/// The correlation at depth index k (-1 where it is undefined or most samples leave PREV);
+/// qx, qy are scratch.
+double interior_score(const InteriorSweep& s, const cv::Mat& prev, int k, std::vector<float>& qx,
+                      std::vector<float>& qy);
+
+/// The depth of the scores of every index (interior_steps() of them) by interior_depth's rule.
+std::optional<InteriorDepth> interior_pick(const std::vector<double>& scores,
+                                           double outline_depth_m, const MonoParams& p);
 
 }  // namespace uav::mono

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "ground_points.hpp"
+#include "mono/near_rows.hpp"
 #include "mono/point_clusters.hpp"
 #include "uav/mono_detector.hpp"
 #include "util/parallel_tasks.hpp"
@@ -197,14 +198,21 @@ std::vector<int> split_front(const std::vector<MonoPoint>& pts, std::vector<int>
     if (int(b.z[k].size()) < 4 * p.min_outline_points) continue;
     const double zm = median(b.z[k]);
     std::vector<std::size_t> members, front;
+    std::vector<float> mx, my;  // the members' pixels, for the near test of one against all
     for (std::size_t i = 0; i < pts.size(); ++i)
-      if (b.index[i] == int(k)) members.push_back(i);
-    for (std::size_t i : members) {
-      std::vector<double> z;
-      for (std::size_t j : members) {
-        const cv::Point2f d = pts[j].pixel - pts[i].pixel;
-        if (d.dot(d) <= r2) z.push_back(pts[j].point.z);
+      if (b.index[i] == int(k)) {
+        members.push_back(i);
+        mx.push_back(pts[i].pixel.x);
+        my.push_back(pts[i].pixel.y);
       }
+    std::vector<std::uint8_t> near(members.size());
+    std::vector<double> z;
+    for (std::size_t a = 0; a < members.size(); ++a) {
+      const std::size_t i = members[a];
+      mono::near_pixels(mx.data(), my.data(), mx[a], my[a], r2, int(members.size()), near.data());
+      z.clear();
+      for (std::size_t c = 0; c < members.size(); ++c)
+        if (near[c]) z.push_back(pts[members[c]].point.z);
       if (int(z.size()) <= kFrontNeighbours) continue;
       const double local = median(z), zi = pts[i].point.z;
       if (local * (1.0 + p.t2_ratio) < zm && std::abs(std::log(zi / local)) < std::log(zm / zi))

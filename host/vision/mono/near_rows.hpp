@@ -19,4 +19,9 @@ struct NearPoints {
 /// 0 elsewhere.
 void near_row(const NearPoints& p, int i, int j0, int j1, std::uint8_t* mask);
 
+/// mask[j] = 1 for j in [0, n) where the float d = (x[j] - xi, y[j] - yi) has d.x d.x + d.y d.y
+/// (in float) <= r2 (the pixel test alone); 0 elsewhere.
+void near_pixels(const float* x, const float* y, float xi, float yi, float r2, int n,
+                 std::uint8_t* mask);
+
 }  // namespace uav::mono

@@ -4,6 +4,7 @@
 #include "mono/point_clusters.hpp"
 
 #include <cstdint>
+#include <cstring>
 
 #include "mono/near_rows.hpp"
 
@@ -25,10 +26,22 @@ std::vector<int> clusters(const std::vector<MonoPoint>& pts, double px, double d
   std::vector<int> up, first{0}, neighbours(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
     near_row(np, int(i), int(i) + 1, int(n), row.data());
-    for (std::size_t j = i + 1; j < n; ++j)
-      if (row[j - i - 1]) {
-        up.push_back(int(j));
-        ++neighbours[j];
+    // Most of a row is 0: 8 flags a word, the set ones in ascending order.
+    const std::size_t m = n - i - 1;
+    std::size_t j = 0;
+    for (; j + 8 <= m; j += 8) {
+      std::uint64_t word;
+      std::memcpy(&word, row.data() + j, sizeof word);
+      for (; word != 0; word &= word - 1) {
+        const std::size_t at = i + 1 + j + std::size_t(__builtin_ctzll(word) / 8);
+        up.push_back(int(at));
+        ++neighbours[at];
+      }
+    }
+    for (; j < m; ++j)
+      if (row[j]) {
+        up.push_back(int(i + 1 + j));
+        ++neighbours[i + 1 + j];
       }
     first.push_back(int(up.size()));
     neighbours[i] += first[i + 1] - first[i];

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <ctime>
 #include <functional>
+#include <mutex>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -288,20 +289,28 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
   std::vector<std::function<void()>> tasks = {
       [&] { timed(mops_cpu, [&] { run(mops, true, params_.mops_ratio); }); },
       [&] { timed(sift_cpu, [&] { run(sift, false, params_.sift_ratio); }); }};
+  // The flat masks of both radii share each frame's gradient image: the first face task to
+  // need one computes it, the other waits for it; they take the frames in opposite orders, so
+  // that when both start together each computes one.
+  cv::Mat gradient[2];
+  std::once_flag gradient_once[2];
+  auto gradient_of = [&](int i) -> const cv::Mat& {
+    std::call_once(gradient_once[i],
+                   [&] { gradient[i] = mono::flat_gradient(i == 0 ? prev : cur); });
+    return gradient[i];
+  };
+  auto faces_of = [&](int radius, bool prev_first) {
+    const cv::Mat& a = gradient_of(prev_first ? 0 : 1);
+    const cv::Mat& b = gradient_of(prev_first ? 1 : 0);
+    return mono::flat_faces_of_gradients(prev_first ? a : b, prev_first ? b : a, cam, pose_prev,
+                                         pose_cur, radius, params_);
+  };
   if (params_.silhouettes)
-    tasks.push_back([&] {
-      timed(faces_cpu, [&] {
-        faces = mono::flat_faces_of_radius(prev, cur, cam, pose_prev, pose_cur, params_.flat_radius,
-                                           params_);
-      });
-    });
+    tasks.push_back(
+        [&] { timed(faces_cpu, [&] { faces = faces_of(params_.flat_radius, true); }); });
   if (thin)
-    tasks.push_back([&] {
-      timed(thin_cpu, [&] {
-        thin_faces = mono::flat_faces_of_radius(prev, cur, cam, pose_prev, pose_cur,
-                                                params_.thin_flat_radius, params_);
-      });
-    });
+    tasks.push_back(
+        [&] { timed(thin_cpu, [&] { thin_faces = faces_of(params_.thin_flat_radius, false); }); });
   run_tasks(tasks, params_.concurrent);
   mops.stats.cpu_ms = mops_cpu + thin_cpu;
   sift.stats.cpu_ms = sift_cpu + faces_cpu;

@@ -297,14 +297,35 @@ void faces_of_masks(const cv::Mat& prev_flat, const cv::Mat& cur_flat, const Mot
 
 }  // namespace
 
-cv::Mat flat_mask(const cv::Mat& grey, int radius, const MonoParams& p) {
+cv::Mat flat_gradient(const cv::Mat& grey) {
   cv::Mat gx, gy;
   cv::Sobel(grey, gx, CV_32F, 1, 0, 3, 1, 0, cv::BORDER_REPLICATE);
   cv::Sobel(grey, gy, CV_32F, 0, 1, 3, 1, 0, cv::BORDER_REPLICATE);
-  cv::Mat g = cv::abs(gx) + cv::abs(gy);
+  return cv::abs(gx) + cv::abs(gy);
+}
+
+cv::Mat flat_mask_of_gradient(const cv::Mat& gradient, int radius, const MonoParams& p) {
   const int side = 2 * radius + 1;
-  cv::boxFilter(g, g, -1, {side, side}, {-1, -1}, true, cv::BORDER_REPLICATE);
-  return g < p.flat_max_gradient;
+  cv::Mat mean;
+  cv::boxFilter(gradient, mean, -1, {side, side}, {-1, -1}, true, cv::BORDER_REPLICATE);
+  return mean < p.flat_max_gradient;
+}
+
+cv::Mat flat_mask(const cv::Mat& grey, int radius, const MonoParams& p) {
+  return flat_mask_of_gradient(flat_gradient(grey), radius, p);
+}
+
+std::vector<SilhouetteFace> flat_faces_of_gradients(const cv::Mat& prev_gradient,
+                                                    const cv::Mat& cur_gradient,
+                                                    const PinholeCamera& cam,
+                                                    const Eigen::Isometry3d& pose_prev,
+                                                    const Eigen::Isometry3d& pose_cur, int radius,
+                                                    const MonoParams& p) {
+  std::vector<SilhouetteFace> out;
+  faces_of_masks(flat_mask_of_gradient(prev_gradient, radius, p),
+                 flat_mask_of_gradient(cur_gradient, radius, p), motion(cam, pose_prev, pose_cur),
+                 p, out);
+  return out;
 }
 
 std::vector<SilhouetteFace> flat_faces_of_radius(const cv::Mat& prev, const cv::Mat& cur,
@@ -312,10 +333,8 @@ std::vector<SilhouetteFace> flat_faces_of_radius(const cv::Mat& prev, const cv::
                                                  const Eigen::Isometry3d& pose_prev,
                                                  const Eigen::Isometry3d& pose_cur, int radius,
                                                  const MonoParams& p) {
-  std::vector<SilhouetteFace> out;
-  faces_of_masks(flat_mask(prev, radius, p), flat_mask(cur, radius, p),
-                 motion(cam, pose_prev, pose_cur), p, out);
-  return out;
+  return flat_faces_of_gradients(flat_gradient(prev), flat_gradient(cur), cam, pose_prev, pose_cur,
+                                 radius, p);
 }
 
 }  // namespace uav::mono

@@ -16,6 +16,11 @@ namespace uav::mono {
 /// i.e. 8x the grey-level gradient) over a (2 radius + 1)^2 box is below p.flat_max_gradient.
 cv::Mat flat_mask(const cv::Mat& grey, int radius, const MonoParams& p);
 
+/// flat_mask in two steps, so that masks of several radii share the gradient: |Sobel_x| +
+/// |Sobel_y| of a grey image (CV_32F), and the mask of such a gradient image.
+cv::Mat flat_gradient(const cv::Mat& grey);
+cv::Mat flat_mask_of_gradient(const cv::Mat& gradient, int radius, const MonoParams& p);
+
 /// The flat faces of CUR (8-connected parts of its flat mask of at least p.flat_min_area_px
 /// pixels, or of at least half that that enclose a hole of p.flat_min_area_px: a frame's thin
 /// flat bars around the background seen through it, whose hull is the frame's; the mask of
@@ -40,6 +45,14 @@ std::vector<SilhouetteFace> flat_faces_of_radius(const cv::Mat& prev, const cv::
                                                  const Eigen::Isometry3d& pose_prev,
                                                  const Eigen::Isometry3d& pose_cur, int radius,
                                                  const MonoParams& p);
+
+/// flat_faces_of_radius of the frames' flat_gradient images.
+std::vector<SilhouetteFace> flat_faces_of_gradients(const cv::Mat& prev_gradient,
+                                                    const cv::Mat& cur_gradient,
+                                                    const PinholeCamera& cam,
+                                                    const Eigen::Isometry3d& pose_prev,
+                                                    const Eigen::Isometry3d& pose_cur, int radius,
+                                                    const MonoParams& p);
 
 /// The depth at which a CUR region best matches PREV, and how well.
 struct InteriorDepth {

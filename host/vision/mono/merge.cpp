@@ -585,30 +585,31 @@ bool overlapping(const MonoObstacle& a, const MonoObstacle& b, double depth_rati
 
 }  // namespace
 
-std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
-                                          const std::vector<MonoPoint>& sift, const MonoParams& p,
-                                          const std::vector<SilhouetteFace>& faces, cv::Size image,
-                                          const std::vector<MonoPoint>& coarse,
-                                          cv::Vec4d* ground_out) {
+PointOutlines merge_points(const std::vector<MonoPoint>& mops_in,
+                           const std::vector<MonoPoint>& sift, const MonoParams& p, cv::Size image,
+                           const std::vector<MonoPoint>& coarse) {
+  PointOutlines m;
   // The MOPS points off the ground plane (fitted to the MOPS and SIFT points together).
   std::vector<const MonoPoint*> all;
-  for (const auto& m : mops_in) all.push_back(&m);
+  for (const auto& q : mops_in) all.push_back(&q);
   for (const auto& s : sift) all.push_back(&s);
   // Points on or below it are ground (nothing stands below the ground).
-  cv::Vec4d ground;
+  cv::Vec4d& ground = m.ground;
   const std::vector<bool> on_plane = mono::ground_points(all, p, &ground);
-  if (ground_out) *ground_out = ground;
   auto off_ground = [&](std::size_t i) {
     return !on_plane[i] && !on_ground(all[i]->point, ground, p);
   };
-  std::vector<MonoPoint> mops;
+  std::vector<MonoPoint>& mops = m.outline_points;
   for (std::size_t i = 0; i < mops_in.size(); ++i)
     if (off_ground(i)) mops.push_back(mops_in[i]);
   // Interior evidence is off the ground too: ground seen through a frame's hole lies just
   // behind its sill, and ground an outline's hull spills over lies in front of the face.
   std::vector<const MonoPoint*> sift_off;
   for (std::size_t i = 0; i < sift.size(); ++i)
-    if (off_ground(mops_in.size() + i)) sift_off.push_back(&sift[i]);
+    if (off_ground(mops_in.size() + i)) {
+      sift_off.push_back(&sift[i]);
+      m.sift_off.push_back(i);
+    }
 
   // The coarse points (near the epipole) off the ground: clusters of them join the outline they
   // touch at their depth, or stand alone (a far box ahead, whose points the motion barely moves).
@@ -640,7 +641,7 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
   std::vector<int> roots = label;
   std::sort(roots.begin(), roots.end());
   roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
-  std::vector<MonoObstacle> out;
+  std::vector<MonoObstacle>& out = m.obstacles;
   const std::vector<char> ground_spill = ground_beside_foot(mops, label, ground);
   for (int root : roots) {
     std::vector<cv::Point2f> px;
@@ -665,9 +666,17 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
     classify(o, others, p, &px, image, coarse_others);
     out.push_back(std::move(o));
   }
-  std::vector<const MonoPoint*> points = sift_off;
-  for (const auto& m : mops) points.push_back(&m);
-  for (MonoObstacle& f : face_obstacles(faces, ground, p)) {
+  return m;
+}
+
+std::vector<MonoObstacle> merge_faces(PointOutlines m, const std::vector<MonoPoint>& sift,
+                                      const std::vector<SilhouetteFace>& faces,
+                                      const MonoParams& p) {
+  std::vector<MonoObstacle>& out = m.obstacles;
+  std::vector<const MonoPoint*> points;
+  for (std::size_t i : m.sift_off) points.push_back(&sift[i]);
+  for (const auto& q : m.outline_points) points.push_back(&q);
+  for (MonoObstacle& f : face_obstacles(faces, m.ground, p)) {
     classify(f, points, p);
     // One obstacle where a MOPS outline and a silhouette cover one place at one depth.
     bool covered = false;
@@ -688,6 +697,15 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops_in,
   });
   for (std::size_t i = 0; i < out.size(); ++i) out[i].id = int(i) + 1;
   return out;
+}
+
+std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops,
+                                          const std::vector<MonoPoint>& sift, const MonoParams& p,
+                                          const std::vector<SilhouetteFace>& faces, cv::Size image,
+                                          const std::vector<MonoPoint>& coarse, cv::Vec4d* ground) {
+  PointOutlines m = merge_points(mops, sift, p, image, coarse);
+  if (ground) *ground = m.ground;
+  return merge_faces(std::move(m), sift, faces, p);
 }
 
 }  // namespace uav

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <ctime>
 #include <functional>
 #include <mutex>
@@ -137,6 +138,33 @@ std::vector<Match> mutual_matches(Runtime& rt, const std::vector<Match>& fwd, co
   }
   return mutual_check(fwd, bwd);
 }
+
+// Counts the tasks that have ended: wait(n) blocks until n of them have.
+class EndedTasks {
+ public:
+  void end() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++ended_;
+    }
+    changed_.notify_all();
+  }
+  void wait(int n) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [&] { return ended_ >= n; });
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  int ended_ = 0;
+};
+
+// Ends a task of `tasks` when it goes out of scope (also when the task throws).
+struct EndOf {
+  EndedTasks& tasks;
+  ~EndOf() { tasks.end(); }
+};
 
 struct Branch {
   Features prev, cur;
@@ -286,9 +314,16 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
     f();
     cpu = thread_cpu_ms() - c0;
   };
+  EndedTasks branches;
   std::vector<std::function<void()>> tasks = {
-      [&] { timed(mops_cpu, [&] { run(mops, true, params_.mops_ratio); }); },
-      [&] { timed(sift_cpu, [&] { run(sift, false, params_.sift_ratio); }); }};
+      [&] {
+        EndOf end{branches};
+        timed(mops_cpu, [&] { run(mops, true, params_.mops_ratio); });
+      },
+      [&] {
+        EndOf end{branches};
+        timed(sift_cpu, [&] { run(sift, false, params_.sift_ratio); });
+      }};
   // The flat masks of both radii share each frame's gradient image: the first face task to
   // need one computes it, the other waits for it; they take the frames in opposite orders, so
   // that when both start together each computes one.
@@ -311,6 +346,17 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
   if (thin)
     tasks.push_back(
         [&] { timed(thin_cpu, [&] { thin_faces = faces_of(params_.thin_flat_radius, false); }); });
+  // The points' outlines need only the two branches: the last task, which the runner that
+  // claims it starts once both branches have ended (while the other runner may still find
+  // silhouettes). The faces join them after all tasks.
+  PointOutlines outlines;
+  double points_merge_ms = 0;
+  tasks.push_back([&] {
+    branches.wait(2);
+    const auto t = Clock::now();
+    outlines = merge_points(mops.points, sift.points, params_, cur.size(), mops.coarse);
+    points_merge_ms = ms_since(t);
+  });
   run_tasks(tasks, params_.concurrent);
   mops.stats.cpu_ms = mops_cpu + thin_cpu;
   sift.stats.cpu_ms = sift_cpu + faces_cpu;
@@ -323,9 +369,8 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
   const auto tm = Clock::now();
   r.points = mops.points;
   r.points.insert(r.points.end(), sift.points.begin(), sift.points.end());
-  cv::Vec4d ground;
-  r.obstacles =
-      merge_obstacles(mops.points, sift.points, params_, faces, cur.size(), mops.coarse, &ground);
+  const cv::Vec4d ground = outlines.ground;
+  r.obstacles = merge_faces(std::move(outlines), sift.points, faces, params_);
   // The sweep's region is the hull shrunk further (to 0.6): a frame's bars, seen at an angle
   // with their side faces, reach into the 0.7 hull and pull the correlation to the frame's
   // own depth.
@@ -375,7 +420,7 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
     o.interior_from_sweep = true;
     o.kind = kind_from_distances(o.outline_distance_m, sweeps[i]->depth_m, params_);
   }
-  r.merge_ms = ms_since(tm);
+  r.merge_ms = points_merge_ms + ms_since(tm);
   if (r.obstacles.empty()) {
     if (mops.stats.keypoints_cur == 0 && sift.stats.keypoints_cur == 0)
       r.note = "no features: the frames are blank or without texture";

@@ -196,6 +196,8 @@ struct BranchStats {
 struct MonoResult {
   std::string backend;
   bool concurrent = true;
+  /// merge_ms: wall time of the merge (its points' stage, run beside the last silhouettes, plus
+  /// everything after the branches: the faces' stage and the interior sweeps).
   double merge_ms = 0, total_ms = 0;
   BranchStats mops, sift;
   std::vector<MonoPoint> points;  ///< accepted triangulated points (both branches)
@@ -266,5 +268,26 @@ std::vector<MonoObstacle> merge_obstacles(const std::vector<MonoPoint>& mops,
                                           cv::Size image = {},
                                           const std::vector<MonoPoint>& coarse = {},
                                           cv::Vec4d* ground = nullptr);
+
+/// merge_obstacles in two stages, so that the first can run while the silhouettes are still
+/// being found: merge_points (the ground plane, the outlines of the MOPS clusters and their
+/// classes), then merge_faces (the faces' outlines, classified and joined to those). For the
+/// same inputs merge_faces(merge_points(mops, sift, p, image, coarse), sift, faces, p) is
+/// merge_obstacles(mops, sift, p, faces, image, coarse).
+struct PointOutlines {
+  std::vector<MonoObstacle> obstacles;    ///< the MOPS outlines, classified, not yet numbered
+  std::vector<MonoPoint> outline_points;  ///< the off-ground MOPS points (and coarse that joined)
+  std::vector<std::size_t> sift_off;      ///< indices of the off-ground SIFT points
+  cv::Vec4d ground = cv::Vec4d(0, 0, 0, 0);  ///< the ground plane (n, d; zeros when none)
+};
+
+PointOutlines merge_points(const std::vector<MonoPoint>& mops, const std::vector<MonoPoint>& sift,
+                           const MonoParams& p, cv::Size image = {},
+                           const std::vector<MonoPoint>& coarse = {});
+
+/// The second stage; `sift` is the one merge_points was given.
+std::vector<MonoObstacle> merge_faces(PointOutlines m, const std::vector<MonoPoint>& sift,
+                                      const std::vector<SilhouetteFace>& faces,
+                                      const MonoParams& p);
 
 }  // namespace uav

@@ -88,6 +88,7 @@ add_executable(uav_tests
   test_mono_pipeline.cpp
   test_mono_silhouettes.cpp
   test_mono_merge.cpp
+  test_mono_point_clusters.cpp
   test_mono_sweep_helpers.cpp
   test_epipolar_refine.cpp
   test_cli_sequence.cpp

@@ -21,6 +21,7 @@
 #include "fallback/sgm_lanes.hpp"
 #include "fallback/simd_clones.hpp"
 #include "util/parallel.hpp"
+#include "util/trace.hpp"
 
 namespace uav::fallback {
 
@@ -475,6 +476,7 @@ void sgm_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity
   // segment fill beside the matching) joins it where it is instead of leaving its half idle.
   const int census_bands = n < 16384 ? 1 : std::min(4 * threads, h);
   util::parallel_bands(h, census_bands, [&](int y0, int y1) {
+    const util::TraceSpan span("sgm.census");
     sgm_disparity_census(left, p, cl.data(), y0, y1);
     sgm_disparity_census(right, p, cr.data(), y0, y1);
   });
@@ -482,6 +484,7 @@ void sgm_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity
   std::vector<std::uint8_t>& costs = kept_costs;
   costs.resize(n * dp + 32);  // 8-bit steps read 32 lanes: the last pixel's reach past Dp
   util::parallel_bands(h, census_bands, [&](int y0, int y1) {
+    const util::TraceSpan span("sgm.costs");
     cost_rows(cl.data(), cr.data(), w, p, costs.data(), y0, y1);
   });
   cv::Mat& raw = kept_raw;
@@ -491,14 +494,18 @@ void sgm_disparity(const cv::Mat& left, const cv::Mat& right, cv::Mat& disparity
     raw = disparity;
   RowMeeting meeting(&parked, h, std::size_t(w) * dp, [&](int y, const u16* mine, u16* parked_row) {
     // The parked row takes the sums in place.
+    const util::TraceSpan span("sgm.select");
     sgm_disparity_select(mine, parked_row, w, p, parked_row, raw.ptr<short>(y));
   });
   util::parallel_bands(2, std::min(threads, 2), [&](int i0, int i1) {
+    const util::TraceSpan span("sgm.aggregate");
     for (int i = i0; i < i1; ++i) aggregate_half(left, costs.data(), p, i == 0, meeting);
   });
   if (p.median)
-    util::parallel_bands(h, std::min(threads, h),
-                         [&](int y0, int y1) { sgm_disparity_median(raw, disparity, y0, y1); });
+    util::parallel_bands(h, std::min(threads, h), [&](int y0, int y1) {
+      const util::TraceSpan span("sgm.median");
+      sgm_disparity_median(raw, disparity, y0, y1);
+    });
   // The volume of a large frame is not kept (1280x720 with 256 disparities: 0.47 GB).
   if (parked.size() * sizeof(u16) > (std::size_t(128) << 20)) std::vector<u16>().swap(parked);
   if (costs.size() > (std::size_t(128) << 20)) std::vector<std::uint8_t>().swap(costs);

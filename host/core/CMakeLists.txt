@@ -39,6 +39,7 @@ set(UAV_OPS_SOURCES
 )
 set(UAV_UTIL_SOURCES
   util/parallel.cpp
+  util/trace.cpp
   util/scheduler.cpp
 )
 set(UAV_CL_SOURCES

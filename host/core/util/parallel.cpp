@@ -12,6 +12,8 @@
 #include <thread>
 #include <vector>
 
+#include "util/trace.hpp"
+
 namespace uav::util {
 
 namespace {
@@ -83,6 +85,7 @@ class Pool {
     // outside it: this thread is still inside the band that called us, and a band of a sibling
     // or unrelated job run here could re-enter that band's function and its thread-local
     // scratch, which the caller still uses.
+    const TraceSpan waiting("pool.wait");
     while (job.done != job.bands) {
       if (Job* other = claimable(&job)) {
         run_band(*other, lock);
@@ -111,6 +114,7 @@ class Pool {
     t_running = &job;
     std::exception_ptr error;
     try {
+      const TraceSpan span("pool.band");
       (*job.fn)(int(rows * b / job.bands), int(rows * (b + 1) / job.bands));
     } catch (...) {
       error = std::current_exception();

@@ -23,6 +23,7 @@
 #include "uav/image_io.hpp"
 #include "uav/remap.hpp"
 #include "util/parallel.hpp"
+#include "util/trace.hpp"
 
 namespace uav {
 
@@ -185,6 +186,7 @@ DisparityRange StereoObstacleDetector::disparity_range() const {
 }
 
 StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Mat& right_in) {
+  const util::TraceSpan frame("frame");
   const auto t0 = Clock::now();
   // One bit depth for both views, so that they scale alike.
   const int bits = input_bit_depth(params_.input_bits, left_in, right_in);
@@ -221,10 +223,12 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
     fp.matched_agree_px = params_.matcher.segment_fill_agree_px;
     stereo::SegmentFillPlan plan;
     auto plan_fill = [&](const cv::Mat& matched) {
+      const util::TraceSpan span("fill.plan");
       plan = stereo::plan_low_texture_segments(rt_, r.rectified_left, r.rectified_right, {},
                                                sp.min_disparity, sp.num_disparities, fp, matched);
     };
     auto match = [&] {
+      const util::TraceSpan span("sgm");
       sgm_disparity(rt_, r.rectified_left, r.rectified_right, r.disparity16, params_.matcher.sgm);
     };
     if (fill && fp.matched_agree_px <= 0) {
@@ -237,12 +241,16 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
       match();
       if (fill) plan_fill(r.disparity16);
     }
-    if (fill) stereo::apply_low_texture_segments(plan, r.disparity16, fp);
+    if (fill) {
+      const util::TraceSpan span("fill.apply");
+      stereo::apply_low_texture_segments(plan, r.disparity16, fp);
+    }
   } else if (params_.matcher.kind != StereoMatcher::Sift) {
     sad_disparity(rt_, r.rectified_left, r.rectified_right, r.disparity16, sp);
   }
   if (params_.matcher.kind != StereoMatcher::Sift) {
     const short invalid = short((sp.min_disparity - 1) * 16);
+    const util::TraceSpan speckles("speckles");
     stereo::remove_speckles(r.disparity16,
                             params_.matcher.speckle_max_px < 0 ? stereo::auto_speckle_px(rig_.size)
                                                                : params_.matcher.speckle_max_px,
@@ -258,6 +266,7 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
     // final disparity: the header shares r.disparity16's pixels, filled by then).
     mixed = [matched, final = r.disparity16, &noise = r.disparity_noise_px,
              ratio = params_.bands.mixed_pixel_ratio, reach_x, reach_y, invalid] {
+      const util::TraceSpan span("noise.mixed");
       noise = stereo::disparity_noise_px(final);
       return stereo::mixed_pixel_mask(matched, ratio, reach_x, reach_y, invalid);
     };
@@ -302,7 +311,10 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
   dp.focal_px = float(rig_.fx);
   dp.baseline_m = float(rig_.baseline);
   dp.min_disparity = params_.matcher.sad.min_disparity;
-  disparity_to_depth(rt_, r.disparity16, r.depth, dp);
+  {
+    const util::TraceSpan span("depth");
+    disparity_to_depth(rt_, r.disparity16, r.depth, dp);
+  }
   r.timing.disparity += ms_since(t);
   finish(r, std::chrono::duration<double, std::milli>(t0.time_since_epoch()).count(), mixed);
   return r;
@@ -424,7 +436,11 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
       search.max_tilt_deg = kPoseGroundToleranceDeg;
       r.ground_source = "pose";
     }
-    r.ground = stereo::fit_ground_plane(r.depth, cam, params_.ground.tolerance_m, 4, search);
+    {
+      const util::TraceSpan span("ground.fit");
+      r.ground = stereo::fit_ground_plane(r.depth, cam, params_.ground.tolerance_m, 4, search);
+    }
+    const util::TraceSpan span("ground.mask");
     if (r.ground) {
       r.ground_mask = stereo::ground_mask(r.depth, cam, *r.ground, params_.ground.tolerance_m);
       stereo::reclaim_vertical_faces(r.depth, r.ground_mask);
@@ -466,11 +482,16 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
   util::parallel_bands(2, 2, [&](int i0, int i1) {
     for (int i = i0; i < i1; ++i) {
       if (i == 0) {
-        surfaces = stereo::surface_labels(obstacle_depth);
+        {
+          const util::TraceSpan span("surfaces");
+          surfaces = stereo::surface_labels(obstacle_depth);
+        }
         const auto tr = Clock::now();
+        const util::TraceSpan span("reconstruct");
         reconstruct(r);
         r.timing.reconstruct = ms_since(tr);
       } else if (refit) {
+        const util::TraceSpan span("planes.refit");
         planes = stereo::plane_segments(obstacle_depth, sp.focal_baseline, 0.25);
         refit_depth = obstacle_depth.clone();
         stereo::refit_surface_planes(refit_depth, planes, sp);
@@ -478,7 +499,10 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
     }
   });
   if (refit) obstacle_depth = refit_depth;
-  band_masks(rt_, obstacle_depth, bands, masks, bp);
+  {
+    const util::TraceSpan span("band_masks");
+    band_masks(rt_, obstacle_depth, bands, masks, bp);
+  }
   r.bands.resize(bands.size());
   // Obstacles of every band at once (their regions spread over the pool), then each band's
   // merge and feasible regions in one task per band.
@@ -505,10 +529,12 @@ void StereoObstacleDetector::finish(StereoResult& r, double t_start_ms,
   // Each band's feasible regions in its own task, as soon as its obstacles are ready.
   std::vector<cv::Mat> kept;
   std::vector<double> feasible_ms(bands.size(), 0.0);
+  const util::TraceSpan obstacles_span("obstacles");
   stereo::band_obstacles_of_bands(
       masks, ops, obstacle_depth, r.depth, cam, kept, surfaces,
       [&](int b, std::vector<StereoObstacle>& obstacles, const cv::Mat& mask) {
         const auto tf = Clock::now();
+        const util::TraceSpan span("feasible");
         BandResult& band = r.bands[std::size_t(b)];
         band.obstacles = std::move(obstacles);
         band.mask = mask;

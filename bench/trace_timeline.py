@@ -4,8 +4,9 @@
 Per frame (each span named 'frame', on the thread that runs detect()): each thread's own wall
 and CPU time per span name (a span's time less the spans nested in it on the same thread), and
 how long both threads work, only one of them, or neither. A thread works where its innermost
-span is not 'pool.wait' (the pool's caller waiting for bands others run); the frame's thread
-also between spans (its serial code), the others only inside a 'pool.band'.
+span is not a wait (a name ending in '.wait', such as 'pool.wait': the pool's caller waiting
+for bands others run); the frame's thread also between spans (its serial code), the others only
+inside a 'pool.band'.
 
 Usage: trace_timeline.py TRACE [--skip N] [--show median|min]
   --skip N: leave out the first N frames (default 2: first-touch allocations)
@@ -53,7 +54,7 @@ def intervals(spans, ids, f0, f1, is_main):
             if spans[i][2] <= m < spans[i][3] and (inner is None or spans[i][2] >= spans[inner][2]):
                 inner = i
         name = spans[inner][1] if inner is not None else ('(serial)' if is_main else '(idle)')
-        working = name != 'pool.wait' and (is_main or inner is not None)
+        working = not name.endswith('.wait') and (is_main or inner is not None)
         if out and out[-1][2] == working and out[-1][3] == name:
             out[-1][1] = b
         else:

@@ -6,8 +6,10 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdlib>
 #include <deque>
 #include <exception>
+#include <iostream>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -18,15 +20,32 @@ namespace uav::util {
 
 namespace {
 
-/// Polls `ready` for up to kSpin before the caller sleeps on a condition variable: a
-/// fork-join pipeline posts its next job, or finishes its last band, within microseconds,
-/// while waking a sleeping thread (a futex and, in a VM, an interrupt to an idle virtual CPU)
-/// can cost tens of them.
-constexpr auto kSpin = std::chrono::microseconds(40);
+/// How long an idle thread polls before it sleeps: UAV_POOL_SPIN_US microseconds (0..100000),
+/// read once; 40 without it.
+std::chrono::microseconds spin_time() {
+  static const std::chrono::microseconds t = [] {
+    constexpr long kDefault = 40, kMax = 100000;
+    const char* s = std::getenv("UAV_POOL_SPIN_US");
+    if (!s || !*s) return std::chrono::microseconds(kDefault);
+    char* end = nullptr;
+    const long v = std::strtol(s, &end, 10);
+    if (*end != '\0' || v < 0 || v > kMax) {
+      std::cerr << "warning: UAV_POOL_SPIN_US=" << s << " is not 0.." << kMax
+                << " microseconds; using " << kDefault << "\n";
+      return std::chrono::microseconds(kDefault);
+    }
+    return std::chrono::microseconds(v);
+  }();
+  return t;
+}
 
+/// Polls `ready` for up to spin_time() before the caller sleeps on a condition variable: a
+/// fork-join pipeline posts its next job, or finishes its last band, within microseconds,
+/// while waking a sleeping thread (a futex and, in a VM, an interrupt to an idle virtual CPU,
+/// which a busy host may take milliseconds to run again) can cost tens of them or more.
 template <class Ready>
 void spin_until(Ready ready) {
-  const auto end = std::chrono::steady_clock::now() + kSpin;
+  const auto end = std::chrono::steady_clock::now() + spin_time();
   for (int i = 1;; ++i) {
     if (ready()) return;
     if (i % 64 == 0) {

@@ -16,8 +16,9 @@ namespace uav::util {
 /// its own work, fn calling parallel_bands, gets every idle thread, the waiting caller's too),
 /// never those of a sibling or unrelated job: fn may keep thread-local scratch across a nested
 /// call, which a band of another call of the same function would overwrite.
-/// Idle workers, and a waiting caller with nothing to take, poll for up to 40 us before they
-/// sleep: a pipeline of short parallel stages hands its next job over without a thread wake-up.
+/// Idle workers, and a waiting caller with nothing to take, poll for up to 40 us
+/// (UAV_POOL_SPIN_US) before they sleep: a pipeline of short parallel stages hands its next job
+/// over without a thread wake-up.
 void parallel_bands(int rows, int bands, const std::function<void(int y0, int y1)>& fn);
 
 /// Number of threads parallel_bands can use (workers + the caller), at least 1; 1 while a

@@ -50,6 +50,7 @@ add_executable(uav_tests
   test_sgm_segment_fill.cpp
   test_cli_info.cpp
   test_cli_stereo.cpp
+  test_cli_trace.cpp
   test_contracts.cpp
   test_data_required.cpp
   support/ray_cast_depth.cpp

@@ -10,7 +10,8 @@ inside a 'pool.band'.
 
 Usage: trace_timeline.py TRACE [--skip N] [--show median|min]
   --skip N: leave out the first N frames (default 2: first-touch allocations)
-  --show: print the median (or fastest) frame's intervals per thread, longer than 20 us."""
+  --show: print the median (or fastest) frame's own times per span and its intervals per
+          thread (those longer than 20 us)."""
 import statistics
 import sys
 from collections import defaultdict
@@ -123,7 +124,13 @@ def main():
     if show:
         order = sorted(rows, key=lambda r: r['wall'])
         r = order[0] if show == 'min' else order[len(order) // 2]
-        print(f"\n{show} frame, {r['wall'] / ms:.2f} ms: intervals per thread (ms from its start)")
+        print(f"\n{show} frame, {r['wall'] / ms:.2f} ms: own time per span")
+        for k in sorted(r['per']):
+            w, c, n = r['per'][k]
+            print(f"{label[k[0]]:6s} {k[1]:16s} {w / ms:8.3f} {c / ms:8.3f} {n:6d}")
+        for key in ('both', 'main only', 'other only', 'neither'):
+            print(f"  {key:10s} {r['share'][key] / ms:.2f} ms")
+        print(f"\n{show} frame: intervals per thread (ms from its start)")
         for t in threads:
             for a, b, working, name in r['ivs'][t]:
                 if b - a > 20000:

@@ -6,25 +6,46 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdlib>
 #include <deque>
 #include <exception>
+#include <iostream>
 #include <mutex>
 #include <thread>
 #include <vector>
+
+#include "util/trace.hpp"
 
 namespace uav::util {
 
 namespace {
 
-/// Polls `ready` for up to kSpin before the caller sleeps on a condition variable: a
-/// fork-join pipeline posts its next job, or finishes its last band, within microseconds,
-/// while waking a sleeping thread (a futex and, in a VM, an interrupt to an idle virtual CPU)
-/// can cost tens of them.
-constexpr auto kSpin = std::chrono::microseconds(40);
+/// How long an idle thread polls before it sleeps: UAV_POOL_SPIN_US microseconds (0..100000),
+/// read once; 40 without it.
+std::chrono::microseconds spin_time() {
+  static const std::chrono::microseconds t = [] {
+    constexpr long kDefault = 40, kMax = 100000;
+    const char* s = std::getenv("UAV_POOL_SPIN_US");
+    if (!s || !*s) return std::chrono::microseconds(kDefault);
+    char* end = nullptr;
+    const long v = std::strtol(s, &end, 10);
+    if (*end != '\0' || v < 0 || v > kMax) {
+      std::cerr << "warning: UAV_POOL_SPIN_US=" << s << " is not 0.." << kMax
+                << " microseconds; using " << kDefault << "\n";
+      return std::chrono::microseconds(kDefault);
+    }
+    return std::chrono::microseconds(v);
+  }();
+  return t;
+}
 
+/// Polls `ready` for up to spin_time() before the caller sleeps on a condition variable: a
+/// fork-join pipeline posts its next job, or finishes its last band, within microseconds,
+/// while waking a sleeping thread (a futex and, in a VM, an interrupt to an idle virtual CPU,
+/// which a busy host may take milliseconds to run again) can cost tens of them or more.
 template <class Ready>
 void spin_until(Ready ready) {
-  const auto end = std::chrono::steady_clock::now() + kSpin;
+  const auto end = std::chrono::steady_clock::now() + spin_time();
   for (int i = 1;; ++i) {
     if (ready()) return;
     if (i % 64 == 0) {
@@ -83,6 +104,7 @@ class Pool {
     // outside it: this thread is still inside the band that called us, and a band of a sibling
     // or unrelated job run here could re-enter that band's function and its thread-local
     // scratch, which the caller still uses.
+    const TraceSpan waiting("pool.wait");
     while (job.done != job.bands) {
       if (Job* other = claimable(&job)) {
         run_band(*other, lock);
@@ -111,6 +133,7 @@ class Pool {
     t_running = &job;
     std::exception_ptr error;
     try {
+      const TraceSpan span("pool.band");
       (*job.fn)(int(rows * b / job.bands), int(rows * (b + 1) / job.bands));
     } catch (...) {
       error = std::current_exception();

@@ -155,6 +155,24 @@ TEST(BandObstacles, PartTheViewCutsOnTwoSidesNeedsOnlyThePixelMinimum) {
   }
 }
 
+// The same exemption needs a width across the cut: a strip 10 px wide at 0.7 m from the top
+// of the image to its bottom is 1.2 cm wide (fx 600), under min_cut_width_m (3 cm); the
+// 30 px pole above (3.5 cm) passes.
+TEST(BandObstacles, PartTheViewCutsNeedsAWidthAcrossTheCut) {
+  const stereo::Pinhole cam{600, 600, 100, 80};
+  stereo::BandObstacleParams p;
+  p.band_m = 4.5;
+  p.min_area_px = stereo::min_area_px_at(0.08, cam, p.band_m);
+  p.min_area_m2 = 0.08;
+  for (const int width : {10, 30}) {
+    cv::Mat z(160, 200, CV_32FC1, cv::Scalar(0));
+    z(cv::Rect(80, 0, width, 160)).setTo(0.7);
+    cv::Mat band = (z > 0) & (z < p.band_m), kept;
+    const auto found = stereo::band_obstacles(band, z, z, cam, p, kept, cv::Mat());
+    EXPECT_EQ(found.size(), width == 30 ? 1u : 0u) << width;
+  }
+}
+
 // A face at 3.5 m, an occluder at 1.8 m beside it and, beyond that, a face at `far` m (fx 600,
 // 50 px between the faces: twice the merge gap). At 3.6 m the far face is the same surface
 // seen on both sides of the occluder and merges with the near one; at 4.0 m (14 % deeper, within

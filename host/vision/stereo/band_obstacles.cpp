@@ -424,10 +424,13 @@ std::vector<StereoObstacle> obstacles_of_parts(std::vector<Part> parts, const cv
   auto big_enough = [&](const Part& part) {
     if (part.area < p.min_area_px) return false;
     const cv::Rect& b = part.box;
-    const bool spans =
-        (b.y == 0 && b.y + b.height == depth.rows) || (b.x == 0 && b.x + b.width == depth.cols);
     const double z = part.median_z;
-    return spans || part.area * z * z >= p.min_area_m2 * cam.fx * cam.fy;
+    const bool tall = b.y == 0 && b.y + b.height == depth.rows;
+    const bool wide = b.x == 0 && b.x + b.width == depth.cols;
+    if ((tall && b.width * z >= p.min_cut_width_m * cam.fx) ||
+        (wide && b.height * z >= p.min_cut_width_m * cam.fy))
+      return true;
+    return part.area * z * z >= p.min_area_m2 * cam.fx * cam.fy;
   };
   util::parallel_bands(int(parts.size()), int(parts.size()), [&](int i0, int i1) {
     for (int i = i0; i < i1; ++i)

@@ -17,8 +17,14 @@ struct BandObstacleParams {
   /// A part must also cover this much at its median depth, m^2 (area_px z^2 / (fx fy)); 0 =
   /// only min_area_px, which holds at the band's far edge and lets a nearer sliver through.
   /// A part the view cuts on two opposite sides (touching its top and bottom, or its left and
-  /// right border) is larger than it shows and needs only min_area_px.
+  /// right border) is larger than it shows and needs only min_area_px, and min_cut_width_m
+  /// across the cut (its box's width when cut at the top and bottom, its height when cut at
+  /// the left and right, at its median depth).
   double min_area_m2 = 0;
+  /// 3 cm: a sliver of a matcher's edge spanning the image's height (1.7 cm wide at 0.55 m,
+  /// bench/README.md sessions 14 and 15) is no obstacle of its own; a pole 3.5 cm thick is
+  /// (the rendered scenes' poles and frame bars are 10 cm or more).
+  double min_cut_width_m = 0.03;
   double split_ratio = 0.15;  ///< depth modes farther apart than this (relative) split
   /// Same-layer fragments closer than this (metric) merge; farther apart, when something
   /// nearer covers the space between them and their depths agree within split_ratio / 2.

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "depth_oracle.hpp"
+#include "merge_gaps.hpp"
 #include "scene_diagnosis.hpp"
 #include "scene_sets.hpp"
 #include "sgm_keys.hpp"
@@ -230,11 +231,17 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
         std::vector<bool> hit(results[0].bands[b].obstacles.size(), false);
         for (int d : by_sgm)
           if (d >= 0) hit[std::size_t(d)] = true;
-        for (std::size_t t = 0; t < truth.size(); ++t)
-          if (by_sgm[t] < 0 && by_gt[t] >= 0)
-            note(out, opt, seed, results[0].bands[b],
-                 "sgm misses (GT disparity finds) " +
-                     bench::diagnose_loss(scene, st.left, results[0], b, truth, t).text);
+        for (std::size_t t = 0; t < truth.size(); ++t) {
+          if (by_sgm[t] >= 0 || by_gt[t] < 0) continue;
+          const bench::Loss loss = bench::diagnose_loss(scene, st.left, results[0], b, truth, t);
+          std::string gap;
+          if (loss.cause == bench::LossCause::Merged)
+            gap = "; " + bench::merge_gap(st.left, st.disparity, results[0], b,
+                                          std::size_t(loss.detection), truth, loss.merged)
+                             .text;
+          note(out, opt, seed, results[0].bands[b],
+               "sgm misses (GT disparity finds) " + loss.text + gap);
+        }
         for (std::size_t d = 0; d < hit.size(); ++d)
           if (!hit[d])
             note(out, opt, seed, results[0].bands[b],

@@ -101,11 +101,15 @@ Loss diagnose_loss(const synth::SynthScene& scene, const synth::SynthView& view,
   if (biggest >= 0 && best_cover > 0.5) {
     const cv::Rect box = b.obstacles[std::size_t(biggest)].bbox_px;
     std::string others;
+    loss.merged = {int(truth)};
     for (std::size_t k = 0; k < truths.size(); ++k)
-      if (k != truth && covered(box, truths[k].bbox) > 0.5)
+      if (k != truth && covered(box, truths[k].bbox) > 0.5) {
         others += " #" + std::to_string(truths[k].id);
+        loss.merged.push_back(int(k));
+      }
     if (!others.empty() || box.area() > 2 * t.bbox.area()) {
       loss.cause = LossCause::Merged;
+      loss.detection = biggest;
       std::snprintf(buf, sizeof buf, "%s: merged into a %dx%d box (IoU %.2f) with%s", what.c_str(),
                     box.width, box.height, testkit::iou(box, t.bbox),
                     others.empty() ? " background" : others.c_str());

@@ -19,7 +19,9 @@ const char* to_string(LossCause c);
 /// One obstacle of a band lost by a pipeline run.
 struct Loss {
   LossCause cause = LossCause::Mask;
-  std::string text;  ///< what was lost and how, one line
+  std::string text;         ///< what was lost and how, one line
+  int detection = -1;       ///< Merged: the detection it was merged into
+  std::vector<int> merged;  ///< Merged: it and the other truths that detection covers
 };
 
 /// The cause of losing `truth` (found by no detection of `band`): Merged when a detection

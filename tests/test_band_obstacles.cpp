@@ -131,46 +131,37 @@ TEST(BandObstacles, PartSmallerThanTheMetricMinimumAtItsDepthIsDropped) {
   EXPECT_EQ(cv::countNonZero(kept(cv::Rect(10, 20, 60, 30))), 0);
 }
 
+// The 4.5 m band's obstacles (fx 600, metric minimum 0.08 m^2) of a 160x200 view holding one
+// part at 0.7 m: `width` px wide from column 80, `rows` px tall from the top.
+std::vector<StereoObstacle> near_pole_obstacles(int width, int rows) {
+  const stereo::Pinhole cam{600, 600, 100, 80};
+  stereo::BandObstacleParams p;
+  p.band_m = 4.5;
+  p.min_area_px = stereo::min_area_px_at(0.08, cam, p.band_m);
+  p.min_area_m2 = 0.08;
+  cv::Mat z(160, 200, CV_32FC1, cv::Scalar(0));
+  z(cv::Rect(80, 0, width, rows)).setTo(0.7);
+  cv::Mat band = (z > 0) & (z < p.band_m), kept;
+  return stereo::band_obstacles(band, z, z, cam, p, kept, cv::Mat());
+}
+
 // A pole 30 px wide at 0.7 m from the top of the view to its bottom (fx 600): 4800 px, 0.0065
 // m^2 seen, under the metric minimum, but the view cuts it on both sides, so it is larger than
 // it shows and stays; the same pole ending 40 px above the bottom is seen whole there and
 // dropped as before.
 TEST(BandObstacles, PartTheViewCutsOnTwoSidesNeedsOnlyThePixelMinimum) {
-  const stereo::Pinhole cam{600, 600, 100, 80};
-  stereo::BandObstacleParams p;
-  p.band_m = 4.5;
-  p.min_area_px = stereo::min_area_px_at(0.08, cam, p.band_m);
-  p.min_area_m2 = 0.08;
-  for (const int rows : {160, 120}) {
-    cv::Mat z(160, 200, CV_32FC1, cv::Scalar(0));
-    z(cv::Rect(80, 0, 30, rows)).setTo(0.7);
-    cv::Mat band = (z > 0) & (z < p.band_m), kept;
-    const auto found = stereo::band_obstacles(band, z, z, cam, p, kept, cv::Mat());
-    if (rows == 160) {
-      ASSERT_EQ(found.size(), 1u);
-      EXPECT_EQ(found[0].bbox_px, cv::Rect(80, 0, 30, 160));
-    } else {
-      EXPECT_EQ(found.size(), 0u);
-    }
-  }
+  const auto found = near_pole_obstacles(30, 160);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].bbox_px, cv::Rect(80, 0, 30, 160));
+  EXPECT_EQ(near_pole_obstacles(30, 120).size(), 0u);
 }
 
-// The same exemption needs a width across the cut: a strip 10 px wide at 0.7 m from the top
-// of the image to its bottom is 1.2 cm wide (fx 600), under min_cut_width_m (3 cm); the
-// 30 px pole above (3.5 cm) passes.
+// The same exemption needs a width across the cut: a strip 10 px wide (1600 px, over the pixel
+// minimum) at 0.7 m from the top of the view to its bottom is 1.2 cm wide (fx 600), under
+// min_cut_width_m (3 cm), and is dropped; the 30 px pole above (3.5 cm) passes.
 TEST(BandObstacles, PartTheViewCutsNeedsAWidthAcrossTheCut) {
-  const stereo::Pinhole cam{600, 600, 100, 80};
-  stereo::BandObstacleParams p;
-  p.band_m = 4.5;
-  p.min_area_px = stereo::min_area_px_at(0.08, cam, p.band_m);
-  p.min_area_m2 = 0.08;
-  for (const int width : {10, 30}) {
-    cv::Mat z(160, 200, CV_32FC1, cv::Scalar(0));
-    z(cv::Rect(80, 0, width, 160)).setTo(0.7);
-    cv::Mat band = (z > 0) & (z < p.band_m), kept;
-    const auto found = stereo::band_obstacles(band, z, z, cam, p, kept, cv::Mat());
-    EXPECT_EQ(found.size(), width == 30 ? 1u : 0u) << width;
-  }
+  EXPECT_EQ(near_pole_obstacles(10, 160).size(), 0u);
+  EXPECT_EQ(near_pole_obstacles(30, 160).size(), 1u);
 }
 
 // A face at 3.5 m, an occluder at 1.8 m beside it and, beyond that, a face at `far` m (fx 600,

@@ -13,7 +13,10 @@
 // map trusts (within max_sigma_depth at the matcher's sigma_d), along the flown track: what a
 // perfect matcher could make occupied. Each map is scored against it: how many of its cells are
 // ceiling cells ("true"), and the share of its cells 0.6 m or more from any true surface.
-// UAV_EVAL_MAP_VERBOSE=1 lists every cell that a codec adds to or drops from the lossless map.
+// UAV_EVAL_MAP_VERBOSE=1 lists every cell that a codec adds to or drops from the lossless map;
+// UAV_EVAL_MAP_EXPLAIN=X,Y says, frame by frame, what each map did to global cell (X, Y): its
+// points (depth, sigma, trust, fate), the nodes of cell means that fell in it, the rules that
+// refused its hit, the rays that crossed it, and its log-odds before and after.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -246,6 +249,24 @@ std::vector<std::string> variants() {
   return out;
 }
 
+/// Integrates one frame; with UAV_EVAL_MAP_EXPLAIN=X,Y (a global cell) the map watches that cell
+/// and prints its account (GlobalMap::describe) for every frame that touched it.
+void explain_frame(GlobalMap& map, const std::vector<cv::Vec3f>& pts, const Eigen::Isometry3d& pose,
+                   double stamp, std::size_t frame, const std::string& variant) {
+  const char* cell = std::getenv("UAV_EVAL_MAP_EXPLAIN");
+  int x = 0, y = 0;
+  if (cell && !map.watching() && std::sscanf(cell, "%d,%d", &x, &y) == 2)
+    map.watch_cell(cv::Point(x, y));
+  map.integrate(pts, pose, stamp);
+  if (!map.watching()) return;
+  const GlobalMap::CellAccount& a = map.last_account();
+  if (a.points.empty() && a.nodes.empty() && a.crossed_bins == 0 &&
+      a.log_odds_before == a.log_odds_after)
+    return;
+  std::printf("   frame %zu%s%s: %s", frame, variant.empty() ? "" : " variant ", variant.c_str(),
+              GlobalMap::describe(a).c_str());
+}
+
 std::vector<MapRun> map_flight(Runtime& rt, const synth::FlightSequence& seq,
                                const std::vector<Frame>& frames, int quality) {
   StereoObstacleDetector det(rt, synth::rectified_calibration(seq.camera()), StereoParams{});
@@ -320,47 +341,11 @@ std::vector<MapRun> map_flight(Runtime& rt, const synth::FlightSequence& seq,
     tally_sources(*map, det.rig(), f, pts, sources);
     if (want_rings) tally_rings(*map, det.rig(), f, pts, rings);
     const double stamp = 0.05 * double(k);
-    if (const char* wv = std::getenv("UAV_EVAL_MAP_WATCH")) {
-      int wx = 0, wy = 0;
-      std::sscanf(wv, "%d,%d", &wx, &wy);
-      const cv::Point wc(wx, wy);
-      int at = 0, near = 0, far = 0;
-      std::vector<double> zs;
-      for (const cv::Vec3f& p : pts) {
-        const double z = p[2];
-        if (z > map->max_sigma_depth()) continue;
-        const double rel = 1.7320508 * map->depth_sigma(z) / z;
-        for (int k = -1; k <= 1; ++k) {
-          const Eigen::Vector3d q = f.pose * (Eigen::Vector3d(p[0], p[1], p[2]) * (1 + k * rel));
-          const cv::Vec3d qw(q.x(), q.y(), q.z());
-          const double hh = map->height_above_ground(qw);
-          if (hh < 0.3 || hh > 3.0 || map->cell_of_world(qw) != wc) continue;
-          if (k == 0) {
-            ++at;
-            zs.push_back(z);
-          } else if (k < 0) {
-            ++near;
-          } else {
-            ++far;
-          }
-        }
-      }
-      std::sort(zs.begin(), zs.end());
-      const double before = map->log_odds(wc);
-      map->integrate(pts, f.pose, stamp);
-      if (at + near + far > 0 || map->log_odds(wc) != before)
-        std::printf(
-            "   frame %zu: L %.2f -> %.2f, at %d near %d far %d (weight %.2f), z %.2f..%.2f "
-            "cam (%.2f, %.2f)\n",
-            k, before, map->log_odds(wc), at, near, far, (4.0 * at + near + far) / 6,
-            zs.empty() ? 0 : zs.front(), zs.empty() ? 0 : zs.back(), c.x(), c.z());
-    } else {
-      map->integrate(pts, f.pose, stamp);
-    }
+    explain_frame(*map, pts, f.pose, stamp, k, "");
     map->clear_footprint(cam, radius, stamp);
-    for (auto& m : others) {
-      m->integrate(pts, f.pose, stamp);
-      m->clear_footprint(cam, radius, stamp);
+    for (std::size_t v = 0; v < others.size(); ++v) {
+      explain_frame(*others[v], pts, f.pose, stamp, k, specs[v + 1]);
+      others[v]->clear_footprint(cam, radius, stamp);
     }
   }
   std::vector<MapRun> runs(specs.size());

@@ -5,6 +5,7 @@
 uav_add_layer(nav BELOW io core SOURCES
   map/global_map.cpp
   map/global_map_integrate.cpp
+  map/global_map_explain.cpp
   map/global_map_png.cpp
   map/global_map_ply.cpp
   map/global_map_octomap.cpp

@@ -41,6 +41,11 @@ void restrict_linear(double h0, double d, double bound, bool ge, double& t_lo, d
     t_hi = std::min(t_hi, t);
 }
 
+/// A band point's trust under the taper (see the file comment of uav/global_map.hpp).
+double point_trust(double z, double inv_zmax2, double inv_taper) {
+  return std::min(1.0, std::max(0.0, (1 - z * z * inv_zmax2) * inv_taper));
+}
+
 /// Counts a point in height bin `bin` of histogram h (`bins` long), halving it at the cap.
 void add_point(std::uint16_t* h, int bins, int bin) {
   if (++h[bin] >= kHistCap)
@@ -98,98 +103,124 @@ void GlobalMap::integrate(const std::vector<cv::Vec3f>& points_camera,
   auto in_band = [&](double h) { return h >= band_lo && h <= band_hi; };
   // A window coordinate kept inside the window.
   auto cell_u = [&](double d) { return std::clamp(d, 0.0, hi_u); };
-  for (const cv::Vec3f& p : points_camera) {
-    const double x = p[0], y = p[1], z = p[2];
-    const double d2 = x * x + y * y + z * z;
-    if (!(d2 > 1e-12) || !std::isfinite(d2)) continue;
-    const double du = (ra[0] * x + ra[1] * y + ra[2] * z) * inv_cell;
-    const double dv = (rb[0] * x + rb[1] * y + rb[2] * z) * inv_cell;
-    const double dh = rh[0] * x + rh[1] * y + rh[2] * z;
-    // The point's nodes lie at scales 1 and 1 -+ rel of its ray (rel = sqrt(3) sigma_z / z).
-    double rel = spread && z > 0 ? kSqrt3 * z * sigma_per_z2 : 0.0;
-    double s = 1.0;  // where the ray ends
-    bool is_point = true;
-    if (d2 > range2) {
-      s = max_range / std::sqrt(d2);
-      is_point = false;
-    }
-    if (z > max_sigma_depth) {
-      s = std::min(s, max_sigma_depth / z);
-      is_point = false;
-    }
-    if (h0 + dh < min_point_height) is_point = false;
-    if (!is_point) rel = 0;
-    // Keep the ray end inside the window (the camera is inside it). Ends well inside it (the
-    // common case: the window is wider than the range) skip the exit parameter's divisions.
-    const double far_u = cam_u + s * (1 + rel) * du, far_v = cam_v + s * (1 + rel) * dv;
-    const bool well_inside = far_u > kWindowSlack && far_u < hi_u - kWindowSlack &&
-                             far_v > kWindowSlack && far_v < hi_u - kWindowSlack;
-    double s_win = kInf;
-    if (!well_inside) {
-      if (du > 0) s_win = std::min(s_win, (hi_u - cam_u) / du);
-      if (du < 0) s_win = std::min(s_win, -cam_u / du);
-      if (dv > 0) s_win = std::min(s_win, (hi_u - cam_v) / dv);
-      if (dv < 0) s_win = std::min(s_win, -cam_v / dv);
-    }
-    if (s_win < s * (1 + rel)) {
-      is_point = false;
-      rel = 0;
-      s = std::min(s, s_win);
-    }
-    const double s_end = s * (1 - rel);
-    const double end_u = cell_u(cam_u + s_end * du), end_v = cell_u(cam_v + s_end * dv);
-    const int end_c = static_cast<int>(end_u), end_r = static_cast<int>(end_v);
-    const std::size_t end_slot = window_slot(end_c, end_r);
-    Bucket& end = bucket_at(end_slot, end_c, end_r);
-    ++end.rays;
-    end.sum_u += end_u;
-    end.sum_v += end_v;
-    end.bins |= 1u << bins.of(h0 + s_end * dh);
-    if (!is_point) continue;
-    // An exact point's ray ends where it lies.
-    std::size_t at_slot = end_slot;
-    Bucket* at_bucket = &end;
-    if (rel != 0) {
-      const int c = static_cast<int>(cell_u(cam_u + du)), r = static_cast<int>(cell_u(cam_v + dv));
-      at_slot = window_slot(c, r);
-      at_bucket = &bucket_at(at_slot, c, r);
-    }
-    Bucket& at = *at_bucket;
-    ++at.points;
-    const int bin = bins.of(h0 + dh);
-    add_point(hist + at_slot * hist_bins, hist_bins, bin);
-    const double area = z * z * area_per_z2;  // the point's pixel footprint, m^2
-    const bool band = in_band(h0 + dh);
-    if (band) at.point_bins |= 1u << bin;
-    if (rel == 0) {
-      if (band) {
-        at.band_sixths += 6;
-        at.measured_sixths += 6;
-        at.trust_sixths += 6;
-        at.band_area += 6 * area;
-      }
-      continue;
-    }
-    if (!band) continue;
-    const double trust =
-        tapered ? std::min(1.0, std::max(0.0, (1 - z * z * inv_zmax2) * inv_taper)) : 1.0;
-    at.band_sixths += 4;
-    at.measured_sixths += 4;
-    at.trust_sixths += 4 * trust;
-    at.spread_trust += trust;
-    at.band_area += 4 * area;
-    ++at.spread_n;
-    at.spread_du += du;
-    at.spread_dv += dv;
-    at.spread_dh += dh;
-    at.spread_z += z;
-    at.spread_z4 += z * z * z * z;
-    at.spread_area += area;
+  const int watch_c = watched_.x - i0_, watch_r = watched_.y - j0_;
+  if (watching_) {
+    account_ = CellAccount{};
+    account_.cell = watched_;
+    account_.in_window = in_window(watched_);
   }
+  // The point loop, compiled apart for a watched cell (its bookkeeping costs nothing otherwise).
+  auto fuse = [&](auto explain) {
+    for (const cv::Vec3f& p : points_camera) {
+      const double x = p[0], y = p[1], z = p[2];
+      const double d2 = x * x + y * y + z * z;
+      if (!(d2 > 1e-12) || !std::isfinite(d2)) continue;
+      const double du = (ra[0] * x + ra[1] * y + ra[2] * z) * inv_cell;
+      const double dv = (rb[0] * x + rb[1] * y + rb[2] * z) * inv_cell;
+      const double dh = rh[0] * x + rh[1] * y + rh[2] * z;
+      // The point's nodes lie at scales 1 and 1 -+ rel of its ray (rel = sqrt(3) sigma_z / z).
+      double rel = spread && z > 0 ? kSqrt3 * z * sigma_per_z2 : 0.0;
+      double s = 1.0;  // where the ray ends
+      bool is_point = true;
+      if (d2 > range2) {
+        s = max_range / std::sqrt(d2);
+        is_point = false;
+      }
+      if (z > max_sigma_depth) {
+        s = std::min(s, max_sigma_depth / z);
+        is_point = false;
+      }
+      if (h0 + dh < min_point_height) is_point = false;
+      if (!is_point) rel = 0;
+      // Keep the ray end inside the window (the camera is inside it). Ends well inside it (the
+      // common case: the window is wider than the range) skip the exit parameter's divisions.
+      const double far_u = cam_u + s * (1 + rel) * du, far_v = cam_v + s * (1 + rel) * dv;
+      const bool well_inside = far_u > kWindowSlack && far_u < hi_u - kWindowSlack &&
+                               far_v > kWindowSlack && far_v < hi_u - kWindowSlack;
+      double s_win = kInf;
+      if (!well_inside) {
+        if (du > 0) s_win = std::min(s_win, (hi_u - cam_u) / du);
+        if (du < 0) s_win = std::min(s_win, -cam_u / du);
+        if (dv > 0) s_win = std::min(s_win, (hi_u - cam_v) / dv);
+        if (dv < 0) s_win = std::min(s_win, -cam_v / dv);
+      }
+      if (s_win < s * (1 + rel)) {
+        is_point = false;
+        rel = 0;
+        s = std::min(s, s_win);
+      }
+      const double s_end = s * (1 - rel);
+      const double end_u = cell_u(cam_u + s_end * du), end_v = cell_u(cam_v + s_end * dv);
+      const int end_c = static_cast<int>(end_u), end_r = static_cast<int>(end_v);
+      const std::size_t end_slot = window_slot(end_c, end_r);
+      Bucket& end = bucket_at(end_slot, end_c, end_r);
+      ++end.rays;
+      end.sum_u += end_u;
+      end.sum_v += end_v;
+      end.bins |= 1u << bins.of(h0 + s_end * dh);
+      if constexpr (decltype(explain)::value) {
+        if (static_cast<int>(cell_u(cam_u + du)) == watch_c &&
+            static_cast<int>(cell_u(cam_v + dv)) == watch_r)
+          note_point(d2 > range2, is_point, z, h0 + dh,
+                     tapered && rel != 0 ? point_trust(z, inv_zmax2, inv_taper) : 1.0);
+      }
+      if (!is_point) continue;
+      // An exact point's ray ends where it lies.
+      std::size_t at_slot = end_slot;
+      Bucket* at_bucket = &end;
+      if (rel != 0) {
+        const int c = static_cast<int>(cell_u(cam_u + du)),
+                  r = static_cast<int>(cell_u(cam_v + dv));
+        at_slot = window_slot(c, r);
+        at_bucket = &bucket_at(at_slot, c, r);
+      }
+      Bucket& at = *at_bucket;
+      ++at.points;
+      const int bin = bins.of(h0 + dh);
+      add_point(hist + at_slot * hist_bins, hist_bins, bin);
+      const double area = z * z * area_per_z2;  // the point's pixel footprint, m^2
+      const bool band = in_band(h0 + dh);
+      if (band) at.point_bins |= 1u << bin;
+      if (rel == 0) {
+        if (band) {
+          at.band_sixths += 6;
+          at.measured_sixths += 6;
+          at.trust_sixths += 6;
+          at.band_area += 6 * area;
+        }
+        continue;
+      }
+      if (!band) continue;
+      const double trust = tapered ? point_trust(z, inv_zmax2, inv_taper) : 1.0;
+      at.band_sixths += 4;
+      at.measured_sixths += 4;
+      at.trust_sixths += 4 * trust;
+      at.spread_trust += trust;
+      at.band_area += 4 * area;
+      ++at.spread_n;
+      at.spread_du += du;
+      at.spread_dv += dv;
+      at.spread_dh += dh;
+      at.spread_z += z;
+      at.spread_z4 += z * z * z * z;
+      at.spread_area += area;
+    }
+  };
+  if (watching_ && account_.in_window)
+    fuse(std::true_type{});
+  else
+    fuse(std::false_type{});
   spread_buckets(cam_u, cam_v, h0);
   if (params_.min_neighbour_share > 0) mark_tails();
   for (const Bucket& bk : buckets_) cast(bk, cam_u, cam_v, h0);
+  if (!(watching_ && account_.in_window)) {
+    apply_evidence(stamp_s);
+    return;
+  }
+  const std::size_t watched_slot = window_slot(watch_c, watch_r);
+  note_verdict(watched_slot);
   apply_evidence(stamp_s);
+  account_.log_odds_after = log_odds_[watched_slot];
 }
 
 void GlobalMap::spread_buckets(double cam_u, double cam_v, double cam_h) {
@@ -208,6 +239,9 @@ void GlobalMap::spread_buckets(double cam_u, double cam_v, double cam_h) {
       if (h < params_.flight_band_min_m || h > params_.flight_band_max_m) continue;
       const int c = cell_u(cam_u + k * du), r = cell_u(cam_v + k * dv);
       Bucket& b = bucket_at(window_slot(c, r), c, r);
+      if (watching_ && c == watched_.x - i0_ && r == watched_.y - j0_)
+        account_.nodes.push_back(
+            {cv::Point(bk.col + i0_, bk.row + j0_), bk.spread_n, z, k, bk.spread_trust});
       b.band_sixths += bk.spread_n;
       b.trust_sixths += bk.spread_trust;
       b.band_area += k * k * bk.spread_area;
@@ -215,17 +249,22 @@ void GlobalMap::spread_buckets(double cam_u, double cam_v, double cam_h) {
   }
 }
 
+int GlobalMap::densest_neighbour(const Bucket& bk) const {
+  int densest = 0;
+  for (int dr = -1; dr <= 1; ++dr)
+    for (int dc = -1; dc <= 1; ++dc) {
+      const int c = bk.col + dc, r = bk.row + dr;
+      if ((dc == 0 && dr == 0) || c < 0 || r < 0 || c >= n_ || r >= n_) continue;
+      const std::int32_t bi = bucket_of_[window_slot(c, r)];
+      if (bi >= 0) densest = std::max(densest, buckets_[bi].band_sixths);
+    }
+  return densest;
+}
+
 void GlobalMap::mark_tails() {
   for (Bucket& bk : buckets_) {
     if (bk.band_sixths == 0) continue;
-    int densest = 0;
-    for (int dr = -1; dr <= 1; ++dr)
-      for (int dc = -1; dc <= 1; ++dc) {
-        const int c = bk.col + dc, r = bk.row + dr;
-        if ((dc == 0 && dr == 0) || c < 0 || r < 0 || c >= n_ || r >= n_) continue;
-        const std::int32_t bi = bucket_of_[window_slot(c, r)];
-        if (bi >= 0) densest = std::max(densest, buckets_[bi].band_sixths);
-      }
+    const int densest = densest_neighbour(bk);
     // Hysteresis: an occupied cell stays a hit down to half the share.
     const bool occupied = log_odds_[window_slot(bk.col, bk.row)] > params_.occupied_threshold;
     bk.tail = bk.band_sixths < (occupied ? 0.5 : 1.0) * params_.min_neighbour_share * densest;

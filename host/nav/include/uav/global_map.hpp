@@ -301,6 +301,60 @@ class GlobalMap {
   /// construction.
   std::size_t memory_bytes() const;
 
+  // --- explaining one cell (a debugging hook; off unless watch_cell() was called) -----------
+  /// What became of one point measured in the watched cell (its measured position there).
+  enum class PointFate {
+    Band,         ///< inside the flight band: part of the cell's hit weight
+    OffBand,      ///< outside the band (ground or above it): histogram count only
+    BelowGround,  ///< lower than min_point_height_m: no hit, no count, its ray clears
+    BeyondSigma,  ///< deeper than max_sigma_depth(): its ray clears up to z_max
+    BeyondRange,  ///< farther than max_range_m: its ray clears up to it
+    OutOfWindow   ///< its spread reaches outside the window: its ray clears up to the edge
+  };
+  struct WatchedPoint {
+    double z = 0, sigma_z = 0, trust = 1, height = 0;  // depth, its sigma, trust, height
+    PointFate fate = PointFate::Band;
+  };
+  /// A node of a cell mean (measured in cell `from`) that fell in the watched cell.
+  struct WatchedNode {
+    cv::Point from;    // global cell the mean's points were measured in
+    int points = 0;    // points of the mean: the node's weight in sixths
+    double z = 0;      // the mean's depth, metres
+    double scale = 1;  // the node's scale along the mean ray (1 -+ rel)
+    double trust_sixths = 0;
+  };
+  /// One frame's account of the watched cell: its points and nodes, the rules' verdict on its
+  /// bucket, the rays that crossed it, and its log-odds before and after the frame.
+  struct CellAccount {
+    cv::Point cell;
+    bool in_window = false;
+    std::vector<WatchedPoint> points;
+    std::vector<WatchedNode> nodes;
+    double band_weight = 0;        // band hit weight, points (band_sixths / 6)
+    double trusted_weight = 0;     // ... times trust: what min_hit_points is compared with
+    double measured_weight = 0;    // ... of the points measured in the cell
+    double densest_neighbour = 0;  // the densest of the 8 neighbours' band weight, points
+    bool tail = false;             // below min_neighbour_share of it
+    int passes = 0;                // rays that crossed the points' heights and went on
+    double band_area_m2 = 0;       // the area rule's surface
+    bool hit = false;
+    std::string refused;  // the rules that refused the hit: "weight tail pass area measured"
+    std::uint32_t crossed_bins = 0, supported_bins = 0;  // rays' heights over it; its support
+    bool miss = false;                                   // the miss was applied
+    bool miss_kept = false;  // crossed, but not at its supported heights: no miss
+    double log_odds_before = 0, log_odds_after = 0;
+    bool clamped = false;  // the update stopped at clamp_min or clamp_max
+  };
+  /// Watches `cell` (global index): every later integrate() fills last_account() for it.
+  void watch_cell(cv::Point cell);
+  /// Stops watching (integrate() then does no bookkeeping for it).
+  void unwatch_cell() { watching_ = false; }
+  bool watching() const { return watching_; }
+  /// The account of the watched cell in the last integrate() (empty before one).
+  const CellAccount& last_account() const { return account_; }
+  /// One line per rule and per point (at most `max_points` points listed, the rest summed).
+  static std::string describe(const CellAccount& a, int max_points = 12);
+
   // --- exports ------------------------------------------------------------------------------
   /// Drawing options of to_png.
   struct PngOptions {
@@ -369,6 +423,14 @@ class GlobalMap {
   void spread_buckets(double cam_u, double cam_v, double cam_h);
   /// Marks the buckets whose band weight is below min_neighbour_share of a neighbour's.
   void mark_tails();
+  /// The largest band weight (sixths) of the buckets of bk's 8 neighbours this frame.
+  int densest_neighbour(const Bucket& bk) const;
+  /// A point measured in the watched cell (height above ground, trust; fills account_.points).
+  void note_point(bool beyond_range, bool is_point, double z, double height, double trust);
+  /// The watched bucket's verdict, crossing and log-odds (before apply_evidence).
+  void note_verdict(std::size_t watched_slot);
+  /// Which rules refuse bk's hit (the words of CellAccount::refused).
+  std::string refusals(const Bucket& bk) const;
   void cast(const Bucket& bucket, double cam_u, double cam_v, double cam_h);
   void apply_evidence(double stamp_s);
   double bin_bottom(int bin) const { return params_.hist_min_m + bin * bin_m_; }
@@ -407,6 +469,10 @@ class GlobalMap {
   std::vector<Bucket> buckets_;
   std::vector<std::int32_t> cleared_list_;  // n*n; the slots cleared this frame: the first
   std::size_t cleared_count_ = 0;           // cleared_count_ (each slot at most once)
+  // the watched cell (watch_cell)
+  bool watching_ = false;
+  cv::Point watched_;
+  CellAccount account_;
 };
 
 }  // namespace uav

@@ -4,9 +4,13 @@
 // clearance. Usage: uav_eval_courses [FIRST_SEED [COUNT [WIDTHS [Q ...]]]] (default 101 10
 // 320,640 0 70 80 90: seeds the map and planner were not tuned on; WIDTHS: image widths at 4:3,
 // comma-separated; Q: 0 = PNG, else the JPEG quality). UAV_EVAL_COURSE_MAP="k=v,..." changes the
-// map's parameters (bench/map_variant.hpp).
+// map's parameters (bench/map_variant.hpp). UAV_EVAL_COURSE_EXPLAIN=X,Y prints, every frame,
+// what the map did to global cell (X, Y) (GlobalMap::describe); UAV_EVAL_COURSE_CELLS=1 prints
+// every frame's occupied cells within 3 m of the vehicle.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -45,6 +49,33 @@ int main(int argc, char** argv) {
   RuntimeOptions ro;
   ro.backend = Backend::Fallback;
   Runtime rt(ro);
+  const char* explain = std::getenv("UAV_EVAL_COURSE_EXPLAIN");
+  const bool list_cells = std::getenv("UAV_EVAL_COURSE_CELLS") != nullptr;
+  cv::Point watched;
+  const bool watch = explain && std::sscanf(explain, "%d,%d", &watched.x, &watched.y) == 2;
+  // The cells are printed with their centres in the plane (synth x, z).
+  std::function<void(GlobalMap&, int, const cv::Vec3d&, bool)> inspect =
+      [&](GlobalMap& map, int frame, const cv::Vec3d& pos, bool after) {
+        if (!after) {
+          if (watch && !map.watching()) map.watch_cell(watched);
+          return;
+        }
+        if (watch)
+          std::printf("   frame %d: %s", frame, GlobalMap::describe(map.last_account()).c_str());
+        if (!list_cells) return;
+        std::printf("   frame %d at (%.2f %.2f): occupied", frame, pos[0], pos[2]);
+        const cv::Point o = map.window_origin();
+        for (int r = 0; r < map.window_cells(); ++r)
+          for (int c = 0; c < map.window_cells(); ++c) {
+            const cv::Point cell(o.x + c, o.y + r);
+            if (!map.occupied(cell)) continue;
+            const cv::Vec3d w = map.to_world(map.cell_center(cell), 1.0);
+            if (std::hypot(w[0] - pos[0], w[2] - pos[2]) <= 3.0)
+              std::printf(" (%d,%d)@(%.2f %.2f)", cell.x, cell.y, w[0], w[2]);
+          }
+        std::printf("\n");
+      };
+  if (!watch && !list_cells) inspect = nullptr;
   std::printf("%-8s %-8s %5s %8s %7s %9s %8s %6s %5s %7s %7s %6s %s\n", "size", "frames", "seed",
               "arrived", "length", "shortest", "ratio", "clear", "cells", "phantom", "to_trk",
               "near", "end");
@@ -59,6 +90,7 @@ int main(int argc, char** argv) {
         o.tune_map = [s = std::string(spec)](GlobalMapParams& gp) {
           bench::apply_map_variant(s, gp);
         };
+      o.inspect_map = inspect;
       int passed = 0, crossed = 0;
       for (int k = 0; k < count; ++k) {
         const testkit::CourseFlight f = testkit::fly_gap_course(rt, first + unsigned(k), o);

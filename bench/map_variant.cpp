@@ -33,6 +33,8 @@ void apply_map_variant(const std::string& spec, GlobalMapParams& gp) {
       gp.log_odds_miss = v;
     else if (k == "sigma")
       gp.max_sigma_m = v;
+    else if (k == "tail_hold")
+      gp.tail_holds = static_cast<int>(v);
     else if (k == "taper")
       gp.trust_taper = v;
     else

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "map_test_helpers.hpp"
 #include "uav/error.hpp"
@@ -156,6 +157,44 @@ TEST(GlobalMapSensor, TailOfAFacesNoiseIsNotASurface) {
   EXPECT_THROW(GlobalMap{bad}, Error);
 }
 
+// The same face and tail with tail_holds: the tail cell before the face, which every other hit
+// rule accepts, keeps its log-odds at 1 and at 2 (never a hit, never missed: it stays at 0, and
+// its account says the miss was kept), while without the option it is missed down to clamp_min.
+// With a hit rule no cell meets (min_hit_points 10^6), 1 no longer holds it and 2 still does.
+// The face's own cells are hits.
+TEST(GlobalMapSensor, TailCellKeepsItsLogOddsWithTailHolds) {
+  const Eigen::Isometry3d pose = look_pose({0, 0, 1.5}, 0.0);
+  GlobalMapParams p[4];
+  for (int k = 0; k < 4; ++k) {
+    p[k] = stereo_params(27);
+    p[k].tail_holds = 1 + k % 2;                // 1, 2, 1, 2
+    if (k >= 2) p[k].min_hit_points = 1000000;  // no hit: "hit but for the tail" never holds
+  }
+  EXPECT_EQ(stereo_params(27).tail_holds, 0);  // off in stereo_map_params
+  GlobalMap off(stereo_params(27)), one(p[0]), two(p[1]), one_strict(p[2]), two_strict(p[3]);
+  const cv::Point before = off.cell_of({2.55, 0.0});
+  two.watch_cell(before);
+  cv::RNG rng(7);
+  for (int i = 0; i < 5; ++i) {
+    const auto pts = stereo_noise(face_points(2.85), 27, rng, 0.0);
+    for (GlobalMap* m : {&off, &one, &two, &one_strict, &two_strict}) m->integrate(pts, pose, i);
+  }
+  EXPECT_LT(off.log_odds(before), 0);
+  EXPECT_EQ(one.log_odds(before), 0.0);
+  EXPECT_EQ(two.log_odds(before), 0.0);
+  EXPECT_TRUE(two.last_account().tail);
+  EXPECT_TRUE(two.last_account().miss_kept);
+  EXPECT_LT(one_strict.log_odds(before), 0);
+  EXPECT_EQ(two_strict.log_odds(before), 0.0);
+  for (const double y : {-0.45, -0.15, 0.15, 0.45}) {
+    EXPECT_TRUE(two.occupied(two.cell_of({2.85, y})));
+    EXPECT_TRUE(one.occupied(one.cell_of({2.85, y})));
+  }
+  GlobalMapParams bad = stereo_params(27);
+  bad.tail_holds = 3;
+  EXPECT_THROW(GlobalMap{bad}, Error);
+}
+
 // A cluster of mismatches floating 1.2 m before a face: the face's rays pass through it at its
 // heights. With the pass rule (at 1, and at stereo_map_params' 6) it is not a hit; the face,
 // whose rays all end at it, still is.
@@ -211,6 +250,47 @@ TEST(GlobalMapSensor, FewPointsAtTheEdgeOfTheTrustedDepthAreNotAHit) {
   GlobalMapParams bad = stereo_params(27);
   bad.trust_taper = 1.5;
   EXPECT_THROW(GlobalMap{bad}, Error);
+}
+
+// The watched cell's account says what a frame did to it: the far patch's 10 points (trust 0.17)
+// are refused by the weight rule, the near patch's are a hit (L: 0 -> log_odds_hit), a wall past
+// z_max gives points beyond it; watching changes nothing in the map.
+TEST(GlobalMapSensor, WatchedCellSaysWhichRuleRefusedItsHit) {
+  const Eigen::Isometry3d pose = look_pose({0, 0, 1.5}, 0.0);
+  GlobalMap far(stereo_params(27)), unwatched(stereo_params(27)), near(stereo_params(27));
+  const cv::Point at_far = far.cell_of({3.10, 0.14}), at_near = near.cell_of({2.0, 0.14});
+  far.watch_cell(at_far);
+  near.watch_cell(at_near);
+  far.integrate(patch_points(3.10, 10), pose, 0);
+  unwatched.integrate(patch_points(3.10, 10), pose, 0);
+  near.integrate(patch_points(2.0, 10), pose, 0);
+  const GlobalMap::CellAccount& a = far.last_account();
+  EXPECT_EQ(a.cell, at_far);
+  ASSERT_EQ(a.points.size(), 10u);
+  for (const GlobalMap::WatchedPoint& p : a.points) {
+    EXPECT_EQ(p.fate, GlobalMap::PointFate::Band);
+    EXPECT_NEAR(p.trust, (1 - 3.10 * 3.10 / (far.max_sigma_depth() * far.max_sigma_depth())) / 0.3,
+                1e-6);
+    EXPECT_NEAR(p.sigma_z, far.depth_sigma(3.10), 1e-6);
+  }
+  EXPECT_FALSE(a.hit);
+  EXPECT_NE(a.refused.find("weight"), std::string::npos);
+  EXPECT_LT(a.trusted_weight, 3.0);
+  EXPECT_GT(a.band_weight, 3.0);
+  EXPECT_DOUBLE_EQ(a.log_odds_after, far.log_odds(at_far));
+  const cv::Mat diff = far.occupancy_grid() != unwatched.occupancy_grid();
+  EXPECT_EQ(cv::countNonZero(diff), 0);
+  const GlobalMap::CellAccount& b = near.last_account();
+  EXPECT_TRUE(b.hit);
+  EXPECT_TRUE(b.refused.empty());
+  EXPECT_NEAR(b.log_odds_after - b.log_odds_before, near.params().log_odds_hit, 1e-6);
+  EXPECT_NE(GlobalMap::describe(b).find("hit"), std::string::npos);
+  GlobalMap wall(stereo_params(27));
+  wall.watch_cell(wall.cell_of({6.05, 0.0}));
+  wall.integrate(face_points(6.0), pose, 0);
+  ASSERT_FALSE(wall.last_account().points.empty());
+  for (const GlobalMap::WatchedPoint& p : wall.last_account().points)
+    EXPECT_EQ(p.fate, GlobalMap::PointFate::BeyondSigma);
 }
 
 // f B = 27: sigma_z reaches half a cell (0.15 m) at 3.18 m. A wall at 6 m is not a hit; its

@@ -124,11 +124,13 @@ CourseFlight fly_gap_course(Runtime& rt, unsigned seed, const CourseFlightOption
     }
     if (!map) continue;
     const std::vector<cv::Vec3f> pts(r.points.begin(), r.points.end());
+    if (o.inspect_map) o.inspect_map(*map, k, pos, false);
     map->integrate(pts, pose, 0.1 * k);
     map->clear_footprint(pos, pp.uav_radius_m, 0.1 * k);
     for (const cv::Point2d& p : phantom_cells(*map, out.truth, seq.scene().wall_z))
       out.phantom_near_m = std::min(out.phantom_near_m, cv::norm(p - cv::Point2d(pos[0], pos[2])));
     const PlanResult plan = planner.plan(*map, pos, goal);
+    if (o.inspect_map) o.inspect_map(*map, k, pos, true);
     out.last_reason = plan.reason;
     if (!plan.found || plan.waypoints.size() < 2) continue;  // hover and look again
     out.goal_exact = plan.goal_reached_exactly;

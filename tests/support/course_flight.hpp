@@ -25,6 +25,9 @@ struct CourseFlightOptions {
   double clearance_m = 0.35;  ///< the scoring clearance from the true obstacles
   /// Changes the map's parameters (stereo_map_params') before the map is made; empty: none.
   std::function<void(GlobalMapParams&)> tune_map;
+  /// Called each frame with the map, the frame index and the vehicle's position: before the
+  /// frame's integrate (after = false; e.g. to watch a cell) and after its plan (after = true).
+  std::function<void(GlobalMap&, int frame, const cv::Vec3d& position, bool after)> inspect_map;
 };
 
 /// What one flight did and how it scores.

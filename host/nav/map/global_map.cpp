@@ -50,6 +50,7 @@ void validate(const GlobalMapParams& p) {
     bad("min_neighbour_share must be in [0, 1)");
   if (!(p.max_pass_ratio >= 0) || !finite(p.max_pass_ratio)) bad("max_pass_ratio must be >= 0");
   if (!(p.trust_taper >= 0 && p.trust_taper <= 1)) bad("trust_taper must be in [0, 1]");
+  if (p.tail_holds < 0 || p.tail_holds > 2) bad("tail_holds must be 0, 1 or 2");
   if (p.min_support_points < 1) bad("min_support_points must be >= 1");
   if (!(p.support_fraction >= 0 && p.support_fraction <= 1))
     bad("support_fraction must be in [0, 1]");

@@ -63,7 +63,8 @@ void GlobalMap::note_verdict(std::size_t sl) {
   }
   // apply_evidence's rule for a crossed cell that is no hit.
   if (!a.hit && a.crossed_bins != 0) {
-    a.miss_kept = a.supported_bins != 0 && (a.crossed_bins & a.supported_bins) == 0;
+    a.miss_kept = (a.supported_bins != 0 && (a.crossed_bins & a.supported_bins) == 0) ||
+                  (bi >= 0 && holds(buckets_[bi]));
     a.miss = !a.miss_kept;
   }
   const double step = a.hit ? params_.log_odds_hit : a.miss ? params_.log_odds_miss : 0.0;

@@ -409,7 +409,7 @@ void GlobalMap::apply_evidence(double stamp_s) {
     cleared_[sl] = 0;
     stamp_[sl] = stamp_s;
     const std::int32_t bi = bucket_of_[sl];
-    if (bi >= 0 && is_hit(buckets_[bi])) continue;
+    if (bi >= 0 && (is_hit(buckets_[bi]) || holds(buckets_[bi]))) continue;
     const std::uint32_t support = supported_bins(sl, band_bins_);
     if (support != 0 && (seen & support) == 0) continue;
     log_odds_[sl] = std::max(lo, log_odds_[sl] + miss);

@@ -71,7 +71,13 @@
 //    stays a hit down to half the share (hysteresis: without it, cells at the share flickered,
 //    and the EuRoC standing clip's map grew by 2 of 30 cells). What it costs: a face that
 //    enters a cell by less than the share of its neighbour's width (6 cm of a 0.3 m cell) leaves
-//    that cell free, within the planner's margin;
+//    that cell free, within the planner's margin. Such face-edge cells get hundreds of points a
+//    frame, 10-50 % of their neighbour's, and so do the cells beside a face that the matcher's
+//    edge fattening fills (points at the face's depth, 0.05-0.35 m into a gap): the share decides
+//    them frame by frame, so which of them end occupied follows the noise of the last frames (a
+//    codec, a 2 cm change of the flown path; bench/README.md, issue 16, session 15). With
+//    tail_holds (off by default) a refused cell keeps its log-odds instead of taking the miss of
+//    the rays that crossed it: 1 when every other hit rule accepts it, 2 whenever it is a tail;
 //  * miss: otherwise, when a ray from the camera to a point crossed the cell inside the band.
 //    Rays are cast once per (end cell, run of consecutive height bins) with a 2-D
 //    Amanatides-Woo traversal in the plane; the heights the rays had over each crossed cell are
@@ -102,6 +108,13 @@
 //  * points farther than max_range_m are not hits; their rays clear space up to max_range_m.
 //  * points lower than min_point_height_m (under the ground's surface: mismatches, mostly of
 //    weak ground texture) are neither hits nor histogram counts; their rays clear.
+// Explaining a cell: watch_cell() makes every integrate() fill last_account() for one cell: its
+// points (depth, sigma, trust and which rule dropped them), the cell means' nodes that fell in it,
+// its band weights, which hit rules refused it, the rays' heights over it and its support, whether
+// the miss was applied, and L before and after the frame (describe() writes it as text;
+// uav_eval_map_codecs' UAV_EVAL_MAP_EXPLAIN, uav_eval_courses' UAV_EVAL_COURSE_EXPLAIN). The
+// point loop is compiled apart for it, so an unwatched map does the same work as before.
+//
 // The clamps keep L within a few updates of the threshold, so a cell changes its mind after a
 // bounded number of contrary frames however long it was seen one way (OctoMap's clamping).
 //
@@ -160,6 +173,10 @@ struct GlobalMapParams {
   /// Share of the band hit weight of the densest of its 8 neighbours (same frame) that a cell's
   /// own must reach for a hit, in [0, 1) (see the file comment; 0 = off).
   double min_neighbour_share = 0;
+  /// 1: a cell that every hit rule but the tail rule accepts keeps its log-odds instead of
+  /// taking the miss of the rays that crossed it (see the file comment); 2: every cell the tail
+  /// rule refuses; 0 = off.
+  int tail_holds = 0;
   /// Rays that crossed a cell at the heights of its band points and went on (same frame), per
   /// point of its band hit weight, above which the cell is not a hit (see the file comment;
   /// >= 0, 0 = off; stereo_map_params: 6).
@@ -413,9 +430,14 @@ class GlobalMap {
   std::uint32_t supported_bins(std::size_t s, std::uint32_t mask) const;
   /// The bucket of window cell (col, row) at ring slot `slot`, made empty on first use.
   Bucket& bucket_at(std::size_t slot, int col, int row);
-  bool is_hit(const Bucket& b) const {
-    return !b.tail && b.trust_sixths >= 6 * params_.min_hit_points &&
-           b.band_area >= min_area_sixths_ &&
+  bool is_hit(const Bucket& b) const { return !b.tail && hit_but_tail(b); }
+  /// The tail rule refused b and tail_holds keeps its log-odds.
+  bool holds(const Bucket& b) const {
+    return b.tail && (params_.tail_holds == 2 || (params_.tail_holds == 1 && hit_but_tail(b)));
+  }
+  /// Every hit rule but the tail rule holds.
+  bool hit_but_tail(const Bucket& b) const {
+    return b.trust_sixths >= 6 * params_.min_hit_points && b.band_area >= min_area_sixths_ &&
            b.measured_sixths >= params_.min_measured_share * b.band_sixths &&
            !(params_.max_pass_ratio > 0 && 6.0 * b.passes > params_.max_pass_ratio * b.band_sixths);
   }

@@ -64,15 +64,9 @@ int main(int argc, char** argv) {
           std::printf("   frame %d: %s", frame, GlobalMap::describe(map.last_account()).c_str());
         if (!list_cells) return;
         std::printf("   frame %d at (%.2f %.2f): occupied", frame, pos[0], pos[2]);
-        const cv::Point o = map.window_origin();
-        for (int r = 0; r < map.window_cells(); ++r)
-          for (int c = 0; c < map.window_cells(); ++c) {
-            const cv::Point cell(o.x + c, o.y + r);
-            if (!map.occupied(cell)) continue;
-            const cv::Vec3d w = map.to_world(map.cell_center(cell), 1.0);
-            if (std::hypot(w[0] - pos[0], w[2] - pos[2]) <= 3.0)
-              std::printf(" (%d,%d)@(%.2f %.2f)", cell.x, cell.y, w[0], w[2]);
-          }
+        for (const testkit::OccupiedCell& o : testkit::occupied_cells(map))
+          if (std::hypot(o.centre.x - pos[0], o.centre.y - pos[2]) <= 3.0)
+            std::printf(" (%d,%d)@(%.2f %.2f)", o.cell.x, o.cell.y, o.centre.x, o.centre.y);
         std::printf("\n");
       };
   if (!watch && !list_cells) inspect = nullptr;

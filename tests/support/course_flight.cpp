@@ -38,19 +38,27 @@ cv::Point2d clear_goal(const Course& course, cv::Point2d goal, double clearance)
 // Centres (x, z) of the map's occupied cells >= 0.6 m from every true footprint and the wall.
 std::vector<cv::Point2d> phantom_cells(const GlobalMap& map, const Course& truth, double wall_z) {
   std::vector<cv::Point2d> out;
+  for (const OccupiedCell& o : occupied_cells(map)) {
+    const cv::Point2d p = o.centre;
+    if (truth.footprint_distance(p) >= 0.6 && wall_z - p.y >= 0.6) out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<OccupiedCell> occupied_cells(const GlobalMap& map) {
+  std::vector<OccupiedCell> out;
   const cv::Point o = map.window_origin();
   for (int r = 0; r < map.window_cells(); ++r)
     for (int c = 0; c < map.window_cells(); ++c) {
       const cv::Point cell(o.x + c, o.y + r);
       if (!map.occupied(cell)) continue;
       const cv::Vec3d w = map.to_world(map.cell_center(cell), 1.0);
-      const cv::Point2d p(w[0], w[2]);
-      if (truth.footprint_distance(p) >= 0.6 && wall_z - p.y >= 0.6) out.push_back(p);
+      out.push_back({cell, cv::Point2d(w[0], w[2])});
     }
   return out;
 }
-
-}  // namespace
 
 Course plane_course(const synth::SynthScene& scene) {
   Course c;

@@ -64,6 +64,13 @@ struct CourseFlight {
 /// (yaw 0) and poles; frames are not supported (throws std::invalid_argument).
 Course plane_course(const synth::SynthScene& scene);
 
+/// One occupied cell of a map: its global index and its centre in the plane (synth x, z).
+struct OccupiedCell {
+  cv::Point cell;
+  cv::Point2d centre;
+};
+/// The map's occupied cells (synth world: up is -y), in window order.
+std::vector<OccupiedCell> occupied_cells(const GlobalMap& map);
 /// Flies gap course `seed` closed loop (see the file comment).
 CourseFlight fly_gap_course(Runtime& rt, unsigned seed, const CourseFlightOptions& options = {});
 

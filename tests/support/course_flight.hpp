@@ -25,6 +25,9 @@ struct CourseFlightOptions {
   double clearance_m = 0.35;  ///< the scoring clearance from the true obstacles
   /// Changes the map's parameters (stereo_map_params') before the map is made; empty: none.
   std::function<void(GlobalMapParams&)> tune_map;
+  /// Called each frame with the map, the frame index and the vehicle's position: before the
+  /// frame's integrate (after = false; e.g. to watch a cell) and after its plan (after = true).
+  std::function<void(GlobalMap&, int frame, const cv::Vec3d& position, bool after)> inspect_map;
 };
 
 /// What one flight did and how it scores.
@@ -61,6 +64,13 @@ struct CourseFlight {
 /// (yaw 0) and poles; frames are not supported (throws std::invalid_argument).
 Course plane_course(const synth::SynthScene& scene);
 
+/// One occupied cell of a map: its global index and its centre in the plane (synth x, z).
+struct OccupiedCell {
+  cv::Point cell;
+  cv::Point2d centre;
+};
+/// The map's occupied cells (synth world: up is -y), in window order.
+std::vector<OccupiedCell> occupied_cells(const GlobalMap& map);
 /// Flies gap course `seed` closed loop (see the file comment).
 CourseFlight fly_gap_course(Runtime& rt, unsigned seed, const CourseFlightOptions& options = {});
 

@@ -71,7 +71,13 @@
 //    stays a hit down to half the share (hysteresis: without it, cells at the share flickered,
 //    and the EuRoC standing clip's map grew by 2 of 30 cells). What it costs: a face that
 //    enters a cell by less than the share of its neighbour's width (6 cm of a 0.3 m cell) leaves
-//    that cell free, within the planner's margin;
+//    that cell free, within the planner's margin. Such face-edge cells get hundreds of points a
+//    frame, 10-50 % of their neighbour's, and so do the cells beside a face that the matcher's
+//    edge fattening fills (points at the face's depth, 0.05-0.35 m into a gap): the share decides
+//    them frame by frame, so which of them end occupied follows the noise of the last frames (a
+//    codec, a 2 cm change of the flown path; bench/README.md, issue 16, session 15). With
+//    tail_holds (off by default) a refused cell keeps its log-odds instead of taking the miss of
+//    the rays that crossed it: 1 when every other hit rule accepts it, 2 whenever it is a tail;
 //  * miss: otherwise, when a ray from the camera to a point crossed the cell inside the band.
 //    Rays are cast once per (end cell, run of consecutive height bins) with a 2-D
 //    Amanatides-Woo traversal in the plane; the heights the rays had over each crossed cell are
@@ -102,6 +108,13 @@
 //  * points farther than max_range_m are not hits; their rays clear space up to max_range_m.
 //  * points lower than min_point_height_m (under the ground's surface: mismatches, mostly of
 //    weak ground texture) are neither hits nor histogram counts; their rays clear.
+// Explaining a cell: watch_cell() makes every integrate() fill last_account() for one cell: its
+// points (depth, sigma, trust and which rule dropped them), the cell means' nodes that fell in it,
+// its band weights, which hit rules refused it, the rays' heights over it and its support, whether
+// the miss was applied, and L before and after the frame (describe() writes it as text;
+// uav_eval_map_codecs' UAV_EVAL_MAP_EXPLAIN, uav_eval_courses' UAV_EVAL_COURSE_EXPLAIN). The
+// point loop is compiled apart for it, so an unwatched map does the same work as before.
+//
 // The clamps keep L within a few updates of the threshold, so a cell changes its mind after a
 // bounded number of contrary frames however long it was seen one way (OctoMap's clamping).
 //
@@ -160,6 +173,10 @@ struct GlobalMapParams {
   /// Share of the band hit weight of the densest of its 8 neighbours (same frame) that a cell's
   /// own must reach for a hit, in [0, 1) (see the file comment; 0 = off).
   double min_neighbour_share = 0;
+  /// 1: a cell that every hit rule but the tail rule accepts keeps its log-odds instead of
+  /// taking the miss of the rays that crossed it (see the file comment); 2: every cell the tail
+  /// rule refuses; 0 = off.
+  int tail_holds = 0;
   /// Rays that crossed a cell at the heights of its band points and went on (same frame), per
   /// point of its band hit weight, above which the cell is not a hit (see the file comment;
   /// >= 0, 0 = off; stereo_map_params: 6).
@@ -301,6 +318,60 @@ class GlobalMap {
   /// construction.
   std::size_t memory_bytes() const;
 
+  // --- explaining one cell (a debugging hook; off unless watch_cell() was called) -----------
+  /// What became of one point measured in the watched cell (its measured position there).
+  enum class PointFate {
+    Band,         ///< inside the flight band: part of the cell's hit weight
+    OffBand,      ///< outside the band (ground or above it): histogram count only
+    BelowGround,  ///< lower than min_point_height_m: no hit, no count, its ray clears
+    BeyondSigma,  ///< deeper than max_sigma_depth(): its ray clears up to z_max
+    BeyondRange,  ///< farther than max_range_m: its ray clears up to it
+    OutOfWindow   ///< its spread reaches outside the window: its ray clears up to the edge
+  };
+  struct WatchedPoint {
+    double z = 0, sigma_z = 0, trust = 1, height = 0;  // depth, its sigma, trust, height
+    PointFate fate = PointFate::Band;
+  };
+  /// A node of a cell mean (measured in cell `from`) that fell in the watched cell.
+  struct WatchedNode {
+    cv::Point from;    // global cell the mean's points were measured in
+    int points = 0;    // points of the mean: the node's weight in sixths
+    double z = 0;      // the mean's depth, metres
+    double scale = 1;  // the node's scale along the mean ray (1 -+ rel)
+    double trust_sixths = 0;
+  };
+  /// One frame's account of the watched cell: its points and nodes, the rules' verdict on its
+  /// bucket, the rays that crossed it, and its log-odds before and after the frame.
+  struct CellAccount {
+    cv::Point cell;
+    bool in_window = false;
+    std::vector<WatchedPoint> points;
+    std::vector<WatchedNode> nodes;
+    double band_weight = 0;        // band hit weight, points (band_sixths / 6)
+    double trusted_weight = 0;     // ... times trust: what min_hit_points is compared with
+    double measured_weight = 0;    // ... of the points measured in the cell
+    double densest_neighbour = 0;  // the densest of the 8 neighbours' band weight, points
+    bool tail = false;             // below min_neighbour_share of it
+    int passes = 0;                // rays that crossed the points' heights and went on
+    double band_area_m2 = 0;       // the area rule's surface
+    bool hit = false;
+    std::string refused;  // the rules that refused the hit: "weight tail pass area measured"
+    std::uint32_t crossed_bins = 0, supported_bins = 0;  // rays' heights over it; its support
+    bool miss = false;                                   // the miss was applied
+    bool miss_kept = false;  // crossed, but not at its supported heights: no miss
+    double log_odds_before = 0, log_odds_after = 0;
+    bool clamped = false;  // the update stopped at clamp_min or clamp_max
+  };
+  /// Watches `cell` (global index): every later integrate() fills last_account() for it.
+  void watch_cell(cv::Point cell);
+  /// Stops watching (integrate() then does no bookkeeping for it).
+  void unwatch_cell() { watching_ = false; }
+  bool watching() const { return watching_; }
+  /// The account of the watched cell in the last integrate() (empty before one).
+  const CellAccount& last_account() const { return account_; }
+  /// One line per rule and per point (at most `max_points` points listed, the rest summed).
+  static std::string describe(const CellAccount& a, int max_points = 12);
+
   // --- exports ------------------------------------------------------------------------------
   /// Drawing options of to_png.
   struct PngOptions {
@@ -359,9 +430,14 @@ class GlobalMap {
   std::uint32_t supported_bins(std::size_t s, std::uint32_t mask) const;
   /// The bucket of window cell (col, row) at ring slot `slot`, made empty on first use.
   Bucket& bucket_at(std::size_t slot, int col, int row);
-  bool is_hit(const Bucket& b) const {
-    return !b.tail && b.trust_sixths >= 6 * params_.min_hit_points &&
-           b.band_area >= min_area_sixths_ &&
+  bool is_hit(const Bucket& b) const { return !b.tail && hit_but_tail(b); }
+  /// The tail rule refused b and tail_holds keeps its log-odds.
+  bool holds(const Bucket& b) const {
+    return b.tail && (params_.tail_holds == 2 || (params_.tail_holds == 1 && hit_but_tail(b)));
+  }
+  /// Every hit rule but the tail rule holds.
+  bool hit_but_tail(const Bucket& b) const {
+    return b.trust_sixths >= 6 * params_.min_hit_points && b.band_area >= min_area_sixths_ &&
            b.measured_sixths >= params_.min_measured_share * b.band_sixths &&
            !(params_.max_pass_ratio > 0 && 6.0 * b.passes > params_.max_pass_ratio * b.band_sixths);
   }
@@ -369,6 +445,14 @@ class GlobalMap {
   void spread_buckets(double cam_u, double cam_v, double cam_h);
   /// Marks the buckets whose band weight is below min_neighbour_share of a neighbour's.
   void mark_tails();
+  /// The largest band weight (sixths) of the buckets of bk's 8 neighbours this frame.
+  int densest_neighbour(const Bucket& bk) const;
+  /// A point measured in the watched cell (height above ground, trust; fills account_.points).
+  void note_point(bool beyond_range, bool is_point, double z, double height, double trust);
+  /// The watched bucket's verdict, crossing and log-odds (before apply_evidence).
+  void note_verdict(std::size_t watched_slot);
+  /// Which rules refuse bk's hit (the words of CellAccount::refused).
+  std::string refusals(const Bucket& bk) const;
   void cast(const Bucket& bucket, double cam_u, double cam_v, double cam_h);
   void apply_evidence(double stamp_s);
   double bin_bottom(int bin) const { return params_.hist_min_m + bin * bin_m_; }
@@ -407,6 +491,10 @@ class GlobalMap {
   std::vector<Bucket> buckets_;
   std::vector<std::int32_t> cleared_list_;  // n*n; the slots cleared this frame: the first
   std::size_t cleared_count_ = 0;           // cleared_count_ (each slot at most once)
+  // the watched cell (watch_cell)
+  bool watching_ = false;
+  cv::Point watched_;
+  CellAccount account_;
 };
 
 }  // namespace uav

@@ -32,7 +32,11 @@ class Trace {
   ~Trace() {
     if (path_.empty()) return;
     std::FILE* f = std::fopen(path_.c_str(), "w");
-    if (!f) return;
+    if (!f) {
+      std::fprintf(stderr, "uavision: UAV_TRACE: cannot write '%s'; the trace is lost\n",
+                   path_.c_str());
+      return;
+    }
     std::lock_guard<std::mutex> lock(mutex_);
     for (const Span& s : spans_)
       std::fprintf(f, "%d %s %lld %lld %lld %lld\n", s.thread, s.name,

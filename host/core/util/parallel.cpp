@@ -30,7 +30,7 @@ std::chrono::microseconds spin_time() {
     char* end = nullptr;
     const long v = std::strtol(s, &end, 10);
     if (*end != '\0' || v < 0 || v > kMax) {
-      std::cerr << "warning: UAV_POOL_SPIN_US=" << s << " is not 0.." << kMax
+      std::cerr << "uavision: warning: UAV_POOL_SPIN_US=" << s << " is not 0.." << kMax
                 << " microseconds; using " << kDefault << "\n";
       return std::chrono::microseconds(kDefault);
     }

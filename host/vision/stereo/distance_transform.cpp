@@ -6,9 +6,28 @@
 #include <limits>
 #include <vector>
 
+#include "fallback/simd_clones.hpp"
 #include "util/parallel.hpp"
 
 namespace uav::stereo {
+
+namespace {
+
+constexpr std::int64_t kNone = std::numeric_limits<std::int64_t>::max() / 4;  // no zero
+
+/// One row of a column pass over n columns: each gap (rows since the column's last zero, -1
+/// for none yet) steps on, and the squared gap is stored (`lower`: only where it is below the
+/// stored one). Without a branch (in vectors).
+UAV_SIMD_CLONES void column_step(const uchar* m, int* gap, std::int64_t* c, int n, bool lower) {
+  for (int x = 0; x < n; ++x) {
+    const int g = (gap[x] + (gap[x] >= 0)) & -int(m[x] != 0);
+    gap[x] = g;
+    const std::int64_t sq = g >= 0 ? std::int64_t(g) * g : kNone;
+    c[x] = lower ? std::min(c[x], sq) : sq;
+  }
+}
+
+}  // namespace
 
 void distance_to_zero(const cv::Mat& mask, cv::Mat& dist) {
   CV_Assert(mask.type() == CV_8UC1);
@@ -18,31 +37,20 @@ void distance_to_zero(const cv::Mat& mask, cv::Mat& dist) {
   // Down each column: the squared distance to the nearest zero of that column (or "none").
   // Columns are independent, rows too in the second step: each step over two halves at once.
   // (Scratch of this thread, named by a reference: the halves run on other threads too.)
-  constexpr std::int64_t kNone = std::numeric_limits<std::int64_t>::max() / 4;
   thread_local std::vector<std::int64_t> col_kept;
   std::vector<std::int64_t>& col = col_kept;
-  col.assign(std::size_t(w) * h, kNone);
+  col.resize(std::size_t(w) * h);
   util::parallel_bands(w, 2, [&](int x0, int x1) {
-    std::vector<int> gap(std::size_t(x1 - x0), -1);  // rows since the last zero (-1: none yet)
-    for (int y = 0; y < h; ++y) {
-      const uchar* m = mask.ptr<uchar>(y);
-      std::int64_t* c = col.data() + std::size_t(y) * w;
-      for (int x = x0; x < x1; ++x) {
-        int& g = gap[std::size_t(x - x0)];
-        g = !m[x] ? 0 : (g < 0 ? -1 : g + 1);
-        if (g >= 0) c[x] = std::int64_t(g) * g;
-      }
-    }
+    // Rows since the last zero (-1: none yet), per column of the band. Every entry is written
+    // by the first pass (no fill before it).
+    std::vector<int> gap(std::size_t(x1 - x0), -1);
+    for (int y = 0; y < h; ++y)
+      column_step(mask.ptr<uchar>(y) + x0, gap.data(), col.data() + std::size_t(y) * w + x0,
+                  x1 - x0, false);
     std::fill(gap.begin(), gap.end(), -1);
-    for (int y = h - 1; y >= 0; --y) {
-      const uchar* m = mask.ptr<uchar>(y);
-      std::int64_t* c = col.data() + std::size_t(y) * w;
-      for (int x = x0; x < x1; ++x) {
-        int& g = gap[std::size_t(x - x0)];
-        g = !m[x] ? 0 : (g < 0 ? -1 : g + 1);
-        if (g >= 0 && std::int64_t(g) * g < c[x]) c[x] = std::int64_t(g) * g;
-      }
-    }
+    for (int y = h - 1; y >= 0; --y)
+      column_step(mask.ptr<uchar>(y) + x0, gap.data(), col.data() + std::size_t(y) * w + x0,
+                  x1 - x0, true);
   });
   // Along each row: the lower envelope of the parabolas (x - p)^2 + f(p) of the columns that
   // have a zero, then each pixel's minimum read off it. The envelope's breakpoints are kept

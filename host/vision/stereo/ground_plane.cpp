@@ -7,6 +7,7 @@
 #include <limits>
 #include <vector>
 
+#include "fallback/simd_clones.hpp"
 #include "util/parallel.hpp"
 
 namespace uav::stereo {
@@ -29,6 +30,32 @@ std::optional<Plane> plane_through(const cv::Vec3d& a, const cv::Vec3d& b, const
   n /= len;
   if (n.dot(up) < 0) n = -n;
   return Plane{n, -n.dot(a)};
+}
+
+/// One row of the ground mask: 255 where the depth is valid and its point's height above the
+/// plane (n . p + d, p = z (nx_u / n0, yv, 1)) is within the tolerance. Every pixel is written,
+/// without a branch (in vectors); n1_yv * z is normal[1] * yv * z as the scalar form rounds it.
+UAV_SIMD_CLONES void ground_row(const float* depth, const double* nx, double n1_yv, double n2,
+                                double d, double tolerance_m, int n, uchar* out) {
+  for (int u = 0; u < n; ++u) {
+    const double z = depth[u];
+    const double h = nx[u] * z + n1_yv * z + n2 * z + d;
+    out[u] = uchar(255 * ((z > 0) & (h <= ground_tolerance_at(tolerance_m, z))));
+  }
+}
+
+/// One row of reclaim_vertical_faces over columns u0..u1, without a branch (in vectors): an
+/// invalid depth keeps the column's face and mask; a valid non-ground pixel starts a face; a
+/// ground pixel within rel_tol of the face is given back, any other one ends the face.
+UAV_SIMD_CLONES void reclaim_row(const float* z, float* face, double rel_tol, int u0, int u1,
+                                 uchar* m) {
+  for (int u = u0; u < u1; ++u) {
+    const float f = face[u], zu = z[u];
+    const bool valid = zu > 0, ground = m[u] != 0;
+    const bool same = (f > 0) & (std::abs(zu - f) <= rel_tol * f);
+    face[u] = valid ? (ground ? (same ? f : 0.0f) : zu) : f;
+    m[u] = uchar(m[u] & -int(!(valid & ground & same)));
+  }
 }
 
 /// Within the search's tilt of its up direction, and below the camera.
@@ -156,7 +183,7 @@ std::optional<GroundPlane> fit_ground_plane(const cv::Mat& depth, const Pinhole&
 
 cv::Mat ground_mask(const cv::Mat& depth, const Pinhole& cam, const GroundPlane& g,
                     double tolerance_m) {
-  cv::Mat mask(depth.size(), CV_8UC1, cv::Scalar(0));
+  cv::Mat mask(depth.size(), CV_8UC1);
   std::vector<double> nx(std::size_t(depth.cols));  // normal[0] (u - cx) / fx per column
   for (int u = 0; u < depth.cols; ++u) nx[std::size_t(u)] = g.normal[0] * (u - cam.cx) / cam.fx;
   util::parallel_bands(depth.rows, 2, [&](int v0, int v1) {
@@ -164,12 +191,7 @@ cv::Mat ground_mask(const cv::Mat& depth, const Pinhole& cam, const GroundPlane&
       const float* row = depth.ptr<float>(v);
       uchar* out = mask.ptr<uchar>(v);
       const double yv = (v - cam.cy) / cam.fy;
-      for (int u = 0; u < depth.cols; ++u) {
-        const double z = row[u];
-        if (!(z > 0)) continue;
-        const double h = nx[std::size_t(u)] * z + g.normal[1] * yv * z + g.normal[2] * z + g.d;
-        if (h <= ground_tolerance_at(tolerance_m, z)) out[u] = 255;
-      }
+      ground_row(row, nx.data(), g.normal[1] * yv, g.normal[2], g.d, tolerance_m, depth.cols, out);
     }
   });
   return mask;
@@ -183,17 +205,7 @@ void reclaim_vertical_faces(const cv::Mat& depth, cv::Mat& mask, double rel_tol)
     for (int v = 0; v < depth.rows; ++v) {
       const float* z = depth.ptr<float>(v);
       uchar* m = mask.ptr<uchar>(v);
-      for (int u = u0; u < u1; ++u) {
-        if (!(z[u] > 0)) continue;
-        float& f = face[std::size_t(u)];
-        if (!m[u]) {
-          f = z[u];
-        } else if (f > 0 && std::abs(z[u] - f) <= rel_tol * f) {
-          m[u] = 0;
-        } else {
-          f = 0;
-        }
-      }
+      reclaim_row(z, face.data(), rel_tol, u0, u1, m);
     }
   });
 }

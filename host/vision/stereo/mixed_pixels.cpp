@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <vector>
 
+#include "fallback/simd_clones.hpp"
+
 namespace uav::stereo {
 
 namespace {
@@ -45,7 +47,13 @@ inline bool on_strip(const short* base, std::ptrdiff_t stride, int at, int reach
 
 /// 1 where two valid neighbours differ by more than the smallest gap.
 inline int big_step(int a, int b, int invalid) {
-  return a > invalid && b > invalid && std::abs(a - b) > kMinGap;
+  return (a > invalid) & (b > invalid) & (std::abs(a - b) > kMinGap);
+}
+
+/// next[x] = prev[x] + big_step(a[x], b[x]) over n pixels (in vectors).
+UAV_SIMD_CLONES void add_steps(const short* a, const short* b, const int* prev, int n, int invalid,
+                               int* next) {
+  for (int x = 0; x < n; ++x) next[x] = prev[x] + big_step(a[x], b[x], invalid);
 }
 
 }  // namespace
@@ -62,14 +70,17 @@ cv::Mat mixed_pixel_mask(const cv::Mat& in, double ratio, int reach_x, int reach
   // leave the walks to the few pixels near a depth edge.
   std::vector<int> row_steps(std::size_t(w) + 1);
   std::vector<std::uint8_t> maybe(static_cast<std::size_t>(w));
-  std::vector<int> col_steps(std::size_t(w) * std::size_t(h + 1), 0);  // [y][x]: steps above y
-  for (int y = 0; y + 1 < h; ++y) {
-    const short* a = in.ptr<short>(y);
-    const short* b = in.ptr<short>(y + 1);
-    const int* prev = col_steps.data() + std::size_t(y + 1) * w - w;
-    int* next = col_steps.data() + std::size_t(y + 1) * w;
-    for (int x = 0; x < w; ++x) next[x] = (y > 0 ? prev[x] : 0) + big_step(a[x], b[x], invalid);
-  }
+  // [y][x]: steps above row y (row 0: none; rows 1 .. h - 1 each written once). Scratch of
+  // this thread, named by a reference (the mask is made on either thread).
+  thread_local std::vector<int> col_steps_kept, row_flags_kept;
+  std::vector<int>& col_steps = col_steps_kept;
+  std::vector<int>& row_flags = row_flags_kept;
+  col_steps.resize(std::size_t(w) * std::size_t(h));
+  std::fill(col_steps.begin(), col_steps.begin() + w, 0);
+  row_flags.assign(std::size_t(w), 0);  // the zeros that start each row's steps
+  for (int y = 0; y + 1 < h; ++y)
+    add_steps(in.ptr<short>(y), in.ptr<short>(y + 1), col_steps.data() + std::size_t(y) * w, w,
+              invalid, col_steps.data() + std::size_t(y + 1) * w);
   auto col_count = [&](int x, int y0, int y1) {  // steps between rows y0..y1 (pairs y, y + 1)
     y0 = std::max(y0, 0);
     y1 = std::min(y1, h - 1);
@@ -79,10 +90,12 @@ cv::Mat mixed_pixel_mask(const cv::Mat& in, double ratio, int reach_x, int reach
   for (int y = 0; y < h; ++y) {
     const short* row = in.ptr<short>(y);
     uchar* out = mask.ptr<uchar>(y);
+    // Each pair's step (in vectors, into the zeros' row: w - 1 pairs), then their prefix sums.
+    std::fill(row_flags.begin(), row_flags.end(), 0);
+    add_steps(row, row + 1, row_flags.data(), w - 1, invalid, row_flags.data());
     row_steps[0] = 0;
     for (int x = 0; x < w; ++x)
-      row_steps[std::size_t(x) + 1] =
-          row_steps[std::size_t(x)] + (x + 1 < w ? big_step(row[x], row[x + 1], invalid) : 0);
+      row_steps[std::size_t(x) + 1] = row_steps[std::size_t(x)] + row_flags[std::size_t(x)];
     auto row_count = [&](int x0, int x1) {  // steps between columns x0..x1 (pairs x, x + 1)
       x0 = std::max(x0, 0);
       x1 = std::min(x1, w - 1);

@@ -398,12 +398,17 @@ void StereoObstacleDetector::reconstruct(StereoResult& r) const {
     }
     return false;
   };
+  // The rays' x of the sampled columns, computed once (as cam.ray computes them).
+  thread_local std::vector<double> ray_x;
+  ray_x.resize(std::size_t(r.depth.cols));
+  for (int u = 0; u < r.depth.cols; u += step) ray_x[std::size_t(u)] = cam.ray(u, 0)[0];
   for (int v = 0; v < r.depth.rows; v += step) {
     const float* z = r.depth.ptr<float>(v);
     const uchar* g = r.rectified_left.empty() ? nullptr : r.rectified_left.ptr<uchar>(v);
+    const double ray_y = cam.ray(0, v)[1];
     for (int u = 0; u < r.depth.cols; u += step) {
       if (!(z[u] > 0) || z[u] > params_.grid.max_range_m || flying(u, v, z[u])) continue;
-      const cv::Vec3d p = cam.ray(u, v) * double(z[u]);
+      const cv::Vec3d p = cv::Vec3d(ray_x[std::size_t(u)], ray_y, 1.0) * double(z[u]);
       r.points.emplace_back(float(p[0]), float(p[1]), float(p[2]));
       const uchar c = g ? g[u] : 200;
       r.point_colors.emplace_back(c, c, c);

@@ -6,6 +6,7 @@
 #include <limits>
 #include <vector>
 
+#include "fallback/simd_clones.hpp"
 #include "stereo/depth_labels.hpp"
 #include "util/parallel.hpp"
 
@@ -43,6 +44,14 @@ struct PlaneSums {
   }
 };
 
+/// d[x] = fb / z[x] over n pixels, in the type of d (no branch: in vectors).
+UAV_SIMD_CLONES void divide_row(float fb, const float* z, int n, float* d) {
+  for (int x = 0; x < n; ++x) d[x] = fb / z[x];
+}
+UAV_SIMD_CLONES void divide_row(double fb, const float* z, int n, double* d) {
+  for (int x = 0; x < n; ++x) d[x] = fb / double(z[x]);
+}
+
 struct Fit {
   Eigen::Vector3d plane = Eigen::Vector3d::Zero();
   bool ok = false;
@@ -59,9 +68,9 @@ cv::Mat plane_segments(const cv::Mat& depth, double focal_baseline, double step_
   for (int y = 0; y < depth.rows; ++y) {
     const float* z = depth.ptr<float>(y);
     float* d = disparity.ptr<float>(y);
-    // No branch (the loop runs in vectors): an invalid depth (0) becomes an infinite
-    // disparity, which the labelling leaves out as it left out the depth.
-    for (int x = 0; x < depth.cols; ++x) d[x] = fb / z[x];
+    // An invalid depth (0) becomes an infinite disparity, which the labelling leaves out as
+    // it left out the depth.
+    divide_row(fb, z, depth.cols, d);
   }
   auto near = [&](float da, float db) { return std::abs(da - db) <= tol; };
   const cv::Rect all(0, 0, depth.cols, depth.rows);
@@ -104,14 +113,19 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
     for (int y = y0; y < y1; ++y) {
       const float* z = depth.ptr<float>(y);
       double* d = disparity.ptr<double>(y);
-      // Read only where z > 0 (no branch here: the loop runs in vectors).
-      for (int x = 0; x < depth.cols; ++x) d[x] = fb / double(z[x]);
+      // Read only where z > 0.
+      divide_row(fb, z, depth.cols, d);
+      // Runs of one surface's valid depths (z > 0): the passes below read no other pixel.
       const int* l = labels.ptr<int>(y);
       for (int x = 0; x < depth.cols;) {
         const int lab = l[x];
+        if (lab <= 0 || !(z[x] > 0)) {
+          ++x;
+          continue;
+        }
         int xe = x + 1;
-        while (xe < depth.cols && l[xe] == lab) ++xe;
-        if (lab > 0) out.push_back({y, x, xe, lab});
+        while (xe < depth.cols && l[xe] == lab && z[xe] > 0) ++xe;
+        out.push_back({y, x, xe, lab});
         x = xe;
       }
     }
@@ -125,14 +139,9 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
   std::vector<float> deepest(count_n, 0.0f);
   for (const Run& r : row_runs) {
     const float* z = depth.ptr<float>(r.y);
-    int c = 0;
     float m = deepest[std::size_t(r.label)];
-    for (int x = r.x0; x < r.x1; ++x)
-      if (z[x] > 0) {
-        ++c;
-        m = std::max(m, z[x]);
-      }
-    pixels[std::size_t(r.label)] += c;
+    for (int x = r.x0; x < r.x1; ++x) m = std::max(m, z[x]);
+    pixels[std::size_t(r.label)] += r.x1 - r.x0;
     deepest[std::size_t(r.label)] = m;
   }
   // A surface whose every disparity lies past far_d + band can replace no depth: it is left
@@ -155,7 +164,7 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
         for (std::size_t k = h == 0 ? 0 : mid, e = h == 0 ? mid : row_runs.size(); k < e; ++k) {
           const Run& r = row_runs[k];
           if (wanted[std::size_t(r.label)])
-            visit(h, std::size_t(r.label), r.y, (r.y - cy) * s, r.x0, r.x1, depth.ptr<float>(r.y),
+            visit(h, std::size_t(r.label), r.y, (r.y - cy) * s, r.x0, r.x1,
                   disparity.ptr<double>(r.y));
         }
     });
@@ -166,10 +175,9 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
   const double* const us = u_of_column.data();
   std::vector<PlaneSums> all_h[2] = {std::vector<PlaneSums>(count_n),
                                      std::vector<PlaneSums>(count_n)};
-  halves([&](int h, std::size_t i, int, double v, int x0, int x1, const float* z, const double* d) {
+  halves([&](int h, std::size_t i, int, double v, int x0, int x1, const double* d) {
     PlaneSums acc = all_h[h][i];
-    for (int x = x0; x < x1; ++x)
-      if (z[x] > 0) acc.add(us[x], v, d[x]);
+    for (int x = x0; x < x1; ++x) acc.add(us[x], v, d[x]);
     all_h[h][i] = acc;
   });
   std::vector<PlaneSums> all(count_n);
@@ -185,12 +193,12 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
   };
   std::vector<PlaneSums> in_h[2] = {std::vector<PlaneSums>(count_n),
                                     std::vector<PlaneSums>(count_n)};
-  halves([&](int h, std::size_t i, int, double v, int x0, int x1, const float* z, const double* d) {
+  halves([&](int h, std::size_t i, int, double v, int x0, int x1, const double* d) {
     const Eigen::Vector3d q = first[i].plane;
     PlaneSums acc = in_h[h][i];
     for (int x = x0; x < x1; ++x) {
       const double u = us[x];
-      if (z[x] > 0 && std::abs(residual(q, u, v, d[x])) <= band) acc.add(u, v, d[x]);
+      if (std::abs(residual(q, u, v, d[x])) <= band) acc.add(u, v, d[x]);
     }
     in_h[h][i] = acc;
   });
@@ -205,11 +213,10 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
                                  std::vector<double>(count_n, 0.0)};
   std::vector<double> count_h[2] = {std::vector<double>(count_n, 0.0),
                                     std::vector<double>(count_n, 0.0)};
-  halves([&](int h, std::size_t i, int, double v, int x0, int x1, const float* z, const double* d) {
+  halves([&](int h, std::size_t i, int, double v, int x0, int x1, const double* d) {
     const Eigen::Vector3d q = second[i].plane;
     double sqa = sq_h[h][i], ca = count_h[h][i];
     for (int x = x0; x < x1; ++x) {
-      if (!(z[x] > 0)) continue;
       const double r = residual(q, us[x], v, d[x]);
       if (std::abs(r) <= band) {
         sqa += r * r;
@@ -229,11 +236,10 @@ int refit_surface_planes(cv::Mat& depth, const cv::Mat& labels, const SurfacePla
     refit += wanted[i];
   }
   if (!refit) return 0;
-  halves([&](int, std::size_t i, int y, double v, int x0, int x1, const float*, const double* d) {
+  halves([&](int, std::size_t i, int y, double v, int x0, int x1, const double* d) {
     const Eigen::Vector3d q = second[i].plane;
     float* z = depth.ptr<float>(y);
     for (int x = x0; x < x1; ++x) {
-      if (!(z[x] > 0)) continue;
       const double plane_d = q[0] * us[x] + q[1] * v + q[2];
       if (std::abs(d[x] - plane_d) <= band && plane_d > 0 && plane_d <= far_d)
         z[x] = float(fb / plane_d);

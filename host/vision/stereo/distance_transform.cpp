@@ -87,10 +87,12 @@ void distance_to_zero(const cv::Mat& mask, cv::Mat& dist) {
         // Next parabola once its left breakpoint is below x.
         while (j < last && num[std::size_t(j) + 1] < std::int64_t(x) * den[std::size_t(j) + 1]) ++j;
         const int p = v[std::size_t(j)];
-        const std::int64_t d = std::int64_t(x - p) * (x - p) + f[p];
-        out[x] = std::sqrt(float(d));
+        out[x] = float(std::int64_t(x - p) * (x - p) + f[p]);
       }
     }
+    // The distances: the squares' roots, in vectors (correctly rounded, as std::sqrt).
+    cv::Mat rows = dist.rowRange(y0, y1);
+    cv::sqrt(rows, rows);
   });
 }
 

@@ -56,6 +56,18 @@ UAV_SIMD_CLONES void add_steps(const short* a, const short* b, const int* prev, 
   for (int x = 0; x < n; ++x) next[x] = prev[x] + big_step(a[x], b[x], invalid);
 }
 
+/// maybe[x] for x_lo <= x < x_hi, where both reaches stay inside the image (in vectors): bit 0
+/// when the row has a step within reach_x on both sides (rs: the row's prefix counts), bit 1
+/// when the column has one within reach_y above and below (the running counts of the rows
+/// reach_y above, at and reach_y below).
+UAV_SIMD_CLONES void maybe_inside(const int* rs, const int* above, const int* here,
+                                  const int* below, int reach_x, int x_lo, int x_hi,
+                                  std::uint8_t* maybe) {
+  for (int x = x_lo; x < x_hi; ++x)
+    maybe[x] = std::uint8_t(((rs[x] - rs[x - reach_x] > 0) & (rs[x + reach_x] - rs[x] > 0)) |
+                            (((here[x] - above[x] > 0) & (below[x] - here[x] > 0)) << 1));
+}
+
 }  // namespace
 
 cv::Mat mixed_pixel_mask(const cv::Mat& in, double ratio, int reach_x, int reach_y, short invalid) {
@@ -112,11 +124,7 @@ cv::Mat mixed_pixel_mask(const cv::Mat& in, double ratio, int reach_x, int reach
       const int* above = col_steps.data() + std::size_t(y - reach_y) * w;
       const int* here = col_steps.data() + std::size_t(y) * w;
       const int* below = col_steps.data() + std::size_t(y + reach_y) * w;
-      const int* rs = row_steps.data();
-      for (int x = x_lo; x < x_hi; ++x)
-        maybe[std::size_t(x)] =
-            std::uint8_t(((rs[x] - rs[x - reach_x] > 0) & (rs[x + reach_x] - rs[x] > 0)) |
-                         (((here[x] - above[x] > 0) & (below[x] - here[x] > 0)) << 1));
+      maybe_inside(row_steps.data(), above, here, below, reach_x, x_lo, x_hi, maybe.data());
     } else {
       for (int x = x_lo; x < x_hi; ++x) maybe[std::size_t(x)] = std::uint8_t(maybe_at(x));
     }

@@ -10,6 +10,7 @@
 #include "stereo/band_obstacles.hpp"
 #include "stereo/disparity_noise.hpp"
 #include "stereo/feasible_region.hpp"
+#include "stereo/flying_pixels.hpp"
 #include "stereo/ground_plane.hpp"
 #include "stereo/height_grid.hpp"
 #include "stereo/hybrid_fill.hpp"
@@ -385,19 +386,10 @@ void StereoObstacleDetector::reconstruct(StereoResult& r) const {
                    ((r.depth.cols + step - 1) / step));
   r.point_colors.reserve(r.points.capacity());
   // A flying pixel: its inverse depth (disparity) differs from a valid 4-neighbour's by more
-  // than flying_pixel_ratio of its own.
+  // than flying_pixel_ratio of its own (flagged per sampled row, all columns at once).
   const float fly = static_cast<float>(params_.grid.flying_pixel_ratio);
-  auto flying = [&](int u, int v, float zc) {
-    if (fly <= 0) return false;
-    const int du[4] = {1, -1, 0, 0}, dv[4] = {0, 0, 1, -1};
-    for (int k = 0; k < 4; ++k) {
-      const int x = u + du[k], y = v + dv[k];
-      if (x < 0 || y < 0 || x >= r.depth.cols || y >= r.depth.rows) continue;
-      const float zn = r.depth.at<float>(y, x);
-      if (zn > 0 && std::abs(zc / zn - 1.0f) > fly) return true;
-    }
-    return false;
-  };
+  thread_local std::vector<std::uint8_t> flying;
+  flying.resize(std::size_t(r.depth.cols));
   // The rays' x of the sampled columns, computed once (as cam.ray computes them).
   thread_local std::vector<double> ray_x;
   ray_x.resize(std::size_t(r.depth.cols));
@@ -406,8 +398,9 @@ void StereoObstacleDetector::reconstruct(StereoResult& r) const {
     const float* z = r.depth.ptr<float>(v);
     const uchar* g = r.rectified_left.empty() ? nullptr : r.rectified_left.ptr<uchar>(v);
     const double ray_y = cam.ray(0, v)[1];
+    stereo::flying_pixels_of_row(r.depth, v, fly, flying.data());
     for (int u = 0; u < r.depth.cols; u += step) {
-      if (!(z[u] > 0) || z[u] > params_.grid.max_range_m || flying(u, v, z[u])) continue;
+      if (!(z[u] > 0) || z[u] > params_.grid.max_range_m || flying[std::size_t(u)]) continue;
       const cv::Vec3d p = cv::Vec3d(ray_x[std::size_t(u)], ray_y, 1.0) * double(z[u]);
       r.points.emplace_back(float(p[0]), float(p[1]), float(p[2]));
       const uchar c = g ? g[u] : 200;

@@ -168,7 +168,7 @@ target_sources(uav_tests PRIVATE test_input_bits.cpp test_input_bits_sources.cpp
 target_sources(uav_tests PRIVATE test_speckles.cpp)
 target_sources(uav_tests PRIVATE test_hybrid_fill.cpp)
 target_sources(uav_tests PRIVATE test_flat_runs.cpp)
-target_sources(uav_tests PRIVATE test_ground_plane.cpp)
+target_sources(uav_tests PRIVATE test_ground_plane.cpp test_flying_pixels.cpp)
 # The fuzz harnesses replayed over tests/fuzz_regressions and fuzz/seeds (no libFuzzer needed).
 target_sources(uav_tests PRIVATE test_fuzz_regressions.cpp
   ${PROJECT_SOURCE_DIR}/fuzz/harness_calibration.cpp ${PROJECT_SOURCE_DIR}/fuzz/harness_poses.cpp

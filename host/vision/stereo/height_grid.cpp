@@ -6,28 +6,12 @@
 #include <cmath>
 #include <cstdint>
 
-#include "fallback/simd_clones.hpp"
-
 namespace uav::stereo {
 
 namespace {
 constexpr double kBin = 0.1;       // histogram bin, metres
 constexpr int kBins = 40;          // 0 .. 4 m above ground
 constexpr double kOccupied = 0.3;  // metres above ground
-
-/// Each point's cell (row-major, nx per row, clamped at the far edges) and height bin, over
-/// the points' ground-frame x, z and heights (in vectors: three divisions per point).
-UAV_SIMD_CLONES void cells_and_bins(const double* x, const double* z, const double* h, int n,
-                                    double x0, double z0, double cell_m, int nx, int nz,
-                                    int* cell_of, std::uint8_t* bin_of) {
-  for (int i = 0; i < n; ++i) {
-    const int ix = std::min(nx - 1, int((x[i] - x0) / cell_m));
-    const int iz = std::min(nz - 1, int((z[i] - z0) / cell_m));
-    cell_of[i] = iz * nx + ix;
-    bin_of[i] = std::uint8_t(std::clamp(int(h[i] / kBin), 0, kBins - 1));
-  }
-}
-
 }  // namespace
 
 GridSummary height_grid(const std::vector<cv::Point3f>& points, const std::optional<GroundPlane>& g,
@@ -50,26 +34,22 @@ GridSummary height_grid(const std::vector<cv::Point3f>& points, const std::optio
   fwd = fwd / std::max(1e-9, cv::norm(fwd));
   const cv::Vec3d right = up.cross(fwd) * -1.0;  // x right when up = -y, fwd = +z
   // Ground-frame coordinates of the points in range (reused between calls: no page faults).
-  thread_local std::vector<double> xs, zs, hs;  // x, z, height
+  thread_local std::vector<std::array<double, 3>> cells;  // x, z, height
   thread_local std::vector<int> cell_of, first;
-  thread_local std::vector<std::uint8_t> bin_of, bins;
-  xs.clear();
-  zs.clear();
-  hs.clear();
+  thread_local std::vector<std::uint8_t> bins;
+  cells.clear();
   double xmin = 1e300, xmax = -1e300, zmin = 1e300, zmax = -1e300;
   for (auto& p : points) {
     const cv::Vec3d q(p.x, p.y, p.z);
     if (cv::norm(q) > max_range_m) continue;
     const double x = right.dot(q), z = fwd.dot(q), h = up.dot(q) + d;
-    xs.push_back(x);
-    zs.push_back(z);
-    hs.push_back(h);
+    cells.push_back({x, z, h});
     xmin = std::min(xmin, x);
     xmax = std::max(xmax, x);
     zmin = std::min(zmin, z);
     zmax = std::max(zmax, z);
   }
-  if (xs.empty()) {
+  if (cells.empty()) {
     s.size = {0, 0};
     s.height_m = cv::Mat(0, 0, CV_32FC1);
     s.risk = cv::Mat(0, 0, CV_32FC1);
@@ -81,20 +61,23 @@ GridSummary height_grid(const std::vector<cv::Point3f>& points, const std::optio
   s.size = {nx, nz};
   // Counting sort of the points' height bins by cell: first[c] .. first[c + 1] are cell c's.
   const std::size_t ncells = std::size_t(nx) * nz;
-  const std::size_t np = xs.size();
-  cell_of.resize(np);
-  bin_of.resize(np);
-  cells_and_bins(xs.data(), zs.data(), hs.data(), int(np), s.origin_m[0], s.origin_m[1], cell_m, nx,
-                 nz, cell_of.data(), bin_of.data());
+  cell_of.resize(cells.size());
   first.assign(ncells + 1, 0);
-  for (std::size_t i = 0; i < np; ++i) ++first[std::size_t(cell_of[i]) + 1];
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const auto& c = cells[i];
+    const int ix = std::min(nx - 1, int((c[0] - s.origin_m[0]) / cell_m));
+    const int iz = std::min(nz - 1, int((c[1] - s.origin_m[1]) / cell_m));
+    cell_of[i] = iz * nx + ix;
+    ++first[std::size_t(cell_of[i]) + 1];
+  }
   for (std::size_t c = 0; c < ncells; ++c) first[c + 1] += first[c];
-  bins.resize(np);
+  bins.resize(cells.size());
   {
     thread_local std::vector<int> fill;
     fill.assign(first.begin(), first.end() - 1);
-    for (std::size_t i = 0; i < np; ++i)
-      bins[std::size_t(fill[std::size_t(cell_of[i])]++)] = bin_of[i];
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      bins[std::size_t(fill[std::size_t(cell_of[i])]++)] =
+          std::uint8_t(std::clamp(int(cells[i][2] / kBin), 0, kBins - 1));
   }
   s.height_m = cv::Mat(nz, nx, CV_32FC1, cv::Scalar(std::nanf("")));
   s.risk = cv::Mat(nz, nx, CV_32FC1, cv::Scalar(0));

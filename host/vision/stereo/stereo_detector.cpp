@@ -388,10 +388,12 @@ void StereoObstacleDetector::reconstruct(StereoResult& r) const {
   // A flying pixel: its inverse depth (disparity) differs from a valid 4-neighbour's by more
   // than flying_pixel_ratio of its own (flagged per sampled row, all columns at once).
   const float fly = static_cast<float>(params_.grid.flying_pixel_ratio);
-  thread_local std::vector<std::uint8_t> flying;
+  thread_local std::vector<std::uint8_t> flying_kept;
+  std::vector<std::uint8_t>& flying = flying_kept;
   flying.resize(std::size_t(r.depth.cols));
   // The rays' x of the sampled columns, computed once (as cam.ray computes them).
-  thread_local std::vector<double> ray_x;
+  thread_local std::vector<double> ray_x_kept;
+  std::vector<double>& ray_x = ray_x_kept;
   ray_x.resize(std::size_t(r.depth.cols));
   for (int u = 0; u < r.depth.cols; u += step) ray_x[std::size_t(u)] = cam.ray(u, 0)[0];
   for (int v = 0; v < r.depth.rows; v += step) {

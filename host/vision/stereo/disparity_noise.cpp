@@ -20,21 +20,19 @@ double disparity_noise_px(const cv::Mat& d16, int spacing_px, int row_step, int 
                 "disparity_noise_px: spacing_px, row_step and min_samples must be >= 1");
   // |s| in 1/16 px; the samples of a smooth triplet lie within 16 of each other, so |s| <= 32.
   constexpr int kBins = 64;
-  // Without a branch (whether a triplet is smooth is a coin toss for the predictor): a triplet
-  // that is not counts into the extra last bin, which the median leaves out.
-  std::array<std::int64_t, kBins + 1> hist{};
+  std::array<std::int64_t, kBins> hist{};
+  std::int64_t n = 0;
   for (int y = 0; y < d16.rows; y += row_step) {
     const std::int16_t* d = d16.ptr<std::int16_t>(y);
     const int k = spacing_px;
     for (int x = k; x + k < d16.cols; ++x) {
       const int a = d[x - k], b = d[x], c = d[x + k];
-      const bool smooth = (a > 0) & (b > 0) & (c > 0) & (std::abs(c - a) <= 16) &
-                          (std::abs(b - a) <= 16) & (std::abs(c - b) <= 16);
-      ++hist[smooth ? std::abs(a - 2 * b + c) : kBins];
+      if (a <= 0 || b <= 0 || c <= 0) continue;
+      if (std::abs(c - a) > 16 || std::abs(b - a) > 16 || std::abs(c - b) > 16) continue;
+      ++hist[std::abs(a - 2 * b + c)];
+      ++n;
     }
   }
-  std::int64_t n = 0;
-  for (int b = 0; b < kBins; ++b) n += hist[std::size_t(b)];
   if (n < min_samples) return std::numeric_limits<double>::quiet_NaN();
   // Median of |s| with linear interpolation inside its bin (|s| is an integer in 1/16 px).
   std::int64_t below = 0;

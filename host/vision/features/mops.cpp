@@ -24,9 +24,9 @@ constexpr int kWindow = 40;  // descriptor window side at level 0, pixels
 constexpr int kPointsPerTask = 64;
 
 // Scratch images reused between calls (see WorkspacePool).
+// One strength and one blurred image per level, so that each keeps its size between calls.
 struct Workspace {
-  std::vector<cv::Mat> levels;
-  cv::Mat strength, blurred;
+  std::vector<cv::Mat> levels, strength, blurred;
 };
 
 features::WorkspacePool<Workspace>& workspaces() {
@@ -71,11 +71,14 @@ Features detect_mops(Runtime& rt, const cv::Mat& image, const MopsParams& p) {
 
   Features out;
   std::vector<float> rows;
+  ws.strength.resize(ws.levels.size());
+  ws.blurred.resize(ws.levels.size());
   for (int l = 0; l < int(ws.levels.size()); ++l) {
     const cv::Mat& level = ws.levels[l];
     if (level.cols < 3 || level.rows < 3) break;
-    harris_response(rt, level, ws.strength, hp);
-    std::vector<Corner> corners = harris_nms(rt, ws.strength, p.threshold / grey2);
+    cv::Mat &strength = ws.strength[l], &blurred = ws.blurred[l];
+    harris_response(rt, level, strength, hp);
+    std::vector<Corner> corners = harris_nms(rt, strength, p.threshold / grey2);
     std::vector<cv::Point2f> pts;
     std::vector<float> f;
     for (const Corner& c : corners)
@@ -86,7 +89,7 @@ Features detect_mops(Runtime& rt, const cv::Mat& image, const MopsParams& p) {
     const int budget = l < int(p.keep_by_level.size()) ? p.keep_by_level[l] : p.keep_per_level;
     const std::vector<int> kept = anms(pts, f, budget, p.c_robust);
     if (kept.empty()) continue;
-    gaussian_blur(rt, level, ws.blurred, blur_s);
+    gaussian_blur(rt, level, blurred, blur_s);
     const float scale = std::ldexp(1.0f, l);
     // The points' steps are independent: tasks of consecutive ANMS ranks on the threads the
     // caller's budget gives, the results kept in rank order.
@@ -97,11 +100,10 @@ Features detect_mops(Runtime& rt, const cv::Mat& image, const MopsParams& p) {
     util::parallel_tasks((n + kPointsPerTask - 1) / kPointsPerTask, [&](int t) {
       for (int r = t * kPointsPerTask; r < std::min(n, (t + 1) * kPointsPerTask); ++r) {
         const int i = kept[std::size_t(r)];
-        const cv::Point2f q =
-            features::mops_subpixel_peak(ws.strength, int(pts[i].x), int(pts[i].y));
+        const cv::Point2f q = features::mops_subpixel_peak(strength, int(pts[i].x), int(pts[i].y));
         const float theta = features::mops_orientation(level, q, p.sigma_o);
         float* d = desc.data() + std::size_t(r) * kMopsDescriptorSize;
-        if (!features::mops_descriptor(ws.blurred, q, theta, float(kMopsSampleSpacing), kMinSd, d))
+        if (!features::mops_descriptor(blurred, q, theta, float(kMopsSampleSpacing), kMinSd, d))
           continue;
         Keypoint& k = kps[std::size_t(r)];
         k.x = q.x * scale;

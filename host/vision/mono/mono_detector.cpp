@@ -327,11 +327,11 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
   // The flat masks of both radii share each frame's gradient image: the first face task to
   // need one computes it, the other waits for it; they take the frames in opposite orders, so
   // that when both start together each computes one.
-  cv::Mat gradient[2];
+  cv::Mat* gradient = gradient_;
   std::once_flag gradient_once[2];
   auto gradient_of = [&](int i) -> const cv::Mat& {
     std::call_once(gradient_once[i],
-                   [&] { gradient[i] = mono::flat_gradient(i == 0 ? prev : cur); });
+                   [&] { mono::flat_gradient(i == 0 ? prev : cur, gradient[i]); });
     return gradient[i];
   };
   auto faces_of = [&](int radius, bool prev_first) {

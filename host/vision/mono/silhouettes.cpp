@@ -6,7 +6,9 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <optional>
+#include <vector>
 
+#include "fallback/simd_clones.hpp"
 #include "mono/sweep_projection.hpp"
 
 namespace uav::mono {
@@ -295,13 +297,45 @@ void faces_of_masks(const cv::Mat& prev_flat, const cv::Mat& cur_flat, const Mot
   }
 }
 
+// One row of flat_gradient: |Sobel_x| + |Sobel_y| (3x3) of rows a (above), b, c (below), w
+// columns; sum and diff hold w + 2 ints. Integer sums, exact in float: the values of cv::Sobel's
+// CV_32F images.
+UAV_SIMD_CLONES void gradient_row(const uchar* a, const uchar* b, const uchar* c, int w, int* sum,
+                                  int* diff, float* out) {
+  for (int x = 0; x < w; ++x) {
+    sum[x + 1] = int(a[x]) + 2 * int(b[x]) + int(c[x]);
+    diff[x + 1] = int(c[x]) - int(a[x]);
+  }
+  sum[0] = sum[1];
+  diff[0] = diff[1];
+  sum[w + 1] = sum[w];
+  diff[w + 1] = diff[w];
+  for (int x = 0; x < w; ++x) {
+    const int gx = sum[x + 2] - sum[x];
+    const int gy = diff[x] + 2 * diff[x + 1] + diff[x + 2];
+    out[x] = float(std::abs(gx) + std::abs(gy));
+  }
+}
+
 }  // namespace
 
+void flat_gradient(const cv::Mat& grey, cv::Mat& out) {
+  CV_Assert(grey.type() == CV_8UC1);
+  out.create(grey.size(), CV_32F);
+  const int w = grey.cols, h = grey.rows;
+  // Per row: the columns' vertical sums (1 2 1) and differences (-1 0 1) of the rows above and
+  // below (border replicate), each with one replicated column on either side.
+  std::vector<int> sum(std::size_t(w) + 2), diff(std::size_t(w) + 2);
+  for (int y = 0; y < h; ++y)
+    gradient_row(grey.ptr<uchar>(std::max(y - 1, 0)), grey.ptr<uchar>(y),
+                 grey.ptr<uchar>(std::min(y + 1, h - 1)), w, sum.data(), diff.data(),
+                 out.ptr<float>(y));
+}
+
 cv::Mat flat_gradient(const cv::Mat& grey) {
-  cv::Mat gx, gy;
-  cv::Sobel(grey, gx, CV_32F, 1, 0, 3, 1, 0, cv::BORDER_REPLICATE);
-  cv::Sobel(grey, gy, CV_32F, 0, 1, 3, 1, 0, cv::BORDER_REPLICATE);
-  return cv::abs(gx) + cv::abs(gy);
+  cv::Mat out;
+  flat_gradient(grey, out);
+  return out;
 }
 
 cv::Mat flat_mask_of_gradient(const cv::Mat& gradient, int radius, const MonoParams& p) {

@@ -19,6 +19,8 @@ cv::Mat flat_mask(const cv::Mat& grey, int radius, const MonoParams& p);
 /// flat_mask in two steps, so that masks of several radii share the gradient: |Sobel_x| +
 /// |Sobel_y| of a grey image (CV_32F), and the mask of such a gradient image.
 cv::Mat flat_gradient(const cv::Mat& grey);
+/// flat_gradient into `out` (reused when it has the size and type already).
+void flat_gradient(const cv::Mat& grey, cv::Mat& out);
 cv::Mat flat_mask_of_gradient(const cv::Mat& gradient, int radius, const MonoParams& p);
 
 /// The flat faces of CUR (8-connected parts of its flat mask of at least p.flat_min_area_px

@@ -233,6 +233,8 @@ class MonoObstacleDetector {
   /// The float frames of the last call (the refinement's), kept so that the next call of the
   /// same size reuses their memory instead of faulting in fresh pages.
   cv::Mat prev_f_, cur_f_;
+  /// The frames' flat gradients (the silhouettes'), kept for the same reason.
+  cv::Mat gradient_[2];
 };
 
 /// The paper's rule (equations 4-6): closed when |DM - DS| <= T1, convex (DS < DM) or concave

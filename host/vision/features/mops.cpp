@@ -25,8 +25,10 @@ constexpr int kPointsPerTask = 64;
 
 // Scratch images reused between calls (see WorkspacePool).
 // One strength and one blurred image per level, so that each keeps its size between calls.
+// The descriptor rows (rows: those kept, in order; level: one level's, by ANMS rank) likewise.
 struct Workspace {
   std::vector<cv::Mat> levels, strength, blurred;
+  std::vector<float> rows, level_rows;
 };
 
 features::WorkspacePool<Workspace>& workspaces() {
@@ -70,7 +72,8 @@ Features detect_mops(Runtime& rt, const cv::Mat& image, const MopsParams& p) {
   blur_s.sigma = sigma_s;  // ksize from sigma, border replicate
 
   Features out;
-  std::vector<float> rows;
+  std::vector<float>& rows = ws.rows;
+  rows.clear();
   ws.strength.resize(ws.levels.size());
   ws.blurred.resize(ws.levels.size());
   for (int l = 0; l < int(ws.levels.size()); ++l) {
@@ -95,7 +98,8 @@ Features detect_mops(Runtime& rt, const cv::Mat& image, const MopsParams& p) {
     // caller's budget gives, the results kept in rank order.
     const int n = int(kept.size());
     std::vector<Keypoint> kps(static_cast<std::size_t>(n));
-    std::vector<float> desc(std::size_t(n) * kMopsDescriptorSize);
+    std::vector<float>& desc = ws.level_rows;
+    desc.resize(std::size_t(n) * kMopsDescriptorSize);
     std::vector<char> ok(static_cast<std::size_t>(n), 0);
     util::parallel_tasks((n + kPointsPerTask - 1) / kPointsPerTask, [&](int t) {
       for (int r = t * kPointsPerTask; r < std::min(n, (t + 1) * kPointsPerTask); ++r) {

@@ -334,18 +334,28 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
                    [&] { mono::flat_gradient(i == 0 ? prev : cur, gradient[i]); });
     return gradient[i];
   };
-  auto faces_of = [&](int radius, bool prev_first) {
+  // Each face task's scratch images share the buffers this detector keeps for it.
+  auto faces_of = [&](int radius, bool prev_first, cv::Mat* kept) {
     const cv::Mat& a = gradient_of(prev_first ? 0 : 1);
     const cv::Mat& b = gradient_of(prev_first ? 1 : 0);
-    return mono::flat_faces_of_gradients(prev_first ? a : b, prev_first ? b : a, cam, pose_prev,
-                                         pose_cur, radius, params_);
+    mono::FlatScratch s{kept[0], kept[1], kept[2], kept[3]};
+    auto out = mono::flat_faces_of_gradients(prev_first ? a : b, prev_first ? b : a, cam, pose_prev,
+                                             pose_cur, radius, params_, s);
+    kept[0] = s.mean;
+    kept[1] = s.prev_mask;
+    kept[2] = s.cur_mask;
+    kept[3] = s.labels;
+    return out;
   };
   if (params_.silhouettes)
-    tasks.push_back(
-        [&] { timed(faces_cpu, [&] { faces = faces_of(params_.flat_radius, true); }); });
+    tasks.push_back([&] {
+      timed(faces_cpu, [&] { faces = faces_of(params_.flat_radius, true, flat_scratch_[0]); });
+    });
   if (thin)
-    tasks.push_back(
-        [&] { timed(thin_cpu, [&] { thin_faces = faces_of(params_.thin_flat_radius, false); }); });
+    tasks.push_back([&] {
+      timed(thin_cpu,
+            [&] { thin_faces = faces_of(params_.thin_flat_radius, false, flat_scratch_[1]); });
+    });
   // The points' outlines need only the two branches: the last task, which the runner that
   // claims it starts once both branches have ended (while the other runner may still find
   // silhouettes). The faces join them after all tasks.

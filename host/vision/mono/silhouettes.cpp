@@ -247,9 +247,9 @@ bool encloses_hole(const cv::Mat& labels, int label, const cv::Rect& bbox, int m
 // at least half that around a hole of p.flat_min_area_px, whose band sweep into PREV's flat mask
 // finds a distinct depth).
 void faces_of_masks(const cv::Mat& prev_flat, const cv::Mat& cur_flat, const Motion& mo,
-                    const MonoParams& p, std::vector<SilhouetteFace>& out) {
+                    const MonoParams& p, std::vector<SilhouetteFace>& out, cv::Mat& labels) {
   const PinholeCamera& cam = mo.cam;
-  cv::Mat labels, stats, centroids;
+  cv::Mat stats, centroids;
   const int n = cv::connectedComponentsWithStats(cur_flat, labels, stats, centroids, 8, CV_32S);
   for (int label = 1; label < n; ++label) {
     const int area = stats.at<int>(label, cv::CC_STAT_AREA);
@@ -338,11 +338,17 @@ cv::Mat flat_gradient(const cv::Mat& grey) {
   return out;
 }
 
-cv::Mat flat_mask_of_gradient(const cv::Mat& gradient, int radius, const MonoParams& p) {
+void flat_mask_of_gradient(const cv::Mat& gradient, int radius, const MonoParams& p, cv::Mat& mean,
+                           cv::Mat& mask) {
   const int side = 2 * radius + 1;
-  cv::Mat mean;
   cv::boxFilter(gradient, mean, -1, {side, side}, {-1, -1}, true, cv::BORDER_REPLICATE);
-  return mean < p.flat_max_gradient;
+  cv::compare(mean, p.flat_max_gradient, mask, cv::CMP_LT);
+}
+
+cv::Mat flat_mask_of_gradient(const cv::Mat& gradient, int radius, const MonoParams& p) {
+  cv::Mat mean, mask;
+  flat_mask_of_gradient(gradient, radius, p, mean, mask);
+  return mask;
 }
 
 cv::Mat flat_mask(const cv::Mat& grey, int radius, const MonoParams& p) {
@@ -355,10 +361,21 @@ std::vector<SilhouetteFace> flat_faces_of_gradients(const cv::Mat& prev_gradient
                                                     const Eigen::Isometry3d& pose_prev,
                                                     const Eigen::Isometry3d& pose_cur, int radius,
                                                     const MonoParams& p) {
+  FlatScratch scratch;
+  return flat_faces_of_gradients(prev_gradient, cur_gradient, cam, pose_prev, pose_cur, radius, p,
+                                 scratch);
+}
+
+std::vector<SilhouetteFace> flat_faces_of_gradients(const cv::Mat& prev_gradient,
+                                                    const cv::Mat& cur_gradient,
+                                                    const PinholeCamera& cam,
+                                                    const Eigen::Isometry3d& pose_prev,
+                                                    const Eigen::Isometry3d& pose_cur, int radius,
+                                                    const MonoParams& p, FlatScratch& s) {
   std::vector<SilhouetteFace> out;
-  faces_of_masks(flat_mask_of_gradient(prev_gradient, radius, p),
-                 flat_mask_of_gradient(cur_gradient, radius, p), motion(cam, pose_prev, pose_cur),
-                 p, out);
+  flat_mask_of_gradient(prev_gradient, radius, p, s.mean, s.prev_mask);
+  flat_mask_of_gradient(cur_gradient, radius, p, s.mean, s.cur_mask);
+  faces_of_masks(s.prev_mask, s.cur_mask, motion(cam, pose_prev, pose_cur), p, out, s.labels);
   return out;
 }
 

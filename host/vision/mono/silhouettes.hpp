@@ -22,6 +22,15 @@ cv::Mat flat_gradient(const cv::Mat& grey);
 /// flat_gradient into `out` (reused when it has the size and type already).
 void flat_gradient(const cv::Mat& grey, cv::Mat& out);
 cv::Mat flat_mask_of_gradient(const cv::Mat& gradient, int radius, const MonoParams& p);
+/// The same into `mask`, `mean` its scratch (both reused when they have the size already).
+void flat_mask_of_gradient(const cv::Mat& gradient, int radius, const MonoParams& p, cv::Mat& mean,
+                           cv::Mat& mask);
+
+/// Scratch images of flat_faces_of_gradients (their headers may share a caller's buffers,
+/// which are then written in place where the size fits).
+struct FlatScratch {
+  cv::Mat mean, prev_mask, cur_mask, labels;
+};
 
 /// The flat faces of CUR (8-connected parts of its flat mask of at least p.flat_min_area_px
 /// pixels, or of at least half that that enclose a hole of p.flat_min_area_px: a frame's thin
@@ -55,6 +64,13 @@ std::vector<SilhouetteFace> flat_faces_of_gradients(const cv::Mat& prev_gradient
                                                     const Eigen::Isometry3d& pose_prev,
                                                     const Eigen::Isometry3d& pose_cur, int radius,
                                                     const MonoParams& p);
+/// The same with the caller's scratch images.
+std::vector<SilhouetteFace> flat_faces_of_gradients(const cv::Mat& prev_gradient,
+                                                    const cv::Mat& cur_gradient,
+                                                    const PinholeCamera& cam,
+                                                    const Eigen::Isometry3d& pose_prev,
+                                                    const Eigen::Isometry3d& pose_cur, int radius,
+                                                    const MonoParams& p, FlatScratch& scratch);
 
 /// The depth at which a CUR region best matches PREV, and how well.
 struct InteriorDepth {

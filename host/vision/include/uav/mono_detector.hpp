@@ -235,6 +235,8 @@ class MonoObstacleDetector {
   cv::Mat prev_f_, cur_f_;
   /// The frames' flat gradients (the silhouettes'), kept for the same reason.
   cv::Mat gradient_[2];
+  /// The scratch images of the two silhouette tasks (mean gradient, both masks, labels).
+  cv::Mat flat_scratch_[2][4];
 };
 
 /// The paper's rule (equations 4-6): closed when |DM - DS| <= T1, convex (DS < DM) or concave

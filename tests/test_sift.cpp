@@ -120,17 +120,29 @@ TEST(SiftFallback, DeterministicSortedAndNormalised) {
   }
 }
 
+// The budget's keypoints are the first of the unbudgeted list, position, scale and angle
+// included (detect_sift orients only the strongest candidates under a budget).
 TEST(SiftFallback, MaxFeaturesKeepsTheStrongest) {
   const cv::Mat img = testkit::scene_image({320, 240}, 3);
   const Features all = detect_sift(fallback_runtime(), img);
-  SiftParams p;
-  p.max_features = 50;
-  const Features top = detect_sift(fallback_runtime(), img, p);
-  ASSERT_EQ(top.keypoints.size(), 50u);
-  ASSERT_GT(all.keypoints.size(), 50u);
-  for (int i = 0; i < 50; ++i) {
-    EXPECT_EQ(top.keypoints[i].response, all.keypoints[i].response);
-    EXPECT_EQ(testkit::exact_mismatch(top.descriptors.row(i), all.descriptors.row(i)), "");
+  const int n = int(all.keypoints.size());
+  ASSERT_GT(n, 200);
+  for (int budget : {1, 50, 137, n / 2, n - 1}) {
+    SCOPED_TRACE("max_features " + std::to_string(budget));
+    SiftParams p;
+    p.max_features = budget;
+    const Features top = detect_sift(fallback_runtime(), img, p);
+    ASSERT_EQ(int(top.keypoints.size()), budget);
+    for (int i = 0; i < budget; ++i) {
+      const Keypoint &a = top.keypoints[i], &b = all.keypoints[i];
+      EXPECT_EQ(a.response, b.response);
+      EXPECT_EQ(a.x, b.x);
+      EXPECT_EQ(a.y, b.y);
+      EXPECT_EQ(a.size, b.size);
+      EXPECT_EQ(a.angle, b.angle);
+      EXPECT_EQ(a.octave, b.octave);
+      EXPECT_EQ(testkit::exact_mismatch(top.descriptors.row(i), all.descriptors.row(i)), "");
+    }
   }
 }
 

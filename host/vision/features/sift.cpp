@@ -124,20 +124,41 @@ Features detect_sift(Runtime& rt, const cv::Mat& image, const SiftParams& p) {
   std::vector<SiftCandidate> cands;
   for (const auto& f : found) cands.insert(cands.end(), f.begin(), f.end());
 
-  // Phase 2: orientations (one keypoint per histogram peak).
+  // Phase 2: orientations (one keypoint per histogram peak). With a budget, only of the
+  // strongest candidates: a candidate's keypoints share its response, so once the budget is
+  // filled by candidates of response >= r, one weaker than r cannot be among the strongest.
   const int n_cand = int(cands.size());
-  const int n_chunks = (n_cand + kKeypointsPerTask - 1) / kKeypointsPerTask;
-  std::vector<std::vector<Oriented>> oriented(n_chunks);
-  util::parallel_tasks(n_chunks, [&](int t) {
-    float angles[features::kSiftOrientationBins];
-    const int end = std::min(n_cand, (t + 1) * kKeypointsPerTask);
-    for (int i = t * kKeypointsPerTask; i < end; ++i) {
-      const SiftCandidate& c = cands[i];
-      const Gradients& g = grads[c.octave][c.layer];
-      const int n = features::sift_orientations(g.mag, g.ori, c.x, c.y, c.sigma, angles);
-      for (int a = 0; a < n; ++a) oriented[t].push_back({i, angles[a]});
-    }
-  });
+  std::vector<int> todo(std::size_t(n_cand), 0);
+  for (int i = 0; i < n_cand; ++i) todo[std::size_t(i)] = i;
+  const bool budget = p.max_features > 0 && n_cand > p.max_features;
+  if (budget)
+    std::stable_sort(todo.begin(), todo.end(),
+                     [&](int a, int b) { return cands[a].response > cands[b].response; });
+  std::vector<std::vector<Oriented>> oriented;
+  for (int done = 0, count = 0; done < n_cand;) {
+    const int end =
+        budget ? std::min(n_cand, done + std::max(kKeypointsPerTask, p.max_features - count))
+               : n_cand;
+    const int n_chunks = (end - done + kKeypointsPerTask - 1) / kKeypointsPerTask;
+    const std::size_t first = oriented.size();
+    oriented.resize(first + std::size_t(n_chunks));
+    util::parallel_tasks(n_chunks, [&](int t) {
+      float angles[features::kSiftOrientationBins];
+      const int stop = std::min(end, done + (t + 1) * kKeypointsPerTask);
+      for (int k = done + t * kKeypointsPerTask; k < stop; ++k) {
+        const int i = todo[std::size_t(k)];
+        const SiftCandidate& c = cands[i];
+        const Gradients& g = grads[c.octave][c.layer];
+        const int n = features::sift_orientations(g.mag, g.ori, c.x, c.y, c.sigma, angles);
+        for (int a = 0; a < n; ++a) oriented[first + std::size_t(t)].push_back({i, angles[a]});
+      }
+    });
+    for (std::size_t t = first; t < oriented.size(); ++t) count += int(oriented[t].size());
+    done = end;
+    if (budget && count >= p.max_features && done < n_cand &&
+        cands[todo[std::size_t(done)]].response < cands[todo[std::size_t(done - 1)]].response)
+      break;
+  }
 
   // Keypoints in input pixels, strongest first with a total tie-break (deterministic).
   const OctaveFrame frame{ss.upsampled};

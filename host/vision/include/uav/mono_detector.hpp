@@ -42,13 +42,12 @@ struct MonoParams {
   /// Lowe's SIFT with the contrast threshold 0.03 / s (not 0.04 / s) and without the initial
   /// doubling: about a third of the doubled detector's time (the MOPS budget above costs
   /// about what that saves), still more triangulated points than OpenCV's SIFT pipeline.
-  /// Only the 450 strongest keypoints of a frame get a descriptor (the descriptors were half
-  /// of the branch's work; on the rendered sets the same obstacles are found with them alone).
+  /// All keypoints get a descriptor: a budget of the 450 or 700 strongest a frame (450: 18 %
+  /// less work a pair) lost an open frame on seeds 7840-7859 (bench/README.md, session 16).
   SiftParams sift = [] {
     SiftParams s;
     s.contrast_threshold = 0.03;
     s.upsample = false;
-    s.max_features = 450;
     return s;
   }();
   /// Ratio test for MOPS matches: 0.8, looser than SIFT's, since a 40 x 40 px MOPS window on a

@@ -327,25 +327,35 @@ MonoResult MonoObstacleDetector::detect(const cv::Mat& prev_in, const cv::Mat& c
   // The flat masks of both radii share each frame's gradient image: the first face task to
   // need one computes it, the other waits for it; they take the frames in opposite orders, so
   // that when both start together each computes one.
-  cv::Mat gradient[2];
+  cv::Mat* gradient = gradient_;
   std::once_flag gradient_once[2];
   auto gradient_of = [&](int i) -> const cv::Mat& {
     std::call_once(gradient_once[i],
-                   [&] { gradient[i] = mono::flat_gradient(i == 0 ? prev : cur); });
+                   [&] { mono::flat_gradient(i == 0 ? prev : cur, gradient[i]); });
     return gradient[i];
   };
-  auto faces_of = [&](int radius, bool prev_first) {
+  // Each face task's scratch images share the buffers this detector keeps for it.
+  auto faces_of = [&](int radius, bool prev_first, cv::Mat* kept) {
     const cv::Mat& a = gradient_of(prev_first ? 0 : 1);
     const cv::Mat& b = gradient_of(prev_first ? 1 : 0);
-    return mono::flat_faces_of_gradients(prev_first ? a : b, prev_first ? b : a, cam, pose_prev,
-                                         pose_cur, radius, params_);
+    mono::FlatScratch s{kept[0], kept[1], kept[2], kept[3]};
+    auto out = mono::flat_faces_of_gradients(prev_first ? a : b, prev_first ? b : a, cam, pose_prev,
+                                             pose_cur, radius, params_, s);
+    kept[0] = s.mean;
+    kept[1] = s.prev_mask;
+    kept[2] = s.cur_mask;
+    kept[3] = s.labels;
+    return out;
   };
   if (params_.silhouettes)
-    tasks.push_back(
-        [&] { timed(faces_cpu, [&] { faces = faces_of(params_.flat_radius, true); }); });
+    tasks.push_back([&] {
+      timed(faces_cpu, [&] { faces = faces_of(params_.flat_radius, true, flat_scratch_[0]); });
+    });
   if (thin)
-    tasks.push_back(
-        [&] { timed(thin_cpu, [&] { thin_faces = faces_of(params_.thin_flat_radius, false); }); });
+    tasks.push_back([&] {
+      timed(thin_cpu,
+            [&] { thin_faces = faces_of(params_.thin_flat_radius, false, flat_scratch_[1]); });
+    });
   // The points' outlines need only the two branches: the last task, which the runner that
   // claims it starts once both branches have ended (while the other runner may still find
   // silhouettes). The faces join them after all tasks.

@@ -42,6 +42,8 @@ struct MonoParams {
   /// Lowe's SIFT with the contrast threshold 0.03 / s (not 0.04 / s) and without the initial
   /// doubling: about a third of the doubled detector's time (the MOPS budget above costs
   /// about what that saves), still more triangulated points than OpenCV's SIFT pipeline.
+  /// All keypoints get a descriptor: a budget of the 450 or 700 strongest a frame (450: 18 %
+  /// less work a pair) lost an open frame on seeds 7840-7859 (bench/README.md, session 16).
   SiftParams sift = [] {
     SiftParams s;
     s.contrast_threshold = 0.03;
@@ -233,6 +235,10 @@ class MonoObstacleDetector {
   /// The float frames of the last call (the refinement's), kept so that the next call of the
   /// same size reuses their memory instead of faulting in fresh pages.
   cv::Mat prev_f_, cur_f_;
+  /// The frames' flat gradients (the silhouettes'), kept for the same reason.
+  cv::Mat gradient_[2];
+  /// The scratch images of the two silhouette tasks (mean gradient, both masks, labels).
+  cv::Mat flat_scratch_[2][4];
 };
 
 /// The paper's rule (equations 4-6): closed when |DM - DS| <= T1, convex (DS < DM) or concave

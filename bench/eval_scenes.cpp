@@ -179,6 +179,7 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
   StereoObstacleDetector sgm(rt, calib, sgm_params);
   StereoObstacleDetector sad(rt, calib, params_for(StereoMatcher::Sad));
   out.num_disparities = sgm.disparity_range().num_disparities;
+  const double min_m2 = sgm.params().bands.min_obstacle_area_m2;
   for (int i = 0; i < opt.scenes; ++i) {
     const unsigned seed = opt.seed + unsigned(i);
     const synth::SynthScene scene = synth::random_scene(seed, kind.options);
@@ -212,7 +213,7 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
       const std::vector<int> by_oracle = testkit::match_band(oracle, truth);
       for (std::size_t t = 0; t < truth.size(); ++t) {
         if (by_gt[t] >= 0 || by_oracle[t] < 0) continue;
-        const bench::Loss loss = bench::diagnose_loss(scene, st.left, gt, b, truth, t);
+        const bench::Loss loss = bench::diagnose_loss(scene, st.left, gt, b, truth, t, min_m2);
         ++out.causes[std::size_t(loss.cause)];
         note(out, opt, seed, gt.bands[b], loss.text);
       }
@@ -224,7 +225,7 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
         ++out.oracle_misses;
         note(out, opt, seed, oracle,
              "oracle misses (GT disparity finds) " +
-                 bench::diagnose_loss(scene, st.left, as_result, b, truth, t).text);
+                 bench::diagnose_loss(scene, st.left, as_result, b, truth, t, min_m2).text);
       }
       if (opt.diagnose_sgm) {
         const std::vector<int> by_sgm = testkit::match_band(results[0].bands[b], truth);
@@ -233,9 +234,10 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
           if (d >= 0) hit[std::size_t(d)] = true;
         for (std::size_t t = 0; t < truth.size(); ++t) {
           if (by_sgm[t] >= 0 || by_gt[t] < 0) continue;
-          const bench::Loss loss = bench::diagnose_loss(scene, st.left, results[0], b, truth, t);
+          const bench::Loss loss =
+              bench::diagnose_loss(scene, st.left, results[0], b, truth, t, min_m2);
           std::string gap;
-          if (loss.cause == bench::LossCause::Merged)
+          if (loss.cause == bench::LossCause::Merged || loss.cause == bench::LossCause::Touching)
             gap = "; " + bench::merge_gap(st.left, st.disparity, results[0], b,
                                           std::size_t(loss.detection), truth, loss.merged)
                              .text;
@@ -332,12 +334,14 @@ int main(int argc, char** argv) {
       "\nGround-truth disparity against the oracle: obstacles the oracle finds and the "
       "pipeline misses, by cause; its boxes matching no obstacle; obstacles it finds and the "
       "oracle misses.\n\n"
-      "| set | rig | merged | split | partial | ground | mask | false boxes | oracle misses |\n"
-      "|---|---|---|---|---|---|---|---|---|\n");
-  for (const SetResult& r : results)
-    std::printf("| %s | %dx%d, B %.2f | %d | %d | %d | %d | %d | %d | %d |\n", r.kind.c_str(),
-                r.width, r.width * 3 / 4, r.baseline, r.causes[0], r.causes[1], r.causes[2],
-                r.causes[3], r.causes[4], r.false_boxes, r.oracle_misses);
+      "| set | rig | merged | touching | split | partial | ground | small | mask | false boxes "
+      "| oracle misses |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const SetResult& r : results) {
+    std::printf("| %s | %dx%d, B %.2f |", r.kind.c_str(), r.width, r.width * 3 / 4, r.baseline);
+    for (int c : r.causes) std::printf(" %d |", c);
+    std::printf(" %d | %d |\n", r.false_boxes, r.oracle_misses);
+  }
   if (opt.diagnose > 0) {
     std::printf("\nDiagnosed (ground-truth disparity through the pipeline):\n\n");
     for (const SetResult& r : results)

@@ -68,6 +68,10 @@ const char* to_string(LossCause c) {
   switch (c) {
     case LossCause::Merged:
       return "merged";
+    case LossCause::Touching:
+      return "touching";
+    case LossCause::Small:
+      return "small";
     case LossCause::Split:
       return "split";
     case LossCause::Partial:
@@ -82,7 +86,8 @@ const char* to_string(LossCause c) {
 
 Loss diagnose_loss(const synth::SynthScene& scene, const synth::SynthView& view,
                    const StereoResult& r, std::size_t band,
-                   const std::vector<testkit::BandTruth>& truths, std::size_t truth) {
+                   const std::vector<testkit::BandTruth>& truths, std::size_t truth,
+                   double min_area_m2) {
   const BandResult& b = r.bands[band];
   const testkit::BandTruth& t = truths[truth];
   Loss loss;
@@ -108,7 +113,10 @@ Loss diagnose_loss(const synth::SynthScene& scene, const synth::SynthView& view,
         loss.merged.push_back(int(k));
       }
     if (!others.empty() || box.area() > 2 * t.bbox.area()) {
-      loss.cause = LossCause::Merged;
+      const int partner = touching_partner(scene, t.id);
+      bool with_partner = false;
+      for (int k : loss.merged) with_partner |= truths[std::size_t(k)].id == partner;
+      loss.cause = partner >= 0 && with_partner ? LossCause::Touching : LossCause::Merged;
       loss.detection = biggest;
       std::snprintf(buf, sizeof buf, "%s: merged into a %dx%d box (IoU %.2f) with%s", what.c_str(),
                     box.width, box.height, testkit::iou(box, t.bbox),
@@ -129,13 +137,19 @@ Loss diagnose_loss(const synth::SynthScene& scene, const synth::SynthView& view,
   } else {
     const double ground = share_in(view, t.id, b.max_distance_m, r.ground_mask);
     const double mask = share_in(view, t.id, b.max_distance_m, b.mask);
-    loss.cause = ground > 0.3 ? LossCause::Ground : LossCause::Mask;
+    const synth::SynthCamera& cam = view.camera;
+    const double area_m2 = t.area_px * t.median_depth * t.median_depth / (cam.fx * cam.fy);
+    const bool cut = (t.bbox.y == 0 && t.bbox.br().y == view.depth.rows) ||
+                     (t.bbox.x == 0 && t.bbox.br().x == view.depth.cols);
+    loss.cause = ground > 0.3                    ? LossCause::Ground
+                 : area_m2 < min_area_m2 && !cut ? LossCause::Small
+                                                 : LossCause::Mask;
     std::snprintf(buf, sizeof buf,
-                  "%s: no box; %.0f %% of its pixels marked ground, %.0f %% in the cleaned "
-                  "band mask (ground plane n=(%.2f %.2f %.2f) d=%.2f)",
-                  what.c_str(), 100 * ground, 100 * mask, r.ground ? r.ground->normal[0] : 0.0,
-                  r.ground ? r.ground->normal[1] : 0.0, r.ground ? r.ground->normal[2] : 0.0,
-                  r.ground ? r.ground->d : 0.0);
+                  "%s: no box; %.3f m^2 seen, %.0f %% of its pixels marked ground, %.0f %% in "
+                  "a kept obstacle (ground plane n=(%.2f %.2f %.2f) d=%.2f)",
+                  what.c_str(), area_m2, 100 * ground, 100 * mask,
+                  r.ground ? r.ground->normal[0] : 0.0, r.ground ? r.ground->normal[1] : 0.0,
+                  r.ground ? r.ground->normal[2] : 0.0, r.ground ? r.ground->d : 0.0);
   }
   loss.text = buf;
   return loss;

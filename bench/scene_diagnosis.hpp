@@ -11,9 +11,9 @@
 
 namespace uav::bench {
 
-enum class LossCause { Merged, Split, Partial, Ground, Mask };
-constexpr int kLossCauses = 5;
-/// "merged", "split", "partial", "ground", "mask".
+enum class LossCause { Merged, Touching, Split, Partial, Ground, Small, Mask };
+constexpr int kLossCauses = 7;
+/// "merged", "touching", "split", "partial", "ground", "small", "mask".
 const char* to_string(LossCause c);
 
 /// One obstacle of a band lost by a pipeline run.
@@ -25,13 +25,19 @@ struct Loss {
 };
 
 /// The cause of losing `truth` (found by no detection of `band`): Merged when a detection
-/// covers over half of its box and is over twice its size (or covers another truth too);
-/// Split when two or more detections each cover over 15 % of it; Partial when one covers
-/// part of it; else Ground when over 30 % of its band pixels are in r.ground_mask, else
-/// Mask. `scene` and `view` describe the obstacle (kind, hanging, touching neighbour).
+/// covers over half of its box and is over twice its size (or covers another truth too),
+/// Touching when one of those other truths is the box touching its side; Split when two or
+/// more detections each cover over 15 % of it; Partial when one covers part of it; else
+/// Ground when over 30 % of its band pixels are in r.ground_mask, else Small when its whole
+/// visible area at its median depth (area_px z^2 / (fx fy)) is under `min_area_m2` (the
+/// pipeline's metric minimum, which the truths and the oracle do not have) and the view does
+/// not cut it on two opposite sides, else Mask (no kept obstacle holds it: the band mask's
+/// cleaning, the layer split or the sizes of its pieces). `scene` and `view` describe the
+/// obstacle (kind, hanging, touching neighbour).
 Loss diagnose_loss(const synth::SynthScene& scene, const synth::SynthView& view,
                    const StereoResult& r, std::size_t band,
-                   const std::vector<testkit::BandTruth>& truths, std::size_t truth);
+                   const std::vector<testkit::BandTruth>& truths, std::size_t truth,
+                   double min_area_m2);
 
 /// What an unmatched detection of `band` covers: the share of its mask pixels on ground,
 /// on each obstacle, on the wall (labels of `view`), one line.

@@ -20,8 +20,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <map>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
@@ -267,8 +269,93 @@ void explain_frame(GlobalMap& map, const std::vector<cv::Vec3f>& pts, const Eige
               GlobalMap::describe(a).c_str());
 }
 
+/// What the map takes from one frame's detection (the cache's record).
+struct Detection {
+  bool has_ground = false;
+  double ground_d = 0;                                         // the ground plane's offset, metres
+  double noise_px = std::numeric_limits<double>::quiet_NaN();  // StereoResult::disparity_noise_px
+  double sigma_px = 0;                                         // frame_sigma()
+  std::vector<cv::Vec3f> points;
+};
+
+/// Reads a cache file written by save_detections; false when absent or of another length.
+bool load_detections(const std::string& path, std::size_t frames, std::vector<Detection>& out) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return false;
+  std::uint32_t n = 0;
+  bool ok = std::fread(&n, sizeof n, 1, f) == 1 && n == frames;
+  out.assign(ok ? n : 0, Detection{});
+  for (Detection& d : out) {
+    std::uint8_t g = 0;
+    std::uint32_t np = 0;
+    ok = ok && std::fread(&g, 1, 1, f) == 1 && std::fread(&d.ground_d, 8, 1, f) == 1 &&
+         std::fread(&d.noise_px, 8, 1, f) == 1 && std::fread(&d.sigma_px, 8, 1, f) == 1 &&
+         std::fread(&np, 4, 1, f) == 1;
+    if (!ok) break;
+    d.has_ground = g != 0;
+    d.points.resize(np);
+    ok = np == 0 || std::fread(d.points.data(), sizeof(cv::Vec3f), np, f) == np;
+  }
+  std::fclose(f);
+  return ok;
+}
+
+void save_detections(const std::string& path, const std::vector<Detection>& ds) {
+  const std::string tmp = path + ".tmp" + std::to_string(getpid());
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw std::runtime_error("cannot write " + tmp);
+  const auto n = static_cast<std::uint32_t>(ds.size());
+  std::fwrite(&n, sizeof n, 1, f);
+  for (const Detection& d : ds) {
+    const std::uint8_t g = d.has_ground;
+    const auto np = static_cast<std::uint32_t>(d.points.size());
+    std::fwrite(&g, 1, 1, f);
+    std::fwrite(&d.ground_d, 8, 1, f);
+    std::fwrite(&d.noise_px, 8, 1, f);
+    std::fwrite(&d.sigma_px, 8, 1, f);
+    std::fwrite(&np, 4, 1, f);
+    std::fwrite(d.points.data(), sizeof(cv::Vec3f), np, f);
+  }
+  if (std::fclose(f) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot write " + path);
+}
+
+/// The flight's detections, frame by frame. With UAV_EVAL_MAP_CACHE=DIR they are read from
+/// DIR/`key`.det when there (written there otherwise), so that map rules can be compared on many
+/// flights without matching them again (not with UAV_EVAL_MAP_NOISE or _NOISE_SCALE, which need
+/// the matcher's own output).
+template <class Observe>
+std::vector<Detection> detections(StereoObstacleDetector& det, const std::vector<Frame>& frames,
+                                  int quality, const std::string& key, Observe observe) {
+  const char* dir = std::getenv("UAV_EVAL_MAP_CACHE");
+  const bool cached =
+      dir && !std::getenv("UAV_EVAL_MAP_NOISE") && !std::getenv("UAV_EVAL_MAP_NOISE_SCALE");
+  const std::string path = cached ? std::string(dir) + "/" + key + ".det" : "";
+  std::vector<Detection> out;
+  if (cached && load_detections(path, frames.size(), out)) return out;
+  out.clear();
+  const std::vector<Frame> mjpeg = quality == kMjpeg ? through_mjpeg(frames) : std::vector<Frame>{};
+  const std::vector<Frame>& in = quality == kMjpeg ? mjpeg : frames;
+  for (const Frame& f : in) {
+    const StereoResult r = quality == kTruth
+                               ? det.detect_from_depth(f.depth, f.left)
+                               : det.detect(jpeg(f.left, quality), jpeg(f.right, quality));
+    observe(r, f);
+    Detection d;
+    d.has_ground = r.ground.has_value();
+    d.ground_d = r.ground ? r.ground->d : 0.0;
+    d.noise_px = r.disparity_noise_px;
+    d.sigma_px = frame_sigma(det, r);
+    d.points.assign(r.points.begin(), r.points.end());
+    out.push_back(std::move(d));
+  }
+  if (cached) save_detections(path, out);
+  return out;
+}
+
 std::vector<MapRun> map_flight(Runtime& rt, const synth::FlightSequence& seq,
-                               const std::vector<Frame>& frames, int quality) {
+                               const std::vector<Frame>& frames, int quality,
+                               const std::string& key) {
   StereoObstacleDetector det(rt, synth::rectified_calibration(seq.camera()), StereoParams{});
   const cv::Vec3d up = kUp;
   GroundHeightFilter ground;
@@ -282,46 +369,47 @@ std::vector<MapRun> map_flight(Runtime& rt, const synth::FlightSequence& seq,
   RingTally rings;
   const bool want_rings = std::getenv("UAV_EVAL_MAP_RINGS") != nullptr;
   const double radius = 0.5 * StereoParams{}.vehicle.diameter_m;
+  // UAV_EVAL_MAP_NOISE: the disparity's error on obstacle pixels against the rendered truth.
+  auto observe = [&](const StereoResult& r, const Frame& f) {
+    if (!std::getenv("UAV_EVAL_MAP_NOISE")) return;
+    const double fb = det.rig().fx * det.rig().baseline;
+    std::vector<float> e;
+    int valid = 0, outliers = 0;
+    for (int y = 0; y < r.depth.rows; ++y)
+      for (int x = 0; x < r.depth.cols; ++x) {
+        const float ze = r.depth.at<float>(y, x), zt = f.depth.at<float>(y, x);
+        if (!(ze > 0) || !(zt > 0) || f.labels.at<int>(y, x) < 0) continue;
+        const float d = float(fb / ze - fb / zt);
+        ++valid;
+        outliers += std::fabs(d) > 1;
+        if (std::fabs(d) < 3) e.push_back(d);
+      }
+    if (!e.empty()) {
+      std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+      const float med = e[e.size() / 2];
+      for (float& v : e) v = std::fabs(v - med);
+      std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+      noise.push_back(1.4826 * e[e.size() / 2]);
+      outlier_rate.push_back(double(outliers) / valid);
+    }
+  };
+  const std::vector<Detection> ds = detections(det, frames, quality, key, observe);
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const Frame& f = frames[k];
-    const StereoResult r = quality == kTruth
-                               ? det.detect_from_depth(f.depth, f.left)
-                               : det.detect(jpeg(f.left, quality), jpeg(f.right, quality));
-    if (std::isfinite(r.disparity_noise_px)) measured.push_back(r.disparity_noise_px);
-    if (std::getenv("UAV_EVAL_MAP_NOISE")) {
-      const double fb = det.rig().fx * det.rig().baseline;
-      std::vector<float> e;
-      int valid = 0, outliers = 0;
-      for (int y = 0; y < r.depth.rows; ++y)
-        for (int x = 0; x < r.depth.cols; ++x) {
-          const float ze = r.depth.at<float>(y, x), zt = f.depth.at<float>(y, x);
-          if (!(ze > 0) || !(zt > 0) || f.labels.at<int>(y, x) < 0) continue;
-          const float d = float(fb / ze - fb / zt);
-          ++valid;
-          outliers += std::fabs(d) > 1;
-          if (std::fabs(d) < 3) e.push_back(d);
-        }
-      if (!e.empty()) {
-        std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
-        const float med = e[e.size() / 2];
-        for (float& v : e) v = std::fabs(v - med);
-        std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
-        noise.push_back(1.4826 * e[e.size() / 2]);
-        outlier_rate.push_back(double(outliers) / valid);
-      }
-    }
+    const Detection& r = ds[k];
+    if (std::isfinite(r.noise_px)) measured.push_back(r.noise_px);
     const Eigen::Vector3d c = f.pose.translation();
     const cv::Vec3d cam(c.x(), c.y(), c.z());
-    if (r.ground) {
-      ground.add(cam.dot(up) - r.ground->d);
+    if (r.has_ground) {
+      ground.add(cam.dot(up) - r.ground_d);
       if (map) map->set_ground_height(*ground.value());
       for (auto& m : others) m->set_ground_height(*ground.value());
     }
-    if (map) map->set_disparity_sigma(frame_sigma(det, r));
-    for (auto& m : others) m->set_disparity_sigma(frame_sigma(det, r));
+    if (map) map->set_disparity_sigma(r.sigma_px);
+    for (auto& m : others) m->set_disparity_sigma(r.sigma_px);
     if (!map && ground.value()) {
-      GlobalMapParams gp = stereo_map_params(frame_sigma(det, r), det.rig().fx * det.rig().baseline,
-                                             det.point_spacing_rad());
+      GlobalMapParams gp =
+          stereo_map_params(r.sigma_px, det.rig().fx * det.rig().baseline, det.point_spacing_rad());
       gp.up = up;
       if (const char* a = std::getenv("UAV_EVAL_MAP_AREA")) gp.min_hit_area_m2 = std::atof(a);
       if (const char* a = std::getenv("UAV_EVAL_MAP_POINTS")) gp.min_hit_points = std::atoi(a);
@@ -337,7 +425,7 @@ std::vector<MapRun> map_flight(Runtime& rt, const synth::FlightSequence& seq,
       map = std::make_unique<GlobalMap>(gp);
     }
     if (!map) continue;
-    const std::vector<cv::Vec3f> pts(r.points.begin(), r.points.end());
+    const std::vector<cv::Vec3f>& pts = r.points;
     tally_sources(*map, det.rig(), f, pts, sources);
     if (want_rings) tally_rings(*map, det.rig(), f, pts, rings);
     const double stamp = 0.05 * double(k);
@@ -443,8 +531,10 @@ int main(int argc, char** argv) {
     std::vector<MapRun> pngs;
     const std::vector<std::string> specs = variants();
     for (const int q : codecs) {
-      const std::vector<MapRun> ms = q == kMjpeg ? map_flight(rt, seq, through_mjpeg(frames), 0)
-                                                 : map_flight(rt, seq, frames, q);
+      const std::string key = std::to_string(seed) + "_" + std::to_string(w) + "x" +
+                              std::to_string(h) + "_" + std::to_string(frames_n) + "_q" +
+                              std::to_string(q);
+      const std::vector<MapRun> ms = map_flight(rt, seq, frames, q, key);
       if (q == 0) pngs = ms;
       for (std::size_t v = 0; v < ms.size(); ++v) {
         const MapRun& m = ms[v];

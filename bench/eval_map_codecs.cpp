@@ -108,6 +108,7 @@ bool band_point(const GlobalMap& map, const Frame& f, const cv::Vec3f& p, cv::Ve
 
 void tally_sources(const GlobalMap& map, const RectifiedStereo& rig, const Frame& f,
                    const std::vector<cv::Vec3f>& pts, SourceTally& tally) {
+  if (f.labels.empty()) return;  // replayed from the cache: not rendered
   for (const cv::Vec3f& p : pts) {
     cv::Vec3d w;
     if (!band_point(map, f, p, w)) continue;
@@ -512,29 +513,55 @@ int main(int argc, char** argv) {
     render.noise_seed = seed;
     const synth::SynthCamera cam = synth::SynthCamera::make({w, h}, 450.0 * w / 640, 0.12);
     const synth::FlightSequence seq(seed, cam, co, render);
+    std::vector<int> codecs = {0};  // PNG first, once (a 0 among the Q: nothing else)
+    for (const int q : qualities)
+      if (q != 0) codecs.push_back(q);
+    const std::string flight = std::to_string(seed) + "_" + std::to_string(w) + "x" +
+                               std::to_string(h) + "_" + std::to_string(frames_n);
+    // Every codec's detections and the ceiling cached: the frames are not rendered (their poses
+    // suffice; the phantoms' point sources are then not told).
+    const char* cache = std::getenv("UAV_EVAL_MAP_CACHE");
+    const std::string ceiling_path =
+        cache ? std::string(cache) + "/" + flight + "_ceiling.txt" : std::string();
+    bool replay = cache && !std::getenv("UAV_EVAL_MAP_NOISE") &&
+                  !std::getenv("UAV_EVAL_MAP_NOISE_SCALE") && !std::getenv("UAV_EVAL_MAP_RINGS");
+    for (const int q : codecs)
+      replay =
+          replay &&
+          access((std::string(cache) + "/" + flight + "_q" + std::to_string(q) + ".det").c_str(),
+                 R_OK) == 0;
+    std::vector<cv::Point> ceiling;
+    if (replay) {
+      std::FILE* f = std::fopen(ceiling_path.c_str(), "r");
+      replay = f != nullptr;
+      for (int x = 0, y = 0; f && std::fscanf(f, "%d %d", &x, &y) == 2;) ceiling.push_back({x, y});
+      if (f) std::fclose(f);
+    }
     std::vector<Frame> frames;
     for (int i = 0; i < seq.size(); ++i) {
-      const synth::SynthFrame f = seq.frame(i);
+      const Pose p = replay ? seq.pose(i) : Pose{};
+      const synth::SynthFrame f = replay ? synth::SynthFrame{} : seq.frame(i);
       Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-      pose.linear() = f.pose.q.toRotationMatrix();
-      pose.translation() = f.pose.p;
+      pose.linear() = (replay ? p : f.pose).q.toRotationMatrix();
+      pose.translation() = (replay ? p : f.pose).p;
       frames.push_back({f.stereo.left.image, f.stereo.right.image, f.stereo.left.depth,
                         f.stereo.left.labels, pose});
     }
     const StereoObstacleDetector det(rt, synth::rectified_calibration(cam), StereoParams{});
-    const std::vector<cv::Point> ceiling = ceiling_cells(seq.scene(), frames, det);
+    if (!replay) ceiling = ceiling_cells(seq.scene(), frames, det);
+    if (cache && !replay) {
+      std::FILE* f = std::fopen(ceiling_path.c_str(), "w");
+      for (const cv::Point& c : ceiling)
+        if (f) std::fprintf(f, "%d %d\n", c.x, c.y);
+      if (f) std::fclose(f);
+    }
     std::printf("%5u %4dx%-3d %6s %9zu (true obstacle cells seen within %.2f m)\n", seed, w, h,
                 "ceil", ceiling.size(), det.max_map_range(0.5 * GlobalMapParams{}.cell_m));
-    std::vector<int> codecs = {0};  // PNG first, once (a 0 among the Q: nothing else)
-    for (const int q : qualities)
-      if (q != 0) codecs.push_back(q);
     std::vector<MapRun> pngs;
     const std::vector<std::string> specs = variants();
     for (const int q : codecs) {
-      const std::string key = std::to_string(seed) + "_" + std::to_string(w) + "x" +
-                              std::to_string(h) + "_" + std::to_string(frames_n) + "_q" +
-                              std::to_string(q);
-      const std::vector<MapRun> ms = map_flight(rt, seq, frames, q, key);
+      const std::vector<MapRun> ms =
+          map_flight(rt, seq, frames, q, flight + "_q" + std::to_string(q));
       if (q == 0) pngs = ms;
       for (std::size_t v = 0; v < ms.size(); ++v) {
         const MapRun& m = ms[v];
@@ -569,12 +596,14 @@ int main(int argc, char** argv) {
         if (verbose && q != 0) {
           for (std::size_t i = 0; i < m.occupied.size(); ++i)
             if (!has(png.occupied, m.occupied[i]))
-              std::printf("   + cell (%d, %d) %.2f m from the truth\n", m.occupied[i].x,
-                          m.occupied[i].y, m.distance[i]);
+              std::printf("   + cell (%d, %d) %.2f m from the truth%s\n", m.occupied[i].x,
+                          m.occupied[i].y, m.distance[i],
+                          has(ceiling, m.occupied[i]) ? ", ceiling" : "");
           for (std::size_t i = 0; i < png.occupied.size(); ++i)
             if (!has(m.occupied, png.occupied[i]))
-              std::printf("   - cell (%d, %d) %.2f m from the truth\n", png.occupied[i].x,
-                          png.occupied[i].y, png.distance[i]);
+              std::printf("   - cell (%d, %d) %.2f m from the truth%s\n", png.occupied[i].x,
+                          png.occupied[i].y, png.distance[i],
+                          has(ceiling, png.occupied[i]) ? ", ceiling" : "");
         }
       }
       std::fflush(stdout);

@@ -195,6 +195,50 @@ TEST(GlobalMapSensor, TailCellKeepsItsLogOddsWithTailHolds) {
   EXPECT_THROW(GlobalMap{bad}, Error);
 }
 
+/// The face at x (face_points) and `columns` more columns of it, 2 cm apart from y = 0.62 m on:
+/// into the cell beside the face's last one (y 0.6 .. 0.9), as a face's edge or the matcher's
+/// edge fattening puts points there.
+std::vector<cv::Vec3f> face_with_edge(double x, int columns) {
+  std::vector<cv::Vec3f> out = face_points(x);
+  for (int c = 0; c < columns; ++c)
+    for (double h = 0.5; h <= 2.0; h += 0.02)
+      out.emplace_back(float(-(0.62 + 0.02 * c)), float(1.5 - h), float(x));
+  return out;
+}
+
+// A cell beside a face gets 1 column of the face's points on four frames (share 1/15 of its
+// neighbour's 15: a tail), then 6 (share 0.4). Judged frame by frame, the first strong frame is
+// a hit. With tail_memory 0.8 its running share climbs 0.067 -> 0.133 -> 0.187 -> 0.229: tails on
+// the first two strong frames, a hit on the third. Then one weak frame after the strong ones:
+// a tail frame by frame, not with the memory (0.8 x 0.229 + 0.2 x 0.067 = 0.196 > the half share
+// of an occupied cell). The face's own cells are hits either way.
+TEST(GlobalMapSensor, TailRuleJudgesARunningShareWithTailMemory) {
+  const Eigen::Isometry3d pose = look_pose({0, 0, 1.5}, 0.0);
+  GlobalMapParams mem = stereo_params(27);
+  EXPECT_EQ(mem.tail_memory, 0.0);  // off in stereo_map_params
+  mem.tail_memory = 0.8;
+  GlobalMap plain(stereo_params(27)), memory(mem);
+  const cv::Point edge = plain.cell_of({2.85, 0.75});
+  plain.watch_cell(edge);
+  memory.watch_cell(edge);
+  const int columns[] = {1, 1, 1, 1, 6, 6, 6, 1};
+  const bool plain_tail[] = {true, true, true, true, false, false, false, true};
+  const bool memory_tail[] = {true, true, true, true, true, true, false, false};
+  for (int i = 0; i < 8; ++i) {
+    const auto pts = face_with_edge(2.85, columns[i]);
+    plain.integrate(pts, pose, i);
+    memory.integrate(pts, pose, i);
+    EXPECT_EQ(plain.last_account().tail, plain_tail[i]) << "frame " << i;
+    EXPECT_EQ(memory.last_account().tail, memory_tail[i]) << "frame " << i;
+  }
+  EXPECT_TRUE(plain.occupied(edge));
+  EXPECT_TRUE(memory.occupied(edge));
+  for (const double y : {-0.45, -0.15, 0.15, 0.45})
+    EXPECT_TRUE(memory.occupied(memory.cell_of({2.85, y})));
+  mem.tail_memory = 1;
+  EXPECT_THROW(GlobalMap{mem}, Error);
+}
+
 // A cluster of mismatches floating 1.2 m before a face: the face's rays pass through it at its
 // heights. With the pass rule (at 1, and at stereo_map_params' 6) it is not a hit; the face,
 // whose rays all end at it, still is.

@@ -51,6 +51,7 @@ void validate(const GlobalMapParams& p) {
   if (!(p.max_pass_ratio >= 0) || !finite(p.max_pass_ratio)) bad("max_pass_ratio must be >= 0");
   if (!(p.trust_taper >= 0 && p.trust_taper <= 1)) bad("trust_taper must be in [0, 1]");
   if (p.tail_holds < 0 || p.tail_holds > 2) bad("tail_holds must be 0, 1 or 2");
+  if (!(p.tail_memory >= 0 && p.tail_memory < 1)) bad("tail_memory must be in [0, 1)");
   if (p.min_support_points < 1) bad("min_support_points must be >= 1");
   if (!(p.support_fraction >= 0 && p.support_fraction <= 1))
     bad("support_fraction must be in [0, 1]");
@@ -111,6 +112,7 @@ GlobalMap::GlobalMap(const GlobalMapParams& params) : params_(params) {
   hist_.assign(cells * params_.hist_bins, 0);
   log_odds_.assign(cells, 0.f);
   stamp_.assign(cells, kNaN);
+  share_.assign(params_.tail_memory > 0 ? cells : 0, std::numeric_limits<float>::quiet_NaN());
   bucket_of_.assign(cells, -1);
   cleared_.assign(cells, 0);
   buckets_.reserve(cells);
@@ -154,12 +156,14 @@ void GlobalMap::clear_slot(std::size_t s) {
   std::fill_n(hist_.begin() + s * params_.hist_bins, params_.hist_bins, 0);
   log_odds_[s] = 0.f;
   stamp_[s] = kNaN;
+  if (!share_.empty()) share_[s] = std::numeric_limits<float>::quiet_NaN();
 }
 
 void GlobalMap::clear() {
   std::fill(hist_.begin(), hist_.end(), 0);
   std::fill(log_odds_.begin(), log_odds_.end(), 0.f);
   std::fill(stamp_.begin(), stamp_.end(), kNaN);
+  std::fill(share_.begin(), share_.end(), std::numeric_limits<float>::quiet_NaN());
 }
 
 void GlobalMap::clear_footprint(const cv::Vec3d& vehicle_world, double radius_m, double stamp_s) {
@@ -352,7 +356,7 @@ std::size_t GlobalMap::memory_bytes() const {
          log_odds_.capacity() * sizeof(float) + stamp_.capacity() * sizeof(double) +
          bucket_of_.capacity() * sizeof(std::int32_t) +
          cleared_.capacity() * sizeof(std::uint32_t) + buckets_.capacity() * sizeof(Bucket) +
-         cleared_list_.capacity() * sizeof(std::int32_t);
+         cleared_list_.capacity() * sizeof(std::int32_t) + share_.capacity() * sizeof(float);
 }
 
 }  // namespace uav

@@ -266,8 +266,19 @@ void GlobalMap::mark_tails() {
     if (bk.band_sixths == 0) continue;
     const int densest = densest_neighbour(bk);
     // Hysteresis: an occupied cell stays a hit down to half the share.
-    const bool occupied = log_odds_[window_slot(bk.col, bk.row)] > params_.occupied_threshold;
-    bk.tail = bk.band_sixths < (occupied ? 0.5 : 1.0) * params_.min_neighbour_share * densest;
+    const std::size_t sl = window_slot(bk.col, bk.row);
+    const bool occupied = log_odds_[sl] > params_.occupied_threshold;
+    const double need = (occupied ? 0.5 : 1.0) * params_.min_neighbour_share;
+    if (share_.empty()) {
+      bk.tail = bk.band_sixths < need * densest;
+      continue;
+    }
+    // The running share (this frame's capped at 1: a cell denser than its neighbours).
+    const double now = densest > bk.band_sixths ? double(bk.band_sixths) / densest : 1.0;
+    const float before = share_[sl];
+    const double m = params_.tail_memory;
+    share_[sl] = static_cast<float>(std::isnan(before) ? now : m * before + (1 - m) * now);
+    bk.tail = share_[sl] < need;
   }
 }
 

@@ -77,7 +77,10 @@
 //    them frame by frame, so which of them end occupied follows the noise of the last frames (a
 //    codec, a 2 cm change of the flown path; bench/README.md, issue 16, session 15). With
 //    tail_holds (off by default) a refused cell keeps its log-odds instead of taking the miss of
-//    the rays that crossed it: 1 when every other hit rule accepts it, 2 whenever it is a tail;
+//    the rays that crossed it: 1 when every other hit rule accepts it, 2 whenever it is a tail.
+//    With tail_memory > 0 the share is not one frame's but the cell's running share (an
+//    exponential mean over the frames that gave it band points), so that one noisy frame moves
+//    such a cell's verdict by a part of its share only;
 //  * miss: otherwise, when a ray from the camera to a point crossed the cell inside the band.
 //    Rays are cast once per (end cell, run of consecutive height bins) with a 2-D
 //    Amanatides-Woo traversal in the plane; the heights the rays had over each crossed cell are
@@ -177,6 +180,10 @@ struct GlobalMapParams {
   /// taking the miss of the rays that crossed it (see the file comment); 2: every cell the tail
   /// rule refuses; 0 = off.
   int tail_holds = 0;
+  /// Memory of the tail rule's share, in [0, 1): the share a cell is judged on is its running
+  /// share, memory x its previous one + (1 - memory) x this frame's (updated on the frames that
+  /// give it band points); 0 = this frame's share alone (see the file comment).
+  double tail_memory = 0;
   /// Rays that crossed a cell at the heights of its band points and went on (same frame), per
   /// point of its band hit weight, above which the cell is not a hit (see the file comment;
   /// >= 0, 0 = off; stereo_map_params: 6).
@@ -484,6 +491,7 @@ class GlobalMap {
   std::vector<std::uint16_t> hist_;  // n*n*bins
   std::vector<float> log_odds_;      // n*n
   std::vector<double> stamp_;        // n*n, NaN = unknown
+  std::vector<float> share_;         // n*n, the tail rule's running share; NaN = none yet
 
   // per-frame scratch, sized once
   std::vector<std::int32_t> bucket_of_;  // n*n, -1 = none

@@ -35,6 +35,8 @@ void apply_map_variant(const std::string& spec, GlobalMapParams& gp) {
       gp.max_sigma_m = v;
     else if (k == "tail_hold")
       gp.tail_holds = static_cast<int>(v);
+    else if (k == "tail_hysteresis")
+      gp.tail_hysteresis = v;
     else if (k == "tail_memory")
       gp.tail_memory = v;
     else if (k == "taper")

@@ -239,6 +239,29 @@ TEST(GlobalMapSensor, TailRuleJudgesARunningShareWithTailMemory) {
   EXPECT_THROW(GlobalMap{mem}, Error);
 }
 
+// The hysteresis of the tail rule: an occupied cell beside a face stays a hit at 2 of the face's
+// 15 columns (share 0.133, above the half share 0.1 of stereo_map_params' tail_hysteresis 0.5),
+// and is a tail without hysteresis (tail_hysteresis 1).
+TEST(GlobalMapSensor, OccupiedCellKeepsAHitDownToTheTailHysteresis) {
+  const Eigen::Isometry3d pose = look_pose({0, 0, 1.5}, 0.0);
+  GlobalMapParams none = stereo_params(27);
+  EXPECT_EQ(none.tail_hysteresis, 0.5);
+  none.tail_hysteresis = 1;
+  GlobalMap half(stereo_params(27)), flat(none);
+  const cv::Point edge = half.cell_of({2.85, 0.75});
+  half.watch_cell(edge);
+  flat.watch_cell(edge);
+  for (int i = 0; i < 3; ++i)
+    for (GlobalMap* m : {&half, &flat}) m->integrate(face_with_edge(2.85, 6), pose, i);
+  EXPECT_TRUE(half.occupied(edge));
+  EXPECT_TRUE(flat.occupied(edge));
+  for (GlobalMap* m : {&half, &flat}) m->integrate(face_with_edge(2.85, 2), pose, 3);
+  EXPECT_FALSE(half.last_account().tail);
+  EXPECT_TRUE(flat.last_account().tail);
+  none.tail_hysteresis = 0;
+  EXPECT_THROW(GlobalMap{none}, Error);
+}
+
 // A cluster of mismatches floating 1.2 m before a face: the face's rays pass through it at its
 // heights. With the pass rule (at 1, and at stereo_map_params' 6) it is not a hit; the face,
 // whose rays all end at it, still is.

@@ -52,6 +52,7 @@ void validate(const GlobalMapParams& p) {
   if (!(p.trust_taper >= 0 && p.trust_taper <= 1)) bad("trust_taper must be in [0, 1]");
   if (p.tail_holds < 0 || p.tail_holds > 2) bad("tail_holds must be 0, 1 or 2");
   if (!(p.tail_memory >= 0 && p.tail_memory < 1)) bad("tail_memory must be in [0, 1)");
+  if (!(p.tail_hysteresis > 0 && p.tail_hysteresis <= 1)) bad("tail_hysteresis must be in (0, 1]");
   if (p.min_support_points < 1) bad("min_support_points must be >= 1");
   if (!(p.support_fraction >= 0 && p.support_fraction <= 1))
     bad("support_fraction must be in [0, 1]");

@@ -268,7 +268,7 @@ void GlobalMap::mark_tails() {
     // Hysteresis: an occupied cell stays a hit down to half the share.
     const std::size_t sl = window_slot(bk.col, bk.row);
     const bool occupied = log_odds_[sl] > params_.occupied_threshold;
-    const double need = (occupied ? 0.5 : 1.0) * params_.min_neighbour_share;
+    const double need = (occupied ? params_.tail_hysteresis : 1.0) * params_.min_neighbour_share;
     if (share_.empty()) {
       bk.tail = bk.band_sixths < need * densest;
       continue;

@@ -68,14 +68,14 @@
 //    behind or beside it (2-10 % of a face's hundreds: still far above min_hit_points) are the
 //    noise's tail, not a surface. Two cells that share a face get comparable weights and both
 //    stay; an isolated obstacle (a post) is its own densest neighbour. A cell already occupied
-//    stays a hit down to half the share (hysteresis: without it, cells at the share flickered,
-//    and the EuRoC standing clip's map grew by 2 of 30 cells). What it costs: a face that
-//    enters a cell by less than the share of its neighbour's width (6 cm of a 0.3 m cell) leaves
-//    that cell free, within the planner's margin. Such face-edge cells get hundreds of points a
-//    frame, 10-50 % of their neighbour's, and so do the cells beside a face that the matcher's
-//    edge fattening fills (points at the face's depth, 0.05-0.35 m into a gap): the share decides
-//    them frame by frame, so which of them end occupied follows the noise of the last frames (a
-//    codec, a 2 cm change of the flown path; bench/README.md, issue 16, session 15). With
+//    stays a hit down to half the share (tail_hysteresis 0.5; without it, cells at the share
+//    flickered, and the EuRoC standing clip's map grew by 2 of 30 cells). What it costs: a face
+//    that enters a cell by less than the share of its neighbour's width (6 cm of a 0.3 m cell)
+//    leaves that cell free, within the planner's margin. Such face-edge cells get hundreds of
+//    points a frame, 10-50 % of their neighbour's, and so do the cells beside a face that the
+//    matcher's edge fattening fills (points at the face's depth, 0.05-0.35 m into a gap): the share
+//    decides them frame by frame, so which of them end occupied follows the noise of the last
+//    frames (a codec, a 2 cm change of the flown path; bench/README.md, issue 16, session 15). With
 //    tail_holds (off by default) a refused cell keeps its log-odds instead of taking the miss of
 //    the rays that crossed it: 1 when every other hit rule accepts it, 2 whenever it is a tail.
 //    With tail_memory > 0 the share is not one frame's but the cell's running share (an
@@ -184,6 +184,9 @@ struct GlobalMapParams {
   /// share, memory x its previous one + (1 - memory) x this frame's (updated on the frames that
   /// give it band points); 0 = this frame's share alone (see the file comment).
   double tail_memory = 0;
+  /// The share an occupied cell must keep to stay a hit, as a part of min_neighbour_share, in
+  /// (0, 1] (hysteresis; 1 = none; see the file comment).
+  double tail_hysteresis = 0.5;
   /// Rays that crossed a cell at the heights of its band points and went on (same frame), per
   /// point of its band hit weight, above which the cell is not a hit (see the file comment;
   /// >= 0, 0 = off; stereo_map_params: 6).

@@ -80,7 +80,12 @@
 //    the rays that crossed it: 1 when every other hit rule accepts it, 2 whenever it is a tail.
 //    With tail_memory > 0 the share is not one frame's but the cell's running share (an
 //    exponential mean over the frames that gave it band points), so that one noisy frame moves
-//    such a cell's verdict by a part of its share only;
+//    such a cell's verdict by a part of its share only.
+//    On the 32 seen 320x240 flights of session 16 neither tail_holds, tail_memory nor
+//    tail_hysteresis cut the cells where PNG and MJPEG maps differ (51 with the defaults, 47-63
+//    with one of them on); tail_holds 1 brought the seen 640x480 flights closer (100-103: 4 of 4
+//    within 10 %, against 3; the demo's +5.9 % against +12.5 %; bench/README.md, issue 16,
+//    session 16);
 //  * miss: otherwise, when a ray from the camera to a point crossed the cell inside the band.
 //    Rays are cast once per (end cell, run of consecutive height bins) with a 2-D
 //    Amanatides-Woo traversal in the plane; the heights the rays had over each crossed cell are

@@ -17,6 +17,10 @@
 // UAV_EVAL_MAP_EXPLAIN=X,Y says, frame by frame, what each map did to global cell (X, Y): its
 // points (depth, sigma, trust, fate), the nodes of cell means that fell in it, the rules that
 // refused its hit, the rays that crossed it, and its log-odds before and after.
+// UAV_EVAL_MAP_CACHE=DIR keeps each codec-flight's detections (and each flight's ceiling) in DIR:
+// a flight whose codecs are all there is neither rendered nor matched again, so that map rules
+// (UAV_EVAL_MAP_VARIANTS) can be compared on many flights in seconds (the phantoms' point sources
+// are then not told).
 #include <algorithm>
 #include <array>
 #include <cmath>

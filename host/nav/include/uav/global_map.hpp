@@ -68,16 +68,24 @@
 //    behind or beside it (2-10 % of a face's hundreds: still far above min_hit_points) are the
 //    noise's tail, not a surface. Two cells that share a face get comparable weights and both
 //    stay; an isolated obstacle (a post) is its own densest neighbour. A cell already occupied
-//    stays a hit down to half the share (hysteresis: without it, cells at the share flickered,
-//    and the EuRoC standing clip's map grew by 2 of 30 cells). What it costs: a face that
-//    enters a cell by less than the share of its neighbour's width (6 cm of a 0.3 m cell) leaves
-//    that cell free, within the planner's margin. Such face-edge cells get hundreds of points a
-//    frame, 10-50 % of their neighbour's, and so do the cells beside a face that the matcher's
-//    edge fattening fills (points at the face's depth, 0.05-0.35 m into a gap): the share decides
-//    them frame by frame, so which of them end occupied follows the noise of the last frames (a
-//    codec, a 2 cm change of the flown path; bench/README.md, issue 16, session 15). With
+//    stays a hit down to half the share (tail_hysteresis 0.5; without it, cells at the share
+//    flickered, and the EuRoC standing clip's map grew by 2 of 30 cells). What it costs: a face
+//    that enters a cell by less than the share of its neighbour's width (6 cm of a 0.3 m cell)
+//    leaves that cell free, within the planner's margin. Such face-edge cells get hundreds of
+//    points a frame, 10-50 % of their neighbour's, and so do the cells beside a face that the
+//    matcher's edge fattening fills (points at the face's depth, 0.05-0.35 m into a gap): the share
+//    decides them frame by frame, so which of them end occupied follows the noise of the last
+//    frames (a codec, a 2 cm change of the flown path; bench/README.md, issue 16, session 15). With
 //    tail_holds (off by default) a refused cell keeps its log-odds instead of taking the miss of
-//    the rays that crossed it: 1 when every other hit rule accepts it, 2 whenever it is a tail;
+//    the rays that crossed it: 1 when every other hit rule accepts it, 2 whenever it is a tail.
+//    With tail_memory > 0 the share is not one frame's but the cell's running share (an
+//    exponential mean over the frames that gave it band points), so that one noisy frame moves
+//    such a cell's verdict by a part of its share only.
+//    On the 32 seen 320x240 flights of session 16 neither tail_holds, tail_memory nor
+//    tail_hysteresis cut the cells where PNG and MJPEG maps differ (51 with the defaults, 47-63
+//    with one of them on); tail_holds 1 brought the seen 640x480 flights closer (100-103: 4 of 4
+//    within 10 %, against 3; the demo's +5.9 % against +12.5 %; bench/README.md, issue 16,
+//    session 16);
 //  * miss: otherwise, when a ray from the camera to a point crossed the cell inside the band.
 //    Rays are cast once per (end cell, run of consecutive height bins) with a 2-D
 //    Amanatides-Woo traversal in the plane; the heights the rays had over each crossed cell are
@@ -177,6 +185,13 @@ struct GlobalMapParams {
   /// taking the miss of the rays that crossed it (see the file comment); 2: every cell the tail
   /// rule refuses; 0 = off.
   int tail_holds = 0;
+  /// Memory of the tail rule's share, in [0, 1): the share a cell is judged on is its running
+  /// share, memory x its previous one + (1 - memory) x this frame's (updated on the frames that
+  /// give it band points); 0 = this frame's share alone (see the file comment).
+  double tail_memory = 0;
+  /// The share an occupied cell must keep to stay a hit, as a part of min_neighbour_share, in
+  /// (0, 1] (hysteresis; 1 = none; see the file comment).
+  double tail_hysteresis = 0.5;
   /// Rays that crossed a cell at the heights of its band points and went on (same frame), per
   /// point of its band hit weight, above which the cell is not a hit (see the file comment;
   /// >= 0, 0 = off; stereo_map_params: 6).
@@ -484,6 +499,7 @@ class GlobalMap {
   std::vector<std::uint16_t> hist_;  // n*n*bins
   std::vector<float> log_odds_;      // n*n
   std::vector<double> stamp_;        // n*n, NaN = unknown
+  std::vector<float> share_;         // n*n, the tail rule's running share; NaN = none yet
 
   // per-frame scratch, sized once
   std::vector<std::int32_t> bucket_of_;  // n*n, -1 = none

@@ -41,7 +41,7 @@ add_executable(uav_eval_sgm eval_sgm.cpp sgm_keys.cpp)
 target_link_libraries(uav_eval_sgm PRIVATE uav_test_support uavision opencv_calib3d)
 
 # Rendered scene sets: matchers, ground-truth disparity and the depth oracle, one scoring.
-add_executable(uav_eval_scenes eval_scenes.cpp depth_oracle.cpp merge_gaps.cpp scene_diagnosis.cpp
+add_executable(uav_eval_scenes eval_scenes.cpp depth_oracle.cpp edge_mix.cpp merge_gaps.cpp scene_diagnosis.cpp
   scene_sets.cpp sgm_keys.cpp ${PROJECT_SOURCE_DIR}/tests/support/stereo_scoring.cpp)
 target_link_libraries(uav_eval_scenes PRIVATE uav_test_support uavision)
 

@@ -8,7 +8,10 @@
 //                        [--baselines 0.06,0.2] [--diagnose N]
 //                        [--diagnose-sgm 1] [--sgm-fill 0] [--fill-agree PX] [--sgm k=v,..]
 //                        [--mixed R] [--planes 0|1] [--edge-k K] [--sad 0]
-//                        [--dump DIR]
+//                        [--edge-mix K] [--edge-mix-invalid 0|1] [--dump DIR]
+// --edge-mix K: the sad row becomes sgm's disparity with the pixels within K px of a true
+// depth discontinuity taken from the rendered disparity (or made invalid), fed to the
+// pipeline as given disparity (K = 0: sgm's own disparity unchanged, fed the same way).
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -20,6 +23,7 @@
 #include <vector>
 
 #include "depth_oracle.hpp"
+#include "edge_mix.hpp"
 #include "merge_gaps.hpp"
 #include "scene_diagnosis.hpp"
 #include "scene_sets.hpp"
@@ -51,6 +55,8 @@ struct Options {
   double mixed = StereoParams{}.bands.mixed_pixel_ratio;     ///< --mixed R: the sgm row's ratio
   bool planes = StereoParams{}.bands.refit_planes;           ///< --planes 0|1: the sgm row's refit
   double edge_k = StereoParams{}.bands.edge_noise_multiple;  ///< --edge-k K: the sgm row's
+  int edge_mix = -1;              ///< --edge-mix K: the sad row is sgm mixed at true edges
+  bool edge_mix_invalid = false;  ///< --edge-mix-invalid 1: those pixels invalid instead
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -108,6 +114,10 @@ Options parse(int argc, char** argv) {
       o.mixed = std::atof(value.c_str());
     } else if (flag == "--sad") {
       o.sad = std::atoi(value.c_str()) != 0;
+    } else if (flag == "--edge-mix") {
+      o.edge_mix = std::atoi(value.c_str());
+    } else if (flag == "--edge-mix-invalid") {
+      o.edge_mix_invalid = std::atoi(value.c_str()) != 0;
     } else if (flag == "--dump") {
       o.dump = value;
     } else if (flag == "--diagnose") {
@@ -117,6 +127,7 @@ Options parse(int argc, char** argv) {
     }
   }
   if (o.scenes < 1) usage("--scenes must be >= 1");
+  if (o.edge_mix >= 0) o.sad = true;
   for (int s : o.sizes)
     if (s < 64 || s % 4) usage("--sizes: widths >= 64, multiples of 4");
   for (double b : o.baselines)
@@ -184,10 +195,21 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
     const synth::SynthScene scene = synth::random_scene(seed, kind.options);
     const synth::SynthStereo st =
         synth::render_stereo(scene, rig, bench::scene_render_options(seed));
-    const std::array<StereoResult, 3> results = {
-        sgm.detect(st.left.image, st.right.image),
-        opt.sad ? sad.detect(st.left.image, st.right.image) : StereoResult{},
-        sgm.detect_from_disparity(testkit::truth_disparity16(st.disparity), st.left.image)};
+    const cv::Mat truth16 = testkit::truth_disparity16(st.disparity);
+    StereoResult matched = sgm.detect(st.left.image, st.right.image);
+    StereoResult second;
+    if (opt.edge_mix == 0)
+      second = sgm.detect_from_disparity(matched.disparity16, st.left.image);
+    else if (opt.edge_mix > 0)
+      second = sgm.detect_from_disparity(
+          bench::mix_at_band(matched.disparity16, truth16,
+                             bench::discontinuity_band(st.disparity, opt.edge_mix),
+                             opt.edge_mix_invalid),
+          st.left.image);
+    else if (opt.sad)
+      second = sad.detect(st.left.image, st.right.image);
+    const std::array<StereoResult, 3> results = {std::move(matched), std::move(second),
+                                                 sgm.detect_from_disparity(truth16, st.left.image)};
     const StereoResult& gt = results[kTruth];
     if (!opt.dump.empty()) {
       const std::string d = opt.dump + "/" + kind.name + "_" + std::to_string(width) + "_" +
@@ -303,14 +325,18 @@ int main(int argc, char** argv) {
                      results.back().seconds);
       }
   }
+  std::string second = kRowNames[kSad];
+  if (opt.edge_mix >= 0)
+    second = "sgm, " + std::to_string(opt.edge_mix) + " px of true edges " +
+             (opt.edge_mix_invalid ? "invalid" : "from GT");
   std::printf(
       "\nRecall / precision over both bands (2.0 m, 4.5 m), one box per obstacle (IoU >= 0.3); "
       "%d scenes per set, seeds %u..%u; default StereoParams (disparity range from the rig, "
       "--min-range 0.5 m).\n\n"
       "| set | rig | truths | %s | %s | %s | %s | %s / oracle | %s / oracle | %s / oracle |\n"
       "|---|---|---|---|---|---|---|---|---|---|\n",
-      opt.scenes, opt.seed, opt.seed + unsigned(opt.scenes) - 1, kRowNames[kSgm], kRowNames[kSad],
-      kRowNames[kTruth], kRowNames[kOracle], kRowNames[kSgm], kRowNames[kSad], kRowNames[kTruth]);
+      opt.scenes, opt.seed, opt.seed + unsigned(opt.scenes) - 1, kRowNames[kSgm], second.c_str(),
+      kRowNames[kTruth], kRowNames[kOracle], kRowNames[kSgm], second.c_str(), kRowNames[kTruth]);
   std::string last;
   SetResult all;
   auto flush = [&] {

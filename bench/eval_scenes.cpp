@@ -11,7 +11,8 @@
 //                        [--edge-mix K] [--edge-mix-invalid 0|1] [--dump DIR]
 // --edge-mix K: the sad row becomes sgm's disparity with the pixels within K px of a true
 // depth discontinuity taken from the rendered disparity (or made invalid), fed to the
-// pipeline as given disparity (K = 0: sgm's own disparity unchanged, fed the same way).
+// pipeline as given disparity (K = 0: sgm's own disparity unchanged, fed the same way);
+// --edge-mix-outside 1: the rendered disparity everywhere except within K px of the edges.
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -57,6 +58,7 @@ struct Options {
   double edge_k = StereoParams{}.bands.edge_noise_multiple;  ///< --edge-k K: the sgm row's
   int edge_mix = -1;              ///< --edge-mix K: the sad row is sgm mixed at true edges
   bool edge_mix_invalid = false;  ///< --edge-mix-invalid 1: those pixels invalid instead
+  bool edge_mix_outside = false;  ///< --edge-mix-outside 1: GT outside the band, sgm in it
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -118,6 +120,8 @@ Options parse(int argc, char** argv) {
       o.edge_mix = std::atoi(value.c_str());
     } else if (flag == "--edge-mix-invalid") {
       o.edge_mix_invalid = std::atoi(value.c_str()) != 0;
+    } else if (flag == "--edge-mix-outside") {
+      o.edge_mix_outside = std::atoi(value.c_str()) != 0;
     } else if (flag == "--dump") {
       o.dump = value;
     } else if (flag == "--diagnose") {
@@ -203,7 +207,9 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
     else if (opt.edge_mix > 0)
       second = sgm.detect_from_disparity(
           bench::mix_at_band(matched.disparity16, truth16,
-                             bench::discontinuity_band(st.disparity, opt.edge_mix),
+                             opt.edge_mix_outside
+                                 ? 255 - bench::discontinuity_band(st.disparity, opt.edge_mix)
+                                 : bench::discontinuity_band(st.disparity, opt.edge_mix),
                              opt.edge_mix_invalid),
           st.left.image);
     else if (opt.sad)
@@ -328,7 +334,9 @@ int main(int argc, char** argv) {
   std::string second = kRowNames[kSad];
   if (opt.edge_mix >= 0)
     second = "sgm, " + std::to_string(opt.edge_mix) + " px of true edges " +
-             (opt.edge_mix_invalid ? "invalid" : "from GT");
+             (opt.edge_mix_outside   ? "only, GT elsewhere"
+              : opt.edge_mix_invalid ? "invalid"
+                                     : "from GT");
   std::printf(
       "\nRecall / precision over both bands (2.0 m, 4.5 m), one box per obstacle (IoU >= 0.3); "
       "%d scenes per set, seeds %u..%u; default StereoParams (disparity range from the rig, "

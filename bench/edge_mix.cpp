@@ -44,4 +44,15 @@ cv::Mat mix_at_band(const cv::Mat& matched16, const cv::Mat& truth16, const cv::
   return out;
 }
 
+cv::Mat farther_at_band(const cv::Mat& matched16, const cv::Mat& band, int reach) {
+  cv::Mat valid = matched16.clone();
+  valid.setTo(cv::Scalar(32767), matched16 <= 0);
+  cv::Mat farthest;
+  cv::erode(valid, farthest, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * reach + 1, 1)));
+  farthest.setTo(cv::Scalar(-16), farthest == 32767);
+  cv::Mat out = matched16.clone();
+  farthest.copyTo(out, band);
+  return out;
+}
+
 }  // namespace uav::bench

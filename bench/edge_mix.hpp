@@ -16,4 +16,8 @@ cv::Mat discontinuity_band(const cv::Mat& true_disparity, int k);
 cv::Mat mix_at_band(const cv::Mat& matched16, const cv::Mat& truth16, const cv::Mat& band,
                     bool invalid);
 
+/// `matched16` with each pixel of `band` set to the smallest valid disparity of `matched16`
+/// within `reach` px along its row: the farther side's disparity, where the band is known.
+cv::Mat farther_at_band(const cv::Mat& matched16, const cv::Mat& band, int reach);
+
 }  // namespace uav::bench

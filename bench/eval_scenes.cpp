@@ -8,11 +8,13 @@
 //                        [--baselines 0.06,0.2] [--diagnose N]
 //                        [--diagnose-sgm 1] [--sgm-fill 0] [--fill-agree PX] [--sgm k=v,..]
 //                        [--mixed R] [--planes 0|1] [--edge-k K] [--sad 0]
-//                        [--edge-mix K] [--edge-mix-invalid 0|1] [--dump DIR]
+//                        [--edge-mix K] [--edge-mix-invalid 0|1] [--edge-mix-outside 0|1]
+//                        [--edge-mix-far 0|1] [--dump DIR]
 // --edge-mix K: the sad row becomes sgm's disparity with the pixels within K px of a true
 // depth discontinuity taken from the rendered disparity (or made invalid), fed to the
 // pipeline as given disparity (K = 0: sgm's own disparity unchanged, fed the same way);
-// --edge-mix-outside 1: the rendered disparity everywhere except within K px of the edges.
+// --edge-mix-outside 1: the rendered disparity everywhere except within K px of the edges;
+// --edge-mix-far 1: those pixels take sgm's smallest disparity within 2K+1 px along the row.
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -59,6 +61,7 @@ struct Options {
   int edge_mix = -1;              ///< --edge-mix K: the sad row is sgm mixed at true edges
   bool edge_mix_invalid = false;  ///< --edge-mix-invalid 1: those pixels invalid instead
   bool edge_mix_outside = false;  ///< --edge-mix-outside 1: GT outside the band, sgm in it
+  bool edge_mix_far = false;      ///< --edge-mix-far 1: the band takes sgm's farther side
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -122,6 +125,8 @@ Options parse(int argc, char** argv) {
       o.edge_mix_invalid = std::atoi(value.c_str()) != 0;
     } else if (flag == "--edge-mix-outside") {
       o.edge_mix_outside = std::atoi(value.c_str()) != 0;
+    } else if (flag == "--edge-mix-far") {
+      o.edge_mix_far = std::atoi(value.c_str()) != 0;
     } else if (flag == "--dump") {
       o.dump = value;
     } else if (flag == "--diagnose") {
@@ -204,6 +209,12 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
     StereoResult second;
     if (opt.edge_mix == 0)
       second = sgm.detect_from_disparity(matched.disparity16, st.left.image);
+    else if (opt.edge_mix > 0 && opt.edge_mix_far)
+      second = sgm.detect_from_disparity(
+          bench::farther_at_band(matched.disparity16,
+                                 bench::discontinuity_band(st.disparity, opt.edge_mix),
+                                 2 * opt.edge_mix + 1),
+          st.left.image);
     else if (opt.edge_mix > 0)
       second = sgm.detect_from_disparity(
           bench::mix_at_band(matched.disparity16, truth16,
@@ -334,7 +345,8 @@ int main(int argc, char** argv) {
   std::string second = kRowNames[kSad];
   if (opt.edge_mix >= 0)
     second = "sgm, " + std::to_string(opt.edge_mix) + " px of true edges " +
-             (opt.edge_mix_outside   ? "only, GT elsewhere"
+             (opt.edge_mix_far       ? "take sgm's farther side"
+              : opt.edge_mix_outside ? "only, GT elsewhere"
               : opt.edge_mix_invalid ? "invalid"
                                      : "from GT");
   std::printf(

@@ -9,7 +9,7 @@
 //                        [--diagnose-sgm 1] [--sgm-fill 0] [--fill-agree PX] [--sgm k=v,..]
 //                        [--mixed R] [--planes 0|1] [--edge-k K] [--sad 0]
 //                        [--edge-mix K] [--edge-mix-invalid 0|1] [--edge-mix-outside 0|1]
-//                        [--edge-mix-far 0|1] [--dump DIR]
+//                        [--edge-mix-far 0|1] [--edge-snap R] [--dump DIR]
 // --edge-mix K: the sad row becomes sgm's disparity with the pixels within K px of a true
 // depth discontinuity taken from the rendered disparity (or made invalid), fed to the
 // pipeline as given disparity (K = 0: sgm's own disparity unchanged, fed the same way);
@@ -62,6 +62,7 @@ struct Options {
   bool edge_mix_invalid = false;  ///< --edge-mix-invalid 1: those pixels invalid instead
   bool edge_mix_outside = false;  ///< --edge-mix-outside 1: GT outside the band, sgm in it
   bool edge_mix_far = false;      ///< --edge-mix-far 1: the band takes sgm's farther side
+  double edge_snap = MatcherParams{}.sgm_edge_snap_ratio;  ///< --edge-snap R: the sgm row's
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -127,6 +128,8 @@ Options parse(int argc, char** argv) {
       o.edge_mix_outside = std::atoi(value.c_str()) != 0;
     } else if (flag == "--edge-mix-far") {
       o.edge_mix_far = std::atoi(value.c_str()) != 0;
+    } else if (flag == "--edge-snap") {
+      o.edge_snap = std::atof(value.c_str());
     } else if (flag == "--dump") {
       o.dump = value;
     } else if (flag == "--diagnose") {
@@ -193,6 +196,7 @@ SetResult run_set(const bench::SceneKind& kind, int width, double baseline, cons
   sgm_params.matcher.segment_fill = opt.sgm_fill;
   sgm_params.matcher.segment_fill_agree_px = opt.fill_agree;
   sgm_params.matcher.sgm = opt.sgm;
+  sgm_params.matcher.sgm_edge_snap_ratio = opt.edge_snap;
   sgm_params.bands.mixed_pixel_ratio = opt.mixed;
   sgm_params.bands.refit_planes = opt.planes;
   sgm_params.bands.edge_noise_multiple = opt.edge_k;

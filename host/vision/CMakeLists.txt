@@ -30,6 +30,7 @@ set(UAV_STEREO_SOURCES
   stereo/stereo_fan.cpp
   stereo/sift_stereo.cpp
   stereo/speckles.cpp
+  stereo/edge_snap.cpp
   stereo/mixed_pixels.cpp
   stereo/surface_planes.cpp
   stereo/disparity_noise.cpp

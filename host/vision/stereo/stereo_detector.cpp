@@ -9,6 +9,7 @@
 
 #include "stereo/band_obstacles.hpp"
 #include "stereo/disparity_noise.hpp"
+#include "stereo/edge_snap.hpp"
 #include "stereo/feasible_region.hpp"
 #include "stereo/ground_plane.hpp"
 #include "stereo/height_grid.hpp"
@@ -230,6 +231,15 @@ StereoResult StereoObstacleDetector::detect(const cv::Mat& left_in, const cv::Ma
     auto match = [&] {
       const util::TraceSpan span("sgm");
       sgm_disparity(rt_, r.rectified_left, r.rectified_right, r.disparity16, params_.matcher.sgm);
+      if (params_.matcher.sgm_edge_snap_ratio > 0) {
+        const util::TraceSpan snap("sgm.edge_snap");
+        stereo::EdgeSnapParams ep;
+        ep.jump_ratio = params_.matcher.sgm_edge_snap_ratio;
+        ep.reach_x = params_.matcher.sgm.census_width / 2 + 1;
+        ep.reach_y = params_.matcher.sgm.census_height / 2 + 1;
+        ep.invalid = short((params_.matcher.sgm.min_disparity - 1) * 16);
+        stereo::snap_fattened_edges(r.disparity16, r.rectified_left, r.rectified_right, ep);
+      }
     };
     if (fill && fp.matched_agree_px <= 0) {
       // The fill's segments and planes come from the two views alone: planned by one thread

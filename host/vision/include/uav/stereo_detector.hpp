@@ -105,6 +105,12 @@ struct MatcherParams {
     s.p2_edge_floor = 60;
     return s;
   }();
+  /// Sgm: fattened depth edges given back to the farther surface (stereo/edge_snap.hpp): a
+  /// pixel within half a census window of a disparity more than this fraction farther takes
+  /// it where a short strip through the pixel matches it better. 0 = off, the default: 0.15
+  /// raised the wide-baseline and near rigs by up to 0.04 of recall but cost the narrow
+  /// baseline's textured, hanging and mixed sets 0.02-0.03 (bench/README.md, "Session 16").
+  double sgm_edge_snap_ratio = 0.0;
   SiftMatchParams sift;  ///< Sift and Hybrid
   HybridParams hybrid;   ///< Hybrid
   /// Sgm: each low-texture segment also gets the hybrid's plane from its row runs (see

@@ -31,6 +31,7 @@ set(UAV_STEREO_SOURCES
   stereo/sift_stereo.cpp
   stereo/speckles.cpp
   stereo/flying_pixels.cpp
+  stereo/edge_snap.cpp
   stereo/mixed_pixels.cpp
   stereo/surface_planes.cpp
   stereo/disparity_noise.cpp

@@ -6,6 +6,7 @@
 // SIFT pipeline), interleaved per pair.
 // Usage: uav_eval_mono [--pairs N] [--seed S] [--runs R] [--verbose 1] [--flat G]
 //                      [--flat-radius R] [--thin-radius R] [--mops-keep a,b,..] [--sift-max N]
+//                      [--sift-grid G]
 //                      [--depth-ratio-pct P] [--ground-pct P] [--coarse-pct P]
 //                      [--few-points N] [--flat-area N] [--dump DIR]
 #include <algorithm>
@@ -39,6 +40,7 @@ struct Options {
   int thin_radius = MonoParams{}.thin_flat_radius;               ///< --thin-radius R (0: none)
   std::vector<int> mops_keep = MonoParams{}.mops.keep_by_level;  ///< --mops-keep a,b,..
   int sift_max = MonoParams{}.sift.max_features;                 ///< --sift-max N
+  int sift_grid = MonoParams{}.sift.budget_grid;                 ///< --sift-grid G
   double depth_ratio = MonoParams{}.cluster_depth_ratio;         ///< --depth-ratio-pct P (percent)
   double ground_ratio = MonoParams{}.ground_tolerance_ratio;     ///< --ground-pct P (percent)
   /// --coarse-pct P (percent; 0: no outlines from points near the epipole)
@@ -53,7 +55,7 @@ struct Options {
       stderr,
       "uav_eval_mono: %s\nusage: uav_eval_mono [--pairs N] [--seed S] [--runs R] "
       "[--verbose 0|1] [--flat G] [--flat-radius R] [--thin-radius R] [--mops-keep "
-      "a,b,..] [--sift-max N] "
+      "a,b,..] [--sift-max N] [--sift-grid G] "
       "[--depth-ratio-pct "
       "P] [--ground-pct P] [--coarse-pct P] [--few-points N] [--flat-area N] [--dump DIR]\n",
       why.c_str());
@@ -104,6 +106,8 @@ Options parse(int argc, char** argv) {
       o.flat_area = int(v);
     else if (flag == "--sift-max")
       o.sift_max = int(v);
+    else if (flag == "--sift-grid")
+      o.sift_grid = int(v);
     else if (flag == "--flat")
       o.flat_max_gradient = float(v);
     else if (flag == "--flat-radius")
@@ -345,6 +349,7 @@ int main(int argc, char** argv) {
     pc.thin_flat_radius = opt.thin_radius;
     pc.mops.keep_by_level = opt.mops_keep;
     pc.sift.max_features = opt.sift_max;
+    pc.sift.budget_grid = opt.sift_grid;
     pc.cluster_depth_ratio = opt.depth_ratio;
     pc.ground_tolerance_ratio = opt.ground_ratio;
     pc.coarse_max_depth_uncertainty = opt.coarse;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <set>
 
 #include "support/feature_compare.hpp"
 #include "support/test_support.hpp"
@@ -143,6 +144,55 @@ TEST(SiftFallback, MaxFeaturesKeepsTheStrongest) {
       EXPECT_EQ(a.octave, b.octave);
       EXPECT_EQ(testkit::exact_mismatch(top.descriptors.row(i), all.descriptors.row(i)), "");
     }
+  }
+}
+
+// A budget spread by octave and over the image (budget_grid): a scene with strong texture on
+// its left and weak texture on its right keeps keypoints on the right and in every octave, and
+// each kept keypoint is one of the unbudgeted list, every field and its descriptor exact.
+TEST(SiftFallback, GridBudgetKeepsWeakRegionsAndOctaves) {
+  cv::Mat img = testkit::scene_image({320, 240}, 5);
+  cv::Mat right = img.colRange(160, 320);
+  right.convertTo(right, CV_8U, 0.5, 64);  // low contrast: weak responses
+  const Features all = detect_sift(fallback_runtime(), img);
+  const int n = int(all.keypoints.size());
+  ASSERT_GT(n, 150);
+  auto on_right = [](const Features& f) {
+    int k = 0;
+    for (const Keypoint& u : f.keypoints) k += u.x >= 160;
+    return k;
+  };
+  auto octaves = [](const Features& f) {
+    std::set<int> o;
+    for (const Keypoint& u : f.keypoints) o.insert(u.octave);
+    return o;
+  };
+  ASSERT_GT(on_right(all), 30) << n;
+  const int budget = n / 4;
+  SiftParams strongest;
+  strongest.max_features = budget;
+  const int right_strongest = on_right(detect_sift(fallback_runtime(), img, strongest));
+  SiftParams p = strongest;
+  p.budget_grid = 4;
+  const Features spread = detect_sift(fallback_runtime(), img, p);
+  ASSERT_EQ(int(spread.keypoints.size()), budget);
+  EXPECT_GE(on_right(spread), budget / 4) << "strongest-first keeps " << right_strongest;
+  EXPECT_GT(on_right(spread), 2 * right_strongest);
+  EXPECT_EQ(octaves(spread), octaves(all));
+  for (int i = 0; i < budget; ++i) {
+    const Keypoint& a = spread.keypoints[i];
+    if (i > 0) {
+      EXPECT_GE(spread.keypoints[i - 1].response, a.response);  // strongest first
+    }
+    int j = 0;
+    while (j < n && !(all.keypoints[j].x == a.x && all.keypoints[j].y == a.y &&
+                      all.keypoints[j].size == a.size && all.keypoints[j].angle == a.angle))
+      ++j;
+    ASSERT_LT(j, n) << "keypoint " << i << " is not in the unbudgeted list";
+    const Keypoint& b = all.keypoints[j];
+    EXPECT_EQ(a.response, b.response);
+    EXPECT_EQ(a.octave, b.octave);
+    EXPECT_EQ(testkit::exact_mismatch(spread.descriptors.row(i), all.descriptors.row(j)), "");
   }
 }
 

@@ -70,6 +70,7 @@ void validate(const cv::Mat& image, const SiftParams& p) {
   ops::require_range(op, "contrast_threshold", p.contrast_threshold, 0, 1);
   ops::require_range(op, "edge_threshold", p.edge_threshold, 1, 1e6);
   ops::require_range(op, "max_features", p.max_features, 0, 1e9);
+  ops::require_range(op, "budget_grid", p.budget_grid, 0, 1024);
 }
 
 std::vector<ScanTask> make_tasks(const ScaleSpace& ss) {
@@ -83,6 +84,42 @@ std::vector<ScanTask> make_tasks(const ScaleSpace& ss) {
     }
   }
   return tasks;  // largest octave first: balances the threads (order does not change results)
+}
+
+// The order in which a budget takes the candidates. Without a grid: strongest first. With a
+// grid of G x G cells an octave: by round (the rank of a candidate among those of its octave
+// and cell, strongest first), then strongest first; ties by index (deterministic).
+std::vector<int> budget_order(const std::vector<SiftCandidate>& cands, const ScaleSpace& ss,
+                              int grid) {
+  const int n = int(cands.size());
+  std::vector<int> order(std::size_t(n), 0);
+  for (int i = 0; i < n; ++i) order[std::size_t(i)] = i;
+  auto stronger = [&](int a, int b) { return cands[a].response > cands[b].response; };
+  if (grid <= 0) {
+    std::stable_sort(order.begin(), order.end(), stronger);
+    return order;
+  }
+  auto cell_of = [&](const SiftCandidate& c) {
+    const cv::Mat& d = ss.dogs[c.octave][0];
+    const int cx = std::clamp(int(c.x * float(grid) / float(d.cols)), 0, grid - 1);
+    const int cy = std::clamp(int(c.y * float(grid) / float(d.rows)), 0, grid - 1);
+    return (c.octave * grid + cy) * grid + cx;
+  };
+  std::vector<int> cell(std::size_t(n), 0), round(std::size_t(n), 0);
+  for (int i = 0; i < n; ++i) cell[std::size_t(i)] = cell_of(cands[std::size_t(i)]);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return cell[a] != cell[b] ? cell[a] < cell[b] : stronger(a, b);
+  });
+  for (int k = 1; k < n; ++k) {
+    const int i = order[std::size_t(k)], prev = order[std::size_t(k - 1)];
+    round[std::size_t(i)] = cell[i] == cell[prev] ? round[prev] + 1 : 0;
+  }
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    if (round[a] != round[b]) return round[a] < round[b];
+    if (cands[a].response != cands[b].response) return stronger(a, b);
+    return a < b;
+  });
+  return order;
 }
 
 }  // namespace
@@ -125,15 +162,20 @@ Features detect_sift(Runtime& rt, const cv::Mat& image, const SiftParams& p) {
   for (const auto& f : found) cands.insert(cands.end(), f.begin(), f.end());
 
   // Phase 2: orientations (one keypoint per histogram peak). With a budget, only of the
-  // strongest candidates: a candidate's keypoints share its response, so once the budget is
-  // filled by candidates of response >= r, one weaker than r cannot be among the strongest.
+  // candidates it takes first (budget_order). Without a grid: a candidate's keypoints share
+  // its response, so once the budget is filled by candidates of response >= r, one weaker than
+  // r cannot be among the strongest. With a grid: the first max_features keypoints in that
+  // order.
   const int n_cand = int(cands.size());
-  std::vector<int> todo(std::size_t(n_cand), 0);
-  for (int i = 0; i < n_cand; ++i) todo[std::size_t(i)] = i;
   const bool budget = p.max_features > 0 && n_cand > p.max_features;
-  if (budget)
-    std::stable_sort(todo.begin(), todo.end(),
-                     [&](int a, int b) { return cands[a].response > cands[b].response; });
+  const bool spread = budget && p.budget_grid > 0;
+  std::vector<int> todo;
+  if (budget) {
+    todo = budget_order(cands, ss, p.budget_grid);
+  } else {
+    todo.resize(std::size_t(n_cand));
+    for (int i = 0; i < n_cand; ++i) todo[std::size_t(i)] = i;
+  }
   std::vector<std::vector<Oriented>> oriented;
   for (int done = 0, count = 0; done < n_cand;) {
     const int end =
@@ -156,15 +198,19 @@ Features detect_sift(Runtime& rt, const cv::Mat& image, const SiftParams& p) {
     for (std::size_t t = first; t < oriented.size(); ++t) count += int(oriented[t].size());
     done = end;
     if (budget && count >= p.max_features && done < n_cand &&
-        cands[todo[std::size_t(done)]].response < cands[todo[std::size_t(done - 1)]].response)
+        (spread ||
+         cands[todo[std::size_t(done)]].response < cands[todo[std::size_t(done - 1)]].response))
       break;
   }
 
   // Keypoints in input pixels, strongest first with a total tie-break (deterministic).
   const OctaveFrame frame{ss.upsampled};
   std::vector<std::pair<Keypoint, Oriented>> all;
+  // With a grid the chunks hold the keypoints in budget order: the first max_features stay.
+  const std::size_t keep = spread ? std::size_t(p.max_features) : std::size_t(-1);
   for (const auto& chunk : oriented)
     for (const Oriented& o : chunk) {
+      if (all.size() >= keep) break;
       const SiftCandidate& c = cands[o.candidate];
       Keypoint k;
       k.x = frame.to_input(c.x, c.octave);

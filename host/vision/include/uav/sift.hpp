@@ -15,6 +15,11 @@ struct SiftParams {
   double edge_threshold = 10;        ///< r: keep tr(H)^2 / det(H) < (r + 1)^2 / r, r >= 1
   bool upsample = true;              ///< double the image first (input blur assumed 0.5 px)
   int max_features = 0;              ///< 0 = all; else keep the strongest (by response)
+  /// How a budget (max_features > 0) is spread. 0: the strongest overall. G > 0: by octave and
+  /// over the image: each octave is cut into G x G cells, and the candidates are taken in
+  /// rounds, round r holding the r-th strongest of every (octave, cell), strongest first within
+  /// a round, until the budget is filled (so weak-texture regions and every octave keep some).
+  int budget_grid = 0;
 };
 
 /// Number of floats in a SIFT descriptor: 4 x 4 spatial cells x 8 orientations.

@@ -43,7 +43,8 @@ struct MonoParams {
   /// doubling: about a third of the doubled detector's time (the MOPS budget above costs
   /// about what that saves), still more triangulated points than OpenCV's SIFT pipeline.
   /// All keypoints get a descriptor: a budget of the 450 or 700 strongest a frame (450: 18 %
-  /// less work a pair) lost an open frame on seeds 7840-7859 (bench/README.md, session 16).
+  /// less work a pair) lost an open frame on seeds 7840-7859, and 550 spread by octave and over
+  /// an 8 x 8 grid (`budget_grid`) lost two on 7700-8219 (bench/README.md, session 16).
   SiftParams sift = [] {
     SiftParams s;
     s.contrast_threshold = 0.03;

@@ -360,17 +360,6 @@ std::vector<SilhouetteFace> flat_faces_of_gradients(const cv::Mat& prev_gradient
                                                     const PinholeCamera& cam,
                                                     const Eigen::Isometry3d& pose_prev,
                                                     const Eigen::Isometry3d& pose_cur, int radius,
-                                                    const MonoParams& p) {
-  FlatScratch scratch;
-  return flat_faces_of_gradients(prev_gradient, cur_gradient, cam, pose_prev, pose_cur, radius, p,
-                                 scratch);
-}
-
-std::vector<SilhouetteFace> flat_faces_of_gradients(const cv::Mat& prev_gradient,
-                                                    const cv::Mat& cur_gradient,
-                                                    const PinholeCamera& cam,
-                                                    const Eigen::Isometry3d& pose_prev,
-                                                    const Eigen::Isometry3d& pose_cur, int radius,
                                                     const MonoParams& p, FlatScratch& s) {
   std::vector<SilhouetteFace> out;
   flat_mask_of_gradient(prev_gradient, radius, p, s.mean, s.prev_mask);
@@ -384,8 +373,9 @@ std::vector<SilhouetteFace> flat_faces_of_radius(const cv::Mat& prev, const cv::
                                                  const Eigen::Isometry3d& pose_prev,
                                                  const Eigen::Isometry3d& pose_cur, int radius,
                                                  const MonoParams& p) {
+  FlatScratch scratch;
   return flat_faces_of_gradients(flat_gradient(prev), flat_gradient(cur), cam, pose_prev, pose_cur,
-                                 radius, p);
+                                 radius, p, scratch);
 }
 
 }  // namespace uav::mono

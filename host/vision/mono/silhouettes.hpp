@@ -57,14 +57,7 @@ std::vector<SilhouetteFace> flat_faces_of_radius(const cv::Mat& prev, const cv::
                                                  const Eigen::Isometry3d& pose_cur, int radius,
                                                  const MonoParams& p);
 
-/// flat_faces_of_radius of the frames' flat_gradient images.
-std::vector<SilhouetteFace> flat_faces_of_gradients(const cv::Mat& prev_gradient,
-                                                    const cv::Mat& cur_gradient,
-                                                    const PinholeCamera& cam,
-                                                    const Eigen::Isometry3d& pose_prev,
-                                                    const Eigen::Isometry3d& pose_cur, int radius,
-                                                    const MonoParams& p);
-/// The same with the caller's scratch images.
+/// flat_faces_of_radius of the frames' flat_gradient images, in the caller's scratch images.
 std::vector<SilhouetteFace> flat_faces_of_gradients(const cv::Mat& prev_gradient,
                                                     const cv::Mat& cur_gradient,
                                                     const PinholeCamera& cam,
